@@ -1,0 +1,131 @@
+//! Command-line parsing with one-line error messages (exit status 2 in `main`).
+
+/// Usage text.
+pub const HELP: &str = "measbot-cli — the measurement-robot simulator without a window
+
+USAGE
+  measbot-cli params    [--format text|json]
+  measbot-cli scenarios
+  measbot-cli simulate  --scenario NAME [--set KEY=VALUE]... [--t-end S] [--dt S] [--format csv|json] [--out FILE]
+  measbot-cli analyse   --scenario NAME [--set KEY=VALUE]... [--format text|json] [--out FILE]
+  measbot-cli sweep     --scenario NAME --param KEY --from A --to B --steps N [--log] [--set KEY=VALUE]... [--format csv|json]
+
+KEYS for --set: every key of `measbot-cli params` (SI units; overrides exactly that constant), and
+  fidelity.source=voltage|current|controller   fidelity.inductance=none|linear|two-in-series|nonlinear
+  fidelity.belt=elastic|rigid   fidelity.arm_coupling=elastic|rigid   fidelity.spring_law=linear|nonlinear
+  fidelity.load=free-shaft|locked-shaft|robot  fidelity.start=rest|equilibrium   fidelity.tacho_ripple=off|on
+  solver.method=auto|exact|bdf|esdirk34|tr-bdf2|tsit45
+";
+
+/// Sub-command.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Command {
+    /// Print usage.
+    Help,
+    /// List parameters.
+    Params,
+    /// List scenarios.
+    Scenarios,
+    /// Simulate.
+    Simulate,
+    /// Analyse.
+    Analyse,
+    /// Parameter sweep.
+    Sweep,
+}
+
+/// Output format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// Human-readable.
+    Text,
+    /// CSV.
+    Csv,
+    /// JSON.
+    Json,
+}
+
+/// Parsed arguments.
+#[derive(Clone, Debug)]
+pub struct Args {
+    pub command: Command,
+    pub scenario: Option<String>,
+    pub sets: Vec<(String, String)>,
+    pub t_end: Option<String>,
+    pub dt: Option<String>,
+    pub format: Option<Format>,
+    pub out: Option<String>,
+    pub param: Option<String>,
+    pub from: Option<String>,
+    pub to: Option<String>,
+    pub steps: Option<String>,
+    pub log: bool,
+}
+
+/// Parses argv (without the program name).
+pub fn parse(argv: &[String]) -> Result<Args, String> {
+    let mut it = argv.iter();
+    let command = match it.next().map(|s| s.as_str()) {
+        None | Some("help") | Some("--help") | Some("-h") => Command::Help,
+        Some("params") => Command::Params,
+        Some("scenarios") => Command::Scenarios,
+        Some("simulate") => Command::Simulate,
+        Some("analyse") | Some("analyze") => Command::Analyse,
+        Some("sweep") => Command::Sweep,
+        Some(other) => return Err(format!("unknown command '{other}': use params, scenarios, simulate, analyse or sweep (see --help)")),
+    };
+    let mut a = Args {
+        command,
+        scenario: None,
+        sets: Vec::new(),
+        t_end: None,
+        dt: None,
+        format: None,
+        out: None,
+        param: None,
+        from: None,
+        to: None,
+        steps: None,
+        log: false,
+    };
+    while let Some(flag) = it.next() {
+        let (name, inline) = match flag.split_once('=') {
+            Some((n, v)) if n.starts_with("--") && n != "--set" => (n.to_string(), Some(v.to_string())),
+            _ => (flag.clone(), None),
+        };
+        let mut value = |what: &str| -> Result<String, String> {
+            match &inline {
+                Some(v) => Ok(v.clone()),
+                None => it.next().cloned().ok_or(format!("{name} needs a value ({what})")),
+            }
+        };
+        match name.as_str() {
+            "--help" | "-h" => a.command = Command::Help,
+            "--scenario" => a.scenario = Some(value("a scenario name")?),
+            "--set" => {
+                let kv = value("KEY=VALUE")?;
+                let (k, v) = kv.split_once('=').ok_or(format!("--set '{kv}': expected KEY=VALUE"))?;
+                a.sets.push((k.trim().to_string(), v.trim().to_string()));
+            }
+            "--t-end" => a.t_end = Some(value("seconds")?),
+            "--dt" => a.dt = Some(value("seconds")?),
+            "--out" => a.out = Some(value("a file path")?),
+            "--param" => a.param = Some(value("a parameter key")?),
+            "--from" => a.from = Some(value("a number")?),
+            "--to" => a.to = Some(value("a number")?),
+            "--steps" => a.steps = Some(value("a whole number")?),
+            "--log" => a.log = true,
+            "--format" => {
+                let f = value("text, csv or json")?;
+                a.format = Some(match f.as_str() {
+                    "text" => Format::Text,
+                    "csv" => Format::Csv,
+                    "json" => Format::Json,
+                    _ => return Err(format!("--format '{f}' is not one of text | csv | json")),
+                });
+            }
+            other => return Err(format!("unknown option '{other}' (see --help)")),
+        }
+    }
+    Ok(a)
+}

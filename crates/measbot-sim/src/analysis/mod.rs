@@ -1,0 +1,218 @@
+//! Analyses that answer the lab's questions with numbers: time constants (Task 1), modes and
+//! their sensitivities (Tasks 11–12), step-response metrics, Bode plot, limit checks (Task 9)
+//! and solver costs (Task 10). They work on composed systems and results, not on robot parts.
+
+pub mod limits;
+pub mod linear;
+pub mod sensitivity;
+pub mod step_metrics;
+pub mod time_constants;
+
+pub use limits::LimitCheck;
+pub use linear::{Bode, Mode, Pole};
+pub use sensitivity::Sensitivity;
+pub use step_metrics::StepMetrics;
+pub use time_constants::TimeConstants;
+
+use crate::compose::StateInfo;
+use crate::error::SimError;
+use crate::robot::{Compliance, Load};
+use crate::scenario::{BlockComparison, Run, SimResult};
+use crate::solve::{self, Method, SolverStats, Tolerances};
+use nalgebra::DVector;
+
+/// Which parts of [`analyse`] to compute.
+#[derive(Clone, Copy, Debug)]
+pub struct AnalysisOptions {
+    /// Parameter sensitivities of the dominant mode.
+    pub sensitivity: bool,
+    /// Task 10 solver comparison (several extra runs).
+    pub solver_comparison: bool,
+    /// Number of Bode frequencies (0 = none).
+    pub bode_points: usize,
+}
+
+impl Default for AnalysisOptions {
+    fn default() -> Self {
+        Self { sensitivity: true, solver_comparison: true, bode_points: 200 }
+    }
+}
+
+/// One row of the Task 10 comparison.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct SolverComparison {
+    /// What was varied.
+    pub configuration: String,
+    /// Number of states.
+    pub states: usize,
+    /// Stiffness ratio max|λ|/min|λ| over nonzero eigenvalues.
+    pub stiffness_ratio: f64,
+    /// Fastest eigenvalue magnitude [1/s].
+    pub fastest_eigenvalue_per_s: f64,
+    /// Cost.
+    pub solver: SolverStats,
+}
+
+/// Everything the analysis panel and `measbot-cli analyse` show.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Analysis {
+    /// Scenario name.
+    pub scenario: String,
+    /// Oscillatory modes, ascending in frequency.
+    pub modes: Vec<Mode>,
+    /// Real (non-oscillatory) poles.
+    pub real_poles: Vec<Pole>,
+    /// Index into `modes` of the dominant mode in the arm (or motor) response.
+    pub dominant_mode: Option<usize>,
+    /// Task 1 time constants.
+    pub time_constants: TimeConstants,
+    /// Task 9 limit checks.
+    pub limits: Vec<LimitCheck>,
+    /// The composer's states.
+    pub states: Vec<StateInfo>,
+    /// The composer's notes.
+    pub notes: Vec<String>,
+    /// Statistics of the simulation run.
+    pub solver: SolverStats,
+    /// Step-response metrics.
+    pub step_metrics: Option<StepMetrics>,
+    /// Dominant-mode sensitivities, sorted by |dζ/d ln p|.
+    pub sensitivity: Vec<Sensitivity>,
+    /// Frequency response from the source signal to the arm position (motor: to motor speed).
+    pub bode: Option<Bode>,
+    /// Task 10.
+    pub solver_comparison: Vec<SolverComparison>,
+    /// Task 2 (motor-block-diagram).
+    pub block_diagram: Option<BlockComparison>,
+    /// Where the system was linearised.
+    pub operating_point: String,
+    /// Holding source value when starting at equilibrium.
+    pub holding_input: Option<f64>,
+    /// Last sample: `time` and every channel.
+    pub last: serde_json::Map<String, serde_json::Value>,
+    /// Every parameter value (SI).
+    pub params: serde_json::Map<String, serde_json::Value>,
+    /// The modelling choices.
+    pub fidelity: serde_json::Map<String, serde_json::Value>,
+}
+
+/// Output row used for modes and Bode: arm velocity/position for the robot, motor speed otherwise.
+fn output_rows(run: &Run, res: &SimResult) -> (DVector<f64>, DVector<f64>, String) {
+    let sys = &res.model.system;
+    let n = sys.n();
+    let mut vel = DVector::zeros(n);
+    let mut pos = DVector::zeros(n);
+    let (flange, label) = match res.model.arm_flange {
+        Some(a) => (a, "arm.position"),
+        None => (res.model.motor_flange, "motor.speed"),
+    };
+    if let Some((b, ratio)) = sys.flange_body(flange) {
+        vel[sys.bodies[b].v] = ratio;
+        pos[sys.bodies[b].q] = ratio;
+    } else if let Some(k) = sys.state_index("motor.current") {
+        // locked shaft: the current is what moves
+        vel[k] = 1.0;
+        pos[k] = 1.0;
+    }
+    let _ = run;
+    if res.model.arm_flange.is_some() {
+        (vel, pos, label.into())
+    } else {
+        (vel.clone(), vel, label.into())
+    }
+}
+
+/// Runs the analyses for a configured run.
+pub fn analyse(run: &Run, opts: AnalysisOptions) -> Result<Analysis, SimError> {
+    let res = run.simulate()?;
+    analyse_result(run, &res, opts)
+}
+
+/// Runs the analyses for a run whose simulation is already done.
+pub fn analyse_result(run: &Run, res: &SimResult, opts: AnalysisOptions) -> Result<Analysis, SimError> {
+    let sys = &res.model.system;
+    let (x_op, u_op, op_text) = linear::operating_point(sys, &res.model.x0, res.states.last().expect("samples"), res.times[res.times.len() - 1]);
+    let (a, b) = sys.jacobians(&x_op, &u_op);
+    let (c_vel, c_pos, out_name) = output_rows(run, res);
+    let lin = linear::modes(sys, &a, &b, &c_vel)?;
+    let time_constants = time_constants::compute(&run.params, &run.fidelity)?;
+    let limits = limits::check(res, &run.params, run.fidelity);
+    let step_metrics = step_metrics::compute(res, run.params.get(crate::params::ParamKey::InputStepTime));
+    let sensitivity = if opts.sensitivity { sensitivity::compute(run, &x_op, &u_op, &lin)? } else { Vec::new() };
+    let bode = if opts.bode_points > 0 {
+        Some(linear::bode(&a, &b, &c_pos, opts.bode_points, sys_input_name(run), &out_name))
+    } else {
+        None
+    };
+    let solver_comparison = if opts.solver_comparison { solver_comparison(run)? } else { Vec::new() };
+    Ok(Analysis {
+        scenario: run.scenario.name().into(),
+        modes: lin.modes,
+        real_poles: lin.real_poles,
+        dominant_mode: lin.dominant,
+        time_constants,
+        limits,
+        states: res.state_info.clone(),
+        notes: res.notes.clone(),
+        solver: res.stats.clone(),
+        step_metrics,
+        sensitivity,
+        bode,
+        solver_comparison,
+        block_diagram: res.block_diagram.clone(),
+        operating_point: op_text,
+        holding_input: res.model.holding_input,
+        last: std::iter::once(("time".to_string(), serde_json::json!(res.times[res.times.len() - 1])))
+            .chain(res.channels.iter().map(|c| (c.name.clone(), serde_json::json!(c.values[c.values.len() - 1]))))
+            .collect(),
+        params: run.params.list().iter().map(|p| (p.key.to_string(), serde_json::json!(p.value))).collect(),
+        fidelity: run
+            .fidelity
+            .options()
+            .into_iter()
+            .chain(std::iter::once((Method::KEY, run.method.as_str())))
+            .map(|(k, v)| (k.to_string(), serde_json::json!(v)))
+            .collect(),
+    })
+}
+
+fn sys_input_name(run: &Run) -> &'static str {
+    match run.fidelity.electrical {
+        crate::robot::Electrical::VoltageSource => "source voltage u_m [V]",
+        crate::robot::Electrical::CurrentSource => "motor current i [A]",
+        crate::robot::Electrical::CurrentController => "current reference i_ref [A]",
+    }
+}
+
+/// Task 10: the same run with the belt elastic and rigid, solved by an implicit (BDF) and an
+/// explicit (Tsit45) method at rtol = 1e-6, atol = 1e-8.
+pub fn solver_comparison(run: &Run) -> Result<Vec<SolverComparison>, SimError> {
+    let tol = Tolerances { rtol: 1e-6, atol: 1e-8 };
+    let belts: &[Compliance] = if run.fidelity.load == Load::Robot { &[Compliance::Elastic, Compliance::Rigid] } else { &[run.fidelity.belt] };
+    let mut rows = Vec::new();
+    for &belt in belts {
+        let mut r = run.clone();
+        r.fidelity.belt = belt;
+        let model = r.model()?;
+        let (a, _) = model.system.jacobians(&model.x0, &model.system.input(r.t_end));
+        let eig = a.complex_eigenvalues();
+        let mags: Vec<f64> = eig.iter().map(|l| l.norm()).filter(|m| *m > 1e-9).collect();
+        let fastest = mags.iter().copied().fold(0.0, f64::max);
+        let slowest = mags.iter().copied().fold(f64::INFINITY, f64::min);
+        for &m in &[Method::Bdf, Method::Tsit45] {
+            let label = format!("belt {}, {} ({})", belt.as_str(), m.as_str(), if m.is_implicit() { "implicit" } else { "explicit" });
+            let stats = match solve::integrate(&model.system, &model.x0, r.t_end, r.dt, m, tol) {
+                Ok(s) => s.stats,
+                Err(e) => SolverStats { method: format!("{} failed: {e}", m.as_str()), ..Default::default() },
+            };
+            rows.push(SolverComparison {
+                configuration: label,
+                states: model.system.n(),
+                stiffness_ratio: if slowest.is_finite() && slowest > 0.0 { fastest / slowest } else { 1.0 },
+                fastest_eigenvalue_per_s: fastest,
+                solver: stats,
+            });
+        }
+    }
+    Ok(rows)
+}

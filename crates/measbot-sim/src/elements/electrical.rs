@@ -1,0 +1,145 @@
+//! Electrical elements of the motor circuit (Modelica.Electrical.Analog): sources, resistor,
+//! inductor and the rotational EMF (gyrator). The lab's motor is one series loop
+//! (Figure 1.5): source → R_r → R_I → l_I → EMF, so the loop current i is shared by all.
+
+use crate::dual::Real;
+use crate::elements::FlangeId;
+
+/// A step from `before` to `after` at time `time` [s].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepSignal {
+    /// Value for t < time.
+    pub before: f64,
+    /// Value for t ≥ time.
+    pub after: f64,
+    /// Step time [s].
+    pub time: f64,
+}
+
+impl StepSignal {
+    /// Value at time t.
+    pub fn at(&self, t: f64) -> f64 {
+        if t < self.time {
+            self.before
+        } else {
+            self.after
+        }
+    }
+}
+
+/// What drives the loop.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Source {
+    /// Ideal voltage source u_m(t) [V] (Modelica `SignalVoltage` with `Step`).
+    Voltage(StepSignal),
+    /// Ideal current source i(t) [A]: the loop current is imposed (no inductance allowed).
+    Current(StepSignal),
+    /// PI current controller (section 1.2.1) acting as a voltage source:
+    /// u = sat(K_p·e + K_i·z, ±u_max), e = i_ref − i, ż = e + (u − u_unsat)/K_p (back-calculation anti-windup).
+    PiController {
+        /// Current reference i_ref(t) [A].
+        reference: StepSignal,
+        /// K_p [V/A].
+        kp: f64,
+        /// K_i [V/(A·s)].
+        ki: f64,
+        /// Output saturation u_max [V].
+        voltage_limit: f64,
+    },
+}
+
+impl Source {
+    /// The step signal (voltage, current or reference).
+    pub fn signal(&self) -> StepSignal {
+        match *self {
+            Source::Voltage(s) | Source::Current(s) => s,
+            Source::PiController { reference, .. } => reference,
+        }
+    }
+}
+
+/// Resistor: u = R·i.
+#[derive(Clone, Debug)]
+pub struct Resistor {
+    /// Name (`motor.R`).
+    pub name: String,
+    /// R [Ω].
+    pub resistance: f64,
+}
+
+/// Inductor: u = L·di/dt (linear) or the saturating coil of seed 001 eq. (1):
+/// Φ = k₁·atan(k₂·i), u = k₃·dΦ/dt, i.e. u = L(i)·di/dt with L(i) = k₁k₂k₃/(1 + (k₂i)²).
+#[derive(Clone, Debug)]
+pub enum Inductor {
+    /// Constant inductance L [H].
+    Linear {
+        /// Name.
+        name: String,
+        /// L [H].
+        inductance: f64,
+    },
+    /// Φ = k₁·atan(k₂·i), u = k₃·dΦ/dt.
+    Nonlinear {
+        /// Name.
+        name: String,
+        /// k₁ [Wb].
+        k1: f64,
+        /// k₂ [1/A].
+        k2: f64,
+        /// k₃ [1].
+        k3: f64,
+    },
+}
+
+impl Inductor {
+    /// Incremental inductance dΦ_total/di = L(i) [H] (with the k₃ factor).
+    pub fn inductance<T: Real>(&self, current: T) -> T {
+        match self {
+            Inductor::Linear { inductance, .. } => T::from(*inductance),
+            Inductor::Nonlinear { k1, k2, k3, .. } => {
+                let x = T::from(*k2) * current;
+                T::from(k1 * k2 * k3) / (T::from(1.0) + x * x)
+            }
+        }
+    }
+
+    /// Magnetic energy ∫ i dΦ stored at current i [J].
+    pub fn energy(&self, current: f64) -> f64 {
+        match self {
+            Inductor::Linear { inductance, .. } => 0.5 * inductance * current * current,
+            Inductor::Nonlinear { k1, k2, k3, .. } => {
+                // ∫₀^i i'·k₁k₂k₃/(1+(k₂i')²) di' = (k₁k₃/(2k₂))·ln(1+(k₂i)²)
+                k1 * k3 / (2.0 * k2) * (1.0 + (k2 * current).powi(2)).ln()
+            }
+        }
+    }
+
+    /// Name.
+    pub fn name(&self) -> &str {
+        match self {
+            Inductor::Linear { name, .. } | Inductor::Nonlinear { name, .. } => name,
+        }
+    }
+}
+
+/// Rotational EMF (gyrator): M = k_τ·i on the flange, U = k_τ·ω in the loop.
+#[derive(Clone, Debug)]
+pub struct Emf {
+    /// k_τ [N·m/A] = [V·s/rad].
+    pub constant: f64,
+    /// Rotor flange.
+    pub flange: FlangeId,
+}
+
+/// The motor's series loop.
+#[derive(Clone, Debug)]
+pub struct Circuit {
+    /// What drives it.
+    pub source: Source,
+    /// Resistors in series.
+    pub resistors: Vec<Resistor>,
+    /// Inductors in series (zero, one, or several: the composer merges them into one state).
+    pub inductors: Vec<Inductor>,
+    /// The EMF coupling to the mechanics.
+    pub emf: Emf,
+}

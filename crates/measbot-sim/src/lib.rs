@@ -1,0 +1,38 @@
+//! # measbot-sim — the physics core of measbot
+//!
+//! A simulator of the measurement robot of the Linköping modelling lab: a DC servo motor
+//! (M 586 0585) drives, through a toothed belt, a lead screw (B-8000) that lifts a 5.5 kg arm
+//! through a 75 kN/m spring.
+//!
+//! * [`params`]: every constant, derived from the data sheets, with its source and derivation.
+//! * [`elements`]: the component library (inertia, damper, spring, ideal gear R2T, mass,
+//!   constant force, resistor, inductor, EMF, sources).
+//! * [`robot`]: the robot's components (motor, belt, screw, arm, sources) built from elements.
+//! * [`compose`]: the composer, which connects components through flanges and chooses states.
+//! * [`solve`]: exact zero-order-hold and adaptive (diffsol) solvers.
+//! * [`analysis`]: time constants, modes, step metrics, sensitivities, Bode, limit checks.
+//! * [`block_diagram`]: the Preparation 1 state-space form as a Simulink-style block diagram.
+//! * [`scenario`]: the lab scenarios, runnable by name.
+//!
+//! ```
+//! use measbot_sim::scenario::{Run, Scenario};
+//! let run = Run::new(Scenario::RobotCurrentStep);
+//! let result = run.simulate().unwrap();
+//! let x = result.channel("arm.position").unwrap();
+//! assert_eq!(x.len(), result.times.len());
+//! ```
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+
+pub mod analysis;
+pub mod block_diagram;
+pub mod compose;
+pub mod dual;
+pub mod elements;
+pub mod error;
+pub mod params;
+pub mod robot;
+pub mod scenario;
+pub mod solve;
+
+pub use error::SimError;

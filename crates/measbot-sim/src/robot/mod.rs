@@ -1,0 +1,280 @@
+//! The measurement robot, assembled from its physical components (Preparation 9):
+//! [`motor`] → [`belt`] → [`screw`] → [`arm`], driven by one of the [`sources`].
+//!
+//! Each submodule adds its elements to a [`Network`]; [`build`] connects them according to the
+//! chosen [`Fidelity`] and composes the state-space system.
+
+pub mod arm;
+pub mod belt;
+pub mod motor;
+pub mod screw;
+pub mod sources;
+
+use crate::compose::{Network, ProbeKind, System};
+use crate::elements::{Domain, FlangeId, StepSignal};
+use crate::error::SimError;
+use crate::params::{ParamKey as K, Parameters};
+
+macro_rules! choice {
+    ($(#[$m:meta])* $name:ident, $key:literal { $( $(#[$vm:meta])* $v:ident => $s:literal ),* $(,)? }) => {
+        $(#[$m])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+        pub enum $name { $( $(#[$vm])* $v ),* }
+        impl $name {
+            /// Option key (`fidelity.belt`).
+            pub const KEY: &'static str = $key;
+            /// All choices.
+            pub const ALL: &'static [$name] = &[ $( $name::$v ),* ];
+            /// Name as written on the command line.
+            pub fn as_str(self) -> &'static str { match self { $( $name::$v => $s ),* } }
+            /// Parses a choice, with a message naming the allowed values.
+            pub fn parse(s: &str) -> Result<Self, SimError> {
+                Self::ALL.iter().copied().find(|c| c.as_str() == s).ok_or_else(|| SimError::BadChoice {
+                    key: $key.into(), value: s.into(),
+                    allowed: Self::ALL.iter().map(|c| c.as_str()).collect::<Vec<_>>().join(" | "),
+                })
+            }
+        }
+    };
+}
+
+choice!(
+    /// What drives the motor loop.
+    Electrical, "fidelity.source" {
+        /// Voltage source with R and L (Task 1).
+        VoltageSource => "voltage",
+        /// Ideal current source, no inductance (Tasks 4–8).
+        CurrentSource => "current",
+        /// PI current controller with ±60 V output driving R and L (section 1.2.1).
+        CurrentController => "controller",
+    }
+);
+choice!(
+    /// Inductance model of the motor winding.
+    InductanceModel, "fidelity.inductance" {
+        /// No inductance (required with the ideal current source).
+        None => "none",
+        /// One linear inductor l_I.
+        Linear => "linear",
+        /// Two inductors in series with the same total (seed 001, exercise 4).
+        TwoInSeries => "two-in-series",
+        /// Φ = k₁·atan(k₂·i), u = k₃·dΦ/dt (seed 001, exercise 5).
+        Nonlinear => "nonlinear",
+    }
+);
+choice!(
+    /// Elastic or rigid connection.
+    Compliance, "fidelity.belt" {
+        /// A spring (with optional damping).
+        Elastic => "elastic",
+        /// Ideal rigid connection: the two sides merge into one body.
+        Rigid => "rigid",
+    }
+);
+choice!(
+    /// Force law of the arm spring.
+    SpringLawChoice, "fidelity.spring_law" {
+        /// F = k·δ.
+        Linear => "linear",
+        /// F = (0.0012·K/π)·tan(π/0.0012·δ), seed 001 eq. (2).
+        Nonlinear => "nonlinear",
+    }
+);
+choice!(
+    /// What the motor drives.
+    Load, "fidelity.load" {
+        /// Motor alone, shaft free (mechanical time constant).
+        FreeShaft => "free-shaft",
+        /// Motor alone, shaft held (electrical time constant).
+        LockedShaft => "locked-shaft",
+        /// Belt, screw and arm (the whole robot).
+        Robot => "robot",
+    }
+);
+choice!(
+    /// Initial state.
+    Start, "fidelity.start" {
+        /// At rest, all springs relaxed, x = 0 (the lab's setting: the arm first falls under gravity).
+        Rest => "rest",
+        /// Static equilibrium: the holding current (or voltage) balances gravity before the step.
+        Equilibrium => "equilibrium",
+    }
+);
+choice!(
+    /// Tachometer ripple.
+    Ripple, "fidelity.tacho_ripple" {
+        /// Ideal tachometer.
+        Off => "off",
+        /// 5 % peak-to-peak ripple at 11 cycles per revolution.
+        On => "on",
+    }
+);
+
+/// The modelling choices (fidelity switches) of one model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Fidelity {
+    /// Source type.
+    pub electrical: Electrical,
+    /// Inductance model.
+    pub inductance: InductanceModel,
+    /// Belt elastic or rigid.
+    pub belt: Compliance,
+    /// Screw-to-arm spring elastic or rigid.
+    pub arm_coupling: Compliance,
+    /// Spring law of the arm spring.
+    pub spring_law: SpringLawChoice,
+    /// What the motor drives.
+    pub load: Load,
+    /// Initial state.
+    pub start: Start,
+    /// Tachometer ripple.
+    pub tacho_ripple: Ripple,
+}
+
+impl Default for Fidelity {
+    /// The whole robot with an ideal current source (Tasks 7–8).
+    fn default() -> Self {
+        Fidelity {
+            electrical: Electrical::CurrentSource,
+            inductance: InductanceModel::None,
+            belt: Compliance::Elastic,
+            arm_coupling: Compliance::Elastic,
+            spring_law: SpringLawChoice::Linear,
+            load: Load::Robot,
+            start: Start::Rest,
+            tacho_ripple: Ripple::Off,
+        }
+    }
+}
+
+impl Fidelity {
+    /// Option keys and current values, for reports and URLs.
+    pub fn options(&self) -> Vec<(&'static str, &'static str)> {
+        vec![
+            (Electrical::KEY, self.electrical.as_str()),
+            (InductanceModel::KEY, self.inductance.as_str()),
+            (Compliance::KEY, self.belt.as_str()),
+            ("fidelity.arm_coupling", self.arm_coupling.as_str()),
+            (SpringLawChoice::KEY, self.spring_law.as_str()),
+            (Load::KEY, self.load.as_str()),
+            (Start::KEY, self.start.as_str()),
+            (Ripple::KEY, self.tacho_ripple.as_str()),
+        ]
+    }
+
+    /// Sets one option by key; `Ok(false)` when the key is not a fidelity option.
+    pub fn set(&mut self, key: &str, value: &str) -> Result<bool, SimError> {
+        match key {
+            Electrical::KEY => self.electrical = Electrical::parse(value)?,
+            InductanceModel::KEY => self.inductance = InductanceModel::parse(value)?,
+            Compliance::KEY => self.belt = Compliance::parse(value)?,
+            "fidelity.arm_coupling" => {
+                self.arm_coupling = Compliance::parse(value).map_err(|e| match e {
+                    SimError::BadChoice { value, allowed, .. } => SimError::BadChoice { key: key.into(), value, allowed },
+                    e => e,
+                })?
+            }
+            SpringLawChoice::KEY => self.spring_law = SpringLawChoice::parse(value)?,
+            Load::KEY => self.load = Load::parse(value)?,
+            Start::KEY => self.start = Start::parse(value)?,
+            Ripple::KEY => self.tacho_ripple = Ripple::parse(value)?,
+            _ => return Ok(false),
+        }
+        Ok(true)
+    }
+}
+
+/// A composed model: the system and its initial state.
+#[derive(Clone, Debug)]
+pub struct Model {
+    /// The state-space system.
+    pub system: System,
+    /// Initial state x(0).
+    pub x0: Vec<f64>,
+    /// The arm flange (when the robot is built).
+    pub arm_flange: Option<FlangeId>,
+    /// The motor shaft flange.
+    pub motor_flange: FlangeId,
+    /// Holding value of the source signal when starting at equilibrium.
+    pub holding_input: Option<f64>,
+}
+
+/// Checks the parameter combination for things single ranges cannot catch.
+fn check_combination(p: &Parameters, f: &Fidelity) -> Result<(), SimError> {
+    if f.electrical == Electrical::CurrentSource && f.inductance != InductanceModel::None {
+        return Err(SimError::InvalidModel(format!(
+            "fidelity.source=current with fidelity.inductance={}: an ideal current source in series with an inductance cannot be simulated (Preparation 5): the step would need di/dt → ∞, i.e. an infinite voltage L·di/dt. Use fidelity.inductance=none (the lab's choice), or fidelity.source=voltage or controller",
+            f.inductance.as_str()
+        )));
+    }
+    if f.electrical != Electrical::CurrentSource && f.inductance == InductanceModel::None {
+        return Err(SimError::InvalidModel(format!(
+            "fidelity.source={} needs an inductance in the loop: choose fidelity.inductance=linear, two-in-series or nonlinear",
+            f.electrical.as_str()
+        )));
+    }
+    let _ = p;
+    Ok(())
+}
+
+/// Builds and composes the model for these parameters and modelling choices.
+pub fn build(p: &Parameters, f: &Fidelity) -> Result<Model, SimError> {
+    check_combination(p, f)?;
+    let mut net = Network::new();
+    let motor = motor::add(&mut net, p, f);
+    let mut arm_flange = None;
+    match f.load {
+        Load::FreeShaft => {}
+        Load::LockedShaft => net.fix(motor.shaft),
+        Load::Robot => {
+            let large = belt::add(&mut net, p, f, motor.shaft);
+            let nut = screw::add(&mut net, p, large);
+            let a = arm::add(&mut net, p, f, nut);
+            arm_flange = Some(a);
+            net.probe("arm.position", "m", ProbeKind::Position(a));
+            net.probe("arm.velocity", "m/s", ProbeKind::Velocity(a));
+        }
+    }
+    net.probe("motor.speed", "rad/s", ProbeKind::Velocity(motor.shaft));
+    net.probe("motor.current", "A", ProbeKind::Current);
+    net.probe("motor.voltage", "V", ProbeKind::TerminalVoltage);
+    if f.load == Load::Robot {
+        net.probe("spring.force", "N", ProbeKind::Force(arm::SPRING.into()));
+        net.probe("belt.force", "N", ProbeKind::Force(belt::BELT.into()));
+    }
+    net.probe("motor.angle", "rad", ProbeKind::Position(motor.shaft));
+    net.probe(
+        "tacho.voltage",
+        "V",
+        ProbeKind::Tachometer {
+            flange: motor.shaft,
+            gradient: p.get(K::TachoGradient),
+            ripple: if f.tacho_ripple == Ripple::On { p.get(K::TachoRipple) } else { 0.0 },
+            cycles_per_rev: p.get(K::TachoRippleCycles),
+        },
+    );
+    sources::add(&mut net, p, f, &motor);
+    let mut system = net.compose()?;
+    let mut x0 = vec![0.0; system.n()];
+    let mut holding_input = None;
+    if f.start == Start::Equilibrium {
+        let anchor = arm_flange.ok_or_else(|| {
+            SimError::InvalidModel("fidelity.start=equilibrium needs the whole robot (fidelity.load=robot): the motor alone has no static load".into())
+        })?;
+        let (xe, hold) = system.static_equilibrium(anchor)?;
+        x0 = xe;
+        let s = system.signal;
+        system.signal = StepSignal { before: hold, after: hold + (s.after - s.before), time: s.time };
+        holding_input = Some(hold);
+    }
+    Ok(Model { system, x0, arm_flange, motor_flange: motor.shaft, holding_input })
+}
+
+/// Domain helper for submodules.
+pub(crate) fn rot(net: &mut Network, name: &str) -> FlangeId {
+    net.flange(name, Domain::Rotational)
+}
+/// Domain helper for submodules.
+pub(crate) fn trans(net: &mut Network, name: &str) -> FlangeId {
+    net.flange(name, Domain::Translational)
+}

@@ -1,0 +1,356 @@
+//! The lab scenarios, by name (part of the CLI contract), and a [`Run`]: a scenario with its
+//! parameters, modelling choices, horizon and solver.
+
+use crate::block_diagram::{motor_state_space, MotorConstants};
+use crate::compose::StateInfo;
+use crate::error::SimError;
+use crate::params::{ParamKey as K, Parameters};
+use crate::robot::{self, Compliance, Electrical, Fidelity, InductanceModel, Load, Model, SpringLawChoice};
+use crate::solve::{self, Method, SolverStats, Tolerances};
+
+/// A lab scenario.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Scenario {
+    /// Task 1, electrical time constant: voltage step with the shaft held.
+    MotorLockedRotor,
+    /// Task 1, mechanical time constant: voltage step, no load.
+    MotorFreeShaft,
+    /// Task 2: the Preparation 1 state-space form as a block diagram, next to the component model.
+    MotorBlockDiagram,
+    /// Seed 001, exercise 4: two inductors in series.
+    MotorTwoInductors,
+    /// Seed 001, exercise 5: nonlinear inductor Φ = k₁·atan(k₂·i).
+    MotorNonlinearInductor,
+    /// Tasks 7–8: the whole robot, ideal current step of 3.9 A at 2 s.
+    RobotCurrentStep,
+    /// Seed 001, exercise 6: the whole robot with the nonlinear spring of eq. (2).
+    RobotNonlinearSpring,
+    /// Section 1.2.1: the whole robot driven by a PI current controller, output limited to ±60 V.
+    RobotCurrentController,
+}
+
+impl Scenario {
+    /// All scenarios in lab order.
+    pub const ALL: &'static [Scenario] = &[
+        Scenario::MotorLockedRotor,
+        Scenario::MotorFreeShaft,
+        Scenario::MotorBlockDiagram,
+        Scenario::MotorTwoInductors,
+        Scenario::MotorNonlinearInductor,
+        Scenario::RobotCurrentStep,
+        Scenario::RobotNonlinearSpring,
+        Scenario::RobotCurrentController,
+    ];
+
+    /// CLI name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Scenario::MotorLockedRotor => "motor-locked-rotor",
+            Scenario::MotorFreeShaft => "motor-free-shaft",
+            Scenario::MotorBlockDiagram => "motor-block-diagram",
+            Scenario::MotorTwoInductors => "motor-two-inductors",
+            Scenario::MotorNonlinearInductor => "motor-nonlinear-inductor",
+            Scenario::RobotCurrentStep => "robot-current-step",
+            Scenario::RobotNonlinearSpring => "robot-nonlinear-spring",
+            Scenario::RobotCurrentController => "robot-current-controller",
+        }
+    }
+
+    /// All names.
+    pub fn names() -> Vec<&'static str> {
+        Self::ALL.iter().map(|s| s.name()).collect()
+    }
+
+    /// Parses a name.
+    pub fn parse(s: &str) -> Result<Self, SimError> {
+        Self::ALL.iter().copied().find(|x| x.name() == s).ok_or_else(|| SimError::UnknownScenario(s.into()))
+    }
+
+    /// Which lab task, and what to look at.
+    pub fn description(self) -> &'static str {
+        match self {
+            Scenario::MotorLockedRotor => "Task 1 (electrical time constant): a voltage step with the axle held still. The current rises as 1 − e^(−t/τe); compare τe with the data sheet's 2.95 ms.",
+            Scenario::MotorFreeShaft => "Task 1 (mechanical time constant): a voltage step with no load torque. The speed rises with τm; compare with the data sheet's 10.2 ms — it is the less accurate one. Why?",
+            Scenario::MotorBlockDiagram => "Task 2: the Preparation 1 state-space form built from integrators, gains and sums (Simulink style), run next to the component (Modelica-style) model. Same equations, same results up to the solver tolerance.",
+            Scenario::MotorTwoInductors => "Seed 001, exercise 4: two inductors in series with the same total inductance. Their currents cannot both be states (causality conflict); the composer keeps one.",
+            Scenario::MotorNonlinearInductor => "Seed 001, exercise 5: a saturating coil Φ = k₁·atan(k₂·i), u = k₃·dΦ/dt. Raise input.voltage until the current no longer scales with it.",
+            Scenario::RobotCurrentStep => "Tasks 7–8 and 11: the whole robot, a 3.9 A current step at t = 2 s from an ideal current source. Watch the arm oscillate on its spring; check the limits (Task 9).",
+            Scenario::RobotNonlinearSpring => "Seed 001, exercise 6: the arm spring follows F = (0.0012·K/π)·tan(π/0.0012·(s − s0)), stiffening towards its 0.6 mm singularity. Compare with the linear spring.",
+            Scenario::RobotCurrentController => "Section 1.2.1: a PI current controller (output saturated at ±60 V) drives the motor with its real R and L instead of an ideal current source.",
+        }
+    }
+
+    /// Modelling choices of the scenario.
+    pub fn fidelity(self) -> Fidelity {
+        let motor = Fidelity {
+            electrical: Electrical::VoltageSource,
+            inductance: InductanceModel::Linear,
+            load: Load::FreeShaft,
+            ..Fidelity::default()
+        };
+        match self {
+            Scenario::MotorLockedRotor => Fidelity { load: Load::LockedShaft, ..motor },
+            Scenario::MotorFreeShaft | Scenario::MotorBlockDiagram => motor,
+            Scenario::MotorTwoInductors => Fidelity { inductance: InductanceModel::TwoInSeries, ..motor },
+            Scenario::MotorNonlinearInductor => Fidelity { inductance: InductanceModel::Nonlinear, ..motor },
+            Scenario::RobotCurrentStep => Fidelity::default(),
+            Scenario::RobotNonlinearSpring => Fidelity { spring_law: SpringLawChoice::Nonlinear, ..Fidelity::default() },
+            Scenario::RobotCurrentController => Fidelity {
+                electrical: Electrical::CurrentController,
+                inductance: InductanceModel::Linear,
+                belt: Compliance::Elastic,
+                ..Fidelity::default()
+            },
+        }
+    }
+
+    /// True for the motor-only scenarios.
+    pub fn is_motor(self) -> bool {
+        !matches!(self, Scenario::RobotCurrentStep | Scenario::RobotNonlinearSpring | Scenario::RobotCurrentController)
+    }
+
+    /// Default horizon [s].
+    pub fn t_end(self) -> f64 {
+        if self.is_motor() {
+            0.1
+        } else {
+            10.0
+        }
+    }
+
+    /// Default sample step [s].
+    pub fn dt(self) -> f64 {
+        if self.is_motor() {
+            1e-5
+        } else {
+            1e-3
+        }
+    }
+
+    /// Parameters of the scenario: data-sheet defaults, with the motor scenarios stepping at 0.01 s.
+    pub fn parameters(self) -> Parameters {
+        let mut p = Parameters::default();
+        if self.is_motor() {
+            p.set(K::InputStepTime, 0.01).expect("in range");
+        }
+        p
+    }
+}
+
+/// One configured simulation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Run {
+    /// Scenario.
+    pub scenario: Scenario,
+    /// Parameter values.
+    pub params: Parameters,
+    /// Modelling choices.
+    pub fidelity: Fidelity,
+    /// Horizon [s].
+    pub t_end: f64,
+    /// Sample step [s].
+    pub dt: f64,
+    /// Integration method.
+    pub method: Method,
+}
+
+/// A named output signal sampled on the grid.
+#[derive(Clone, Debug)]
+pub struct Channel {
+    /// Name (`arm.position`).
+    pub name: String,
+    /// SI unit.
+    pub unit: &'static str,
+    /// Samples.
+    pub values: Vec<f64>,
+}
+
+/// The Task 2 comparison of the block diagram with the component model.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct BlockComparison {
+    /// max |i_block − i_component| [A].
+    pub max_current_difference_a: f64,
+    /// max |ω_block − ω_component| [rad/s].
+    pub max_speed_difference_rad_per_s: f64,
+    /// Relative to the peak values.
+    pub max_relative_difference: f64,
+    /// Solver statistics of the block-diagram run.
+    pub solver: SolverStats,
+    /// In words.
+    pub explanation: String,
+}
+
+/// Result of a run.
+#[derive(Clone, Debug)]
+pub struct SimResult {
+    /// Sample times [s].
+    pub times: Vec<f64>,
+    /// States at the samples.
+    pub states: Vec<Vec<f64>>,
+    /// Output channels.
+    pub channels: Vec<Channel>,
+    /// Solver statistics.
+    pub stats: SolverStats,
+    /// The composer's states.
+    pub state_info: Vec<StateInfo>,
+    /// The composer's notes.
+    pub notes: Vec<String>,
+    /// Block-diagram comparison (motor-block-diagram only).
+    pub block_diagram: Option<BlockComparison>,
+    /// The composed model.
+    pub model: Model,
+}
+
+impl SimResult {
+    /// Samples of a channel.
+    pub fn channel(&self, name: &str) -> Option<&[f64]> {
+        self.channels.iter().find(|c| c.name == name).map(|c| c.values.as_slice())
+    }
+
+    /// CSV text: header `time,<channels>` then one row per sample.
+    pub fn to_csv(&self) -> String {
+        let mut s = String::with_capacity(self.times.len() * 16 * (self.channels.len() + 1));
+        s.push_str("time");
+        for c in &self.channels {
+            s.push(',');
+            s.push_str(&c.name);
+        }
+        s.push('\n');
+        for (k, t) in self.times.iter().enumerate() {
+            s.push_str(&format!("{t}"));
+            for c in &self.channels {
+                s.push(',');
+                s.push_str(&format!("{:e}", c.values[k]));
+            }
+            s.push('\n');
+        }
+        s
+    }
+}
+
+impl Run {
+    /// The scenario with its defaults.
+    pub fn new(scenario: Scenario) -> Self {
+        Run { scenario, params: scenario.parameters(), fidelity: scenario.fidelity(), t_end: scenario.t_end(), dt: scenario.dt(), method: Method::Auto }
+    }
+
+    /// Sets a parameter (`arm.mass=6`), a fidelity option (`fidelity.belt=rigid`), the method
+    /// (`solver.method=bdf`), or `t-end` / `dt`. On error nothing changes.
+    pub fn set(&mut self, key: &str, value: &str) -> Result<(), SimError> {
+        if key.parse::<K>().is_ok() {
+            return self.params.set_str(key, value);
+        }
+        if key == Method::KEY {
+            self.method = Method::parse(value)?;
+            return Ok(());
+        }
+        if key == "t-end" || key == "dt" {
+            let v: f64 = value.trim().parse().map_err(|_| SimError::NotANumber { key: key.into(), value: value.into() })?;
+            let (t_end, dt) = if key == "t-end" { (v, self.dt.min(v.abs().max(f64::MIN_POSITIVE))) } else { (self.t_end, v) };
+            solve::check_horizon(if key == "t-end" { v } else { t_end }, dt)?;
+            if key == "t-end" {
+                self.t_end = v;
+                self.dt = dt;
+            } else {
+                self.dt = v;
+            }
+            return Ok(());
+        }
+        let mut f = self.fidelity;
+        if f.set(key, value)? {
+            self.fidelity = f;
+            return Ok(());
+        }
+        Err(SimError::UnknownKey(key.into()))
+    }
+
+    /// Solver tolerances from the parameters.
+    pub fn tolerances(&self) -> Tolerances {
+        Tolerances { rtol: self.params.get(K::SolverRtol), atol: self.params.get(K::SolverAtol) }
+    }
+
+    /// Builds the model.
+    pub fn model(&self) -> Result<Model, SimError> {
+        robot::build(&self.params, &self.fidelity)
+    }
+
+    /// Simulates.
+    pub fn simulate(&self) -> Result<SimResult, SimError> {
+        let model = self.model()?;
+        let samples = solve::integrate(&model.system, &model.x0, self.t_end, self.dt, self.method, self.tolerances())?;
+        let sys = &model.system;
+        let mut channels: Vec<Channel> =
+            sys.probes.iter().map(|p| Channel { name: p.name.clone(), unit: p.unit, values: Vec::with_capacity(samples.times.len()) }).collect();
+        let mut out = vec![0.0; channels.len()];
+        for (t, x) in samples.times.iter().zip(&samples.states) {
+            sys.outputs(x, &sys.input(*t), &mut out);
+            for (c, v) in channels.iter_mut().zip(&out) {
+                c.values.push(*v);
+            }
+        }
+        if let Some(c) = channels.iter().find(|c| c.values.iter().any(|v| !v.is_finite())) {
+            return Err(SimError::SolveFailed(format!("{} is not finite", c.name)));
+        }
+        let block_diagram = if self.scenario == Scenario::MotorBlockDiagram { Some(self.block_comparison(&samples, &mut channels)?) } else { None };
+        Ok(SimResult {
+            times: samples.times,
+            states: samples.states,
+            channels,
+            stats: samples.stats,
+            state_info: sys.states.clone(),
+            notes: sys.notes.clone(),
+            block_diagram,
+            model,
+        })
+    }
+
+    fn block_comparison(&self, samples: &solve::StateSamples, channels: &mut Vec<Channel>) -> Result<BlockComparison, SimError> {
+        let p = &self.params;
+        if self.fidelity.inductance != InductanceModel::Linear || self.fidelity.electrical != Electrical::VoltageSource {
+            return Err(SimError::InvalidModel(
+                "motor-block-diagram compares the Preparation 1 form (voltage source, linear inductance) with the component model; keep fidelity.source=voltage and fidelity.inductance=linear".into(),
+            ));
+        }
+        let locked = self.fidelity.load == Load::LockedShaft;
+        if self.fidelity.load == Load::Robot {
+            return Err(SimError::InvalidModel("motor-block-diagram models the motor alone (fidelity.load=free-shaft or locked-shaft)".into()));
+        }
+        let c = MotorConstants {
+            resistance: p.get(K::MotorResistance),
+            inductance: p.get(K::MotorInductance),
+            torque_constant: p.get(K::MotorTorqueConstant),
+            inertia: p.get(K::MotorInertia),
+            friction: p.get(K::MotorFriction),
+        };
+        let d = motor_state_space(c, (0.0, p.get(K::InputVoltage), p.get(K::InputStepTime)), locked);
+        d.diagram.validate()?;
+        // like Simulink's default ode45: an explicit Runge–Kutta method
+        let method = if self.method == Method::Auto || self.method == Method::ExactZoh { Method::Tsit45 } else { self.method };
+        let bs = solve::integrate(&d.diagram, &d.diagram.initial_state(), self.t_end, self.dt, method, self.tolerances())?;
+        let comp_i = channels.iter().find(|c| c.name == "motor.current").map(|c| c.values.clone()).unwrap_or_default();
+        let comp_w = channels.iter().find(|c| c.name == "motor.speed").map(|c| c.values.clone()).unwrap_or_default();
+        let bi: Vec<f64> = bs.states.iter().map(|x| x[0]).collect();
+        let bw: Vec<f64> = bs.states.iter().map(|x| x[1]).collect();
+        let maxdiff = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+        let peak = |a: &[f64]| a.iter().map(|v| v.abs()).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
+        let di = maxdiff(&bi, &comp_i);
+        let dw = if locked { 0.0 } else { maxdiff(&bw, &comp_w) };
+        let rel = (di / peak(&comp_i)).max(if locked { 0.0 } else { dw / peak(&comp_w) });
+        channels.push(Channel { name: "block_diagram.motor.current".into(), unit: "A", values: bi });
+        channels.push(Channel { name: "block_diagram.motor.speed".into(), unit: "rad/s", values: bw });
+        let _ = samples;
+        Ok(BlockComparison {
+            max_current_difference_a: di,
+            max_speed_difference_rad_per_s: dw,
+            max_relative_difference: rel,
+            explanation: format!(
+                "Both models have the same equations (di/dt = (u − R·i − k_τ·ω)/L, dω/dt = (k_τ·i − b·ω)/J). The component model is solved {} and the block diagram with {} at rtol = {:e}; the largest difference, {:.2e} of the peak, is the block-diagram solver's error. With Simulink's default ode45 tolerance (rtol 1e-3) the difference grows accordingly: set solver.rtol=1e-3 to see it.",
+                if self.method == Method::Auto { "exactly (ZOH)" } else { "by the chosen method" },
+                method.as_str(),
+                self.tolerances().rtol,
+                rel
+            ),
+            solver: bs.stats,
+        })
+    }
+}

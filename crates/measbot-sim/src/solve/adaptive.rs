@@ -1,0 +1,129 @@
+//! Error-controlled integration with diffsol (BDF, ESDIRK34, TR-BDF2, Tsit45).
+//!
+//! The input is piecewise constant; the integration restarts at each discontinuity (the step)
+//! so no step straddles it. Samples come from the method's dense-output interpolant.
+
+use super::{grid, Dynamics, Method, SolverStats, StateSamples, Tolerances};
+use crate::error::SimError;
+use diffsol::{NalgebraLU, NalgebraMat, OdeBuilder, OdeSolverMethod, OdeSolverStopReason, Vector};
+use std::cell::Cell;
+use web_time::Instant;
+
+/// Most steps one segment may take before the run is declared too stiff or too long.
+pub const MAX_STEPS_PER_SEGMENT: usize = 5_000_000;
+
+fn ds_err(e: diffsol::DiffsolError) -> SimError {
+    SimError::SolveFailed(format!("solver: {e}"))
+}
+
+/// Samples at k·dt.
+pub fn integrate<D: Dynamics>(system: &D, x0: &[f64], t_end: f64, dt: f64, method: Method, tol: Tolerances) -> Result<StateSamples, SimError> {
+    let start = Instant::now();
+    let n = system.n();
+    let times = grid(t_end, dt);
+    let mut states: Vec<Vec<f64>> = Vec::with_capacity(times.len());
+    let mut stats = SolverStats { method: method.as_str().into(), rtol: Some(tol.rtol), atol: Some(tol.atol), ..Default::default() };
+    let ts = system.step_time();
+    let mut bounds = vec![0.0];
+    if ts > 0.0 && ts < t_end {
+        bounds.push(ts);
+    }
+    bounds.push(t_end);
+    let mut x = x0.to_vec();
+    let mut next_sample = 0;
+    for seg in 0..bounds.len() - 1 {
+        let (t0, t1) = (bounds[seg], bounds[seg + 1]);
+        if seg > 0 {
+            stats.restarts += 1;
+        }
+        let u = system.input(t0);
+        let rhs_count = Cell::new(0usize);
+        let jac_count = Cell::new(0usize);
+        let x_start = x.clone();
+        let mut problem = OdeBuilder::<NalgebraMat<f64>>::new()
+            .t0(t0)
+            .rtol(tol.rtol)
+            .atol(vec![tol.atol; n])
+            .h0((t1 - t0).min(1e-6))
+            .rhs_implicit(
+                |x: &[f64], _p: &[f64], _t: f64, y: &mut [f64]| {
+                    rhs_count.set(rhs_count.get() + 1);
+                    system.rhs(x, &u, y);
+                    if y.iter().any(|v| !v.is_finite()) || system.domain_error(x).is_some() {
+                        for v in y.iter_mut() {
+                            *v = f64::NAN;
+                        }
+                    }
+                },
+                |x: &[f64], _p: &[f64], _t: f64, v: &[f64], y: &mut [f64]| {
+                    jac_count.set(jac_count.get() + 1);
+                    system.jac_vec(x, &u, v, y);
+                },
+            )
+            .init(move |_p: &[f64], _t: f64, y: &mut [f64]| y.copy_from_slice(&x_start), n)
+            .build()
+            .map_err(ds_err)?;
+        problem.ode_options.max_number_timesteps = MAX_STEPS_PER_SEGMENT;
+        let seg_stats = match method {
+            Method::Bdf => run(problem.bdf::<NalgebraLU<f64>>().map_err(ds_err)?, t1, &times, &mut next_sample, &mut states, &mut x)?,
+            Method::Esdirk34 => run(problem.esdirk34::<NalgebraLU<f64>>().map_err(ds_err)?, t1, &times, &mut next_sample, &mut states, &mut x)?,
+            Method::TrBdf2 => run(problem.tr_bdf2::<NalgebraLU<f64>>().map_err(ds_err)?, t1, &times, &mut next_sample, &mut states, &mut x)?,
+            Method::Tsit45 => run(problem.tsit45().map_err(ds_err)?, t1, &times, &mut next_sample, &mut states, &mut x)?,
+            Method::Auto | Method::ExactZoh => unreachable!("resolved by the caller"),
+        };
+        stats.steps += seg_stats.0;
+        stats.rejected_steps += seg_stats.1;
+        stats.lu_factorizations += seg_stats.2;
+        stats.rhs_evaluations += rhs_count.get();
+        stats.jacobian_evaluations += jac_count.get().div_ceil(n.max(1));
+    }
+    stats.wall_ms = start.elapsed().as_secs_f64() * 1e3;
+    if states.len() != times.len() {
+        return Err(SimError::SolveFailed(format!("solver produced {} of {} samples", states.len(), times.len())));
+    }
+    Ok(StateSamples { times, states, stats })
+}
+
+/// Steps one segment to `t1`, emitting the grid samples it covers. Returns (steps, rejected, LU setups).
+fn run<'a, Eqn, S>(
+    mut solver: S,
+    t1: f64,
+    times: &[f64],
+    next: &mut usize,
+    states: &mut Vec<Vec<f64>>,
+    x_end: &mut Vec<f64>,
+) -> Result<(usize, usize, usize), SimError>
+where
+    Eqn: diffsol::OdeEquations<T = f64, V = diffsol::NalgebraVec<f64>> + 'a,
+    S: OdeSolverMethod<'a, Eqn>,
+{
+    let n = x_end.len();
+    // samples at the segment start (t0) that are not yet emitted
+    let t0 = solver.state().t;
+    while *next < times.len() && times[*next] <= t0 + 1e-15 * t0.abs() {
+        states.push(x_end.clone());
+        *next += 1;
+    }
+    solver.set_stop_time(t1).map_err(ds_err)?;
+    loop {
+        let reason = solver.step().map_err(|e| {
+            SimError::SolveFailed(format!("solver stopped at t = {:.6} s: {e}", solver.state().t))
+        })?;
+        let t = solver.state().t;
+        while *next < times.len() && times[*next] <= t {
+            let tk = times[*next];
+            let y = if tk == t { solver.state().y.clone() } else { solver.interpolate(tk).map_err(ds_err)? };
+            states.push((0..n).map(|i| y.get_index(i)).collect());
+            *next += 1;
+        }
+        if let OdeSolverStopReason::TstopReached = reason {
+            break;
+        }
+    }
+    let y = solver.state().y.clone();
+    for (i, v) in x_end.iter_mut().enumerate() {
+        *v = y.get_index(i);
+    }
+    let s = solver.get_statistics();
+    Ok((s.number_of_steps, s.number_of_error_test_failures, s.number_of_linear_solver_setups))
+}

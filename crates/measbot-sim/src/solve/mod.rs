@@ -1,0 +1,190 @@
+//! Solvers that know nothing about robots: they integrate a composed [`System`] from x₀ and
+//! return samples on the grid t_k = k·dt.
+//!
+//! * [`zoh`]: for linear systems with piecewise-constant inputs, the exact zero-order-hold
+//!   discretisation x_{k+1} = Φ·x_k + Γ·u_k with [Φ Γ; 0 I] = exp([A B; 0 0]·h): samples are
+//!   exact to rounding.
+//! * [`adaptive`]: diffsol's error-controlled BDF, ESDIRK34, TR-BDF2 or Tsit45, restarted at the
+//!   input's discontinuity (the step), sampled by the solver's own interpolant.
+
+pub mod adaptive;
+pub mod zoh;
+
+use crate::error::SimError;
+use nalgebra::DMatrix;
+
+/// Number of inputs: u₀ (source signal) and u₁ ≡ 1 (constant forces).
+pub const N_INPUTS: usize = 2;
+
+/// What the solvers need of a model: ẋ = f(x, u) with a piecewise-constant input that steps once.
+pub trait Dynamics {
+    /// Number of states.
+    fn n(&self) -> usize;
+    /// Input u(t) (right-continuous at the step).
+    fn input(&self, t: f64) -> [f64; N_INPUTS];
+    /// Time of the input's discontinuity.
+    fn step_time(&self) -> f64;
+    /// ẋ = f(x, u).
+    fn rhs(&self, x: &[f64], u: &[f64], dx: &mut [f64]);
+    /// (∂f/∂x)·v.
+    fn jac_vec(&self, x: &[f64], u: &[f64], v: &[f64], out: &mut [f64]);
+    /// A = ∂f/∂x and B = ∂f/∂u.
+    fn jacobians(&self, x: &[f64], u: &[f64]) -> (DMatrix<f64>, DMatrix<f64>);
+    /// Whether f is linear (exact ZOH applies).
+    fn is_linear(&self) -> bool;
+    /// A message when x lies outside the model's domain (e.g. a spring singularity).
+    fn domain_error(&self, _x: &[f64]) -> Option<String> {
+        None
+    }
+}
+
+/// Integration method.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Method {
+    /// Exact ZOH for linear systems, BDF otherwise.
+    Auto,
+    /// Exact zero-order-hold discretisation (linear systems only).
+    ExactZoh,
+    /// Variable-order BDF (implicit, like CVODE's BDF).
+    Bdf,
+    /// ESDIRK34 (implicit Runge–Kutta).
+    Esdirk34,
+    /// TR-BDF2 (implicit Runge–Kutta).
+    TrBdf2,
+    /// Tsitouras 4(5) (explicit Runge–Kutta, like Simulink's ode45).
+    Tsit45,
+}
+
+impl Method {
+    /// Option key.
+    pub const KEY: &'static str = "solver.method";
+    /// All methods.
+    pub const ALL: &'static [Method] = &[Method::Auto, Method::ExactZoh, Method::Bdf, Method::Esdirk34, Method::TrBdf2, Method::Tsit45];
+    /// Name as written on the command line.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Method::Auto => "auto",
+            Method::ExactZoh => "exact",
+            Method::Bdf => "bdf",
+            Method::Esdirk34 => "esdirk34",
+            Method::TrBdf2 => "tr-bdf2",
+            Method::Tsit45 => "tsit45",
+        }
+    }
+    /// Parses a method name.
+    pub fn parse(s: &str) -> Result<Self, SimError> {
+        Self::ALL.iter().copied().find(|m| m.as_str() == s).ok_or_else(|| SimError::BadChoice {
+            key: Self::KEY.into(),
+            value: s.into(),
+            allowed: Self::ALL.iter().map(|m| m.as_str()).collect::<Vec<_>>().join(" | "),
+        })
+    }
+    /// True for implicit methods.
+    pub fn is_implicit(self) -> bool {
+        matches!(self, Method::Bdf | Method::Esdirk34 | Method::TrBdf2)
+    }
+}
+
+/// What a run cost (Task 10).
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
+pub struct SolverStats {
+    /// Method used (`exact-zoh`, `bdf`, …).
+    pub method: String,
+    /// Accepted steps (for ZOH: propagation intervals).
+    pub steps: usize,
+    /// Rejected steps (local error test failures).
+    pub rejected_steps: usize,
+    /// Right-hand side evaluations.
+    pub rhs_evaluations: usize,
+    /// Jacobian evaluations (full Jacobians; Jacobian-vector products / n).
+    pub jacobian_evaluations: usize,
+    /// LU factorisations (implicit methods).
+    pub lu_factorizations: usize,
+    /// Matrix exponentials (ZOH).
+    pub matrix_exponentials: usize,
+    /// Restarts at input discontinuities.
+    pub restarts: usize,
+    /// Wall-clock time of the solve [ms].
+    pub wall_ms: f64,
+    /// Relative tolerance (adaptive methods).
+    pub rtol: Option<f64>,
+    /// Absolute tolerance (adaptive methods).
+    pub atol: Option<f64>,
+}
+
+/// Samples of one run: states at t_k = k·dt.
+#[derive(Clone, Debug)]
+pub struct StateSamples {
+    /// t_k [s].
+    pub times: Vec<f64>,
+    /// x(t_k), one vector per sample.
+    pub states: Vec<Vec<f64>>,
+    /// Cost of the run.
+    pub stats: SolverStats,
+}
+
+/// Tolerances of the adaptive methods.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tolerances {
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance.
+    pub atol: f64,
+}
+
+/// The sample grid t_k = k·dt, k = 0..=⌊t_end/dt⌋ (with a 1e-9 allowance for rounding).
+pub fn grid(t_end: f64, dt: f64) -> Vec<f64> {
+    let n = (t_end / dt * (1.0 + 1e-12) + 1e-9).floor() as usize;
+    (0..=n).map(|k| k as f64 * dt).collect()
+}
+
+/// Largest number of samples a run may produce.
+pub const MAX_SAMPLES: usize = 5_000_000;
+
+/// Checks the horizon and the sample step.
+pub fn check_horizon(t_end: f64, dt: f64) -> Result<(), SimError> {
+    if !(t_end.is_finite() && t_end > 0.0 && t_end <= 1e4) {
+        return Err(SimError::OutOfRange { key: "t-end".into(), value: t_end, range: "> 0 and ≤ 10000 s".into() });
+    }
+    if !(dt.is_finite() && dt > 0.0 && dt <= t_end) {
+        return Err(SimError::OutOfRange { key: "dt".into(), value: dt, range: format!("> 0 and ≤ t-end = {t_end} s") });
+    }
+    if t_end / dt > MAX_SAMPLES as f64 {
+        return Err(SimError::OutOfRange {
+            key: "dt".into(),
+            value: dt,
+            range: format!("≥ t-end/{MAX_SAMPLES} = {} s (at most {MAX_SAMPLES} samples)", t_end / MAX_SAMPLES as f64),
+        });
+    }
+    Ok(())
+}
+
+/// Integrates `system` from `x0` and samples at k·dt up to `t_end`.
+pub fn integrate<D: Dynamics>(system: &D, x0: &[f64], t_end: f64, dt: f64, method: Method, tol: Tolerances) -> Result<StateSamples, SimError> {
+    check_horizon(t_end, dt)?;
+    let method = match method {
+        Method::Auto if system.is_linear() => Method::ExactZoh,
+        Method::Auto => Method::Bdf,
+        m => m,
+    };
+    let out = match method {
+        Method::ExactZoh => {
+            if !system.is_linear() {
+                return Err(SimError::InvalidModel(
+                    "solver.method=exact needs a linear model (linear spring and inductor, no controller saturation); use auto, bdf, esdirk34, tr-bdf2 or tsit45".into(),
+                ));
+            }
+            zoh::integrate(system, x0, t_end, dt)?
+        }
+        m => adaptive::integrate(system, x0, t_end, dt, m, tol)?,
+    };
+    if let Some(bad) = out.states.iter().position(|x| x.iter().any(|v| !v.is_finite())) {
+        return Err(SimError::SolveFailed(format!("the solution is not finite at t = {} s", out.times[bad])));
+    }
+    for (t, x) in out.times.iter().zip(&out.states) {
+        if let Some(msg) = system.domain_error(x) {
+            return Err(SimError::SolveFailed(format!("{msg} (t = {t} s)")));
+        }
+    }
+    Ok(out)
+}
