@@ -185,6 +185,8 @@ struct RCoupling {
     fb: Option<FlangeId>,
     law: Option<SpringLaw>,
     damping: f64,
+    /// State index of the deflection δ = s_a − s_b (springs only).
+    defl: Option<usize>,
 }
 
 #[derive(Clone, Debug)]
@@ -471,15 +473,24 @@ fn compose(net: &Network) -> Result<System, SimError> {
         if let SpringLaw::Tangent { .. } = s.law {
             linear = false;
         }
-        couplings.push(RCoupling {
-            name: s.name.clone(),
-            a: flange_loc[s.a.0],
-            b: flange_loc[s.b.0],
-            fa: s.a,
-            fb: Some(s.b),
-            law: Some(s.law),
-            damping: s.damping,
-        });
+        let (a, b) = (flange_loc[s.a.0], flange_loc[s.b.0]);
+        let defl = if a == Loc::Fixed && b == Loc::Fixed {
+            None
+        } else {
+            states.push(StateInfo {
+                name: format!("{}.deflection", s.name),
+                unit: match net.flanges[s.a.0].1 {
+                    Domain::Rotational => "rad",
+                    Domain::Translational => "m",
+                },
+                reason: format!(
+                    "deflection δ = s_a − s_b of the spring {} (its energy variable, like Modelica's s_rel): integrated directly, so a deflection of fractions of a millimetre is not computed as the difference of two large positions",
+                    s.name
+                ),
+            });
+            Some(states.len() - 1)
+        };
+        couplings.push(RCoupling { name: s.name.clone(), a, b, fa: s.a, fb: Some(s.b), law: Some(s.law), damping: s.damping, defl });
     }
     for d in &net.dampers {
         couplings.push(RCoupling {
@@ -490,6 +501,7 @@ fn compose(net: &Network) -> Result<System, SimError> {
             fb: d.b,
             law: None,
             damping: d.damping,
+            defl: None,
         });
     }
     let forces = net.forces.iter().map(|c| (flange_loc[c.flange.0], c.flange, c.force)).collect();
@@ -604,11 +616,18 @@ impl System {
         }
     }
 
+    fn deflection<T: Real>(&self, c: &RCoupling, x: &[T]) -> T {
+        match c.defl {
+            Some(k) => x[k],
+            None => T::from(0.0),
+        }
+    }
+
     fn coupling_force<T: Real>(&self, c: &RCoupling, x: &[T]) -> T {
         let rate = self.vel(c.a, x) - self.vel(c.b, x);
         let mut f = T::from(c.damping) * rate;
         if let Some(law) = &c.law {
-            f += law.force(self.pos(c.a, x) - self.pos(c.b, x));
+            f += law.force(self.deflection(c, x));
         }
         f
     }
@@ -655,6 +674,9 @@ impl System {
             let f = self.coupling_force(c, x);
             self.apply(c.a, -f, dx);
             self.apply(c.b, f, dx);
+            if let Some(k) = c.defl {
+                dx[k] = self.vel(c.a, x) - self.vel(c.b, x);
+            }
         }
         for &(loc, _, f) in &self.forces {
             self.apply(loc, T::from(f) * u[1], dx);
@@ -794,7 +816,7 @@ impl System {
         }
         for c in &self.couplings {
             if let Some(law) = &c.law {
-                e += law.energy(self.pos(c.a, x) - self.pos(c.b, x));
+                e += law.energy(self.deflection(c, x));
             }
         }
         for &(loc, _, f) in &self.forces {
@@ -834,7 +856,7 @@ impl System {
     pub fn singular_spring(&self, x: &[f64]) -> Option<(String, f64, f64)> {
         for c in &self.couplings {
             if let Some(lim) = c.law.and_then(|l| l.singular_deflection()) {
-                let d = self.pos(c.a, x) - self.pos(c.b, x);
+                let d = self.deflection(c, x);
                 if !(d.abs() < lim) {
                     return Some((c.name.clone(), d, lim));
                 }
@@ -861,21 +883,28 @@ impl System {
         }
     }
 
-    /// Static equilibrium with all velocities zero: finds the state x₀ and the source value u₀
-    /// (holding current or voltage) such that f(x₀, u₀) = 0, with the flange `anchor` at
-    /// position 0. Newton iterations with the exact Jacobian.
+    /// Indices of the states that feed back into the dynamics: all but the body positions,
+    /// which are pure integrators of the velocities (nothing depends on them but outputs).
+    pub fn dynamic_states(&self) -> Vec<usize> {
+        (0..self.n()).filter(|k| !self.bodies.iter().any(|b| b.q == *k)).collect()
+    }
+
+    /// Static equilibrium with all velocities zero: the state x₀ and the source value u₀
+    /// (holding current or voltage) with f(x₀, u₀) = 0 and the flange `anchor` at position 0.
+    /// Newton iterations with the exact Jacobian over the deflections, electrical states and u₀.
     pub fn static_equilibrium(&self, anchor: FlangeId) -> Result<(Vec<f64>, f64), SimError> {
         let n = self.n();
-        let (ab, ar) = self.flange_body(anchor).ok_or_else(|| SimError::InvalidModel("anchor flange is fixed".into()))?;
-        // unknowns: all states except velocities (set to 0), plus u0
-        let unknown: Vec<usize> = (0..n).filter(|k| !self.bodies.iter().any(|b| b.v == *k)).collect();
-        let eqs: Vec<usize> = (0..n).filter(|k| !self.bodies.iter().any(|b| b.q == *k)).collect();
+        let is_q = |k: usize| self.bodies.iter().any(|b| b.q == k);
+        let is_v = |k: usize| self.bodies.iter().any(|b| b.v == k);
+        let unknown: Vec<usize> = (0..n).filter(|&k| !is_q(k) && !is_v(k)).collect();
+        let eqs: Vec<usize> = (0..n).filter(|&k| is_v(k) || (!is_q(k) && self.states[k].unit != "rad" && self.states[k].unit != "m")).collect();
         let m = unknown.len() + 1;
-        if eqs.len() + 1 != m {
-            return Err(SimError::InvalidModel("static equilibrium: system is not square".into()));
+        if eqs.len() != m {
+            return Err(SimError::InvalidModel("static equilibrium: the holding problem is not square (the structure is not a chain)".into()));
         }
         let mut x = vec![0.0; n];
         let mut u0 = 0.0;
+        let mut converged = false;
         for _ in 0..60 {
             let mut res = DVector::zeros(m);
             let mut jac = DMatrix::zeros(m, m);
@@ -884,7 +913,6 @@ impl System {
             for (r, &e) in eqs.iter().enumerate() {
                 res[r] = dx[e];
             }
-            res[m - 1] = ar * x[self.bodies[ab].q];
             for col in 0..m {
                 let xd: Vec<Dual> = (0..n).map(|k| Dual::new(x[k], if col < m - 1 && unknown[col] == k { 1.0 } else { 0.0 })).collect();
                 let ud = [Dual::new(u0, if col == m - 1 { 1.0 } else { 0.0 }), Dual::from(1.0)];
@@ -893,13 +921,11 @@ impl System {
                 for (r, &e) in eqs.iter().enumerate() {
                     jac[(r, col)] = dd[e].d;
                 }
-                jac[(m - 1, col)] = if col < m - 1 && unknown[col] == self.bodies[ab].q { ar } else { 0.0 };
             }
             let step = jac
                 .lu()
                 .solve(&(-&res))
                 .ok_or_else(|| SimError::InvalidModel("static equilibrium: singular Jacobian (no unique holding state)".into()))?;
-            // damped step for the tangent spring
             let mut lambda = 1.0;
             loop {
                 let mut xt = x.clone();
@@ -913,20 +939,42 @@ impl System {
                 }
                 lambda *= 0.5;
                 if lambda < 1e-12 {
-                    return Err(SimError::SolveFailed("static equilibrium reaches the nonlinear spring's singularity".into()));
+                    return Err(SimError::SolveFailed("static equilibrium: the holding force would need the nonlinear spring beyond its singularity".into()));
                 }
             }
-            if step.norm() <= 1e-14 * (1.0 + x.iter().map(|v| v.abs()).fold(0.0, f64::max)) {
-                return Ok((x, u0));
+            let size = x.iter().map(|v| v.abs()).fold(u0.abs(), f64::max);
+            if step.norm() <= 1e-15 * (1.0 + size) {
+                converged = true;
+                break;
             }
         }
         let mut dx = vec![0.0; n];
         self.eval(&x, &[u0, 1.0], &mut dx);
-        if dx.iter().all(|d| d.abs() < 1e-8) {
-            Ok((x, u0))
-        } else {
-            Err(SimError::SolveFailed("static equilibrium did not converge".into()))
+        if !converged && !eqs.iter().all(|&e| dx[e].abs() < 1e-9) {
+            return Err(SimError::SolveFailed("static equilibrium did not converge".into()));
         }
+        // body positions consistent with the deflections, anchor at 0: walk the springs
+        let (ab, ar) = self.flange_body(anchor).ok_or_else(|| SimError::InvalidModel("anchor flange is fixed".into()))?;
+        let mut known = vec![false; self.bodies.len()];
+        known[ab] = true;
+        let _ = ar;
+        x[self.bodies[ab].q] = 0.0;
+        for _ in 0..self.bodies.len() {
+            for c in &self.couplings {
+                let Some(k) = c.defl else { continue };
+                if let (Loc::Body { b: ba, ratio: ra }, Loc::Body { b: bb, ratio: rb }) = (c.a, c.b) {
+                    // ρa·q_a − ρb·q_b = δ
+                    if known[ba] && !known[bb] {
+                        x[self.bodies[bb].q] = (ra * x[self.bodies[ba].q] - x[k]) / rb;
+                        known[bb] = true;
+                    } else if known[bb] && !known[ba] {
+                        x[self.bodies[ba].q] = (x[k] + rb * x[self.bodies[bb].q]) / ra;
+                        known[ba] = true;
+                    }
+                }
+            }
+        }
+        Ok((x, u0))
     }
 }
 

@@ -387,10 +387,10 @@ pub fn catalogue() -> Vec<ParamInfo> {
         info(K::LimitBeltLoad, "F_b,max", 200.0, "N", "maximum belt load", "section 1.2.3: max load 200 N", "200 N".into(), Limits, pos(1e7), Linear),
         info(K::LimitArmTravel, "x_max", 0.5, "m", "allowed arm travel either side of the start position",
             "section 1.2.4: the length of the screw is 1 m", "1 m screw, arm starts mid-screw: |x| ≤ 0.5 m".into(), Limits, pos(1e3), Linear),
-        info(K::SolverRtol, "rtol", 1e-10, "1", "relative tolerance of the adaptive solvers",
-            "measbot default", "1e-10".into(), Solver, (1e-14, false, 1e-2), Log),
-        info(K::SolverAtol, "atol", 1e-12, "state unit", "absolute tolerance of the adaptive solvers",
-            "measbot default", "1e-12".into(), Solver, (1e-16, false, 1.0), Log),
+        info(K::SolverRtol, "rtol", 1e-12, "1", "relative tolerance of the adaptive solvers (nonlinear models)",
+            "measbot default: tight enough that the nearly undamped belt mode (ζ ≈ 3e-4) keeps its phase over 10 s", "1e-12".into(), Solver, (1e-14, false, 1e-2), Log),
+        info(K::SolverAtol, "atol", 1e-14, "state unit", "absolute tolerance of the adaptive solvers",
+            "measbot default", "1e-14".into(), Solver, (1e-18, false, 1.0), Log),
     ];
     debug_assert_eq!(v.len(), ParamKey::ALL.len());
     for (p, k) in v.iter_mut().zip(ParamKey::ALL) {

@@ -41,7 +41,8 @@ pub trait Dynamics {
 /// Integration method.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Method {
-    /// Exact ZOH for linear systems, BDF otherwise.
+    /// Exact ZOH for linear systems; otherwise Tsit45 when the linearisation at x₀ is not stiff
+    /// (stiffness ratio ≤ 1e5), BDF when it is.
     Auto,
     /// Exact zero-order-hold discretisation (linear systems only).
     ExactZoh,
@@ -164,7 +165,13 @@ pub fn integrate<D: Dynamics>(system: &D, x0: &[f64], t_end: f64, dt: f64, metho
     check_horizon(t_end, dt)?;
     let method = match method {
         Method::Auto if system.is_linear() => Method::ExactZoh,
-        Method::Auto => Method::Bdf,
+        Method::Auto => {
+            if stiffness_ratio(system, x0) > 1e5 {
+                Method::Bdf
+            } else {
+                Method::Tsit45
+            }
+        }
         m => m,
     };
     let out = match method {
@@ -187,4 +194,20 @@ pub fn integrate<D: Dynamics>(system: &D, x0: &[f64], t_end: f64, dt: f64, metho
         }
     }
     Ok(out)
+}
+
+/// max|λ|/min|λ| over the nonzero eigenvalues of the Jacobian at x₀ (after the step).
+pub fn stiffness_ratio<D: Dynamics>(system: &D, x0: &[f64]) -> f64 {
+    let (a, _) = system.jacobians(x0, &system.input(system.step_time()));
+    if a.nrows() == 0 || a.iter().any(|v| !v.is_finite()) {
+        return 1.0;
+    }
+    let mags: Vec<f64> = a.complex_eigenvalues().iter().map(|l| l.norm()).collect();
+    let big = mags.iter().copied().fold(0.0, f64::max);
+    let small = mags.iter().copied().filter(|m| *m > 1e-9 * big).fold(f64::INFINITY, f64::min);
+    if small.is_finite() && small > 0.0 {
+        big / small
+    } else {
+        1.0
+    }
 }
