@@ -91,8 +91,22 @@ pub fn eigenvector(a: &DMatrix<f64>, lambda: C64) -> DVector<C64> {
     v
 }
 
-/// Eigen-analysis of A with dominance measured on the output row `c` for input u₀ (column 0 of B).
-pub fn modes(sys: &System, a: &DMatrix<f64>, b: &DMatrix<f64>, c: &DVector<f64>) -> Result<LinearAnalysis, SimError> {
+/// The dynamic part of (A, B, c): body positions removed (they are pure integrators of the
+/// velocities, each adding only a zero eigenvalue).
+pub fn reduce(sys: &System, a: &DMatrix<f64>, b: &DMatrix<f64>, c: &DVector<f64>) -> (Vec<usize>, DMatrix<f64>, DMatrix<f64>, DVector<f64>) {
+    let idx = sys.dynamic_states();
+    let ar = DMatrix::from_fn(idx.len(), idx.len(), |i, j| a[(idx[i], idx[j])]);
+    let br = DMatrix::from_fn(idx.len(), b.ncols(), |i, j| b[(idx[i], j)]);
+    let cr = DVector::from_fn(idx.len(), |i, _| c[idx[i]]);
+    (idx, ar, br, cr)
+}
+
+/// Eigen-analysis of the dynamic part of A, with dominance measured on the output row `c`
+/// (full state) for input u₀ (column 0 of B).
+pub fn modes(sys: &System, a_full: &DMatrix<f64>, b_full: &DMatrix<f64>, c_full: &DVector<f64>) -> Result<LinearAnalysis, SimError> {
+    let (idx, a, b, c) = reduce(sys, a_full, b_full, c_full);
+    let (a, b, c) = (&a, &b, &c);
+    let slot = |k: usize| idx.iter().position(|&i| i == k);
     let n = a.nrows();
     if n == 0 {
         return Ok(LinearAnalysis { modes: vec![], real_poles: vec![], dominant: None, dominant_eigenvalue: None });
@@ -126,7 +140,7 @@ pub fn modes(sys: &System, a: &DMatrix<f64>, b: &DMatrix<f64>, c: &DVector<f64>)
             .bodies
             .iter()
             .map(|body| {
-                let vv = v[body.v];
+                let vv = slot(body.v).map(|j| v[j]).unwrap_or(C64::new(0.0, 0.0));
                 (body.name.clone(), 0.5 * body.generalized_inertia * vv.norm_sqr(), vv)
             })
             .collect();
@@ -192,8 +206,9 @@ pub struct Bode {
     pub phase_deg: Vec<f64>,
 }
 
-/// G(jω) = c·(jωI − A)⁻¹·B[:,0] at `points` log-spaced frequencies from 0.1 Hz to 1 kHz.
-pub fn bode(a: &DMatrix<f64>, b: &DMatrix<f64>, c: &DVector<f64>, points: usize, input: &str, output: &str) -> Bode {
+/// G(jω) = c·(jωI − A)⁻¹·B[:,0] at `points` log-spaced frequencies from 0.1 Hz to 1 kHz,
+/// divided by jω when `integrate` (a position from a velocity row).
+pub fn bode(a: &DMatrix<f64>, b: &DMatrix<f64>, c: &DVector<f64>, integrate: bool, points: usize, input: &str, output: &str) -> Bode {
     let n = a.nrows();
     let ac: DMatrix<C64> = a.map(|v| C64::new(v, 0.0));
     let b0: DVector<C64> = b.column(0).map(|v| C64::new(v, 0.0));
@@ -207,7 +222,10 @@ pub fn bode(a: &DMatrix<f64>, b: &DMatrix<f64>, c: &DVector<f64>, points: usize,
         let f = if points == 1 { f0 } else { f0 * (f1 / f0).powf(k as f64 / (points - 1) as f64) };
         let s = C64::new(0.0, 2.0 * std::f64::consts::PI * f);
         let m = DMatrix::<C64>::identity(n, n) * s - &ac;
-        let g = m.lu().solve(&b0).map(|x| cc.dot(&x)).unwrap_or(C64::new(f64::INFINITY, 0.0));
+        let mut g = m.lu().solve(&b0).map(|x| cc.dot(&x)).unwrap_or(C64::new(f64::INFINITY, 0.0));
+        if integrate {
+            g /= s;
+        }
         let mut ph = g.arg().to_degrees();
         if let Some(p) = prev {
             while ph - p > 180.0 {

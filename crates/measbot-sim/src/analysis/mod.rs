@@ -139,8 +139,10 @@ pub fn analyse_result(run: &Run, res: &SimResult, opts: AnalysisOptions) -> Resu
     let limits = limits::check(res, &run.params, run.fidelity);
     let step_metrics = step_metrics::compute(res, run.params.get(crate::params::ParamKey::InputStepTime));
     let sensitivity = if opts.sensitivity { sensitivity::compute(run, &x_op, &u_op, &lin)? } else { Vec::new() };
-    let bode = if opts.bode_points > 0 {
-        Some(linear::bode(&a, &b, &c_pos, opts.bode_points, sys_input_name(run), &out_name))
+    let bode = if opts.bode_points > 0 && !sys.dynamic_states().is_empty() {
+        let (_, ar, br, cr) = linear::reduce(sys, &a, &b, &c_vel);
+        let _ = c_pos;
+        Some(linear::bode(&ar, &br, &cr, res.model.arm_flange.is_some(), opts.bode_points, sys_input_name(run), &out_name))
     } else {
         None
     };

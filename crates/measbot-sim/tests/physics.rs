@@ -1,0 +1,313 @@
+//! The composed models against closed forms: time constants, second-order motor response,
+//! force-balance steady states, energy balance, two-body eigenvalues, elastic → rigid limits.
+
+mod common;
+use common::{rel, rel_diff, run_with};
+use measbot_sim::analysis::time_constants;
+use measbot_sim::params::{ParamKey as K, Parameters};
+use measbot_sim::robot::{self, Compliance, Electrical, Fidelity, InductanceModel, Load, SpringLawChoice, Start};
+use measbot_sim::scenario::Scenario;
+
+#[test]
+fn locked_rotor_current_is_first_order_with_tau_l_over_r() {
+    let res = run_with(Scenario::MotorLockedRotor, &[]).simulate().unwrap();
+    let p = Parameters::default();
+    let (r, l, u) = (p.get(K::MotorResistance), p.get(K::MotorInductance), p.get(K::InputVoltage));
+    let i = res.channel("motor.current").unwrap();
+    for (t, v) in res.times.iter().zip(i) {
+        let exact = if *t < 0.01 { 0.0 } else { u / r * (1.0 - (-(t - 0.01) * r / l).exp()) };
+        assert!((v - exact).abs() <= 1e-11 * (u / r), "t={t}: {v} vs {exact}");
+    }
+    let tc = time_constants::compute(&p, &Fidelity::default()).unwrap();
+    assert!(rel(tc.electrical_s, l / r) < 1e-9, "{} vs {}", tc.electrical_s, l / r);
+    assert!(rel(tc.electrical_s, 2.95e-3) < 2e-3);
+}
+
+#[test]
+fn free_shaft_speed_is_the_closed_form_second_order_response() {
+    let res = run_with(Scenario::MotorFreeShaft, &[]).simulate().unwrap();
+    let p = Parameters::default();
+    let (r, l, u, k, j, b) = (
+        p.get(K::MotorResistance),
+        p.get(K::MotorInductance),
+        p.get(K::InputVoltage),
+        p.get(K::MotorTorqueConstant),
+        p.get(K::MotorInertia),
+        p.get(K::MotorFriction),
+    );
+    // s² + (R/L + b/J)·s + (R·b + k²)/(L·J) = 0
+    let (a1, a0) = (r / l + b / j, (r * b + k * k) / (l * j));
+    let disc = (a1 * a1 - 4.0 * a0).sqrt();
+    let (l1, l2) = ((-a1 + disc) / 2.0, (-a1 - disc) / 2.0);
+    let w_inf = k * u / (k * k + r * b);
+    let w = res.channel("motor.speed").unwrap();
+    for (t, v) in res.times.iter().zip(w) {
+        let tt = t - 0.01;
+        let exact = if tt < 0.0 { 0.0 } else { w_inf * (1.0 + (l2 * (l1 * tt).exp() - l1 * (l2 * tt).exp()) / (l1 - l2)) };
+        assert!((v - exact).abs() <= 1e-10 * w_inf, "t={t}: {v} vs {exact}");
+    }
+}
+
+#[test]
+fn mechanical_time_constant_tends_to_the_first_order_limit_without_inductance() {
+    let mut p = Parameters::default();
+    p.set(K::MotorInductance, 1e-9).unwrap();
+    let tc = time_constants::compute(&p, &Fidelity::default()).unwrap();
+    let (r, k, j, b) = (p.get(K::MotorResistance), p.get(K::MotorTorqueConstant), p.get(K::MotorInertia), p.get(K::MotorFriction));
+    let first_order = j * r / (k * k + r * b);
+    assert!(rel(tc.mechanical_s, first_order) < 1e-5, "{} vs {first_order}", tc.mechanical_s);
+    // with the real inductance the lag makes it slower, and the data sheet's 10.2 ms is J·R_I/k²
+    let tc0 = time_constants::compute(&Parameters::default(), &Fidelity::default()).unwrap();
+    assert!(tc0.mechanical_s > tc0.mechanical_first_order_s);
+    assert!(rel(tc0.mechanical_datasheet_formula_s, 3.88e-5 * 0.8 / (0.056f64 * 0.056)) < 1e-12);
+    assert!(tc0.explanation.contains("armature resistance"));
+}
+
+fn gear(p: &Parameters) -> f64 {
+    // φ_motor per metre of arm travel
+    p.get(K::BeltLargeDiscRadius) / p.get(K::BeltSmallDiscRadius) * p.get(K::ScrewRatio)
+}
+
+#[test]
+fn robot_steady_state_under_constant_current_is_the_force_balance() {
+    // belt damping only damps the nearly undamped belt mode; it carries no force in steady motion
+    let res = run_with(Scenario::RobotCurrentStep, &[("t-end", "25"), ("dt", "0.01"), ("belt.damping", "20")]).simulate().unwrap();
+    let p = Parameters::default();
+    let g = gear(&p);
+    let n = p.get(K::ScrewRatio);
+    let b_tot = p.get(K::ArmFriction) + (p.get(K::MotorFriction) + p.get(K::BeltSmallDiscFriction)) * g * g + p.get(K::BeltLargeDiscFriction) * n * n;
+    let drive = p.get(K::MotorTorqueConstant) * 3.9 * g;
+    let mg = p.get(K::ArmMass) * p.get(K::ArmGravity);
+    let v_inf = (drive - mg) / b_tot;
+    let last = |c: &str| *res.channel(c).unwrap().last().unwrap();
+    assert!(rel(last("arm.velocity"), v_inf) < 1e-9, "{} vs {v_inf}", last("arm.velocity"));
+    assert!(rel(last("motor.speed"), v_inf * g) < 1e-9);
+    let f_spring = mg + p.get(K::ArmFriction) * v_inf;
+    assert!(rel(last("spring.force"), f_spring) < 1e-8, "{} vs {f_spring}", last("spring.force"));
+    let f_belt = (p.get(K::BeltLargeDiscFriction) * n * v_inf + f_spring / n) / p.get(K::BeltLargeDiscRadius);
+    assert!(rel(last("belt.force"), f_belt) < 1e-7, "{} vs {f_belt}", last("belt.force"));
+    // terminal voltage of the ideal current source: R·i + k·ω
+    assert!(rel(last("motor.voltage"), 1.15 * 3.9 + 0.056 * v_inf * g) < 1e-9);
+}
+
+#[test]
+fn rigid_belt_force_is_the_constraint_force() {
+    // with a rigid belt the belt force comes from the constraint; in steady motion it equals the elastic one
+    let el = run_with(Scenario::RobotCurrentStep, &[("t-end", "25"), ("dt", "0.01"), ("belt.damping", "20")]).simulate().unwrap();
+    let rg = run_with(Scenario::RobotCurrentStep, &[("t-end", "25"), ("dt", "0.01"), ("fidelity.belt", "rigid")]).simulate().unwrap();
+    let a = *el.channel("belt.force").unwrap().last().unwrap();
+    let b = *rg.channel("belt.force").unwrap().last().unwrap();
+    assert!(rel(b, a) < 1e-7, "{b} vs {a}");
+    // and the same for a rigid arm coupling
+    let ra = run_with(Scenario::RobotCurrentStep, &[("t-end", "25"), ("dt", "0.01"), ("fidelity.arm_coupling", "rigid"), ("belt.damping", "20")]).simulate().unwrap();
+    let fa = *ra.channel("spring.force").unwrap().last().unwrap();
+    assert!(rel(fa, *el.channel("spring.force").unwrap().last().unwrap()) < 1e-7);
+}
+
+fn energy_residual(p: &Parameters, f: &Fidelity, seed: u64) -> f64 {
+    let model = robot::build(p, f).unwrap();
+    let sys = &model.system;
+    let n = sys.n();
+    let mut s = seed;
+    let mut rnd = || {
+        s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((s >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    };
+    let mut x: Vec<f64> = (0..n)
+        .map(|k| {
+            let unit = sys.states[k].unit;
+            match (unit, sys.states[k].name.ends_with("deflection")) {
+                (_, true) => 2e-4 * rnd(),
+                ("rad", _) => 50.0 * rnd(),
+                ("m", _) => 0.3 * rnd(),
+                ("A", _) => 3.0 * rnd(),
+                _ => 20.0 * rnd(),
+            }
+        })
+        .collect();
+    // keep velocities physically sized
+    for b in &sys.bodies {
+        x[b.v] *= if b.unit == "kg" { 0.05 } else { 10.0 };
+    }
+    let u = sys.input(3.0);
+    let mut fx = vec![0.0; n];
+    sys.rhs(&x, &u, &mut fx);
+    let h = 1e-7;
+    let xp: Vec<f64> = x.iter().zip(&fx).map(|(a, b)| a + h * b).collect();
+    let xm: Vec<f64> = x.iter().zip(&fx).map(|(a, b)| a - h * b).collect();
+    let de = (sys.stored_energy(&xp, &u) - sys.stored_energy(&xm, &u)) / (2.0 * h);
+    let pin = sys.input_power(&x, &u);
+    let pd = sys.dissipated_power(&x, &u);
+    (pin - pd - de).abs() / (pin.abs() + pd.abs() + de.abs())
+}
+
+#[test]
+fn energy_balance_input_power_equals_dissipation_plus_stored_energy_rate() {
+    let mut p = Parameters::default();
+    p.set(K::BeltDamping, 3.0).unwrap();
+    p.set(K::ArmSpringDamping, 40.0).unwrap();
+    let robot = Fidelity::default();
+    let cases = [
+        robot,
+        Fidelity { spring_law: SpringLawChoice::Nonlinear, ..robot },
+        Fidelity { electrical: Electrical::VoltageSource, inductance: InductanceModel::Linear, ..robot },
+        Fidelity { electrical: Electrical::VoltageSource, inductance: InductanceModel::Nonlinear, ..robot },
+        Fidelity { electrical: Electrical::CurrentController, inductance: InductanceModel::TwoInSeries, ..robot },
+        Fidelity { belt: Compliance::Rigid, ..robot },
+        Fidelity { arm_coupling: Compliance::Rigid, ..robot },
+        Fidelity { electrical: Electrical::VoltageSource, inductance: InductanceModel::Linear, load: Load::FreeShaft, ..robot },
+        Fidelity { electrical: Electrical::VoltageSource, inductance: InductanceModel::Linear, load: Load::LockedShaft, ..robot },
+    ];
+    for (i, f) in cases.iter().enumerate() {
+        for seed in 1..6 {
+            let r = energy_residual(&p, f, seed * 7 + i as u64);
+            assert!(r < 1e-6, "case {i} seed {seed}: residual {r}");
+        }
+    }
+}
+
+fn frictionless() -> Parameters {
+    let mut p = Parameters::default();
+    for k in [K::MotorFriction, K::BeltSmallDiscFriction, K::BeltLargeDiscFriction, K::ArmFriction] {
+        p.set(k, 0.0).unwrap();
+    }
+    p
+}
+
+#[test]
+fn two_body_eigenvalues_rigid_belt() {
+    let p = frictionless();
+    let run = run_with(Scenario::RobotCurrentStep, &[]);
+    let mut run = run;
+    run.params = p.clone();
+    run.fidelity.belt = Compliance::Rigid;
+    let an = measbot_sim::analysis::analyse(&run, measbot_sim::analysis::AnalysisOptions { sensitivity: true, solver_comparison: false, bode_points: 0 }).unwrap();
+    let g = gear(&p);
+    let n = p.get(K::ScrewRatio);
+    let m_drive = (p.get(K::MotorInertia) + p.get(K::BeltSmallDiscInertia)) * g * g + (p.get(K::BeltLargeDiscInertia) + p.get(K::ScrewInertia)) * n * n;
+    let m = p.get(K::ArmMass);
+    let w = (p.get(K::ArmSpringStiffness) * (1.0 / m_drive + 1.0 / m)).sqrt();
+    assert_eq!(an.modes.len(), 1);
+    assert!(rel(an.modes[0].frequency_hz, w / (2.0 * std::f64::consts::PI)) < 1e-9, "{} vs {}", an.modes[0].frequency_hz, w / 6.283);
+    assert!(an.modes[0].damping_ratio.abs() < 1e-9);
+    // f ∝ √k: d f/d ln k = f/2
+    let s = an.sensitivity.iter().find(|s| s.key == "arm.spring_stiffness").unwrap();
+    assert!(rel(s.d_frequency_hz_per_ln_p, an.modes[0].frequency_hz / 2.0) < 1e-6);
+}
+
+#[test]
+fn two_body_eigenvalues_rigid_arm_coupling() {
+    let p = frictionless();
+    let mut run = run_with(Scenario::RobotCurrentStep, &[]);
+    run.params = p.clone();
+    run.fidelity.arm_coupling = Compliance::Rigid;
+    let an = measbot_sim::analysis::analyse(&run, measbot_sim::analysis::AnalysisOptions { sensitivity: false, solver_comparison: false, bode_points: 0 }).unwrap();
+    let (r1, r2, n) = (p.get(K::BeltSmallDiscRadius), p.get(K::BeltLargeDiscRadius), p.get(K::ScrewRatio));
+    let ma = (p.get(K::MotorInertia) + p.get(K::BeltSmallDiscInertia)) / (r1 * r1);
+    let mb = (p.get(K::BeltLargeDiscInertia) + p.get(K::ScrewInertia)) / (r2 * r2) + p.get(K::ArmMass) / (r2 * n).powi(2);
+    let w = (p.get(K::BeltStiffness) * (1.0 / ma + 1.0 / mb)).sqrt();
+    assert_eq!(an.modes.len(), 1);
+    assert!(rel(an.modes[0].frequency_hz, w / (2.0 * std::f64::consts::PI)) < 1e-9);
+}
+
+#[test]
+fn elastic_belt_converges_to_the_rigid_one_as_stiffness_grows() {
+    let rigid = run_with(Scenario::RobotCurrentStep, &[("fidelity.belt", "rigid"), ("t-end", "3"), ("dt", "0.01")]).simulate().unwrap();
+    let mut last = f64::INFINITY;
+    for k in ["1e6", "1e8", "1e10"] {
+        let el = run_with(Scenario::RobotCurrentStep, &[("belt.stiffness", k), ("t-end", "3"), ("dt", "0.01")]).simulate().unwrap();
+        let d = rel_diff(&rigid, &el, "arm.position");
+        assert!(d < last, "k={k}: {d} not below {last}");
+        last = d;
+    }
+    assert!(last < 1e-5, "{last}");
+}
+
+#[test]
+fn two_inductors_in_series_equal_one_and_share_one_state() {
+    let one = run_with(Scenario::MotorFreeShaft, &[]).simulate().unwrap();
+    let two = run_with(Scenario::MotorTwoInductors, &[("motor.inductance_split", "0.3")]).simulate().unwrap();
+    assert_eq!(one.state_info.len(), two.state_info.len());
+    assert!(two.notes.iter().any(|n| n.contains("merged into one current state")));
+    for c in ["motor.current", "motor.speed"] {
+        assert!(rel_diff(&one, &two, c) < 1e-12, "{c}");
+    }
+}
+
+#[test]
+fn nonlinear_inductor_is_linear_for_small_currents_and_saturates_for_large() {
+    for (volts, linear_expected) in [("0.001", true), ("20", false)] {
+        let lin = run_with(Scenario::MotorLockedRotor, &[("input.voltage", volts)]).simulate().unwrap();
+        let nl = run_with(Scenario::MotorLockedRotor, &[("input.voltage", volts), ("fidelity.inductance", "nonlinear")]).simulate().unwrap();
+        let d = rel_diff(&lin, &nl, "motor.current");
+        if linear_expected {
+            assert!(d < 1e-6, "{d}");
+        } else {
+            assert!(d > 1e-2, "{d}");
+        }
+    }
+}
+
+#[test]
+fn ideal_current_source_with_inductance_is_refused_with_the_reason() {
+    for ind in ["linear", "two-in-series", "nonlinear"] {
+        let e = run_with(Scenario::RobotCurrentStep, &[("fidelity.inductance", ind)]).simulate().unwrap_err().to_string();
+        assert!(e.contains("Preparation 5") && e.contains("infinite voltage"), "{e}");
+    }
+}
+
+#[test]
+fn equilibrium_start_holds_the_arm_still_without_a_step() {
+    for law in ["linear", "nonlinear"] {
+        let run = run_with(Scenario::RobotCurrentStep, &[("fidelity.start", "equilibrium"), ("input.current", "0"), ("fidelity.spring_law", law), ("t-end", "2")]);
+        let model = run.model().unwrap();
+        let p = &run.params;
+        let hold = p.get(K::ArmMass) * p.get(K::ArmGravity) / (p.get(K::MotorTorqueConstant) * gear(p));
+        assert!(rel(model.holding_input.unwrap(), hold) < 1e-12);
+        let res = run.simulate().unwrap();
+        let x = res.channel("arm.position").unwrap();
+        assert!(x.iter().all(|v| v.abs() < 1e-9), "arm drifts: {:e}", x.iter().fold(0.0f64, |a, v| a.max(v.abs())));
+        let f = res.channel("spring.force").unwrap();
+        assert!(rel(f[0], p.get(K::ArmMass) * p.get(K::ArmGravity)) < 1e-12);
+    }
+    let e = run_with(Scenario::MotorFreeShaft, &[("fidelity.start", "equilibrium")]).simulate().unwrap_err().to_string();
+    assert!(e.contains("fidelity.load=robot"), "{e}");
+}
+
+#[test]
+fn nonlinear_spring_stiffens_and_its_singularity_is_a_clear_error() {
+    let lin = run_with(Scenario::RobotCurrentStep, &[]).simulate().unwrap();
+    let nl = run_with(Scenario::RobotNonlinearSpring, &[]).simulate().unwrap();
+    let ka = 75e3;
+    // the same force needs less deflection: δ = (w/π)·atan(π·F/(w·K)) < F/K
+    let f = *nl.channel("spring.force").unwrap().last().unwrap();
+    let d_nl = nl.states.last().unwrap()[nl.state_info.iter().position(|s| s.name == "arm.spring.deflection").unwrap()];
+    assert!(rel(d_nl, 0.0012 / std::f64::consts::PI * (std::f64::consts::PI * f / (0.0012 * ka)).atan()) < 1e-9);
+    assert!(d_nl < f / ka && d_nl < 0.0006);
+    assert!(rel_diff(&lin, &nl, "spring.force") > 1e-3);
+    // a state at the singularity is refused by name
+    let model = run_with(Scenario::RobotNonlinearSpring, &[]).model().unwrap();
+    let mut x = model.x0.clone();
+    let k = model.system.state_index("arm.spring.deflection").unwrap();
+    x[k] = 0.0006;
+    let msg = measbot_sim::solve::Dynamics::domain_error(&model.system, &x).unwrap();
+    assert!(msg.contains("arm.spring") && msg.contains("0.6 mm"), "{msg}");
+}
+
+#[test]
+fn current_controller_tracks_the_reference_and_saturates_at_60_volts() {
+    let res = run_with(Scenario::RobotCurrentController, &[]).simulate().unwrap();
+    let t = &res.times;
+    let i = res.channel("motor.current").unwrap();
+    let u = res.channel("motor.voltage").unwrap();
+    assert!(u.iter().all(|v| v.abs() <= 60.0 + 1e-9));
+    // 2.5 ms = 5 closed-loop time constants after the step: the current has followed the step;
+    // afterwards the growing back-EMF (a ramp disturbance) leaves a PI error of about k_τ·α/K_i
+    let k = t.iter().position(|&x| x >= 2.0025).unwrap();
+    assert!((i[k] - 3.9).abs() < 0.1, "i = {}", i[k]);
+    let k = t.iter().position(|&x| x >= 2.02).unwrap();
+    assert!((i[k] - 3.9).abs() < 0.15, "i = {}", i[k]);
+    assert!((u.last().unwrap() - 60.0).abs() < 1e-9, "saturated at the end");
+    assert!(*i.last().unwrap() < 3.8, "back-EMF limits the current once saturated");
+    let _ = Start::Rest;
+}
