@@ -1,12 +1,18 @@
-//! measbot app entry point. The interactive egui front end lands with the app issue; until then this
-//! binary prints the model summary so `cargo run --release` does something useful.
+//! measbot app entry point. Until the interactive egui front end lands, this binary prints the
+//! model's parameters with their derivations and points to `measbot-cli`.
 
 fn main() {
-    return;
+    let params = measbot_sim::params::Parameters::default();
     println!("measbot: measurement robot simulator (the interactive app is not built yet).");
-    println!("Use the `measbot-cli` binary: cargo run --release -p measbot-cli -- --help");
+    println!("Run the lab scenarios with: cargo run --release -p measbot-cli -- --help");
     println!();
     for p in params.list() {
-        println!("{:<28} {:>14.6e} {:<10} {}", p.key, p.value, p.unit, p.meaning);
+        println!(
+            "{:<30} {:>14} {:<10} {}",
+            p.key,
+            measbot_sim::params::fmt_num(p.value),
+            p.unit,
+            p.meaning
+        );
     }
 }

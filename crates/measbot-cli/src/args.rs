@@ -72,7 +72,11 @@ pub fn parse(argv: &[String]) -> Result<Args, String> {
         Some("simulate") => Command::Simulate,
         Some("analyse") | Some("analyze") => Command::Analyse,
         Some("sweep") => Command::Sweep,
-        Some(other) => return Err(format!("unknown command '{other}': use params, scenarios, simulate, analyse or sweep (see --help)")),
+        Some(other) => {
+            return Err(format!(
+                "unknown command '{other}': use params, scenarios, simulate, analyse or sweep (see --help)"
+            ))
+        }
     };
     let mut a = Args {
         command,

@@ -14,7 +14,7 @@ mod report;
 
 use args::{Args, Command, Format};
 use measbot_sim::analysis::{analyse, analyse_result, AnalysisOptions};
-use measbot_sim::params::{fmt_num, info_for, ParamKey, Parameters, Scale};
+use measbot_sim::params::{fmt_num, info_for, ParamKey, Parameters};
 use measbot_sim::scenario::{Run, Scenario};
 use std::io::Write;
 use std::process::ExitCode;
@@ -48,7 +48,12 @@ fn write_out(text: &str, out: Option<&str>) -> Result<(), String> {
 }
 
 fn configured(a: &Args) -> Result<Run, String> {
-    let scenario = Scenario::parse(a.scenario.as_deref().ok_or("missing --scenario NAME (see `measbot-cli scenarios`)")?).map_err(|e| e.to_string())?;
+    let scenario = Scenario::parse(
+        a.scenario
+            .as_deref()
+            .ok_or("missing --scenario NAME (see `measbot-cli scenarios`)")?,
+    )
+    .map_err(|e| e.to_string())?;
     let mut run = Run::new(scenario);
     for (k, v) in &a.sets {
         run.set(k, v).map_err(|e| e.to_string())?;
@@ -108,11 +113,20 @@ fn run(argv: &[String]) -> Result<(), String> {
         }
         Command::Sweep => {
             let base = configured(&a)?;
-            let key: ParamKey = a.param.as_deref().ok_or("sweep: missing --param KEY")?.parse().map_err(|e: measbot_sim::SimError| e.to_string())?;
+            let key: ParamKey = a
+                .param
+                .as_deref()
+                .ok_or("sweep: missing --param KEY")?
+                .parse()
+                .map_err(|e: measbot_sim::SimError| e.to_string())?;
             let info = info_for(key);
             let num = |name: &str, v: &Option<String>| -> Result<f64, String> {
                 let s = v.as_deref().ok_or(format!("sweep: missing --{name}"))?;
-                s.trim().parse::<f64>().ok().filter(|x| x.is_finite()).ok_or(format!("sweep: --{name} '{s}' is not a finite number"))
+                s.trim()
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|x| x.is_finite())
+                    .ok_or(format!("sweep: --{name} '{s}' is not a finite number"))
             };
             let from = num("from", &a.from)?;
             let to = num("to", &a.to)?;
@@ -123,12 +137,19 @@ fn run(argv: &[String]) -> Result<(), String> {
                 .parse()
                 .ok()
                 .filter(|n| (1..=10_000).contains(n))
-                .ok_or(format!("sweep: --steps '{}' must be a whole number from 1 to 10000", a.steps.as_deref().unwrap_or("")))?;
+                .ok_or(format!(
+                    "sweep: --steps '{}' must be a whole number from 1 to 10000",
+                    a.steps.as_deref().unwrap_or("")
+                ))?;
             info.check(from).map_err(|e| format!("sweep --from: {e}"))?;
             info.check(to).map_err(|e| format!("sweep --to: {e}"))?;
-            let log = a.log || (info.scale == Scale::Log && a.log);
+            let log = a.log;
             if log && (from <= 0.0 || to <= 0.0) {
-                return Err(format!("sweep --log: --from and --to must be > 0 (got {} and {})", fmt_num(from), fmt_num(to)));
+                return Err(format!(
+                    "sweep --log: --from and --to must be > 0 (got {} and {})",
+                    fmt_num(from),
+                    fmt_num(to)
+                ));
             }
             let mut rows = Vec::new();
             for k in 0..steps {
@@ -136,7 +157,15 @@ fn run(argv: &[String]) -> Result<(), String> {
                 let v = if log { from * (to / from).powf(s) } else { from + (to - from) * s };
                 let mut run = base.clone();
                 run.params.set(key, v).map_err(|e| e.to_string())?;
-                let an = analyse(&run, AnalysisOptions { sensitivity: false, solver_comparison: false, bode_points: 0 }).map_err(|e| format!("{key} = {}: {e}", fmt_num(v)))?;
+                let an = analyse(
+                    &run,
+                    AnalysisOptions {
+                        sensitivity: false,
+                        solver_comparison: false,
+                        bode_points: 0,
+                    },
+                )
+                .map_err(|e| format!("{key} = {}: {e}", fmt_num(v)))?;
                 rows.push((v, an));
             }
             let text = match a.format.unwrap_or(Format::Csv) {

@@ -62,7 +62,15 @@ pub fn analysis_text(run: &Run, a: &Analysis) -> String {
     let _ = writeln!(s, "scenario {}: {}", run.scenario.name(), run.scenario.description());
     let changed = run.params.changed();
     if !changed.is_empty() {
-        let _ = writeln!(s, "changed parameters: {}", changed.iter().map(|(k, v)| format!("{k}={}", fmt_num(*v))).collect::<Vec<_>>().join(" "));
+        let _ = writeln!(
+            s,
+            "changed parameters: {}",
+            changed
+                .iter()
+                .map(|(k, v)| format!("{k}={}", fmt_num(*v)))
+                .collect::<Vec<_>>()
+                .join(" ")
+        );
     }
     let _ = writeln!(s, "\nstates ({}):", a.states.len());
     for st in &a.states {
@@ -72,9 +80,18 @@ pub fn analysis_text(run: &Run, a: &Analysis) -> String {
         let _ = writeln!(s, "  note: {n}");
     }
     let _ = writeln!(s, "\nmodes ({}):", a.operating_point);
-    let _ = writeln!(s, "  {:>12} {:>10} {:>12}  shape (kinetic energy share)", "f_n [Hz]", "ζ", "f_d [Hz]");
+    let _ = writeln!(
+        s,
+        "  {:>12} {:>10} {:>12}  shape (kinetic energy share)",
+        "f_n [Hz]", "ζ", "f_d [Hz]"
+    );
     for (k, m) in a.modes.iter().enumerate() {
-        let shape: Vec<String> = m.shape.iter().filter(|e| e.energy_share > 0.005).map(|e| format!("{} {:.0} %", e.body, e.energy_share * 100.0)).collect();
+        let shape: Vec<String> = m
+            .shape
+            .iter()
+            .filter(|e| e.energy_share > 0.005)
+            .map(|e| format!("{} {:.0} %", e.body, e.energy_share * 100.0))
+            .collect();
         let _ = writeln!(
             s,
             "  {:>12.4} {:>10.5} {:>12.4}  {}{}",
@@ -82,7 +99,11 @@ pub fn analysis_text(run: &Run, a: &Analysis) -> String {
             m.damping_ratio,
             m.damped_frequency_hz,
             shape.join(", "),
-            if a.dominant_mode == Some(k) { "   ← dominant in the response" } else { "" }
+            if a.dominant_mode == Some(k) {
+                "   ← dominant in the response"
+            } else {
+                ""
+            }
         );
     }
     for p in &a.real_poles {
@@ -123,7 +144,9 @@ pub fn analysis_text(run: &Run, a: &Analysis) -> String {
             l.key,
             fmt_num(l.limit),
             l.unit,
-            l.first_time_s.map(|t| format!("first exceeded at {} s", fmt_num(t))).unwrap_or_else(|| "never exceeded".into()),
+            l.first_time_s
+                .map(|t| format!("first exceeded at {} s", fmt_num(t)))
+                .unwrap_or_else(|| "never exceeded".into()),
             fmt_num(l.extreme_value),
             l.unit,
             fmt_num(l.extreme_time_s),
@@ -132,15 +155,30 @@ pub fn analysis_text(run: &Run, a: &Analysis) -> String {
     }
     if !a.sensitivity.is_empty() {
         let _ = writeln!(s, "\nsensitivity of the dominant mode (Task 12), d/d ln p, sorted by |dζ|:");
-        for x in a.sensitivity.iter().filter(|x| x.d_damping_ratio_per_ln_p != 0.0 || x.d_frequency_hz_per_ln_p != 0.0) {
-            let _ = writeln!(s, "  {:<30} dζ = {:+.4e}   df = {:+.4e} Hz", x.key, x.d_damping_ratio_per_ln_p, x.d_frequency_hz_per_ln_p);
+        for x in a
+            .sensitivity
+            .iter()
+            .filter(|x| x.d_damping_ratio_per_ln_p != 0.0 || x.d_frequency_hz_per_ln_p != 0.0)
+        {
+            let _ = writeln!(
+                s,
+                "  {:<30} dζ = {:+.4e}   df = {:+.4e} Hz",
+                x.key, x.d_damping_ratio_per_ln_p, x.d_frequency_hz_per_ln_p
+            );
         }
     }
     let st = &a.solver;
     let _ = writeln!(
         s,
         "\nsolver: {} — {} steps, {} rejected, {} RHS, {} Jacobians, {} LU, {} expm, {:.2} ms",
-        st.method, st.steps, st.rejected_steps, st.rhs_evaluations, st.jacobian_evaluations, st.lu_factorizations, st.matrix_exponentials, st.wall_ms
+        st.method,
+        st.steps,
+        st.rejected_steps,
+        st.rhs_evaluations,
+        st.jacobian_evaluations,
+        st.lu_factorizations,
+        st.matrix_exponentials,
+        st.wall_ms
     );
     if !a.solver_comparison.is_empty() {
         let _ = writeln!(s, "\nTask 10, solver cost (rtol 1e-6, atol 1e-8):");
@@ -148,7 +186,13 @@ pub fn analysis_text(run: &Run, a: &Analysis) -> String {
             let _ = writeln!(
                 s,
                 "  {:<40} {} states, stiffness ratio {:.3e}: {} steps, {} rejected, {} RHS, {:.2} ms",
-                r.configuration, r.states, r.stiffness_ratio, r.solver.steps, r.solver.rejected_steps, r.solver.rhs_evaluations, r.solver.wall_ms
+                r.configuration,
+                r.states,
+                r.stiffness_ratio,
+                r.solver.steps,
+                r.solver.rejected_steps,
+                r.solver.rhs_evaluations,
+                r.solver.wall_ms
             );
         }
     }
@@ -185,7 +229,10 @@ pub fn sweep_csv(key: ParamKey, rows: &[(f64, Analysis)]) -> String {
         let _ = writeln!(s, "{key},{}", sweep_row(a).iter().map(|c| c.0).collect::<Vec<_>>().join(","));
     }
     for (v, a) in rows {
-        let cols: Vec<String> = sweep_row(a).iter().map(|c| c.1.map(|x| format!("{x:e}")).unwrap_or_default()).collect();
+        let cols: Vec<String> = sweep_row(a)
+            .iter()
+            .map(|c| c.1.map(|x| format!("{x:e}")).unwrap_or_default())
+            .collect();
         let _ = writeln!(s, "{v:e},{}", cols.join(","));
     }
     s
@@ -201,7 +248,14 @@ pub fn sweep_json(key: ParamKey, rows: &[(f64, Analysis)]) -> String {
             for (k, x) in sweep_row(a) {
                 m.insert(k.into(), json!(x));
             }
-            m.insert("modes".into(), json!(a.modes.iter().map(|m| json!({"frequency_hz": m.frequency_hz, "damping_ratio": m.damping_ratio})).collect::<Vec<_>>()));
+            m.insert(
+                "modes".into(),
+                json!(a
+                    .modes
+                    .iter()
+                    .map(|m| json!({"frequency_hz": m.frequency_hz, "damping_ratio": m.damping_ratio}))
+                    .collect::<Vec<_>>()),
+            );
             Value::Object(m)
         })
         .collect();

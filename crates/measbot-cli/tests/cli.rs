@@ -3,8 +3,15 @@
 use std::process::Command;
 
 fn cli(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_measbot-cli")).args(args).output().expect("run measbot-cli");
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
+    let out = Command::new(env!("CARGO_BIN_EXE_measbot-cli"))
+        .args(args)
+        .output()
+        .expect("run measbot-cli");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
 
 #[test]
@@ -14,10 +21,29 @@ fn params_lists_every_key_with_derivations() {
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let keys: Vec<&str> = v.as_array().unwrap().iter().map(|p| p["key"].as_str().unwrap()).collect();
     for k in [
-        "motor.torque_constant", "motor.resistance", "motor.inductance", "motor.inertia", "motor.friction", "belt.small_disc_inertia",
-        "belt.small_disc_friction", "belt.small_disc_radius", "belt.large_disc_inertia", "belt.large_disc_friction", "belt.large_disc_radius",
-        "belt.stiffness", "belt.damping", "screw.inertia", "screw.ratio", "arm.spring_stiffness", "arm.spring_damping", "arm.mass",
-        "arm.friction", "arm.gravity", "input.current", "input.voltage", "input.step_time",
+        "motor.torque_constant",
+        "motor.resistance",
+        "motor.inductance",
+        "motor.inertia",
+        "motor.friction",
+        "belt.small_disc_inertia",
+        "belt.small_disc_friction",
+        "belt.small_disc_radius",
+        "belt.large_disc_inertia",
+        "belt.large_disc_friction",
+        "belt.large_disc_radius",
+        "belt.stiffness",
+        "belt.damping",
+        "screw.inertia",
+        "screw.ratio",
+        "arm.spring_stiffness",
+        "arm.spring_damping",
+        "arm.mass",
+        "arm.friction",
+        "arm.gravity",
+        "input.current",
+        "input.voltage",
+        "input.step_time",
     ] {
         assert!(keys.contains(&k), "{k}");
     }
@@ -32,7 +58,16 @@ fn simulate_csv_has_the_columns_and_exact_sample_times() {
     assert_eq!(code, 0, "{err}");
     let mut lines = out.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    for c in ["time", "arm.position", "arm.velocity", "motor.speed", "motor.current", "motor.voltage", "spring.force", "belt.force"] {
+    for c in [
+        "time",
+        "arm.position",
+        "arm.velocity",
+        "motor.speed",
+        "motor.current",
+        "motor.voltage",
+        "spring.force",
+        "belt.force",
+    ] {
         assert!(header.contains(&c), "{c} missing from {header:?}");
     }
     let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
@@ -41,7 +76,15 @@ fn simulate_csv_has_the_columns_and_exact_sample_times() {
         assert_eq!(r[0], k as f64 * 0.01);
         assert!(r.iter().all(|v| v.is_finite()));
     }
-    let (code, json, _) = cli(&["simulate", "--scenario", "motor-locked-rotor", "--format", "json", "--t-end", "0.02"]);
+    let (code, json, _) = cli(&[
+        "simulate",
+        "--scenario",
+        "motor-locked-rotor",
+        "--format",
+        "json",
+        "--t-end",
+        "0.02",
+    ]);
     assert_eq!(code, 0);
     let v: serde_json::Value = serde_json::from_str(&json).unwrap();
     assert_eq!(v["data"]["time"].as_array().unwrap().len(), 2001);
@@ -62,7 +105,15 @@ fn simulate_writes_to_a_file() {
 
 #[test]
 fn analyse_json_has_the_contract_keys() {
-    let (code, out, err) = cli(&["analyse", "--scenario", "robot-current-step", "--format", "json", "--set", "arm.spring_stiffness=30000"]);
+    let (code, out, err) = cli(&[
+        "analyse",
+        "--scenario",
+        "robot-current-step",
+        "--format",
+        "json",
+        "--set",
+        "arm.spring_stiffness=30000",
+    ]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let modes = v["modes"].as_array().unwrap();
@@ -87,7 +138,21 @@ fn analyse_json_has_the_contract_keys() {
 
 #[test]
 fn sweep_gives_one_row_per_value() {
-    let (code, out, err) = cli(&["sweep", "--scenario", "robot-current-step", "--param", "arm.spring_stiffness", "--from", "30000", "--to", "120000", "--steps", "4", "--t-end", "4"]);
+    let (code, out, err) = cli(&[
+        "sweep",
+        "--scenario",
+        "robot-current-step",
+        "--param",
+        "arm.spring_stiffness",
+        "--from",
+        "30000",
+        "--to",
+        "120000",
+        "--steps",
+        "4",
+        "--t-end",
+        "4",
+    ]);
     assert_eq!(code, 0, "{err}");
     let lines: Vec<&str> = out.lines().collect();
     assert_eq!(lines.len(), 5);
@@ -100,26 +165,95 @@ fn sweep_gives_one_row_per_value() {
 fn bad_input_exits_2_with_one_line_naming_the_problem() {
     let cases: &[(&[&str], &str)] = &[
         (&["simulate", "--scenario", "robot-jump"], "robot-jump"),
-        (&["simulate", "--scenario", "robot-current-step", "--set", "arm.colour=3"], "arm.colour"),
-        (&["simulate", "--scenario", "robot-current-step", "--set", "arm.mass=heavy"], "arm.mass"),
-        (&["simulate", "--scenario", "robot-current-step", "--set", "arm.mass=NaN"], "arm.mass"),
-        (&["simulate", "--scenario", "robot-current-step", "--set", "arm.mass=inf"], "arm.mass"),
+        (
+            &["simulate", "--scenario", "robot-current-step", "--set", "arm.colour=3"],
+            "arm.colour",
+        ),
+        (
+            &["simulate", "--scenario", "robot-current-step", "--set", "arm.mass=heavy"],
+            "arm.mass",
+        ),
+        (
+            &["simulate", "--scenario", "robot-current-step", "--set", "arm.mass=NaN"],
+            "arm.mass",
+        ),
+        (
+            &["simulate", "--scenario", "robot-current-step", "--set", "arm.mass=inf"],
+            "arm.mass",
+        ),
         (&["simulate", "--scenario", "robot-current-step", "--set", "arm.mass=0"], "> 0"),
-        (&["simulate", "--scenario", "robot-current-step", "--set", "motor.inertia=-1"], "motor.inertia"),
-        (&["simulate", "--scenario", "robot-current-step", "--set", "belt.small_disc_radius=0"], "belt.small_disc_radius"),
-        (&["simulate", "--scenario", "robot-current-step", "--set", "screw.ratio=0"], "screw.ratio"),
-        (&["simulate", "--scenario", "robot-current-step", "--set", "belt.stiffness=-1"], "belt.stiffness"),
-        (&["simulate", "--scenario", "robot-current-step", "--set", "arm.friction=-2"], "arm.friction"),
+        (
+            &["simulate", "--scenario", "robot-current-step", "--set", "motor.inertia=-1"],
+            "motor.inertia",
+        ),
+        (
+            &["simulate", "--scenario", "robot-current-step", "--set", "belt.small_disc_radius=0"],
+            "belt.small_disc_radius",
+        ),
+        (
+            &["simulate", "--scenario", "robot-current-step", "--set", "screw.ratio=0"],
+            "screw.ratio",
+        ),
+        (
+            &["simulate", "--scenario", "robot-current-step", "--set", "belt.stiffness=-1"],
+            "belt.stiffness",
+        ),
+        (
+            &["simulate", "--scenario", "robot-current-step", "--set", "arm.friction=-2"],
+            "arm.friction",
+        ),
         (&["simulate", "--scenario", "robot-current-step", "--dt", "0"], "dt"),
         (&["simulate", "--scenario", "robot-current-step", "--dt", "-0.1"], "dt"),
         (&["simulate", "--scenario", "robot-current-step", "--t-end", "-1"], "t-end"),
         (&["simulate", "--scenario", "robot-current-step", "--t-end", "1e9"], "t-end"),
         (&["simulate", "--scenario", "robot-current-step", "--t-end", "abc"], "t-end"),
-        (&["simulate", "--scenario", "robot-current-step", "--set", "fidelity.belt=wobbly"], "fidelity.belt"),
-        (&["simulate", "--scenario", "robot-current-step", "--set", "fidelity.inductance=linear"], "Preparation 5"),
+        (
+            &["simulate", "--scenario", "robot-current-step", "--set", "fidelity.belt=wobbly"],
+            "fidelity.belt",
+        ),
+        (
+            &[
+                "simulate",
+                "--scenario",
+                "robot-current-step",
+                "--set",
+                "fidelity.inductance=linear",
+            ],
+            "Preparation 5",
+        ),
         (&["simulate", "--scenario", "robot-current-step", "--format", "xml"], "--format"),
-        (&["sweep", "--scenario", "robot-current-step", "--param", "arm.mass", "--from", "0", "--to", "2", "--steps", "3"], "arm.mass"),
-        (&["sweep", "--scenario", "robot-current-step", "--param", "arm.mass", "--from", "1", "--to", "2", "--steps", "zero"], "--steps"),
+        (
+            &[
+                "sweep",
+                "--scenario",
+                "robot-current-step",
+                "--param",
+                "arm.mass",
+                "--from",
+                "0",
+                "--to",
+                "2",
+                "--steps",
+                "3",
+            ],
+            "arm.mass",
+        ),
+        (
+            &[
+                "sweep",
+                "--scenario",
+                "robot-current-step",
+                "--param",
+                "arm.mass",
+                "--from",
+                "1",
+                "--to",
+                "2",
+                "--steps",
+                "zero",
+            ],
+            "--steps",
+        ),
         (&["frobnicate"], "frobnicate"),
         (&["simulate"], "--scenario"),
     ];

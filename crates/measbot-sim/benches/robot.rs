@@ -1,1 +1,146 @@
-fn main(){}
+//! Task 8 (whole robot, 3.9 A step at 2 s, 10 s with 1 ms samples) solved by measbot's exact
+//! ZOH path and adaptive path, side by side with SUNDIALS CVODE (BDF, dense LU, analytic
+//! Jacobian, rtol 1e-8) on the same model and right-hand side; plus the analyses.
+//!
+//! Run: `cargo bench -p measbot-sim --bench robot`. Ratios are printed at the end of each group
+//! by criterion's estimates; the README reports them.
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+use measbot_sim::analysis::{analyse_result, time_constants, AnalysisOptions};
+use measbot_sim::compose::System;
+use measbot_sim::scenario::{Run, Scenario};
+use measbot_sim::solve::{self, Dynamics, Method, Tolerances};
+use std::hint::black_box;
+
+const RTOL: f64 = 1e-8;
+const ATOL: f64 = 1e-10;
+
+struct Segment<'a> {
+    sys: &'a System,
+    u: [f64; 2],
+}
+
+impl measbot_cvode::Model for Segment<'_> {
+    fn n(&self) -> usize {
+        self.sys.n()
+    }
+    fn rhs(&self, _t: f64, x: &[f64], dx: &mut [f64]) {
+        self.sys.rhs(x, &self.u, dx);
+    }
+    fn jacobian(&self, _t: f64, x: &[f64], j: &mut [f64]) {
+        let n = self.sys.n();
+        let mut e = vec![0.0; n];
+        for c in 0..n {
+            e.fill(0.0);
+            e[c] = 1.0;
+            self.sys.jac_vec(x, &self.u, &e, &mut j[c * n..(c + 1) * n]);
+        }
+    }
+}
+
+/// CVODE with a restart at the step, like measbot's adaptive path. Returns samples, row-major.
+fn cvode(sys: &System, x0: &[f64], t_end: f64, dt: f64) -> Vec<f64> {
+    cvode_with_stats(sys, x0, t_end, dt).0
+}
+
+fn cvode_with_stats(sys: &System, x0: &[f64], t_end: f64, dt: f64) -> (Vec<f64>, i64, i64) {
+    let times = solve::grid(t_end, dt);
+    let ts = sys.step_time();
+    let (first, second): (Vec<f64>, Vec<f64>) = times.iter().partition(|&&t| t <= ts);
+    let seg1 = Segment { sys, u: sys.input(0.0) };
+    let (mut out, mid, s1) = measbot_cvode::solve_segment(&seg1, x0, 0.0, ts, &first, RTOL, ATOL).expect("cvode");
+    let seg2 = Segment { sys, u: sys.input(ts) };
+    let (rest, _, s2) = measbot_cvode::solve_segment(&seg2, &mid, ts, t_end, &second, RTOL, ATOL).expect("cvode");
+    out.extend(rest);
+    (out, s1.steps + s2.steps, s1.rhs_evaluations + s2.rhs_evaluations)
+}
+
+fn task8(c: &mut Criterion) {
+    let run = Run::new(Scenario::RobotCurrentStep);
+    let model = run.model().unwrap();
+    let sys = &model.system;
+    let tol = Tolerances { rtol: RTOL, atol: ATOL };
+    // accuracy of each path against the exact one (printed once, not timed)
+    let exact = solve::integrate(sys, &model.x0, 10.0, 1e-3, Method::ExactZoh, tol).unwrap();
+    let n = sys.n();
+    let arm = sys.state_index("arm.s").unwrap();
+    let scale = exact.states.iter().map(|x| x[arm].abs()).fold(0.0, f64::max);
+    let err = |xs: &dyn Fn(usize) -> f64| {
+        (0..exact.times.len())
+            .map(|k| (xs(k) - exact.states[k][arm]).abs())
+            .fold(0.0, f64::max)
+            / scale
+    };
+    let (cv, cv_steps, cv_rhs) = cvode_with_stats(sys, &model.x0, 10.0, 1e-3);
+    let bdf = solve::integrate(sys, &model.x0, 10.0, 1e-3, Method::Bdf, tol).unwrap();
+    let tsit = solve::integrate(sys, &model.x0, 10.0, 1e-3, Method::Tsit45, tol).unwrap();
+    eprintln!(
+        "arm-position error vs exact ZOH (max/|x|max): cvode {:.2e} ({cv_steps} steps, {cv_rhs} RHS), diffsol bdf {:.2e} ({} steps), diffsol tsit45 {:.2e} ({} steps)",
+        err(&|k| cv[k * n + arm]),
+        err(&|k| bdf.states[k][arm]),
+        bdf.stats.steps,
+        err(&|k| tsit.states[k][arm]),
+        tsit.stats.steps
+    );
+    let mut g = c.benchmark_group("task8_10s_1ms");
+    g.sample_size(20);
+    g.bench_function("measbot_exact_zoh", |b| {
+        b.iter(|| black_box(solve::integrate(sys, &model.x0, 10.0, 1e-3, Method::ExactZoh, tol).unwrap()))
+    });
+    g.bench_function("cvode_bdf_rtol1e-8", |b| b.iter(|| black_box(cvode(sys, &model.x0, 10.0, 1e-3))));
+    for m in [Method::Bdf, Method::Tsit45] {
+        g.bench_with_input(BenchmarkId::new("measbot_diffsol_rtol1e-8", m.as_str()), &m, |b, &m| {
+            b.iter(|| black_box(solve::integrate(sys, &model.x0, 10.0, 1e-3, m, tol).unwrap()))
+        });
+    }
+    g.finish();
+}
+
+fn analyses(c: &mut Criterion) {
+    let mut g = c.benchmark_group("analyses");
+    g.sample_size(10);
+    let run = Run::new(Scenario::RobotCurrentStep);
+    let res = run.simulate().unwrap();
+    g.bench_function("simulate_robot_current_step_with_outputs", |b| {
+        b.iter(|| black_box(run.simulate().unwrap()))
+    });
+    g.bench_function("modes_bode_limits_metrics", |b| {
+        b.iter(|| {
+            black_box(
+                analyse_result(
+                    &run,
+                    &res,
+                    AnalysisOptions {
+                        sensitivity: false,
+                        solver_comparison: false,
+                        bode_points: 200,
+                    },
+                )
+                .unwrap(),
+            )
+        })
+    });
+    g.bench_function("sensitivity", |b| {
+        b.iter(|| {
+            black_box(
+                analyse_result(
+                    &run,
+                    &res,
+                    AnalysisOptions {
+                        sensitivity: true,
+                        solver_comparison: false,
+                        bode_points: 0,
+                    },
+                )
+                .unwrap(),
+            )
+        })
+    });
+    g.bench_function("time_constants", |b| {
+        b.iter(|| black_box(time_constants::compute(&run.params, &run.fidelity).unwrap()))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, task8, analyses);
+criterion_main!(benches);

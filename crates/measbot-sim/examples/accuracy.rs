@@ -9,7 +9,8 @@ fn main() {
             let mut run = Run::new(Scenario::RobotCurrentStep);
             run.set("solver.method", method).unwrap();
             run.set("solver.rtol", rtol).unwrap();
-            run.set("solver.atol", &format!("{:e}", rtol.parse::<f64>().unwrap() * 1e-2)).unwrap();
+            run.set("solver.atol", &format!("{:e}", rtol.parse::<f64>().unwrap() * 1e-2))
+                .unwrap();
             match run.simulate() {
                 Ok(r) => {
                     let mut worst = 0.0f64;
@@ -18,9 +19,15 @@ fn main() {
                         let got = r.channel(&c.name).unwrap();
                         let scale = c.values.iter().map(|v| v.abs()).fold(0.0, f64::max).max(1e-300);
                         let e = c.values.iter().zip(got).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max) / scale;
-                        if e > worst { worst = e; worst_ch = c.name.clone(); }
+                        if e > worst {
+                            worst = e;
+                            worst_ch = c.name.clone();
+                        }
                     }
-                    println!("{method:<9} rtol {rtol:<6} steps {:>8} rhs {:>8} {:>8.1} ms  max err/scale {worst:.2e} ({worst_ch})", r.stats.steps, r.stats.rhs_evaluations, r.stats.wall_ms);
+                    println!(
+                        "{method:<9} rtol {rtol:<6} steps {:>8} rhs {:>8} {:>8.1} ms  max err/scale {worst:.2e} ({worst_ch})",
+                        r.stats.steps, r.stats.rhs_evaluations, r.stats.wall_ms
+                    );
                 }
                 Err(e) => println!("{method} {rtol}: {e}"),
             }

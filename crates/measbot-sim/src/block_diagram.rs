@@ -54,7 +54,11 @@ pub struct Diagram {
 impl Diagram {
     /// An empty diagram driven by a step from `before` to `after` at `time`.
     pub fn new(before: f64, after: f64, time: f64) -> Self {
-        Self { blocks: Vec::new(), integrators: Vec::new(), step: (before, after, time) }
+        Self {
+            blocks: Vec::new(),
+            integrators: Vec::new(),
+            step: (before, after, time),
+        }
     }
 
     /// Adds a block and returns its output signal.
@@ -84,7 +88,9 @@ impl Diagram {
                 _ => true,
             };
             if !fine {
-                return Err(SimError::InvalidModel(format!("block {k} has an unwired input or an algebraic loop")));
+                return Err(SimError::InvalidModel(format!(
+                    "block {k} has an unwired input or an algebraic loop"
+                )));
             }
         }
         Ok(())
@@ -216,17 +222,43 @@ pub fn motor_state_space(c: MotorConstants, step: (f64, f64, f64), lock_shaft: b
     let u = d.add(Block::Step);
     let lock = if lock_shaft { 0.0 } else { 1.0 };
     let w_eff = d.add(Block::Gain { gain: lock, input: w });
-    let ri = d.add(Block::Gain { gain: c.resistance, input: i });
-    let kw = d.add(Block::Gain { gain: c.torque_constant, input: w_eff });
-    let u_l = d.add(Block::Sum { terms: vec![(1.0, u), (-1.0, ri), (-1.0, kw)] });
-    let di = d.add(Block::Gain { gain: 1.0 / c.inductance, input: u_l });
+    let ri = d.add(Block::Gain {
+        gain: c.resistance,
+        input: i,
+    });
+    let kw = d.add(Block::Gain {
+        gain: c.torque_constant,
+        input: w_eff,
+    });
+    let u_l = d.add(Block::Sum {
+        terms: vec![(1.0, u), (-1.0, ri), (-1.0, kw)],
+    });
+    let di = d.add(Block::Gain {
+        gain: 1.0 / c.inductance,
+        input: u_l,
+    });
     d.wire_integrator(i, di);
-    let torque = d.add(Block::Gain { gain: c.torque_constant, input: i });
-    let fric = d.add(Block::Gain { gain: c.friction, input: w });
+    let torque = d.add(Block::Gain {
+        gain: c.torque_constant,
+        input: i,
+    });
+    let fric = d.add(Block::Gain {
+        gain: c.friction,
+        input: w,
+    });
     let load = d.add(Block::Constant(0.0));
-    let net = d.add(Block::Sum { terms: vec![(1.0, torque), (-1.0, fric), (-1.0, load)] });
-    let dw = d.add(Block::Gain { gain: 1.0 / c.inertia, input: net });
+    let net = d.add(Block::Sum {
+        terms: vec![(1.0, torque), (-1.0, fric), (-1.0, load)],
+    });
+    let dw = d.add(Block::Gain {
+        gain: 1.0 / c.inertia,
+        input: net,
+    });
     let dw_eff = d.add(Block::Gain { gain: lock, input: dw });
     d.wire_integrator(w, dw_eff);
-    MotorDiagram { diagram: d, current: i, speed: w }
+    MotorDiagram {
+        diagram: d,
+        current: i,
+        speed: w,
+    }
 }

@@ -93,27 +93,52 @@ impl Network {
 
     /// Adds an inertia (or mass) on a flange.
     pub fn inertia(&mut self, name: &str, flange: FlangeId, inertia: f64) {
-        self.inertias.push(Inertia { name: name.into(), flange, inertia });
+        self.inertias.push(Inertia {
+            name: name.into(),
+            flange,
+            inertia,
+        });
     }
 
     /// Adds a viscous damper from a flange to the fixed frame (`b = None`) or to another flange.
     pub fn damper(&mut self, name: &str, a: FlangeId, b: Option<FlangeId>, damping: f64) {
-        self.dampers.push(Damper { name: name.into(), a, b, damping });
+        self.dampers.push(Damper {
+            name: name.into(),
+            a,
+            b,
+            damping,
+        });
     }
 
     /// Adds a spring(-damper) transmitting force from flange a to flange b.
     pub fn spring(&mut self, name: &str, a: FlangeId, b: FlangeId, law: SpringLaw, damping: f64) {
-        self.springs.push(Spring { name: name.into(), a, b, law, damping });
+        self.springs.push(Spring {
+            name: name.into(),
+            a,
+            b,
+            law,
+            damping,
+        });
     }
 
     /// Rigidly connects two flanges of the same domain (s_a = s_b).
     pub fn connect(&mut self, name: &str, a: FlangeId, b: FlangeId) {
-        self.links.push(Link { name: name.into(), a, b, ratio: 1.0 });
+        self.links.push(Link {
+            name: name.into(),
+            a,
+            b,
+            ratio: 1.0,
+        });
     }
 
     /// Adds an ideal gear R2T: φ_rot = ratio·s_trans.
     pub fn gear_r2t(&mut self, gear: IdealGearR2T) {
-        self.links.push(Link { name: gear.name, a: gear.rotational, b: gear.translational, ratio: gear.ratio_rad_per_m });
+        self.links.push(Link {
+            name: gear.name,
+            a: gear.rotational,
+            b: gear.translational,
+            ratio: gear.ratio_rad_per_m,
+        });
     }
 
     /// Fixes a flange to the frame (Modelica `Fixed`).
@@ -123,7 +148,11 @@ impl Network {
 
     /// Adds a constant force on a flange.
     pub fn constant_force(&mut self, name: &str, flange: FlangeId, force: f64) {
-        self.forces.push(ConstantForce { name: name.into(), flange, force });
+        self.forces.push(ConstantForce {
+            name: name.into(),
+            flange,
+            force,
+        });
     }
 
     /// Sets the motor circuit.
@@ -133,7 +162,11 @@ impl Network {
 
     /// Adds an output channel.
     pub fn probe(&mut self, name: &str, unit: &'static str, kind: ProbeKind) {
-        self.probes.push(Probe { name: name.into(), unit, kind });
+        self.probes.push(Probe {
+            name: name.into(),
+            unit,
+            kind,
+        });
     }
 
     /// Composes the network into a state-space [`System`].
@@ -262,7 +295,9 @@ fn compose(net: &Network) -> Result<System, SimError> {
         let (rb, fb) = find(&mut parent, b);
         if ra == rb {
             if ra != ground && (fa - ratio * fb).abs() > 1e-12 * fa.abs().max(1.0) {
-                return Err(SimError::InvalidModel(format!("rigid loop through '{name}' has inconsistent ratios")));
+                return Err(SimError::InvalidModel(format!(
+                    "rigid loop through '{name}' has inconsistent ratios"
+                )));
             }
             return Ok(());
         }
@@ -283,7 +318,6 @@ fn compose(net: &Network) -> Result<System, SimError> {
     for f in &net.fixed {
         union(f.0, ground, 1.0, "fixed")?;
     }
-    drop(union);
 
     // Bodies: roots that are not ground. Reference = first flange carrying an inertia.
     let mut root_of = vec![0usize; nf];
@@ -300,11 +334,17 @@ fn compose(net: &Network) -> Result<System, SimError> {
     for inn in &net.inertias {
         let r = root_of[inn.flange.0];
         if r == ground {
-            notes.push(format!("{} is fixed to the frame (Modelica Fixed): it does not move and gets no states", inn.name));
+            notes.push(format!(
+                "{} is fixed to the frame (Modelica Fixed): it does not move and gets no states",
+                inn.name
+            ));
             continue;
         }
         if inn.inertia <= 0.0 || !inn.inertia.is_finite() {
-            return Err(SimError::InvalidModel(format!("inertia of {} must be > 0 (got {})", inn.name, inn.inertia)));
+            return Err(SimError::InvalidModel(format!(
+                "inertia of {} must be > 0 (got {})",
+                inn.name, inn.inertia
+            )));
         }
         let b = match body_of_root[r] {
             Some(b) => b,
@@ -327,7 +367,10 @@ fn compose(net: &Network) -> Result<System, SimError> {
         match body_of_root[r] {
             Some(b) => {
                 let reff = body_ref[b];
-                flange_loc[f] = Loc::Body { b, ratio: factor[f] / factor[reff] };
+                flange_loc[f] = Loc::Body {
+                    b,
+                    ratio: factor[f] / factor[reff],
+                };
             }
             None => {
                 // A flange with no inertia anywhere in its rigid group: only allowed if nothing acts on it.
@@ -451,10 +494,23 @@ fn compose(net: &Network) -> Result<System, SimError> {
                 mass[b]
             )
         } else {
-            format!("body {} with {} = {:.6e} {mu}", names[b], if mu == "kg" { "m" } else { "J" }, mass[b])
+            format!(
+                "body {} with {} = {:.6e} {mu}",
+                names[b],
+                if mu == "kg" { "m" } else { "J" },
+                mass[b]
+            )
         };
-        states.push(StateInfo { name: format!("{}.{pn}", names[b]), unit: pu, reason: format!("position of {desc}") });
-        states.push(StateInfo { name: format!("{}.{vn}", names[b]), unit: vu, reason: format!("velocity of {desc}") });
+        states.push(StateInfo {
+            name: format!("{}.{pn}", names[b]),
+            unit: pu,
+            reason: format!("position of {desc}"),
+        });
+        states.push(StateInfo {
+            name: format!("{}.{vn}", names[b]),
+            unit: vu,
+            reason: format!("velocity of {desc}"),
+        });
         bodies.push(BodyInfo {
             name: names[b].clone(),
             members: members[b].clone(),
@@ -490,7 +546,16 @@ fn compose(net: &Network) -> Result<System, SimError> {
             });
             Some(states.len() - 1)
         };
-        couplings.push(RCoupling { name: s.name.clone(), a, b, fa: s.a, fb: Some(s.b), law: Some(s.law), damping: s.damping, defl });
+        couplings.push(RCoupling {
+            name: s.name.clone(),
+            a,
+            b,
+            fa: s.a,
+            fb: Some(s.b),
+            law: Some(s.law),
+            damping: s.damping,
+            defl,
+        });
     }
     for d in &net.dampers {
         couplings.push(RCoupling {
@@ -514,7 +579,12 @@ fn compose(net: &Network) -> Result<System, SimError> {
             ProbeKind::Velocity(f) => RProbe::Velocity(flange_loc[f.0]),
             ProbeKind::Current => RProbe::Current,
             ProbeKind::TerminalVoltage => RProbe::TerminalVoltage,
-            ProbeKind::Tachometer { flange, gradient, ripple, cycles_per_rev } => RProbe::Tachometer {
+            ProbeKind::Tachometer {
+                flange,
+                gradient,
+                ripple,
+                cycles_per_rev,
+            } => RProbe::Tachometer {
                 loc: flange_loc[flange.0],
                 gradient: *gradient,
                 ripple: *ripple,
@@ -543,8 +613,16 @@ fn compose(net: &Network) -> Result<System, SimError> {
                         }
                     }
                     match flange_loc[l.b.0] {
-                        Loc::Body { b, ratio } if !side[l.a.0] => RProbe::Link { side_b: side, body: b, ratio_b: ratio },
-                        _ => return Err(SimError::InvalidModel(format!("force through '{name}' is not determined (fixed or in a rigid loop)"))),
+                        Loc::Body { b, ratio } if !side[l.a.0] => RProbe::Link {
+                            side_b: side,
+                            body: b,
+                            ratio_b: ratio,
+                        },
+                        _ => {
+                            return Err(SimError::InvalidModel(format!(
+                                "force through '{name}' is not determined (fixed or in a rigid loop)"
+                            )))
+                        }
                     }
                 } else {
                     return Err(SimError::InvalidModel(format!("probe '{}' names no element '{name}'", p.name)));
@@ -554,7 +632,11 @@ fn compose(net: &Network) -> Result<System, SimError> {
         rprobes.push(r);
     }
 
-    let signal = net.circuit.as_ref().map(|c| c.source.signal()).unwrap_or(StepSignal { before: 0.0, after: 0.0, time: 0.0 });
+    let signal = net.circuit.as_ref().map(|c| c.source.signal()).unwrap_or(StepSignal {
+        before: 0.0,
+        after: 0.0,
+        time: 0.0,
+    });
     let _ = loc_ratio;
     Ok(System {
         states,
@@ -751,7 +833,12 @@ impl System {
                 RProbe::Link { side_b, body, ratio_b } => self.link_force(side_b, *body, *ratio_b, x, u, &dx),
                 RProbe::Current => self.current(x, u),
                 RProbe::TerminalVoltage => self.terminal_voltage(x, u, &dx),
-                RProbe::Tachometer { loc, gradient, ripple, cycles } => {
+                RProbe::Tachometer {
+                    loc,
+                    gradient,
+                    ripple,
+                    cycles,
+                } => {
                     let w = self.vel(*loc, x);
                     let phi = self.pos(*loc, x);
                     gradient * w * (1.0 + 0.5 * ripple * (cycles * phi).sin())
@@ -857,7 +944,7 @@ impl System {
         for c in &self.couplings {
             if let Some(lim) = c.law.and_then(|l| l.singular_deflection()) {
                 let d = self.deflection(c, x);
-                if !(d.abs() < lim) {
+                if d.is_nan() || d.abs() >= lim {
                     return Some((c.name.clone(), d, lim));
                 }
             }
@@ -897,10 +984,14 @@ impl System {
         let is_q = |k: usize| self.bodies.iter().any(|b| b.q == k);
         let is_v = |k: usize| self.bodies.iter().any(|b| b.v == k);
         let unknown: Vec<usize> = (0..n).filter(|&k| !is_q(k) && !is_v(k)).collect();
-        let eqs: Vec<usize> = (0..n).filter(|&k| is_v(k) || (!is_q(k) && self.states[k].unit != "rad" && self.states[k].unit != "m")).collect();
+        let eqs: Vec<usize> = (0..n)
+            .filter(|&k| is_v(k) || (!is_q(k) && self.states[k].unit != "rad" && self.states[k].unit != "m"))
+            .collect();
         let m = unknown.len() + 1;
         if eqs.len() != m {
-            return Err(SimError::InvalidModel("static equilibrium: the holding problem is not square (the structure is not a chain)".into()));
+            return Err(SimError::InvalidModel(
+                "static equilibrium: the holding problem is not square (the structure is not a chain)".into(),
+            ));
         }
         let mut x = vec![0.0; n];
         let mut u0 = 0.0;
@@ -914,7 +1005,9 @@ impl System {
                 res[r] = dx[e];
             }
             for col in 0..m {
-                let xd: Vec<Dual> = (0..n).map(|k| Dual::new(x[k], if col < m - 1 && unknown[col] == k { 1.0 } else { 0.0 })).collect();
+                let xd: Vec<Dual> = (0..n)
+                    .map(|k| Dual::new(x[k], if col < m - 1 && unknown[col] == k { 1.0 } else { 0.0 }))
+                    .collect();
                 let ud = [Dual::new(u0, if col == m - 1 { 1.0 } else { 0.0 }), Dual::from(1.0)];
                 let mut dd = vec![Dual::from(0.0); n];
                 self.eval(&xd, &ud, &mut dd);
@@ -939,7 +1032,9 @@ impl System {
                 }
                 lambda *= 0.5;
                 if lambda < 1e-12 {
-                    return Err(SimError::SolveFailed("static equilibrium: the holding force would need the nonlinear spring beyond its singularity".into()));
+                    return Err(SimError::SolveFailed(
+                        "static equilibrium: the holding force would need the nonlinear spring beyond its singularity".into(),
+                    ));
                 }
             }
             let size = x.iter().map(|v| v.abs()).fold(u0.abs(), f64::max);
@@ -954,7 +1049,9 @@ impl System {
             return Err(SimError::SolveFailed("static equilibrium did not converge".into()));
         }
         // body positions consistent with the deflections, anchor at 0: walk the springs
-        let (ab, ar) = self.flange_body(anchor).ok_or_else(|| SimError::InvalidModel("anchor flange is fixed".into()))?;
+        let (ab, ar) = self
+            .flange_body(anchor)
+            .ok_or_else(|| SimError::InvalidModel("anchor flange is fixed".into()))?;
         let mut known = vec![false; self.bodies.len()];
         known[ab] = true;
         let _ = ar;

@@ -5,14 +5,7 @@ use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub};
 
 /// A number type the model equations are written over: `f64` for values, [`Dual`] for derivatives.
 pub trait Real:
-    Copy
-    + Add<Output = Self>
-    + Sub<Output = Self>
-    + Mul<Output = Self>
-    + Div<Output = Self>
-    + Neg<Output = Self>
-    + AddAssign
-    + From<f64>
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Div<Output = Self> + Neg<Output = Self> + AddAssign + From<f64>
 {
     /// The real part.
     fn re(self) -> f64;

@@ -44,7 +44,11 @@ impl fmt::Display for SimError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             SimError::UnknownKey(k) => write!(f, "unknown parameter or option '{k}' (see `measbot-cli params` for the keys)"),
-            SimError::UnknownScenario(s) => write!(f, "unknown scenario '{s}'; choose one of: {}", crate::scenario::Scenario::names().join(", ")),
+            SimError::UnknownScenario(s) => write!(
+                f,
+                "unknown scenario '{s}'; choose one of: {}",
+                crate::scenario::Scenario::names().join(", ")
+            ),
             SimError::NotANumber { key, value } => write!(f, "{key}: '{value}' is not a number"),
             SimError::OutOfRange { key, value, range } => write!(f, "{key} = {value} is out of range: allowed {range}"),
             SimError::BadChoice { key, value, allowed } => write!(f, "{key}: '{value}' is not one of {allowed}"),

@@ -167,19 +167,25 @@ pub struct ParamInfo {
 impl ParamInfo {
     /// The allowed range in words, e.g. `> 0 and ≤ 1e6`.
     pub fn range_text(&self) -> String {
-        let lo = if self.min_exclusive { format!("> {}", fmt_num(self.min)) } else { format!("≥ {}", fmt_num(self.min)) };
+        let lo = if self.min_exclusive {
+            format!("> {}", fmt_num(self.min))
+        } else {
+            format!("≥ {}", fmt_num(self.min))
+        };
         format!("{lo} and ≤ {} {}", fmt_num(self.max), self.unit).trim_end().to_string()
     }
 
     /// Checks a proposed value against the allowed range.
     pub fn check(&self, value: f64) -> Result<(), SimError> {
-        let ok = value.is_finite()
-            && if self.min_exclusive { value > self.min } else { value >= self.min }
-            && value <= self.max;
+        let ok = value.is_finite() && if self.min_exclusive { value > self.min } else { value >= self.min } && value <= self.max;
         if ok {
             Ok(())
         } else {
-            Err(SimError::OutOfRange { key: self.key.to_string(), value, range: self.range_text() })
+            Err(SimError::OutOfRange {
+                key: self.key.to_string(),
+                value,
+                range: self.range_text(),
+            })
         }
     }
 }
@@ -213,7 +219,13 @@ mod derive {
     pub fn belt_stiffness() -> (f64, String) {
         let elongation_m = 0.004 * 0.750;
         let k = 200.0 / elongation_m;
-        (k, format!("0.4 % of 750 mm = {:.1} mm at 200 N: k_b = 200 N / {elongation_m} m = {k:.1} N/m", elongation_m * 1e3))
+        (
+            k,
+            format!(
+                "0.4 % of 750 mm = {:.1} mm at 200 N: k_b = 200 N / {elongation_m} m = {k:.1} N/m",
+                elongation_m * 1e3
+            ),
+        )
     }
     pub fn screw_inertia() -> (f64, String) {
         let oz_in = imperial::OUNCE_FORCE_N * imperial::INCH_M; // N·m
@@ -228,7 +240,10 @@ mod derive {
     }
     pub fn screw_ratio() -> (f64, String) {
         let r = 2.0 * PI / imperial::INCH_M;
-        (r, format!("pitch 1 rev/inch: 2π rad per 0.0254 m = {r:.4} rad/m (IdealGearR2T ratio)"))
+        (
+            r,
+            format!("pitch 1 rev/inch: 2π rad per 0.0254 m = {r:.4} rad/m (IdealGearR2T ratio)"),
+        )
     }
     pub fn tacho_gradient() -> (f64, String) {
         let g = 14.0 / (1000.0 * RAD_PER_S_PER_RPM);
@@ -236,6 +251,7 @@ mod derive {
     }
 }
 
+#[allow(clippy::too_many_arguments)] // one row of the parameter table
 fn info(
     key: ParamKey,
     symbol: &'static str,
@@ -408,7 +424,9 @@ pub struct Parameters {
 impl Default for Parameters {
     /// Data-sheet defaults.
     fn default() -> Self {
-        Self { values: catalogue().into_iter().map(|p| p.value).collect() }
+        Self {
+            values: catalogue().into_iter().map(|p| p.value).collect(),
+        }
     }
 }
 
@@ -428,10 +446,10 @@ impl Parameters {
     /// Sets one constant by key string and text value, as given on the command line.
     pub fn set_str(&mut self, key: &str, value: &str) -> Result<(), SimError> {
         let k: ParamKey = key.parse()?;
-        let v: f64 = value
-            .trim()
-            .parse()
-            .map_err(|_| SimError::NotANumber { key: key.to_string(), value: value.to_string() })?;
+        let v: f64 = value.trim().parse().map_err(|_| SimError::NotANumber {
+            key: key.to_string(),
+            value: value.to_string(),
+        })?;
         self.set(k, v)
     }
 
@@ -443,7 +461,12 @@ impl Parameters {
     /// The keys whose value differs from the data-sheet default, with their values.
     pub fn changed(&self) -> Vec<(ParamKey, f64)> {
         let d = Parameters::default();
-        ParamKey::ALL.iter().copied().filter(|&k| self.get(k) != d.get(k)).map(|k| (k, self.get(k))).collect()
+        ParamKey::ALL
+            .iter()
+            .copied()
+            .filter(|&k| self.get(k) != d.get(k))
+            .map(|k| (k, self.get(k)))
+            .collect()
     }
 
     /// The catalogue with the current values in place of the defaults.

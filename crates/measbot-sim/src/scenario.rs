@@ -63,7 +63,11 @@ impl Scenario {
 
     /// Parses a name.
     pub fn parse(s: &str) -> Result<Self, SimError> {
-        Self::ALL.iter().copied().find(|x| x.name() == s).ok_or_else(|| SimError::UnknownScenario(s.into()))
+        Self::ALL
+            .iter()
+            .copied()
+            .find(|x| x.name() == s)
+            .ok_or_else(|| SimError::UnknownScenario(s.into()))
     }
 
     /// Which lab task, and what to look at.
@@ -89,12 +93,24 @@ impl Scenario {
             ..Fidelity::default()
         };
         match self {
-            Scenario::MotorLockedRotor => Fidelity { load: Load::LockedShaft, ..motor },
+            Scenario::MotorLockedRotor => Fidelity {
+                load: Load::LockedShaft,
+                ..motor
+            },
             Scenario::MotorFreeShaft | Scenario::MotorBlockDiagram => motor,
-            Scenario::MotorTwoInductors => Fidelity { inductance: InductanceModel::TwoInSeries, ..motor },
-            Scenario::MotorNonlinearInductor => Fidelity { inductance: InductanceModel::Nonlinear, ..motor },
+            Scenario::MotorTwoInductors => Fidelity {
+                inductance: InductanceModel::TwoInSeries,
+                ..motor
+            },
+            Scenario::MotorNonlinearInductor => Fidelity {
+                inductance: InductanceModel::Nonlinear,
+                ..motor
+            },
             Scenario::RobotCurrentStep => Fidelity::default(),
-            Scenario::RobotNonlinearSpring => Fidelity { spring_law: SpringLawChoice::Nonlinear, ..Fidelity::default() },
+            Scenario::RobotNonlinearSpring => Fidelity {
+                spring_law: SpringLawChoice::Nonlinear,
+                ..Fidelity::default()
+            },
             Scenario::RobotCurrentController => Fidelity {
                 electrical: Electrical::CurrentController,
                 inductance: InductanceModel::Linear,
@@ -106,7 +122,10 @@ impl Scenario {
 
     /// True for the motor-only scenarios.
     pub fn is_motor(self) -> bool {
-        !matches!(self, Scenario::RobotCurrentStep | Scenario::RobotNonlinearSpring | Scenario::RobotCurrentController)
+        !matches!(
+            self,
+            Scenario::RobotCurrentStep | Scenario::RobotNonlinearSpring | Scenario::RobotCurrentController
+        )
     }
 
     /// Default horizon [s].
@@ -231,7 +250,14 @@ impl SimResult {
 impl Run {
     /// The scenario with its defaults.
     pub fn new(scenario: Scenario) -> Self {
-        Run { scenario, params: scenario.parameters(), fidelity: scenario.fidelity(), t_end: scenario.t_end(), dt: scenario.dt(), method: Method::Auto }
+        Run {
+            scenario,
+            params: scenario.parameters(),
+            fidelity: scenario.fidelity(),
+            t_end: scenario.t_end(),
+            dt: scenario.dt(),
+            method: Method::Auto,
+        }
     }
 
     /// Sets a parameter (`arm.mass=6`), a fidelity option (`fidelity.belt=rigid`), the method
@@ -245,8 +271,15 @@ impl Run {
             return Ok(());
         }
         if key == "t-end" || key == "dt" {
-            let v: f64 = value.trim().parse().map_err(|_| SimError::NotANumber { key: key.into(), value: value.into() })?;
-            let (t_end, dt) = if key == "t-end" { (v, self.dt.min(v.abs().max(f64::MIN_POSITIVE))) } else { (self.t_end, v) };
+            let v: f64 = value.trim().parse().map_err(|_| SimError::NotANumber {
+                key: key.into(),
+                value: value.into(),
+            })?;
+            let (t_end, dt) = if key == "t-end" {
+                (v, self.dt.min(v.abs().max(f64::MIN_POSITIVE)))
+            } else {
+                (self.t_end, v)
+            };
             solve::check_horizon(if key == "t-end" { v } else { t_end }, dt)?;
             if key == "t-end" {
                 self.t_end = v;
@@ -266,7 +299,10 @@ impl Run {
 
     /// Solver tolerances from the parameters.
     pub fn tolerances(&self) -> Tolerances {
-        Tolerances { rtol: self.params.get(K::SolverRtol), atol: self.params.get(K::SolverAtol) }
+        Tolerances {
+            rtol: self.params.get(K::SolverRtol),
+            atol: self.params.get(K::SolverAtol),
+        }
     }
 
     /// Builds the model.
@@ -279,8 +315,15 @@ impl Run {
         let model = self.model()?;
         let samples = solve::integrate(&model.system, &model.x0, self.t_end, self.dt, self.method, self.tolerances())?;
         let sys = &model.system;
-        let mut channels: Vec<Channel> =
-            sys.probes.iter().map(|p| Channel { name: p.name.clone(), unit: p.unit, values: Vec::with_capacity(samples.times.len()) }).collect();
+        let mut channels: Vec<Channel> = sys
+            .probes
+            .iter()
+            .map(|p| Channel {
+                name: p.name.clone(),
+                unit: p.unit,
+                values: Vec::with_capacity(samples.times.len()),
+            })
+            .collect();
         let mut out = vec![0.0; channels.len()];
         for (t, x) in samples.times.iter().zip(&samples.states) {
             sys.outputs(x, &sys.input(*t), &mut out);
@@ -291,7 +334,11 @@ impl Run {
         if let Some(c) = channels.iter().find(|c| c.values.iter().any(|v| !v.is_finite())) {
             return Err(SimError::SolveFailed(format!("{} is not finite", c.name)));
         }
-        let block_diagram = if self.scenario == Scenario::MotorBlockDiagram { Some(self.block_comparison(&samples, &mut channels)?) } else { None };
+        let block_diagram = if self.scenario == Scenario::MotorBlockDiagram {
+            Some(self.block_comparison(&samples, &mut channels)?)
+        } else {
+            None
+        };
         Ok(SimResult {
             times: samples.times,
             states: samples.states,
@@ -313,7 +360,9 @@ impl Run {
         }
         let locked = self.fidelity.load == Load::LockedShaft;
         if self.fidelity.load == Load::Robot {
-            return Err(SimError::InvalidModel("motor-block-diagram models the motor alone (fidelity.load=free-shaft or locked-shaft)".into()));
+            return Err(SimError::InvalidModel(
+                "motor-block-diagram models the motor alone (fidelity.load=free-shaft or locked-shaft)".into(),
+            ));
         }
         let c = MotorConstants {
             resistance: p.get(K::MotorResistance),
@@ -325,10 +374,29 @@ impl Run {
         let d = motor_state_space(c, (0.0, p.get(K::InputVoltage), p.get(K::InputStepTime)), locked);
         d.diagram.validate()?;
         // like Simulink's default ode45: an explicit Runge–Kutta method
-        let method = if self.method == Method::Auto || self.method == Method::ExactZoh { Method::Tsit45 } else { self.method };
-        let bs = solve::integrate(&d.diagram, &d.diagram.initial_state(), self.t_end, self.dt, method, self.tolerances())?;
-        let comp_i = channels.iter().find(|c| c.name == "motor.current").map(|c| c.values.clone()).unwrap_or_default();
-        let comp_w = channels.iter().find(|c| c.name == "motor.speed").map(|c| c.values.clone()).unwrap_or_default();
+        let method = if self.method == Method::Auto || self.method == Method::ExactZoh {
+            Method::Tsit45
+        } else {
+            self.method
+        };
+        let bs = solve::integrate(
+            &d.diagram,
+            &d.diagram.initial_state(),
+            self.t_end,
+            self.dt,
+            method,
+            self.tolerances(),
+        )?;
+        let comp_i = channels
+            .iter()
+            .find(|c| c.name == "motor.current")
+            .map(|c| c.values.clone())
+            .unwrap_or_default();
+        let comp_w = channels
+            .iter()
+            .find(|c| c.name == "motor.speed")
+            .map(|c| c.values.clone())
+            .unwrap_or_default();
         let bi: Vec<f64> = bs.states.iter().map(|x| x[0]).collect();
         let bw: Vec<f64> = bs.states.iter().map(|x| x[1]).collect();
         let maxdiff = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
@@ -336,8 +404,16 @@ impl Run {
         let di = maxdiff(&bi, &comp_i);
         let dw = if locked { 0.0 } else { maxdiff(&bw, &comp_w) };
         let rel = (di / peak(&comp_i)).max(if locked { 0.0 } else { dw / peak(&comp_w) });
-        channels.push(Channel { name: "block_diagram.motor.current".into(), unit: "A", values: bi });
-        channels.push(Channel { name: "block_diagram.motor.speed".into(), unit: "rad/s", values: bw });
+        channels.push(Channel {
+            name: "block_diagram.motor.current".into(),
+            unit: "A",
+            values: bi,
+        });
+        channels.push(Channel {
+            name: "block_diagram.motor.speed".into(),
+            unit: "rad/s",
+            values: bw,
+        });
         let _ = samples;
         Ok(BlockComparison {
             max_current_difference_a: di,

@@ -7,7 +7,11 @@ use measbot_sim::params::{ParamKey as K, Parameters};
 use measbot_sim::scenario::Scenario;
 
 fn full() -> AnalysisOptions {
-    AnalysisOptions { sensitivity: true, solver_comparison: false, bode_points: 100 }
+    AnalysisOptions {
+        sensitivity: true,
+        solver_comparison: false,
+        bode_points: 100,
+    }
 }
 
 #[test]
@@ -28,7 +32,12 @@ fn modes_are_consistent_and_the_arm_mode_dominates_task_8() {
     assert!(arm.energy_share > 0.5, "the dominant mode moves the arm");
     // measured on the signal: the same frequency and damping
     let sm = a.step_metrics.as_ref().unwrap();
-    assert!(rel(sm.oscillation_frequency_hz.unwrap(), d.damped_frequency_hz) < 5e-3, "{:?} vs {}", sm.oscillation_frequency_hz, d.damped_frequency_hz);
+    assert!(
+        rel(sm.oscillation_frequency_hz.unwrap(), d.damped_frequency_hz) < 5e-3,
+        "{:?} vs {}",
+        sm.oscillation_frequency_hz,
+        d.damped_frequency_hz
+    );
     assert!(rel(sm.damping_ratio_from_decrement.unwrap(), d.damping_ratio) < 0.1);
     assert!(sm.settling_time_s.is_some());
     // real pole of the whole drive's friction: τ = M_total/b_total
@@ -39,7 +48,10 @@ fn modes_are_consistent_and_the_arm_mode_dominates_task_8() {
 fn task_12_sensitivities_point_at_the_arm_parameters() {
     let a = analyse(&run_with(Scenario::RobotCurrentStep, &[]), full()).unwrap();
     let top: Vec<&str> = a.sensitivity.iter().take(3).map(|s| s.key.as_str()).collect();
-    assert!(top.contains(&"arm.friction") && top.contains(&"arm.mass") && top.contains(&"arm.spring_stiffness"), "{top:?}");
+    assert!(
+        top.contains(&"arm.friction") && top.contains(&"arm.mass") && top.contains(&"arm.spring_stiffness"),
+        "{top:?}"
+    );
     let f = a.sensitivity.iter().find(|s| s.key == "arm.friction").unwrap();
     assert!(f.d_damping_ratio_per_ln_p > 0.0, "more arm friction damps the arm mode");
     // check one value against a finite difference on the analysis itself
@@ -48,25 +60,47 @@ fn task_12_sensitivities_point_at_the_arm_parameters() {
     let mut dn = run_with(Scenario::RobotCurrentStep, &[]);
     dn.params.set(K::ArmFriction, 25.0 * (-0.01f64).exp()).unwrap();
     let z = |r| {
-        let an = analyse(&r, AnalysisOptions { sensitivity: false, solver_comparison: false, bode_points: 0 }).unwrap();
+        let an = analyse(
+            &r,
+            AnalysisOptions {
+                sensitivity: false,
+                solver_comparison: false,
+                bode_points: 0,
+            },
+        )
+        .unwrap();
         an.modes[an.dominant_mode.unwrap()].damping_ratio
     };
     let fd = (z(up) - z(dn)) / 0.02;
     assert!(rel(f.d_damping_ratio_per_ln_p, fd) < 1e-3, "{} vs {fd}", f.d_damping_ratio_per_ln_p);
     // zero-valued parameters have zero log-sensitivity
-    assert_eq!(a.sensitivity.iter().find(|s| s.key == "belt.damping").unwrap().d_damping_ratio_per_ln_p, 0.0);
+    assert_eq!(
+        a.sensitivity
+            .iter()
+            .find(|s| s.key == "belt.damping")
+            .unwrap()
+            .d_damping_ratio_per_ln_p,
+        0.0
+    );
 }
 
 #[test]
 fn bode_of_the_rigid_robot_is_a_mass_damper_integrator() {
-    let mut run = run_with(Scenario::RobotCurrentStep, &[("fidelity.belt", "rigid"), ("fidelity.arm_coupling", "rigid")]);
+    let mut run = run_with(
+        Scenario::RobotCurrentStep,
+        &[("fidelity.belt", "rigid"), ("fidelity.arm_coupling", "rigid")],
+    );
     run.params = Parameters::default();
     let a = analyse(&run, full()).unwrap();
     let p = &run.params;
     let g = p.get(K::BeltLargeDiscRadius) / p.get(K::BeltSmallDiscRadius) * p.get(K::ScrewRatio);
     let n = p.get(K::ScrewRatio);
-    let m = (p.get(K::MotorInertia) + p.get(K::BeltSmallDiscInertia)) * g * g + (p.get(K::BeltLargeDiscInertia) + p.get(K::ScrewInertia)) * n * n + p.get(K::ArmMass);
-    let b = p.get(K::ArmFriction) + (p.get(K::MotorFriction) + p.get(K::BeltSmallDiscFriction)) * g * g + p.get(K::BeltLargeDiscFriction) * n * n;
+    let m = (p.get(K::MotorInertia) + p.get(K::BeltSmallDiscInertia)) * g * g
+        + (p.get(K::BeltLargeDiscInertia) + p.get(K::ScrewInertia)) * n * n
+        + p.get(K::ArmMass);
+    let b = p.get(K::ArmFriction)
+        + (p.get(K::MotorFriction) + p.get(K::BeltSmallDiscFriction)) * g * g
+        + p.get(K::BeltLargeDiscFriction) * n * n;
     let kf = p.get(K::MotorTorqueConstant) * g;
     let bode = a.bode.unwrap();
     for ((f, mag), ph) in bode.frequency_hz.iter().zip(&bode.magnitude_db).zip(&bode.phase_deg) {
@@ -83,7 +117,16 @@ fn bode_of_the_rigid_robot_is_a_mass_damper_integrator() {
 fn limits_of_task_9() {
     let run = run_with(Scenario::RobotCurrentStep, &[]);
     let res = run.simulate().unwrap();
-    let a = measbot_sim::analysis::analyse_result(&run, &res, AnalysisOptions { sensitivity: false, solver_comparison: false, bode_points: 0 }).unwrap();
+    let a = measbot_sim::analysis::analyse_result(
+        &run,
+        &res,
+        AnalysisOptions {
+            sensitivity: false,
+            solver_comparison: false,
+            bode_points: 0,
+        },
+    )
+    .unwrap();
     let get = |k: &str| a.limits.iter().find(|l| l.key == k).unwrap();
     let sp = get("motor.speed");
     assert!(sp.exceeded);
@@ -91,15 +134,31 @@ fn limits_of_task_9() {
     let w = res.channel("motor.speed").unwrap();
     let k = res.times.iter().position(|&x| x >= t).unwrap();
     assert!(w[k].abs() >= 628.318 && w[k - 1].abs() <= 628.32, "crossing between samples");
-    assert!(get("motor.voltage").exceeded && get("motor.voltage").note.as_ref().unwrap().contains("infinite") || get("motor.voltage").note.as_ref().unwrap().contains("∞"));
+    assert!(
+        get("motor.voltage").exceeded && get("motor.voltage").note.as_ref().unwrap().contains("infinite")
+            || get("motor.voltage").note.as_ref().unwrap().contains("∞")
+    );
     assert!(!get("motor.current_continuous").exceeded, "3.9 A is the limit itself");
     assert!(!get("motor.current_pulse").exceeded);
     assert_eq!(get("motor.torque_continuous").first_time_s, Some(2.0));
     assert!(get("arm.position").exceeded);
     assert!(!get("belt.force").exceeded);
-    assert!(rel(get("motor.speed").extreme_value, w.iter().fold(0.0f64, |m, v| if v.abs() > m.abs() { *v } else { m })) < 1e-15);
+    assert!(
+        rel(
+            get("motor.speed").extreme_value,
+            w.iter().fold(0.0f64, |m, v| if v.abs() > m.abs() { *v } else { m })
+        ) < 1e-15
+    );
     // the controller keeps the voltage within 60 V
-    let a = analyse(&run_with(Scenario::RobotCurrentController, &[("t-end", "4")]), AnalysisOptions { sensitivity: false, solver_comparison: false, bode_points: 0 }).unwrap();
+    let a = analyse(
+        &run_with(Scenario::RobotCurrentController, &[("t-end", "4")]),
+        AnalysisOptions {
+            sensitivity: false,
+            solver_comparison: false,
+            bode_points: 0,
+        },
+    )
+    .unwrap();
     assert!(!a.limits.iter().find(|l| l.key == "motor.voltage").unwrap().exceeded);
 }
 
@@ -113,5 +172,8 @@ fn time_constants_in_the_analysis_match_the_data_sheet_where_they_should() {
     // nonlinear inductor: same small-signal inductance, so τe is close but not equal
     let n = analyse(&run_with(Scenario::MotorNonlinearInductor, &[]), full()).unwrap();
     assert_eq!(n.time_constants.inductance_model, "nonlinear");
-    assert!(n.time_constants.electrical_s < tc.electrical_s, "the saturating coil is faster at 3.9 A");
+    assert!(
+        n.time_constants.electrical_s < tc.electrical_s,
+        "the saturating coil is faster at 3.9 A"
+    );
 }

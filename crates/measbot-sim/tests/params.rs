@@ -67,7 +67,11 @@ fn catalogue_is_complete_and_consistent() {
     for (p, k) in c.iter().zip(K::ALL) {
         assert_eq!(p.key, k.as_str());
         assert_eq!(p.key.parse::<K>().unwrap(), *k);
-        assert!(!p.unit.is_empty() && !p.source.is_empty() && !p.derivation.is_empty() && !p.meaning.is_empty(), "{}", p.key);
+        assert!(
+            !p.unit.is_empty() && !p.source.is_empty() && !p.derivation.is_empty() && !p.meaning.is_empty(),
+            "{}",
+            p.key
+        );
         assert!(p.check(p.value).is_ok(), "default of {} outside its own range", p.key);
     }
 }
@@ -75,7 +79,14 @@ fn catalogue_is_complete_and_consistent() {
 #[test]
 fn bad_values_are_refused_and_the_old_value_stays() {
     let mut p = Parameters::default();
-    for (k, v) in [("arm.mass", "0"), ("arm.mass", "-1"), ("belt.stiffness", "-5"), ("motor.friction", "-1e-6"), ("arm.mass", "NaN"), ("arm.mass", "inf")] {
+    for (k, v) in [
+        ("arm.mass", "0"),
+        ("arm.mass", "-1"),
+        ("belt.stiffness", "-5"),
+        ("motor.friction", "-1e-6"),
+        ("arm.mass", "NaN"),
+        ("arm.mass", "inf"),
+    ] {
         let e = p.set_str(k, v).unwrap_err().to_string();
         assert!(e.contains(k) && e.contains("allowed"), "{e}");
     }

@@ -15,7 +15,11 @@ fn locked_rotor_current_is_first_order_with_tau_l_over_r() {
     let (r, l, u) = (p.get(K::MotorResistance), p.get(K::MotorInductance), p.get(K::InputVoltage));
     let i = res.channel("motor.current").unwrap();
     for (t, v) in res.times.iter().zip(i) {
-        let exact = if *t < 0.01 { 0.0 } else { u / r * (1.0 - (-(t - 0.01) * r / l).exp()) };
+        let exact = if *t < 0.01 {
+            0.0
+        } else {
+            u / r * (1.0 - (-(t - 0.01) * r / l).exp())
+        };
         assert!((v - exact).abs() <= 1e-11 * (u / r), "t={t}: {v} vs {exact}");
     }
     let tc = time_constants::compute(&p, &Fidelity::default()).unwrap();
@@ -43,7 +47,11 @@ fn free_shaft_speed_is_the_closed_form_second_order_response() {
     let w = res.channel("motor.speed").unwrap();
     for (t, v) in res.times.iter().zip(w) {
         let tt = t - 0.01;
-        let exact = if tt < 0.0 { 0.0 } else { w_inf * (1.0 + (l2 * (l1 * tt).exp() - l1 * (l2 * tt).exp()) / (l1 - l2)) };
+        let exact = if tt < 0.0 {
+            0.0
+        } else {
+            w_inf * (1.0 + (l2 * (l1 * tt).exp() - l1 * (l2 * tt).exp()) / (l1 - l2))
+        };
         assert!((v - exact).abs() <= 1e-10 * w_inf, "t={t}: {v} vs {exact}");
     }
 }
@@ -53,7 +61,12 @@ fn mechanical_time_constant_tends_to_the_first_order_limit_without_inductance() 
     let mut p = Parameters::default();
     p.set(K::MotorInductance, 1e-9).unwrap();
     let tc = time_constants::compute(&p, &Fidelity::default()).unwrap();
-    let (r, k, j, b) = (p.get(K::MotorResistance), p.get(K::MotorTorqueConstant), p.get(K::MotorInertia), p.get(K::MotorFriction));
+    let (r, k, j, b) = (
+        p.get(K::MotorResistance),
+        p.get(K::MotorTorqueConstant),
+        p.get(K::MotorInertia),
+        p.get(K::MotorFriction),
+    );
     let first_order = j * r / (k * k + r * b);
     assert!(rel(tc.mechanical_s, first_order) < 1e-5, "{} vs {first_order}", tc.mechanical_s);
     // with the real inductance the lag makes it slower, and the data sheet's 10.2 ms is J·R_I/k²
@@ -71,11 +84,18 @@ fn gear(p: &Parameters) -> f64 {
 #[test]
 fn robot_steady_state_under_constant_current_is_the_force_balance() {
     // belt damping only damps the nearly undamped belt mode; it carries no force in steady motion
-    let res = run_with(Scenario::RobotCurrentStep, &[("t-end", "25"), ("dt", "0.01"), ("belt.damping", "20")]).simulate().unwrap();
+    let res = run_with(
+        Scenario::RobotCurrentStep,
+        &[("t-end", "25"), ("dt", "0.01"), ("belt.damping", "20")],
+    )
+    .simulate()
+    .unwrap();
     let p = Parameters::default();
     let g = gear(&p);
     let n = p.get(K::ScrewRatio);
-    let b_tot = p.get(K::ArmFriction) + (p.get(K::MotorFriction) + p.get(K::BeltSmallDiscFriction)) * g * g + p.get(K::BeltLargeDiscFriction) * n * n;
+    let b_tot = p.get(K::ArmFriction)
+        + (p.get(K::MotorFriction) + p.get(K::BeltSmallDiscFriction)) * g * g
+        + p.get(K::BeltLargeDiscFriction) * n * n;
     let drive = p.get(K::MotorTorqueConstant) * 3.9 * g;
     let mg = p.get(K::ArmMass) * p.get(K::ArmGravity);
     let v_inf = (drive - mg) / b_tot;
@@ -93,13 +113,33 @@ fn robot_steady_state_under_constant_current_is_the_force_balance() {
 #[test]
 fn rigid_belt_force_is_the_constraint_force() {
     // with a rigid belt the belt force comes from the constraint; in steady motion it equals the elastic one
-    let el = run_with(Scenario::RobotCurrentStep, &[("t-end", "25"), ("dt", "0.01"), ("belt.damping", "20")]).simulate().unwrap();
-    let rg = run_with(Scenario::RobotCurrentStep, &[("t-end", "25"), ("dt", "0.01"), ("fidelity.belt", "rigid")]).simulate().unwrap();
+    let el = run_with(
+        Scenario::RobotCurrentStep,
+        &[("t-end", "25"), ("dt", "0.01"), ("belt.damping", "20")],
+    )
+    .simulate()
+    .unwrap();
+    let rg = run_with(
+        Scenario::RobotCurrentStep,
+        &[("t-end", "25"), ("dt", "0.01"), ("fidelity.belt", "rigid")],
+    )
+    .simulate()
+    .unwrap();
     let a = *el.channel("belt.force").unwrap().last().unwrap();
     let b = *rg.channel("belt.force").unwrap().last().unwrap();
     assert!(rel(b, a) < 1e-7, "{b} vs {a}");
     // and the same for a rigid arm coupling
-    let ra = run_with(Scenario::RobotCurrentStep, &[("t-end", "25"), ("dt", "0.01"), ("fidelity.arm_coupling", "rigid"), ("belt.damping", "20")]).simulate().unwrap();
+    let ra = run_with(
+        Scenario::RobotCurrentStep,
+        &[
+            ("t-end", "25"),
+            ("dt", "0.01"),
+            ("fidelity.arm_coupling", "rigid"),
+            ("belt.damping", "20"),
+        ],
+    )
+    .simulate()
+    .unwrap();
     let fa = *ra.channel("spring.force").unwrap().last().unwrap();
     assert!(rel(fa, *el.channel("spring.force").unwrap().last().unwrap()) < 1e-7);
 }
@@ -149,14 +189,45 @@ fn energy_balance_input_power_equals_dissipation_plus_stored_energy_rate() {
     let robot = Fidelity::default();
     let cases = [
         robot,
-        Fidelity { spring_law: SpringLawChoice::Nonlinear, ..robot },
-        Fidelity { electrical: Electrical::VoltageSource, inductance: InductanceModel::Linear, ..robot },
-        Fidelity { electrical: Electrical::VoltageSource, inductance: InductanceModel::Nonlinear, ..robot },
-        Fidelity { electrical: Electrical::CurrentController, inductance: InductanceModel::TwoInSeries, ..robot },
-        Fidelity { belt: Compliance::Rigid, ..robot },
-        Fidelity { arm_coupling: Compliance::Rigid, ..robot },
-        Fidelity { electrical: Electrical::VoltageSource, inductance: InductanceModel::Linear, load: Load::FreeShaft, ..robot },
-        Fidelity { electrical: Electrical::VoltageSource, inductance: InductanceModel::Linear, load: Load::LockedShaft, ..robot },
+        Fidelity {
+            spring_law: SpringLawChoice::Nonlinear,
+            ..robot
+        },
+        Fidelity {
+            electrical: Electrical::VoltageSource,
+            inductance: InductanceModel::Linear,
+            ..robot
+        },
+        Fidelity {
+            electrical: Electrical::VoltageSource,
+            inductance: InductanceModel::Nonlinear,
+            ..robot
+        },
+        Fidelity {
+            electrical: Electrical::CurrentController,
+            inductance: InductanceModel::TwoInSeries,
+            ..robot
+        },
+        Fidelity {
+            belt: Compliance::Rigid,
+            ..robot
+        },
+        Fidelity {
+            arm_coupling: Compliance::Rigid,
+            ..robot
+        },
+        Fidelity {
+            electrical: Electrical::VoltageSource,
+            inductance: InductanceModel::Linear,
+            load: Load::FreeShaft,
+            ..robot
+        },
+        Fidelity {
+            electrical: Electrical::VoltageSource,
+            inductance: InductanceModel::Linear,
+            load: Load::LockedShaft,
+            ..robot
+        },
     ];
     for (i, f) in cases.iter().enumerate() {
         for seed in 1..6 {
@@ -181,14 +252,28 @@ fn two_body_eigenvalues_rigid_belt() {
     let mut run = run;
     run.params = p.clone();
     run.fidelity.belt = Compliance::Rigid;
-    let an = measbot_sim::analysis::analyse(&run, measbot_sim::analysis::AnalysisOptions { sensitivity: true, solver_comparison: false, bode_points: 0 }).unwrap();
+    let an = measbot_sim::analysis::analyse(
+        &run,
+        measbot_sim::analysis::AnalysisOptions {
+            sensitivity: true,
+            solver_comparison: false,
+            bode_points: 0,
+        },
+    )
+    .unwrap();
     let g = gear(&p);
     let n = p.get(K::ScrewRatio);
-    let m_drive = (p.get(K::MotorInertia) + p.get(K::BeltSmallDiscInertia)) * g * g + (p.get(K::BeltLargeDiscInertia) + p.get(K::ScrewInertia)) * n * n;
+    let m_drive = (p.get(K::MotorInertia) + p.get(K::BeltSmallDiscInertia)) * g * g
+        + (p.get(K::BeltLargeDiscInertia) + p.get(K::ScrewInertia)) * n * n;
     let m = p.get(K::ArmMass);
     let w = (p.get(K::ArmSpringStiffness) * (1.0 / m_drive + 1.0 / m)).sqrt();
     assert_eq!(an.modes.len(), 1);
-    assert!(rel(an.modes[0].frequency_hz, w / (2.0 * std::f64::consts::PI)) < 1e-9, "{} vs {}", an.modes[0].frequency_hz, w / 6.283);
+    assert!(
+        rel(an.modes[0].frequency_hz, w / (2.0 * std::f64::consts::PI)) < 1e-9,
+        "{} vs {}",
+        an.modes[0].frequency_hz,
+        w / std::f64::consts::TAU
+    );
     assert!(an.modes[0].damping_ratio.abs() < 1e-9);
     // f ∝ √k: d f/d ln k = f/2
     let s = an.sensitivity.iter().find(|s| s.key == "arm.spring_stiffness").unwrap();
@@ -201,7 +286,15 @@ fn two_body_eigenvalues_rigid_arm_coupling() {
     let mut run = run_with(Scenario::RobotCurrentStep, &[]);
     run.params = p.clone();
     run.fidelity.arm_coupling = Compliance::Rigid;
-    let an = measbot_sim::analysis::analyse(&run, measbot_sim::analysis::AnalysisOptions { sensitivity: false, solver_comparison: false, bode_points: 0 }).unwrap();
+    let an = measbot_sim::analysis::analyse(
+        &run,
+        measbot_sim::analysis::AnalysisOptions {
+            sensitivity: false,
+            solver_comparison: false,
+            bode_points: 0,
+        },
+    )
+    .unwrap();
     let (r1, r2, n) = (p.get(K::BeltSmallDiscRadius), p.get(K::BeltLargeDiscRadius), p.get(K::ScrewRatio));
     let ma = (p.get(K::MotorInertia) + p.get(K::BeltSmallDiscInertia)) / (r1 * r1);
     let mb = (p.get(K::BeltLargeDiscInertia) + p.get(K::ScrewInertia)) / (r2 * r2) + p.get(K::ArmMass) / (r2 * n).powi(2);
@@ -212,10 +305,17 @@ fn two_body_eigenvalues_rigid_arm_coupling() {
 
 #[test]
 fn elastic_belt_converges_to_the_rigid_one_as_stiffness_grows() {
-    let rigid = run_with(Scenario::RobotCurrentStep, &[("fidelity.belt", "rigid"), ("t-end", "3"), ("dt", "0.01")]).simulate().unwrap();
+    let rigid = run_with(
+        Scenario::RobotCurrentStep,
+        &[("fidelity.belt", "rigid"), ("t-end", "3"), ("dt", "0.01")],
+    )
+    .simulate()
+    .unwrap();
     let mut last = f64::INFINITY;
     for k in ["1e6", "1e8", "1e10"] {
-        let el = run_with(Scenario::RobotCurrentStep, &[("belt.stiffness", k), ("t-end", "3"), ("dt", "0.01")]).simulate().unwrap();
+        let el = run_with(Scenario::RobotCurrentStep, &[("belt.stiffness", k), ("t-end", "3"), ("dt", "0.01")])
+            .simulate()
+            .unwrap();
         let d = rel_diff(&rigid, &el, "arm.position");
         assert!(d < last, "k={k}: {d} not below {last}");
         last = d;
@@ -226,7 +326,9 @@ fn elastic_belt_converges_to_the_rigid_one_as_stiffness_grows() {
 #[test]
 fn two_inductors_in_series_equal_one_and_share_one_state() {
     let one = run_with(Scenario::MotorFreeShaft, &[]).simulate().unwrap();
-    let two = run_with(Scenario::MotorTwoInductors, &[("motor.inductance_split", "0.3")]).simulate().unwrap();
+    let two = run_with(Scenario::MotorTwoInductors, &[("motor.inductance_split", "0.3")])
+        .simulate()
+        .unwrap();
     assert_eq!(one.state_info.len(), two.state_info.len());
     assert!(two.notes.iter().any(|n| n.contains("merged into one current state")));
     for c in ["motor.current", "motor.speed"] {
@@ -237,8 +339,15 @@ fn two_inductors_in_series_equal_one_and_share_one_state() {
 #[test]
 fn nonlinear_inductor_is_linear_for_small_currents_and_saturates_for_large() {
     for (volts, linear_expected) in [("0.001", true), ("20", false)] {
-        let lin = run_with(Scenario::MotorLockedRotor, &[("input.voltage", volts)]).simulate().unwrap();
-        let nl = run_with(Scenario::MotorLockedRotor, &[("input.voltage", volts), ("fidelity.inductance", "nonlinear")]).simulate().unwrap();
+        let lin = run_with(Scenario::MotorLockedRotor, &[("input.voltage", volts)])
+            .simulate()
+            .unwrap();
+        let nl = run_with(
+            Scenario::MotorLockedRotor,
+            &[("input.voltage", volts), ("fidelity.inductance", "nonlinear")],
+        )
+        .simulate()
+        .unwrap();
         let d = rel_diff(&lin, &nl, "motor.current");
         if linear_expected {
             assert!(d < 1e-6, "{d}");
@@ -251,7 +360,10 @@ fn nonlinear_inductor_is_linear_for_small_currents_and_saturates_for_large() {
 #[test]
 fn ideal_current_source_with_inductance_is_refused_with_the_reason() {
     for ind in ["linear", "two-in-series", "nonlinear"] {
-        let e = run_with(Scenario::RobotCurrentStep, &[("fidelity.inductance", ind)]).simulate().unwrap_err().to_string();
+        let e = run_with(Scenario::RobotCurrentStep, &[("fidelity.inductance", ind)])
+            .simulate()
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("Preparation 5") && e.contains("infinite voltage"), "{e}");
     }
 }
@@ -259,18 +371,33 @@ fn ideal_current_source_with_inductance_is_refused_with_the_reason() {
 #[test]
 fn equilibrium_start_holds_the_arm_still_without_a_step() {
     for law in ["linear", "nonlinear"] {
-        let run = run_with(Scenario::RobotCurrentStep, &[("fidelity.start", "equilibrium"), ("input.current", "0"), ("fidelity.spring_law", law), ("t-end", "2")]);
+        let run = run_with(
+            Scenario::RobotCurrentStep,
+            &[
+                ("fidelity.start", "equilibrium"),
+                ("input.current", "0"),
+                ("fidelity.spring_law", law),
+                ("t-end", "2"),
+            ],
+        );
         let model = run.model().unwrap();
         let p = &run.params;
         let hold = p.get(K::ArmMass) * p.get(K::ArmGravity) / (p.get(K::MotorTorqueConstant) * gear(p));
         assert!(rel(model.holding_input.unwrap(), hold) < 1e-12);
         let res = run.simulate().unwrap();
         let x = res.channel("arm.position").unwrap();
-        assert!(x.iter().all(|v| v.abs() < 1e-9), "arm drifts: {:e}", x.iter().fold(0.0f64, |a, v| a.max(v.abs())));
+        assert!(
+            x.iter().all(|v| v.abs() < 1e-9),
+            "arm drifts: {:e}",
+            x.iter().fold(0.0f64, |a, v| a.max(v.abs()))
+        );
         let f = res.channel("spring.force").unwrap();
         assert!(rel(f[0], p.get(K::ArmMass) * p.get(K::ArmGravity)) < 1e-12);
     }
-    let e = run_with(Scenario::MotorFreeShaft, &[("fidelity.start", "equilibrium")]).simulate().unwrap_err().to_string();
+    let e = run_with(Scenario::MotorFreeShaft, &[("fidelity.start", "equilibrium")])
+        .simulate()
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("fidelity.load=robot"), "{e}");
 }
 
@@ -282,7 +409,12 @@ fn nonlinear_spring_stiffens_and_its_singularity_is_a_clear_error() {
     // the same force needs less deflection: δ = (w/π)·atan(π·F/(w·K)) < F/K
     let f = *nl.channel("spring.force").unwrap().last().unwrap();
     let d_nl = nl.states.last().unwrap()[nl.state_info.iter().position(|s| s.name == "arm.spring.deflection").unwrap()];
-    assert!(rel(d_nl, 0.0012 / std::f64::consts::PI * (std::f64::consts::PI * f / (0.0012 * ka)).atan()) < 1e-9);
+    assert!(
+        rel(
+            d_nl,
+            0.0012 / std::f64::consts::PI * (std::f64::consts::PI * f / (0.0012 * ka)).atan()
+        ) < 1e-9
+    );
     assert!(d_nl < f / ka && d_nl < 0.0006);
     assert!(rel_diff(&lin, &nl, "spring.force") > 1e-3);
     // a state at the singularity is refused by name

@@ -16,7 +16,12 @@ const FIDELITY: &[(&str, &[&str])] = &[
 ];
 
 fn model_keys() -> Vec<K> {
-    catalogue().iter().zip(K::ALL).filter(|(p, _)| matches!(p.group, Group::Motor | Group::Belt | Group::Screw | Group::Arm)).map(|(_, k)| *k).collect()
+    catalogue()
+        .iter()
+        .zip(K::ALL)
+        .filter(|(p, _)| matches!(p.group, Group::Motor | Group::Belt | Group::Screw | Group::Arm))
+        .map(|(_, k)| *k)
+        .collect()
 }
 
 proptest! {

@@ -10,7 +10,9 @@ use measbot_sim::scenario::Scenario;
 fn zoh_and_adaptive_paths_agree() {
     let exact = run_with(Scenario::RobotCurrentStep, &[]).simulate().unwrap();
     assert_eq!(exact.stats.method, "exact-zoh");
-    let tsit = run_with(Scenario::RobotCurrentStep, &[("solver.method", "tsit45")]).simulate().unwrap();
+    let tsit = run_with(Scenario::RobotCurrentStep, &[("solver.method", "tsit45")])
+        .simulate()
+        .unwrap();
     for c in &exact.channels {
         let d = rel_diff(&exact, &tsit, &c.name);
         assert!(d < 1e-7, "tsit45 {}: {d:e}", c.name);
@@ -18,7 +20,9 @@ fn zoh_and_adaptive_paths_agree() {
     // the implicit methods over a shorter horizon (the nearly undamped belt mode costs them phase)
     let exact = run_with(Scenario::RobotCurrentStep, &[("t-end", "3")]).simulate().unwrap();
     for m in ["bdf", "esdirk34"] {
-        let r = run_with(Scenario::RobotCurrentStep, &[("t-end", "3"), ("solver.method", m)]).simulate().unwrap();
+        let r = run_with(Scenario::RobotCurrentStep, &[("t-end", "3"), ("solver.method", m)])
+            .simulate()
+            .unwrap();
         assert!(r.stats.rejected_steps > 0 || r.stats.steps > 100);
         for c in ["arm.position", "arm.velocity", "spring.force"] {
             let d = rel_diff(&exact, &r, c);
@@ -29,12 +33,19 @@ fn zoh_and_adaptive_paths_agree() {
 
 #[test]
 fn samples_lie_exactly_on_k_dt_also_when_the_step_falls_between_samples() {
-    let r = run_with(Scenario::RobotCurrentStep, &[("t-end", "4"), ("dt", "0.003")]).simulate().unwrap();
+    let r = run_with(Scenario::RobotCurrentStep, &[("t-end", "4"), ("dt", "0.003")])
+        .simulate()
+        .unwrap();
     assert_eq!(r.times.len(), (4.0f64 / 0.003).floor() as usize + 1);
     for (k, t) in r.times.iter().enumerate() {
         assert_eq!(*t, k as f64 * 0.003);
     }
-    let a = run_with(Scenario::RobotCurrentStep, &[("t-end", "4"), ("dt", "0.003"), ("solver.method", "tsit45")]).simulate().unwrap();
+    let a = run_with(
+        Scenario::RobotCurrentStep,
+        &[("t-end", "4"), ("dt", "0.003"), ("solver.method", "tsit45")],
+    )
+    .simulate()
+    .unwrap();
     for c in ["arm.position", "motor.speed", "belt.force"] {
         assert!(rel_diff(&r, &a, c) < 1e-7, "{c}");
     }
@@ -48,14 +59,18 @@ fn samples_lie_exactly_on_k_dt_also_when_the_step_falls_between_samples() {
 #[test]
 fn block_diagram_agrees_with_the_component_model() {
     for lock in ["free-shaft", "locked-shaft"] {
-        let r = run_with(Scenario::MotorBlockDiagram, &[("fidelity.load", lock)]).simulate().unwrap();
+        let r = run_with(Scenario::MotorBlockDiagram, &[("fidelity.load", lock)])
+            .simulate()
+            .unwrap();
         let b = r.block_diagram.as_ref().unwrap();
         assert!(b.max_relative_difference < 1e-8, "{lock}: {}", b.max_relative_difference);
         assert!(b.solver.steps > 10);
         assert!(r.channel("block_diagram.motor.current").is_some());
     }
     // with Simulink's default tolerance the difference is visible
-    let r = run_with(Scenario::MotorBlockDiagram, &[("solver.rtol", "1e-3"), ("solver.atol", "1e-6")]).simulate().unwrap();
+    let r = run_with(Scenario::MotorBlockDiagram, &[("solver.rtol", "1e-3"), ("solver.atol", "1e-6")])
+        .simulate()
+        .unwrap();
     assert!(r.block_diagram.unwrap().max_relative_difference > 1e-6);
 }
 
@@ -65,19 +80,33 @@ fn statistics_report_the_work_done_and_task_10_comparison() {
     let s = &r.stats;
     assert_eq!(s.method, "tsit45");
     assert!(s.steps > 0 && s.rhs_evaluations >= 6 * s.steps && s.restarts == 1 && s.wall_ms > 0.0);
-    let r = run_with(Scenario::RobotNonlinearSpring, &[("t-end", "3"), ("solver.method", "bdf")]).simulate().unwrap();
+    let r = run_with(Scenario::RobotNonlinearSpring, &[("t-end", "3"), ("solver.method", "bdf")])
+        .simulate()
+        .unwrap();
     assert!(r.stats.jacobian_evaluations > 0 && r.stats.lu_factorizations > 0);
     let rows = solver_comparison(&run_with(Scenario::RobotCurrentStep, &[("t-end", "4")])).unwrap();
     assert_eq!(rows.len(), 4);
-    let steps = |belt: &str, m: &str| rows.iter().find(|r| r.configuration.contains(belt) && r.configuration.contains(m)).unwrap().solver.steps;
+    let steps = |belt: &str, m: &str| {
+        rows.iter()
+            .find(|r| r.configuration.contains(belt) && r.configuration.contains(m))
+            .unwrap()
+            .solver
+            .steps
+    };
     for m in ["bdf", "tsit45"] {
-        assert!(steps("elastic", m) > 2 * steps("rigid", m), "{m}: the fast belt mode must cost steps");
+        assert!(
+            steps("elastic", m) > 2 * steps("rigid", m),
+            "{m}: the fast belt mode must cost steps"
+        );
     }
     assert!(rows[0].stiffness_ratio > rows[2].stiffness_ratio);
 }
 
 #[test]
 fn exact_method_refuses_nonlinear_models() {
-    let e = run_with(Scenario::RobotNonlinearSpring, &[("solver.method", "exact")]).simulate().unwrap_err().to_string();
+    let e = run_with(Scenario::RobotNonlinearSpring, &[("solver.method", "exact")])
+        .simulate()
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("solver.method=exact") && e.contains("linear"), "{e}");
 }

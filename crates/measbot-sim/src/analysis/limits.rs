@@ -28,7 +28,17 @@ pub struct LimitCheck {
     pub note: Option<String>,
 }
 
-fn check_one(key: &str, description: &str, unit: &str, limit: f64, times: &[f64], values: &[f64], note: Option<String>, step_time: f64) -> LimitCheck {
+#[allow(clippy::too_many_arguments)] // one row of the limits table
+fn check_one(
+    key: &str,
+    description: &str,
+    unit: &str,
+    limit: f64,
+    times: &[f64],
+    values: &[f64],
+    note: Option<String>,
+    step_time: f64,
+) -> LimitCheck {
     let mut first = None;
     let (mut ext, mut ext_t) = (0.0f64, 0.0);
     // tolerance: a value equal to the limit up to rounding (the 3.9 A step) is not a violation
@@ -76,11 +86,29 @@ pub fn check(res: &SimResult, p: &Parameters, f: Fidelity) -> Vec<LimitCheck> {
     let ts = p.get(K::InputStepTime);
     if let Some(w) = res.channel("motor.speed") {
         let rpm: Vec<f64> = w.to_vec();
-        out.push(check_one("motor.speed", "motor speed (max 6000 rpm)", "rad/s", p.get(K::LimitSpeed), t, &rpm, None, ts));
+        out.push(check_one(
+            "motor.speed",
+            "motor speed (max 6000 rpm)",
+            "rad/s",
+            p.get(K::LimitSpeed),
+            t,
+            &rpm,
+            None,
+            ts,
+        ));
     }
     if let Some(i) = res.channel("motor.current") {
         let torque: Vec<f64> = i.iter().map(|i| k * i).collect();
-        out.push(check_one("motor.torque_peak", "motor torque k_τ·i vs peak stall torque", "N·m", p.get(K::LimitPeakTorque), t, &torque, None, ts));
+        out.push(check_one(
+            "motor.torque_peak",
+            "motor torque k_τ·i vs peak stall torque",
+            "N·m",
+            p.get(K::LimitPeakTorque),
+            t,
+            &torque,
+            None,
+            ts,
+        ));
         out.push(check_one(
             "motor.torque_continuous",
             "motor torque k_τ·i vs continuous stall torque (a thermal limit: brief excursions are allowed)",
@@ -91,8 +119,26 @@ pub fn check(res: &SimResult, p: &Parameters, f: Fidelity) -> Vec<LimitCheck> {
             Some(format!("k_τ·3.9 A = {:.4} N·m already exceeds the 0.2 N·m rating: the data sheet's k_τ and stall ratings are not exactly consistent (±10 % tolerance)", k * 3.9)),
             ts,
         ));
-        out.push(check_one("motor.current_pulse", "motor current vs maximum pulse current", "A", p.get(K::LimitPulseCurrent), t, i, None, ts));
-        out.push(check_one("motor.current_continuous", "motor current vs continuous stall current", "A", p.get(K::LimitContinuousCurrent), t, i, None, ts));
+        out.push(check_one(
+            "motor.current_pulse",
+            "motor current vs maximum pulse current",
+            "A",
+            p.get(K::LimitPulseCurrent),
+            t,
+            i,
+            None,
+            ts,
+        ));
+        out.push(check_one(
+            "motor.current_continuous",
+            "motor current vs continuous stall current",
+            "A",
+            p.get(K::LimitContinuousCurrent),
+            t,
+            i,
+            None,
+            ts,
+        ));
     }
     if let Some(u) = res.channel("motor.voltage") {
         let note = match f.electrical {
@@ -104,10 +150,28 @@ pub fn check(res: &SimResult, p: &Parameters, f: Fidelity) -> Vec<LimitCheck> {
             Electrical::CurrentController => Some(format!("the controller output is limited to ±{} V", p.get(K::ControllerVoltageLimit))),
             Electrical::VoltageSource => None,
         };
-        out.push(check_one("motor.voltage", "terminal voltage u = R·i + L·di/dt + k_τ·ω", "V", p.get(K::LimitVoltage), t, u, note, ts));
+        out.push(check_one(
+            "motor.voltage",
+            "terminal voltage u = R·i + L·di/dt + k_τ·ω",
+            "V",
+            p.get(K::LimitVoltage),
+            t,
+            u,
+            note,
+            ts,
+        ));
     }
     if let Some(fb) = res.channel("belt.force") {
-        out.push(check_one("belt.force", "belt load (max 200 N)", "N", p.get(K::LimitBeltLoad), t, fb, None, ts));
+        out.push(check_one(
+            "belt.force",
+            "belt load (max 200 N)",
+            "N",
+            p.get(K::LimitBeltLoad),
+            t,
+            fb,
+            None,
+            ts,
+        ));
     }
     if let Some(x) = res.channel("arm.position") {
         out.push(check_one(

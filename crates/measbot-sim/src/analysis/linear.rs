@@ -65,9 +65,17 @@ pub struct LinearAnalysis {
 /// state with the input after the step); for nonlinear ones the state at the end of the run.
 pub fn operating_point(sys: &System, x0: &[f64], x_end: &[f64], t_end: f64) -> (Vec<f64>, Vec<f64>, String) {
     if sys.is_linear() {
-        (x0.to_vec(), sys.input(t_end.max(sys.signal.time)).to_vec(), "linear model: A and B are constant".into())
+        (
+            x0.to_vec(),
+            sys.input(t_end.max(sys.signal.time)).to_vec(),
+            "linear model: A and B are constant".into(),
+        )
     } else {
-        (x_end.to_vec(), sys.input(t_end).to_vec(), format!("nonlinear model, linearised about the state at the end of the run (t = {t_end} s)"))
+        (
+            x_end.to_vec(),
+            sys.input(t_end).to_vec(),
+            format!("nonlinear model, linearised about the state at the end of the run (t = {t_end} s)"),
+        )
     }
 }
 
@@ -93,7 +101,12 @@ pub fn eigenvector(a: &DMatrix<f64>, lambda: C64) -> DVector<C64> {
 
 /// The dynamic part of (A, B, c): body positions removed (they are pure integrators of the
 /// velocities, each adding only a zero eigenvalue).
-pub fn reduce(sys: &System, a: &DMatrix<f64>, b: &DMatrix<f64>, c: &DVector<f64>) -> (Vec<usize>, DMatrix<f64>, DMatrix<f64>, DVector<f64>) {
+pub fn reduce(
+    sys: &System,
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    c: &DVector<f64>,
+) -> (Vec<usize>, DMatrix<f64>, DMatrix<f64>, DVector<f64>) {
     let idx = sys.dynamic_states();
     let ar = DMatrix::from_fn(idx.len(), idx.len(), |i, j| a[(idx[i], idx[j])]);
     let br = DMatrix::from_fn(idx.len(), b.ncols(), |i, j| b[(idx[i], j)]);
@@ -109,7 +122,12 @@ pub fn modes(sys: &System, a_full: &DMatrix<f64>, b_full: &DMatrix<f64>, c_full:
     let slot = |k: usize| idx.iter().position(|&i| i == k);
     let n = a.nrows();
     if n == 0 {
-        return Ok(LinearAnalysis { modes: vec![], real_poles: vec![], dominant: None, dominant_eigenvalue: None });
+        return Ok(LinearAnalysis {
+            modes: vec![],
+            real_poles: vec![],
+            dominant: None,
+            dominant_eigenvalue: None,
+        });
     }
     if a.iter().any(|v| !v.is_finite()) {
         return Err(SimError::SolveFailed("the linearised system matrix is not finite".into()));
@@ -128,7 +146,10 @@ pub fn modes(sys: &System, a_full: &DMatrix<f64>, b_full: &DMatrix<f64>, c_full:
         let im_tol = 1e-9 * scale;
         if l.im.abs() <= im_tol {
             let re = if l.re.abs() <= 1e-9 * scale { 0.0 } else { l.re };
-            poles.push(Pole { eigenvalue: re, time_constant_s: if re.abs() > 1e-12 * scale { Some(-1.0 / re) } else { None } });
+            poles.push(Pole {
+                eigenvalue: re,
+                time_constant_s: if re.abs() > 1e-12 * scale { Some(-1.0 / re) } else { None },
+            });
             continue;
         }
         if l.im < 0.0 {
@@ -146,14 +167,22 @@ pub fn modes(sys: &System, a_full: &DMatrix<f64>, b_full: &DMatrix<f64>, c_full:
             .collect();
         let total: f64 = energies.iter().map(|e| e.1).sum::<f64>().max(1e-300);
         let vmax = energies.iter().map(|e| e.2.norm() * 1.0).fold(0.0, f64::max).max(1e-300);
-        let vref = energies.iter().max_by(|x, y| x.1.partial_cmp(&y.1).unwrap_or(std::cmp::Ordering::Equal)).map(|e| e.2).unwrap_or(C64::new(1.0, 0.0));
+        let vref = energies
+            .iter()
+            .max_by(|x, y| x.1.partial_cmp(&y.1).unwrap_or(std::cmp::Ordering::Equal))
+            .map(|e| e.2)
+            .unwrap_or(C64::new(1.0, 0.0));
         let shape = energies
             .drain(..)
             .map(|(body, e, vv)| ShapeEntry {
                 body,
                 energy_share: e / total,
                 relative_amplitude: vv.norm() / vmax,
-                phase_deg: if vv.norm() > 1e-12 * vmax { (vv / vref).arg().to_degrees() } else { 0.0 },
+                phase_deg: if vv.norm() > 1e-12 * vmax {
+                    (vv / vref).arg().to_degrees()
+                } else {
+                    0.0
+                },
             })
             .collect();
         let weight = match &w {
@@ -182,13 +211,34 @@ pub fn modes(sys: &System, a_full: &DMatrix<f64>, b_full: &DMatrix<f64>, c_full:
     modes.sort_by(|a, b| a.frequency_hz.partial_cmp(&b.frequency_hz).unwrap_or(std::cmp::Ordering::Equal));
     poles.sort_by(|a, b| b.eigenvalue.partial_cmp(&a.eigenvalue).unwrap_or(std::cmp::Ordering::Equal));
     let dominant = if wmax > 0.0 {
-        modes.iter().enumerate().max_by(|x, y| x.1.participation.partial_cmp(&y.1.participation).unwrap_or(std::cmp::Ordering::Equal)).map(|m| m.0)
+        modes
+            .iter()
+            .enumerate()
+            .max_by(|x, y| {
+                x.1.participation
+                    .partial_cmp(&y.1.participation)
+                    .unwrap_or(std::cmp::Ordering::Equal)
+            })
+            .map(|m| m.0)
     } else {
         // no usable residues: the least damped mode
-        modes.iter().enumerate().min_by(|x, y| x.1.damping_ratio.partial_cmp(&y.1.damping_ratio).unwrap_or(std::cmp::Ordering::Equal)).map(|m| m.0)
+        modes
+            .iter()
+            .enumerate()
+            .min_by(|x, y| {
+                x.1.damping_ratio
+                    .partial_cmp(&y.1.damping_ratio)
+                    .unwrap_or(std::cmp::Ordering::Equal)
+            })
+            .map(|m| m.0)
     };
     let dominant_eigenvalue = dominant.map(|d| C64::new(modes[d].eigenvalue_re, modes[d].eigenvalue_im));
-    Ok(LinearAnalysis { modes, real_poles: poles, dominant, dominant_eigenvalue })
+    Ok(LinearAnalysis {
+        modes,
+        real_poles: poles,
+        dominant,
+        dominant_eigenvalue,
+    })
 }
 
 /// Frequency response.
@@ -219,7 +269,11 @@ pub fn bode(a: &DMatrix<f64>, b: &DMatrix<f64>, c: &DVector<f64>, integrate: boo
     let mut phase = Vec::with_capacity(points);
     let mut prev: Option<f64> = None;
     for k in 0..points {
-        let f = if points == 1 { f0 } else { f0 * (f1 / f0).powf(k as f64 / (points - 1) as f64) };
+        let f = if points == 1 {
+            f0
+        } else {
+            f0 * (f1 / f0).powf(k as f64 / (points - 1) as f64)
+        };
         let s = C64::new(0.0, 2.0 * std::f64::consts::PI * f);
         let m = DMatrix::<C64>::identity(n, n) * s - &ac;
         let mut g = m.lu().solve(&b0).map(|x| cc.dot(&x)).unwrap_or(C64::new(f64::INFINITY, 0.0));
@@ -240,5 +294,11 @@ pub fn bode(a: &DMatrix<f64>, b: &DMatrix<f64>, c: &DVector<f64>, integrate: boo
         mag.push(20.0 * g.norm().max(1e-300).log10());
         phase.push(ph);
     }
-    Bode { input: input.into(), output: output.into(), frequency_hz: freq, magnitude_db: mag, phase_deg: phase }
+    Bode {
+        input: input.into(),
+        output: output.into(),
+        frequency_hz: freq,
+        magnitude_db: mag,
+        phase_deg: phase,
+    }
 }

@@ -34,7 +34,11 @@ pub struct AnalysisOptions {
 
 impl Default for AnalysisOptions {
     fn default() -> Self {
-        Self { sensitivity: true, solver_comparison: true, bode_points: 200 }
+        Self {
+            sensitivity: true,
+            solver_comparison: true,
+            bode_points: 200,
+        }
     }
 }
 
@@ -131,22 +135,43 @@ pub fn analyse(run: &Run, opts: AnalysisOptions) -> Result<Analysis, SimError> {
 /// Runs the analyses for a run whose simulation is already done.
 pub fn analyse_result(run: &Run, res: &SimResult, opts: AnalysisOptions) -> Result<Analysis, SimError> {
     let sys = &res.model.system;
-    let (x_op, u_op, op_text) = linear::operating_point(sys, &res.model.x0, res.states.last().expect("samples"), res.times[res.times.len() - 1]);
+    let (x_op, u_op, op_text) = linear::operating_point(
+        sys,
+        &res.model.x0,
+        res.states.last().expect("samples"),
+        res.times[res.times.len() - 1],
+    );
     let (a, b) = sys.jacobians(&x_op, &u_op);
     let (c_vel, c_pos, out_name) = output_rows(run, res);
     let lin = linear::modes(sys, &a, &b, &c_vel)?;
     let time_constants = time_constants::compute(&run.params, &run.fidelity)?;
     let limits = limits::check(res, &run.params, run.fidelity);
     let step_metrics = step_metrics::compute(res, run.params.get(crate::params::ParamKey::InputStepTime));
-    let sensitivity = if opts.sensitivity { sensitivity::compute(run, &x_op, &u_op, &lin)? } else { Vec::new() };
+    let sensitivity = if opts.sensitivity {
+        sensitivity::compute(run, &x_op, &u_op, &lin)?
+    } else {
+        Vec::new()
+    };
     let bode = if opts.bode_points > 0 && !sys.dynamic_states().is_empty() {
         let (_, ar, br, cr) = linear::reduce(sys, &a, &b, &c_vel);
         let _ = c_pos;
-        Some(linear::bode(&ar, &br, &cr, res.model.arm_flange.is_some(), opts.bode_points, sys_input_name(run), &out_name))
+        Some(linear::bode(
+            &ar,
+            &br,
+            &cr,
+            res.model.arm_flange.is_some(),
+            opts.bode_points,
+            sys_input_name(run),
+            &out_name,
+        ))
     } else {
         None
     };
-    let solver_comparison = if opts.solver_comparison { solver_comparison(run)? } else { Vec::new() };
+    let solver_comparison = if opts.solver_comparison {
+        solver_comparison(run)?
+    } else {
+        Vec::new()
+    };
     Ok(Analysis {
         scenario: run.scenario.name().into(),
         modes: lin.modes,
@@ -165,9 +190,18 @@ pub fn analyse_result(run: &Run, res: &SimResult, opts: AnalysisOptions) -> Resu
         operating_point: op_text,
         holding_input: res.model.holding_input,
         last: std::iter::once(("time".to_string(), serde_json::json!(res.times[res.times.len() - 1])))
-            .chain(res.channels.iter().map(|c| (c.name.clone(), serde_json::json!(c.values[c.values.len() - 1]))))
+            .chain(
+                res.channels
+                    .iter()
+                    .map(|c| (c.name.clone(), serde_json::json!(c.values[c.values.len() - 1]))),
+            )
             .collect(),
-        params: run.params.list().iter().map(|p| (p.key.to_string(), serde_json::json!(p.value))).collect(),
+        params: run
+            .params
+            .list()
+            .iter()
+            .map(|p| (p.key.to_string(), serde_json::json!(p.value)))
+            .collect(),
         fidelity: run
             .fidelity
             .options()
@@ -190,7 +224,11 @@ fn sys_input_name(run: &Run) -> &'static str {
 /// explicit (Tsit45) method at rtol = 1e-6, atol = 1e-8.
 pub fn solver_comparison(run: &Run) -> Result<Vec<SolverComparison>, SimError> {
     let tol = Tolerances { rtol: 1e-6, atol: 1e-8 };
-    let belts: &[Compliance] = if run.fidelity.load == Load::Robot { &[Compliance::Elastic, Compliance::Rigid] } else { &[run.fidelity.belt] };
+    let belts: &[Compliance] = if run.fidelity.load == Load::Robot {
+        &[Compliance::Elastic, Compliance::Rigid]
+    } else {
+        &[run.fidelity.belt]
+    };
     let mut rows = Vec::new();
     for &belt in belts {
         let mut r = run.clone();
@@ -202,15 +240,27 @@ pub fn solver_comparison(run: &Run) -> Result<Vec<SolverComparison>, SimError> {
         let fastest = mags.iter().copied().fold(0.0, f64::max);
         let slowest = mags.iter().copied().fold(f64::INFINITY, f64::min);
         for &m in &[Method::Bdf, Method::Tsit45] {
-            let label = format!("belt {}, {} ({})", belt.as_str(), m.as_str(), if m.is_implicit() { "implicit" } else { "explicit" });
+            let label = format!(
+                "belt {}, {} ({})",
+                belt.as_str(),
+                m.as_str(),
+                if m.is_implicit() { "implicit" } else { "explicit" }
+            );
             let stats = match solve::integrate(&model.system, &model.x0, r.t_end, r.dt, m, tol) {
                 Ok(s) => s.stats,
-                Err(e) => SolverStats { method: format!("{} failed: {e}", m.as_str()), ..Default::default() },
+                Err(e) => SolverStats {
+                    method: format!("{} failed: {e}", m.as_str()),
+                    ..Default::default()
+                },
             };
             rows.push(SolverComparison {
                 configuration: label,
                 states: model.system.n(),
-                stiffness_ratio: if slowest.is_finite() && slowest > 0.0 { fastest / slowest } else { 1.0 },
+                stiffness_ratio: if slowest.is_finite() && slowest > 0.0 {
+                    fastest / slowest
+                } else {
+                    1.0
+                },
                 fastest_eigenvalue_per_s: fastest,
                 solver: stats,
             });

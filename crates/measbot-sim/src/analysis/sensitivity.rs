@@ -27,12 +27,23 @@ pub struct Sensitivity {
 }
 
 fn dominant_near(a: &nalgebra::DMatrix<f64>, target: Complex<f64>) -> Option<Complex<f64>> {
-    a.complex_eigenvalues().iter().filter(|l| l.im > 0.0).min_by(|x, y| (*x - target).norm().partial_cmp(&(*y - target).norm()).unwrap_or(std::cmp::Ordering::Equal)).copied()
+    a.complex_eigenvalues()
+        .iter()
+        .filter(|l| l.im > 0.0)
+        .min_by(|x, y| {
+            (*x - target)
+                .norm()
+                .partial_cmp(&(*y - target).norm())
+                .unwrap_or(std::cmp::Ordering::Equal)
+        })
+        .copied()
 }
 
 /// Computes the sensitivities, sorted by |dζ/d ln p| descending.
 pub fn compute(run: &Run, x_op: &[f64], u_op: &[f64], lin: &LinearAnalysis) -> Result<Vec<Sensitivity>, SimError> {
-    let Some(lambda) = lin.dominant_eigenvalue else { return Ok(Vec::new()) };
+    let Some(lambda) = lin.dominant_eigenvalue else {
+        return Ok(Vec::new());
+    };
     let h = 1e-4;
     let mut out = Vec::new();
     for &key in K::ALL {
@@ -73,6 +84,11 @@ pub fn compute(run: &Run, x_op: &[f64], u_op: &[f64], lin: &LinearAnalysis) -> R
         });
     }
     let _ = linear::eigenvector;
-    out.sort_by(|a, b| b.d_damping_ratio_per_ln_p.abs().partial_cmp(&a.d_damping_ratio_per_ln_p.abs()).unwrap_or(std::cmp::Ordering::Equal));
+    out.sort_by(|a, b| {
+        b.d_damping_ratio_per_ln_p
+            .abs()
+            .partial_cmp(&a.d_damping_ratio_per_ln_p.abs())
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
     Ok(out)
 }

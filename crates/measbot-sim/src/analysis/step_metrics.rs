@@ -36,7 +36,11 @@ pub struct StepMetrics {
 
 /// Computes the metrics; None when the run has no samples after the step.
 pub fn compute(res: &SimResult, step_time: f64) -> Option<StepMetrics> {
-    let (name, unit) = if res.channel("spring.force").is_some() { ("spring.force", "N") } else { ("motor.speed", "rad/s") };
+    let (name, unit) = if res.channel("spring.force").is_some() {
+        ("spring.force", "N")
+    } else {
+        ("motor.speed", "rad/s")
+    };
     let y = res.channel(name)?;
     let t = &res.times;
     let k0 = t.iter().position(|&tt| tt >= step_time)?;
@@ -62,7 +66,11 @@ pub fn compute(res: &SimResult, step_time: f64) -> Option<StepMetrics> {
         }
         let (a, b, c) = (y[k - 1], y[k], y[k + 1]);
         let denom = a - 2.0 * b + c;
-        let s = if denom != 0.0 { (0.5 * (a - c) / denom).clamp(-1.0, 1.0) } else { 0.0 };
+        let s = if denom != 0.0 {
+            (0.5 * (a - c) / denom).clamp(-1.0, 1.0)
+        } else {
+            0.0
+        };
         (t[k] + s * (t[k + 1] - t[k]), b - 0.25 * (a - c) * s)
     };
     let mut maxima: Vec<(f64, f64)> = Vec::new();

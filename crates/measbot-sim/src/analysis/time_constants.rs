@@ -56,16 +56,24 @@ fn rise_time(p: &Parameters, f: &Fidelity, which: &str) -> Result<f64, SimError>
     let n = sys.n();
     let mut c = vec![0.0; n];
     if which == "current" {
-        c[sys.state_index("motor.current").ok_or_else(|| SimError::InvalidModel("no current state".into()))?] = 1.0;
+        c[sys
+            .state_index("motor.current")
+            .ok_or_else(|| SimError::InvalidModel("no current state".into()))?] = 1.0;
     } else {
-        let (b, r) = sys.flange_body(model.motor_flange).ok_or_else(|| SimError::InvalidModel("motor shaft is fixed".into()))?;
+        let (b, r) = sys
+            .flange_body(model.motor_flange)
+            .ok_or_else(|| SimError::InvalidModel("motor shaft is fixed".into()))?;
         c[sys.bodies[b].v] = r;
     }
     let u = sys.input(0.0);
     let (a, _) = sys.jacobians(&model.x0, &u);
     let eig = a.complex_eigenvalues();
     let scale = eig.iter().map(|l| l.norm()).fold(0.0, f64::max);
-    let slow = eig.iter().map(|l| l.re.abs()).filter(|r| *r > 1e-9 * scale).fold(f64::INFINITY, f64::min);
+    let slow = eig
+        .iter()
+        .map(|l| l.re.abs())
+        .filter(|r| *r > 1e-9 * scale)
+        .fold(f64::INFINITY, f64::min);
     if !slow.is_finite() {
         return Err(SimError::InvalidModel("time constant: the model has no decaying mode".into()));
     }
@@ -102,16 +110,41 @@ fn rise_time(p: &Parameters, f: &Fidelity, which: &str) -> Result<f64, SimError>
             return Ok(out.times[k - 1] + 0.5 * (lo + hi) * dt);
         }
     }
-    Err(SimError::SolveFailed(format!("time constant: the {which} never reaches 63 % of its final value")))
+    Err(SimError::SolveFailed(format!(
+        "time constant: the {which} never reaches 63 % of its final value"
+    )))
 }
 
 /// Computes both time constants for the motor with a voltage source and the given fidelity's
 /// inductance model (linear when the fidelity has none, as under the ideal current source).
 pub fn compute(p: &Parameters, f: &Fidelity) -> Result<TimeConstants, SimError> {
-    let inductance = if f.inductance == InductanceModel::None { InductanceModel::Linear } else { f.inductance };
-    let base = Fidelity { electrical: Electrical::VoltageSource, inductance, start: crate::robot::Start::Rest, ..*f };
-    let te = rise_time(p, &Fidelity { load: Load::LockedShaft, ..base }, "current")?;
-    let tm = rise_time(p, &Fidelity { load: Load::FreeShaft, ..base }, "speed")?;
+    let inductance = if f.inductance == InductanceModel::None {
+        InductanceModel::Linear
+    } else {
+        f.inductance
+    };
+    let base = Fidelity {
+        electrical: Electrical::VoltageSource,
+        inductance,
+        start: crate::robot::Start::Rest,
+        ..*f
+    };
+    let te = rise_time(
+        p,
+        &Fidelity {
+            load: Load::LockedShaft,
+            ..base
+        },
+        "current",
+    )?;
+    let tm = rise_time(
+        p,
+        &Fidelity {
+            load: Load::FreeShaft,
+            ..base
+        },
+        "speed",
+    )?;
     let (r, ra, l, j, k, b) = (
         p.get(K::MotorResistance),
         p.get(K::MotorArmatureResistance),

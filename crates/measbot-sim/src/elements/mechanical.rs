@@ -155,7 +155,10 @@ mod tests {
     #[test]
     fn tangent_spring_matches_linear_for_small_deflections_and_inverts() {
         let lin = SpringLaw::Linear { stiffness: 75e3 };
-        let tan = SpringLaw::Tangent { stiffness: 75e3, period_m: 0.0012 };
+        let tan = SpringLaw::Tangent {
+            stiffness: 75e3,
+            period_m: 0.0012,
+        };
         let d = 1e-7;
         assert!((tan.force(d) - lin.force(d)).abs() / lin.force(d) < 1e-6);
         let f = 200.0;

@@ -26,7 +26,10 @@ pub fn add(net: &mut Network, p: &Parameters, f: &Fidelity, nut: FlangeId) -> Fl
         Compliance::Elastic => {
             let law = match f.spring_law {
                 SpringLawChoice::Linear => SpringLaw::Linear { stiffness: k },
-                SpringLawChoice::Nonlinear => SpringLaw::Tangent { stiffness: k, period_m: TANGENT_PERIOD_M },
+                SpringLawChoice::Nonlinear => SpringLaw::Tangent {
+                    stiffness: k,
+                    period_m: TANGENT_PERIOD_M,
+                },
             };
             net.spring(SPRING, nut, arm, law, p.get(K::ArmSpringDamping));
         }

@@ -40,7 +40,9 @@ pub fn add(net: &mut Network, p: &Parameters, f: &Fidelity, input: FlangeId) -> 
             BELT,
             small_side,
             large_side,
-            SpringLaw::Linear { stiffness: p.get(K::BeltStiffness) },
+            SpringLaw::Linear {
+                stiffness: p.get(K::BeltStiffness),
+            },
             p.get(K::BeltDamping),
         ),
         Compliance::Rigid => net.connect(BELT, small_side, large_side),

@@ -170,7 +170,11 @@ impl Fidelity {
             Compliance::KEY => self.belt = Compliance::parse(value)?,
             "fidelity.arm_coupling" => {
                 self.arm_coupling = Compliance::parse(value).map_err(|e| match e {
-                    SimError::BadChoice { value, allowed, .. } => SimError::BadChoice { key: key.into(), value, allowed },
+                    SimError::BadChoice { value, allowed, .. } => SimError::BadChoice {
+                        key: key.into(),
+                        value,
+                        allowed,
+                    },
                     e => e,
                 })?
             }
@@ -259,15 +263,27 @@ pub fn build(p: &Parameters, f: &Fidelity) -> Result<Model, SimError> {
     let mut holding_input = None;
     if f.start == Start::Equilibrium {
         let anchor = arm_flange.ok_or_else(|| {
-            SimError::InvalidModel("fidelity.start=equilibrium needs the whole robot (fidelity.load=robot): the motor alone has no static load".into())
+            SimError::InvalidModel(
+                "fidelity.start=equilibrium needs the whole robot (fidelity.load=robot): the motor alone has no static load".into(),
+            )
         })?;
         let (xe, hold) = system.static_equilibrium(anchor)?;
         x0 = xe;
         let s = system.signal;
-        system.signal = StepSignal { before: hold, after: hold + (s.after - s.before), time: s.time };
+        system.signal = StepSignal {
+            before: hold,
+            after: hold + (s.after - s.before),
+            time: s.time,
+        };
         holding_input = Some(hold);
     }
-    Ok(Model { system, x0, arm_flange, motor_flange: motor.shaft, holding_input })
+    Ok(Model {
+        system,
+        x0,
+        arm_flange,
+        motor_flange: motor.shaft,
+        holding_input,
+    })
 }
 
 /// Domain helper for submodules.

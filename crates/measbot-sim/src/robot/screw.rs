@@ -12,6 +12,11 @@ pub fn add(net: &mut Network, p: &Parameters, shaft: FlangeId) -> FlangeId {
     net.connect("screw.coupling", shaft, screw);
     net.inertia("screw", screw, p.get(K::ScrewInertia));
     let nut = trans(net, "screw.nut");
-    net.gear_r2t(IdealGearR2T { name: "screw.gear".into(), rotational: screw, translational: nut, ratio_rad_per_m: p.get(K::ScrewRatio) });
+    net.gear_r2t(IdealGearR2T {
+        name: "screw.gear".into(),
+        rotational: screw,
+        translational: nut,
+        ratio_rad_per_m: p.get(K::ScrewRatio),
+    });
     nut
 }

@@ -12,10 +12,22 @@ use crate::params::{ParamKey as K, Parameters};
 pub fn add(net: &mut Network, p: &Parameters, f: &Fidelity, motor: &MotorFlanges) {
     let t = p.get(K::InputStepTime);
     let source = match f.electrical {
-        Electrical::VoltageSource => Source::Voltage(StepSignal { before: 0.0, after: p.get(K::InputVoltage), time: t }),
-        Electrical::CurrentSource => Source::Current(StepSignal { before: 0.0, after: p.get(K::InputCurrent), time: t }),
+        Electrical::VoltageSource => Source::Voltage(StepSignal {
+            before: 0.0,
+            after: p.get(K::InputVoltage),
+            time: t,
+        }),
+        Electrical::CurrentSource => Source::Current(StepSignal {
+            before: 0.0,
+            after: p.get(K::InputCurrent),
+            time: t,
+        }),
         Electrical::CurrentController => Source::PiController {
-            reference: StepSignal { before: 0.0, after: p.get(K::InputCurrent), time: t },
+            reference: StepSignal {
+                before: 0.0,
+                after: p.get(K::InputCurrent),
+                time: t,
+            },
             kp: p.get(K::ControllerKp),
             ki: p.get(K::ControllerKi),
             voltage_limit: p.get(K::ControllerVoltageLimit),
@@ -24,12 +36,21 @@ pub fn add(net: &mut Network, p: &Parameters, f: &Fidelity, motor: &MotorFlanges
     let l = p.get(K::MotorInductance);
     let inductors = match f.inductance {
         InductanceModel::None => vec![],
-        InductanceModel::Linear => vec![Inductor::Linear { name: "motor.L".into(), inductance: l }],
+        InductanceModel::Linear => vec![Inductor::Linear {
+            name: "motor.L".into(),
+            inductance: l,
+        }],
         InductanceModel::TwoInSeries => {
             let s = p.get(K::MotorInductanceSplit);
             vec![
-                Inductor::Linear { name: "motor.L1".into(), inductance: s * l },
-                Inductor::Linear { name: "motor.L2".into(), inductance: (1.0 - s) * l },
+                Inductor::Linear {
+                    name: "motor.L1".into(),
+                    inductance: s * l,
+                },
+                Inductor::Linear {
+                    name: "motor.L2".into(),
+                    inductance: (1.0 - s) * l,
+                },
             ]
         }
         InductanceModel::Nonlinear => vec![Inductor::Nonlinear {
@@ -42,8 +63,14 @@ pub fn add(net: &mut Network, p: &Parameters, f: &Fidelity, motor: &MotorFlanges
     let _ = Load::Robot;
     net.circuit(Circuit {
         source,
-        resistors: vec![Resistor { name: "motor.R".into(), resistance: p.get(K::MotorResistance) }],
+        resistors: vec![Resistor {
+            name: "motor.R".into(),
+            resistance: p.get(K::MotorResistance),
+        }],
         inductors,
-        emf: Emf { constant: p.get(K::MotorTorqueConstant), flange: motor.shaft },
+        emf: Emf {
+            constant: p.get(K::MotorTorqueConstant),
+            flange: motor.shaft,
+        },
     });
 }

@@ -17,12 +17,24 @@ fn ds_err(e: diffsol::DiffsolError) -> SimError {
 }
 
 /// Samples at k·dt.
-pub fn integrate<D: Dynamics>(system: &D, x0: &[f64], t_end: f64, dt: f64, method: Method, tol: Tolerances) -> Result<StateSamples, SimError> {
+pub fn integrate<D: Dynamics>(
+    system: &D,
+    x0: &[f64],
+    t_end: f64,
+    dt: f64,
+    method: Method,
+    tol: Tolerances,
+) -> Result<StateSamples, SimError> {
     let start = Instant::now();
     let n = system.n();
     let times = grid(t_end, dt);
     let mut states: Vec<Vec<f64>> = Vec::with_capacity(times.len());
-    let mut stats = SolverStats { method: method.as_str().into(), rtol: Some(tol.rtol), atol: Some(tol.atol), ..Default::default() };
+    let mut stats = SolverStats {
+        method: method.as_str().into(),
+        rtol: Some(tol.rtol),
+        atol: Some(tol.atol),
+        ..Default::default()
+    };
     let ts = system.step_time();
     let mut bounds = vec![0.0];
     if ts > 0.0 && ts < t_end {
@@ -65,9 +77,30 @@ pub fn integrate<D: Dynamics>(system: &D, x0: &[f64], t_end: f64, dt: f64, metho
             .map_err(ds_err)?;
         problem.ode_options.max_number_timesteps = MAX_STEPS_PER_SEGMENT;
         let seg_stats = match method {
-            Method::Bdf => run(problem.bdf::<NalgebraLU<f64>>().map_err(ds_err)?, t1, &times, &mut next_sample, &mut states, &mut x)?,
-            Method::Esdirk34 => run(problem.esdirk34::<NalgebraLU<f64>>().map_err(ds_err)?, t1, &times, &mut next_sample, &mut states, &mut x)?,
-            Method::TrBdf2 => run(problem.tr_bdf2::<NalgebraLU<f64>>().map_err(ds_err)?, t1, &times, &mut next_sample, &mut states, &mut x)?,
+            Method::Bdf => run(
+                problem.bdf::<NalgebraLU<f64>>().map_err(ds_err)?,
+                t1,
+                &times,
+                &mut next_sample,
+                &mut states,
+                &mut x,
+            )?,
+            Method::Esdirk34 => run(
+                problem.esdirk34::<NalgebraLU<f64>>().map_err(ds_err)?,
+                t1,
+                &times,
+                &mut next_sample,
+                &mut states,
+                &mut x,
+            )?,
+            Method::TrBdf2 => run(
+                problem.tr_bdf2::<NalgebraLU<f64>>().map_err(ds_err)?,
+                t1,
+                &times,
+                &mut next_sample,
+                &mut states,
+                &mut x,
+            )?,
             Method::Tsit45 => run(problem.tsit45().map_err(ds_err)?, t1, &times, &mut next_sample, &mut states, &mut x)?,
             Method::Auto | Method::ExactZoh => unreachable!("resolved by the caller"),
         };
@@ -79,7 +112,11 @@ pub fn integrate<D: Dynamics>(system: &D, x0: &[f64], t_end: f64, dt: f64, metho
     }
     stats.wall_ms = start.elapsed().as_secs_f64() * 1e3;
     if states.len() != times.len() {
-        return Err(SimError::SolveFailed(format!("solver produced {} of {} samples", states.len(), times.len())));
+        return Err(SimError::SolveFailed(format!(
+            "solver produced {} of {} samples",
+            states.len(),
+            times.len()
+        )));
     }
     Ok(StateSamples { times, states, stats })
 }
@@ -91,7 +128,7 @@ fn run<'a, Eqn, S>(
     times: &[f64],
     next: &mut usize,
     states: &mut Vec<Vec<f64>>,
-    x_end: &mut Vec<f64>,
+    x_end: &mut [f64],
 ) -> Result<(usize, usize, usize), SimError>
 where
     Eqn: diffsol::OdeEquations<T = f64, V = diffsol::NalgebraVec<f64>> + 'a,
@@ -101,18 +138,22 @@ where
     // samples at the segment start (t0) that are not yet emitted
     let t0 = solver.state().t;
     while *next < times.len() && times[*next] <= t0 + 1e-15 * t0.abs() {
-        states.push(x_end.clone());
+        states.push(x_end.to_vec());
         *next += 1;
     }
     solver.set_stop_time(t1).map_err(ds_err)?;
     loop {
-        let reason = solver.step().map_err(|e| {
-            SimError::SolveFailed(format!("solver stopped at t = {:.6} s: {e}", solver.state().t))
-        })?;
+        let reason = solver
+            .step()
+            .map_err(|e| SimError::SolveFailed(format!("solver stopped at t = {:.6} s: {e}", solver.state().t)))?;
         let t = solver.state().t;
         while *next < times.len() && times[*next] <= t {
             let tk = times[*next];
-            let y = if tk == t { solver.state().y.clone() } else { solver.interpolate(tk).map_err(ds_err)? };
+            let y = if tk == t {
+                solver.state().y.clone()
+            } else {
+                solver.interpolate(tk).map_err(ds_err)?
+            };
             states.push((0..n).map(|i| y.get_index(i)).collect());
             *next += 1;
         }

@@ -60,7 +60,14 @@ impl Method {
     /// Option key.
     pub const KEY: &'static str = "solver.method";
     /// All methods.
-    pub const ALL: &'static [Method] = &[Method::Auto, Method::ExactZoh, Method::Bdf, Method::Esdirk34, Method::TrBdf2, Method::Tsit45];
+    pub const ALL: &'static [Method] = &[
+        Method::Auto,
+        Method::ExactZoh,
+        Method::Bdf,
+        Method::Esdirk34,
+        Method::TrBdf2,
+        Method::Tsit45,
+    ];
     /// Name as written on the command line.
     pub fn as_str(self) -> &'static str {
         match self {
@@ -74,11 +81,15 @@ impl Method {
     }
     /// Parses a method name.
     pub fn parse(s: &str) -> Result<Self, SimError> {
-        Self::ALL.iter().copied().find(|m| m.as_str() == s).ok_or_else(|| SimError::BadChoice {
-            key: Self::KEY.into(),
-            value: s.into(),
-            allowed: Self::ALL.iter().map(|m| m.as_str()).collect::<Vec<_>>().join(" | "),
-        })
+        Self::ALL
+            .iter()
+            .copied()
+            .find(|m| m.as_str() == s)
+            .ok_or_else(|| SimError::BadChoice {
+                key: Self::KEY.into(),
+                value: s.into(),
+                allowed: Self::ALL.iter().map(|m| m.as_str()).collect::<Vec<_>>().join(" | "),
+            })
     }
     /// True for implicit methods.
     pub fn is_implicit(self) -> bool {
@@ -145,23 +156,41 @@ pub const MAX_SAMPLES: usize = 5_000_000;
 /// Checks the horizon and the sample step.
 pub fn check_horizon(t_end: f64, dt: f64) -> Result<(), SimError> {
     if !(t_end.is_finite() && t_end > 0.0 && t_end <= 1e4) {
-        return Err(SimError::OutOfRange { key: "t-end".into(), value: t_end, range: "> 0 and ≤ 10000 s".into() });
+        return Err(SimError::OutOfRange {
+            key: "t-end".into(),
+            value: t_end,
+            range: "> 0 and ≤ 10000 s".into(),
+        });
     }
     if !(dt.is_finite() && dt > 0.0 && dt <= t_end) {
-        return Err(SimError::OutOfRange { key: "dt".into(), value: dt, range: format!("> 0 and ≤ t-end = {t_end} s") });
+        return Err(SimError::OutOfRange {
+            key: "dt".into(),
+            value: dt,
+            range: format!("> 0 and ≤ t-end = {t_end} s"),
+        });
     }
     if t_end / dt > MAX_SAMPLES as f64 {
         return Err(SimError::OutOfRange {
             key: "dt".into(),
             value: dt,
-            range: format!("≥ t-end/{MAX_SAMPLES} = {} s (at most {MAX_SAMPLES} samples)", t_end / MAX_SAMPLES as f64),
+            range: format!(
+                "≥ t-end/{MAX_SAMPLES} = {} s (at most {MAX_SAMPLES} samples)",
+                t_end / MAX_SAMPLES as f64
+            ),
         });
     }
     Ok(())
 }
 
 /// Integrates `system` from `x0` and samples at k·dt up to `t_end`.
-pub fn integrate<D: Dynamics>(system: &D, x0: &[f64], t_end: f64, dt: f64, method: Method, tol: Tolerances) -> Result<StateSamples, SimError> {
+pub fn integrate<D: Dynamics>(
+    system: &D,
+    x0: &[f64],
+    t_end: f64,
+    dt: f64,
+    method: Method,
+    tol: Tolerances,
+) -> Result<StateSamples, SimError> {
     check_horizon(t_end, dt)?;
     let method = match method {
         Method::Auto if system.is_linear() => Method::ExactZoh,
@@ -186,7 +215,10 @@ pub fn integrate<D: Dynamics>(system: &D, x0: &[f64], t_end: f64, dt: f64, metho
         m => adaptive::integrate(system, x0, t_end, dt, m, tol)?,
     };
     if let Some(bad) = out.states.iter().position(|x| x.iter().any(|v| !v.is_finite())) {
-        return Err(SimError::SolveFailed(format!("the solution is not finite at t = {} s", out.times[bad])));
+        return Err(SimError::SolveFailed(format!(
+            "the solution is not finite at t = {} s",
+            out.times[bad]
+        )));
     }
     for (t, x) in out.times.iter().zip(&out.states) {
         if let Some(msg) = system.domain_error(x) {

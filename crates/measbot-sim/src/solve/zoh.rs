@@ -47,7 +47,10 @@ pub fn integrate<D: Dynamics>(system: &D, x0: &[f64], t_end: f64, dt: f64) -> Re
     let mut expm = 1;
     // Dense row-major copies for a tight inner loop.
     let phi_rm: Vec<f64> = (0..n).flat_map(|i| (0..n).map(move |j| (i, j))).map(|(i, j)| phi[(i, j)]).collect();
-    let gam_rm: Vec<f64> = (0..n).flat_map(|i| (0..N_INPUTS).map(move |j| (i, j))).map(|(i, j)| gamma[(i, j)]).collect();
+    let gam_rm: Vec<f64> = (0..n)
+        .flat_map(|i| (0..N_INPUTS).map(move |j| (i, j)))
+        .map(|(i, j)| gamma[(i, j)])
+        .collect();
     let mut states = Vec::with_capacity(times.len());
     let mut x = x0.to_vec();
     let mut next = vec![0.0; n];
