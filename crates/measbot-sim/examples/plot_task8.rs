@@ -13,10 +13,24 @@ fn panel(svg: &mut String, y0: f64, h: f64, t: &[f64], v: &[f64], title: &str, c
     let span = (hi - lo).max(1e-12);
     let tx = |tt: f64| x0 + tt / t[t.len() - 1] * w;
     let ty = |vv: f64| y0 + h - (vv - lo) / span * h;
-    let _ = write!(svg, r##"<rect x="{x0}" y="{y0}" width="{w}" height="{h}" fill="none" stroke="#999"/>"##);
-    let _ = write!(svg, r##"<text x="{}" y="{}" font-size="14" fill="#222">{title}</text>"##, x0, y0 - 6.0);
+    let _ = write!(
+        svg,
+        r##"<rect x="{x0}" y="{y0}" width="{w}" height="{h}" fill="none" stroke="#999"/>"##
+    );
+    let _ = write!(
+        svg,
+        r##"<text x="{}" y="{}" font-size="14" fill="#222">{title}</text>"##,
+        x0,
+        y0 - 6.0
+    );
     for (val, lab) in [(hi, hi), (lo, lo)] {
-        let _ = write!(svg, r##"<text x="{}" y="{}" font-size="11" text-anchor="end" fill="#444">{:.3}</text>"##, x0 - 4.0, ty(val) + 4.0, lab);
+        let _ = write!(
+            svg,
+            r##"<text x="{}" y="{}" font-size="11" text-anchor="end" fill="#444">{:.3}</text>"##,
+            x0 - 4.0,
+            ty(val) + 4.0,
+            lab
+        );
     }
     let mut d = String::new();
     let step = (t.len() / 2000).max(1);
@@ -32,15 +46,48 @@ fn main() {
     let mut svg = String::from(
         r##"<svg xmlns="http://www.w3.org/2000/svg" width="960" height="620" font-family="sans-serif"><rect width="960" height="620" fill="white"/>"##,
     );
-    let _ = write!(svg, r##"<text x="70" y="20" font-size="16" fill="#000">measbot — Task 8: whole robot, 3.9 A current step at t = 2 s (exact ZOH, 1 ms samples)</text>"##);
-    panel(&mut svg, 50.0, 150.0, t, res.channel("arm.position").unwrap(), "arm position x [m] (positive up; falls under gravity before the step)", "#1f77b4");
-    panel(&mut svg, 235.0, 150.0, t, res.channel("spring.force").unwrap(), "spring force F_s [N]: the 19.5 Hz arm oscillation", "#d62728");
-    panel(&mut svg, 420.0, 150.0, t, res.channel("motor.speed").unwrap(), "motor speed ω [rad/s] (6000 rpm = 628 rad/s is exceeded)", "#2ca02c");
+    let _ = write!(
+        svg,
+        r##"<text x="70" y="20" font-size="16" fill="#000">measbot — Task 8: whole robot, 3.9 A current step at t = 2 s (exact ZOH, 1 ms samples)</text>"##
+    );
+    panel(
+        &mut svg,
+        50.0,
+        150.0,
+        t,
+        res.channel("arm.position").unwrap(),
+        "arm position x [m] (positive up; falls under gravity before the step)",
+        "#1f77b4",
+    );
+    panel(
+        &mut svg,
+        235.0,
+        150.0,
+        t,
+        res.channel("spring.force").unwrap(),
+        "spring force F_s [N]: the 19.5 Hz arm oscillation",
+        "#d62728",
+    );
+    panel(
+        &mut svg,
+        420.0,
+        150.0,
+        t,
+        res.channel("motor.speed").unwrap(),
+        "motor speed ω [rad/s] (6000 rpm = 628 rad/s is exceeded)",
+        "#2ca02c",
+    );
     for k in 0..=10 {
         let x = 70.0 + k as f64 * 86.0;
-        let _ = write!(svg, r##"<text x="{x}" y="600" font-size="11" text-anchor="middle" fill="#444">{k}</text>"##);
+        let _ = write!(
+            svg,
+            r##"<text x="{x}" y="600" font-size="11" text-anchor="middle" fill="#444">{k}</text>"##
+        );
     }
-    let _ = write!(svg, r##"<text x="500" y="616" font-size="12" text-anchor="middle">time [s]</text></svg>"##);
+    let _ = write!(
+        svg,
+        r##"<text x="500" y="616" font-size="12" text-anchor="middle">time [s]</text></svg>"##
+    );
     std::fs::create_dir_all("assets").expect("assets/");
     std::fs::write("assets/task8.svg", svg).expect("write assets/task8.svg");
     println!("wrote assets/task8.svg");
