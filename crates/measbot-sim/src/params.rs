@@ -190,14 +190,19 @@ impl ParamInfo {
     }
 }
 
-/// Formats a number compactly for messages (`75000`, `3.9`, `2e-05`).
+/// Formats a number compactly for messages and fields (`75000`, `3.9`, `4.24115e-7`): at most
+/// six decimals in plain notation, seven significant digits in exponent notation.
 pub fn fmt_num(v: f64) -> String {
     if v == 0.0 || (v.abs() >= 1e-3 && v.abs() < 1e7) {
         let s = format!("{v:.6}");
         let s = s.trim_end_matches('0').trim_end_matches('.');
         s.to_string()
     } else {
-        format!("{v:e}")
+        let s = format!("{v:.6e}");
+        match s.split_once('e') {
+            Some((m, e)) => format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.')),
+            None => s,
+        }
     }
 }
 

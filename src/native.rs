@@ -1,0 +1,141 @@
+//! The desktop entry: `measbot [--scenario NAME] [--link FRAGMENT] [--screenshot FILE.png]`.
+//!
+//! `--screenshot` renders the window for a few frames, saves a PNG, checks it is not blank and
+//! exits (status 0 when it has content, 3 when blank): the native smoke test under Xvfb.
+
+use crate::app::{MeasbotApp, Platform};
+use crate::state::AppState;
+use measbot_sim::scenario::Scenario;
+use std::cell::RefCell;
+use std::rc::Rc;
+use std::sync::{Arc, Mutex};
+
+struct Desktop;
+
+impl Platform for Desktop {
+    fn save_csv(&self, file_name: &str, csv: &str) -> String {
+        match std::fs::write(file_name, csv) {
+            Ok(()) => {
+                let path = std::fs::canonicalize(file_name).map(|p| p.display().to_string()).unwrap_or_else(|_| file_name.into());
+                format!("saved {path}")
+            }
+            Err(e) => format!("could not save {file_name}: {e}"),
+        }
+    }
+}
+
+/// Number of distinct colours in an image (a blank frame has one or two).
+pub fn distinct_colours(pixels: &[egui::Color32]) -> usize {
+    let mut v: Vec<u32> = pixels.iter().map(|c| u32::from_le_bytes(c.to_array())).collect();
+    v.sort_unstable();
+    v.dedup();
+    v.len()
+}
+
+fn write_png(path: &str, img: &egui::ColorImage) -> Result<(), String> {
+    let file = std::fs::File::create(path).map_err(|e| format!("{path}: {e}"))?;
+    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), img.size[0] as u32, img.size[1] as u32);
+    enc.set_color(png::ColorType::Rgba);
+    enc.set_depth(png::BitDepth::Eight);
+    let mut w = enc.write_header().map_err(|e| e.to_string())?;
+    let data: Vec<u8> = img.pixels.iter().flat_map(|c| c.to_array()).collect();
+    w.write_image_data(&data).map_err(|e| e.to_string())
+}
+
+/// Runs the desktop app; returns the process exit status.
+pub fn run() -> std::process::ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut scenario = Scenario::RobotCurrentStep;
+    let mut link = None;
+    let mut screenshot = None;
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--scenario" => match it.next().map(|s| Scenario::parse(s)) {
+                Some(Ok(s)) => scenario = s,
+                Some(Err(e)) => {
+                    eprintln!("measbot: {e}");
+                    return std::process::ExitCode::from(2);
+                }
+                None => {
+                    eprintln!("measbot: --scenario needs a name");
+                    return std::process::ExitCode::from(2);
+                }
+            },
+            "--link" => link = it.next().cloned(),
+            "--screenshot" => screenshot = it.next().cloned(),
+            "--help" | "-h" => {
+                println!("measbot [--scenario NAME] [--link 'scenario=…&key=value…'] [--screenshot FILE.png]");
+                return std::process::ExitCode::SUCCESS;
+            }
+            other => {
+                eprintln!("measbot: unknown option '{other}' (see --help)");
+                return std::process::ExitCode::from(2);
+            }
+        }
+    }
+    let state = match &link {
+        Some(l) => AppState::from_fragment(l),
+        None => AppState::new(scenario),
+    };
+    let state = Rc::new(RefCell::new(state));
+    let outcome: Arc<Mutex<Option<Result<usize, String>>>> = Arc::new(Mutex::new(None));
+    let options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default().with_inner_size([1440.0, 900.0]).with_title("measbot — measurement robot simulator"),
+        ..Default::default()
+    };
+    let out2 = outcome.clone();
+    let result = eframe::run_native(
+        "measbot",
+        options,
+        Box::new(move |_cc| {
+            let mut app = MeasbotApp::new(state, Box::new(Desktop));
+            if let Some(path) = screenshot {
+                let mut frames = 0u32;
+                let captured: Arc<Mutex<Option<Arc<egui::ColorImage>>>> = Arc::new(Mutex::new(None));
+                let mut requested = false;
+                app.after_frame = Some(Box::new(move |ctx: &egui::Context| {
+                    frames += 1;
+                    ctx.request_repaint();
+                    if frames == 20 && !requested {
+                        requested = true;
+                        let c = captured.clone();
+                        ctx.request_screenshot(move |img| *c.lock().unwrap() = Some(img));
+                    }
+                    let img = captured.lock().unwrap().take();
+                    if let Some(img) = img {
+                        let res = write_png(&path, &img).map(|_| distinct_colours(&img.pixels));
+                        *out2.lock().unwrap() = Some(res);
+                        ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+                    }
+                    if frames > 600 {
+                        *out2.lock().unwrap() = Some(Err("no screenshot after 600 frames".into()));
+                        ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+                    }
+                }));
+            }
+            Ok(Box::new(app))
+        }),
+    );
+    if let Err(e) = result {
+        eprintln!("measbot: could not open a window: {e}");
+        return std::process::ExitCode::from(1);
+    }
+    let taken = outcome.lock().unwrap().take();
+    match taken {
+        None => std::process::ExitCode::SUCCESS,
+        Some(Ok(colours)) => {
+            println!("screenshot saved: {colours} distinct colours");
+            if colours > 16 {
+                std::process::ExitCode::SUCCESS
+            } else {
+                eprintln!("measbot: the window looks blank ({colours} colours)");
+                std::process::ExitCode::from(3)
+            }
+        }
+        Some(Err(e)) => {
+            eprintln!("measbot: screenshot failed: {e}");
+            std::process::ExitCode::from(3)
+        }
+    }
+}

@@ -1,0 +1,408 @@
+//! The app's state and everything it does without drawing: the configured run and its results,
+//! pinned baselines, the time cursor, the URL fragment and the scripting snapshot.
+//! UI code reads this and edits parameters through it; the physics stays in `measbot-sim`.
+
+use measbot_sim::analysis::{self, Analysis, AnalysisOptions, Sensitivity, SolverComparison};
+use measbot_sim::params::{fmt_num, ParamKey, Parameters};
+use measbot_sim::scenario::{Channel, Run, Scenario, SimResult};
+use std::collections::BTreeMap;
+use web_time::Instant;
+
+/// A run kept for comparison, drawn dashed.
+#[derive(Clone, Debug)]
+pub struct Pinned {
+    /// What differs from the scenario's defaults.
+    pub label: String,
+    /// Sample times.
+    pub times: Vec<f64>,
+    /// Its channels.
+    pub channels: Vec<Channel>,
+}
+
+impl Pinned {
+    /// Samples of one channel.
+    pub fn channel(&self, name: &str) -> Option<&[f64]> {
+        self.channels.iter().find(|c| c.name == name).map(|c| c.values.as_slice())
+    }
+}
+
+/// Something only the platform layer can do (clipboard, downloads).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Request {
+    /// Copy the shareable link.
+    CopyLink,
+    /// Save the current run as CSV.
+    ExportCsv,
+}
+
+/// Channels offered for plotting, in panel order, and which are shown at start.
+pub const PLOT_CHANNELS: &[(&str, bool)] = &[
+    ("arm.position", true),
+    ("arm.velocity", false),
+    ("spring.force", true),
+    ("motor.speed", true),
+    ("motor.current", true),
+    ("motor.voltage", false),
+    ("belt.force", false),
+    ("tacho.voltage", false),
+];
+
+/// Playback speeds of the animation (1 = real time).
+pub const SPEEDS: &[f64] = &[1.0, 0.25, 0.1, 0.01];
+
+/// The whole app state.
+pub struct AppState {
+    /// Scenario, parameters, modelling choices, horizon and method.
+    pub run: Run,
+    /// The last successful simulation.
+    pub result: Option<SimResult>,
+    /// Its analysis (modes, time constants, limits, metrics, Bode).
+    pub analysis: Option<Analysis>,
+    /// Dominant-mode sensitivities (computed on request; cleared on every change).
+    pub sensitivity: Option<Vec<Sensitivity>>,
+    /// Task 10 comparison (computed on request).
+    pub solver_comparison: Option<Vec<SolverComparison>>,
+    /// Why the current settings cannot be simulated (the last valid result stays on screen).
+    pub error: Option<String>,
+    /// Messages for the user: refused values, ignored link parts, saved files.
+    pub notices: Vec<String>,
+    /// Baselines.
+    pub pinned: Vec<Pinned>,
+    /// Time cursor [s], shared by plots and animation.
+    pub cursor_s: f64,
+    /// Whether the animation plays.
+    pub playing: bool,
+    /// Playback speed factor.
+    pub speed: f64,
+    /// Which channels are plotted.
+    pub shown: Vec<(String, bool)>,
+    /// Text typed into the value fields (kept until accepted or refused).
+    pub value_text: BTreeMap<ParamKey, String>,
+    /// Wall time of the last recompute [ms] (simulation + analysis).
+    pub solve_ms: f64,
+    /// Page address (web) used to build the shareable link.
+    pub base_url: String,
+    /// Pending platform requests.
+    pub requests: Vec<Request>,
+    /// Incremented on every successful recompute (lets the platform layer update the URL).
+    pub generation: u64,
+}
+
+impl AppState {
+    /// A fresh state on a scenario, simulated.
+    pub fn new(scenario: Scenario) -> Self {
+        let mut s = AppState {
+            run: Run::new(scenario),
+            result: None,
+            analysis: None,
+            sensitivity: None,
+            solver_comparison: None,
+            error: None,
+            notices: Vec::new(),
+            pinned: Vec::new(),
+            cursor_s: 0.0,
+            playing: false,
+            speed: 1.0,
+            shown: PLOT_CHANNELS.iter().map(|(n, on)| (n.to_string(), *on)).collect(),
+            value_text: BTreeMap::new(),
+            solve_ms: 0.0,
+            base_url: String::new(),
+            requests: Vec::new(),
+            generation: 0,
+        };
+        s.recompute();
+        s
+    }
+
+    /// A state restored from a URL fragment (`scenario=…&key=value…`); unknown or invalid parts
+    /// are listed in `notices` and ignored, the rest applies.
+    pub fn from_fragment(fragment: &str) -> Self {
+        let frag = fragment.trim_start_matches('#');
+        let pairs: Vec<(String, String)> = frag
+            .split('&')
+            .filter(|p| !p.is_empty())
+            .map(|p| match p.split_once('=') {
+                Some((k, v)) => (decode(k), decode(v)),
+                None => (decode(p), String::new()),
+            })
+            .collect();
+        let mut ignored = Vec::new();
+        let scenario = match pairs.iter().find(|(k, _)| k == "scenario") {
+            Some((_, v)) => match Scenario::parse(v) {
+                Ok(s) => s,
+                Err(e) => {
+                    ignored.push(e.to_string());
+                    Scenario::RobotCurrentStep
+                }
+            },
+            None => Scenario::RobotCurrentStep,
+        };
+        let mut run = Run::new(scenario);
+        for (k, v) in pairs.iter().filter(|(k, _)| k != "scenario") {
+            if let Err(e) = run.set(k, v) {
+                ignored.push(e.to_string());
+            }
+        }
+        // the combination may still be invalid (e.g. current source with inductance): then keep defaults
+        let mut s = AppState::new(scenario);
+        if run != s.run {
+            let old = std::mem::replace(&mut s.run, run);
+            s.recompute();
+            if let Some(e) = s.error.take() {
+                ignored.push(format!("the link's settings cannot be simulated ({e}); defaults kept"));
+                s.run = old;
+                s.recompute();
+            }
+        }
+        for m in ignored {
+            s.notices.push(format!("link: ignored {m}"));
+        }
+        s
+    }
+
+    /// Switches scenario: its defaults replace parameters and modelling choices; baselines stay.
+    pub fn select_scenario(&mut self, scenario: Scenario) {
+        self.run = Run::new(scenario);
+        self.value_text.clear();
+        self.cursor_s = 0.0;
+        self.recompute();
+    }
+
+    /// Applies `key=value` exactly as the CLI's `--set` (parameter, fidelity option, solver
+    /// method, `t-end`, `dt`). On error nothing changes and the message is kept in `notices`.
+    pub fn set(&mut self, key: &str, value: &str) -> Result<(), String> {
+        let before = self.run.clone();
+        match self.run.set(key, value) {
+            Ok(()) => {
+                self.recompute();
+                if let Some(e) = self.error.clone() {
+                    // a combination that cannot be built: refuse it, keep the previous settings
+                    self.run = before;
+                    self.recompute();
+                    self.notices.push(format!("{key}={value} refused: {e}"));
+                    return Err(e);
+                }
+                Ok(())
+            }
+            Err(e) => {
+                let msg = e.to_string();
+                self.notices.push(msg.clone());
+                Err(msg)
+            }
+        }
+    }
+
+    /// Sets a parameter value (slider moves).
+    pub fn set_param(&mut self, key: ParamKey, value: f64) -> Result<(), String> {
+        self.set(key.as_str(), &format!("{value:e}"))
+    }
+
+    /// Back to the scenario's default for one parameter.
+    pub fn reset_param(&mut self, key: ParamKey) {
+        let d = self.run.scenario.parameters().get(key);
+        self.value_text.remove(&key);
+        let _ = self.set_param(key, d);
+    }
+
+    /// Back to the scenario's defaults for everything.
+    pub fn reset_all(&mut self) {
+        self.select_scenario(self.run.scenario);
+        self.notices.clear();
+    }
+
+    /// Simulates and analyses the current settings. On failure the previous result stays and
+    /// `error` says why.
+    pub fn recompute(&mut self) {
+        let start = Instant::now();
+        self.sensitivity = None;
+        self.solver_comparison = None;
+        let opts = AnalysisOptions { sensitivity: false, solver_comparison: false, bode_points: 160 };
+        match self.run.simulate().and_then(|res| analysis::analyse_result(&self.run, &res, opts).map(|a| (res, a))) {
+            Ok((res, a)) => {
+                self.result = Some(res);
+                self.analysis = Some(a);
+                self.error = None;
+                self.generation += 1;
+            }
+            Err(e) => self.error = Some(e.to_string()),
+        }
+        self.cursor_s = self.cursor_s.clamp(0.0, self.run.t_end);
+        self.solve_ms = start.elapsed().as_secs_f64() * 1e3;
+    }
+
+    /// Computes the dominant mode's sensitivities (Task 12) for the current result.
+    pub fn compute_sensitivity(&mut self) {
+        let (Some(res), true) = (&self.result, self.error.is_none()) else { return };
+        let opts = AnalysisOptions { sensitivity: true, solver_comparison: false, bode_points: 0 };
+        match analysis::analyse_result(&self.run, res, opts) {
+            Ok(a) => self.sensitivity = Some(a.sensitivity),
+            Err(e) => self.notices.push(format!("sensitivity: {e}")),
+        }
+    }
+
+    /// Runs the Task 10 solver comparison.
+    pub fn compute_solver_comparison(&mut self) {
+        match analysis::solver_comparison(&self.run) {
+            Ok(rows) => self.solver_comparison = Some(rows),
+            Err(e) => self.notices.push(format!("solver comparison: {e}")),
+        }
+    }
+
+    /// The settings that differ from the scenario's defaults, as `key=value` pairs.
+    pub fn differences(&self) -> Vec<(String, String)> {
+        let base = Run::new(self.run.scenario);
+        let mut out = Vec::new();
+        for k in ParamKey::ALL {
+            let v = self.run.params.get(*k);
+            if v != base.params.get(*k) {
+                out.push((k.as_str().to_string(), fmt_num(v)));
+            }
+        }
+        for ((k, v), (_, b)) in self.run.fidelity.options().into_iter().zip(base.fidelity.options()) {
+            if v != b {
+                out.push((k.to_string(), v.to_string()));
+            }
+        }
+        if self.run.method != base.method {
+            out.push(("solver.method".into(), self.run.method.as_str().into()));
+        }
+        if self.run.t_end != base.t_end {
+            out.push(("t-end".into(), fmt_num(self.run.t_end)));
+        }
+        if self.run.dt != base.dt {
+            out.push(("dt".into(), fmt_num(self.run.dt)));
+        }
+        out
+    }
+
+    /// The URL fragment for the current state (without `#`).
+    pub fn fragment(&self) -> String {
+        let mut s = format!("scenario={}", self.run.scenario.name());
+        for (k, v) in self.differences() {
+            s.push('&');
+            s.push_str(&k);
+            s.push('=');
+            s.push_str(&v);
+        }
+        s
+    }
+
+    /// The shareable link.
+    pub fn link(&self) -> String {
+        format!("{}#{}", self.base_url, self.fragment())
+    }
+
+    /// Keeps the current run as a baseline, labelled by what differs from the defaults.
+    pub fn pin(&mut self) {
+        let Some(res) = &self.result else { return };
+        let diff = self.differences();
+        let label = if diff.is_empty() { "defaults".to_string() } else { diff.iter().map(|(k, v)| format!("{k}={v}")).collect::<Vec<_>>().join(", ") };
+        self.pinned.push(Pinned { label, times: res.times.clone(), channels: res.channels.clone() });
+    }
+
+    /// CSV of the current run.
+    pub fn csv(&self) -> Option<String> {
+        self.result.as_ref().map(|r| r.to_csv())
+    }
+
+    /// Suggested file name for the CSV export.
+    pub fn csv_file_name(&self) -> String {
+        format!("measbot-{}.csv", self.run.scenario.name())
+    }
+
+    /// Moves the time cursor by `wall_dt` seconds of wall time when playing (wraps at the end).
+    pub fn advance(&mut self, wall_dt: f64) {
+        if self.playing {
+            self.cursor_s += wall_dt * self.speed;
+            if self.cursor_s > self.run.t_end {
+                self.cursor_s = 0.0;
+            }
+        }
+    }
+
+    /// Index of the sample at or before the cursor.
+    pub fn cursor_index(&self) -> Option<usize> {
+        let r = self.result.as_ref()?;
+        let k = (self.cursor_s / self.run.dt).floor().max(0.0) as usize;
+        Some(k.min(r.times.len().saturating_sub(1)))
+    }
+
+    /// The scripting snapshot: the same keys and numbers as `measbot-cli analyse --format json`
+    /// (`modes`, `time_constants`, `limits`, …) plus `scenario`, `params`, `last` and `solve_ms`.
+    pub fn snapshot_json(&self) -> String {
+        let mut v = match &self.analysis {
+            Some(a) => serde_json::to_value(a).unwrap_or(serde_json::Value::Null),
+            None => serde_json::json!({}),
+        };
+        if let Some(obj) = v.as_object_mut() {
+            obj.insert("scenario".into(), serde_json::json!(self.run.scenario.name()));
+            obj.insert("solve_ms".into(), serde_json::json!(self.solve_ms));
+            obj.insert("error".into(), serde_json::json!(self.error));
+            obj.insert("fragment".into(), serde_json::json!(self.fragment()));
+            obj.insert("pinned".into(), serde_json::json!(self.pinned.iter().map(|p| p.label.clone()).collect::<Vec<_>>()));
+        }
+        serde_json::to_string(&v).unwrap_or_default()
+    }
+
+    /// Whether a parameter differs from the scenario default.
+    pub fn is_changed(&self, key: ParamKey) -> bool {
+        self.run.params.get(key) != self.run.scenario.parameters().get(key)
+    }
+
+    /// Scenario defaults (for marks on the sliders).
+    pub fn defaults(&self) -> Parameters {
+        self.run.scenario.parameters()
+    }
+}
+
+fn decode(s: &str) -> String {
+    // percent-decoding for links pasted from browsers
+    let bytes = s.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%' && i + 2 < bytes.len() {
+            if let Ok(b) = u8::from_str_radix(&s[i + 1..i + 3], 16) {
+                out.push(b);
+                i += 3;
+                continue;
+            }
+        }
+        out.push(if bytes[i] == b'+' { b' ' } else { bytes[i] });
+        i += 1;
+    }
+    String::from_utf8_lossy(&out).into_owned()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fragment_round_trip_and_bad_links() {
+        let mut s = AppState::new(Scenario::RobotCurrentStep);
+        s.set("arm.spring_stiffness", "30000").unwrap();
+        s.set("fidelity.belt", "rigid").unwrap();
+        let f = s.fragment();
+        assert_eq!(f, "scenario=robot-current-step&arm.spring_stiffness=30000&fidelity.belt=rigid");
+        let r = AppState::from_fragment(&format!("#{f}"));
+        assert_eq!(r.run, s.run);
+        assert!(r.notices.is_empty());
+        let bad = AppState::from_fragment("#scenario=robot-current-step&arm.mass=-3&foo=1&arm.friction=50");
+        assert_eq!(bad.run.params.get(ParamKey::ArmFriction), 50.0);
+        assert_eq!(bad.run.params.get(ParamKey::ArmMass), 5.5);
+        assert_eq!(bad.notices.len(), 2, "{:?}", bad.notices);
+        let inv = AppState::from_fragment("#scenario=robot-current-step&fidelity.inductance=linear");
+        assert!(inv.error.is_none() && inv.notices[0].contains("defaults kept"));
+        assert_eq!(decode("a%3Db+c"), "a=b c");
+    }
+
+    #[test]
+    fn refused_combination_keeps_the_previous_settings() {
+        let mut s = AppState::new(Scenario::RobotCurrentStep);
+        let before = s.run.clone();
+        assert!(s.set("fidelity.inductance", "linear").is_err());
+        assert_eq!(s.run, before);
+        assert!(s.error.is_none() && s.result.is_some());
+    }
+}

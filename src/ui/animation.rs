@@ -1,0 +1,140 @@
+//! A 2-D schematic of the robot driven by the time cursor: the motor, both discs turning with
+//! the belt, the screw's thread moving, the spring stretching (deflection exaggerated, with
+//! the factor shown) and the arm travelling along its 1 m screw — with a warning when it leaves it.
+
+use crate::state::AppState;
+use egui::{pos2, vec2, Color32, Pos2, Stroke};
+use measbot_sim::params::{fmt_num, ParamKey};
+
+/// How much the drawn spring exaggerates its deflection: px per m (0.1 mm → 2 px).
+pub const SPRING_EXAGGERATION: f32 = 20_000.0;
+/// The exaggeration relative to the drawn travel scale (1 m ≈ 150 px), for the label.
+const SPRING_EXAGGERATION_LABEL: &str = "≈130";
+
+fn spokes(p: &egui::Painter, c: Pos2, r: f32, angle: f64, stroke: Stroke) {
+    p.circle_stroke(c, r, stroke);
+    for k in 0..3 {
+        let a = angle as f32 + k as f32 * std::f32::consts::TAU / 3.0;
+        p.line_segment([c, c + vec2(a.cos(), -a.sin()) * r], stroke);
+    }
+}
+
+/// Draws the schematic and the time-cursor slider.
+pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
+    let t_end = state.run.t_end;
+    ui.horizontal(|ui| {
+        ui.label("time cursor");
+        let mut t = state.cursor_s;
+        let r = ui.add(egui::Slider::new(&mut t, 0.0..=t_end).suffix(" s").max_decimals(4));
+        r.widget_info(|| egui::WidgetInfo::slider(true, t, "time cursor"));
+        if r.changed() {
+            state.cursor_s = t;
+            state.playing = false;
+        }
+    });
+    let Some(res) = &state.result else { return };
+    let Some(k) = state.cursor_index() else { return };
+    let st = |name: &str| res.state_info.iter().position(|s| s.name == name).map(|i| res.states[k][i]);
+    let ch = |name: &str| res.channel(name).map(|v| v[k]);
+    let p = &state.run.params;
+    let (r1, r2) = (p.get(ParamKey::BeltSmallDiscRadius), p.get(ParamKey::BeltLargeDiscRadius));
+    let motor_angle = ch("motor.angle").unwrap_or(0.0);
+    let large_angle = st("belt.large_disc.phi").unwrap_or(motor_angle * r1 / r2);
+    let travel = p.get(ParamKey::LimitArmTravel);
+
+    let deflection_mm = st("arm.spring.deflection").map(|d| d * 1e3);
+    if let Some(x) = ch("arm.position") {
+        ui.label(format!(
+            "t = {:.3} s   arm x = {} m   spring force {:.1} N   spring deflection {}",
+            res.times[k],
+            fmt_num(x),
+            ch("spring.force").unwrap_or(0.0),
+            deflection_mm.map(|d| format!("{d:.3} mm (drawn ×{SPRING_EXAGGERATION_LABEL})")).unwrap_or_else(|| "— (rigid)".into())
+        ));
+        if x.abs() > travel {
+            ui.colored_label(
+                ui.visuals().warn_fg_color,
+                format!("WARNING: the arm has left the 1 m screw (|x| = {:.2} m > {} m): the model has no end stops", x.abs(), fmt_num(travel)),
+            );
+        }
+    }
+    let height = 230.0;
+    let (rect, _) = ui.allocate_exact_size(vec2(ui.available_width(), height), egui::Sense::hover());
+    let painter = ui.painter_at(rect);
+    let fg = ui.visuals().widgets.noninteractive.fg_stroke.color;
+    let stroke = Stroke::new(1.5, fg);
+    let accent = Stroke::new(2.0, Color32::from_rgb(70, 130, 200));
+    // motor and discs along the bottom
+    let base_y = rect.bottom() - 58.0;
+    let motor_c = pos2(rect.left() + 60.0, base_y);
+    painter.rect_stroke(egui::Rect::from_center_size(motor_c - vec2(28.0, 0.0), vec2(44.0, 34.0)), 3.0, stroke, egui::StrokeKind::Middle);
+    painter.text(motor_c - vec2(28.0, 26.0), egui::Align2::CENTER_BOTTOM, "motor", egui::FontId::proportional(11.0), fg);
+    let small_r = 10.0;
+    let large_r = 34.0;
+    let large_c = pos2(motor_c.x + 150.0, base_y);
+    spokes(&painter, motor_c, small_r, motor_angle, accent);
+    spokes(&painter, large_c, large_r, large_angle, accent);
+    // belt: the two outer tangents (approximately)
+    for s in [-1.0f32, 1.0] {
+        painter.line_segment([motor_c + vec2(0.0, s * small_r), large_c + vec2(0.0, s * large_r)], stroke);
+    }
+    if let Some(fb) = ch("belt.force") {
+        painter.text(
+            pos2((motor_c.x + large_c.x) / 2.0, base_y + large_r + 4.0),
+            egui::Align2::CENTER_TOP,
+            format!("belt force {:.1} N", fb),
+            egui::FontId::proportional(11.0),
+            fg,
+        );
+    }
+    if let Some(w) = ch("motor.speed") {
+        painter.text(motor_c + vec2(-28.0, 24.0), egui::Align2::CENTER_TOP, format!("{:.0} rpm", w * 60.0 / std::f64::consts::TAU), egui::FontId::proportional(11.0), fg);
+    }
+    let Some(x_arm) = ch("arm.position") else {
+        painter.text(rect.center(), egui::Align2::CENTER_CENTER, "motor alone (no belt, screw or arm in this scenario)", egui::FontId::proportional(13.0), fg);
+        return;
+    };
+    // the screw: vertical from above the large disc, 1 m = the drawn height
+    let screw_x = large_c.x + large_r + 70.0;
+    let top = rect.top() + 12.0;
+    let bottom = base_y - 8.0;
+    let span = bottom - top;
+    let y_of = |x: f64| bottom - ((x + travel) / (2.0 * travel)) as f32 * span;
+    painter.line_segment([pos2(screw_x, top), pos2(screw_x, bottom)], Stroke::new(4.0, fg.gamma_multiply(0.6)));
+    painter.line_segment([pos2(large_c.x + large_r, base_y), pos2(screw_x, bottom)], stroke);
+    // thread marks move with the screw angle (1 rev per inch)
+    let phase = (large_angle / std::f64::consts::TAU).rem_euclid(1.0) as f32;
+    let pitch_px = 12.0;
+    let mut y = top + phase * pitch_px;
+    while y < bottom {
+        painter.line_segment([pos2(screw_x - 5.0, y), pos2(screw_x + 5.0, y + 3.0)], Stroke::new(1.0, fg));
+        y += pitch_px;
+    }
+    let deflection = st("arm.spring.deflection").unwrap_or(0.0);
+    let x_nut = x_arm + deflection;
+    let inside = x_arm.abs() <= travel;
+    let nut_y = y_of(x_nut.clamp(-travel, travel));
+    painter.rect_filled(egui::Rect::from_center_size(pos2(screw_x, nut_y), vec2(22.0, 10.0)), 2.0, fg.gamma_multiply(0.8));
+    // spring below the nut, the arm hanging from it
+    let rest = 26.0;
+    let len = (rest + deflection as f32 * SPRING_EXAGGERATION).clamp(6.0, 90.0);
+    let arm_x = screw_x + 40.0;
+    let n = 8;
+    let mut pts = vec![pos2(screw_x + 11.0, nut_y)];
+    for i in 1..n {
+        let yy = nut_y + len * i as f32 / n as f32;
+        let xx = arm_x + if i % 2 == 0 { -6.0 } else { 6.0 };
+        pts.push(pos2(xx, yy));
+    }
+    let arm_top = nut_y + len;
+    pts.push(pos2(arm_x, arm_top));
+    painter.add(egui::Shape::line(pts, Stroke::new(1.5, Color32::from_rgb(200, 90, 60))));
+    painter.rect_filled(egui::Rect::from_min_size(pos2(arm_x - 10.0, arm_top), vec2(80.0, 16.0)), 2.0, Color32::from_rgb(120, 120, 140));
+    painter.text(pos2(arm_x + 74.0, arm_top + 8.0), egui::Align2::LEFT_CENTER, "arm 5.5 kg", egui::FontId::proportional(11.0), fg);
+    // travel scale
+    for (x, label) in [(-travel, "−0.5 m"), (0.0, "0"), (travel, "+0.5 m")] {
+        painter.text(pos2(screw_x - 12.0, y_of(x)), egui::Align2::RIGHT_CENTER, label, egui::FontId::proportional(10.0), fg.gamma_multiply(0.7));
+    }
+    let _ = (inside, span);
+
+}
