@@ -11,8 +11,23 @@ pub mod scenario_bar;
 
 use crate::state::AppState;
 
+/// DejaVu Sans (free licence, `assets/fonts/DejaVu-LICENSE.txt`) as a fallback font: the lab's
+/// symbols (→ ∞ ≤ Φ ω τ ζ ² ₁ …) are not all in egui's default font.
+static FALLBACK_FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+
+/// Installs the fallback font (a no-op once installed).
+pub fn install_fonts(ctx: &egui::Context) {
+    use egui::epaint::text::{FontData, FontInsert, FontPriority, InsertFontFamily};
+    let families = [egui::FontFamily::Proportional, egui::FontFamily::Monospace]
+        .into_iter()
+        .map(|family| InsertFontFamily { family, priority: FontPriority::Lowest })
+        .collect();
+    ctx.add_font(FontInsert::new("DejaVuSans", FontData::from_static(FALLBACK_FONT), families));
+}
+
 /// Draws the whole app into `ui` and applies the user's edits to `state`.
 pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
+    install_fonts(ui.ctx());
     // space toggles play unless a text field is being edited
     if !ui.ctx().egui_wants_keyboard_input() && ui.input(|i| i.key_pressed(egui::Key::Space)) {
         state.playing = !state.playing;

@@ -48,11 +48,12 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             state.playing = !state.playing;
         }
         ui.label("Speed:");
-        egui::ComboBox::from_id_salt("speed").selected_text(format!("{}×", state.speed)).show_ui(ui, |ui| {
+        let r = egui::ComboBox::from_id_salt("speed").selected_text(format!("{}×", state.speed)).show_ui(ui, |ui| {
             for &sp in crate::state::SPEEDS {
                 ui.selectable_value(&mut state.speed, sp, format!("{sp}×"));
             }
         });
+        r.response.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::ComboBox, true, "Speed"));
         if ui.button("Pin as baseline").on_hover_text("keep this run and overlay it dashed").clicked() {
             state.pin();
         }

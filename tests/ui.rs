@@ -1,0 +1,143 @@
+//! The app driven through its UI by labels (egui_kittest over AccessKit), asserting on the
+//! state and the results: sliders, typed values (valid and invalid), fidelity switches,
+//! refused combinations, baselines, reset, and a software-rendered frame.
+
+use egui_kittest::kittest::Queryable;
+use egui_kittest::Harness;
+use measbot::state::AppState;
+use measbot_sim::params::ParamKey;
+use measbot_sim::robot::Compliance;
+use measbot_sim::scenario::Scenario;
+
+fn harness() -> Harness<'static, AppState> {
+    Harness::builder()
+        .with_size(egui::vec2(1440.0, 900.0))
+        .with_max_steps(64)
+        .build_ui_state(|ui, state: &mut AppState| measbot::ui::show(ui, state), AppState::new(Scenario::RobotCurrentStep))
+}
+
+fn dominant_hz(state: &AppState) -> f64 {
+    let a = state.analysis.as_ref().unwrap();
+    a.modes[a.dominant_mode.unwrap()].frequency_hz
+}
+
+#[test]
+fn moving_the_spring_slider_resimulates() {
+    let mut h = harness();
+    h.run();
+    let f0 = dominant_hz(h.state());
+    h.get_by_label("arm.spring_stiffness slider").set_value_accesskit(30_000.0);
+    h.run();
+    let st = h.state();
+    assert_eq!(st.run.params.get(ParamKey::ArmSpringStiffness), 30_000.0);
+    let f1 = dominant_hz(st);
+    assert!((f1 - 12.3748).abs() < 1e-3, "softer spring, lower arm mode: {f0} → {f1}");
+    assert!(st.fragment().contains("arm.spring_stiffness=30000"));
+}
+
+fn type_into(h: &mut Harness<'static, AppState>, label: &str, text: &str) {
+    h.get_by_label(label).focus();
+    h.run();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    h.run();
+    h.get_by_label(label).type_text(text);
+    h.run();
+    h.key_press(egui::Key::Enter);
+    h.run();
+}
+
+#[test]
+fn typed_values_are_applied_or_refused_with_a_message() {
+    let mut h = harness();
+    h.run();
+    type_into(&mut h, "arm.mass value", "-3");
+    assert_eq!(h.state().run.params.get(ParamKey::ArmMass), 5.5, "the previous valid value stays");
+    let msg = h.state().notices.last().cloned().unwrap_or_default();
+    assert!(msg.contains("arm.mass") && msg.contains("allowed"), "{msg}");
+    type_into(&mut h, "arm.mass value", "abc");
+    assert!(h.state().notices.last().unwrap().contains("not a number"));
+    type_into(&mut h, "arm.mass value", "11");
+    assert_eq!(h.state().run.params.get(ParamKey::ArmMass), 11.0);
+    assert!(dominant_hz(h.state()) < 19.0, "heavier arm, lower frequency");
+}
+
+#[test]
+fn switching_the_belt_to_rigid_removes_its_states() {
+    let mut h = harness();
+    h.run();
+    let n0 = h.state().result.as_ref().unwrap().state_info.len();
+    h.get_by_label("Belt").click();
+    h.run();
+    h.get_by_label("rigid").click();
+    h.run();
+    let st = h.state();
+    assert_eq!(st.run.fidelity.belt, Compliance::Rigid);
+    let res = st.result.as_ref().unwrap();
+    assert_eq!(res.state_info.len(), n0 - 3, "two states of the large disc and the belt deflection merge away");
+    assert_eq!(st.analysis.as_ref().unwrap().modes.len(), 1);
+}
+
+#[test]
+fn a_refused_combination_keeps_the_settings_and_says_why() {
+    let mut h = harness();
+    h.run();
+    h.get_by_label("Inductance").click();
+    h.run();
+    h.get_by_label("linear").click();
+    h.run();
+    let st = h.state();
+    assert_eq!(st.run.fidelity.inductance.as_str(), "none");
+    assert!(st.notices.last().unwrap().contains("Preparation 5"));
+    assert!(st.error.is_none() && st.result.is_some());
+}
+
+#[test]
+fn pinning_baselines_labels_what_differs_and_reset_restores() {
+    let mut h = harness();
+    h.run();
+    h.get_by_label("Pin as baseline").click();
+    h.run();
+    h.get_by_label("arm.friction slider").set_value_accesskit(100.0);
+    h.run();
+    h.get_by_label("Pin as baseline").click();
+    h.run();
+    let st = h.state();
+    assert_eq!(st.pinned.len(), 2);
+    assert_eq!(st.pinned[0].label, "defaults");
+    assert_eq!(st.pinned[1].label, "arm.friction=100");
+    assert!(st.pinned[1].channel("spring.force").is_some());
+    h.get_by_label("Reset all").click();
+    h.run();
+    assert_eq!(h.state().run.params.get(ParamKey::ArmFriction), 25.0);
+    assert_eq!(h.state().pinned.len(), 2, "baselines survive a reset");
+}
+
+#[test]
+fn scenario_switch_and_space_toggles_play() {
+    let mut h = harness();
+    h.run();
+    h.get_by_label("Scenario").click();
+    h.run();
+    h.get_by_label("motor-locked-rotor").click();
+    h.run();
+    assert_eq!(h.state().run.scenario, Scenario::MotorLockedRotor);
+    assert!(h.state().result.as_ref().unwrap().channel("arm.position").is_none());
+    assert!(!h.state().playing);
+    h.key_press(egui::Key::Space);
+    h.step();
+    assert!(h.state().playing);
+}
+
+#[test]
+fn software_rendered_frame_is_not_blank() {
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1200.0, 800.0))
+        .wgpu()
+        .build_ui_state(|ui, state: &mut AppState| measbot::ui::show(ui, state), AppState::new(Scenario::RobotCurrentStep));
+    h.run();
+    let img = h.render().expect("render with Mesa's software rasterizer");
+    let mut colours: Vec<[u8; 4]> = img.pixels().map(|p| p.0).collect();
+    colours.sort_unstable();
+    colours.dedup();
+    assert!(colours.len() > 50, "only {} colours", colours.len());
+}
