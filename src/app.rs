@@ -25,7 +25,12 @@ pub struct MeasbotApp {
 impl MeasbotApp {
     /// An app over a state.
     pub fn new(state: Rc<RefCell<AppState>>, platform: Box<dyn Platform>) -> Self {
-        MeasbotApp { state, platform, seen_generation: 0, after_frame: None }
+        MeasbotApp {
+            state,
+            platform,
+            seen_generation: 0,
+            after_frame: None,
+        }
     }
 }
 

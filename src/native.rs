@@ -16,7 +16,9 @@ impl Platform for Desktop {
     fn save_csv(&self, file_name: &str, csv: &str) -> String {
         match std::fs::write(file_name, csv) {
             Ok(()) => {
-                let path = std::fs::canonicalize(file_name).map(|p| p.display().to_string()).unwrap_or_else(|_| file_name.into());
+                let path = std::fs::canonicalize(file_name)
+                    .map(|p| p.display().to_string())
+                    .unwrap_or_else(|_| file_name.into());
                 format!("saved {path}")
             }
             Err(e) => format!("could not save {file_name}: {e}"),
@@ -81,7 +83,9 @@ pub fn run() -> std::process::ExitCode {
     let state = Rc::new(RefCell::new(state));
     let outcome: Arc<Mutex<Option<Result<usize, String>>>> = Arc::new(Mutex::new(None));
     let options = eframe::NativeOptions {
-        viewport: egui::ViewportBuilder::default().with_inner_size([1440.0, 900.0]).with_title("measbot — measurement robot simulator"),
+        viewport: egui::ViewportBuilder::default()
+            .with_inner_size([1440.0, 900.0])
+            .with_title("measbot — measurement robot simulator"),
         ..Default::default()
     };
     let out2 = outcome.clone();

@@ -216,8 +216,16 @@ impl AppState {
         let start = Instant::now();
         self.sensitivity = None;
         self.solver_comparison = None;
-        let opts = AnalysisOptions { sensitivity: false, solver_comparison: false, bode_points: 160 };
-        match self.run.simulate().and_then(|res| analysis::analyse_result(&self.run, &res, opts).map(|a| (res, a))) {
+        let opts = AnalysisOptions {
+            sensitivity: false,
+            solver_comparison: false,
+            bode_points: 160,
+        };
+        match self
+            .run
+            .simulate()
+            .and_then(|res| analysis::analyse_result(&self.run, &res, opts).map(|a| (res, a)))
+        {
             Ok((res, a)) => {
                 self.result = Some(res);
                 self.analysis = Some(a);
@@ -232,8 +240,14 @@ impl AppState {
 
     /// Computes the dominant mode's sensitivities (Task 12) for the current result.
     pub fn compute_sensitivity(&mut self) {
-        let (Some(res), true) = (&self.result, self.error.is_none()) else { return };
-        let opts = AnalysisOptions { sensitivity: true, solver_comparison: false, bode_points: 0 };
+        let (Some(res), true) = (&self.result, self.error.is_none()) else {
+            return;
+        };
+        let opts = AnalysisOptions {
+            sensitivity: true,
+            solver_comparison: false,
+            bode_points: 0,
+        };
         match analysis::analyse_result(&self.run, res, opts) {
             Ok(a) => self.sensitivity = Some(a.sensitivity),
             Err(e) => self.notices.push(format!("sensitivity: {e}")),
@@ -296,8 +310,16 @@ impl AppState {
     pub fn pin(&mut self) {
         let Some(res) = &self.result else { return };
         let diff = self.differences();
-        let label = if diff.is_empty() { "defaults".to_string() } else { diff.iter().map(|(k, v)| format!("{k}={v}")).collect::<Vec<_>>().join(", ") };
-        self.pinned.push(Pinned { label, times: res.times.clone(), channels: res.channels.clone() });
+        let label = if diff.is_empty() {
+            "defaults".to_string()
+        } else {
+            diff.iter().map(|(k, v)| format!("{k}={v}")).collect::<Vec<_>>().join(", ")
+        };
+        self.pinned.push(Pinned {
+            label,
+            times: res.times.clone(),
+            channels: res.channels.clone(),
+        });
     }
 
     /// CSV of the current run.
@@ -339,7 +361,10 @@ impl AppState {
             obj.insert("solve_ms".into(), serde_json::json!(self.solve_ms));
             obj.insert("error".into(), serde_json::json!(self.error));
             obj.insert("fragment".into(), serde_json::json!(self.fragment()));
-            obj.insert("pinned".into(), serde_json::json!(self.pinned.iter().map(|p| p.label.clone()).collect::<Vec<_>>()));
+            obj.insert(
+                "pinned".into(),
+                serde_json::json!(self.pinned.iter().map(|p| p.label.clone()).collect::<Vec<_>>()),
+            );
         }
         serde_json::to_string(&v).unwrap_or_default()
     }

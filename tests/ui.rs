@@ -13,7 +13,10 @@ fn harness() -> Harness<'static, AppState> {
     Harness::builder()
         .with_size(egui::vec2(1440.0, 900.0))
         .with_max_steps(64)
-        .build_ui_state(|ui, state: &mut AppState| measbot::ui::show(ui, state), AppState::new(Scenario::RobotCurrentStep))
+        .build_ui_state(
+            |ui, state: &mut AppState| measbot::ui::show(ui, state),
+            AppState::new(Scenario::RobotCurrentStep),
+        )
 }
 
 fn dominant_hz(state: &AppState) -> f64 {
@@ -73,7 +76,11 @@ fn switching_the_belt_to_rigid_removes_its_states() {
     let st = h.state();
     assert_eq!(st.run.fidelity.belt, Compliance::Rigid);
     let res = st.result.as_ref().unwrap();
-    assert_eq!(res.state_info.len(), n0 - 3, "two states of the large disc and the belt deflection merge away");
+    assert_eq!(
+        res.state_info.len(),
+        n0 - 3,
+        "two states of the large disc and the belt deflection merge away"
+    );
     assert_eq!(st.analysis.as_ref().unwrap().modes.len(), 1);
 }
 
@@ -130,10 +137,10 @@ fn scenario_switch_and_space_toggles_play() {
 
 #[test]
 fn software_rendered_frame_is_not_blank() {
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1200.0, 800.0))
-        .wgpu()
-        .build_ui_state(|ui, state: &mut AppState| measbot::ui::show(ui, state), AppState::new(Scenario::RobotCurrentStep));
+    let mut h = Harness::builder().with_size(egui::vec2(1200.0, 800.0)).wgpu().build_ui_state(
+        |ui, state: &mut AppState| measbot::ui::show(ui, state),
+        AppState::new(Scenario::RobotCurrentStep),
+    );
     h.run();
     let img = h.render().expect("render with Mesa's software rasterizer");
     let mut colours: Vec<[u8; 4]> = img.pixels().map(|p| p.0).collect();

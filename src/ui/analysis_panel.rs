@@ -19,32 +19,49 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     };
     ui.label(format!("solve + analysis: {:.1} ms", state.solve_ms));
 
-    egui::CollapsingHeader::new("Modes (Tasks 11–12)").default_open(true).show(ui, |ui| {
-        ui.label(egui::RichText::new(&a.operating_point).weak());
-        if a.modes.is_empty() {
-            ui.label("no oscillatory mode");
-        }
-        egui::Grid::new("modes").striped(true).show(ui, |ui| {
-            ui.strong("f_n [Hz]");
-            ui.strong("ζ");
-            ui.strong("f_d [Hz]");
-            ui.strong("what moves (kinetic energy)");
-            ui.end_row();
-            for (k, m) in a.modes.iter().enumerate() {
-                let dom = a.dominant_mode == Some(k);
-                let t = |s: String| if dom { egui::RichText::new(s).strong() } else { egui::RichText::new(s) };
-                ui.label(t(format!("{:.3}", m.frequency_hz)));
-                ui.label(t(format!("{:.5}", m.damping_ratio)));
-                ui.label(t(format!("{:.3}", m.damped_frequency_hz)));
-                let shape: Vec<String> = m.shape.iter().filter(|e| e.energy_share > 0.005).map(|e| format!("{} {:.0} %", e.body, e.energy_share * 100.0)).collect();
-                ui.label(t(format!("{}{}", shape.join(", "), if dom { "  (dominant)" } else { "" })));
+    egui::CollapsingHeader::new("Modes (Tasks 11–12)")
+        .default_open(true)
+        .show(ui, |ui| {
+            ui.label(egui::RichText::new(&a.operating_point).weak());
+            if a.modes.is_empty() {
+                ui.label("no oscillatory mode");
+            }
+            egui::Grid::new("modes").striped(true).show(ui, |ui| {
+                ui.strong("f_n [Hz]");
+                ui.strong("ζ");
+                ui.strong("f_d [Hz]");
+                ui.strong("what moves (kinetic energy)");
                 ui.end_row();
+                for (k, m) in a.modes.iter().enumerate() {
+                    let dom = a.dominant_mode == Some(k);
+                    let t = |s: String| {
+                        if dom {
+                            egui::RichText::new(s).strong()
+                        } else {
+                            egui::RichText::new(s)
+                        }
+                    };
+                    ui.label(t(format!("{:.3}", m.frequency_hz)));
+                    ui.label(t(format!("{:.5}", m.damping_ratio)));
+                    ui.label(t(format!("{:.3}", m.damped_frequency_hz)));
+                    let shape: Vec<String> = m
+                        .shape
+                        .iter()
+                        .filter(|e| e.energy_share > 0.005)
+                        .map(|e| format!("{} {:.0} %", e.body, e.energy_share * 100.0))
+                        .collect();
+                    ui.label(t(format!("{}{}", shape.join(", "), if dom { "  (dominant)" } else { "" })));
+                    ui.end_row();
+                }
+            });
+            for p in &a.real_poles {
+                ui.label(format!(
+                    "real pole λ = {:.4e} 1/s, τ = {}",
+                    p.eigenvalue,
+                    opt(p.time_constant_s, "s")
+                ));
             }
         });
-        for p in &a.real_poles {
-            ui.label(format!("real pole λ = {:.4e} 1/s, τ = {}", p.eigenvalue, opt(p.time_constant_s, "s")));
-        }
-    });
 
     egui::CollapsingHeader::new("What reduces the oscillation? (Task 12)").default_open(true).show(ui, |ui| {
         if state.sensitivity.is_none() && a.dominant_mode.is_some() {
@@ -85,24 +102,26 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         }
     });
 
-    egui::CollapsingHeader::new("Time constants (Task 1)").default_open(true).show(ui, |ui| {
-        let tc = &a.time_constants;
-        egui::Grid::new("tc").show(ui, |ui| {
-            ui.label("");
-            ui.strong("simulated");
-            ui.strong("data sheet");
-            ui.end_row();
-            ui.label("electrical τe");
-            ui.label(format!("{:.4} ms", tc.electrical_s * 1e3));
-            ui.label(format!("{:.2} ms", tc.datasheet_electrical_s * 1e3));
-            ui.end_row();
-            ui.label("mechanical τm");
-            ui.label(format!("{:.4} ms", tc.mechanical_s * 1e3));
-            ui.label(format!("{:.1} ms", tc.datasheet_mechanical_s * 1e3));
-            ui.end_row();
+    egui::CollapsingHeader::new("Time constants (Task 1)")
+        .default_open(true)
+        .show(ui, |ui| {
+            let tc = &a.time_constants;
+            egui::Grid::new("tc").show(ui, |ui| {
+                ui.label("");
+                ui.strong("simulated");
+                ui.strong("data sheet");
+                ui.end_row();
+                ui.label("electrical τe");
+                ui.label(format!("{:.4} ms", tc.electrical_s * 1e3));
+                ui.label(format!("{:.2} ms", tc.datasheet_electrical_s * 1e3));
+                ui.end_row();
+                ui.label("mechanical τm");
+                ui.label(format!("{:.4} ms", tc.mechanical_s * 1e3));
+                ui.label(format!("{:.1} ms", tc.datasheet_mechanical_s * 1e3));
+                ui.end_row();
+            });
+            ui.label(egui::RichText::new(&tc.explanation).small());
         });
-        ui.label(egui::RichText::new(&tc.explanation).small());
-    });
 
     egui::CollapsingHeader::new("Limits (Task 9)").default_open(true).show(ui, |ui| {
         for l in &a.limits {
@@ -112,12 +131,18 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                 l.description,
                 fmt_num(l.limit),
                 l.unit,
-                l.first_time_s.map(|t| format!("first exceeded at t = {} s", fmt_num(t))).unwrap_or_else(|| "never exceeded".into()),
+                l.first_time_s
+                    .map(|t| format!("first exceeded at t = {} s", fmt_num(t)))
+                    .unwrap_or_else(|| "never exceeded".into()),
                 fmt_num(l.extreme_value),
                 l.unit,
                 fmt_num(l.extreme_time_s)
             );
-            let r = if l.exceeded { ui.colored_label(ui.visuals().warn_fg_color, text) } else { ui.label(text) };
+            let r = if l.exceeded {
+                ui.colored_label(ui.visuals().warn_fg_color, text)
+            } else {
+                ui.label(text)
+            };
             if let Some(n) = &l.note {
                 r.on_hover_text(n);
             }
@@ -128,9 +153,23 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         egui::CollapsingHeader::new("Step response").default_open(false).show(ui, |ui| {
             ui.label(format!("signal: {} [{}]", m.signal, m.unit));
             ui.label(format!("oscillation (from peaks): {}", opt(m.oscillation_frequency_hz, "Hz")));
-            ui.label(format!("logarithmic decrement: {}  → ζ = {}", opt(m.logarithmic_decrement, ""), opt(m.damping_ratio_from_decrement, "")));
-            ui.label(format!("first peak {} {} at {} s, final {} {}", fmt_num(m.peak_value), m.unit, fmt_num(m.peak_time_s), fmt_num(m.final_value), m.unit));
-            ui.label(format!("settling (swings < 2 % of the step): {}", opt(m.settling_time_s, "s after the step")));
+            ui.label(format!(
+                "logarithmic decrement: {}  → ζ = {}",
+                opt(m.logarithmic_decrement, ""),
+                opt(m.damping_ratio_from_decrement, "")
+            ));
+            ui.label(format!(
+                "first peak {} {} at {} s, final {} {}",
+                fmt_num(m.peak_value),
+                m.unit,
+                fmt_num(m.peak_time_s),
+                fmt_num(m.final_value),
+                m.unit
+            ));
+            ui.label(format!(
+                "settling (swings < 2 % of the step): {}",
+                opt(m.settling_time_s, "s after the step")
+            ));
         });
     }
 
@@ -138,10 +177,18 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         let s = &a.solver;
         ui.label(format!(
             "{}: {} steps, {} rejected, {} RHS, {} Jacobians, {} LU, {} matrix exponentials, {:.2} ms",
-            s.method, s.steps, s.rejected_steps, s.rhs_evaluations, s.jacobian_evaluations, s.lu_factorizations, s.matrix_exponentials, s.wall_ms
+            s.method,
+            s.steps,
+            s.rejected_steps,
+            s.rhs_evaluations,
+            s.jacobian_evaluations,
+            s.lu_factorizations,
+            s.matrix_exponentials,
+            s.wall_ms
         ));
         for st in &a.states {
-            ui.label(egui::RichText::new(format!("state {} [{}]", st.name, st.unit)).small()).on_hover_text(&st.reason);
+            ui.label(egui::RichText::new(format!("state {} [{}]", st.name, st.unit)).small())
+                .on_hover_text(&st.reason);
         }
         for n in &a.notes {
             ui.label(egui::RichText::new(n).small().weak());
@@ -164,7 +211,12 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                     ui.end_row();
                 }
             });
-            ui.label(egui::RichText::new("The elastic belt adds a fast mode (~140 Hz) that every method must resolve: more steps than the extra states explain.").small());
+            ui.label(
+                egui::RichText::new(
+                    "The elastic belt adds a fast mode (~140 Hz) that every method must resolve: more steps than the extra states explain.",
+                )
+                .small(),
+            );
         }
     });
 
@@ -177,12 +229,22 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                 .height(140.0)
                 .x_axis_formatter(fmt)
                 .y_axis_label("|G| [dB]")
-                .show(ui, |p| p.line(Line::new("magnitude", PlotPoints::from(lf.iter().zip(&b.magnitude_db).map(|(x, y)| [*x, *y]).collect::<Vec<_>>()))));
+                .show(ui, |p| {
+                    p.line(Line::new(
+                        "magnitude",
+                        PlotPoints::from(lf.iter().zip(&b.magnitude_db).map(|(x, y)| [*x, *y]).collect::<Vec<_>>()),
+                    ))
+                });
             Plot::new("bode_phase")
                 .height(120.0)
                 .x_axis_formatter(fmt)
                 .y_axis_label("∠G [deg]")
-                .show(ui, |p| p.line(Line::new("phase", PlotPoints::from(lf.iter().zip(&b.phase_deg).map(|(x, y)| [*x, *y]).collect::<Vec<_>>()))));
+                .show(ui, |p| {
+                    p.line(Line::new(
+                        "phase",
+                        PlotPoints::from(lf.iter().zip(&b.phase_deg).map(|(x, y)| [*x, *y]).collect::<Vec<_>>()),
+                    ))
+                });
         });
     }
 }

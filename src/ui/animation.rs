@@ -49,12 +49,18 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             res.times[k],
             fmt_num(x),
             ch("spring.force").unwrap_or(0.0),
-            deflection_mm.map(|d| format!("{d:.3} mm (drawn ×{SPRING_EXAGGERATION_LABEL})")).unwrap_or_else(|| "— (rigid)".into())
+            deflection_mm
+                .map(|d| format!("{d:.3} mm (drawn ×{SPRING_EXAGGERATION_LABEL})"))
+                .unwrap_or_else(|| "— (rigid)".into())
         ));
         if x.abs() > travel {
             ui.colored_label(
                 ui.visuals().warn_fg_color,
-                format!("WARNING: the arm has left the 1 m screw (|x| = {:.2} m > {} m): the model has no end stops", x.abs(), fmt_num(travel)),
+                format!(
+                    "WARNING: the arm has left the 1 m screw (|x| = {:.2} m > {} m): the model has no end stops",
+                    x.abs(),
+                    fmt_num(travel)
+                ),
             );
         }
     }
@@ -67,8 +73,19 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     // motor and discs along the bottom
     let base_y = rect.bottom() - 58.0;
     let motor_c = pos2(rect.left() + 60.0, base_y);
-    painter.rect_stroke(egui::Rect::from_center_size(motor_c - vec2(28.0, 0.0), vec2(44.0, 34.0)), 3.0, stroke, egui::StrokeKind::Middle);
-    painter.text(motor_c - vec2(28.0, 26.0), egui::Align2::CENTER_BOTTOM, "motor", egui::FontId::proportional(11.0), fg);
+    painter.rect_stroke(
+        egui::Rect::from_center_size(motor_c - vec2(28.0, 0.0), vec2(44.0, 34.0)),
+        3.0,
+        stroke,
+        egui::StrokeKind::Middle,
+    );
+    painter.text(
+        motor_c - vec2(28.0, 26.0),
+        egui::Align2::CENTER_BOTTOM,
+        "motor",
+        egui::FontId::proportional(11.0),
+        fg,
+    );
     let small_r = 10.0;
     let large_r = 34.0;
     let large_c = pos2(motor_c.x + 150.0, base_y);
@@ -88,10 +105,22 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         );
     }
     if let Some(w) = ch("motor.speed") {
-        painter.text(motor_c + vec2(-28.0, 24.0), egui::Align2::CENTER_TOP, format!("{:.0} rpm", w * 60.0 / std::f64::consts::TAU), egui::FontId::proportional(11.0), fg);
+        painter.text(
+            motor_c + vec2(-28.0, 24.0),
+            egui::Align2::CENTER_TOP,
+            format!("{:.0} rpm", w * 60.0 / std::f64::consts::TAU),
+            egui::FontId::proportional(11.0),
+            fg,
+        );
     }
     let Some(x_arm) = ch("arm.position") else {
-        painter.text(rect.center(), egui::Align2::CENTER_CENTER, "motor alone (no belt, screw or arm in this scenario)", egui::FontId::proportional(13.0), fg);
+        painter.text(
+            rect.center(),
+            egui::Align2::CENTER_CENTER,
+            "motor alone (no belt, screw or arm in this scenario)",
+            egui::FontId::proportional(13.0),
+            fg,
+        );
         return;
     };
     // the screw: vertical from above the large disc, 1 m = the drawn height
@@ -100,7 +129,10 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     let bottom = base_y - 8.0;
     let span = bottom - top;
     let y_of = |x: f64| bottom - ((x + travel) / (2.0 * travel)) as f32 * span;
-    painter.line_segment([pos2(screw_x, top), pos2(screw_x, bottom)], Stroke::new(4.0, fg.gamma_multiply(0.6)));
+    painter.line_segment(
+        [pos2(screw_x, top), pos2(screw_x, bottom)],
+        Stroke::new(4.0, fg.gamma_multiply(0.6)),
+    );
     painter.line_segment([pos2(large_c.x + large_r, base_y), pos2(screw_x, bottom)], stroke);
     // thread marks move with the screw angle (1 rev per inch)
     let phase = (large_angle / std::f64::consts::TAU).rem_euclid(1.0) as f32;
@@ -114,7 +146,11 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     let x_nut = x_arm + deflection;
     let inside = x_arm.abs() <= travel;
     let nut_y = y_of(x_nut.clamp(-travel, travel));
-    painter.rect_filled(egui::Rect::from_center_size(pos2(screw_x, nut_y), vec2(22.0, 10.0)), 2.0, fg.gamma_multiply(0.8));
+    painter.rect_filled(
+        egui::Rect::from_center_size(pos2(screw_x, nut_y), vec2(22.0, 10.0)),
+        2.0,
+        fg.gamma_multiply(0.8),
+    );
     // spring below the nut, the arm hanging from it
     let rest = 26.0;
     let len = (rest + deflection as f32 * SPRING_EXAGGERATION).clamp(6.0, 90.0);
@@ -129,12 +165,27 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     let arm_top = nut_y + len;
     pts.push(pos2(arm_x, arm_top));
     painter.add(egui::Shape::line(pts, Stroke::new(1.5, Color32::from_rgb(200, 90, 60))));
-    painter.rect_filled(egui::Rect::from_min_size(pos2(arm_x - 10.0, arm_top), vec2(80.0, 16.0)), 2.0, Color32::from_rgb(120, 120, 140));
-    painter.text(pos2(arm_x + 74.0, arm_top + 8.0), egui::Align2::LEFT_CENTER, "arm 5.5 kg", egui::FontId::proportional(11.0), fg);
+    painter.rect_filled(
+        egui::Rect::from_min_size(pos2(arm_x - 10.0, arm_top), vec2(80.0, 16.0)),
+        2.0,
+        Color32::from_rgb(120, 120, 140),
+    );
+    painter.text(
+        pos2(arm_x + 74.0, arm_top + 8.0),
+        egui::Align2::LEFT_CENTER,
+        "arm 5.5 kg",
+        egui::FontId::proportional(11.0),
+        fg,
+    );
     // travel scale
     for (x, label) in [(-travel, "−0.5 m"), (0.0, "0"), (travel, "+0.5 m")] {
-        painter.text(pos2(screw_x - 12.0, y_of(x)), egui::Align2::RIGHT_CENTER, label, egui::FontId::proportional(10.0), fg.gamma_multiply(0.7));
+        painter.text(
+            pos2(screw_x - 12.0, y_of(x)),
+            egui::Align2::RIGHT_CENTER,
+            label,
+            egui::FontId::proportional(10.0),
+            fg.gamma_multiply(0.7),
+        );
     }
     let _ = (inside, span);
-
 }

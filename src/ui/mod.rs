@@ -11,16 +11,19 @@ pub mod scenario_bar;
 
 use crate::state::AppState;
 
-/// DejaVu Sans (free licence, `assets/fonts/DejaVu-LICENSE.txt`) as a fallback font: the lab's
+/// DejaVu Sans, subset to Latin, Greek, arrows and math symbols (free licence, `assets/fonts/DejaVu-LICENSE.txt`) as a fallback font: the lab's
 /// symbols (→ ∞ ≤ Φ ω τ ζ ² ₁ …) are not all in egui's default font.
-static FALLBACK_FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans.ttf");
+static FALLBACK_FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans-subset.ttf");
 
 /// Installs the fallback font (a no-op once installed).
 pub fn install_fonts(ctx: &egui::Context) {
     use egui::epaint::text::{FontData, FontInsert, FontPriority, InsertFontFamily};
     let families = [egui::FontFamily::Proportional, egui::FontFamily::Monospace]
         .into_iter()
-        .map(|family| InsertFontFamily { family, priority: FontPriority::Lowest })
+        .map(|family| InsertFontFamily {
+            family,
+            priority: FontPriority::Lowest,
+        })
         .collect();
     ctx.add_font(FontInsert::new("DejaVuSans", FontData::from_static(FALLBACK_FONT), families));
 }

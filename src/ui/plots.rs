@@ -49,7 +49,12 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             }
         }
     });
-    let shown: Vec<String> = state.shown.iter().filter(|(n, on)| *on && res.channel(n).is_some()).map(|(n, _)| n.clone()).collect();
+    let shown: Vec<String> = state
+        .shown
+        .iter()
+        .filter(|(n, on)| *on && res.channel(n).is_some())
+        .map(|(n, _)| n.clone())
+        .collect();
     if shown.is_empty() {
         ui.label("pick a signal to plot");
         return;
@@ -82,13 +87,22 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                     for (i, p) in state.pinned.iter().enumerate() {
                         if let Some(v) = p.channel(name) {
                             pui.line(
-                                Line::new(format!("baseline {}: {}", i + 1, p.label), PlotPoints::from(decimate(&p.times, v, width_px)))
-                                    .style(LineStyle::dashed_loose())
-                                    .width(1.2),
+                                Line::new(
+                                    format!("baseline {}: {}", i + 1, p.label),
+                                    PlotPoints::from(decimate(&p.times, v, width_px)),
+                                )
+                                .style(LineStyle::dashed_loose())
+                                .width(1.2),
                             );
                         }
                     }
-                    pui.line(Line::new(format!("{name} (live)"), PlotPoints::from(decimate(&res.times, &ch.values, width_px))).width(1.6));
+                    pui.line(
+                        Line::new(
+                            format!("{name} (live)"),
+                            PlotPoints::from(decimate(&res.times, &ch.values, width_px)),
+                        )
+                        .width(1.6),
+                    );
                     pui.vline(VLine::new("cursor", cursor).width(1.0));
                     if pui.response().dragged() || pui.response().clicked() {
                         pui.pointer_coordinate().map(|p| p.x)

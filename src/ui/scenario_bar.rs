@@ -5,7 +5,15 @@ use measbot_sim::robot::{Compliance, Electrical, InductanceModel, Load, Ripple, 
 use measbot_sim::scenario::Scenario;
 use measbot_sim::solve::Method;
 
-fn choice<T: Copy + PartialEq>(ui: &mut egui::Ui, state: &mut AppState, label: &str, key: &str, current: T, all: &[T], name: fn(T) -> &'static str) {
+fn choice<T: Copy + PartialEq>(
+    ui: &mut egui::Ui,
+    state: &mut AppState,
+    label: &str,
+    key: &str,
+    current: T,
+    all: &[T],
+    name: fn(T) -> &'static str,
+) {
     let mut picked = None;
     ui.label(format!("{label}:"));
     let r = egui::ComboBox::from_id_salt(key).selected_text(name(current)).show_ui(ui, |ui| {
@@ -15,7 +23,8 @@ fn choice<T: Copy + PartialEq>(ui: &mut egui::Ui, state: &mut AppState, label: &
             }
         }
     });
-    r.response.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::ComboBox, true, label));
+    r.response
+        .widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::ComboBox, true, label));
     ui.add_space(6.0);
     if let Some(c) = picked {
         let _ = state.set(key, name(c));
@@ -29,18 +38,26 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         let current = state.run.scenario;
         let mut picked = None;
         ui.label("Scenario:");
-        let r = egui::ComboBox::from_id_salt("scenario").selected_text(current.name()).width(230.0).show_ui(ui, |ui| {
-            for &s in Scenario::ALL {
-                if ui.selectable_label(s == current, s.name()).on_hover_text(s.description()).clicked() {
-                    picked = Some(s);
+        let r = egui::ComboBox::from_id_salt("scenario")
+            .selected_text(current.name())
+            .width(230.0)
+            .show_ui(ui, |ui| {
+                for &s in Scenario::ALL {
+                    if ui.selectable_label(s == current, s.name()).on_hover_text(s.description()).clicked() {
+                        picked = Some(s);
+                    }
                 }
-            }
-        });
-        r.response.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::ComboBox, true, "Scenario"));
+            });
+        r.response
+            .widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::ComboBox, true, "Scenario"));
         if let Some(s) = picked {
             state.select_scenario(s);
         }
-        if ui.button("Reset all").on_hover_text("back to the scenario's data-sheet defaults").clicked() {
+        if ui
+            .button("Reset all")
+            .on_hover_text("back to the scenario's data-sheet defaults")
+            .clicked()
+        {
             state.reset_all();
         }
         let play = if state.playing { "Pause" } else { "Play" };
@@ -48,45 +65,101 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             state.playing = !state.playing;
         }
         ui.label("Speed:");
-        let r = egui::ComboBox::from_id_salt("speed").selected_text(format!("{}×", state.speed)).show_ui(ui, |ui| {
-            for &sp in crate::state::SPEEDS {
-                ui.selectable_value(&mut state.speed, sp, format!("{sp}×"));
-            }
-        });
-        r.response.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::ComboBox, true, "Speed"));
-        if ui.button("Pin as baseline").on_hover_text("keep this run and overlay it dashed").clicked() {
+        let r = egui::ComboBox::from_id_salt("speed")
+            .selected_text(format!("{}×", state.speed))
+            .show_ui(ui, |ui| {
+                for &sp in crate::state::SPEEDS {
+                    ui.selectable_value(&mut state.speed, sp, format!("{sp}×"));
+                }
+            });
+        r.response
+            .widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::ComboBox, true, "Speed"));
+        if ui
+            .button("Pin as baseline")
+            .on_hover_text("keep this run and overlay it dashed")
+            .clicked()
+        {
             state.pin();
         }
         if !state.pinned.is_empty() && ui.button("Clear baselines").clicked() {
             state.pinned.clear();
         }
-        if ui.button("Copy link").on_hover_text("a link that restores scenario, choices and every changed parameter").clicked() {
+        if ui
+            .button("Copy link")
+            .on_hover_text("a link that restores scenario, choices and every changed parameter")
+            .clicked()
+        {
             state.requests.push(Request::CopyLink);
         }
-        if ui.button("Export CSV").on_hover_text("the current run, SI units, one row per sample").clicked() {
+        if ui
+            .button("Export CSV")
+            .on_hover_text("the current run, SI units, one row per sample")
+            .clicked()
+        {
             state.requests.push(Request::ExportCsv);
         }
     });
     ui.label(egui::RichText::new(state.run.scenario.description()).italics());
     ui.horizontal_wrapped(|ui| {
         let f = state.run.fidelity;
-        choice(ui, state, "Source", Electrical::KEY, f.electrical, Electrical::ALL, Electrical::as_str);
-        choice(ui, state, "Inductance", InductanceModel::KEY, f.inductance, InductanceModel::ALL, InductanceModel::as_str);
+        choice(
+            ui,
+            state,
+            "Source",
+            Electrical::KEY,
+            f.electrical,
+            Electrical::ALL,
+            Electrical::as_str,
+        );
+        choice(
+            ui,
+            state,
+            "Inductance",
+            InductanceModel::KEY,
+            f.inductance,
+            InductanceModel::ALL,
+            InductanceModel::as_str,
+        );
         choice(ui, state, "Belt", Compliance::KEY, f.belt, Compliance::ALL, Compliance::as_str);
-        choice(ui, state, "Arm coupling", "fidelity.arm_coupling", f.arm_coupling, Compliance::ALL, Compliance::as_str);
-        choice(ui, state, "Spring law", SpringLawChoice::KEY, f.spring_law, SpringLawChoice::ALL, SpringLawChoice::as_str);
+        choice(
+            ui,
+            state,
+            "Arm coupling",
+            "fidelity.arm_coupling",
+            f.arm_coupling,
+            Compliance::ALL,
+            Compliance::as_str,
+        );
+        choice(
+            ui,
+            state,
+            "Spring law",
+            SpringLawChoice::KEY,
+            f.spring_law,
+            SpringLawChoice::ALL,
+            SpringLawChoice::as_str,
+        );
         choice(ui, state, "Load", Load::KEY, f.load, Load::ALL, Load::as_str);
         choice(ui, state, "Start", Start::KEY, f.start, Start::ALL, Start::as_str);
         choice(ui, state, "Tacho ripple", Ripple::KEY, f.tacho_ripple, Ripple::ALL, Ripple::as_str);
         choice(ui, state, "Solver", Method::KEY, state.run.method, Method::ALL, Method::as_str);
         let mut t_end = state.run.t_end;
-        let r = ui.add(egui::DragValue::new(&mut t_end).range(0.001..=100.0).speed(0.05).suffix(" s").prefix("horizon "));
+        let r = ui.add(
+            egui::DragValue::new(&mut t_end)
+                .range(0.001..=100.0)
+                .speed(0.05)
+                .suffix(" s")
+                .prefix("horizon "),
+        );
         if r.changed() {
             let _ = state.set("t-end", &t_end.to_string());
         }
     });
     if let Some(e) = &state.error {
-        ui.colored_label(ui.visuals().error_fg_color, format!("Cannot simulate: {e} — showing the last valid run"));
+        ui.colored_label(
+            ui.visuals().error_fg_color,
+            format!("Cannot simulate: {e} — showing the last valid run"),
+        );
     }
     let mut dismiss = false;
     if let Some(last) = state.notices.last() {

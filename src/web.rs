@@ -1,0 +1,194 @@
+//! The web entry: starts the app on `<canvas id="measbot_canvas">`, restores the state from the
+//! URL fragment, keeps the fragment in sync, offers CSV downloads, shows panics and start-up
+//! failures on the page, and exposes the scripting API:
+//!
+//! * `window.measbot.snapshot()` → JSON string with the same keys and numbers as
+//!   `measbot-cli analyse --format json` (`modes`, `time_constants`, `limits`, `states`, `solver`, …)
+//!   plus `scenario`, `params`, `last`, `solve_ms`, `error`, `fragment`;
+//! * `window.measbot.set(KEY, VALUE)` → `{ok: true, solve_ms}` or `{ok: false, error}`: acts like
+//!   moving that slider (or switching that option) and re-simulates at once;
+//! * `window.measbot.firstFrameMs`: `performance.now()` at the first drawn frame.
+
+use crate::app::{MeasbotApp, Platform};
+use crate::state::AppState;
+use measbot_sim::scenario::Scenario;
+use std::cell::RefCell;
+use std::rc::Rc;
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
+
+fn document() -> Option<web_sys::Document> {
+    web_sys::window()?.document()
+}
+
+/// Shows a message in the page's `#error` element (and hides the loading text).
+fn show_error(msg: &str) {
+    web_sys::console::error_1(&JsValue::from_str(msg));
+    if let Some(doc) = document() {
+        if let Some(el) = doc.get_element_by_id("error") {
+            el.set_text_content(Some(msg));
+            let _ = el.remove_attribute("hidden");
+        }
+        if let Some(el) = doc.get_element_by_id("loading") {
+            let _ = el.set_attribute("hidden", "");
+        }
+    }
+}
+
+struct Web;
+
+impl Platform for Web {
+    fn save_csv(&self, file_name: &str, csv: &str) -> String {
+        let run = || -> Result<(), JsValue> {
+            let parts = js_sys::Array::of1(&JsValue::from_str(csv));
+            let opts = web_sys::BlobPropertyBag::new();
+            opts.set_type("text/csv");
+            let blob = web_sys::Blob::new_with_str_sequence_and_options(&parts, &opts)?;
+            let url = web_sys::Url::create_object_url_with_blob(&blob)?;
+            let a: web_sys::HtmlAnchorElement = document().ok_or("no document")?.create_element("a")?.dyn_into()?;
+            a.set_href(&url);
+            a.set_download(file_name);
+            a.click();
+            web_sys::Url::revoke_object_url(&url)?;
+            Ok(())
+        };
+        match run() {
+            Ok(()) => format!("downloaded {file_name}"),
+            Err(e) => format!("download failed: {e:?}"),
+        }
+    }
+
+    fn state_changed(&self, fragment: &str) {
+        if let Some(w) = web_sys::window() {
+            if let Ok(h) = w.history() {
+                let _ = h.replace_state_with_url(&JsValue::NULL, "", Some(&format!("#{fragment}")));
+            }
+        }
+    }
+}
+
+fn set_prop(obj: &JsValue, key: &str, v: &JsValue) {
+    let _ = js_sys::Reflect::set(obj, &JsValue::from_str(key), v);
+}
+
+fn install_api(state: Rc<RefCell<AppState>>, ctx: Rc<RefCell<Option<egui::Context>>>) -> JsValue {
+    let api: JsValue = js_sys::Object::new().into();
+    let s1 = state.clone();
+    let snapshot = Closure::<dyn Fn() -> String>::new(move || match s1.try_borrow() {
+        Ok(s) => s.snapshot_json(),
+        Err(_) => "{\"error\":\"busy\"}".into(),
+    });
+    set_prop(&api, "snapshot", snapshot.as_ref());
+    snapshot.forget();
+    let s2 = state.clone();
+    let set = Closure::<dyn Fn(String, JsValue) -> JsValue>::new(move |key: String, value: JsValue| {
+        let out: JsValue = js_sys::Object::new().into();
+        let text = value
+            .as_f64()
+            .map(|v| v.to_string())
+            .or_else(|| value.as_string())
+            .unwrap_or_default();
+        let result = match s2.try_borrow_mut() {
+            Ok(mut s) => s.set(&key, &text).map(|_| s.solve_ms),
+            Err(_) => Err("busy: try again".into()),
+        };
+        match result {
+            Ok(ms) => {
+                set_prop(&out, "ok", &JsValue::TRUE);
+                set_prop(&out, "solve_ms", &JsValue::from_f64(ms));
+            }
+            Err(e) => {
+                set_prop(&out, "ok", &JsValue::FALSE);
+                set_prop(&out, "error", &JsValue::from_str(&e));
+            }
+        }
+        if let Some(c) = ctx.borrow().as_ref() {
+            c.request_repaint();
+        }
+        out
+    });
+    set_prop(&api, "set", set.as_ref());
+    set.forget();
+    if let Some(w) = web_sys::window() {
+        set_prop(&w, "measbot", &api);
+        // a link edited in the address bar restores too
+        let s3 = state;
+        let on_hash = Closure::<dyn Fn()>::new(move || {
+            let hash = web_sys::window().and_then(|w| w.location().hash().ok()).unwrap_or_default();
+            if let Ok(mut s) = s3.try_borrow_mut() {
+                if hash.trim_start_matches('#') != s.fragment() {
+                    let base = s.base_url.clone();
+                    let pinned = std::mem::take(&mut s.pinned);
+                    *s = AppState::from_fragment(&hash);
+                    s.base_url = base;
+                    s.pinned = pinned;
+                }
+            }
+        });
+        let _ = w.add_event_listener_with_callback("hashchange", on_hash.as_ref().unchecked_ref());
+        on_hash.forget();
+    }
+    api
+}
+
+/// Starts the web app.
+pub fn start() {
+    std::panic::set_hook(Box::new(|info| {
+        show_error(&format!(
+            "measbot stopped with an internal error: {info}. Reload the page; your settings are in the link."
+        ))
+    }));
+    wasm_bindgen_futures::spawn_local(async {
+        let Some(window) = web_sys::window() else { return };
+        let Some(doc) = window.document() else { return };
+        let Some(canvas) = doc
+            .get_element_by_id("measbot_canvas")
+            .and_then(|e| e.dyn_into::<web_sys::HtmlCanvasElement>().ok())
+        else {
+            show_error("measbot: the page has no <canvas id=\"measbot_canvas\">");
+            return;
+        };
+        let hash = window.location().hash().unwrap_or_default();
+        let href = window.location().href().unwrap_or_default();
+        let base = href.split('#').next().unwrap_or_default().to_string();
+        let mut st = if hash.trim_start_matches('#').is_empty() {
+            AppState::new(Scenario::RobotCurrentStep)
+        } else {
+            AppState::from_fragment(&hash)
+        };
+        st.base_url = base;
+        let state = Rc::new(RefCell::new(st));
+        let ctx_cell: Rc<RefCell<Option<egui::Context>>> = Rc::new(RefCell::new(None));
+        let api = install_api(state.clone(), ctx_cell.clone());
+        let runner = eframe::WebRunner::new();
+        let started = runner
+            .start(
+                canvas,
+                eframe::WebOptions::default(),
+                Box::new(move |cc| {
+                    *ctx_cell.borrow_mut() = Some(cc.egui_ctx.clone());
+                    crate::ui::install_fonts(&cc.egui_ctx);
+                    let mut app = MeasbotApp::new(state, Box::new(Web));
+                    let mut first = true;
+                    app.after_frame = Some(Box::new(move |_ctx| {
+                        if first {
+                            first = false;
+                            let now = web_sys::window().and_then(|w| w.performance()).map(|p| p.now()).unwrap_or(0.0);
+                            set_prop(&api, "firstFrameMs", &JsValue::from_f64(now));
+                            if let Some(el) = document().and_then(|d| d.get_element_by_id("loading")) {
+                                let _ = el.set_attribute("hidden", "");
+                            }
+                        }
+                    }));
+                    Ok(Box::new(app))
+                }),
+            )
+            .await;
+        if let Err(e) = started {
+            show_error(&format!(
+                "measbot could not start: {}. It needs WebGL2 or WebGPU: enable hardware acceleration or try another browser.",
+                e.as_string().unwrap_or_else(|| format!("{e:?}"))
+            ));
+        }
+    });
+}
