@@ -12,6 +12,9 @@ pub trait Platform {
     fn state_changed(&self, _fragment: &str) {}
 }
 
+/// A hook run once per frame after drawing.
+pub type FrameHook = Box<dyn FnMut(&egui::Context)>;
+
 /// The app: shared state (the web scripting API holds the same `Rc`) and the platform.
 pub struct MeasbotApp {
     /// The state, shared with the scripting API on the web.
@@ -19,7 +22,7 @@ pub struct MeasbotApp {
     platform: Box<dyn Platform>,
     seen_generation: u64,
     /// Called once per frame after drawing (the native screenshot mode uses it).
-    pub after_frame: Option<Box<dyn FnMut(&egui::Context)>>,
+    pub after_frame: Option<FrameHook>,
 }
 
 impl MeasbotApp {

@@ -11,7 +11,7 @@ use measbot_sim::params::{catalogue, fmt_num, Group, ParamInfo, ParamKey, Scale}
 pub fn slider_range(info: &ParamInfo, default: f64) -> (f64, f64) {
     let (lo, hi) = match (info.scale, default) {
         (Scale::Log, d) if d > 0.0 => (d / 10.0, d * 10.0),
-        (_, d) if d == 0.0 => (
+        (_, 0.0) => (
             0.0,
             if info.unit.contains("N·s/m") {
                 if info.key.starts_with("belt") {

@@ -76,7 +76,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                 .allow_boxed_zoom(true)
                 .legend(Legend::default())
                 .x_axis_label("time [s]")
-                .y_axis_label(format!("{name} [{unit}]"))
+                .y_axis_label(format!("[{unit}]"))
                 .label_formatter(move |hp| match hp {
                     egui_plot::HoverPosition::NearDataPoint { plot_name, position, .. } => {
                         Some(format!("{plot_name}\nt = {:.4} s\n{:.6} {unit}", position.x, position.y))

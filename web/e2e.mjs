@@ -1,0 +1,171 @@
+// End-to-end test of the built page (dist/) in Debian's Chromium, driven by playwright-core.
+//
+//   node web/e2e.mjs            (after `trunk build --release --offline` and `cargo build --release -p measbot-cli`)
+//
+// Checks: first frame drawn, canvas not blank, window.measbot.snapshot() equals
+// `measbot-cli analyse --format json` for the same state, a shared link is restored, set()
+// changes the results and refuses bad input. Reports time to first frame and the recompute
+// time per set() (printed, not asserted), and saves a screenshot.
+import { chromium } from 'playwright-core';
+import http from 'node:http';
+import fs from 'node:fs';
+import path from 'node:path';
+import zlib from 'node:zlib';
+import { execFileSync } from 'node:child_process';
+import { fileURLToPath } from 'node:url';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const root = path.resolve(here, '..');
+const dist = path.join(root, 'dist');
+const cli = process.env.MEASBOT_CLI || path.join(root, 'target', 'release', 'measbot-cli');
+const shots = path.join(here, 'screenshots');
+fs.mkdirSync(shots, { recursive: true });
+
+let passed = 0, failed = 0;
+function check(name, ok, detail = '') {
+  if (ok) { passed++; console.log(`ok    ${name}`); }
+  else { failed++; console.log(`FAIL  ${name} ${detail}`); }
+}
+
+// --- a static server for dist/ on loopback
+const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.png': 'image/png', '.css': 'text/css', '.svg': 'image/svg+xml' };
+const server = http.createServer((req, res) => {
+  const p = decodeURIComponent(new URL(req.url, 'http://x').pathname);
+  const file = path.join(dist, p === '/' ? 'index.html' : p);
+  if (!file.startsWith(dist) || !fs.existsSync(file) || fs.statSync(file).isDirectory()) { res.writeHead(404); res.end(); return; }
+  res.writeHead(200, { 'Content-Type': types[path.extname(file)] || 'application/octet-stream' });
+  fs.createReadStream(file).pipe(res);
+});
+await new Promise(r => server.listen(0, '127.0.0.1', r));
+const base = `http://127.0.0.1:${server.address().port}/index.html`;
+
+// --- minimal PNG decoder (8-bit RGB/RGBA, non-interlaced) to look at the pixels
+function decodePng(buf) {
+  let pos = 8, width = 0, height = 0, ctype = 0; const idat = [];
+  while (pos < buf.length) {
+    const len = buf.readUInt32BE(pos); const type = buf.toString('ascii', pos + 4, pos + 8);
+    const data = buf.subarray(pos + 8, pos + 8 + len);
+    if (type === 'IHDR') { width = data.readUInt32BE(0); height = data.readUInt32BE(4); ctype = data[9]; }
+    if (type === 'IDAT') idat.push(data);
+    pos += 12 + len;
+  }
+  const bpp = ctype === 6 ? 4 : 3; const raw = zlib.inflateSync(Buffer.concat(idat));
+  const stride = width * bpp; const out = Buffer.alloc(height * stride);
+  for (let y = 0; y < height; y++) {
+    const f = raw[y * (stride + 1)]; const src = raw.subarray(y * (stride + 1) + 1, (y + 1) * (stride + 1));
+    for (let x = 0; x < stride; x++) {
+      const a = x >= bpp ? out[y * stride + x - bpp] : 0; const b = y > 0 ? out[(y - 1) * stride + x] : 0;
+      const c = x >= bpp && y > 0 ? out[(y - 1) * stride + x - bpp] : 0;
+      let v = src[x];
+      if (f === 1) v += a; else if (f === 2) v += b; else if (f === 3) v += (a + b) >> 1;
+      else if (f === 4) { const p = a + b - c, pa = Math.abs(p - a), pb = Math.abs(p - b), pc = Math.abs(p - c); v += pa <= pb && pa <= pc ? a : pb <= pc ? b : c; }
+      out[y * stride + x] = v & 255;
+    }
+  }
+  return { width, height, bpp, data: out };
+}
+function distinctColours(png) {
+  const s = new Set();
+  for (let i = 0; i < png.data.length; i += png.bpp * 7) s.add(png.data.readUIntBE(i, 3));
+  return s.size;
+}
+
+const rel = (a, b) => Math.abs(a - b) / Math.max(Math.abs(b), 1e-300);
+function compareWithCli(snap, args, label) {
+  const cliJson = JSON.parse(execFileSync(cli, ['analyse', '--format', 'json', ...args], { maxBuffer: 64 << 20 }).toString());
+  let worst = 0, problems = [];
+  const num = (a, b, what) => { if (a === null && b === null) return; const r = rel(a, b); worst = Math.max(worst, r); if (!(r < 1e-9)) problems.push(`${what}: ${a} vs ${b}`); };
+  if (snap.modes.length !== cliJson.modes.length) problems.push(`modes: ${snap.modes.length} vs ${cliJson.modes.length}`);
+  snap.modes.forEach((m, i) => { for (const k of ['frequency_hz', 'damping_ratio', 'damped_frequency_hz']) num(m[k], cliJson.modes[i]?.[k], `modes[${i}].${k}`); });
+  for (const k of ['electrical_s', 'mechanical_s']) num(snap.time_constants[k], cliJson.time_constants[k], `time_constants.${k}`);
+  snap.limits.forEach((l, i) => {
+    const c = cliJson.limits[i];
+    if (l.key !== c.key || l.exceeded !== c.exceeded) problems.push(`limits[${i}] ${l.key}/${c.key} ${l.exceeded}/${c.exceeded}`);
+    num(l.extreme_value, c.extreme_value, `limits.${l.key}.extreme_value`);
+    if (l.first_time_s !== null || c.first_time_s !== null) num(l.first_time_s, c.first_time_s, `limits.${l.key}.first_time_s`);
+  });
+  for (const [k, v] of Object.entries(cliJson.last)) num(snap.last[k], v, `last.${k}`);
+  for (const [k, v] of Object.entries(cliJson.params)) num(snap.params[k], v, `params.${k}`);
+  check(`snapshot() equals measbot-cli analyse (${label}); worst relative difference ${worst.toExponential(2)}`, problems.length === 0, problems.slice(0, 5).join('; '));
+}
+
+const browser = await chromium.launch({
+  executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+  args: ['--no-sandbox', '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync',
+         '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist', '--use-angle=swiftshader'],
+});
+const page = await browser.newPage({ viewport: { width: 1440, height: 900 } });
+const errors = [];
+page.on('pageerror', e => errors.push(String(e)));
+page.on('console', m => { if (m.type() === 'error') errors.push(m.text()); });
+
+async function open(fragment) {
+  await page.goto(`${base}#${fragment}`);
+  await page.waitForFunction(() => window.measbot && window.measbot.firstFrameMs > 0, null, { timeout: 240_000 });
+  // a few more frames
+  await page.waitForTimeout(1500);
+}
+const snapshot = async () => JSON.parse(await page.evaluate(() => window.measbot.snapshot()));
+
+try {
+  const t0 = Date.now();
+  await open('');
+  const firstFrame = await page.evaluate(() => window.measbot.firstFrameMs);
+  console.log(`time to first frame: ${firstFrame.toFixed(0)} ms after navigation start (${Date.now() - t0} ms wall incl. load)`);
+  const hidden = await page.evaluate(() => document.getElementById('loading').hidden && document.getElementById('error').hidden);
+  check('loading indicator gone, no error shown', hidden);
+  const shot = await page.screenshot({ path: path.join(shots, 'robot-current-step.png') });
+  const png = decodePng(shot);
+  const colours = distinctColours(png);
+  check(`canvas is not blank (${colours} distinct colours in ${png.width}×${png.height})`, colours > 100);
+
+  let snap = await snapshot();
+  check('default scenario is robot-current-step', snap.scenario === 'robot-current-step');
+  compareWithCli(snap, ['--scenario', 'robot-current-step'], 'defaults');
+
+  const link = 'scenario=robot-current-step&arm.spring_stiffness=30000&fidelity.belt=rigid';
+  await open(link);
+  snap = await snapshot();
+  check('shared link restored (parameter and fidelity)', snap.params['arm.spring_stiffness'] === 30000 && snap.fidelity['fidelity.belt'] === 'rigid', JSON.stringify(snap.fidelity));
+  compareWithCli(snap, ['--scenario', 'robot-current-step', '--set', 'arm.spring_stiffness=30000', '--set', 'fidelity.belt=rigid'], 'shared link');
+
+  const bad = 'scenario=robot-current-step&arm.mass=-5&colour=red';
+  await open(bad);
+  snap = await snapshot();
+  check('bad link keeps defaults for what it could not apply', snap.params['arm.mass'] === 5.5);
+
+  await open('scenario=robot-current-step');
+  const before = (await snapshot()).modes[0].damping_ratio;
+  const r = await page.evaluate(() => window.measbot.set('arm.friction', 100));
+  const after = await snapshot();
+  check('set() applies and re-simulates', r.ok === true && after.params['arm.friction'] === 100 && after.modes[0].damping_ratio > before, JSON.stringify(r));
+  compareWithCli(after, ['--scenario', 'robot-current-step', '--set', 'arm.friction=100'], 'after set()');
+  const refused = await page.evaluate(() => window.measbot.set('arm.mass', -1));
+  check('set() refuses a bad value with a message', refused.ok === false && /arm\.mass/.test(refused.error) && /allowed/.test(refused.error), JSON.stringify(refused));
+  const unknown = await page.evaluate(() => window.measbot.set('arm.colour', 3));
+  check('set() refuses an unknown key', unknown.ok === false && /unknown/.test(unknown.error));
+
+  // recompute time per set(), 10 s horizon, measured in the page
+  const times = await page.evaluate(() => {
+    const out = [];
+    for (let i = 0; i < 21; i++) {
+      const t = performance.now();
+      window.measbot.set('arm.spring_stiffness', 40000 + 2000 * i);
+      out.push(performance.now() - t);
+    }
+    return out;
+  });
+  times.sort((a, b) => a - b);
+  const solveMs = (await snapshot()).solve_ms;
+  console.log(`recompute per set() (simulate 10 s at 1 ms + analyses): median ${times[10].toFixed(1)} ms, min ${times[0].toFixed(1)} ms, max ${times[20].toFixed(1)} ms (last solve_ms ${solveMs.toFixed(1)}); target < 16 ms`);
+  await page.waitForTimeout(500);
+  await page.screenshot({ path: path.join(shots, 'after-set.png') });
+  check('no page errors', errors.length === 0, errors.slice(0, 3).join(' | '));
+} catch (e) {
+  check('e2e run', false, e.stack || String(e));
+} finally {
+  await browser.close();
+  server.close();
+}
+console.log(`\n${passed} passed, ${failed} failed`);
+process.exit(failed === 0 ? 0 : 1);
