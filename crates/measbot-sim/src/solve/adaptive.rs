@@ -76,33 +76,20 @@ pub fn integrate<D: Dynamics>(
             .build()
             .map_err(ds_err)?;
         problem.ode_options.max_number_timesteps = MAX_STEPS_PER_SEGMENT;
+        let mut sink = Sampler {
+            times: &times,
+            next: &mut next_sample,
+            states: &mut states,
+            x_end: &mut x,
+        };
         let seg_stats = match method {
-            Method::Bdf => run(
-                problem.bdf::<NalgebraLU<f64>>().map_err(ds_err)?,
-                t1,
-                &times,
-                &mut next_sample,
-                &mut states,
-                &mut x,
-            )?,
-            Method::Esdirk34 => run(
-                problem.esdirk34::<NalgebraLU<f64>>().map_err(ds_err)?,
-                t1,
-                &times,
-                &mut next_sample,
-                &mut states,
-                &mut x,
-            )?,
-            Method::TrBdf2 => run(
-                problem.tr_bdf2::<NalgebraLU<f64>>().map_err(ds_err)?,
-                t1,
-                &times,
-                &mut next_sample,
-                &mut states,
-                &mut x,
-            )?,
-            Method::Tsit45 => run(problem.tsit45().map_err(ds_err)?, t1, &times, &mut next_sample, &mut states, &mut x)?,
-            Method::Auto | Method::ExactZoh => unreachable!("resolved by the caller"),
+            Method::Bdf => run(problem.bdf::<NalgebraLU<f64>>().map_err(ds_err)?, t1, &mut sink)?,
+            Method::Esdirk34 => run(problem.esdirk34::<NalgebraLU<f64>>().map_err(ds_err)?, t1, &mut sink)?,
+            Method::TrBdf2 => run(problem.tr_bdf2::<NalgebraLU<f64>>().map_err(ds_err)?, t1, &mut sink)?,
+            Method::Tsit45 => run(problem.tsit45().map_err(ds_err)?, t1, &mut sink)?,
+            Method::Auto | Method::ExactZoh => {
+                return Err(SimError::InvalidModel(format!("{} is not an adaptive method", method.as_str())));
+            }
         };
         stats.steps += seg_stats.0;
         stats.rejected_steps += seg_stats.1;
@@ -121,19 +108,25 @@ pub fn integrate<D: Dynamics>(
     Ok(StateSamples { times, states, stats })
 }
 
+/// Where the samples of a run go: the grid, the next grid index, the samples so far, and the
+/// state at the end of the last segment.
+struct Sampler<'s> {
+    times: &'s [f64],
+    next: &'s mut usize,
+    states: &'s mut Vec<Vec<f64>>,
+    x_end: &'s mut [f64],
+}
+
 /// Steps one segment to `t1`, emitting the grid samples it covers. Returns (steps, rejected, LU setups).
-fn run<'a, Eqn, S>(
-    mut solver: S,
-    t1: f64,
-    times: &[f64],
-    next: &mut usize,
-    states: &mut Vec<Vec<f64>>,
-    x_end: &mut [f64],
-) -> Result<(usize, usize, usize), SimError>
+fn run<'a, Eqn, S>(mut solver: S, t1: f64, sink: &mut Sampler<'_>) -> Result<(usize, usize, usize), SimError>
 where
     Eqn: diffsol::OdeEquations<T = f64, V = diffsol::NalgebraVec<f64>> + 'a,
     S: OdeSolverMethod<'a, Eqn>,
 {
+    let times = sink.times;
+    let next = &mut *sink.next;
+    let states = &mut *sink.states;
+    let x_end = &mut *sink.x_end;
     let n = x_end.len();
     // samples at the segment start (t0) that are not yet emitted
     let t0 = solver.state().t;
