@@ -148,3 +148,56 @@ fn software_rendered_frame_is_not_blank() {
     colours.dedup();
     assert!(colours.len() > 50, "only {} colours", colours.len());
 }
+
+/// Every text the core hands the UI (task texts, parameter cards with their derivations, analysis
+/// explanations and notes, limit messages, refusals) has a glyph in the app's only font, the DejaVu
+/// subset (`assets/fonts/subset.sh`): nothing is drawn as a box on the web page or the desktop.
+#[test]
+fn every_text_the_app_shows_has_a_glyph_in_its_font() {
+    let ctx = egui::Context::default();
+    measbot::ui::install_fonts(&ctx);
+    let _ = ctx.run_ui(egui::RawInput::default(), |_| {});
+    let mut texts: Vec<String> = Vec::new();
+    for info in measbot_sim::params::catalogue() {
+        texts.extend([info.key, info.symbol, info.unit, info.meaning, info.source].map(String::from));
+        texts.push(info.derivation.clone());
+        texts.push(info.range_text());
+        if let Err(e) = info.check(f64::INFINITY) {
+            texts.push(e.to_string());
+        }
+    }
+    for &scenario in Scenario::ALL {
+        texts.push(scenario.description().to_string());
+        let mut state = AppState::new(scenario);
+        state.compute_sensitivity();
+        state.compute_solver_comparison();
+        let snapshot: serde_json::Value = serde_json::from_str(&state.snapshot_json()).unwrap();
+        collect_strings(&snapshot, &mut texts);
+        for (key, value) in scenario.fidelity().options() {
+            texts.push(format!("{key} {value}"));
+        }
+    }
+    texts.extend(AppState::from_fragment("#scenario=nope&arm.spring_stiffness=-1&x=1").notices);
+    assert!(texts.len() > 200, "collected {} texts", texts.len());
+    ctx.fonts_mut(|fonts| {
+        for text in &texts {
+            let missing: String = text
+                .chars()
+                .filter(|&c| !c.is_control() && !fonts.has_glyph(&egui::FontId::proportional(14.0), c))
+                .collect();
+            assert!(missing.is_empty(), "no glyph for {missing:?} in {text:?}");
+        }
+    });
+}
+
+fn collect_strings(v: &serde_json::Value, out: &mut Vec<String>) {
+    match v {
+        serde_json::Value::String(s) => out.push(s.clone()),
+        serde_json::Value::Array(items) => items.iter().for_each(|x| collect_strings(x, out)),
+        serde_json::Value::Object(map) => map.iter().for_each(|(k, x)| {
+            out.push(k.clone());
+            collect_strings(x, out)
+        }),
+        _ => {}
+    }
+}

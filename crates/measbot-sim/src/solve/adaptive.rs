@@ -17,8 +17,8 @@ fn ds_err(e: diffsol::DiffsolError) -> SimError {
 }
 
 /// Samples at k·dt.
-pub fn integrate<D: Dynamics>(
-    system: &D,
+pub fn integrate(
+    system: &dyn Dynamics,
     x0: &[f64],
     t_end: f64,
     dt: f64,

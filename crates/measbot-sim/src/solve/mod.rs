@@ -183,8 +183,8 @@ pub fn check_horizon(t_end: f64, dt: f64) -> Result<(), SimError> {
 }
 
 /// Integrates `system` from `x0` and samples at k·dt up to `t_end`.
-pub fn integrate<D: Dynamics>(
-    system: &D,
+pub fn integrate(
+    system: &dyn Dynamics,
     x0: &[f64],
     t_end: f64,
     dt: f64,
@@ -229,7 +229,7 @@ pub fn integrate<D: Dynamics>(
 }
 
 /// max|λ|/min|λ| over the nonzero eigenvalues of the Jacobian at x₀ (after the step).
-pub fn stiffness_ratio<D: Dynamics>(system: &D, x0: &[f64]) -> f64 {
+pub fn stiffness_ratio(system: &dyn Dynamics, x0: &[f64]) -> f64 {
     let (a, _) = system.jacobians(x0, &system.input(system.step_time()));
     if a.nrows() == 0 || a.iter().any(|v| !v.is_finite()) {
         return 1.0;

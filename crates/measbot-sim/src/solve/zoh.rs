@@ -22,7 +22,7 @@ pub fn discretise(a: &DMatrix<f64>, b: &DMatrix<f64>, h: f64) -> (DMatrix<f64>, 
 
 /// Exact state at time t of the linear system from x0 at 0 (inputs piecewise constant
 /// with one step), by direct matrix exponentials (used for crossing searches).
-pub fn state_at<D: Dynamics>(system: &D, a: &DMatrix<f64>, b: &DMatrix<f64>, x0: &[f64], t: f64) -> Vec<f64> {
+pub fn state_at(system: &dyn Dynamics, a: &DMatrix<f64>, b: &DMatrix<f64>, x0: &[f64], t: f64) -> Vec<f64> {
     let ts = system.step_time();
     let mut x = nalgebra::DVector::from_column_slice(x0);
     let mut t0 = 0.0;
@@ -38,7 +38,7 @@ pub fn state_at<D: Dynamics>(system: &D, a: &DMatrix<f64>, b: &DMatrix<f64>, x0:
 }
 
 /// Samples at k·dt.
-pub fn integrate<D: Dynamics>(system: &D, x0: &[f64], t_end: f64, dt: f64) -> Result<StateSamples, SimError> {
+pub fn integrate(system: &dyn Dynamics, x0: &[f64], t_end: f64, dt: f64) -> Result<StateSamples, SimError> {
     let start = Instant::now();
     let n = system.n();
     let (a, b) = system.jacobians(x0, &system.input(0.0));
