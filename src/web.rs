@@ -186,7 +186,7 @@ pub fn start() {
             .await;
         if let Err(e) = started {
             show_error(&format!(
-                "measbot could not start: {}. It needs WebGL2 or WebGPU: enable hardware acceleration or try another browser.",
+                "measbot could not start: it needs WebGL2, which this browser did not provide. Enable hardware acceleration or try another browser. (Details: {})",
                 e.as_string().unwrap_or_else(|| format!("{e:?}"))
             ));
         }

@@ -4,7 +4,7 @@
 //
 // Checks: first frame drawn, canvas not blank, window.measbot.snapshot() equals
 // `measbot-cli analyse --format json` for the same state, a shared link is restored, set()
-// changes the results and refuses bad input. Reports time to first frame and the recompute
+// changes the results and refuses bad input, and a browser without WebGL2 gets a message. Reports time to first frame and the recompute
 // time per set() (printed, not asserted), and saves a screenshot.
 import { chromium } from 'playwright-core';
 import http from 'node:http';
@@ -161,6 +161,22 @@ try {
   await page.waitForTimeout(500);
   await page.screenshot({ path: path.join(shots, 'after-set.png') });
   check('no page errors', errors.length === 0, errors.slice(0, 3).join(' | '));
+
+  // a browser without WebGL2: the page says so instead of staying blank
+  const noGl = await browser.newPage({ viewport: { width: 900, height: 600 } });
+  await noGl.addInitScript(() => {
+    const getContext = HTMLCanvasElement.prototype.getContext;
+    HTMLCanvasElement.prototype.getContext = function (kind, ...rest) {
+      return /webgl/i.test(kind) ? null : getContext.call(this, kind, ...rest);
+    };
+  });
+  await noGl.goto(base);
+  await noGl.waitForFunction(() => !document.getElementById('error').hidden, null, { timeout: 120_000 });
+  const msg = await noGl.evaluate(() => document.getElementById('error').textContent);
+  const loadingGone = await noGl.evaluate(() => document.getElementById('loading').hidden);
+  check('without WebGL2 the page says why', /WebGL2/.test(msg) && loadingGone, msg);
+  await noGl.screenshot({ path: path.join(shots, 'no-webgl2.png') });
+  await noGl.close();
 } catch (e) {
   check('e2e run', false, e.stack || String(e));
 } finally {

@@ -118,7 +118,7 @@ fn row(ui: &mut egui::Ui, state: &mut AppState, info: &ParamInfo, key: ParamKey,
             .logarithmic(info.scale == Scale::Log && lo > 0.0)
             .show_value(false)
             .clamping(egui::SliderClamping::Never);
-        let r = ui.add_sized([150.0, 18.0], slider);
+        let r = ui.add_sized([120.0, 18.0], slider);
         r.widget_info(|| egui::WidgetInfo::slider(true, v, format!("{} slider", info.key)));
         let r = r.on_hover_ui(|ui| hover_card(ui, info, default));
         // mark at the data-sheet default
@@ -146,7 +146,7 @@ fn row(ui: &mut egui::Ui, state: &mut AppState, info: &ParamInfo, key: ParamKey,
             .get(&key)
             .cloned()
             .unwrap_or_else(|| fmt_num(state.run.params.get(key)));
-        let te = ui.add(egui::TextEdit::singleline(&mut text).desired_width(82.0));
+        let te = ui.add(egui::TextEdit::singleline(&mut text).desired_width(112.0));
         te.widget_info(|| egui::WidgetInfo::labeled(Role::TextInput, true, format!("{} value", info.key)));
         if te.changed() {
             state.value_text.insert(key, text.clone());
