@@ -11,8 +11,9 @@ pub mod scenario_bar;
 
 use crate::state::AppState;
 
-/// DejaVu Sans, subset to Latin, Greek, arrows and math symbols (free licence, `assets/fonts/DejaVu-LICENSE.txt`) as a fallback font: the lab's
-/// symbols (→ ∞ ≤ Φ ω τ ζ ² ₁ …) are not all in egui's default font.
+/// DejaVu Sans, subset to Latin, Greek, arrows and math symbols by `assets/fonts/subset.sh` (free
+/// licence, `assets/fonts/DejaVu-LICENSE.txt`): the app's only font (egui's default fonts are not
+/// compiled in, to keep the web build small), with the lab's symbols (→ ∞ ≤ Φ ω τ ζ ² ₁ …).
 static FALLBACK_FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans-subset.ttf");
 
 /// Installs the fallback font (a no-op once installed).
