@@ -12,8 +12,21 @@ pub trait Platform {
     fn state_changed(&self, _fragment: &str) {}
 }
 
+/// What a frame hook learns about the frames so far.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct FrameReport {
+    /// Frames drawn so far, this one included.
+    pub frames: u64,
+    /// CPU time of the previous frame [ms] (logic, tessellation and paint calls; eframe's
+    /// `frame.info().cpu_usage`), and that frame's number.
+    pub previous_frame: Option<(u64, f64)>,
+    /// Wall time of this frame's app code [ms]: the panels' layout (`ui::show`), without
+    /// eframe's tessellation and paint.
+    pub ui_ms: f64,
+}
+
 /// A hook run once per frame after drawing.
-pub type FrameHook = Box<dyn FnMut(&egui::Context)>;
+pub type FrameHook = Box<dyn FnMut(&egui::Context, FrameReport)>;
 
 /// The app: shared state (the web scripting API holds the same `Rc`) and the platform.
 pub struct MeasbotApp {
@@ -21,6 +34,7 @@ pub struct MeasbotApp {
     pub state: Rc<RefCell<AppState>>,
     platform: Box<dyn Platform>,
     seen_generation: u64,
+    frames: u64,
     /// Called once per frame after drawing (the native screenshot mode uses it).
     pub after_frame: Option<FrameHook>,
 }
@@ -32,13 +46,21 @@ impl MeasbotApp {
             state,
             platform,
             seen_generation: 0,
+            frames: 0,
             after_frame: None,
         }
     }
 }
 
 impl eframe::App for MeasbotApp {
-    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+    fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
+        self.frames += 1;
+        let started = web_time::Instant::now();
+        let mut report = FrameReport {
+            frames: self.frames,
+            previous_frame: frame.info().cpu_usage.map(|s| (self.frames - 1, f64::from(s) * 1e3)),
+            ui_ms: 0.0,
+        };
         {
             let mut st = self.state.borrow_mut();
             crate::ui::show(ui, &mut st);
@@ -62,11 +84,19 @@ impl eframe::App for MeasbotApp {
             if st.generation != self.seen_generation {
                 self.seen_generation = st.generation;
                 self.platform.state_changed(&st.fragment());
+                // one more frame, so that this one's CPU time is reported (eframe measures a
+                // frame after it is painted)
+                ui.ctx().request_repaint();
             }
         }
+        report.ui_ms = started.elapsed().as_secs_f64() * 1e3;
         if let Some(f) = self.after_frame.as_mut() {
-            f(ui.ctx());
+            f(ui.ctx(), report);
         }
+    }
+
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        crate::ui::clear_colour(visuals)
     }
 
     #[cfg(target_arch = "wasm32")]

@@ -98,7 +98,7 @@ pub fn run() -> std::process::ExitCode {
                 let mut frames = 0u32;
                 let captured: Arc<Mutex<Option<Arc<egui::ColorImage>>>> = Arc::new(Mutex::new(None));
                 let mut requested = false;
-                app.after_frame = Some(Box::new(move |ctx: &egui::Context| {
+                app.after_frame = Some(Box::new(move |ctx: &egui::Context, _report| {
                     frames += 1;
                     ctx.request_repaint();
                     if frames == 20 && !requested {

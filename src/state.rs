@@ -2,7 +2,7 @@
 //! pinned baselines, the time cursor, the URL fragment and the scripting snapshot.
 //! UI code reads this and edits parameters through it; the physics stays in `measbot-sim`.
 
-use measbot_sim::analysis::{self, Analysis, AnalysisOptions, Sensitivity, SolverComparison};
+use measbot_sim::analysis::{self, Analysis, AnalysisOptions, SolverComparison};
 use measbot_sim::params::{fmt_num, ParamKey, Parameters};
 use measbot_sim::scenario::{Channel, Run, Scenario, SimResult};
 use std::collections::BTreeMap;
@@ -47,6 +47,31 @@ pub const PLOT_CHANNELS: &[(&str, bool)] = &[
     ("tacho.voltage", false),
 ];
 
+/// Which panel a narrow window shows (a wide one shows all three).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum View {
+    /// The schematic and the plots.
+    Plots,
+    /// The parameter panel.
+    Parameters,
+    /// The analysis panel.
+    Analysis,
+}
+
+impl View {
+    /// Tab title.
+    pub fn title(self) -> &'static str {
+        match self {
+            View::Plots => "Plots",
+            View::Parameters => "Parameters",
+            View::Analysis => "Analysis",
+        }
+    }
+}
+
+/// Frequencies of the Bode plot (log-spaced, 0.1 Hz…1 kHz).
+pub const BODE_POINTS: usize = 160;
+
 /// Playback speeds of the animation (1 = real time).
 pub const SPEEDS: &[f64] = &[1.0, 0.25, 0.1, 0.01];
 
@@ -56,10 +81,11 @@ pub struct AppState {
     pub run: Run,
     /// The last successful simulation.
     pub result: Option<SimResult>,
-    /// Its analysis (modes, time constants, limits, metrics, Bode).
+    /// Its analysis (modes, dominant-mode sensitivities, time constants, limits, metrics, Bode):
+    /// everything the visible panels show, computed with the simulation.
     pub analysis: Option<Analysis>,
-    /// Dominant-mode sensitivities (computed on request; cleared on every change).
-    pub sensitivity: Option<Vec<Sensitivity>>,
+    /// What the analyses reuse between changes (the time constants).
+    analysis_cache: analysis::Cache,
     /// Task 10 comparison (computed on request).
     pub solver_comparison: Option<Vec<SolverComparison>>,
     /// Why the current settings cannot be simulated (the last valid result stays on screen).
@@ -78,7 +104,7 @@ pub struct AppState {
     pub shown: Vec<(String, bool)>,
     /// Text typed into the value fields (kept until accepted or refused).
     pub value_text: BTreeMap<ParamKey, String>,
-    /// Wall time of the last recompute [ms] (simulation + analysis).
+    /// Wall time of the last recompute [ms]: simulation and every analysis the panels show.
     pub solve_ms: f64,
     /// Page address (web) used to build the shareable link.
     pub base_url: String,
@@ -86,6 +112,11 @@ pub struct AppState {
     pub requests: Vec<Request>,
     /// Incremented on every successful recompute (lets the platform layer update the URL).
     pub generation: u64,
+    /// The panel shown in a narrow window.
+    pub view: View,
+    /// Set to open every collapsible section of the analysis panel on the next frame
+    /// (the scripting API's `openAllPanels()`).
+    pub open_all_panels: bool,
 }
 
 impl AppState {
@@ -95,7 +126,7 @@ impl AppState {
             run: Run::new(scenario),
             result: None,
             analysis: None,
-            sensitivity: None,
+            analysis_cache: analysis::Cache::default(),
             solver_comparison: None,
             error: None,
             notices: Vec::new(),
@@ -109,6 +140,8 @@ impl AppState {
             base_url: String::new(),
             requests: Vec::new(),
             generation: 0,
+            view: View::Plots,
+            open_all_panels: false,
         };
         s.recompute();
         s
@@ -154,8 +187,14 @@ impl AppState {
                 s.recompute();
             }
         }
-        for m in ignored {
-            s.notices.push(format!("link: ignored {m}"));
+        // one message for the whole link, so that no ignored part hides behind another
+        if !ignored.is_empty() {
+            s.notices.push(format!(
+                "link: ignored {} part{}: {}",
+                ignored.len(),
+                if ignored.len() == 1 { "" } else { "s" },
+                ignored.join("; ")
+            ));
         }
         s
     }
@@ -214,17 +253,17 @@ impl AppState {
     /// `error` says why.
     pub fn recompute(&mut self) {
         let start = Instant::now();
-        self.sensitivity = None;
         self.solver_comparison = None;
         let opts = AnalysisOptions {
-            sensitivity: false,
+            sensitivity: true,
             solver_comparison: false,
-            bode_points: 160,
+            bode_points: BODE_POINTS,
         };
+        let cache = &mut self.analysis_cache;
         match self
             .run
             .simulate()
-            .and_then(|res| analysis::analyse_result(&self.run, &res, opts).map(|a| (res, a)))
+            .and_then(|res| analysis::analyse_result_cached(&self.run, &res, opts, cache).map(|a| (res, a)))
         {
             Ok((res, a)) => {
                 self.result = Some(res);
@@ -236,22 +275,6 @@ impl AppState {
         }
         self.cursor_s = self.cursor_s.clamp(0.0, self.run.t_end);
         self.solve_ms = start.elapsed().as_secs_f64() * 1e3;
-    }
-
-    /// Computes the dominant mode's sensitivities (Task 12) for the current result.
-    pub fn compute_sensitivity(&mut self) {
-        let (Some(res), true) = (&self.result, self.error.is_none()) else {
-            return;
-        };
-        let opts = AnalysisOptions {
-            sensitivity: true,
-            solver_comparison: false,
-            bode_points: 0,
-        };
-        match analysis::analyse_result(&self.run, res, opts) {
-            Ok(a) => self.sensitivity = Some(a.sensitivity),
-            Err(e) => self.notices.push(format!("sensitivity: {e}")),
-        }
     }
 
     /// Runs the Task 10 solver comparison.
@@ -369,6 +392,30 @@ impl AppState {
         serde_json::to_string(&v).unwrap_or_default()
     }
 
+    /// The first data-sheet limit the run crosses, in words with its time (Task 9).
+    pub fn first_limit_crossed(&self) -> Option<String> {
+        let a = self.analysis.as_ref()?;
+        let first = a
+            .limits
+            .iter()
+            .filter_map(|l| l.first_time_s.map(|t| (t, l)))
+            .min_by(|x, y| x.0.total_cmp(&y.0))?;
+        let (t, l) = first;
+        let others = a.limits.iter().filter(|l| l.exceeded).count() - 1;
+        Some(format!(
+            "first limit crossed: {} (|value| > {} {}) at t = {} s{}",
+            l.description,
+            fmt_num(l.limit),
+            l.unit,
+            fmt_num(t),
+            if others > 0 {
+                format!("; {others} more in the Limits list")
+            } else {
+                String::new()
+            }
+        ))
+    }
+
     /// Whether a parameter differs from the scenario default.
     pub fn is_changed(&self, key: ParamKey) -> bool {
         self.run.params.get(key) != self.run.scenario.parameters().get(key)
@@ -416,7 +463,12 @@ mod tests {
         let bad = AppState::from_fragment("#scenario=robot-current-step&arm.mass=-3&foo=1&arm.friction=50");
         assert_eq!(bad.run.params.get(ParamKey::ArmFriction), 50.0);
         assert_eq!(bad.run.params.get(ParamKey::ArmMass), 5.5);
-        assert_eq!(bad.notices.len(), 2, "{:?}", bad.notices);
+        assert_eq!(bad.notices.len(), 1, "{:?}", bad.notices);
+        assert!(
+            bad.notices[0].contains("2 parts") && bad.notices[0].contains("arm.mass") && bad.notices[0].contains("foo"),
+            "both bad parts are named in one message: {:?}",
+            bad.notices
+        );
         let inv = AppState::from_fragment("#scenario=robot-current-step&fidelity.inductance=linear");
         assert!(inv.error.is_none() && inv.notices[0].contains("defaults kept"));
         assert_eq!(decode("a%3Db+c"), "a=b c");

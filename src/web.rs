@@ -7,7 +7,12 @@
 //!   plus `scenario`, `params`, `last`, `solve_ms`, `error`, `fragment`;
 //! * `window.measbot.set(KEY, VALUE)` → `{ok: true, solve_ms}` or `{ok: false, error}`: acts like
 //!   moving that slider (or switching that option) and re-simulates at once;
-//! * `window.measbot.firstFrameMs`: `performance.now()` at the first drawn frame.
+//! * `window.measbot.firstFrameMs`: `performance.now()` at the first drawn frame;
+//! * `window.measbot.frames`: frames drawn so far; `window.measbot.frameMs`: the CPU time of the
+//!   last frame whose time is known (eframe's `frame.info().cpu_usage`: logic, tessellation and
+//!   paint calls), `window.measbot.frameMsOf`: that frame's number — so `set()`'s time plus the
+//!   next frame's is the whole latency of a change;
+//! * `window.measbot.openAllPanels()`: opens every collapsible section of the analysis panel.
 
 use crate::app::{MeasbotApp, Platform};
 use crate::state::AppState;
@@ -80,6 +85,7 @@ fn install_api(state: Rc<RefCell<AppState>>, ctx: Rc<RefCell<Option<egui::Contex
     });
     set_prop(&api, "snapshot", snapshot.as_ref());
     snapshot.forget();
+    let ctx4 = ctx.clone();
     let s2 = state.clone();
     let set = Closure::<dyn Fn(String, JsValue) -> JsValue>::new(move |key: String, value: JsValue| {
         let out: JsValue = js_sys::Object::new().into();
@@ -109,6 +115,16 @@ fn install_api(state: Rc<RefCell<AppState>>, ctx: Rc<RefCell<Option<egui::Contex
     });
     set_prop(&api, "set", set.as_ref());
     set.forget();
+    let s4 = state.clone();
+    let open_all = Closure::<dyn Fn() -> bool>::new(move || {
+        let ok = s4.try_borrow_mut().map(|mut s| s.open_all_panels = true).is_ok();
+        if let Some(c) = ctx4.borrow().as_ref() {
+            c.request_repaint();
+        }
+        ok
+    });
+    set_prop(&api, "openAllPanels", open_all.as_ref());
+    open_all.forget();
     if let Some(w) = web_sys::window() {
         set_prop(&w, "measbot", &api);
         // a link edited in the address bar restores too
@@ -160,17 +176,48 @@ pub fn start() {
         let state = Rc::new(RefCell::new(st));
         let ctx_cell: Rc<RefCell<Option<egui::Context>>> = Rc::new(RefCell::new(None));
         let api = install_api(state.clone(), ctx_cell.clone());
+        // The WebGL2 context eframe will find on the canvas: opaque, without the browser's
+        // multisampling (egui anti-aliases its shapes itself by feathering) and without a depth
+        // buffer (egui draws none). On software WebGL (SwiftShader: lab PCs without a GPU driver, virtual
+        // machines, remote desktops) the default 4× MSAA framebuffer multiplies every frame's
+        // fill and resolve cost. The first `getContext` fixes the attributes; eframe's own
+        // `getContext("webgl2")` then returns this context.
+        let attributes: JsValue = js_sys::Object::new().into();
+        set_prop(&attributes, "antialias", &JsValue::FALSE);
+        set_prop(&attributes, "depth", &JsValue::FALSE);
+        set_prop(&attributes, "stencil", &JsValue::FALSE);
+        // opaque: the page compositor then copies the canvas instead of blending it
+        set_prop(&attributes, "alpha", &JsValue::FALSE);
+        if canvas.get_context_with_context_options("webgl2", &attributes).is_err() {
+            web_sys::console::warn_1(&JsValue::from_str(
+                "measbot: could not create the WebGL2 context with its attributes; eframe tries its own",
+            ));
+        }
         let runner = eframe::WebRunner::new();
+        let search = window.location().search().unwrap_or_default();
+        if let Ok(mut p) = crate::ui::PROBE.lock() {
+            *p = search.clone();
+        }
+        let options = eframe::WebOptions {
+            renderer: eframe::Renderer::Glow,
+            ..Default::default()
+        };
         let started = runner
             .start(
                 canvas,
-                eframe::WebOptions::default(),
+                options,
                 Box::new(move |cc| {
                     *ctx_cell.borrow_mut() = Some(cc.egui_ctx.clone());
                     crate::ui::install_fonts(&cc.egui_ctx);
                     let mut app = MeasbotApp::new(state, Box::new(Web));
                     let mut first = true;
-                    app.after_frame = Some(Box::new(move |_ctx| {
+                    app.after_frame = Some(Box::new(move |_ctx, report| {
+                        set_prop(&api, "frames", &JsValue::from_f64(report.frames as f64));
+                        set_prop(&api, "uiMs", &JsValue::from_f64(report.ui_ms));
+                        if let Some((n, ms)) = report.previous_frame {
+                            set_prop(&api, "frameMs", &JsValue::from_f64(ms));
+                            set_prop(&api, "frameMsOf", &JsValue::from_f64(n as f64));
+                        }
                         if first {
                             first = false;
                             let now = web_sys::window().and_then(|w| w.performance()).map(|p| p.now()).unwrap_or(0.0);

@@ -169,7 +169,6 @@ fn every_text_the_app_shows_has_a_glyph_in_its_font() {
     for &scenario in Scenario::ALL {
         texts.push(scenario.description().to_string());
         let mut state = AppState::new(scenario);
-        state.compute_sensitivity();
         state.compute_solver_comparison();
         let snapshot: serde_json::Value = serde_json::from_str(&state.snapshot_json()).unwrap();
         collect_strings(&snapshot, &mut texts);
@@ -200,4 +199,141 @@ fn collect_strings(v: &serde_json::Value, out: &mut Vec<String>) {
         }),
         _ => {}
     }
+}
+
+fn harness_of_size(w: f32, h: f32) -> Harness<'static, AppState> {
+    Harness::builder()
+        .with_size(egui::vec2(w, h))
+        .with_step_dt(1.0 / 60.0)
+        .with_max_steps(64)
+        .build_ui_state(
+            |ui, state: &mut AppState| measbot::ui::show(ui, state),
+            AppState::new(Scenario::RobotCurrentStep),
+        )
+}
+
+/// Play runs the time cursor at real time: one simulated second of frames moves it one second
+/// (it used to stop after a frame: the time slider's rounding was taken for the user scrubbing).
+#[test]
+fn play_advances_the_cursor_by_the_time_that_passes() {
+    let mut h = harness_of_size(1440.0, 900.0);
+    h.run();
+    h.get_by_label("Play").click();
+    h.step();
+    assert!(h.state().playing);
+    let t0 = h.state().cursor_s;
+    for _ in 0..60 {
+        h.step();
+    }
+    let t1 = h.state().cursor_s;
+    assert!(h.state().playing, "still playing after a second");
+    assert!((t1 - t0 - 1.0).abs() < 0.05, "the cursor moved {} s in 1 s of frames", t1 - t0);
+    assert!(h.query_by_label("Pause").is_some(), "the button reads Pause while playing");
+    h.get_by_label("Pause").click();
+    h.step();
+    assert!(!h.state().playing);
+}
+
+/// The Task 12 chart shows the dampings that are 0 by default (by a stated change), and the
+/// obvious fix, damping the arm spring, tops it.
+#[test]
+fn the_task_12_chart_offers_the_zero_default_dampings() {
+    let mut h = harness_of_size(1440.0, 900.0);
+    h.run();
+    let sens = &h.state().analysis.as_ref().unwrap().sensitivity;
+    assert_eq!(
+        sens[0].key,
+        "arm.spring_damping",
+        "{:?}",
+        sens.iter().take(3).map(|s| &s.key).collect::<Vec<_>>()
+    );
+    assert!(sens[0].d_damping_ratio_for_change > 0.0);
+    assert!(sens.iter().any(|s| s.key == "belt.damping" && s.d_damping_ratio_for_change != 0.0));
+    assert!(
+        h.query_by_label_contains("d_a 0 → 20 N·s/m").is_some(),
+        "the bar names the stated change"
+    );
+}
+
+fn centre_top(h: &Harness<'static, AppState>) -> f32 {
+    h.get_by_label("time cursor slider").rect().top()
+}
+
+/// Messages, warnings and longer numbers do not move the widgets under the mouse.
+#[test]
+fn the_layout_stays_put() {
+    let mut h = harness_of_size(1440.0, 900.0);
+    h.run();
+    let y0 = centre_top(&h);
+    let analysis_left = h.get_by_label_contains("simulation + analyses").rect().left();
+    type_into(&mut h, "arm.mass value", "abc");
+    assert!(h.state().notices.last().unwrap().contains("not a number"));
+    assert_eq!(centre_top(&h), y0, "a message does not push the centre down");
+    // the cursor passes the first limit crossing (1.31 s): the warning is already there, nothing moves
+    h.state_mut().cursor_s = 1.5;
+    h.run();
+    assert_eq!(centre_top(&h), y0, "crossing a limit does not push the plots down");
+    h.get_by_label("arm.friction slider").set_value_accesskit(190.0);
+    h.run();
+    assert_eq!(
+        h.get_by_label_contains("simulation + analyses").rect().left(),
+        analysis_left,
+        "the analysis panel keeps its width"
+    );
+}
+
+/// The default run starts at rest: the first limit crossed is said next to the plots, with the way
+/// out one click away.
+#[test]
+fn the_first_limit_crossed_is_said_where_the_student_looks() {
+    let mut h = harness_of_size(1440.0, 900.0);
+    h.run();
+    let banner = h.get_by_label_contains("first limit crossed");
+    assert!(
+        banner.rect().top() < h.get_by_label("time cursor slider").rect().top(),
+        "above the drawing and the plots"
+    );
+    assert!(h.state().first_limit_crossed().unwrap().contains("arm travel"));
+    h.get_by_label("Start at equilibrium").click();
+    h.run();
+    assert_eq!(
+        h.state().run.fidelity.start,
+        measbot_sim::robot::Start::Equilibrium,
+        "{:?} {:?}",
+        h.state().notices,
+        h.state().error
+    );
+    assert!(
+        h.query_by_label("Start at equilibrium").is_none(),
+        "nothing falls before the step any more"
+    );
+}
+
+/// A narrow window shows one panel at a time, chosen by tabs; every panel stays reachable.
+#[test]
+fn a_narrow_window_stacks_the_panels() {
+    let mut h = harness_of_size(390.0, 844.0);
+    h.run();
+    assert!(
+        h.query_by_label("arm.spring_stiffness slider").is_none(),
+        "parameters behind their tab"
+    );
+    h.get_by_label("Parameters").click();
+    h.run();
+    let slider = h.get_by_label("arm.spring_stiffness slider");
+    assert!(slider.rect().right() <= 390.0, "the parameter panel fits the window");
+    h.get_by_label("Analysis").click();
+    h.run();
+    assert!(h.query_by_label_contains("simulation + analyses").is_some());
+}
+
+/// Typed numbers with a decimal comma or digit groups are accepted.
+#[test]
+fn typed_numbers_accept_a_decimal_comma_and_digit_groups() {
+    let mut h = harness();
+    h.run();
+    type_into(&mut h, "arm.spring_stiffness value", "2,5e5");
+    assert_eq!(h.state().run.params.get(ParamKey::ArmSpringStiffness), 2.5e5);
+    type_into(&mut h, "arm.spring_stiffness value", "300 000");
+    assert_eq!(h.state().run.params.get(ParamKey::ArmSpringStiffness), 3e5);
 }

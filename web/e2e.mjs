@@ -1,11 +1,14 @@
 // End-to-end test of the built page (dist/) in Debian's Chromium, driven by playwright-core.
 //
-//   node web/e2e.mjs            (after `trunk build --release --offline` and `cargo build --release -p measbot-cli`)
+//   node web/e2e.mjs            (after `bash web/build.sh` and `cargo build --release -p measbot-cli`)
 //
 // Checks: first frame drawn, canvas not blank, window.measbot.snapshot() equals
 // `measbot-cli analyse --format json` for the same state, a shared link is restored, set()
-// changes the results and refuses bad input, and a browser without WebGL2 gets a message. Reports time to first frame and the recompute
-// time per set() (printed, not asserted), and saves a screenshot.
+// changes the results and refuses bad input, and a browser without WebGL2 gets a message.
+// Prints (never asserts) the timings a student feels, in software WebGL (SwiftShader) at 1440×900
+// with every panel open: time to first frame; over a sweep of 50 slider changes, set()'s time plus
+// the CPU time of the next drawn frame (window.measbot.frameMs); and the wall time of set() plus
+// the next three frames minus three idle frames. Saves screenshots at 1440×900, 1280×720, 390×844.
 import { chromium } from 'playwright-core';
 import http from 'node:http';
 import fs from 'node:fs';
@@ -37,7 +40,7 @@ const server = http.createServer((req, res) => {
   fs.createReadStream(file).pipe(res);
 });
 await new Promise(r => server.listen(0, '127.0.0.1', r));
-const base = `http://127.0.0.1:${server.address().port}/index.html`;
+const base = `http://127.0.0.1:${server.address().port}/index.html${process.env.MEASBOT_QUERY || ""}`;
 
 // --- minimal PNG decoder (8-bit RGB/RGBA, non-interlaced) to look at the pixels
 function decodePng(buf) {
@@ -111,7 +114,7 @@ try {
   const t0 = Date.now();
   await open('');
   const firstFrame = await page.evaluate(() => window.measbot.firstFrameMs);
-  console.log(`time to first frame: ${firstFrame.toFixed(0)} ms after navigation start (${Date.now() - t0} ms wall incl. load)`);
+  console.log(`time to first frame: ${firstFrame.toFixed(0)} ms after navigation start (target ≤ 1500 ms; ${Date.now() - t0} ms wall incl. load)`);
   const hidden = await page.evaluate(() => document.getElementById('loading').hidden && document.getElementById('error').hidden);
   check('loading indicator gone, no error shown', hidden);
   const shot = await page.screenshot({ path: path.join(shots, 'robot-current-step.png') });
@@ -145,21 +148,64 @@ try {
   const unknown = await page.evaluate(() => window.measbot.set('arm.colour', 3));
   check('set() refuses an unknown key', unknown.ok === false && /unknown/.test(unknown.error));
 
-  // recompute time per set(), 10 s horizon, measured in the page
-  const times = await page.evaluate(() => {
-    const out = [];
-    for (let i = 0; i < 21; i++) {
+  // what a change costs a student dragging a slider, with every panel open
+  await page.evaluate(() => window.measbot.openAllPanels());
+  await page.waitForTimeout(1000);
+  await page.screenshot({ path: path.join(shots, 'all-panels-open.png') });
+  const sweep = await page.evaluate(async () => {
+    const frame = () => new Promise(r => requestAnimationFrame(() => r(performance.now())));
+    const m = window.measbot;
+    const latency = [], setMs = [], frameMs = [];
+    for (let i = 0; i < 50; i++) {
+      await frame(); await frame();
+      const f0 = m.frames;
       const t = performance.now();
-      window.measbot.set('arm.spring_stiffness', 40000 + 2000 * i);
-      out.push(performance.now() - t);
+      m.set('arm.spring_stiffness', 40000 + 1000 * i);
+      const s = performance.now() - t;
+      // the frame that draws the change is f0 + 1; its CPU time is reported one frame later
+      let waited = 0;
+      while (!(m.frameMsOf >= f0 + 1) && waited++ < 120) await frame();
+      const f = m.frameMsOf === f0 + 1 ? m.frameMs : NaN;
+      setMs.push(s); frameMs.push(f); latency.push(s + f);
     }
-    return out;
+    // wall time: set() plus the next three frames, minus three idle frames
+    const wall = [];
+    for (let i = 0; i < 15; i++) {
+      await frame(); await frame();
+      let t = await frame();
+      await frame(); await frame(); await frame();
+      const idle = performance.now() - t;
+      await frame();
+      t = performance.now();
+      m.set('arm.spring_stiffness', 60000 + 1000 * i);
+      await frame(); await frame(); await frame();
+      wall.push(performance.now() - t - idle);
+    }
+    // hovering the canvas: CPU time of the frames a moving mouse causes (measured by the caller)
+    return { latency, setMs, frameMs, wall };
   });
-  times.sort((a, b) => a - b);
-  const solveMs = (await snapshot()).solve_ms;
-  console.log(`recompute per set() (simulate 10 s at 1 ms + analyses): median ${times[10].toFixed(1)} ms, min ${times[0].toFixed(1)} ms, max ${times[20].toFixed(1)} ms (last solve_ms ${solveMs.toFixed(1)}); target < 16 ms`);
-  await page.waitForTimeout(500);
+  const stats = (xs) => { const v = xs.filter(Number.isFinite).sort((a, b) => a - b); return { n: v.length, median: v[Math.floor(v.length / 2)], max: v[v.length - 1], min: v[0] }; };
+  const L = stats(sweep.latency), S = stats(sweep.setMs), F = stats(sweep.frameMs), W = stats(sweep.wall);
+  console.log(`slider sweep, 50 changes, every panel open, 1440×900 software WebGL: change → end of next frame (set() + frameMs) median ${L.median.toFixed(1)} ms, max ${L.max.toFixed(1)} ms (target median ≤ 8, max ≤ 16); set() median ${S.median.toFixed(1)} ms, frame CPU median ${F.median.toFixed(1)} ms, max ${F.max.toFixed(1)} ms (${F.n} of 50 frames timed)`);
+  console.log(`wall time of set() + next 3 frames − 3 idle frames: median ${W.median.toFixed(1)} ms, max ${W.max.toFixed(1)} ms over ${W.n} changes (at 60 fps at most one frame, ≤ 17 ms)`);
+  check('every change of the sweep was drawn and timed', F.n === 50, `${F.n} of 50`);
+  // a moving mouse over the plots: the frames it causes
+  const box = await page.evaluate(() => ({ w: innerWidth, h: innerHeight }));
+  const f0 = await page.evaluate(() => window.measbot.frames);
+  const hoverStart = Date.now();
+  for (let i = 0; i < 30; i++) await page.mouse.move(box.w * 0.5 + 4 * i, box.h * 0.75);
+  const hoverWall = Date.now() - hoverStart;
+  const hoverFrames = (await page.evaluate(() => window.measbot.frames)) - f0;
+  const lastHoverMs = await page.evaluate(() => window.measbot.frameMs);
+  console.log(`hover: 30 mouse moves over a plot took ${hoverWall} ms wall, ${hoverFrames} frames, last frame CPU ${lastHoverMs.toFixed(1)} ms`);
+  await page.waitForTimeout(300);
   await page.screenshot({ path: path.join(shots, 'after-set.png') });
+  for (const [w, h] of [[1280, 720], [390, 844]]) {
+    await page.setViewportSize({ width: w, height: h });
+    await page.waitForTimeout(800);
+    await page.screenshot({ path: path.join(shots, `viewport-${w}x${h}.png`) });
+  }
+  await page.setViewportSize({ width: 1440, height: 900 });
   check('no page errors', errors.length === 0, errors.slice(0, 3).join(' | '));
 
   // a browser without WebGL2: the page says so instead of staying blank

@@ -13,13 +13,17 @@ fn opt(v: Option<f64>, unit: &str) -> String {
 /// Draws the panel.
 pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     ui.heading("Analysis");
-    let Some(a) = state.analysis.clone() else {
+    let Some(a) = state.analysis.as_ref() else {
         ui.label("no analysis");
         return;
     };
-    ui.label(format!("solve + analysis: {:.1} ms", state.solve_ms));
+    ui.label(format!("simulation + analyses: {:.1} ms", state.solve_ms))
+        .on_hover_text("wall time of the last recompute: the simulation and everything this panel shows");
+    let mut compare = false;
+    let open = state.open_all_panels.then_some(true);
 
     egui::CollapsingHeader::new("Modes (Tasks 11–12)")
+        .open(open)
         .default_open(true)
         .show(ui, |ui| {
             ui.label(egui::RichText::new(&a.operating_point).weak());
@@ -63,46 +67,13 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             }
         });
 
-    egui::CollapsingHeader::new("What reduces the oscillation? (Task 12)").default_open(true).show(ui, |ui| {
-        if state.sensitivity.is_none() && a.dominant_mode.is_some() {
-            state.compute_sensitivity();
-        }
-        match &state.sensitivity {
-            Some(s) if !s.is_empty() => {
-                ui.label("d ζ / d ln p of the dominant mode: the change in damping ratio for a 100 % (e-fold) change of the parameter, linearised. Longer green bars damp the oscillation.");
-                let max = s.iter().map(|x| x.d_damping_ratio_per_ln_p.abs()).fold(0.0, f64::max).max(1e-300);
-                for x in s.iter().filter(|x| x.d_damping_ratio_per_ln_p != 0.0).take(12) {
-                    ui.horizontal(|ui| {
-                        let (rect, _) = ui.allocate_exact_size(egui::vec2(120.0, 14.0), egui::Sense::hover());
-                        let mid = rect.center().x;
-                        let w = (x.d_damping_ratio_per_ln_p.abs() / max) as f32 * rect.width() / 2.0;
-                        let good = x.d_damping_ratio_per_ln_p > 0.0;
-                        let bar = if good {
-                            egui::Rect::from_min_max(egui::pos2(mid, rect.top() + 2.0), egui::pos2(mid + w, rect.bottom() - 2.0))
-                        } else {
-                            egui::Rect::from_min_max(egui::pos2(mid - w, rect.top() + 2.0), egui::pos2(mid, rect.bottom() - 2.0))
-                        };
-                        let col = if good { egui::Color32::from_rgb(60, 170, 80) } else { egui::Color32::from_rgb(200, 80, 60) };
-                        ui.painter().rect_filled(bar, 1.0, col);
-                        ui.painter().line_segment([egui::pos2(mid, rect.top()), egui::pos2(mid, rect.bottom())], ui.visuals().widgets.noninteractive.fg_stroke);
-                        ui.label(format!("{:+.2e}  {}", x.d_damping_ratio_per_ln_p, x.key)).on_hover_text(format!(
-                            "{} = {} {}: dζ/d ln p = {:+.4e}, d f_n/d ln p = {:+.4e} Hz",
-                            x.symbol,
-                            fmt_num(x.value),
-                            x.unit,
-                            x.d_damping_ratio_per_ln_p,
-                            x.d_frequency_hz_per_ln_p
-                        ));
-                    });
-                }
-            }
-            _ => {
-                ui.label("no oscillatory mode to analyse");
-            }
-        }
-    });
+    egui::CollapsingHeader::new("What reduces the oscillation? (Task 12)")
+        .open(open)
+        .default_open(true)
+        .show(ui, |ui| sensitivity_ui(ui, a));
 
     egui::CollapsingHeader::new("Time constants (Task 1)")
+        .open(open)
         .default_open(true)
         .show(ui, |ui| {
             let tc = &a.time_constants;
@@ -123,128 +94,208 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             ui.label(egui::RichText::new(&tc.explanation).small());
         });
 
-    egui::CollapsingHeader::new("Limits (Task 9)").default_open(true).show(ui, |ui| {
-        for l in &a.limits {
-            let text = format!(
-                "{} {}: limit {} {} — {}; extreme {} {} at {} s",
-                if l.exceeded { "EXCEEDED" } else { "ok" },
-                l.description,
-                fmt_num(l.limit),
-                l.unit,
-                l.first_time_s
-                    .map(|t| format!("first exceeded at t = {} s", fmt_num(t)))
-                    .unwrap_or_else(|| "never exceeded".into()),
-                fmt_num(l.extreme_value),
-                l.unit,
-                fmt_num(l.extreme_time_s)
-            );
-            let r = if l.exceeded {
-                ui.colored_label(ui.visuals().warn_fg_color, text)
-            } else {
-                ui.label(text)
-            };
-            if let Some(n) = &l.note {
-                r.on_hover_text(n);
+    egui::CollapsingHeader::new("Limits (Task 9)")
+        .open(open)
+        .default_open(true)
+        .show(ui, |ui| {
+            for l in &a.limits {
+                let text = format!(
+                    "{} {}: limit {} {} — {}; extreme {} {} at {} s",
+                    if l.exceeded { "EXCEEDED" } else { "ok" },
+                    l.description,
+                    fmt_num(l.limit),
+                    l.unit,
+                    l.first_time_s
+                        .map(|t| format!("first exceeded at t = {} s", fmt_num(t)))
+                        .unwrap_or_else(|| "never exceeded".into()),
+                    fmt_num(l.extreme_value),
+                    l.unit,
+                    fmt_num(l.extreme_time_s)
+                );
+                let r = if l.exceeded {
+                    ui.colored_label(ui.visuals().warn_fg_color, text)
+                } else {
+                    ui.label(text)
+                };
+                if let Some(n) = &l.note {
+                    r.on_hover_text(n);
+                }
             }
-        }
-    });
+        });
 
     if let Some(m) = &a.step_metrics {
-        egui::CollapsingHeader::new("Step response").default_open(false).show(ui, |ui| {
-            ui.label(format!("signal: {} [{}]", m.signal, m.unit));
-            ui.label(format!("oscillation (from peaks): {}", opt(m.oscillation_frequency_hz, "Hz")));
-            ui.label(format!(
-                "logarithmic decrement: {}  → ζ = {}",
-                opt(m.logarithmic_decrement, ""),
-                opt(m.damping_ratio_from_decrement, "")
-            ));
-            ui.label(format!(
-                "first peak {} {} at {} s, final {} {}",
-                fmt_num(m.peak_value),
-                m.unit,
-                fmt_num(m.peak_time_s),
-                fmt_num(m.final_value),
-                m.unit
-            ));
-            ui.label(format!(
-                "settling (swings < 2 % of the step): {}",
-                opt(m.settling_time_s, "s after the step")
-            ));
-        });
+        egui::CollapsingHeader::new("Step response")
+            .open(open)
+            .default_open(false)
+            .show(ui, |ui| {
+                ui.label(format!("signal: {} [{}]", m.signal, m.unit));
+                ui.label(format!("oscillation (from peaks): {}", opt(m.oscillation_frequency_hz, "Hz")));
+                ui.label(format!(
+                    "logarithmic decrement: {}  → ζ = {}",
+                    opt(m.logarithmic_decrement, ""),
+                    opt(m.damping_ratio_from_decrement, "")
+                ));
+                ui.label(format!(
+                    "first peak {} {} at {} s, final {} {}",
+                    fmt_num(m.peak_value),
+                    m.unit,
+                    fmt_num(m.peak_time_s),
+                    fmt_num(m.final_value),
+                    m.unit
+                ));
+                ui.label(format!(
+                    "settling (swings < 2 % of the step): {}",
+                    opt(m.settling_time_s, "s after the step")
+                ));
+            });
     }
 
-    egui::CollapsingHeader::new("Solver (Task 10)").default_open(false).show(ui, |ui| {
-        let s = &a.solver;
-        ui.label(format!(
-            "{}: {} steps, {} rejected, {} RHS, {} Jacobians, {} LU, {} matrix exponentials, {:.2} ms",
-            s.method,
-            s.steps,
-            s.rejected_steps,
-            s.rhs_evaluations,
-            s.jacobian_evaluations,
-            s.lu_factorizations,
-            s.matrix_exponentials,
-            s.wall_ms
-        ));
-        for st in &a.states {
-            ui.label(egui::RichText::new(format!("state {} [{}]", st.name, st.unit)).small())
-                .on_hover_text(&st.reason);
-        }
-        for n in &a.notes {
-            ui.label(egui::RichText::new(n).small().weak());
-        }
-        if ui.button("Compare solvers: elastic vs rigid belt, BDF vs Tsit45").clicked() {
-            state.compute_solver_comparison();
-        }
-        if let Some(rows) = &state.solver_comparison {
-            egui::Grid::new("cmp").striped(true).show(ui, |ui| {
-                ui.strong("configuration");
-                ui.strong("steps");
-                ui.strong("RHS");
-                ui.strong("ms");
-                ui.end_row();
-                for r in rows {
-                    ui.label(&r.configuration);
-                    ui.label(r.solver.steps.to_string());
-                    ui.label(r.solver.rhs_evaluations.to_string());
-                    ui.label(format!("{:.1}", r.solver.wall_ms));
+    egui::CollapsingHeader::new("Solver (Task 10)")
+        .open(open)
+        .default_open(false)
+        .show(ui, |ui| {
+            let s = &a.solver;
+            ui.label(format!(
+                "{}: {} steps, {} rejected, {} RHS, {} Jacobians, {} LU, {} matrix exponentials, {:.2} ms",
+                s.method,
+                s.steps,
+                s.rejected_steps,
+                s.rhs_evaluations,
+                s.jacobian_evaluations,
+                s.lu_factorizations,
+                s.matrix_exponentials,
+                s.wall_ms
+            ));
+            for st in &a.states {
+                ui.label(egui::RichText::new(format!("state {} [{}]", st.name, st.unit)).small())
+                    .on_hover_text(&st.reason);
+            }
+            for n in &a.notes {
+                ui.label(egui::RichText::new(n).small().weak());
+            }
+            compare = ui.button("Compare solvers: elastic vs rigid belt, BDF vs Tsit45").clicked();
+            if let Some(rows) = &state.solver_comparison {
+                egui::Grid::new("cmp").striped(true).show(ui, |ui| {
+                    ui.strong("configuration");
+                    ui.strong("steps");
+                    ui.strong("RHS");
+                    ui.strong("ms");
                     ui.end_row();
-                }
-            });
-            ui.label(
+                    for r in rows {
+                        ui.label(&r.configuration);
+                        ui.label(r.solver.steps.to_string());
+                        ui.label(r.solver.rhs_evaluations.to_string());
+                        ui.label(format!("{:.1}", r.solver.wall_ms));
+                        ui.end_row();
+                    }
+                });
+                ui.label(
                 egui::RichText::new(
                     "The elastic belt adds a fast mode (~140 Hz) that every method must resolve: more steps than the extra states explain.",
                 )
                 .small(),
             );
-        }
-    });
+            }
+        });
 
     if let Some(b) = &a.bode {
-        egui::CollapsingHeader::new("Bode plot").default_open(false).show(ui, |ui| {
-            ui.label(format!("from {} to {}", b.input, b.output));
-            let lf: Vec<f64> = b.frequency_hz.iter().map(|f| f.log10()).collect();
-            let fmt = |m: egui_plot::GridMark, _r: &std::ops::RangeInclusive<f64>| format!("{} Hz", fmt_num(10f64.powf(m.value)));
-            Plot::new("bode_mag")
-                .height(140.0)
-                .x_axis_formatter(fmt)
-                .y_axis_label("|G| [dB]")
-                .show(ui, |p| {
-                    p.line(Line::new(
-                        "magnitude",
-                        PlotPoints::from(lf.iter().zip(&b.magnitude_db).map(|(x, y)| [*x, *y]).collect::<Vec<_>>()),
-                    ))
-                });
-            Plot::new("bode_phase")
-                .height(120.0)
-                .x_axis_formatter(fmt)
-                .y_axis_label("∠G [deg]")
-                .show(ui, |p| {
-                    p.line(Line::new(
-                        "phase",
-                        PlotPoints::from(lf.iter().zip(&b.phase_deg).map(|(x, y)| [*x, *y]).collect::<Vec<_>>()),
-                    ))
-                });
-        });
+        egui::CollapsingHeader::new("Bode plot")
+            .open(open)
+            .default_open(false)
+            .show(ui, |ui| {
+                ui.label(format!("from {} to {}", b.input, b.output));
+                let lf: Vec<f64> = b.frequency_hz.iter().map(|f| f.log10()).collect();
+                let fmt = |m: egui_plot::GridMark, _r: &std::ops::RangeInclusive<f64>| format!("{} Hz", fmt_num(10f64.powf(m.value)));
+                Plot::new("bode_mag")
+                    .height(140.0)
+                    .x_axis_formatter(fmt)
+                    .y_axis_label("|G| [dB]")
+                    .show(ui, |p| {
+                        p.line(Line::new(
+                            "magnitude",
+                            PlotPoints::from(lf.iter().zip(&b.magnitude_db).map(|(x, y)| [*x, *y]).collect::<Vec<_>>()),
+                        ))
+                    });
+                Plot::new("bode_phase")
+                    .height(120.0)
+                    .x_axis_formatter(fmt)
+                    .y_axis_label("∠G [deg]")
+                    .show(ui, |p| {
+                        p.line(Line::new(
+                            "phase",
+                            PlotPoints::from(lf.iter().zip(&b.phase_deg).map(|(x, y)| [*x, *y]).collect::<Vec<_>>()),
+                        ))
+                    });
+            });
     }
+    state.open_all_panels = false;
+    if compare {
+        state.compute_solver_comparison();
+    }
+}
+
+/// The Task 12 chart: the change of the dominant mode's damping ratio for a stated change of
+/// each parameter (+10 %, or for a zero default 1 % of its slider span), largest first.
+fn sensitivity_ui(ui: &mut egui::Ui, a: &measbot_sim::analysis::Analysis) {
+    let (Some(d), false) = (a.dominant_mode, a.sensitivity.is_empty()) else {
+        ui.label("no oscillatory mode to analyse");
+        return;
+    };
+    let m = &a.modes[d];
+    ui.label(format!(
+        "Dominant mode: {:.2} Hz, ζ = {:.4} (the oscillation in {}). Bars: Δζ for the stated change of each parameter, linearised (eigenvalue derivative y·∂A/∂p·v); green damps it.",
+        m.frequency_hz,
+        m.damping_ratio,
+        a.dominance_output,
+    ));
+    let shown: Vec<_> = a
+        .sensitivity
+        .iter()
+        .filter(|x| x.d_damping_ratio_for_change != 0.0)
+        .take(12)
+        .collect();
+    let max = shown
+        .iter()
+        .map(|x| x.d_damping_ratio_for_change.abs())
+        .fold(0.0, f64::max)
+        .max(1e-300);
+    egui::Grid::new("sensitivity").num_columns(3).spacing([6.0, 2.0]).show(ui, |ui| {
+        for x in shown {
+            let dz = x.d_damping_ratio_for_change;
+            let (rect, _) = ui.allocate_exact_size(egui::vec2(90.0, 14.0), egui::Sense::hover());
+            let mid = rect.center().x;
+            let w = (dz.abs() / max) as f32 * rect.width() / 2.0;
+            let (bar, col) = if dz > 0.0 {
+                (
+                    egui::Rect::from_min_max(egui::pos2(mid, rect.top() + 2.0), egui::pos2(mid + w, rect.bottom() - 2.0)),
+                    egui::Color32::from_rgb(60, 170, 80),
+                )
+            } else {
+                (
+                    egui::Rect::from_min_max(egui::pos2(mid - w, rect.top() + 2.0), egui::pos2(mid, rect.bottom() - 2.0)),
+                    egui::Color32::from_rgb(200, 80, 60),
+                )
+            };
+            ui.painter().rect_filled(bar, 1.0, col);
+            ui.painter().line_segment(
+                [egui::pos2(mid, rect.top()), egui::pos2(mid, rect.bottom())],
+                ui.visuals().widgets.noninteractive.fg_stroke,
+            );
+            ui.monospace(format!("Δζ {dz:+.4}"));
+            ui.label(format!("{} {}", x.symbol, x.stated_change_text)).on_hover_text(format!(
+                "{} = {} {}\n∂ζ/∂p = {:+.4e} per {}, ∂f_n/∂p = {:+.4e} Hz per {}\nfor {}: Δζ = {:+.4e}, Δf_n = {:+.4e} Hz",
+                x.key,
+                fmt_num(x.value),
+                x.unit,
+                x.d_damping_ratio_per_unit,
+                x.unit,
+                x.d_frequency_hz_per_unit,
+                x.unit,
+                x.stated_change_text,
+                dz,
+                x.d_frequency_hz_for_change
+            ));
+            ui.end_row();
+        }
+    });
 }

@@ -4,7 +4,7 @@
 
 use crate::state::AppState;
 use egui::{pos2, vec2, Color32, Pos2, Stroke};
-use measbot_sim::params::{fmt_num, ParamKey};
+use measbot_sim::params::ParamKey;
 
 /// How much the drawn spring exaggerates its deflection: px per m (0.1 mm → 2 px).
 pub const SPRING_EXAGGERATION: f32 = 20_000.0;
@@ -22,12 +22,23 @@ fn spokes(p: &egui::Painter, c: Pos2, r: f32, angle: f64, stroke: Stroke) {
 /// Draws the schematic and the time-cursor slider.
 pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     let t_end = state.run.t_end;
+    let dt = state.run.dt;
     ui.horizontal(|ui| {
         ui.label("time cursor");
         let mut t = state.cursor_s;
-        let r = ui.add(egui::Slider::new(&mut t, 0.0..=t_end).suffix(" s").max_decimals(4));
-        r.widget_info(|| egui::WidgetInfo::slider(true, t, "time cursor"));
-        if r.changed() {
+        let width = (ui.available_width() - 120.0).max(120.0);
+        ui.spacing_mut().slider_width = width;
+        // arrow keys step one sample; the number shows the sample time exactly
+        let r = ui.add(
+            egui::Slider::new(&mut t, 0.0..=t_end)
+                .suffix(" s")
+                .step_by(dt)
+                .max_decimals(decimals_of(dt)),
+        );
+        r.widget_info(|| egui::WidgetInfo::slider(true, t, "time cursor slider"));
+        // only the user moves the cursor here: a value the slider merely rounded while playing
+        // (within half a sample) is not a scrub
+        if r.changed() && (t - state.cursor_s).abs() > 0.5 * dt {
             state.cursor_s = t;
             state.playing = false;
         }
@@ -43,28 +54,27 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     let travel = p.get(ParamKey::LimitArmTravel);
 
     let deflection_mm = st("arm.spring.deflection").map(|d| d * 1e3);
-    if let Some(x) = ch("arm.position") {
-        ui.label(format!(
-            "t = {:.3} s   arm x = {} m   spring force {:.1} N   spring deflection {}",
+    // one line, always there, numbers in one format (fixed decimals in mm, N, rpm)
+    let readout = match ch("arm.position") {
+        Some(x) => format!(
+            "t = {:.3} s   arm x = {:+.3} mm   spring force {:+.2} N   spring deflection {}{}",
             res.times[k],
-            fmt_num(x),
+            x * 1e3,
             ch("spring.force").unwrap_or(0.0),
             deflection_mm
-                .map(|d| format!("{d:.3} mm (drawn ×{SPRING_EXAGGERATION_LABEL})"))
-                .unwrap_or_else(|| "— (rigid)".into())
-        ));
-        if x.abs() > travel {
-            ui.colored_label(
-                ui.visuals().warn_fg_color,
-                format!(
-                    "WARNING: the arm has left the 1 m screw (|x| = {:.2} m > {} m): the model has no end stops",
-                    x.abs(),
-                    fmt_num(travel)
-                ),
-            );
-        }
-    }
-    let height = 230.0;
+                .map(|d| format!("{d:+.4} mm (drawn ×{SPRING_EXAGGERATION_LABEL})"))
+                .unwrap_or_else(|| "— (rigid)".into()),
+            if x.abs() > travel {
+                "   — off the 1 m screw (no end stops in the model)"
+            } else {
+                ""
+            }
+        ),
+        None => format!("t = {:.4} s", res.times[k]),
+    };
+    ui.add(egui::Label::new(readout).truncate());
+    // the drawing takes a share of the height, so that the plots keep room on small screens
+    let height = (ui.available_height() * 0.3).clamp(150.0, 230.0);
     let (rect, _) = ui.allocate_exact_size(vec2(ui.available_width(), height), egui::Sense::hover());
     let painter = ui.painter_at(rect);
     let fg = ui.visuals().widgets.noninteractive.fg_stroke.color;
@@ -187,5 +197,20 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             fg.gamma_multiply(0.7),
         );
     }
-    let _ = (inside, span);
+    if !inside {
+        painter.text(
+            pos2(arm_x + 74.0, nut_y - 14.0),
+            egui::Align2::LEFT_CENTER,
+            "off the screw",
+            egui::FontId::proportional(11.0),
+            ui.visuals().warn_fg_color,
+        );
+    }
+}
+
+/// Decimals that show a multiple of `dt` exactly (1e-3 → 3).
+fn decimals_of(dt: f64) -> usize {
+    (0..=9)
+        .find(|&d| ((dt * 10f64.powi(d as i32)).round() - dt * 10f64.powi(d as i32)).abs() < 1e-9)
+        .unwrap_or(9)
 }

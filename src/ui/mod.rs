@@ -9,7 +9,7 @@ pub mod params_panel;
 pub mod plots;
 pub mod scenario_bar;
 
-use crate::state::AppState;
+use crate::state::{AppState, View};
 
 /// DejaVu Sans, subset to Latin, Greek, arrows and math symbols by `assets/fonts/subset.sh` (free
 /// licence, `assets/fonts/DejaVu-LICENSE.txt`): the app's only font (egui's default fonts are not
@@ -29,9 +29,29 @@ pub fn install_fonts(ctx: &egui::Context) {
     ctx.add_font(FontInsert::new("DejaVuSans", FontData::from_static(FALLBACK_FONT), families));
 }
 
+/// Below this window width [px] the panels are stacked: one at a time, chosen by tabs.
+pub const NARROW_WIDTH: f32 = 1000.0;
+
+/// Height of the status line at the bottom [px]: messages appear there without moving anything.
+pub const STATUS_HEIGHT: f32 = 26.0;
+
 /// Draws the whole app into `ui` and applies the user's edits to `state`.
+///
+/// Layout: the scenario bar on top and a fixed-height status line at the bottom; in a wide
+/// window the parameters on the left, the analysis on the right (both of fixed width, so nothing
+/// shifts when numbers get longer) and the schematic above the plots in the centre; in a narrow
+/// one ([`NARROW_WIDTH`]) the three are tabs.
+/// TEMPORARY probe flags.
+pub static PROBE: std::sync::Mutex<String> = std::sync::Mutex::new(String::new());
+fn probe(f: &str) -> bool {
+    PROBE.lock().map(|s| s.contains(f)).unwrap_or(false)
+}
+
 pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     install_fonts(ui.ctx());
+    if probe("nofeather") {
+        ui.ctx().tessellation_options_mut(|o| o.feathering = false);
+    }
     // space toggles play unless a text field is being edited
     if !ui.ctx().egui_wants_keyboard_input() && ui.input(|i| i.key_pressed(egui::Key::Space)) {
         state.playing = !state.playing;
@@ -41,17 +61,136 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     if state.playing {
         ui.ctx().request_repaint();
     }
-    egui::Panel::top("scenario_bar").show(ui, |ui| scenario_bar::show(ui, state));
-    egui::Panel::left("parameters").resizable(true).default_size(330.0).show(ui, |ui| {
-        egui::ScrollArea::vertical().show(ui, |ui| params_panel::show(ui, state));
+    let width = ui.available_width();
+    let side = panel_frame(ui.style());
+    egui::Panel::top("scenario_bar")
+        .frame(side)
+        .show(ui, |ui| scenario_bar::show(ui, state));
+    egui::Panel::bottom("status")
+        .frame(side)
+        .exact_size(STATUS_HEIGHT)
+        .show(ui, |ui| status_line(ui, state));
+    let centre_frame = egui::Frame::central_panel(ui.style()).fill(egui::Color32::TRANSPARENT);
+    if width < NARROW_WIDTH {
+        egui::CentralPanel::default().frame(centre_frame).show(ui, |ui| {
+            ui.horizontal(|ui| {
+                for view in [View::Plots, View::Parameters, View::Analysis] {
+                    let r = ui.selectable_value(&mut state.view, view, view.title());
+                    r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::Tab, true, view.title()));
+                }
+            });
+            ui.separator();
+            match state.view {
+                View::Plots => centre(ui, state),
+                View::Parameters => {
+                    egui::ScrollArea::vertical().show(ui, |ui| params_panel::show(ui, state));
+                }
+                View::Analysis => {
+                    egui::ScrollArea::vertical().show(ui, |ui| analysis_panel::show(ui, state));
+                }
+            }
+        });
+        return;
+    }
+    let (left, right) = if width >= 1400.0 { (330.0, 390.0) } else { (300.0, 340.0) };
+    egui::Panel::left("parameters").frame(side).exact_size(left).show(ui, |ui| {
+        if !probe("noparams") {
+            egui::ScrollArea::vertical().show(ui, |ui| params_panel::show(ui, state));
+        }
     });
-    egui::Panel::right("analysis").resizable(true).default_size(380.0).show(ui, |ui| {
-        egui::ScrollArea::vertical().show(ui, |ui| analysis_panel::show(ui, state));
+    egui::Panel::right("analysis").frame(side).exact_size(right).show(ui, |ui| {
+        if !probe("noanalysis") {
+            egui::ScrollArea::vertical().show(ui, |ui| analysis_panel::show(ui, state));
+        }
     });
-    egui::CentralPanel::default().show(ui, |ui| {
+    egui::CentralPanel::default().frame(centre_frame).show(ui, |ui| centre(ui, state));
+}
+
+/// The panels' frame without its fill: the window is cleared to the panel colour
+/// ([`clear_colour`]) once, so no panel paints its area again. On software WebGL every
+/// full-window layer of blended pixels costs several milliseconds a frame.
+fn panel_frame(style: &egui::Style) -> egui::Frame {
+    egui::Frame::side_top_panel(style).fill(egui::Color32::TRANSPARENT)
+}
+
+/// The colour the window is cleared to each frame: the panels' colour, opaque.
+pub fn clear_colour(visuals: &egui::Visuals) -> [f32; 4] {
+    visuals.panel_fill.to_opaque().to_normalized_gamma_f32()
+}
+
+/// The centre: what the run crossed first, the schematic and the plots.
+fn centre(ui: &mut egui::Ui, state: &mut AppState) {
+    limit_banner(ui, state);
+    if !probe("noanim") {
         animation::show(ui, state);
-        ui.separator();
+    }
+    ui.separator();
+    if !probe("noplots") {
         plots::show(ui, state);
+    }
+}
+
+/// One line above the drawing (always the same height): the first data-sheet limit the run
+/// crosses, what happens before the step, and the way out ("Start at equilibrium").
+fn limit_banner(ui: &mut egui::Ui, state: &mut AppState) {
+    let first = state.first_limit_crossed();
+    let note = state.run.before_step_note();
+    let mut equilibrium = false;
+    ui.allocate_ui_with_layout(
+        egui::vec2(ui.available_width(), 22.0),
+        egui::Layout::left_to_right(egui::Align::Center),
+        |ui| {
+            ui.set_min_height(22.0);
+            if let Some(note) = &note {
+                equilibrium = ui
+                    .small_button("Start at equilibrium")
+                    .on_hover_text(format!(
+                        "{note}. Equilibrium holds the arm against gravity until the step (fidelity.start=equilibrium)."
+                    ))
+                    .clicked();
+            }
+            let (text, colour) = match &first {
+                Some(text) => (format!("⚠ {text}"), ui.visuals().warn_fg_color),
+                None => ("every data-sheet limit respected (Task 9)".to_string(), ui.visuals().text_color()),
+            };
+            ui.add(egui::Label::new(egui::RichText::new(text.clone()).color(colour)).truncate())
+                .on_hover_text(text);
+        },
+    );
+    if equilibrium {
+        state
+            .set(measbot_sim::robot::Start::KEY, measbot_sim::robot::Start::Equilibrium.as_str())
+            .ok();
+    }
+}
+
+/// The status line: why the settings cannot be simulated, or the newest message (with how many
+/// more there are, all of them on hover), and a dismiss button.
+fn status_line(ui: &mut egui::Ui, state: &mut AppState) {
+    ui.horizontal_centered(|ui| {
+        if let Some(e) = &state.error {
+            ui.colored_label(
+                ui.visuals().error_fg_color,
+                format!("Cannot simulate: {e} — showing the last valid run"),
+            );
+            return;
+        }
+        let Some(last) = state.notices.last() else {
+            ui.label(egui::RichText::new("ready").weak());
+            return;
+        };
+        let more = state.notices.len() - 1;
+        let text = if more > 0 {
+            format!("{last}   (+{more} earlier)")
+        } else {
+            last.clone()
+        };
+        let all = state.notices.join("\n");
+        if ui.small_button("dismiss").clicked() {
+            state.notices.pop();
+        }
+        ui.add(egui::Label::new(egui::RichText::new(text).color(ui.visuals().warn_fg_color)).truncate())
+            .on_hover_text(all);
     });
 }
 

@@ -6,38 +6,8 @@ use crate::state::AppState;
 use egui::accesskit::Role;
 use measbot_sim::params::{catalogue, fmt_num, Group, ParamInfo, ParamKey, Scale};
 
-/// Slider range for a parameter: 0.1×…10× the default on log scales; sensible spans otherwise.
-/// (A display choice only: typed values may go anywhere in the allowed range.)
-pub fn slider_range(info: &ParamInfo, default: f64) -> (f64, f64) {
-    let (lo, hi) = match (info.scale, default) {
-        (Scale::Log, d) if d > 0.0 => (d / 10.0, d * 10.0),
-        (_, 0.0) => (
-            0.0,
-            if info.unit.contains("N·s/m") {
-                if info.key.starts_with("belt") {
-                    200.0
-                } else {
-                    2000.0
-                }
-            } else {
-                1.0
-            },
-        ),
-        (_, d) => match info.key {
-            "input.current" => (-18.7, 18.7),
-            "input.voltage" => (-60.0, 60.0),
-            "input.step_time" => (0.0, 10.0),
-            "motor.inductance_split" => (0.01, 0.99),
-            _ => (0.0, 4.0 * d),
-        },
-    };
-    let lo = if info.min_exclusive {
-        lo.max(info.min * 1.000001 + f64::MIN_POSITIVE)
-    } else {
-        lo.max(info.min)
-    };
-    (lo, hi.min(info.max))
-}
+/// How much slower a slider moves while Shift is held.
+pub const FINE_DRAG_FACTOR: f64 = 10.0;
 
 const OPEN: &[Group] = &[Group::Motor, Group::Belt, Group::Screw, Group::Arm, Group::Input];
 
@@ -57,7 +27,7 @@ fn group_title(g: Group) -> &'static str {
 /// Draws the panel.
 pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     ui.heading("Parameters");
-    ui.label("SI units. Drag a slider or type a value and press Enter.");
+    ui.label("SI units. Drag a slider (Shift: fine; arrow keys: one step) or type a value and press Enter (7,5e4 and 75 000 work too).");
     let cat = catalogue();
     let defaults = state.defaults();
     for group in [
@@ -112,7 +82,7 @@ fn row(ui: &mut egui::Ui, state: &mut AppState, info: &ParamInfo, key: ParamKey,
         }
     });
     ui.horizontal(|ui| {
-        let (lo, hi) = slider_range(info, default);
+        let (lo, hi) = info.explore_range(default);
         let mut v = value;
         let slider = egui::Slider::new(&mut v, lo..=hi)
             .logarithmic(info.scale == Scale::Log && lo > 0.0)
@@ -136,9 +106,20 @@ fn row(ui: &mut egui::Ui, state: &mut AppState, info: &ParamInfo, key: ParamKey,
                 egui::Stroke::new(2.0, col),
             );
         }
+        // Shift while dragging: a tenth of the speed, from the value before this frame
+        let log = info.scale == Scale::Log && lo > 0.0;
+        if r.dragged() && ui.input(|i| i.modifiers.shift) && value.is_finite() {
+            let step = f64::from(r.drag_delta().x / rail.width().max(1.0)) / FINE_DRAG_FACTOR;
+            v = if log && value > 0.0 {
+                value * (hi / lo).powf(step)
+            } else {
+                value + step * (hi - lo)
+            };
+        }
         if r.changed() && v.is_finite() && v != value {
             state.value_text.remove(&key);
-            let _ = state.set_param(key, v);
+            // a refusal is reported in the status line by `set`
+            state.set_param(key, v).ok();
         }
         // typed value
         let mut text = state

@@ -1,38 +1,96 @@
-//! Live time plots with linked time axes, hover read-out, legends, dashed baselines and the
-//! shared time cursor (drag on a plot to scrub).
+//! Live time plots with linked time axes, hover read-out, legends above the data, baselines drawn
+//! on top in their own colours, data-sheet limit lines, the time before the input step marked, and
+//! the shared time cursor (drag on a plot to scrub).
+//!
+//! Each trace is reduced to the plot's pixel columns (the minimum and maximum of the full-resolution
+//! samples in each column, in time order), from the samples inside the visible time range: a zoomed
+//! plot is drawn from the full data, and no peak is lost at any zoom.
 
 use crate::state::AppState;
-use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, VLine};
+use egui::Color32;
+use egui_plot::{HLine, Line, LineStyle, Plot, PlotPoints, Span, VLine};
+use measbot_sim::params::fmt_num;
 
-/// Reduces a series to at most about `2·buckets` points, keeping each bucket's minimum and
-/// maximum so oscillations keep their envelope on screen.
-pub fn decimate(t: &[f64], y: &[f64], buckets: usize) -> Vec<[f64; 2]> {
+/// Colour of the live trace.
+pub const LIVE_COLOUR: Color32 = Color32::from_rgb(60, 130, 220);
+
+/// Colours of the baselines, by pin order (the same baseline has the same colour in every plot).
+pub const BASELINE_COLOURS: &[Color32] = &[
+    Color32::from_rgb(230, 140, 30),
+    Color32::from_rgb(50, 170, 90),
+    Color32::from_rgb(190, 80, 190),
+    Color32::from_rgb(150, 110, 70),
+    Color32::from_rgb(220, 70, 90),
+];
+
+/// Colour of baseline `i`.
+pub fn baseline_colour(i: usize) -> Color32 {
+    BASELINE_COLOURS[i % BASELINE_COLOURS.len()]
+}
+
+/// How to zoom and pan, shown above the plots.
+pub const PLOT_HINT: &str =
+    "drag: move the time cursor · Ctrl + scroll or pinch: zoom time · right-drag: box zoom · double-click: whole run";
+
+/// The samples of (t, y) inside `t_range` (plus one on either side, so lines reach the edges),
+/// reduced to `columns` equal time columns: in each, the minimum and the maximum in time order.
+/// Unreduced when there are at most two samples per column. `t` must be ascending.
+pub fn envelope(t: &[f64], y: &[f64], t_range: (f64, f64), columns: usize) -> Vec<[f64; 2]> {
     let n = t.len().min(y.len());
-    if n <= 2 * buckets {
-        return (0..n).map(|k| [t[k], y[k]]).collect();
+    let (t, y) = (&t[..n], &y[..n]);
+    let (t0, t1) = if t_range.0 <= t_range.1 { t_range } else { (t_range.1, t_range.0) };
+    let first = t.partition_point(|&s| s < t0).saturating_sub(1);
+    let last = (t.partition_point(|&s| s <= t1) + 1).min(n);
+    if first >= last {
+        return Vec::new();
     }
-    let size = n.div_ceil(buckets);
-    let mut out = Vec::with_capacity(2 * buckets + 2);
-    let mut k = 0;
-    while k < n {
-        let end = (k + size).min(n);
+    let columns = columns.max(1);
+    if last - first <= 2 * columns {
+        return (first..last).map(|k| [t[k], y[k]]).collect();
+    }
+    let (a, b) = (t[first], t[last - 1]);
+    let width = (b - a).max(f64::MIN_POSITIVE);
+    let column_of = |s: f64| (((s - a) / width * columns as f64) as usize).min(columns - 1);
+    let mut out = Vec::with_capacity(2 * columns + 2);
+    let mut k = first;
+    while k < last {
+        let c = column_of(t[k]);
         let (mut imin, mut imax) = (k, k);
-        for j in k..end {
+        let mut j = k;
+        while j < last && column_of(t[j]) == c {
             if y[j] < y[imin] {
                 imin = j;
             }
             if y[j] > y[imax] {
                 imax = j;
             }
+            j += 1;
         }
-        let (a, b) = if imin <= imax { (imin, imax) } else { (imax, imin) };
-        out.push([t[a], y[a]]);
-        if b != a {
-            out.push([t[b], y[b]]);
+        let (p, q) = if imin <= imax { (imin, imax) } else { (imax, imin) };
+        out.push([t[p], y[p]]);
+        if q != p {
+            out.push([t[q], y[q]]);
         }
-        k = end;
+        k = j;
     }
     out
+}
+
+/// A small line sample in `colour` (dashed for baselines) followed by its label: the legend.
+fn legend_entry(ui: &mut egui::Ui, colour: Color32, dashed: bool, label: &str) {
+    let (rect, _) = ui.allocate_exact_size(egui::vec2(22.0, 12.0), egui::Sense::hover());
+    let y = rect.center().y;
+    let stroke = egui::Stroke::new(2.0, colour);
+    if dashed {
+        for k in 0..3 {
+            let x = rect.left() + k as f32 * 8.0;
+            ui.painter().line_segment([egui::pos2(x, y), egui::pos2(x + 5.0, y)], stroke);
+        }
+    } else {
+        ui.painter()
+            .line_segment([egui::pos2(rect.left(), y), egui::pos2(rect.right(), y)], stroke);
+    }
+    ui.label(egui::RichText::new(label).small());
 }
 
 /// Draws the channel picker and the plots.
@@ -49,62 +107,112 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             }
         }
     });
-    let shown: Vec<String> = state
+    ui.label(egui::RichText::new(PLOT_HINT).small().weak());
+    let shown: Vec<usize> = state
         .shown
         .iter()
-        .filter(|(n, on)| *on && res.channel(n).is_some())
-        .map(|(n, _)| n.clone())
+        .filter(|(_, on)| *on)
+        .filter_map(|(n, _)| res.channels.iter().position(|c| &c.name == n))
         .collect();
     if shown.is_empty() {
         ui.label("pick a signal to plot");
         return;
     }
     let group = egui::Id::unique("measbot time axis");
-    let h = ((ui.available_height() - 8.0) / shown.len() as f32 - 6.0).max(90.0);
+    // each plot gets its share of the height, but never less than a readable 150 px
+    let header = 20.0;
+    let h = ((ui.available_height() - 4.0) / shown.len() as f32 - header - 8.0).max(150.0);
     let mut scrub = None;
     let cursor = state.cursor_s;
-    let width_px = ui.available_width().max(200.0) as usize;
+    let t_end = state.run.t_end;
+    let limits = state.analysis.as_ref().map(|a| a.limits.as_slice()).unwrap_or(&[]);
+    let before_step = state.run.before_step_note();
     egui::ScrollArea::vertical().id_salt("plots").show(ui, |ui| {
-        for name in &shown {
-            let ch = res.channels.iter().find(|c| &c.name == name).expect("shown");
+        for &c in &shown {
+            let ch = &res.channels[c];
             let unit = ch.unit;
-            let resp = Plot::new(format!("plot {name}"))
+            let name = ch.name.as_str();
+            ui.horizontal_wrapped(|ui| {
+                ui.strong(format!("{name} [{unit}]"));
+                legend_entry(ui, LIVE_COLOUR, false, "live");
+                for (i, p) in state.pinned.iter().enumerate() {
+                    if p.channel(name).is_some() {
+                        legend_entry(ui, baseline_colour(i), true, &format!("baseline {}: {}", i + 1, p.label));
+                    }
+                }
+            });
+            let peak = ch.values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            let resp = Plot::new(("plot", name))
                 .height(h)
                 .link_axis(group, [true, false])
                 .link_cursor(group, [true, false])
                 .allow_drag(false)
+                .allow_scroll(false)
+                .allow_zoom([true, false])
                 .allow_boxed_zoom(true)
-                .legend(Legend::default())
+                // on the panel colour: no extra layer of pixels (see `ui::panel_frame`)
+                .show_background(false)
                 .x_axis_label("time [s]")
-                .y_axis_label(format!("[{unit}]"))
+                .y_axis_min_width(48.0)
                 .label_formatter(move |hp| match hp {
                     egui_plot::HoverPosition::NearDataPoint { plot_name, position, .. } => {
-                        Some(format!("{plot_name}\nt = {:.4} s\n{:.6} {unit}", position.x, position.y))
+                        Some(format!("{plot_name}\nt = {:.4} s\n{} {unit}", position.x, fmt_num(position.y)))
                     }
-                    egui_plot::HoverPosition::Elsewhere { position } => Some(format!("t = {:.4} s\n{:.6} {unit}", position.x, position.y)),
+                    egui_plot::HoverPosition::Elsewhere { position } => {
+                        Some(format!("t = {:.4} s\n{} {unit}", position.x, fmt_num(position.y)))
+                    }
                 })
                 .show(ui, |pui| {
-                    for (i, p) in state.pinned.iter().enumerate() {
-                        if let Some(v) = p.channel(name) {
-                            pui.line(
-                                Line::new(
-                                    format!("baseline {}: {}", i + 1, p.label),
-                                    PlotPoints::from(decimate(&p.times, v, width_px)),
-                                )
-                                .style(LineStyle::dashed_loose())
-                                .width(1.2),
-                            );
+                    let bounds = pui.plot_bounds();
+                    let range = if pui.auto_bounds().x || !bounds.is_valid() {
+                        (0.0, t_end)
+                    } else {
+                        (bounds.min()[0], bounds.max()[0])
+                    };
+                    let columns = pui.transform().frame().width().max(100.0) as usize;
+                    if let Some(note) = &before_step {
+                        pui.span(
+                            Span::new(note.clone(), 0.0..=note_end(state))
+                                .fill(Color32::from_rgba_unmultiplied(128, 128, 128, 24))
+                                .border_width(0.0),
+                        );
+                    }
+                    for l in limits.iter().filter(|l| l.channel == name) {
+                        // a limit line only where the data come near it (it would flatten the trace otherwise)
+                        if l.channel_limit.is_finite() && l.channel_limit <= 1.1 * peak {
+                            for sign in [1.0, -1.0] {
+                                pui.hline(
+                                    HLine::new(format!("limit: {}", l.description), sign * l.channel_limit)
+                                        .color(Color32::from_rgb(210, 60, 50))
+                                        .style(LineStyle::dashed_dense())
+                                        .width(1.0),
+                                );
+                            }
                         }
                     }
                     pui.line(
                         Line::new(
                             format!("{name} (live)"),
-                            PlotPoints::from(decimate(&res.times, &ch.values, width_px)),
+                            PlotPoints::from(envelope(&res.times, &ch.values, range, columns)),
                         )
-                        .width(1.6),
+                        .color(LIVE_COLOUR)
+                        .width(1.5),
                     );
-                    pui.vline(VLine::new("cursor", cursor).width(1.0));
-                    if pui.response().dragged() || pui.response().clicked() {
+                    for (i, p) in state.pinned.iter().enumerate() {
+                        if let Some(v) = p.channel(name) {
+                            pui.line(
+                                Line::new(
+                                    format!("baseline {}: {}", i + 1, p.label),
+                                    PlotPoints::from(envelope(&p.times, v, range, columns)),
+                                )
+                                .color(baseline_colour(i))
+                                .style(LineStyle::dashed_loose())
+                                .width(2.0),
+                            );
+                        }
+                    }
+                    pui.vline(VLine::new("time cursor", cursor).width(1.0));
+                    if pui.response().dragged_by(egui::PointerButton::Primary) || pui.response().clicked() {
                         pui.pointer_coordinate().map(|p| p.x)
                     } else {
                         None
@@ -121,19 +229,52 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     }
 }
 
+fn note_end(state: &AppState) -> f64 {
+    state
+        .run
+        .params
+        .get(measbot_sim::params::ParamKey::InputStepTime)
+        .min(state.run.t_end)
+}
+
 #[cfg(test)]
 mod tests {
-    use super::decimate;
+    use super::envelope;
+
+    fn sine(n: usize, dt: f64) -> (Vec<f64>, Vec<f64>) {
+        let t: Vec<f64> = (0..n).map(|k| k as f64 * dt).collect();
+        let y = t.iter().map(|t| (2.0 * std::f64::consts::PI * 19.5 * t).sin()).collect();
+        (t, y)
+    }
 
     #[test]
-    fn decimation_keeps_the_envelope() {
-        let t: Vec<f64> = (0..10_000).map(|k| k as f64 * 1e-3).collect();
-        let y: Vec<f64> = t.iter().map(|t| (2.0 * std::f64::consts::PI * 19.5 * t).sin()).collect();
-        let d = decimate(&t, &y, 500);
-        assert!(d.len() <= 1002);
-        let max = d.iter().map(|p| p[1]).fold(f64::MIN, f64::max);
-        let min = d.iter().map(|p| p[1]).fold(f64::MAX, f64::min);
-        assert!(max > 0.999 && min < -0.999);
-        assert!(d.windows(2).all(|w| w[1][0] >= w[0][0]));
+    fn the_envelope_keeps_every_column_extreme() {
+        let (t, y) = sine(10_001, 1e-3);
+        let d = envelope(&t, &y, (0.0, 10.0), 500);
+        assert!(d.len() <= 1002, "{}", d.len());
+        assert!(d.windows(2).all(|w| w[1][0] >= w[0][0]), "in time order");
+        // no peak is lost: every sample is matched or exceeded, up and down, by a kept point
+        // less than one column (0.02 s) away
+        let width = 10.0 / 500.0;
+        for (s, v) in t.iter().zip(&y) {
+            let near: Vec<f64> = d.iter().filter(|p| (p[0] - s).abs() < width).map(|p| p[1]).collect();
+            assert!(near.iter().any(|u| u >= v) && near.iter().any(|u| u <= v), "sample at t = {s}");
+        }
+        // and the reduction keeps the real extremes, not interpolated ones
+        assert!(d.iter().all(|p| y[(p[0] * 1e3).round() as usize] == p[1]));
+    }
+
+    #[test]
+    fn a_zoomed_envelope_uses_the_full_resolution_samples() {
+        let (t, y) = sine(10_001, 1e-3);
+        // 0.199 s = 199 samples on 800 columns: every sample of the range is drawn
+        let d = envelope(&t, &y, (3.0005, 3.1995), 800);
+        assert_eq!(d.len(), 201, "199 samples inside plus the neighbours at both ends");
+        assert_eq!(d[0][0], t[3000]);
+        assert_eq!(d[d.len() - 1][0], t[3200]);
+        assert!(
+            envelope(&t, &y, (20.0, 30.0), 100).len() <= 1,
+            "nothing past the end but the last sample"
+        );
     }
 }

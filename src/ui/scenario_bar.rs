@@ -155,20 +155,4 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             let _ = state.set("t-end", &t_end.to_string());
         }
     });
-    if let Some(e) = &state.error {
-        ui.colored_label(
-            ui.visuals().error_fg_color,
-            format!("Cannot simulate: {e} — showing the last valid run"),
-        );
-    }
-    let mut dismiss = false;
-    if let Some(last) = state.notices.last() {
-        ui.horizontal(|ui| {
-            ui.colored_label(ui.visuals().warn_fg_color, format!("Note: {last}"));
-            dismiss = ui.small_button("dismiss").clicked();
-        });
-    }
-    if dismiss {
-        state.notices.pop();
-    }
 }

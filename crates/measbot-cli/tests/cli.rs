@@ -59,14 +59,14 @@ fn simulate_csv_has_the_columns_and_exact_sample_times() {
     let mut lines = out.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     for c in [
-        "time",
-        "arm.position",
-        "arm.velocity",
-        "motor.speed",
-        "motor.current",
-        "motor.voltage",
-        "spring.force",
-        "belt.force",
+        "time [s]",
+        "arm.position [m]",
+        "arm.velocity [m/s]",
+        "motor.speed [rad/s]",
+        "motor.current [A]",
+        "motor.voltage [V]",
+        "spring.force [N]",
+        "belt.force [N]",
     ] {
         assert!(header.contains(&c), "{c} missing from {header:?}");
     }
@@ -76,6 +76,31 @@ fn simulate_csv_has_the_columns_and_exact_sample_times() {
         assert_eq!(r[0], k as f64 * 0.01);
         assert!(r.iter().all(|v| v.is_finite()));
     }
+    // the values read back exactly: the same f64 as the JSON output's
+    let (_, json, _) = cli(&[
+        "simulate",
+        "--scenario",
+        "robot-current-step",
+        "--t-end",
+        "3",
+        "--dt",
+        "0.01",
+        "--format",
+        "json",
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let col = header.iter().position(|h| *h == "spring.force [N]").unwrap();
+    let from_json: Vec<f64> = v["data"]["spring.force"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert_eq!(
+        rows.iter().map(|r| r[col]).collect::<Vec<_>>(),
+        from_json,
+        "CSV round-trips the values exactly"
+    );
     let (code, json, _) = cli(&[
         "simulate",
         "--scenario",

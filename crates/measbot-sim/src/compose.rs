@@ -274,6 +274,35 @@ pub struct System {
 
 pub use crate::solve::N_INPUTS;
 
+/// The probes of a linear system as y = C·x + D·u + y₀ (see [`System::affine_outputs`]).
+#[derive(Clone, Debug)]
+pub struct AffineOutputs {
+    n: usize,
+    /// C, row-major, one row per probe.
+    c: Vec<f64>,
+    /// D, row-major.
+    d: Vec<f64>,
+    /// y at x = 0, u = 0 (zero for the lab's probes; kept so that the map is exact).
+    offset: Vec<f64>,
+}
+
+impl AffineOutputs {
+    /// y = C·x + D·u + y₀ into `out` (one value per probe).
+    pub fn apply(&self, x: &[f64], u: &[f64], out: &mut [f64]) {
+        for (k, y) in out.iter_mut().enumerate() {
+            let row = &self.c[k * self.n..(k + 1) * self.n];
+            let mut s = self.offset[k];
+            for (a, b) in row.iter().zip(x) {
+                s += a * b;
+            }
+            for (a, b) in self.d[k * N_INPUTS..(k + 1) * N_INPUTS].iter().zip(u) {
+                s += a * b;
+            }
+            *y = s;
+        }
+    }
+}
+
 fn find(parent: &mut [(usize, f64)], f: usize) -> (usize, f64) {
     // returns (root, factor) with s_f = factor·s_root
     let (p, k) = parent[f];
@@ -818,6 +847,45 @@ impl System {
             }
         }
         (a, b)
+    }
+
+    /// The probes as an affine map y = C·x + D·u, when every probe is affine in (x, u): a linear
+    /// system whose tachometer has no ripple (the ripple's sin(cycles·φ) is not). Columns by
+    /// probing [`Self::outputs`] at the unit vectors (exact to rounding for an affine map), so
+    /// that a run's outputs cost a matrix-vector product per sample instead of a model evaluation.
+    pub fn affine_outputs(&self) -> Option<AffineOutputs> {
+        let rippled = self
+            .rprobes
+            .iter()
+            .any(|p| matches!(p, RProbe::Tachometer { ripple, .. } if *ripple != 0.0));
+        if !self.linear || rippled {
+            return None;
+        }
+        let (n, m) = (self.n(), self.rprobes.len());
+        let mut y0 = vec![0.0; m];
+        let zero_x = vec![0.0; n];
+        self.outputs(&zero_x, &[0.0; N_INPUTS], &mut y0);
+        let mut column = vec![0.0; m];
+        let mut c = vec![0.0; m * n];
+        let mut e = zero_x.clone();
+        for j in 0..n {
+            e[j] = 1.0;
+            self.outputs(&e, &[0.0; N_INPUTS], &mut column);
+            e[j] = 0.0;
+            for k in 0..m {
+                c[k * n + j] = column[k] - y0[k];
+            }
+        }
+        let mut d = vec![0.0; m * N_INPUTS];
+        for j in 0..N_INPUTS {
+            let mut u = [0.0; N_INPUTS];
+            u[j] = 1.0;
+            self.outputs(&zero_x, &u, &mut column);
+            for k in 0..m {
+                d[k * N_INPUTS + j] = column[k] - y0[k];
+            }
+        }
+        Some(AffineOutputs { n, c, d, offset: y0 })
     }
 
     /// Values of all probes at state x and input u (in `probes` order).

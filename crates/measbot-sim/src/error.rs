@@ -49,7 +49,7 @@ impl fmt::Display for SimError {
                 "unknown scenario '{s}'; choose one of: {}",
                 crate::scenario::Scenario::names().join(", ")
             ),
-            SimError::NotANumber { key, value } => write!(f, "{key}: '{value}' is not a number"),
+            SimError::NotANumber { key, value } => write!(f, "{key}: '{value}' is not a number (write e.g. 75000, 7.5e4, 7,5e4 or 75 000)"),
             SimError::OutOfRange { key, value, range } => write!(f, "{key} = {value} is out of range: allowed {range}"),
             SimError::BadChoice { key, value, allowed } => write!(f, "{key}: '{value}' is not one of {allowed}"),
             SimError::InvalidModel(m) => write!(f, "invalid model: {m}"),

@@ -175,6 +175,39 @@ impl ParamInfo {
         format!("{lo} and ≤ {} {}", fmt_num(self.max), self.unit).trim_end().to_string()
     }
 
+    /// The span a slider or a sweep explores around `default` (the allowed range, [`Self::check`],
+    /// is wider: typed values may go anywhere in it). Log-scaled constants: 0.1×…10× the default;
+    /// zero defaults (the dampings): 0…2000 N·s/m for the arm spring (critical damping of the arm
+    /// mode, 2·√(k·m) = 2·√(75000·5.5) ≈ 1284 N·s/m, lies inside), 0…200 N·s/m for the belt; the
+    /// source amplitudes: the
+    /// motor's ±18.7 A pulse current and ±60 V terminal voltage (Figure A.3); otherwise 0…4×.
+    pub fn explore_range(&self, default: f64) -> (f64, f64) {
+        let (lo, hi) = match (self.scale, default) {
+            (Scale::Log, d) if d > 0.0 => (d / 10.0, d * 10.0),
+            (_, 0.0) => (
+                0.0,
+                match self.unit {
+                    "N·s/m" if self.group == Group::Belt => 200.0,
+                    "N·s/m" => 2000.0,
+                    _ => 1.0,
+                },
+            ),
+            (_, d) => match self.key {
+                "input.current" => (-18.7, 18.7),
+                "input.voltage" => (-60.0, 60.0),
+                "input.step_time" => (0.0, 10.0),
+                "motor.inductance_split" => (0.01, 0.99),
+                _ => (0.0, 4.0 * d),
+            },
+        };
+        let lo = if self.min_exclusive {
+            lo.max(self.min * 1.000001 + f64::MIN_POSITIVE)
+        } else {
+            lo.max(self.min)
+        };
+        (lo, hi.min(self.max))
+    }
+
     /// Checks a proposed value against the allowed range.
     pub fn check(&self, value: f64) -> Result<(), SimError> {
         let ok = value.is_finite() && if self.min_exclusive { value > self.min } else { value >= self.min } && value <= self.max;
@@ -188,6 +221,28 @@ impl ParamInfo {
             })
         }
     }
+}
+
+/// Parses a number as people type it: `2.5e5`, the decimal comma `2,5e5`, digit groups separated
+/// by spaces, thin spaces, apostrophes or underscores (`300 000`, `1'000`), a leading `+`, and the
+/// minus sign `−`. A text with both a point and a comma is refused (which one is the decimal?),
+/// and so is anything else that is not a number; the error names `key` and the text. `inf` and
+/// `NaN` parse, and the range checks refuse them with the allowed range.
+pub fn parse_number(key: &str, text: &str) -> Result<f64, SimError> {
+    let refuse = || SimError::NotANumber {
+        key: key.to_string(),
+        value: text.to_string(),
+    };
+    let cleaned: String = text
+        .trim()
+        .chars()
+        .filter(|c| !matches!(c, ' ' | '\u{2009}' | '\u{202f}' | '\u{a0}' | '\'' | '_'))
+        .map(|c| if c == '−' { '-' } else { c })
+        .collect();
+    if (cleaned.contains('.') && cleaned.contains(',')) || cleaned.matches(',').count() > 1 {
+        return Err(refuse());
+    }
+    cleaned.replace(',', ".").parse().map_err(|_| refuse())
 }
 
 /// Formats a number compactly for messages and fields (`75000`, `3.9`, `4.24115e-7`): at most
@@ -295,8 +350,14 @@ const fn nonneg(max: f64) -> (f64, bool, f64) {
     (0.0, false, max)
 }
 
-/// The full parameter table with data-sheet defaults, derivations and ranges, in `ParamKey::ALL` order.
-pub fn catalogue() -> Vec<ParamInfo> {
+/// The full parameter table with data-sheet defaults, derivations and ranges, in `ParamKey::ALL`
+/// order. Built once on first use (the derivation texts are formatted then), shared afterwards.
+pub fn catalogue() -> &'static [ParamInfo] {
+    static CATALOGUE: std::sync::OnceLock<Vec<ParamInfo>> = std::sync::OnceLock::new();
+    CATALOGUE.get_or_init(build_catalogue)
+}
+
+fn build_catalogue() -> Vec<ParamInfo> {
     use Group::*;
     use ParamKey as K;
     use Scale::*;
@@ -430,7 +491,7 @@ impl Default for Parameters {
     /// Data-sheet defaults.
     fn default() -> Self {
         Self {
-            values: catalogue().into_iter().map(|p| p.value).collect(),
+            values: catalogue().iter().map(|p| p.value).collect(),
         }
     }
 }
@@ -451,11 +512,7 @@ impl Parameters {
     /// Sets one constant by key string and text value, as given on the command line.
     pub fn set_str(&mut self, key: &str, value: &str) -> Result<(), SimError> {
         let k: ParamKey = key.parse()?;
-        let v: f64 = value.trim().parse().map_err(|_| SimError::NotANumber {
-            key: key.to_string(),
-            value: value.to_string(),
-        })?;
-        self.set(k, v)
+        self.set(k, parse_number(key, value)?)
     }
 
     /// Sets without the range check (used by finite-difference analyses for tiny perturbations).
@@ -476,7 +533,7 @@ impl Parameters {
 
     /// The catalogue with the current values in place of the defaults.
     pub fn list(&self) -> Vec<ParamInfo> {
-        let mut c = catalogue();
+        let mut c = catalogue().to_vec();
         for (p, v) in c.iter_mut().zip(&self.values) {
             p.value = *v;
         }
@@ -485,6 +542,6 @@ impl Parameters {
 }
 
 /// Metadata for one key.
-pub fn info_for(key: ParamKey) -> ParamInfo {
-    catalogue().swap_remove(key as usize)
+pub fn info_for(key: ParamKey) -> &'static ParamInfo {
+    &catalogue()[key as usize]
 }

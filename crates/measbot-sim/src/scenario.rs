@@ -226,20 +226,21 @@ impl SimResult {
         self.channels.iter().find(|c| c.name == name).map(|c| c.values.as_slice())
     }
 
-    /// CSV text: header `time,<channels>` then one row per sample.
+    /// CSV text: the header `time [s],<channel> [<unit>],…` then one row per sample, every value
+    /// in the shortest form that reads back to the same f64 (Rust's `Display` for floats).
     pub fn to_csv(&self) -> String {
-        let mut s = String::with_capacity(self.times.len() * 16 * (self.channels.len() + 1));
-        s.push_str("time");
+        use std::fmt::Write;
+        let mut s = String::with_capacity(self.times.len() * 20 * (self.channels.len() + 1));
+        s.push_str("time [s]");
         for c in &self.channels {
-            s.push(',');
-            s.push_str(&c.name);
+            // writing to a String cannot fail
+            write!(s, ",{} [{}]", c.name, c.unit).ok();
         }
         s.push('\n');
         for (k, t) in self.times.iter().enumerate() {
-            s.push_str(&format!("{t}"));
+            write!(s, "{t}").ok();
             for c in &self.channels {
-                s.push(',');
-                s.push_str(&format!("{:e}", c.values[k]));
+                write!(s, ",{}", c.values[k]).ok();
             }
             s.push('\n');
         }
@@ -271,10 +272,7 @@ impl Run {
             return Ok(());
         }
         if key == "t-end" || key == "dt" {
-            let v: f64 = value.trim().parse().map_err(|_| SimError::NotANumber {
-                key: key.into(),
-                value: value.into(),
-            })?;
+            let v = crate::params::parse_number(key, value)?;
             let (t_end, dt) = if key == "t-end" {
                 (v, self.dt.min(v.abs().max(f64::MIN_POSITIVE)))
             } else {
@@ -295,6 +293,22 @@ impl Run {
             return Ok(());
         }
         Err(SimError::UnknownKey(key.into()))
+    }
+
+    /// What happens before the input step that a student may take for the step response: from
+    /// rest, the robot's arm falls under gravity until the step (Start: equilibrium avoids it).
+    pub fn before_step_note(&self) -> Option<String> {
+        let step = self.params.get(K::InputStepTime);
+        let falls = self.fidelity.load == Load::Robot
+            && self.fidelity.start == robot::Start::Rest
+            && self.params.get(K::ArmGravity) != 0.0
+            && step > 0.0;
+        falls.then(|| {
+            format!(
+                "before the step at {} s: the arm falls under gravity (Start: rest)",
+                crate::params::fmt_num(step)
+            )
+        })
     }
 
     /// Solver tolerances from the parameters.
@@ -325,8 +339,12 @@ impl Run {
             })
             .collect();
         let mut out = vec![0.0; channels.len()];
+        let affine = sys.affine_outputs();
         for (t, x) in samples.times.iter().zip(&samples.states) {
-            sys.outputs(x, &sys.input(*t), &mut out);
+            match &affine {
+                Some(map) => map.apply(x, &sys.input(*t), &mut out),
+                None => sys.outputs(x, &sys.input(*t), &mut out),
+            }
             for (c, v) in channels.iter_mut().zip(&out) {
                 c.values.push(*v);
             }

@@ -47,7 +47,8 @@ fn modes_are_consistent_and_the_arm_mode_dominates_task_8() {
 #[test]
 fn task_12_sensitivities_point_at_the_arm_parameters() {
     let a = analyse(&run_with(Scenario::RobotCurrentStep, &[]), full()).unwrap();
-    let top: Vec<&str> = a.sensitivity.iter().take(3).map(|s| s.key.as_str()).collect();
+    let top: Vec<&str> = a.sensitivity.iter().take(4).map(|s| s.key.as_str()).collect();
+    assert_eq!(top[0], "arm.spring_damping", "damping the arm spring is the obvious fix: {top:?}");
     assert!(
         top.contains(&"arm.friction") && top.contains(&"arm.mass") && top.contains(&"arm.spring_stiffness"),
         "{top:?}"
@@ -176,4 +177,82 @@ fn time_constants_in_the_analysis_match_the_data_sheet_where_they_should() {
         n.time_constants.electrical_s < tc.electrical_s,
         "the saturating coil is faster at 3.9 A"
     );
+}
+
+/// The dominant mode is the oscillation the student sees in the spring force: with the PI
+/// current controller that is the arm mode near 19.6 Hz, not the lightly damped 140 Hz belt mode.
+#[test]
+fn the_dominant_mode_is_the_one_in_the_spring_force() {
+    for scenario in [Scenario::RobotCurrentStep, Scenario::RobotCurrentController] {
+        let a = analyse(&run_with(scenario, &[]), full()).unwrap();
+        let d = &a.modes[a.dominant_mode.unwrap()];
+        assert!((d.frequency_hz - 19.5).abs() < 0.5, "{scenario:?}: dominant {} Hz", d.frequency_hz);
+        assert_eq!(a.dominance_output, "spring.force");
+        // and it is the frequency measured on the spring force itself
+        let sm = a.step_metrics.as_ref().unwrap();
+        assert!(rel(sm.oscillation_frequency_hz.unwrap(), d.damped_frequency_hz) < 1e-2);
+    }
+}
+
+/// The zero-default dampings: the eigenvalue derivative per unit agrees with re-analysing the model
+/// at a small value, and for a stated 20 N·s/m the linear estimate is close to the real change.
+#[test]
+fn zero_default_dampings_have_a_per_unit_sensitivity() {
+    let a = analyse(&run_with(Scenario::RobotCurrentStep, &[]), full()).unwrap();
+    let zeta = |d_a: f64| {
+        let mut r = run_with(Scenario::RobotCurrentStep, &[]);
+        r.params.set(K::ArmSpringDamping, d_a).unwrap();
+        let an = analyse(
+            &r,
+            AnalysisOptions {
+                sensitivity: false,
+                solver_comparison: false,
+                bode_points: 0,
+            },
+        )
+        .unwrap();
+        an.modes[an.dominant_mode.unwrap()].damping_ratio
+    };
+    let s = a.sensitivity.iter().find(|s| s.key == "arm.spring_damping").unwrap();
+    let fd = (zeta(0.1) - zeta(0.0)) / 0.1;
+    assert!(rel(s.d_damping_ratio_per_unit, fd) < 1e-3, "{} vs {fd}", s.d_damping_ratio_per_unit);
+    assert_eq!(s.stated_change, 20.0);
+    let real = zeta(20.0) - zeta(0.0);
+    assert!(
+        rel(s.d_damping_ratio_for_change, real) < 0.05,
+        "{} vs {real}",
+        s.d_damping_ratio_for_change
+    );
+    // the lab's Task 12 observation: d_a = 40 N·s/m roughly triples ζ
+    assert!(zeta(40.0) > 2.5 * zeta(0.0));
+    let b = a.sensitivity.iter().find(|s| s.key == "belt.damping").unwrap();
+    assert!(b.d_damping_ratio_per_unit != 0.0 && b.stated_change == 2.0);
+}
+
+/// The time-constant cache keys on `time_constants::INPUTS`: every other parameter leaves the two
+/// motor simulations unchanged, and a changed input is recomputed.
+#[test]
+fn time_constants_depend_on_their_inputs_only() {
+    use measbot_sim::analysis::time_constants::{self, Cache, INPUTS};
+    let run = run_with(Scenario::RobotCurrentStep, &[]);
+    let base = time_constants::compute(&run.params, &run.fidelity).unwrap();
+    for &k in K::ALL.iter().filter(|k| !INPUTS.contains(k)) {
+        let mut p = run.params.clone();
+        let v = p.get(k);
+        if p.set(k, if v == 0.0 { 1e-3 } else { v * 1.5 }).is_err() {
+            continue;
+        }
+        let tc = time_constants::compute(&p, &run.fidelity).unwrap();
+        assert_eq!(
+            (tc.electrical_s, tc.mechanical_s),
+            (base.electrical_s, base.mechanical_s),
+            "{k} changed them"
+        );
+    }
+    let mut cache = Cache::default();
+    assert_eq!(cache.compute(&run.params, &run.fidelity).unwrap().mechanical_s, base.mechanical_s);
+    let mut p = run.params.clone();
+    p.set(K::MotorInertia, p.get(K::MotorInertia) * 2.0).unwrap();
+    let heavier = cache.compute(&p, &run.fidelity).unwrap();
+    assert!(heavier.mechanical_s > 1.5 * base.mechanical_s, "a changed input is recomputed");
 }

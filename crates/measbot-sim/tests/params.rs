@@ -96,3 +96,27 @@ fn bad_values_are_refused_and_the_old_value_stays() {
     p.set_str("arm.mass", "6.5").unwrap();
     assert_eq!(p.changed(), vec![(K::ArmMass, 6.5)]);
 }
+
+#[test]
+fn numbers_are_read_as_people_type_them() {
+    use measbot_sim::params::parse_number;
+    for (text, v) in [
+        ("2.5e5", 2.5e5),
+        ("2,5e5", 2.5e5),
+        ("300 000", 3e5),
+        ("300\u{2009}000", 3e5),
+        ("1'000", 1e3),
+        ("7_500", 7.5e3),
+        (" +0,125 ", 0.125),
+        ("−3", -3.0),
+    ] {
+        assert_eq!(parse_number("k", text).unwrap(), v, "{text}");
+    }
+    for text in ["1.000,5", "1,000,000", "abc", "", "2,5e"] {
+        let e = parse_number("arm.mass", text).unwrap_err().to_string();
+        assert!(e.contains("arm.mass") && e.contains("not a number"), "{text}: {e}");
+    }
+    let mut p = Parameters::default();
+    p.set_str("arm.spring_stiffness", "2,5e5").unwrap();
+    assert_eq!(p.get(K::ArmSpringStiffness), 2.5e5);
+}

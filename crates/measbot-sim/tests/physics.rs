@@ -6,7 +6,7 @@ use common::{rel, rel_diff, run_with};
 use measbot_sim::analysis::time_constants;
 use measbot_sim::params::{ParamKey as K, Parameters};
 use measbot_sim::robot::{self, Compliance, Electrical, Fidelity, InductanceModel, Load, SpringLawChoice, Start};
-use measbot_sim::scenario::Scenario;
+use measbot_sim::scenario::{Run, Scenario};
 
 #[test]
 fn locked_rotor_current_is_first_order_with_tau_l_over_r() {
@@ -442,4 +442,32 @@ fn current_controller_tracks_the_reference_and_saturates_at_60_volts() {
     assert!((u.last().unwrap() - 60.0).abs() < 1e-9, "saturated at the end");
     assert!(*i.last().unwrap() < 3.8, "back-EMF limits the current once saturated");
     let _ = Start::Rest;
+}
+
+/// The affine output map of a linear system gives the probes' values to rounding, at states far
+/// from where it was probed; a rippled tachometer (not affine) has none.
+#[test]
+fn affine_outputs_equal_the_probes() {
+    for scenario in [Scenario::RobotCurrentStep, Scenario::MotorFreeShaft, Scenario::MotorLockedRotor] {
+        let run = Run::new(scenario);
+        let res = run.simulate().unwrap();
+        let sys = &res.model.system;
+        let map = sys.affine_outputs().expect("linear, no ripple");
+        let (mut a, mut b) = (vec![0.0; sys.probes.len()], vec![0.0; sys.probes.len()]);
+        for k in (0..res.times.len()).step_by(97) {
+            let u = sys.input(res.times[k]);
+            map.apply(&res.states[k], &u, &mut a);
+            sys.outputs(&res.states[k], &u, &mut b);
+            for (p, (x, y)) in sys.probes.iter().zip(a.iter().zip(&b)) {
+                assert!(
+                    (x - y).abs() <= 1e-9 * y.abs().max(1e-6),
+                    "{scenario:?} {} at k={k}: {x} vs {y}",
+                    p.name
+                );
+            }
+        }
+    }
+    let mut run = Run::new(Scenario::RobotCurrentStep);
+    run.set("fidelity.tacho_ripple", "on").unwrap();
+    assert!(run.model().unwrap().system.affine_outputs().is_none());
 }

@@ -16,6 +16,10 @@ pub struct LimitCheck {
     pub limit: f64,
     /// Unit.
     pub unit: String,
+    /// The plotted channel the limit bounds (`motor.current` for the torque limits).
+    pub channel: String,
+    /// The limit in that channel's unit (a torque limit divided by k_τ for the current).
+    pub channel_limit: f64,
     /// Whether |value| exceeded the limit.
     pub exceeded: bool,
     /// First time |value| > limit [s] (interpolated between samples).
@@ -30,7 +34,7 @@ pub struct LimitCheck {
 
 #[allow(clippy::too_many_arguments)] // one row of the limits table
 fn check_one(
-    key: &str,
+    (key, channel, channel_limit): (&str, &str, f64),
     description: &str,
     unit: &str,
     limit: f64,
@@ -70,6 +74,8 @@ fn check_one(
         description: description.into(),
         limit,
         unit: unit.into(),
+        channel: channel.into(),
+        channel_limit,
         exceeded: first.is_some(),
         first_time_s: first,
         extreme_value: ext,
@@ -87,7 +93,7 @@ pub fn check(res: &SimResult, p: &Parameters, f: Fidelity) -> Vec<LimitCheck> {
     if let Some(w) = res.channel("motor.speed") {
         let rpm: Vec<f64> = w.to_vec();
         out.push(check_one(
-            "motor.speed",
+            ("motor.speed", "motor.speed", p.get(K::LimitSpeed)),
             "motor speed (max 6000 rpm)",
             "rad/s",
             p.get(K::LimitSpeed),
@@ -100,7 +106,7 @@ pub fn check(res: &SimResult, p: &Parameters, f: Fidelity) -> Vec<LimitCheck> {
     if let Some(i) = res.channel("motor.current") {
         let torque: Vec<f64> = i.iter().map(|i| k * i).collect();
         out.push(check_one(
-            "motor.torque_peak",
+            ("motor.torque_peak", "motor.current", p.get(K::LimitPeakTorque) / k),
             "motor torque k_τ·i vs peak stall torque",
             "N·m",
             p.get(K::LimitPeakTorque),
@@ -110,7 +116,7 @@ pub fn check(res: &SimResult, p: &Parameters, f: Fidelity) -> Vec<LimitCheck> {
             ts,
         ));
         out.push(check_one(
-            "motor.torque_continuous",
+            ("motor.torque_continuous", "motor.current", p.get(K::LimitContinuousTorque) / k),
             "motor torque k_τ·i vs continuous stall torque (a thermal limit: brief excursions are allowed)",
             "N·m",
             p.get(K::LimitContinuousTorque),
@@ -120,7 +126,7 @@ pub fn check(res: &SimResult, p: &Parameters, f: Fidelity) -> Vec<LimitCheck> {
             ts,
         ));
         out.push(check_one(
-            "motor.current_pulse",
+            ("motor.current_pulse", "motor.current", p.get(K::LimitPulseCurrent)),
             "motor current vs maximum pulse current",
             "A",
             p.get(K::LimitPulseCurrent),
@@ -130,7 +136,7 @@ pub fn check(res: &SimResult, p: &Parameters, f: Fidelity) -> Vec<LimitCheck> {
             ts,
         ));
         out.push(check_one(
-            "motor.current_continuous",
+            ("motor.current_continuous", "motor.current", p.get(K::LimitContinuousCurrent)),
             "motor current vs continuous stall current",
             "A",
             p.get(K::LimitContinuousCurrent),
@@ -151,7 +157,7 @@ pub fn check(res: &SimResult, p: &Parameters, f: Fidelity) -> Vec<LimitCheck> {
             Electrical::VoltageSource => None,
         };
         out.push(check_one(
-            "motor.voltage",
+            ("motor.voltage", "motor.voltage", p.get(K::LimitVoltage)),
             "terminal voltage u = R·i + L·di/dt + k_τ·ω",
             "V",
             p.get(K::LimitVoltage),
@@ -163,7 +169,7 @@ pub fn check(res: &SimResult, p: &Parameters, f: Fidelity) -> Vec<LimitCheck> {
     }
     if let Some(fb) = res.channel("belt.force") {
         out.push(check_one(
-            "belt.force",
+            ("belt.force", "belt.force", p.get(K::LimitBeltLoad)),
             "belt load (max 200 N)",
             "N",
             p.get(K::LimitBeltLoad),
@@ -175,7 +181,7 @@ pub fn check(res: &SimResult, p: &Parameters, f: Fidelity) -> Vec<LimitCheck> {
     }
     if let Some(x) = res.channel("arm.position") {
         out.push(check_one(
-            "arm.position",
+            ("arm.position", "arm.position", p.get(K::LimitArmTravel)),
             "arm travel along the 1 m screw (starting mid-screw)",
             "m",
             p.get(K::LimitArmTravel),

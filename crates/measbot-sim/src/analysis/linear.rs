@@ -35,7 +35,10 @@ pub struct Mode {
     pub eigenvalue_im: f64,
     /// Which bodies move.
     pub shape: Vec<ShapeEntry>,
-    /// Weight in the output's step response, |residue|/|Re λ| (relative to the largest mode).
+    /// Amplitude of this mode's oscillation in the step response of the dominance output
+    /// (the spring force for the robot, the motor speed for the motor alone), relative to the
+    /// largest mode: 2·|r/λ| with the residue r = (c·v)(y·b) of the mode's right (v) and left (y)
+    /// eigenvectors, normalised so that y·v = 1.
     pub participation: f64,
 }
 
@@ -59,6 +62,9 @@ pub struct LinearAnalysis {
     pub dominant: Option<usize>,
     /// Eigenvalue of the dominant mode (upper half plane).
     pub dominant_eigenvalue: Option<C64>,
+    /// The dominant mode's right eigenvector v (A·v = λ·v) and left eigenvector y (y·A = λ·y)
+    /// of the reduced system, scaled so that y·v = 1: then dλ/dp = y·(∂A/∂p)·v.
+    pub dominant_vectors: Option<(DVector<C64>, DVector<C64>)>,
 }
 
 /// Operating point for linearisation: for linear systems any point (A, B constant: the initial
@@ -77,6 +83,27 @@ pub fn operating_point(sys: &System, x0: &[f64], x_end: &[f64], t_end: f64) -> (
             format!("nonlinear model, linearised about the state at the end of the run (t = {t_end} s)"),
         )
     }
+}
+
+/// The row c with y ≈ c·x of the probe `name` linearised at (x, u): ∂y/∂x by central
+/// differences (exact to rounding where the probe is linear in the state, as the lab's are).
+pub fn output_row(sys: &System, x: &[f64], u: &[f64], name: &str) -> Option<DVector<f64>> {
+    let k = sys.probes.iter().position(|p| p.name == name)?;
+    let n = sys.n();
+    let mut out = vec![0.0; sys.probes.len()];
+    let mut xp = x.to_vec();
+    let mut row = DVector::zeros(n);
+    for j in 0..n {
+        let h = 1e-6 * x[j].abs().max(1e-3);
+        xp[j] = x[j] + h;
+        sys.outputs(&xp, u, &mut out);
+        let up = out[k];
+        xp[j] = x[j] - h;
+        sys.outputs(&xp, u, &mut out);
+        row[j] = (up - out[k]) / (2.0 * h);
+        xp[j] = x[j];
+    }
+    Some(row)
 }
 
 /// Eigenvector of `a` for eigenvalue `lambda` by inverse iteration.
@@ -114,9 +141,19 @@ pub fn reduce(
     (idx, ar, br, cr)
 }
 
-/// Eigen-analysis of the dynamic part of A, with dominance measured on the output row `c`
-/// (full state) for input u₀ (column 0 of B).
-pub fn modes(sys: &System, a_full: &DMatrix<f64>, b_full: &DMatrix<f64>, c_full: &DVector<f64>) -> Result<LinearAnalysis, SimError> {
+/// Eigen-analysis of the dynamic part of A. The dominant mode is the one a student sees in the
+/// plotted output: the mode whose damped frequency is nearest to `observed_hz`, the oscillation
+/// measured on the simulated signal, when one lies within 20 % of it (a nonlinear model — the
+/// saturated controller — may have no usable linear step response); otherwise the mode with the
+/// largest oscillation amplitude 2·|r/λ| in the step response of the output row `c` (full state)
+/// to input u₀ (column 0 of B); without usable residues, the least damped mode.
+pub fn modes(
+    sys: &System,
+    a_full: &DMatrix<f64>,
+    b_full: &DMatrix<f64>,
+    c_full: &DVector<f64>,
+    observed_hz: Option<f64>,
+) -> Result<LinearAnalysis, SimError> {
     let (idx, a, b, c) = reduce(sys, a_full, b_full, c_full);
     let (a, b, c) = (&a, &b, &c);
     let slot = |k: usize| idx.iter().position(|&i| i == k);
@@ -127,6 +164,7 @@ pub fn modes(sys: &System, a_full: &DMatrix<f64>, b_full: &DMatrix<f64>, c_full:
             real_poles: vec![],
             dominant: None,
             dominant_eigenvalue: None,
+            dominant_vectors: None,
         });
     }
     if a.iter().any(|v| !v.is_finite()) {
@@ -142,6 +180,8 @@ pub fn modes(sys: &System, a_full: &DMatrix<f64>, b_full: &DMatrix<f64>, c_full:
     let mut modes = Vec::new();
     let mut poles = Vec::new();
     let mut weights = Vec::new();
+    // eigenvalue index of each entry of `modes` (before sorting)
+    let mut order = Vec::new();
     for (k, &l) in eig.iter().enumerate() {
         let im_tol = 1e-9 * scale;
         if l.im.abs() <= im_tol {
@@ -188,11 +228,12 @@ pub fn modes(sys: &System, a_full: &DMatrix<f64>, b_full: &DMatrix<f64>, c_full:
         let weight = match &w {
             Some(w) => {
                 let r = (cc.dot(v)) * (w.row(k).transpose().dot(&b0));
-                r.norm() / l.re.abs().max(1e-9 * scale)
+                2.0 * r.norm() / l.norm()
             }
             None => 0.0,
         };
         weights.push(weight);
+        order.push(k);
         let mag = l.norm();
         modes.push(Mode {
             frequency_hz: mag / (2.0 * std::f64::consts::PI),
@@ -208,9 +249,22 @@ pub fn modes(sys: &System, a_full: &DMatrix<f64>, b_full: &DMatrix<f64>, c_full:
     for m in &mut modes {
         m.participation = if wmax > 0.0 { m.participation / wmax } else { 0.0 };
     }
-    modes.sort_by(|a, b| a.frequency_hz.partial_cmp(&b.frequency_hz).unwrap_or(std::cmp::Ordering::Equal));
+    let mut sorted: Vec<(Mode, usize)> = modes.into_iter().zip(order).collect();
+    sorted.sort_by(|a, b| a.0.frequency_hz.partial_cmp(&b.0.frequency_hz).unwrap_or(std::cmp::Ordering::Equal));
+    let (modes, order): (Vec<Mode>, Vec<usize>) = sorted.into_iter().unzip();
     poles.sort_by(|a, b| b.eigenvalue.partial_cmp(&a.eigenvalue).unwrap_or(std::cmp::Ordering::Equal));
-    let dominant = if wmax > 0.0 {
+    let observed = observed_hz.and_then(|f| {
+        modes
+            .iter()
+            .enumerate()
+            .map(|(k, m)| (k, (m.damped_frequency_hz - f).abs()))
+            .filter(|(_, d)| *d <= 0.2 * f)
+            .min_by(|x, y| x.1.total_cmp(&y.1))
+            .map(|(k, _)| k)
+    });
+    let dominant = if observed.is_some() {
+        observed
+    } else if wmax > 0.0 {
         modes
             .iter()
             .enumerate()
@@ -233,11 +287,22 @@ pub fn modes(sys: &System, a_full: &DMatrix<f64>, b_full: &DMatrix<f64>, c_full:
             .map(|m| m.0)
     };
     let dominant_eigenvalue = dominant.map(|d| C64::new(modes[d].eigenvalue_re, modes[d].eigenvalue_im));
+    let dominant_vectors = match (dominant, &w) {
+        (Some(d), Some(w)) => {
+            let k = order[d];
+            let v = vecs[k].clone();
+            let y = w.row(k).transpose();
+            let yv = y.dot(&v);
+            (yv.norm() > 0.0 && yv.is_finite()).then(|| (v, y / yv))
+        }
+        _ => None,
+    };
     Ok(LinearAnalysis {
         modes,
         real_poles: poles,
         dominant,
         dominant_eigenvalue,
+        dominant_vectors,
     })
 }
 

@@ -66,8 +66,11 @@ pub struct Analysis {
     pub modes: Vec<Mode>,
     /// Real (non-oscillatory) poles.
     pub real_poles: Vec<Pole>,
-    /// Index into `modes` of the dominant mode in the arm (or motor) response.
+    /// Index into `modes` of the dominant mode: the largest oscillation in `dominance_output`.
     pub dominant_mode: Option<usize>,
+    /// The output whose step response decides dominance: `spring.force` for the robot (the
+    /// oscillation the student sees), `motor.speed` for the motor alone.
+    pub dominance_output: String,
     /// Task 1 time constants.
     pub time_constants: TimeConstants,
     /// Task 9 limit checks.
@@ -100,30 +103,22 @@ pub struct Analysis {
     pub fidelity: serde_json::Map<String, serde_json::Value>,
 }
 
-/// Output row used for modes and Bode: arm velocity/position for the robot, motor speed otherwise.
-fn output_rows(run: &Run, res: &SimResult) -> (DVector<f64>, DVector<f64>, String) {
+/// Velocity row of the Bode output with its name: the arm for the robot (the Bode plot then
+/// integrates it to the arm position), the motor speed otherwise (the current with the shaft held).
+fn output_rows(res: &SimResult) -> (DVector<f64>, String) {
     let sys = &res.model.system;
-    let n = sys.n();
-    let mut vel = DVector::zeros(n);
-    let mut pos = DVector::zeros(n);
+    let mut vel = DVector::zeros(sys.n());
     let (flange, label) = match res.model.arm_flange {
         Some(a) => (a, "arm.position"),
         None => (res.model.motor_flange, "motor.speed"),
     };
     if let Some((b, ratio)) = sys.flange_body(flange) {
         vel[sys.bodies[b].v] = ratio;
-        pos[sys.bodies[b].q] = ratio;
     } else if let Some(k) = sys.state_index("motor.current") {
         // locked shaft: the current is what moves
         vel[k] = 1.0;
-        pos[k] = 1.0;
     }
-    let _ = run;
-    if res.model.arm_flange.is_some() {
-        (vel, pos, label.into())
-    } else {
-        (vel.clone(), vel, label.into())
-    }
+    (vel, label.into())
 }
 
 /// Runs the analyses for a configured run.
@@ -134,6 +129,19 @@ pub fn analyse(run: &Run, opts: AnalysisOptions) -> Result<Analysis, SimError> {
 
 /// Runs the analyses for a run whose simulation is already done.
 pub fn analyse_result(run: &Run, res: &SimResult, opts: AnalysisOptions) -> Result<Analysis, SimError> {
+    analyse_result_cached(run, res, opts, &mut Cache::default())
+}
+
+/// What the analyses keep between runs of the same session (the app re-analyses on every slider
+/// step): the motor's time constants, re-simulated only when their inputs change.
+#[derive(Clone, Debug, Default)]
+pub struct Cache {
+    /// Task 1 time constants.
+    pub time_constants: time_constants::Cache,
+}
+
+/// [`analyse_result`] reusing what `cache` holds from earlier runs.
+pub fn analyse_result_cached(run: &Run, res: &SimResult, opts: AnalysisOptions, cache: &mut Cache) -> Result<Analysis, SimError> {
     let sys = &res.model.system;
     let (x_op, u_op, op_text) = linear::operating_point(
         sys,
@@ -142,11 +150,20 @@ pub fn analyse_result(run: &Run, res: &SimResult, opts: AnalysisOptions) -> Resu
         res.times[res.times.len() - 1],
     );
     let (a, b) = sys.jacobians(&x_op, &u_op);
-    let (c_vel, c_pos, out_name) = output_rows(run, res);
-    let lin = linear::modes(sys, &a, &b, &c_vel)?;
-    let time_constants = time_constants::compute(&run.params, &run.fidelity)?;
-    let limits = limits::check(res, &run.params, run.fidelity);
+    let (c_vel, out_name) = output_rows(res);
+    // the oscillation a student sees: in the spring force (robot), in the motor speed otherwise
+    let (c_dominance, dominance_output) = match linear::output_row(sys, &x_op, &u_op, "spring.force") {
+        Some(c) => (c, "spring.force".to_string()),
+        None => (c_vel.clone(), out_name.clone()),
+    };
     let step_metrics = step_metrics::compute(res, run.params.get(crate::params::ParamKey::InputStepTime));
+    let observed_hz = step_metrics
+        .as_ref()
+        .filter(|m| m.signal == dominance_output)
+        .and_then(|m| m.oscillation_frequency_hz);
+    let lin = linear::modes(sys, &a, &b, &c_dominance, observed_hz)?;
+    let time_constants = cache.time_constants.compute(&run.params, &run.fidelity)?;
+    let limits = limits::check(res, &run.params, run.fidelity);
     let sensitivity = if opts.sensitivity {
         sensitivity::compute(run, &x_op, &u_op, &lin)?
     } else {
@@ -154,7 +171,6 @@ pub fn analyse_result(run: &Run, res: &SimResult, opts: AnalysisOptions) -> Resu
     };
     let bode = if opts.bode_points > 0 && !sys.dynamic_states().is_empty() {
         let (_, ar, br, cr) = linear::reduce(sys, &a, &b, &c_vel);
-        let _ = c_pos;
         Some(linear::bode(
             &ar,
             &br,
@@ -177,6 +193,7 @@ pub fn analyse_result(run: &Run, res: &SimResult, opts: AnalysisOptions) -> Resu
         modes: lin.modes,
         real_poles: lin.real_poles,
         dominant_mode: lin.dominant,
+        dominance_output,
         time_constants,
         limits,
         states: res.state_info.clone(),

@@ -115,6 +115,45 @@ fn rise_time(p: &Parameters, f: &Fidelity, which: &str) -> Result<f64, SimError>
     )))
 }
 
+/// The parameters the time constants depend on (with the inductance model): the motor's
+/// winding, rotor and friction, the inductor laws and the step voltage. Nothing else enters the
+/// two motor-only models of [`compute`], so a change elsewhere (the arm, the belt) keeps them.
+pub const INPUTS: &[K] = &[
+    K::MotorTorqueConstant,
+    K::MotorResistance,
+    K::MotorArmatureResistance,
+    K::MotorInductance,
+    K::MotorInductanceSplit,
+    K::MotorInertia,
+    K::MotorFriction,
+    K::InductorK1,
+    K::InductorK2,
+    K::InductorK3,
+    K::InputVoltage,
+];
+
+/// The last computed time constants with what they were computed from, so that a change that
+/// does not touch [`INPUTS`] or the inductance model does not simulate the motor again.
+#[derive(Clone, Debug, Default)]
+pub struct Cache {
+    last: Option<(Vec<f64>, InductanceModel, TimeConstants)>,
+}
+
+impl Cache {
+    /// [`compute`], or the stored result when its inputs are unchanged.
+    pub fn compute(&mut self, p: &Parameters, f: &Fidelity) -> Result<TimeConstants, SimError> {
+        let key: Vec<f64> = INPUTS.iter().map(|&k| p.get(k)).collect();
+        if let Some((k, inductance, tc)) = &self.last {
+            if *k == key && *inductance == f.inductance {
+                return Ok(tc.clone());
+            }
+        }
+        let tc = compute(p, f)?;
+        self.last = Some((key, f.inductance, tc.clone()));
+        Ok(tc)
+    }
+}
+
 /// Computes both time constants for the motor with a voltage source and the given fidelity's
 /// inductance model (linear when the fidelity has none, as under the ideal current source).
 pub fn compute(p: &Parameters, f: &Fidelity) -> Result<TimeConstants, SimError> {
