@@ -22,7 +22,7 @@ fn main() {
         time: Some(t),
         ..Default::default()
     };
-    let mut frame = |state: &mut AppState, t: f64| {
+    let frame = |state: &mut AppState, t: f64| {
         let t0 = Instant::now();
         let out = ctx.run_ui(input(t), |ui| measbot::ui::show(ui, state));
         let t1 = Instant::now();

@@ -194,10 +194,6 @@ pub fn start() {
             ));
         }
         let runner = eframe::WebRunner::new();
-        let search = window.location().search().unwrap_or_default();
-        if let Ok(mut p) = crate::ui::PROBE.lock() {
-            *p = search.clone();
-        }
         let options = eframe::WebOptions {
             renderer: eframe::Renderer::Glow,
             ..Default::default()

@@ -266,6 +266,13 @@ fn the_layout_stays_put() {
     h.run();
     let y0 = centre_top(&h);
     let analysis_left = h.get_by_label_contains("simulation + analyses").rect().left();
+    // the centre ends where the analysis panel begins (no overlap), and it lies inside the window
+    let banner = h.get_by_label_contains("first limit crossed").rect();
+    assert!(
+        banner.right() <= analysis_left,
+        "the centre overlaps the analysis panel: {banner:?} vs {analysis_left}"
+    );
+    assert!(h.get_by_label_contains("simulation + analyses").rect().right() <= 1440.0);
     type_into(&mut h, "arm.mass value", "abc");
     assert!(h.state().notices.last().unwrap().contains("not a number"));
     assert_eq!(centre_top(&h), y0, "a message does not push the centre down");

@@ -41,17 +41,8 @@ pub const STATUS_HEIGHT: f32 = 26.0;
 /// window the parameters on the left, the analysis on the right (both of fixed width, so nothing
 /// shifts when numbers get longer) and the schematic above the plots in the centre; in a narrow
 /// one ([`NARROW_WIDTH`]) the three are tabs.
-/// TEMPORARY probe flags.
-pub static PROBE: std::sync::Mutex<String> = std::sync::Mutex::new(String::new());
-fn probe(f: &str) -> bool {
-    PROBE.lock().map(|s| s.contains(f)).unwrap_or(false)
-}
-
 pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     install_fonts(ui.ctx());
-    if probe("nofeather") {
-        ui.ctx().tessellation_options_mut(|o| o.feathering = false);
-    }
     // space toggles play unless a text field is being edited
     if !ui.ctx().egui_wants_keyboard_input() && ui.input(|i| i.key_pressed(egui::Key::Space)) {
         state.playing = !state.playing;
@@ -93,15 +84,13 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         return;
     }
     let (left, right) = if width >= 1400.0 { (330.0, 390.0) } else { (300.0, 340.0) };
+    // both directions: content wider than the panel scrolls instead of widening it (a right
+    // panel whose content overflows shifts off the window in egui 0.37)
     egui::Panel::left("parameters").frame(side).exact_size(left).show(ui, |ui| {
-        if !probe("noparams") {
-            egui::ScrollArea::vertical().show(ui, |ui| params_panel::show(ui, state));
-        }
+        egui::ScrollArea::both().show(ui, |ui| params_panel::show(ui, state));
     });
     egui::Panel::right("analysis").frame(side).exact_size(right).show(ui, |ui| {
-        if !probe("noanalysis") {
-            egui::ScrollArea::vertical().show(ui, |ui| analysis_panel::show(ui, state));
-        }
+        egui::ScrollArea::both().show(ui, |ui| analysis_panel::show(ui, state));
     });
     egui::CentralPanel::default().frame(centre_frame).show(ui, |ui| centre(ui, state));
 }
@@ -121,13 +110,9 @@ pub fn clear_colour(visuals: &egui::Visuals) -> [f32; 4] {
 /// The centre: what the run crossed first, the schematic and the plots.
 fn centre(ui: &mut egui::Ui, state: &mut AppState) {
     limit_banner(ui, state);
-    if !probe("noanim") {
-        animation::show(ui, state);
-    }
+    animation::show(ui, state);
     ui.separator();
-    if !probe("noplots") {
-        plots::show(ui, state);
-    }
+    plots::show(ui, state);
 }
 
 /// One line above the drawing (always the same height): the first data-sheet limit the run
@@ -136,27 +121,23 @@ fn limit_banner(ui: &mut egui::Ui, state: &mut AppState) {
     let first = state.first_limit_crossed();
     let note = state.run.before_step_note();
     let mut equilibrium = false;
-    ui.allocate_ui_with_layout(
-        egui::vec2(ui.available_width(), 22.0),
-        egui::Layout::left_to_right(egui::Align::Center),
-        |ui| {
-            ui.set_min_height(22.0);
-            if let Some(note) = &note {
-                equilibrium = ui
-                    .small_button("Start at equilibrium")
-                    .on_hover_text(format!(
-                        "{note}. Equilibrium holds the arm against gravity until the step (fidelity.start=equilibrium)."
-                    ))
-                    .clicked();
-            }
-            let (text, colour) = match &first {
-                Some(text) => (format!("⚠ {text}"), ui.visuals().warn_fg_color),
-                None => ("every data-sheet limit respected (Task 9)".to_string(), ui.visuals().text_color()),
-            };
-            ui.add(egui::Label::new(egui::RichText::new(text.clone()).color(colour)).truncate())
-                .on_hover_text(text);
-        },
-    );
+    ui.horizontal(|ui| {
+        ui.set_min_height(22.0);
+        if let Some(note) = &note {
+            equilibrium = ui
+                .small_button("Start at equilibrium")
+                .on_hover_text(format!(
+                    "{note}. Equilibrium holds the arm against gravity until the step (fidelity.start=equilibrium)."
+                ))
+                .clicked();
+        }
+        let (text, colour) = match &first {
+            Some(text) => (format!("⚠ {text}"), ui.visuals().warn_fg_color),
+            None => ("every data-sheet limit respected (Task 9)".to_string(), ui.visuals().text_color()),
+        };
+        ui.add(egui::Label::new(egui::RichText::new(text.clone()).color(colour)).truncate())
+            .on_hover_text(text);
+    });
     if equilibrium {
         state
             .set(measbot_sim::robot::Start::KEY, measbot_sim::robot::Start::Equilibrium.as_str())
