@@ -7,53 +7,13 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use measbot_sim::analysis::{analyse_result, time_constants, AnalysisOptions};
-use measbot_sim::compose::System;
 use measbot_sim::scenario::{Run, Scenario};
-use measbot_sim::solve::{self, Dynamics, Method, Tolerances};
+use measbot_sim::solve::{self, Method, Tolerances};
 use std::hint::black_box;
 
-const RTOL: f64 = 1e-8;
-const ATOL: f64 = 1e-10;
-
-struct Segment<'a> {
-    sys: &'a System,
-    u: [f64; 2],
-}
-
-impl measbot_cvode::Model for Segment<'_> {
-    fn n(&self) -> usize {
-        self.sys.n()
-    }
-    fn rhs(&self, _t: f64, x: &[f64], dx: &mut [f64]) {
-        self.sys.rhs(x, &self.u, dx);
-    }
-    fn jacobian(&self, _t: f64, x: &[f64], j: &mut [f64]) {
-        let n = self.sys.n();
-        let mut e = vec![0.0; n];
-        for c in 0..n {
-            e.fill(0.0);
-            e[c] = 1.0;
-            self.sys.jac_vec(x, &self.u, &e, &mut j[c * n..(c + 1) * n]);
-        }
-    }
-}
-
-/// CVODE with a restart at the step, like measbot's adaptive path. Returns samples, row-major.
-fn cvode(sys: &System, x0: &[f64], t_end: f64, dt: f64) -> Vec<f64> {
-    cvode_with_stats(sys, x0, t_end, dt).0
-}
-
-fn cvode_with_stats(sys: &System, x0: &[f64], t_end: f64, dt: f64) -> (Vec<f64>, i64, i64) {
-    let times = solve::grid(t_end, dt);
-    let ts = sys.step_time();
-    let (first, second): (Vec<f64>, Vec<f64>) = times.iter().partition(|&&t| t <= ts);
-    let seg1 = Segment { sys, u: sys.input(0.0) };
-    let (mut out, mid, s1) = measbot_cvode::solve_segment(&seg1, x0, 0.0, ts, &first, RTOL, ATOL).expect("cvode");
-    let seg2 = Segment { sys, u: sys.input(ts) };
-    let (rest, _, s2) = measbot_cvode::solve_segment(&seg2, &mid, ts, t_end, &second, RTOL, ATOL).expect("cvode");
-    out.extend(rest);
-    (out, s1.steps + s2.steps, s1.rhs_evaluations + s2.rhs_evaluations)
-}
+#[path = "support/cvode_task8.rs"]
+mod cvode_task8;
+use cvode_task8::{cvode, cvode_with_stats, ATOL, RTOL};
 
 fn task8(c: &mut Criterion) {
     let run = Run::new(Scenario::RobotCurrentStep);

@@ -227,9 +227,10 @@ impl SimResult {
     }
 
     /// CSV text: the header `time [s],<channel> [<unit>],…` then one row per sample, every value
-    /// in the shortest form that reads back to the same f64 (Rust's `Display` for floats).
+    /// in the shortest form that reads back to the same f64 (Ryū).
     pub fn to_csv(&self) -> String {
         use std::fmt::Write;
+        let mut number = ryu::Buffer::new();
         let mut s = String::with_capacity(self.times.len() * 20 * (self.channels.len() + 1));
         s.push_str("time [s]");
         for c in &self.channels {
@@ -238,9 +239,10 @@ impl SimResult {
         }
         s.push('\n');
         for (k, t) in self.times.iter().enumerate() {
-            write!(s, "{t}").ok();
+            s.push_str(number.format(*t));
             for c in &self.channels {
-                write!(s, ",{}", c.values[k]).ok();
+                s.push(',');
+                s.push_str(number.format(c.values[k]));
             }
             s.push('\n');
         }
