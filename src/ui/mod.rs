@@ -87,10 +87,19 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     // both directions: content wider than the panel scrolls instead of widening it (a right
     // panel whose content overflows shifts off the window in egui 0.37)
     egui::Panel::left("parameters").frame(side).exact_size(left).show(ui, |ui| {
-        egui::ScrollArea::both().show(ui, |ui| params_panel::show(ui, state));
+        let width = ui.available_width();
+        egui::ScrollArea::both().show(ui, |ui| {
+            // texts wrap at the panel's width; only what cannot wrap scrolls sideways
+            ui.set_max_width(width);
+            params_panel::show(ui, state)
+        });
     });
     egui::Panel::right("analysis").frame(side).exact_size(right).show(ui, |ui| {
-        egui::ScrollArea::both().show(ui, |ui| analysis_panel::show(ui, state));
+        let width = ui.available_width();
+        egui::ScrollArea::both().show(ui, |ui| {
+            ui.set_max_width(width);
+            analysis_panel::show(ui, state)
+        });
     });
     egui::CentralPanel::default().frame(centre_frame).show(ui, |ui| centre(ui, state));
 }

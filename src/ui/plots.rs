@@ -8,7 +8,7 @@
 
 use crate::state::AppState;
 use egui::Color32;
-use egui_plot::{HLine, Line, LineStyle, Plot, PlotPoints, Span, VLine};
+use egui_plot::{AxisHints, GridInput, GridMark, HLine, Line, LineStyle, Plot, PlotPoints, Span, VLine};
 use measbot_sim::params::fmt_num;
 
 /// Colour of the live trace.
@@ -74,6 +74,43 @@ pub fn envelope(t: &[f64], y: &[f64], t_range: (f64, f64), columns: usize) -> Ve
         k = j;
     }
     out
+}
+
+/// Grid marks on 1-2-5 steps (0, 2, 4 … or 0, 5, 10 …) rather than only powers of ten, so that
+/// a plot 150 px tall still gets several labelled ticks. Each mark carries the coarsest of three
+/// nested steps (s, 5s, 10s; or 2s, 10s, 20s for a step of 2; or 5s, 10s, 50s for 5) that
+/// divides it, which sets its line's strength and whether it is labelled.
+pub fn nice_grid(input: GridInput) -> Vec<GridMark> {
+    let (lo, hi) = input.bounds;
+    let base = input.base_step_size.max(f64::MIN_POSITIVE);
+    // the finest 1-2-5 step at or above the base, and two coarser steps that it divides
+    let decade = 10f64.powf(base.log10().floor());
+    let mantissa = [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .find(|m| m * decade >= base * (1.0 - 1e-9))
+        .unwrap_or(10.0);
+    let fine = mantissa * decade;
+    let steps = match mantissa as u32 {
+        2 => [fine, 5.0 * fine, 10.0 * fine],
+        5 => [fine, 2.0 * fine, 10.0 * fine],
+        _ => [fine, 5.0 * fine, 10.0 * fine],
+    };
+    let (first, last) = ((lo / fine).ceil() as i64, (hi / fine).floor() as i64);
+    if last - first > 10_000 {
+        return Vec::new();
+    }
+    (first..=last)
+        .map(|k| {
+            let value = k as f64 * fine;
+            let step_size = steps
+                .iter()
+                .rev()
+                .copied()
+                .find(|s| ((value / s).round() * s - value).abs() <= 1e-9 * s)
+                .unwrap_or(fine);
+            GridMark { value, step_size }
+        })
+        .collect()
 }
 
 /// A small line sample in `colour` (dashed for baselines) followed by its label: the legend.
@@ -152,8 +189,10 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                 .allow_boxed_zoom(true)
                 // on the panel colour: no extra layer of pixels (see `ui::panel_frame`)
                 .show_background(false)
-                .x_axis_label("time [s]")
-                .y_axis_min_width(48.0)
+                .x_grid_spacer(nice_grid)
+                .y_grid_spacer(nice_grid)
+                .custom_x_axes(vec![AxisHints::new_x().label("time [s]").label_spacing(36.0..=48.0)])
+                .custom_y_axes(vec![AxisHints::new_y().label_spacing(16.0..=24.0).min_thickness(48.0)])
                 .label_formatter(move |hp| match hp {
                     egui_plot::HoverPosition::NearDataPoint { plot_name, position, .. } => {
                         Some(format!("{plot_name}\nt = {:.4} s\n{} {unit}", position.x, fmt_num(position.y)))
@@ -170,9 +209,9 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                         (bounds.min()[0], bounds.max()[0])
                     };
                     let columns = pui.transform().frame().width().max(100.0) as usize;
-                    if let Some(note) = &before_step {
+                    if before_step.is_some() {
                         pui.span(
-                            Span::new(note.clone(), 0.0..=note_end(state))
+                            Span::new("arm drops", 0.0..=note_end(state))
                                 .fill(Color32::from_rgba_unmultiplied(128, 128, 128, 24))
                                 .border_width(0.0),
                         );
