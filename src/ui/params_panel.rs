@@ -127,7 +127,9 @@ fn row(ui: &mut egui::Ui, state: &mut AppState, info: &ParamInfo, key: ParamKey,
             .get(&key)
             .cloned()
             .unwrap_or_else(|| fmt_num(state.run.params.get(key)));
-        let te = ui.add(egui::TextEdit::singleline(&mut text).desired_width(112.0));
+        // the field takes what the slider and the reset button leave (full numbers at 330 px)
+        let field = (ui.available_width() - 56.0).clamp(70.0, 112.0);
+        let te = ui.add(egui::TextEdit::singleline(&mut text).desired_width(field));
         te.widget_info(|| egui::WidgetInfo::labeled(Role::TextInput, true, format!("{} value", info.key)));
         if te.changed() {
             state.value_text.insert(key, text.clone());

@@ -154,16 +154,19 @@ pub fn analysis_text(run: &Run, a: &Analysis) -> String {
         );
     }
     if !a.sensitivity.is_empty() {
-        let _ = writeln!(s, "\nsensitivity of the dominant mode (Task 12), d/d ln p, sorted by |dζ|:");
+        let _ = writeln!(
+            s,
+            "\nwhat reduces the oscillation (Task 12): the dominant mode's Δζ for a stated change of each parameter\n(+10 %, or 1 % of the slider span for a zero default), linearised (eigenvalue derivative y·∂A/∂p·v), sorted by |Δζ|:"
+        );
         for x in a
             .sensitivity
             .iter()
-            .filter(|x| x.d_damping_ratio_per_ln_p != 0.0 || x.d_frequency_hz_per_ln_p != 0.0)
+            .filter(|x| x.d_damping_ratio_per_unit != 0.0 || x.d_frequency_hz_per_unit != 0.0)
         {
             let _ = writeln!(
                 s,
-                "  {:<30} dζ = {:+.4e}   df = {:+.4e} Hz",
-                x.key, x.d_damping_ratio_per_ln_p, x.d_frequency_hz_per_ln_p
+                "  {:<26} {:<30} Δζ = {:+.4e}   Δf_n = {:+.4e} Hz   (∂ζ/∂p = {:+.4e} per {})",
+                x.key, x.stated_change_text, x.d_damping_ratio_for_change, x.d_frequency_hz_for_change, x.d_damping_ratio_per_unit, x.unit
             );
         }
     }
