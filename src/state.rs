@@ -106,6 +106,8 @@ pub struct AppState {
     pub value_text: BTreeMap<ParamKey, String>,
     /// Wall time of the last recompute [ms]: simulation and every analysis the panels show.
     pub solve_ms: f64,
+    /// Of `solve_ms`, the simulation alone [ms] (the rest is the analyses).
+    pub simulate_ms: f64,
     /// Page address (web) used to build the shareable link.
     pub base_url: String,
     /// Pending platform requests.
@@ -137,6 +139,7 @@ impl AppState {
             shown: PLOT_CHANNELS.iter().map(|(n, on)| (n.to_string(), *on)).collect(),
             value_text: BTreeMap::new(),
             solve_ms: 0.0,
+            simulate_ms: 0.0,
             base_url: String::new(),
             requests: Vec::new(),
             generation: 0,
@@ -260,11 +263,9 @@ impl AppState {
             bode_points: BODE_POINTS,
         };
         let cache = &mut self.analysis_cache;
-        match self
-            .run
-            .simulate()
-            .and_then(|res| analysis::analyse_result_cached(&self.run, &res, opts, cache).map(|a| (res, a)))
-        {
+        let simulated = self.run.simulate();
+        self.simulate_ms = start.elapsed().as_secs_f64() * 1e3;
+        match simulated.and_then(|res| analysis::analyse_result_cached(&self.run, &res, opts, cache).map(|a| (res, a))) {
             Ok((res, a)) => {
                 self.result = Some(res);
                 self.analysis = Some(a);
@@ -382,6 +383,7 @@ impl AppState {
         if let Some(obj) = v.as_object_mut() {
             obj.insert("scenario".into(), serde_json::json!(self.run.scenario.name()));
             obj.insert("solve_ms".into(), serde_json::json!(self.solve_ms));
+            obj.insert("simulate_ms".into(), serde_json::json!(self.simulate_ms));
             obj.insert("error".into(), serde_json::json!(self.error));
             obj.insert("fragment".into(), serde_json::json!(self.fragment()));
             obj.insert(

@@ -344,3 +344,34 @@ fn typed_numbers_accept_a_decimal_comma_and_digit_groups() {
     type_into(&mut h, "arm.spring_stiffness value", "300 000");
     assert_eq!(h.state().run.params.get(ParamKey::ArmSpringStiffness), 3e5);
 }
+
+/// The plots say how to zoom, carry their legends above the data, and a pinned baseline is named
+/// in every plot's legend (drawn in its own colour on top of the live trace).
+#[test]
+fn plots_have_legends_a_hint_and_named_baselines() {
+    let mut h = harness_of_size(1440.0, 900.0);
+    h.run();
+    assert!(h.query_by_label(measbot::ui::plots::PLOT_HINT).is_some(), "the zoom hint is shown");
+    let live = h.query_all_by_label("live").count();
+    assert!(live >= 4, "a legend per plot, above it: {live}");
+    h.get_by_label("Pin as baseline").click();
+    h.run();
+    let pinned = h.query_all_by_label("baseline 1: defaults").count();
+    assert_eq!(pinned, live, "the baseline is in every plot's legend");
+    assert_ne!(measbot::ui::plots::baseline_colour(0), measbot::ui::plots::LIVE_COLOUR);
+}
+
+/// Arrow keys move a focused slider by one step (1 % of its span), not by the 20 % a 4 px drag does.
+#[test]
+fn arrow_keys_step_a_slider_finely() {
+    let mut h = harness_of_size(1440.0, 900.0);
+    h.run();
+    let before = h.state().run.params.get(ParamKey::MotorInertia);
+    h.get_by_label("motor.inertia slider").focus();
+    h.run();
+    h.key_press(egui::Key::ArrowRight);
+    h.run();
+    let after = h.state().run.params.get(ParamKey::MotorInertia);
+    let ratio = after / before;
+    assert!(ratio > 1.0 && ratio < 1.1, "one arrow step: ×{ratio}");
+}

@@ -124,6 +124,8 @@ try {
 
   let snap = await snapshot();
   check('default scenario is robot-current-step', snap.scenario === 'robot-current-step');
+  check('snapshot() carries the Task 12 sensitivities the panel shows, the arm spring damping first',
+    snap.sensitivity.length > 10 && snap.sensitivity[0].key === 'arm.spring_damping', JSON.stringify(snap.sensitivity.slice(0, 2)));
   compareWithCli(snap, ['--scenario', 'robot-current-step'], 'defaults');
 
   const link = 'scenario=robot-current-step&arm.spring_stiffness=30000&fidelity.belt=rigid';
@@ -155,7 +157,7 @@ try {
   const sweep = await page.evaluate(async () => {
     const frame = () => new Promise(r => requestAnimationFrame(() => r(performance.now())));
     const m = window.measbot;
-    const latency = [], setMs = [], frameMs = [];
+    const latency = [], setMs = [], frameMs = [], simMs = [];
     for (let i = 0; i < 50; i++) {
       await frame(); await frame();
       const f0 = m.frames;
@@ -167,6 +169,7 @@ try {
       while (!(m.frameMsOf >= f0 + 1) && waited++ < 120) await frame();
       const f = m.frameMsOf === f0 + 1 ? m.frameMs : NaN;
       setMs.push(s); frameMs.push(f); latency.push(s + f);
+      simMs.push(JSON.parse(m.snapshot()).simulate_ms);
     }
     // wall time: set() plus the next three frames, minus three idle frames
     const wall = [];
@@ -182,11 +185,11 @@ try {
       wall.push(performance.now() - t - idle);
     }
     // hovering the canvas: CPU time of the frames a moving mouse causes (measured by the caller)
-    return { latency, setMs, frameMs, wall };
+    return { latency, setMs, frameMs, wall, simMs };
   });
   const stats = (xs) => { const v = xs.filter(Number.isFinite).sort((a, b) => a - b); return { n: v.length, median: v[Math.floor(v.length / 2)], max: v[v.length - 1], min: v[0] }; };
-  const L = stats(sweep.latency), S = stats(sweep.setMs), F = stats(sweep.frameMs), W = stats(sweep.wall);
-  console.log(`slider sweep, 50 changes, every panel open, 1440×900 software WebGL: change → end of next frame (set() + frameMs) median ${L.median.toFixed(1)} ms, max ${L.max.toFixed(1)} ms (target median ≤ 8, max ≤ 16); set() median ${S.median.toFixed(1)} ms, frame CPU median ${F.median.toFixed(1)} ms, max ${F.max.toFixed(1)} ms (${F.n} of 50 frames timed)`);
+  const L = stats(sweep.latency), S = stats(sweep.setMs), F = stats(sweep.frameMs), W = stats(sweep.wall), M = stats(sweep.simMs);
+  console.log(`slider sweep, 50 changes, every panel open, 1440×900 software WebGL: change → end of next frame (set() + frameMs) median ${L.median.toFixed(1)} ms, max ${L.max.toFixed(1)} ms (target median ≤ 8, max ≤ 16); set() median ${S.median.toFixed(1)} ms (simulation ${M.median.toFixed(1)} ms, the rest analyses), frame CPU median ${F.median.toFixed(1)} ms, max ${F.max.toFixed(1)} ms (${F.n} of 50 frames timed)`);
   console.log(`wall time of set() + next 3 frames − 3 idle frames: median ${W.median.toFixed(1)} ms, max ${W.max.toFixed(1)} ms over ${W.n} changes (at 60 fps at most one frame, ≤ 17 ms)`);
   check('every change of the sweep was drawn and timed', F.n === 50, `${F.n} of 50`);
   // a moving mouse over the plots: the frames it causes

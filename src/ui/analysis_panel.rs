@@ -18,7 +18,11 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         return;
     };
     ui.label(format!("simulation + analyses: {:.1} ms", state.solve_ms))
-        .on_hover_text("wall time of the last recompute: the simulation and everything this panel shows");
+        .on_hover_text(format!(
+            "wall time of the last recompute: the simulation ({:.1} ms) and everything this panel shows ({:.1} ms)",
+            state.simulate_ms,
+            state.solve_ms - state.simulate_ms
+        ));
     let mut compare = false;
     let open = state.open_all_panels.then_some(true);
 

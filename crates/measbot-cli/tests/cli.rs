@@ -76,30 +76,16 @@ fn simulate_csv_has_the_columns_and_exact_sample_times() {
         assert_eq!(r[0], k as f64 * 0.01);
         assert!(r.iter().all(|v| v.is_finite()));
     }
-    // the values read back exactly: the same f64 as the JSON output's
-    let (_, json, _) = cli(&[
-        "simulate",
-        "--scenario",
-        "robot-current-step",
-        "--t-end",
-        "3",
-        "--dt",
-        "0.01",
-        "--format",
-        "json",
-    ]);
-    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    // the values read back exactly: the same f64s as the simulator's own
+    let mut run = measbot_sim::scenario::Run::new(measbot_sim::scenario::Scenario::RobotCurrentStep);
+    run.set("t-end", "3").unwrap();
+    run.set("dt", "0.01").unwrap();
+    let res = run.simulate().unwrap();
     let col = header.iter().position(|h| *h == "spring.force [N]").unwrap();
-    let from_json: Vec<f64> = v["data"]["spring.force"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect();
-    assert_eq!(
-        rows.iter().map(|r| r[col]).collect::<Vec<_>>(),
-        from_json,
-        "CSV round-trips the values exactly"
+    let exact = res.channel("spring.force").unwrap();
+    assert!(
+        rows.iter().map(|r| r[col]).zip(exact).all(|(a, b)| a.to_bits() == b.to_bits()),
+        "CSV round-trips every value exactly"
     );
     let (code, json, _) = cli(&[
         "simulate",
@@ -124,7 +110,7 @@ fn simulate_writes_to_a_file() {
     assert_eq!(code, 0);
     assert!(out.is_empty());
     let text = std::fs::read_to_string(&path).unwrap();
-    assert!(text.starts_with("time,"));
+    assert!(text.starts_with("time [s],"));
     let _ = std::fs::remove_file(path);
 }
 

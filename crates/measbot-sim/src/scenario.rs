@@ -204,8 +204,8 @@ pub struct BlockComparison {
 pub struct SimResult {
     /// Sample times [s].
     pub times: Vec<f64>,
-    /// States at the samples.
-    pub states: Vec<Vec<f64>>,
+    /// States at the samples, one row per sample.
+    pub states: solve::StateRows,
     /// Output channels.
     pub channels: Vec<Channel>,
     /// Solver statistics.
@@ -342,7 +342,7 @@ impl Run {
             .collect();
         let mut out = vec![0.0; channels.len()];
         let affine = sys.affine_outputs();
-        for (t, x) in samples.times.iter().zip(&samples.states) {
+        for (t, x) in samples.times.iter().zip(samples.states.iter()) {
             match &affine {
                 Some(map) => map.apply(x, &sys.input(*t), &mut out),
                 None => sys.outputs(x, &sys.input(*t), &mut out),

@@ -3,7 +3,7 @@
 //! The input is piecewise constant; the integration restarts at each discontinuity (the step)
 //! so no step straddles it. Samples come from the method's dense-output interpolant.
 
-use super::{grid, Dynamics, Method, SolverStats, StateSamples, Tolerances};
+use super::{grid, Dynamics, Method, SolverStats, StateRows, StateSamples, Tolerances};
 use crate::error::SimError;
 use diffsol::{NalgebraLU, NalgebraMat, OdeBuilder, OdeSolverMethod, OdeSolverStopReason, Vector};
 use std::cell::Cell;
@@ -28,7 +28,7 @@ pub fn integrate(
     let start = Instant::now();
     let n = system.n();
     let times = grid(t_end, dt);
-    let mut states: Vec<Vec<f64>> = Vec::with_capacity(times.len());
+    let mut states = StateRows::with_capacity(n, times.len());
     let mut stats = SolverStats {
         method: method.as_str().into(),
         rtol: Some(tol.rtol),
@@ -113,7 +113,7 @@ pub fn integrate(
 struct Sampler<'s> {
     times: &'s [f64],
     next: &'s mut usize,
-    states: &'s mut Vec<Vec<f64>>,
+    states: &'s mut StateRows,
     x_end: &'s mut [f64],
 }
 
@@ -131,10 +131,11 @@ where
     // samples at the segment start (t0) that are not yet emitted
     let t0 = solver.state().t;
     while *next < times.len() && times[*next] <= t0 + 1e-15 * t0.abs() {
-        states.push(x_end.to_vec());
+        states.push(x_end);
         *next += 1;
     }
     solver.set_stop_time(t1).map_err(ds_err)?;
+    let mut row = vec![0.0; n];
     loop {
         let reason = solver
             .step()
@@ -147,7 +148,10 @@ where
             } else {
                 solver.interpolate(tk).map_err(ds_err)?
             };
-            states.push((0..n).map(|i| y.get_index(i)).collect());
+            for (i, v) in row.iter_mut().enumerate() {
+                *v = y.get_index(i);
+            }
+            states.push(&row);
             *next += 1;
         }
         if let OdeSolverStopReason::TstopReached = reason {

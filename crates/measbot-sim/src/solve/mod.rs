@@ -124,13 +124,72 @@ pub struct SolverStats {
     pub atol: Option<f64>,
 }
 
+/// The states of a run, one row x(t_k) of `width` values per sample, stored contiguously (one
+/// allocation per run instead of one per sample). `rows[k]` is the row of sample k.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct StateRows {
+    width: usize,
+    rows: usize,
+    data: Vec<f64>,
+}
+
+impl StateRows {
+    /// Empty, for rows of `width` values, with room for `rows` of them.
+    pub fn with_capacity(width: usize, rows: usize) -> Self {
+        StateRows {
+            width,
+            rows: 0,
+            data: Vec::with_capacity(width * rows),
+        }
+    }
+
+    /// Appends a row (`x.len()` must be the width).
+    pub fn push(&mut self, x: &[f64]) {
+        debug_assert_eq!(x.len(), self.width, "a state row of the wrong length");
+        self.data.extend_from_slice(x);
+        self.rows += 1;
+    }
+
+    /// Number of rows (samples).
+    pub fn len(&self) -> usize {
+        self.rows
+    }
+
+    /// Whether there are no rows.
+    pub fn is_empty(&self) -> bool {
+        self.rows == 0
+    }
+
+    /// Values per row (states).
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// The last row.
+    pub fn last(&self) -> Option<&[f64]> {
+        self.rows.checked_sub(1).map(|k| &self[k])
+    }
+
+    /// The rows in order.
+    pub fn iter(&self) -> impl Iterator<Item = &[f64]> + '_ {
+        (0..self.rows).map(move |k| &self[k])
+    }
+}
+
+impl std::ops::Index<usize> for StateRows {
+    type Output = [f64];
+    fn index(&self, k: usize) -> &[f64] {
+        &self.data[k * self.width..(k + 1) * self.width]
+    }
+}
+
 /// Samples of one run: states at t_k = k·dt.
 #[derive(Clone, Debug)]
 pub struct StateSamples {
     /// t_k [s].
     pub times: Vec<f64>,
-    /// x(t_k), one vector per sample.
-    pub states: Vec<Vec<f64>>,
+    /// x(t_k), one row per sample.
+    pub states: StateRows,
     /// Cost of the run.
     pub stats: SolverStats,
 }
@@ -220,7 +279,7 @@ pub fn integrate(
             out.times[bad]
         )));
     }
-    for (t, x) in out.times.iter().zip(&out.states) {
+    for (t, x) in out.times.iter().zip(out.states.iter()) {
         if let Some(msg) = system.domain_error(x) {
             return Err(SimError::SolveFailed(format!("{msg} (t = {t} s)")));
         }

@@ -4,7 +4,7 @@
 //! exp([A B; 0 0]·h) = [Φ Γ; 0 I] (Van Loan). The matrix exponential is nalgebra's Padé
 //! scaling-and-squaring.
 
-use super::{grid, Dynamics, SolverStats, StateSamples, N_INPUTS};
+use super::{grid, Dynamics, SolverStats, StateRows, StateSamples, N_INPUTS};
 use crate::error::SimError;
 use nalgebra::DMatrix;
 use web_time::Instant;
@@ -51,10 +51,10 @@ pub fn integrate(system: &dyn Dynamics, x0: &[f64], t_end: f64, dt: f64) -> Resu
         .flat_map(|i| (0..N_INPUTS).map(move |j| (i, j)))
         .map(|(i, j)| gamma[(i, j)])
         .collect();
-    let mut states = Vec::with_capacity(times.len());
+    let mut states = StateRows::with_capacity(n, times.len());
     let mut x = x0.to_vec();
     let mut next = vec![0.0; n];
-    states.push(x.clone());
+    states.push(&x);
     let ts = system.step_time();
     for k in 1..times.len() {
         let (t0, t1) = (times[k - 1], times[k]);
@@ -84,7 +84,7 @@ pub fn integrate(system: &dyn Dynamics, x0: &[f64], t_end: f64, dt: f64) -> Resu
             }
             std::mem::swap(&mut x, &mut next);
         }
-        states.push(x.clone());
+        states.push(&x);
     }
     let stats = SolverStats {
         method: "exact-zoh".into(),
