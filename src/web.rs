@@ -12,6 +12,8 @@
 //!   last frame whose time is known (eframe's `frame.info().cpu_usage`: logic, tessellation and
 //!   paint calls), `window.measbot.frameMsOf`: that frame's number — so `set()`'s time plus the
 //!   next frame's is the whole latency of a change;
+//! * `window.measbot.uiMs`: the app code's share of the last frame (layout, without eframe's
+//!   tessellation and paint); `snapshot().simulate_ms`: the simulation's share of `solve_ms`;
 //! * `window.measbot.openAllPanels()`: opens every collapsible section of the analysis panel.
 
 use crate::app::{MeasbotApp, Platform};

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the static web page into dist/ (what Trunk did, in four steps and without installing Trunk):
-#   1. cargo: the app for wasm32-unknown-unknown, profile `web` (opt-level z, LTO, one codegen unit);
+#   1. cargo: the app for wasm32-unknown-unknown, profile `web` (LTO, one codegen unit; opt-level 3
+#      for the crates the frame time goes to, z for the rest: see Cargo.toml);
 #   2. wasm-bindgen (the CLI whose version equals Cargo.lock's wasm-bindgen) generates the JS glue;
 #   3. binaryen's wasm-opt 116 (npm package `binaryen`, installed by `npm ci` in web/) shrinks it;
 #   4. index.html, with content-hashed file names, and the favicon.
@@ -23,7 +24,7 @@ if [ ! -x web/node_modules/.bin/wasm-opt ]; then
   (cd web && npm ci --no-audit --no-fund)
 fi
 wasm_opt=web/node_modules/.bin/wasm-opt
-"$wasm_opt" --version | grep -q 'version 116' || { echo "web/build.sh: wasm-opt must be binaryen 116 (web/package.json)"; exit 1; }
+"$wasm_opt" --version | grep -q 'version 116 ' || { echo "web/build.sh: wasm-opt must be binaryen 116 (web/package.json)"; exit 1; }
 # the features wasm-bindgen's output and the SIMD glyph rasterizer use
 if [ "${MEASBOT_WASM_OPT:-1}" = 0 ]; then
   # quick local iterations only: the unoptimised module (CI always optimises)

@@ -184,7 +184,6 @@ try {
       await frame(); await frame(); await frame();
       wall.push(performance.now() - t - idle);
     }
-    // hovering the canvas: CPU time of the frames a moving mouse causes (measured by the caller)
     return { latency, setMs, frameMs, wall, simMs };
   });
   const stats = (xs) => { const v = xs.filter(Number.isFinite).sort((a, b) => a - b); return { n: v.length, median: v[Math.floor(v.length / 2)], max: v[v.length - 1], min: v[0] }; };

@@ -241,10 +241,14 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
 /// The Task 12 chart: the change of the dominant mode's damping ratio for a stated change of
 /// each parameter (+10 %, or for a zero default 1 % of its slider span), largest first.
 fn sensitivity_ui(ui: &mut egui::Ui, a: &measbot_sim::analysis::Analysis) {
-    let (Some(d), false) = (a.dominant_mode, a.sensitivity.is_empty()) else {
+    let Some(d) = a.dominant_mode else {
         ui.label("no oscillatory mode to analyse");
         return;
     };
+    if a.sensitivity.is_empty() {
+        ui.label("the dominant mode's eigenvectors are degenerate here: no sensitivities");
+        return;
+    }
     let m = &a.modes[d];
     ui.label(format!(
         "Dominant mode: {:.2} Hz, ζ = {:.4} (the oscillation in {}). Bars: Δζ for the stated change of each parameter, linearised (eigenvalue derivative y·∂A/∂p·v); green damps it.",
@@ -255,7 +259,7 @@ fn sensitivity_ui(ui: &mut egui::Ui, a: &measbot_sim::analysis::Analysis) {
     let shown: Vec<_> = a
         .sensitivity
         .iter()
-        .filter(|x| x.d_damping_ratio_for_change != 0.0)
+        .filter(|x| x.d_damping_ratio_for_change.is_finite() && x.d_damping_ratio_for_change != 0.0)
         .take(12)
         .collect();
     let max = shown
@@ -285,7 +289,7 @@ fn sensitivity_ui(ui: &mut egui::Ui, a: &measbot_sim::analysis::Analysis) {
                 [egui::pos2(mid, rect.top()), egui::pos2(mid, rect.bottom())],
                 ui.visuals().widgets.noninteractive.fg_stroke,
             );
-            ui.monospace(format!("Δζ {dz:+.4}"));
+            ui.monospace(format!("Δζ {dz:+.2e}"));
             ui.label(format!("{} {}", x.symbol, x.stated_change_text)).on_hover_text(format!(
                 "{} = {} {}\n∂ζ/∂p = {:+.4e} per {}, ∂f_n/∂p = {:+.4e} Hz per {}\nfor {}: Δζ = {:+.4e}, Δf_n = {:+.4e} Hz",
                 x.key,

@@ -159,10 +159,9 @@ fn limit_banner(ui: &mut egui::Ui, state: &mut AppState) {
 fn status_line(ui: &mut egui::Ui, state: &mut AppState) {
     ui.horizontal_centered(|ui| {
         if let Some(e) = &state.error {
-            ui.colored_label(
-                ui.visuals().error_fg_color,
-                format!("Cannot simulate: {e} — showing the last valid run"),
-            );
+            let text = format!("Cannot simulate: {e} — showing the last valid run");
+            ui.add(egui::Label::new(egui::RichText::new(text.clone()).color(ui.visuals().error_fg_color)).truncate())
+                .on_hover_text(text);
             return;
         }
         let Some(last) = state.notices.last() else {

@@ -114,7 +114,8 @@ fn row(ui: &mut egui::Ui, state: &mut AppState, info: &ParamInfo, key: ParamKey,
                 value * (hi / lo).powf(step)
             } else {
                 value + step * (hi - lo)
-            };
+            }
+            .clamp(lo, hi);
         }
         if r.changed() && v.is_finite() && v != value {
             state.value_text.remove(&key);

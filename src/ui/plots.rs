@@ -82,7 +82,10 @@ pub fn envelope(t: &[f64], y: &[f64], t_range: (f64, f64), columns: usize) -> Ve
 /// divides it, which sets its line's strength and whether it is labelled.
 pub fn nice_grid(input: GridInput) -> Vec<GridMark> {
     let (lo, hi) = input.bounds;
-    let base = input.base_step_size.max(f64::MIN_POSITIVE);
+    let base = input.base_step_size;
+    if !(lo.is_finite() && hi.is_finite() && base.is_finite() && base > 0.0) || (hi - lo) / base > 1e4 {
+        return Vec::new();
+    }
     // the finest 1-2-5 step at or above the base, and two coarser steps that it divides
     let decade = 10f64.powf(base.log10().floor());
     let mantissa = [1.0, 2.0, 5.0, 10.0]
@@ -95,10 +98,8 @@ pub fn nice_grid(input: GridInput) -> Vec<GridMark> {
         5 => [fine, 2.0 * fine, 10.0 * fine],
         _ => [fine, 5.0 * fine, 10.0 * fine],
     };
+    // at most about 1e4 marks (checked above), so the indices fit
     let (first, last) = ((lo / fine).ceil() as i64, (hi / fine).floor() as i64);
-    if last - first > 10_000 {
-        return Vec::new();
-    }
     (first..=last)
         .map(|k| {
             let value = k as f64 * fine;

@@ -226,7 +226,9 @@ impl ParamInfo {
 /// Parses a number as people type it: `2.5e5`, the decimal comma `2,5e5`, digit groups separated
 /// by spaces, thin spaces, apostrophes or underscores (`300 000`, `1'000`), a leading `+`, and the
 /// minus sign `−`. A text with both a point and a comma is refused (which one is the decimal?),
-/// and so is anything else that is not a number; the error names `key` and the text. `inf` and
+/// and so is a comma followed by exactly three digits after a nonzero whole part (`75,000`: 75 in
+/// Sweden, 75000 in England);
+/// and anything else that is not a number; the error names `key` and the text. `inf` and
 /// `NaN` parse, and the range checks refuse them with the allowed range.
 pub fn parse_number(key: &str, text: &str) -> Result<f64, SimError> {
     let refuse = || SimError::NotANumber {
@@ -241,6 +243,14 @@ pub fn parse_number(key: &str, text: &str) -> Result<f64, SimError> {
         .collect();
     if (cleaned.contains('.') && cleaned.contains(',')) || cleaned.matches(',').count() > 1 {
         return Err(refuse());
+    }
+    if let Some((whole, frac)) = cleaned.split_once(',') {
+        let digits = |s: &str| !s.is_empty() && s.chars().all(|c| c.is_ascii_digit());
+        let whole = whole.trim_start_matches(['+', '-']);
+        // `0,125` is a decimal either way; `75,000` could be either
+        if frac.len() == 3 && digits(frac) && digits(whole) && !whole.starts_with('0') {
+            return Err(refuse());
+        }
     }
     cleaned.replace(',', ".").parse().map_err(|_| refuse())
 }

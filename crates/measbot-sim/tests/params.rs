@@ -112,7 +112,7 @@ fn numbers_are_read_as_people_type_them() {
     ] {
         assert_eq!(parse_number("k", text).unwrap(), v, "{text}");
     }
-    for text in ["1.000,5", "1,000,000", "abc", "", "2,5e"] {
+    for text in ["1.000,5", "1,000,000", "75,000", "-1,500", "abc", "", "2,5e"] {
         let e = parse_number("arm.mass", text).unwrap_err().to_string();
         assert!(e.contains("arm.mass") && e.contains("not a number"), "{text}: {e}");
     }

@@ -66,7 +66,8 @@ pub struct Analysis {
     pub modes: Vec<Mode>,
     /// Real (non-oscillatory) poles.
     pub real_poles: Vec<Pole>,
-    /// Index into `modes` of the dominant mode: the largest oscillation in `dominance_output`.
+    /// Index into `modes` of the dominant mode: the one seen in `dominance_output` (nearest the
+    /// oscillation frequency measured on that signal, else the largest step-response amplitude).
     pub dominant_mode: Option<usize>,
     /// The output whose step response decides dominance: `spring.force` for the robot (the
     /// oscillation the student sees), `motor.speed` for the motor alone.

@@ -12,8 +12,13 @@
 //!   ζ = −σ/|λ|,  dζ = (−ω_d²·dσ + σ·ω_d·dω_d)/|λ|³,  f_n = |λ|/2π,  df_n = (σ·dσ + ω_d·dω_d)/(2π·|λ|).
 //!
 //! The chart ranks parameters by the change of ζ for a *stated change* of each: +10 % of its
-//! value, or, for a parameter that is 0 by default (the dampings d_a and d_b), an increase by 1 %
-//! of its explore span ([`crate::params::ParamInfo::explore_range`]), so those appear too.
+//! value, or, for a parameter that is 0 now (the dampings d_a and d_b by default), an increase by
+//! 1 % of the explore span around its scenario default
+//! ([`crate::params::ParamInfo::explore_range`]), so those appear too.
+//!
+//! The operating point is held fixed: exact for the linear models (A does not depend on it); for a
+//! nonlinear one (tan-law spring, saturating inductor, PI saturation) the shift of the operating
+//! point with p is not included. A parameter whose perturbed model cannot be built is left out.
 
 use super::linear::{self, LinearAnalysis};
 use crate::error::SimError;
@@ -69,8 +74,14 @@ pub fn compute(run: &Run, x_op: &[f64], u_op: &[f64], lin: &LinearAnalysis) -> R
         return Ok(Vec::new());
     };
     let (sigma, omega, mag) = (lambda.re, lambda.im, lambda.norm());
+    // built from rest: the operating point is given, no equilibrium needs solving again
+    let fidelity = robot::Fidelity {
+        start: robot::Start::Rest,
+        ..run.fidelity
+    };
+    let defaults = run.scenario.parameters();
     let reduced_a = |params: &crate::params::Parameters| -> Result<Option<DMatrix<Complex<f64>>>, SimError> {
-        let model = robot::build(params, &run.fidelity)?;
+        let model = robot::build(params, &fidelity)?;
         if model.system.n() != x_op.len() {
             return Ok(None);
         }
@@ -83,7 +94,7 @@ pub fn compute(run: &Run, x_op: &[f64], u_op: &[f64], lin: &LinearAnalysis) -> R
     for &key in K::ALL.iter().filter(|&&k| varied(k)) {
         let info = info_for(key);
         let p0 = run.params.get(key);
-        let (lo, hi) = info.explore_range(p0);
+        let (lo, hi) = info.explore_range(defaults.get(key));
         let h = if p0 != 0.0 { 1e-4 * p0.abs() } else { 1e-4 * (hi - lo) };
         let mut plus = run.params.clone();
         plus.set_unchecked(key, p0 + h);
@@ -95,14 +106,19 @@ pub fn compute(run: &Run, x_op: &[f64], u_op: &[f64], lin: &LinearAnalysis) -> R
             p0 - h
         };
         minus.set_unchecked(key, lower);
-        let (d_sigma, d_omega) = match (reduced_a(&plus)?, reduced_a(&minus)?) {
-            (Some(ap), Some(am)) if ap.shape() == (v.len(), v.len()) => {
+        let (d_sigma, d_omega) = match (reduced_a(&plus), reduced_a(&minus)) {
+            (Ok(Some(ap)), Ok(Some(am))) if ap.shape() == (v.len(), v.len()) => {
                 let da = (ap - am) / Complex::new(p0 + h - lower, 0.0);
                 let dl = y.dot(&(&da * v));
                 (dl.re, dl.im)
             }
-            _ => (0.0, 0.0),
+            (Ok(_), Ok(_)) => (0.0, 0.0),
+            // the perturbed model cannot be built (a limit of its range): no derivative to show
+            _ => continue,
         };
+        if !(d_sigma.is_finite() && d_omega.is_finite()) {
+            continue;
+        }
         let dz = (-omega * omega * d_sigma + sigma * omega * d_omega) / mag.powi(3);
         let df = (sigma * d_sigma + omega * d_omega) / (2.0 * std::f64::consts::PI * mag);
         let (change, change_text) = if p0 != 0.0 {

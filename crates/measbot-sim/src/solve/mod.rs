@@ -145,7 +145,7 @@ impl StateRows {
 
     /// Appends a row (`x.len()` must be the width).
     pub fn push(&mut self, x: &[f64]) {
-        debug_assert_eq!(x.len(), self.width, "a state row of the wrong length");
+        assert_eq!(x.len(), self.width, "a state row of the wrong length");
         self.data.extend_from_slice(x);
         self.rows += 1;
     }
