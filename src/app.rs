@@ -8,9 +8,13 @@ use std::rc::Rc;
 pub trait Platform {
     /// Saves the CSV text; returns a message for the user.
     fn save_csv(&self, file_name: &str, csv: &str) -> String;
-    /// Called after every successful recompute with the new URL fragment.
+    /// Called with the new URL fragment once the state has rested for [`FRAGMENT_DELAY`] after
+    /// a successful recompute.
     fn state_changed(&self, _fragment: &str) {}
 }
+
+/// How long the state must rest before the URL fragment is updated.
+pub const FRAGMENT_DELAY: std::time::Duration = std::time::Duration::from_millis(300);
 
 /// What a frame hook learns about the frames so far.
 #[derive(Clone, Copy, Debug, Default)]
@@ -34,6 +38,8 @@ pub struct MeasbotApp {
     pub state: Rc<RefCell<AppState>>,
     platform: Box<dyn Platform>,
     seen_generation: u64,
+    /// The URL fragment of the newest change, not yet handed to the platform, and when it came.
+    pending_fragment: Option<(String, web_time::Instant)>,
     frames: u64,
     /// Called once per frame after drawing (the native screenshot mode uses it).
     pub after_frame: Option<FrameHook>,
@@ -46,6 +52,7 @@ impl MeasbotApp {
             state,
             platform,
             seen_generation: 0,
+            pending_fragment: None,
             frames: 0,
             after_frame: None,
         }
@@ -83,10 +90,21 @@ impl eframe::App for MeasbotApp {
             }
             if st.generation != self.seen_generation {
                 self.seen_generation = st.generation;
-                self.platform.state_changed(&st.fragment());
+                self.pending_fragment = Some((st.fragment(), web_time::Instant::now()));
                 // one more frame, so that this one's CPU time is reported (eframe measures a
                 // frame after it is painted)
                 ui.ctx().request_repaint();
+            }
+            // the link follows a moving slider once it rests: `history.replaceState` costs
+            // several milliseconds a call in Chromium, too much for every step of a drag
+            if let Some((fragment, at)) = &self.pending_fragment {
+                let waited = at.elapsed();
+                if waited >= FRAGMENT_DELAY {
+                    self.platform.state_changed(fragment);
+                    self.pending_fragment = None;
+                } else {
+                    ui.ctx().request_repaint_after(FRAGMENT_DELAY - waited);
+                }
             }
         }
         report.ui_ms = started.elapsed().as_secs_f64() * 1e3;

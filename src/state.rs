@@ -11,6 +11,8 @@ use web_time::Instant;
 /// A run kept for comparison, drawn dashed.
 #[derive(Clone, Debug)]
 pub struct Pinned {
+    /// Unique among the baselines of a session (pin order).
+    pub id: u64,
     /// What differs from the scenario's defaults.
     pub label: String,
     /// Sample times.
@@ -116,6 +118,8 @@ pub struct AppState {
     pub generation: u64,
     /// The panel shown in a narrow window.
     pub view: View,
+    /// Baselines pinned so far (their ids).
+    pub pins_made: u64,
     /// Set to open every collapsible section of the analysis panel on the next frame
     /// (the scripting API's `openAllPanels()`).
     pub open_all_panels: bool,
@@ -145,6 +149,7 @@ impl AppState {
             generation: 0,
             view: View::Plots,
             open_all_panels: false,
+            pins_made: 0,
         };
         s.recompute();
         s
@@ -339,7 +344,9 @@ impl AppState {
         } else {
             diff.iter().map(|(k, v)| format!("{k}={v}")).collect::<Vec<_>>().join(", ")
         };
+        self.pins_made += 1;
         self.pinned.push(Pinned {
+            id: self.pins_made,
             label,
             times: res.times.clone(),
             channels: res.channels.clone(),

@@ -145,6 +145,9 @@ try {
   const after = await snapshot();
   check('set() applies and re-simulates', r.ok === true && after.params['arm.friction'] === 100 && after.modes[0].damping_ratio > before, JSON.stringify(r));
   compareWithCli(after, ['--scenario', 'robot-current-step', '--set', 'arm.friction=100'], 'after set()');
+  await page.waitForTimeout(800);
+  const hash = await page.evaluate(() => location.hash);
+  check('the address bar follows the change once it rests (a reload keeps it)', /arm\.friction=100/.test(hash), hash);
   const refused = await page.evaluate(() => window.measbot.set('arm.mass', -1));
   check('set() refuses a bad value with a message', refused.ok === false && /arm\.mass/.test(refused.error) && /allowed/.test(refused.error), JSON.stringify(refused));
   const unknown = await page.evaluate(() => window.measbot.set('arm.colour', 3));

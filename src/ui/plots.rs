@@ -114,6 +114,29 @@ pub fn nice_grid(input: GridInput) -> Vec<GridMark> {
         .collect()
 }
 
+/// [`envelope`] of one trace, kept in the UI's memory under `id` and recomputed only when the
+/// trace (`generation`), the visible time range or the width changed: a hover or an animation
+/// frame reuses it.
+fn cached_envelope(
+    ctx: &egui::Context,
+    id: egui::Id,
+    generation: u64,
+    (t, y): (&[f64], &[f64]),
+    t_range: (f64, f64),
+    columns: usize,
+) -> Vec<[f64; 2]> {
+    type Key = (u64, u64, u64, usize);
+    let key: Key = (generation, t_range.0.to_bits(), t_range.1.to_bits(), columns);
+    if let Some((k, points)) = ctx.data(|d| d.get_temp::<(Key, std::sync::Arc<Vec<[f64; 2]>>)>(id)) {
+        if k == key {
+            return points.as_ref().clone();
+        }
+    }
+    let points = envelope(t, y, t_range, columns);
+    ctx.data_mut(|d| d.insert_temp(id, (key, std::sync::Arc::new(points.clone()))));
+    points
+}
+
 /// A small line sample in `colour` (dashed for baselines) followed by its label: the legend.
 fn legend_entry(ui: &mut egui::Ui, colour: Color32, dashed: bool, label: &str) {
     let (rect, _) = ui.allocate_exact_size(egui::vec2(22.0, 12.0), egui::Sense::hover());
@@ -163,6 +186,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     let mut scrub = None;
     let cursor = state.cursor_s;
     let t_end = state.run.t_end;
+    let generation = state.generation;
     let limits = state.analysis.as_ref().map(|a| a.limits.as_slice()).unwrap_or(&[]);
     let before_step = state.run.before_step_note();
     egui::ScrollArea::vertical().id_salt("plots").show(ui, |ui| {
@@ -233,7 +257,14 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                     pui.line(
                         Line::new(
                             format!("{name} (live)"),
-                            PlotPoints::from(envelope(&res.times, &ch.values, range, columns)),
+                            PlotPoints::from(cached_envelope(
+                                pui.ctx(),
+                                egui::Id::unique(("envelope live", name)),
+                                generation,
+                                (&res.times, &ch.values),
+                                range,
+                                columns,
+                            )),
                         )
                         .color(LIVE_COLOUR)
                         .width(1.5),
@@ -243,7 +274,14 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                             pui.line(
                                 Line::new(
                                     format!("baseline {}: {}", i + 1, p.label),
-                                    PlotPoints::from(envelope(&p.times, v, range, columns)),
+                                    PlotPoints::from(cached_envelope(
+                                        pui.ctx(),
+                                        egui::Id::unique(("envelope baseline", i, name)),
+                                        p.id,
+                                        (&p.times, v),
+                                        range,
+                                        columns,
+                                    )),
                                 )
                                 .color(baseline_colour(i))
                                 .style(LineStyle::dashed_loose())
