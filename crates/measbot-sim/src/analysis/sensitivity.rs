@@ -6,8 +6,9 @@
 //!
 //!   dλ/dp = y·(∂A/∂p)·v,
 //!
-//! where ∂A/∂p comes from rebuilding A at p ± h (central difference; h = 10⁻⁴·p, or 10⁻⁴ of
-//! the parameter's explore span when p = 0). With λ = σ + jω_d:
+//! where ∂A/∂p comes from rebuilding A at p + h (forward difference against the nominal A, one
+//! model build per parameter; h = 10⁻⁶·|p|, or 10⁻⁶ of the parameter's explore span when p = 0).
+//! With λ = σ + jω_d:
 //!
 //!   ζ = −σ/|λ|,  dζ = (−ω_d²·dσ + σ·ω_d·dω_d)/|λ|³,  f_n = |λ|/2π,  df_n = (σ·dσ + ω_d·dω_d)/(2π·|λ|).
 //!
@@ -26,6 +27,11 @@ use crate::params::{fmt_num, info_for, Group, ParamKey as K};
 use crate::robot;
 use crate::scenario::Run;
 use nalgebra::{Complex, DMatrix};
+
+/// Relative step of the forward difference for ∂A/∂p (of |p|, or of the explore span at p = 0):
+/// small enough that the truncation error is ~1e-6 relative, large enough that rounding in A
+/// (~1e-16 relative) stays ~1e-10.
+const STEP: f64 = 1e-6;
 
 /// Relative size of the stated change for a nonzero parameter (+10 %).
 pub const STATED_RELATIVE_CHANGE: f64 = 0.1;
@@ -90,29 +96,24 @@ pub fn compute(run: &Run, x_op: &[f64], u_op: &[f64], lin: &LinearAnalysis) -> R
         let (_, ar, _, _) = linear::reduce(&model.system, &a, &b, &c);
         Ok(Some(ar.map(|x| Complex::new(x, 0.0))))
     };
+    let Ok(Some(a0)) = reduced_a(&run.params) else {
+        return Ok(Vec::new());
+    };
     let mut out = Vec::new();
     for &key in K::ALL.iter().filter(|&&k| varied(k)) {
         let info = info_for(key);
         let p0 = run.params.get(key);
         let (lo, hi) = info.explore_range(defaults.get(key));
-        let h = if p0 != 0.0 { 1e-4 * p0.abs() } else { 1e-4 * (hi - lo) };
+        let h = STEP * if p0 != 0.0 { p0.abs() } else { hi - lo };
         let mut plus = run.params.clone();
         plus.set_unchecked(key, p0 + h);
-        let mut minus = run.params.clone();
-        // a zero default with a lower bound of 0 gets a one-sided difference
-        let lower = if p0 - h < info.min || (info.min_exclusive && p0 - h <= info.min) {
-            p0
-        } else {
-            p0 - h
-        };
-        minus.set_unchecked(key, lower);
-        let (d_sigma, d_omega) = match (reduced_a(&plus), reduced_a(&minus)) {
-            (Ok(Some(ap)), Ok(Some(am))) if ap.shape() == (v.len(), v.len()) => {
-                let da = (ap - am) / Complex::new(p0 + h - lower, 0.0);
+        let (d_sigma, d_omega) = match reduced_a(&plus) {
+            Ok(Some(ap)) if ap.shape() == a0.shape() && a0.shape() == (v.len(), v.len()) => {
+                let da = (ap - &a0) / Complex::new(h, 0.0);
                 let dl = y.dot(&(&da * v));
                 (dl.re, dl.im)
             }
-            (Ok(_), Ok(_)) => (0.0, 0.0),
+            Ok(_) => (0.0, 0.0),
             // the perturbed model cannot be built (a limit of its range): no derivative to show
             _ => continue,
         };
