@@ -16,8 +16,24 @@ use crate::state::{AppState, View};
 /// compiled in, to keep the web build small), with the lab's symbols (→ ∞ ≤ Φ ω τ ζ ² ₁ …).
 static FALLBACK_FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans-subset.ttf");
 
-/// Installs the app font (a no-op once installed).
+/// Square widget corners (buttons, sliders, fields, frames): a rounded corner is tessellated
+/// into a fan of feathered triangles, and at 44 parameter rows that is about 30 % of a frame's
+/// triangles — each one set up by the CPU rasterizer of software WebGL.
+fn square_corners(ctx: &egui::Context) {
+    if ctx.global_style().visuals.widgets.inactive.corner_radius == egui::CornerRadius::ZERO {
+        return;
+    }
+    ctx.all_styles_mut(|style| {
+        let w = &mut style.visuals.widgets;
+        for v in [&mut w.noninteractive, &mut w.inactive, &mut w.hovered, &mut w.active, &mut w.open] {
+            v.corner_radius = egui::CornerRadius::ZERO;
+        }
+    });
+}
+
+/// Installs the app font and style (a no-op once installed).
 pub fn install_fonts(ctx: &egui::Context) {
+    square_corners(ctx);
     use egui::epaint::text::{FontData, FontInsert, FontPriority, InsertFontFamily};
     let families = [egui::FontFamily::Proportional, egui::FontFamily::Monospace]
         .into_iter()
