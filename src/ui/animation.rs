@@ -6,6 +6,9 @@ use crate::state::AppState;
 use egui::{pos2, vec2, Color32, Pos2, Stroke};
 use measbot_sim::params::ParamKey;
 
+/// Width [px] the schematic needs at full spacing, its label included.
+const DRAWING_WIDTH: f32 = 540.0;
+
 /// How much the drawn spring exaggerates its deflection: px per m (0.1 mm → 2 px).
 pub const SPRING_EXAGGERATION: f32 = 20_000.0;
 /// The exaggeration relative to the drawn travel scale (1 m ≈ 150 px), for the label.
@@ -82,7 +85,9 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     let accent = Stroke::new(2.0, Color32::from_rgb(70, 130, 200));
     // motor and discs along the bottom
     let base_y = rect.bottom() - 58.0;
-    let motor_c = pos2(rect.left() + 60.0, base_y);
+    // the horizontal spacing shrinks with a narrow window (phone: 390 px), so the arm stays in view
+    let sx = (rect.width() / DRAWING_WIDTH).min(1.0);
+    let motor_c = pos2(rect.left() + 52.0 + 8.0 * sx, base_y);
     painter.rect_stroke(
         egui::Rect::from_center_size(motor_c - vec2(28.0, 0.0), vec2(44.0, 34.0)),
         3.0,
@@ -98,7 +103,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     );
     let small_r = 10.0;
     let large_r = 34.0;
-    let large_c = pos2(motor_c.x + 150.0, base_y);
+    let large_c = pos2(motor_c.x + 150.0 * sx, base_y);
     spokes(&painter, motor_c, small_r, motor_angle, accent);
     spokes(&painter, large_c, large_r, large_angle, accent);
     // belt: the two outer tangents (approximately)
@@ -134,7 +139,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         return;
     };
     // the screw: vertical from above the large disc, 1 m = the drawn height
-    let screw_x = large_c.x + large_r + 70.0;
+    let screw_x = large_c.x + large_r + 70.0 * sx;
     let top = rect.top() + 12.0;
     let bottom = base_y - 8.0;
     let span = bottom - top;
@@ -164,7 +169,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     // spring below the nut, the arm hanging from it
     let rest = 26.0;
     let len = (rest + deflection as f32 * SPRING_EXAGGERATION).clamp(6.0, 90.0);
-    let arm_x = screw_x + 40.0;
+    let arm_x = screw_x + 40.0 * sx;
     let n = 8;
     let mut pts = vec![pos2(screw_x + 11.0, nut_y)];
     for i in 1..n {
@@ -176,19 +181,24 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     pts.push(pos2(arm_x, arm_top));
     painter.add(egui::Shape::line(pts, Stroke::new(1.5, Color32::from_rgb(200, 90, 60))));
     painter.rect_filled(
-        egui::Rect::from_min_size(pos2(arm_x - 10.0, arm_top), vec2(80.0, 16.0)),
+        egui::Rect::from_min_size(pos2(arm_x - 10.0, arm_top), vec2(80.0 * sx, 16.0)),
         2.0,
         Color32::from_rgb(120, 120, 140),
     );
     painter.text(
-        pos2(arm_x + 74.0, arm_top + 8.0),
+        pos2(arm_x + 80.0 * sx - 6.0, arm_top + 8.0),
         egui::Align2::LEFT_CENTER,
-        "arm 5.5 kg",
+        format!("arm {} kg", measbot_sim::params::fmt_num(p.get(ParamKey::ArmMass))),
         egui::FontId::proportional(11.0),
         fg,
     );
     // travel scale
-    for (x, label) in [(-travel, "−0.5 m"), (0.0, "0"), (travel, "+0.5 m")] {
+    let travel_text = measbot_sim::params::fmt_num(travel);
+    for (x, label) in [
+        (-travel, format!("−{travel_text} m")),
+        (0.0, "0".to_string()),
+        (travel, format!("+{travel_text} m")),
+    ] {
         painter.text(
             pos2(screw_x - 12.0, y_of(x)),
             egui::Align2::RIGHT_CENTER,
@@ -199,7 +209,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     }
     if !inside {
         painter.text(
-            pos2(arm_x + 74.0, nut_y - 14.0),
+            pos2(arm_x + 80.0 * sx - 6.0, nut_y - 14.0),
             egui::Align2::LEFT_CENTER,
             "off the screw",
             egui::FontId::proportional(11.0),
