@@ -14,6 +14,20 @@ fn full() -> AnalysisOptions {
     }
 }
 
+/// The damping ratio of the dominant mode, from a full analysis of the rebuilt model.
+fn dominant_zeta(run: &measbot_sim::scenario::Run) -> f64 {
+    let an = analyse(
+        run,
+        AnalysisOptions {
+            sensitivity: false,
+            solver_comparison: false,
+            bode_points: 0,
+        },
+    )
+    .unwrap();
+    an.modes[an.dominant_mode.unwrap()].damping_ratio
+}
+
 #[test]
 fn modes_are_consistent_and_the_arm_mode_dominates_task_8() {
     let a = analyse(&run_with(Scenario::RobotCurrentStep, &[]), full()).unwrap();
@@ -60,19 +74,7 @@ fn task_12_sensitivities_point_at_the_arm_parameters() {
     up.params.set(K::ArmFriction, 25.0 * 0.01f64.exp()).unwrap();
     let mut dn = run_with(Scenario::RobotCurrentStep, &[]);
     dn.params.set(K::ArmFriction, 25.0 * (-0.01f64).exp()).unwrap();
-    let z = |r| {
-        let an = analyse(
-            &r,
-            AnalysisOptions {
-                sensitivity: false,
-                solver_comparison: false,
-                bode_points: 0,
-            },
-        )
-        .unwrap();
-        an.modes[an.dominant_mode.unwrap()].damping_ratio
-    };
-    let fd = (z(up) - z(dn)) / 0.02;
+    let fd = (dominant_zeta(&up) - dominant_zeta(&dn)) / 0.02;
     assert!(rel(f.d_damping_ratio_per_ln_p, fd) < 1e-3, "{} vs {fd}", f.d_damping_ratio_per_ln_p);
     // zero-valued parameters have zero log-sensitivity
     assert_eq!(
@@ -202,16 +204,7 @@ fn zero_default_dampings_have_a_per_unit_sensitivity() {
     let zeta = |d_a: f64| {
         let mut r = run_with(Scenario::RobotCurrentStep, &[]);
         r.params.set(K::ArmSpringDamping, d_a).unwrap();
-        let an = analyse(
-            &r,
-            AnalysisOptions {
-                sensitivity: false,
-                solver_comparison: false,
-                bode_points: 0,
-            },
-        )
-        .unwrap();
-        an.modes[an.dominant_mode.unwrap()].damping_ratio
+        dominant_zeta(&r)
     };
     let s = a.sensitivity.iter().find(|s| s.key == "arm.spring_damping").unwrap();
     let fd = (zeta(0.1) - zeta(0.0)) / 0.1;
