@@ -208,28 +208,8 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             .default_open(false)
             .show(ui, |ui| {
                 ui.label(format!("from {} to {}", b.input, b.output));
-                let lf: Vec<f64> = b.frequency_hz.iter().map(|f| f.log10()).collect();
-                let fmt = |m: egui_plot::GridMark, _r: &std::ops::RangeInclusive<f64>| format!("{} Hz", fmt_num(10f64.powf(m.value)));
-                Plot::new("bode_mag")
-                    .height(140.0)
-                    .x_axis_formatter(fmt)
-                    .y_axis_label("|G| [dB]")
-                    .show(ui, |p| {
-                        p.line(Line::new(
-                            "magnitude",
-                            PlotPoints::from(lf.iter().zip(&b.magnitude_db).map(|(x, y)| [*x, *y]).collect::<Vec<_>>()),
-                        ))
-                    });
-                Plot::new("bode_phase")
-                    .height(120.0)
-                    .x_axis_formatter(fmt)
-                    .y_axis_label("∠G [deg]")
-                    .show(ui, |p| {
-                        p.line(Line::new(
-                            "phase",
-                            PlotPoints::from(lf.iter().zip(&b.phase_deg).map(|(x, y)| [*x, *y]).collect::<Vec<_>>()),
-                        ))
-                    });
+                bode_plot_ui(ui, "bode_mag", 140.0, "|G| [dB]", &b.frequency_hz, &b.magnitude_db);
+                bode_plot_ui(ui, "bode_phase", 120.0, "∠G [deg]", &b.frequency_hz, &b.phase_deg);
             });
     }
     state.open_all_panels = false;
@@ -306,4 +286,15 @@ fn sensitivity_ui(ui: &mut egui::Ui, a: &measbot_sim::analysis::Analysis) {
             ui.end_row();
         }
     });
+}
+
+/// One half of the Bode plot: `values` over log₁₀ of `frequency_hz`, the axis labelled in Hz.
+fn bode_plot_ui(ui: &mut egui::Ui, id: &str, height: f32, y_label: &str, frequency_hz: &[f64], values: &[f64]) {
+    let fmt = |m: egui_plot::GridMark, _r: &std::ops::RangeInclusive<f64>| format!("{} Hz", fmt_num(10f64.powf(m.value)));
+    let points: Vec<[f64; 2]> = frequency_hz.iter().zip(values).map(|(f, y)| [f.log10(), *y]).collect();
+    Plot::new(id)
+        .height(height)
+        .x_axis_formatter(fmt)
+        .y_axis_label(y_label)
+        .show(ui, |p| p.line(Line::new(y_label, PlotPoints::from(points))));
 }

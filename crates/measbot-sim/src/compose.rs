@@ -416,11 +416,6 @@ fn compose(net: &Network) -> Result<System, SimError> {
             }
         }
     }
-    let loc_ratio = |f: FlangeId| match flange_loc[f.0] {
-        Loc::Body { ratio, .. } => ratio,
-        Loc::Fixed => 0.0,
-    };
-
     // Generalised inertias.
     let nb = body_ref.len();
     let mut mass = vec![0.0; nb];
@@ -509,8 +504,7 @@ fn compose(net: &Network) -> Result<System, SimError> {
     let mut bodies = Vec::new();
     for b in 0..nb {
         let reff = body_ref[b];
-        let (fname, dom) = &net.flanges[reff];
-        let _ = fname;
+        let (_, dom) = &net.flanges[reff];
         let (pu, vu, pn, vn, mu) = match dom {
             Domain::Rotational => ("rad", "rad/s", "phi", "w", "kg·m²"),
             Domain::Translational => ("m", "m/s", "s", "v", "kg"),
@@ -666,7 +660,6 @@ fn compose(net: &Network) -> Result<System, SimError> {
         after: 0.0,
         time: 0.0,
     });
-    let _ = loc_ratio;
     Ok(System {
         states,
         bodies,
@@ -1117,12 +1110,11 @@ impl System {
             return Err(SimError::SolveFailed("static equilibrium did not converge".into()));
         }
         // body positions consistent with the deflections, anchor at 0: walk the springs
-        let (ab, ar) = self
+        let (ab, _) = self
             .flange_body(anchor)
             .ok_or_else(|| SimError::InvalidModel("anchor flange is fixed".into()))?;
         let mut known = vec![false; self.bodies.len()];
         known[ab] = true;
-        let _ = ar;
         x[self.bodies[ab].q] = 0.0;
         for _ in 0..self.bodies.len() {
             for c in &self.couplings {

@@ -355,7 +355,7 @@ impl Run {
             return Err(SimError::SolveFailed(format!("{} is not finite", c.name)));
         }
         let block_diagram = if self.scenario == Scenario::MotorBlockDiagram {
-            Some(self.block_comparison(&samples, &mut channels)?)
+            Some(self.block_comparison(&mut channels)?)
         } else {
             None
         };
@@ -371,7 +371,7 @@ impl Run {
         })
     }
 
-    fn block_comparison(&self, samples: &solve::StateSamples, channels: &mut Vec<Channel>) -> Result<BlockComparison, SimError> {
+    fn block_comparison(&self, channels: &mut Vec<Channel>) -> Result<BlockComparison, SimError> {
         let p = &self.params;
         if self.fidelity.inductance != InductanceModel::Linear || self.fidelity.electrical != Electrical::VoltageSource {
             return Err(SimError::InvalidModel(
@@ -434,7 +434,6 @@ impl Run {
             unit: "rad/s",
             values: bw,
         });
-        let _ = samples;
         Ok(BlockComparison {
             max_current_difference_a: di,
             max_speed_difference_rad_per_s: dw,

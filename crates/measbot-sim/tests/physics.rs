@@ -5,7 +5,7 @@ mod common;
 use common::{rel, rel_diff, run_with};
 use measbot_sim::analysis::time_constants;
 use measbot_sim::params::{ParamKey as K, Parameters};
-use measbot_sim::robot::{self, Compliance, Electrical, Fidelity, InductanceModel, Load, SpringLawChoice, Start};
+use measbot_sim::robot::{self, Compliance, Electrical, Fidelity, InductanceModel, Load, SpringLawChoice};
 use measbot_sim::scenario::{Run, Scenario};
 
 #[test]
@@ -441,7 +441,6 @@ fn current_controller_tracks_the_reference_and_saturates_at_60_volts() {
     assert!((i[k] - 3.9).abs() < 0.15, "i = {}", i[k]);
     assert!((u.last().unwrap() - 60.0).abs() < 1e-9, "saturated at the end");
     assert!(*i.last().unwrap() < 3.8, "back-EMF limits the current once saturated");
-    let _ = Start::Rest;
 }
 
 /// The affine output map of a linear system gives the probes' values to rounding, at states far

@@ -204,7 +204,7 @@ pub struct Model {
 }
 
 /// Checks the parameter combination for things single ranges cannot catch.
-fn check_combination(p: &Parameters, f: &Fidelity) -> Result<(), SimError> {
+fn check_combination(f: &Fidelity) -> Result<(), SimError> {
     if f.electrical == Electrical::CurrentSource && f.inductance != InductanceModel::None {
         return Err(SimError::InvalidModel(format!(
             "fidelity.source=current with fidelity.inductance={}: an ideal current source in series with an inductance cannot be simulated (Preparation 5): the step would need di/dt → ∞, i.e. an infinite voltage L·di/dt. Use fidelity.inductance=none (the lab's choice), or fidelity.source=voltage or controller",
@@ -217,13 +217,12 @@ fn check_combination(p: &Parameters, f: &Fidelity) -> Result<(), SimError> {
             f.electrical.as_str()
         )));
     }
-    let _ = p;
     Ok(())
 }
 
 /// Builds and composes the model for these parameters and modelling choices.
 pub fn build(p: &Parameters, f: &Fidelity) -> Result<Model, SimError> {
-    check_combination(p, f)?;
+    check_combination(f)?;
     let mut net = Network::new();
     let motor = motor::add(&mut net, p, f);
     let mut arm_flange = None;

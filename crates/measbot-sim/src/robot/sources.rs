@@ -3,7 +3,7 @@
 //! saturated ±u_max output.
 
 use super::motor::MotorFlanges;
-use super::{Electrical, Fidelity, InductanceModel, Load};
+use super::{Electrical, Fidelity, InductanceModel};
 use crate::compose::Network;
 use crate::elements::{Circuit, Emf, Inductor, Resistor, Source, StepSignal};
 use crate::params::{ParamKey as K, Parameters};
@@ -60,7 +60,6 @@ pub fn add(net: &mut Network, p: &Parameters, f: &Fidelity, motor: &MotorFlanges
             k3: p.get(K::InductorK3),
         }],
     };
-    let _ = Load::Robot;
     net.circuit(Circuit {
         source,
         resistors: vec![Resistor {
