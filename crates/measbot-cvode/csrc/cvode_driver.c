@@ -22,20 +22,32 @@ static int jac(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void *ud, N_Vec
   return c->jac(t, N_VGetArrayPointer(y), SUNDenseMatrix_Data(J), c->user);
 }
 
-/* stats: steps, error test fails, rhs evals, jac evals, lin setups */
+/* stats: steps, error test fails, rhs evals, jac evals, lin setups.
+ * The caller (the Rust wrapper) checks n >= 1, y0[n], tout[nout] ascending in [t0, t1],
+ * out[(nout + 1) * n] and stats[5]. Returns 0, a CVODE flag, or -100 (no context) / -101 (out of
+ * memory) before any step. */
 int measbot_cvode_solve(int n, measbot_rhs rhs, measbot_jac jacf, void *user, const double *y0, double t0, double t1,
                         int nout, const double *tout, double *out, double rtol, double atol, long *stats) {
+  for (int i = 0; i < 5; i++) stats[i] = 0;
+  if (n < 1 || nout < 0) return -22;
   SUNContext ctx;
   if (SUNContext_Create(NULL, &ctx) != 0) return -100;
   struct cb c = { rhs, jacf, user, n };
   N_Vector y = N_VNew_Serial(n, ctx);
+  void *mem = y ? CVodeCreate(CV_BDF, ctx) : NULL;
+  SUNMatrix A = mem ? SUNDenseMatrix(n, n, ctx) : NULL;
+  SUNLinearSolver LS = A ? SUNLinSol_Dense(y, A, ctx) : NULL;
+  if (!LS) {
+    if (A) SUNMatDestroy(A);
+    if (mem) CVodeFree(&mem);
+    if (y) N_VDestroy(y);
+    SUNContext_Free(&ctx);
+    return -101;
+  }
   for (int i = 0; i < n; i++) NV_Ith_S(y, i) = y0[i];
-  void *mem = CVodeCreate(CV_BDF, ctx);
   int flag = CVodeInit(mem, f, t0, y);
   if (!flag) flag = CVodeSStolerances(mem, rtol, atol);
   if (!flag) flag = CVodeSetUserData(mem, &c);
-  SUNMatrix A = SUNDenseMatrix(n, n, ctx);
-  SUNLinearSolver LS = SUNLinSol_Dense(y, A, ctx);
   if (!flag) flag = CVodeSetLinearSolver(mem, LS, A);
   if (!flag && jacf) flag = CVodeSetJacFn(mem, jac);
   if (!flag) flag = CVodeSetMaxNumSteps(mem, 10000000);
@@ -55,11 +67,11 @@ int measbot_cvode_solve(int n, measbot_rhs rhs, measbot_jac jacf, void *user, co
     if (flag == CV_TSTOP_RETURN) flag = 0;
   }
   long v;
-  CVodeGetNumSteps(mem, &v); stats[0] = v;
-  CVodeGetNumErrTestFails(mem, &v); stats[1] = v;
-  CVodeGetNumRhsEvals(mem, &v); stats[2] = v;
-  CVodeGetNumJacEvals(mem, &v); stats[3] = v;
-  CVodeGetNumLinSolvSetups(mem, &v); stats[4] = v;
+  if (CVodeGetNumSteps(mem, &v) == CV_SUCCESS) stats[0] = v;
+  if (CVodeGetNumErrTestFails(mem, &v) == CV_SUCCESS) stats[1] = v;
+  if (CVodeGetNumRhsEvals(mem, &v) == CV_SUCCESS) stats[2] = v;
+  if (CVodeGetNumJacEvals(mem, &v) == CV_SUCCESS) stats[3] = v;
+  if (CVodeGetNumLinSolvSetups(mem, &v) == CV_SUCCESS) stats[4] = v;
   for (int i = 0; i < n; i++) out[nout * n + i] = NV_Ith_S(y, i); /* state at t1 */
   N_VDestroy(y);
   CVodeFree(&mem);
