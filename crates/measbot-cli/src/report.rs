@@ -49,7 +49,8 @@ pub fn simulate_json(run: &Run, res: &SimResult) -> String {
         "solver": res.stats,
         "block_diagram": res.block_diagram,
     });
-    serde_json::to_string(&v).unwrap_or_default()
+    // a Value's Display is its JSON text: infallible
+    v.to_string()
 }
 
 fn opt(v: Option<f64>, unit: &str) -> String {
@@ -262,5 +263,6 @@ pub fn sweep_json(key: ParamKey, rows: &[(f64, Analysis)]) -> String {
             Value::Object(m)
         })
         .collect();
-    serde_json::to_string_pretty(&json!({ "param": key.as_str(), "rows": v })).unwrap_or_default()
+    // the alternate Display of a Value is pretty JSON: infallible
+    format!("{:#}", json!({ "param": key.as_str(), "rows": v }))
 }

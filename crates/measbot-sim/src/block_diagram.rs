@@ -88,9 +88,10 @@ impl Diagram {
                 _ => true,
             };
             if !fine {
-                return Err(SimError::InvalidModel(format!(
-                    "block {k} has an unwired input or an algebraic loop"
-                )));
+                return Err(SimError::invalid_model(
+                    format!("block {k}"),
+                    "it has an unwired input or is in an algebraic loop",
+                ));
             }
         }
         Ok(())

@@ -15,7 +15,7 @@
 
 use crate::dual::{Dual, Real};
 use crate::elements::*;
-use crate::error::SimError;
+use crate::error::{SimError, SolveStage};
 use nalgebra::{DMatrix, DVector};
 
 /// What a probe measures.
@@ -324,9 +324,7 @@ fn compose(net: &Network) -> Result<System, SimError> {
         let (rb, fb) = find(&mut parent, b);
         if ra == rb {
             if ra != ground && (fa - ratio * fb).abs() > 1e-12 * fa.abs().max(1.0) {
-                return Err(SimError::InvalidModel(format!(
-                    "rigid loop through '{name}' has inconsistent ratios"
-                )));
+                return Err(SimError::invalid_model(name, "it closes a rigid loop with inconsistent ratios"));
             }
             return Ok(());
         }
@@ -340,7 +338,7 @@ fn compose(net: &Network) -> Result<System, SimError> {
     };
     for l in &net.links {
         if l.ratio == 0.0 || !l.ratio.is_finite() {
-            return Err(SimError::InvalidModel(format!("'{}' has ratio {}", l.name, l.ratio)));
+            return Err(SimError::invalid_model(&l.name, format!("ratio {} (must be finite and nonzero)", l.ratio)));
         }
         union(l.a.0, l.b.0, l.ratio, &l.name)?;
     }
@@ -370,10 +368,7 @@ fn compose(net: &Network) -> Result<System, SimError> {
             continue;
         }
         if inn.inertia <= 0.0 || !inn.inertia.is_finite() {
-            return Err(SimError::InvalidModel(format!(
-                "inertia of {} must be > 0 (got {})",
-                inn.name, inn.inertia
-            )));
+            return Err(SimError::invalid_model(&inn.name, format!("inertia must be > 0 (got {})", inn.inertia)));
         }
         let b = match body_of_root[r] {
             Some(b) => b,
@@ -408,10 +403,10 @@ fn compose(net: &Network) -> Result<System, SimError> {
                     || net.forces.iter().any(|c| c.flange.0 == f)
                     || net.circuit.as_ref().is_some_and(|c| c.emf.flange.0 == f);
                 if used {
-                    return Err(SimError::InvalidModel(format!(
-                        "flange '{}' carries forces but no inertia is rigidly connected to it (a massless node would make the model a DAE)",
-                        net.flanges[f].0
-                    )));
+                    return Err(SimError::invalid_model(
+                        &net.flanges[f].0,
+                        "the flange carries forces but no inertia is rigidly connected to it (a massless node would make the model a DAE)",
+                    ));
                 }
             }
         }
@@ -438,7 +433,7 @@ fn compose(net: &Network) -> Result<System, SimError> {
         let (i_state, z_state) = match c.source {
             Source::Current(_) => {
                 if has_l {
-                    return Err(SimError::InvalidModel(format!(
+                    return Err(SimError::invalid_model("motor circuit", format!(
                         "an ideal current source cannot drive the inductance {} (Preparation 5): the current step would need di/dt → ∞, i.e. an infinite voltage u = L·di/dt. Remove the inductance (the lab's choice) or drive the motor with a voltage source or the current controller",
                         c.inductors.iter().map(|l| l.name().to_string()).collect::<Vec<_>>().join(" + ")
                     )));
@@ -448,8 +443,9 @@ fn compose(net: &Network) -> Result<System, SimError> {
             }
             _ => {
                 if !has_l {
-                    return Err(SimError::InvalidModel(
-                        "a voltage-driven motor loop needs an inductance here (set motor.inductance > 0)".into(),
+                    return Err(SimError::invalid_model(
+                        "motor circuit",
+                        "a voltage-driven motor loop needs an inductance here (set motor.inductance > 0)",
                     ));
                 }
                 states.push(StateInfo {
@@ -642,13 +638,14 @@ fn compose(net: &Network) -> Result<System, SimError> {
                             ratio_b: ratio,
                         },
                         _ => {
-                            return Err(SimError::InvalidModel(format!(
-                                "force through '{name}' is not determined (fixed or in a rigid loop)"
-                            )))
+                            return Err(SimError::invalid_model(
+                                format!("probe {}", p.name),
+                                format!("the force through '{name}' is not determined (fixed or in a rigid loop)"),
+                            ))
                         }
                     }
                 } else {
-                    return Err(SimError::InvalidModel(format!("probe '{}' names no element '{name}'", p.name)));
+                    return Err(SimError::invalid_model(format!("probe {}", p.name), format!("it names no element '{name}'")));
                 }
             }
         };
@@ -1050,8 +1047,9 @@ impl System {
             .collect();
         let m = unknown.len() + 1;
         if eqs.len() != m {
-            return Err(SimError::InvalidModel(
-                "static equilibrium: the holding problem is not square (the structure is not a chain)".into(),
+            return Err(SimError::invalid_model(
+                "fidelity.start=equilibrium",
+                "the holding problem is not square (the structure is not a chain)",
             ));
         }
         let mut x = vec![0.0; n];
@@ -1079,7 +1077,7 @@ impl System {
             let step = jac
                 .lu()
                 .solve(&(-&res))
-                .ok_or_else(|| SimError::InvalidModel("static equilibrium: singular Jacobian (no unique holding state)".into()))?;
+                .ok_or_else(|| SimError::solve_failed(SolveStage::Equilibrium, "singular Jacobian (no unique holding state)"))?;
             let mut lambda = 1.0;
             loop {
                 let mut xt = x.clone();
@@ -1093,8 +1091,9 @@ impl System {
                 }
                 lambda *= 0.5;
                 if lambda < 1e-12 {
-                    return Err(SimError::SolveFailed(
-                        "static equilibrium: the holding force would need the nonlinear spring beyond its singularity".into(),
+                    return Err(SimError::solve_failed(
+                        SolveStage::Equilibrium,
+                        "the holding force would need the nonlinear spring beyond its singularity",
                     ));
                 }
             }
@@ -1107,12 +1106,12 @@ impl System {
         let mut dx = vec![0.0; n];
         self.eval(&x, &[u0, 1.0], &mut dx);
         if !converged && !eqs.iter().all(|&e| dx[e].abs() < 1e-9) {
-            return Err(SimError::SolveFailed("static equilibrium did not converge".into()));
+            return Err(SimError::solve_failed(SolveStage::Equilibrium, "Newton iterations did not converge"));
         }
         // body positions consistent with the deflections, anchor at 0: walk the springs
         let (ab, _) = self
             .flange_body(anchor)
-            .ok_or_else(|| SimError::InvalidModel("anchor flange is fixed".into()))?;
+            .ok_or_else(|| SimError::invalid_model(self.flange_name(anchor), "the equilibrium's anchor flange is fixed"))?;
         let mut known = vec![false; self.bodies.len()];
         known[ab] = true;
         x[self.bodies[ab].q] = 0.0;

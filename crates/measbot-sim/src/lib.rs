@@ -35,4 +35,4 @@ pub mod robot;
 pub mod scenario;
 pub mod solve;
 
-pub use error::SimError;
+pub use error::{InvalidConfig, SimError, SolveFailure, SolveStage};

@@ -5,7 +5,7 @@
 //! Setting a value overrides exactly that constant: nothing else is recomputed, so the
 //! derivation texts always describe the data-sheet default.
 
-use crate::error::SimError;
+use crate::error::{InvalidConfig, SimError};
 use std::f64::consts::PI;
 
 /// Imperial conversions from the footnote of the lab text (section 1.2.4).
@@ -129,7 +129,7 @@ impl std::str::FromStr for ParamKey {
             .iter()
             .copied()
             .find(|k| k.as_str() == s)
-            .ok_or_else(|| SimError::UnknownKey(s.to_string()))
+            .ok_or_else(|| SimError::unknown_key(s))
     }
 }
 
@@ -214,11 +214,12 @@ impl ParamInfo {
         if ok {
             Ok(())
         } else {
-            Err(SimError::OutOfRange {
+            Err(InvalidConfig::OutOfRange {
                 key: self.key.to_string(),
                 value,
                 range: self.range_text(),
-            })
+            }
+            .into())
         }
     }
 }
@@ -231,9 +232,12 @@ impl ParamInfo {
 /// and anything else that is not a number; the error names `key` and the text. `inf` and
 /// `NaN` parse, and the range checks refuse them with the allowed range.
 pub fn parse_number(key: &str, text: &str) -> Result<f64, SimError> {
-    let refuse = || SimError::NotANumber {
-        key: key.to_string(),
-        value: text.to_string(),
+    let refuse = || -> SimError {
+        InvalidConfig::NotANumber {
+            key: key.to_string(),
+            value: text.to_string(),
+        }
+        .into()
     };
     let cleaned: String = text
         .trim()
@@ -418,8 +422,10 @@ fn build_catalogue() -> Vec<ParamInfo> {
             "seed 001, Session 1 exercise 5: k₁ = 3.39·10⁻³", "k₁ = 3.39e-3 Wb: the small-signal inductance k₁·k₂·k₃ equals l_I".into(), Motor, pos(10.0), Log),
         info(K::InductorK2, "k₂", 1.0, "1/A", "current scale of the nonlinear inductor",
             "seed 001, Session 1 exercise 5: k₂ = 1", "k₂ = 1 A⁻¹".into(), Motor, pos(1e3), Log),
-        info(K::InductorK3, "k₃", 1.0, "1", "flux-to-voltage factor: u_L = k₃·dΦ/dt",
-            "seed 001, Session 1 exercise 5: k₃ = 1", "k₃ = 1".into(), Motor, pos(1e3), Log),
+        info(K::InductorK3, "k₃", 1.0, "1", "flux-rate factor of the nonlinear inductor: dΦ/dt = k₃·u_L, so u_L = (1/k₃)·dΦ/dt",
+            "seed 001, Session 1 exercise 5: k₃ = 1",
+            "k₃ = 1. The second relation of (1) is dΦ/dt = k₃·u_L (the text extraction lost the dot over Φ), so u_L = L(i)·di/dt with L(i) = k₁k₂/(k₃·(1 + (k₂i)²)): a larger k₃ means a smaller inductance; the small-signal inductance is k₁k₂/k₃".into(),
+            Motor, pos(1e3), Log),
         info(K::BeltSmallDiscInertia, "J_1", j_small, "kg·m²", "inertia of the small belt disc (Ø20 mm, 10 mm thick)",
             "section 1.2.3: outer diameter 20 mm, thickness 10 mm, aluminium 2.7·10³ kg/m³", d_small, Belt, pos(1.0), Log),
         info(K::BeltSmallDiscFriction, "b_1", 2e-5, "N·m·s/rad", "viscous friction at the small disc",

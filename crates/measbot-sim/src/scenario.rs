@@ -3,7 +3,7 @@
 
 use crate::block_diagram::{motor_state_space, MotorConstants};
 use crate::compose::StateInfo;
-use crate::error::SimError;
+use crate::error::{InvalidConfig, SimError, SolveStage};
 use crate::params::{ParamKey as K, Parameters};
 use crate::robot::{self, Compliance, Electrical, Fidelity, InductanceModel, Load, Model, SpringLawChoice};
 use crate::solve::{self, Method, SolverStats, Tolerances};
@@ -63,11 +63,13 @@ impl Scenario {
 
     /// Parses a name.
     pub fn parse(s: &str) -> Result<Self, SimError> {
-        Self::ALL
-            .iter()
-            .copied()
-            .find(|x| x.name() == s)
-            .ok_or_else(|| SimError::UnknownScenario(s.into()))
+        Self::ALL.iter().copied().find(|x| x.name() == s).ok_or_else(|| {
+            InvalidConfig::UnknownScenario {
+                name: s.into(),
+                known: Self::names().iter().map(|n| n.to_string()).collect(),
+            }
+            .into()
+        })
     }
 
     /// Which lab task, and what to look at.
@@ -294,7 +296,7 @@ impl Run {
             self.fidelity = f;
             return Ok(());
         }
-        Err(SimError::UnknownKey(key.into()))
+        Err(SimError::unknown_key(key))
     }
 
     /// What happens before the input step that a student may take for the step response: from
@@ -352,7 +354,10 @@ impl Run {
             }
         }
         if let Some(c) = channels.iter().find(|c| c.values.iter().any(|v| !v.is_finite())) {
-            return Err(SimError::SolveFailed(format!("{} is not finite", c.name)));
+            return Err(SimError::solve_failed(
+                SolveStage::Simulation,
+                format!("the output {} is not finite", c.name),
+            ));
         }
         let block_diagram = if self.scenario == Scenario::MotorBlockDiagram {
             Some(self.block_comparison(&mut channels)?)
@@ -374,14 +379,16 @@ impl Run {
     fn block_comparison(&self, channels: &mut Vec<Channel>) -> Result<BlockComparison, SimError> {
         let p = &self.params;
         if self.fidelity.inductance != InductanceModel::Linear || self.fidelity.electrical != Electrical::VoltageSource {
-            return Err(SimError::InvalidModel(
-                "motor-block-diagram compares the Preparation 1 form (voltage source, linear inductance) with the component model; keep fidelity.source=voltage and fidelity.inductance=linear".into(),
+            return Err(SimError::invalid_model(
+                "scenario motor-block-diagram",
+                "it compares the Preparation 1 form (voltage source, linear inductance) with the component model; keep fidelity.source=voltage and fidelity.inductance=linear",
             ));
         }
         let locked = self.fidelity.load == Load::LockedShaft;
         if self.fidelity.load == Load::Robot {
-            return Err(SimError::InvalidModel(
-                "motor-block-diagram models the motor alone (fidelity.load=free-shaft or locked-shaft)".into(),
+            return Err(SimError::invalid_model(
+                "scenario motor-block-diagram",
+                "it models the motor alone (fidelity.load=free-shaft or locked-shaft)",
             ));
         }
         let c = MotorConstants {

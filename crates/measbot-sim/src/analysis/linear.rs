@@ -2,7 +2,7 @@
 //! residues, and the frequency response G(jω) = C·(jωI − A)⁻¹·B.
 
 use crate::compose::System;
-use crate::error::SimError;
+use crate::error::{SimError, SolveStage};
 use nalgebra::{Complex, DMatrix, DVector};
 
 type C64 = Complex<f64>;
@@ -168,7 +168,10 @@ pub fn modes(
         });
     }
     if a.iter().any(|v| !v.is_finite()) {
-        return Err(SimError::SolveFailed("the linearised system matrix is not finite".into()));
+        return Err(SimError::solve_failed(
+            SolveStage::Linearisation,
+            "the linearised system matrix A is not finite",
+        ));
     }
     let eig = a.complex_eigenvalues();
     let scale = eig.iter().map(|l| l.norm()).fold(0.0, f64::max).max(1e-300);

@@ -252,11 +252,7 @@ pub fn solver_comparison(run: &Run) -> Result<Vec<SolverComparison>, SimError> {
         let mut r = run.clone();
         r.fidelity.belt = belt;
         let model = r.model()?;
-        let (a, _) = model.system.jacobians(&model.x0, &model.system.input(r.t_end));
-        let eig = a.complex_eigenvalues();
-        let mags: Vec<f64> = eig.iter().map(|l| l.norm()).filter(|m| *m > 1e-9).collect();
-        let fastest = mags.iter().copied().fold(0.0, f64::max);
-        let slowest = mags.iter().copied().fold(f64::INFINITY, f64::min);
+        let stiffness = solve::stiffness(&model.system, &model.x0);
         for &m in &[Method::Bdf, Method::Tsit45] {
             let label = format!(
                 "belt {}, {} ({})",
@@ -274,12 +270,8 @@ pub fn solver_comparison(run: &Run) -> Result<Vec<SolverComparison>, SimError> {
             rows.push(SolverComparison {
                 configuration: label,
                 states: model.system.n(),
-                stiffness_ratio: if slowest.is_finite() && slowest > 0.0 {
-                    fastest / slowest
-                } else {
-                    1.0
-                },
-                fastest_eigenvalue_per_s: fastest,
+                stiffness_ratio: stiffness.ratio,
+                fastest_eigenvalue_per_s: stiffness.fastest_per_s,
                 solver: stats,
             });
         }

@@ -7,7 +7,7 @@
 //!   τm = J·R/(k_τ² + R·b); the data sheet's 10.2 ms matches J·R_I/k_τ² with the armature
 //!   resistance R_I and no friction.
 
-use crate::error::SimError;
+use crate::error::{SimError, SolveStage};
 use crate::params::{ParamKey as K, Parameters};
 use crate::robot::{self, Electrical, Fidelity, InductanceModel, Load};
 use crate::solve::{self, Method, Tolerances};
@@ -58,11 +58,11 @@ fn rise_time(p: &Parameters, f: &Fidelity, which: &str) -> Result<f64, SimError>
     if which == "current" {
         c[sys
             .state_index("motor.current")
-            .ok_or_else(|| SimError::InvalidModel("no current state".into()))?] = 1.0;
+            .ok_or_else(|| SimError::invalid_model("motor circuit", "the time-constant model has no current state"))?] = 1.0;
     } else {
         let (b, r) = sys
             .flange_body(model.motor_flange)
-            .ok_or_else(|| SimError::InvalidModel("motor shaft is fixed".into()))?;
+            .ok_or_else(|| SimError::invalid_model("motor shaft", "it is fixed in the time-constant model"))?;
         c[sys.bodies[b].v] = r;
     }
     let u = sys.input(0.0);
@@ -75,7 +75,7 @@ fn rise_time(p: &Parameters, f: &Fidelity, which: &str) -> Result<f64, SimError>
         .filter(|r| *r > 1e-9 * scale)
         .fold(f64::INFINITY, f64::min);
     if !slow.is_finite() {
-        return Err(SimError::InvalidModel("time constant: the model has no decaying mode".into()));
+        return Err(SimError::solve_failed(SolveStage::TimeConstant, "the model has no decaying mode"));
     }
     let horizon = 40.0 / slow;
     let samples = 20_000;
@@ -110,9 +110,10 @@ fn rise_time(p: &Parameters, f: &Fidelity, which: &str) -> Result<f64, SimError>
             return Ok(out.times[k - 1] + 0.5 * (lo + hi) * dt);
         }
     }
-    Err(SimError::SolveFailed(format!(
-        "time constant: the {which} never reaches 63 % of its final value"
-    )))
+    Err(SimError::solve_failed(
+        SolveStage::TimeConstant,
+        format!("the {which} never reaches 63 % of its final value"),
+    ))
 }
 
 /// The parameters the time constants depend on (with the inductance model): the motor's

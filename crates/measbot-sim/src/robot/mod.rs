@@ -12,7 +12,7 @@ pub mod sources;
 
 use crate::compose::{Network, ProbeKind, System};
 use crate::elements::{Domain, FlangeId, StepSignal};
-use crate::error::SimError;
+use crate::error::{InvalidConfig, SimError};
 use crate::params::{ParamKey as K, Parameters};
 
 macro_rules! choice {
@@ -29,10 +29,10 @@ macro_rules! choice {
             pub fn as_str(self) -> &'static str { match self { $( $name::$v => $s ),* } }
             /// Parses a choice, with a message naming the allowed values.
             pub fn parse(s: &str) -> Result<Self, SimError> {
-                Self::ALL.iter().copied().find(|c| c.as_str() == s).ok_or_else(|| SimError::BadChoice {
+                Self::ALL.iter().copied().find(|c| c.as_str() == s).ok_or_else(|| InvalidConfig::BadChoice {
                     key: $key.into(), value: s.into(),
                     allowed: Self::ALL.iter().map(|c| c.as_str()).collect::<Vec<_>>().join(" | "),
-                })
+                }.into())
             }
         }
     };
@@ -170,11 +170,12 @@ impl Fidelity {
             Compliance::KEY => self.belt = Compliance::parse(value)?,
             "fidelity.arm_coupling" => {
                 self.arm_coupling = Compliance::parse(value).map_err(|e| match e {
-                    SimError::BadChoice { value, allowed, .. } => SimError::BadChoice {
+                    SimError::Invalid(InvalidConfig::BadChoice { value, allowed, .. }) => InvalidConfig::BadChoice {
                         key: key.into(),
                         value,
                         allowed,
-                    },
+                    }
+                    .into(),
                     e => e,
                 })?
             }
@@ -206,16 +207,18 @@ pub struct Model {
 /// Checks the parameter combination for things single ranges cannot catch.
 fn check_combination(f: &Fidelity) -> Result<(), SimError> {
     if f.electrical == Electrical::CurrentSource && f.inductance != InductanceModel::None {
-        return Err(SimError::InvalidModel(format!(
-            "fidelity.source=current with fidelity.inductance={}: an ideal current source in series with an inductance cannot be simulated (Preparation 5): the step would need di/dt → ∞, i.e. an infinite voltage L·di/dt. Use fidelity.inductance=none (the lab's choice), or fidelity.source=voltage or controller",
-            f.inductance.as_str()
-        )));
+        return Err(SimError::invalid_model(
+            "motor circuit",
+            format!("fidelity.source=current with fidelity.inductance={}: an ideal current source in series with an inductance cannot be simulated (Preparation 5): the step would need di/dt → ∞, i.e. an infinite voltage L·di/dt. Use fidelity.inductance=none (the lab's choice), or fidelity.source=voltage or controller",
+            f.inductance.as_str()),
+        ));
     }
     if f.electrical != Electrical::CurrentSource && f.inductance == InductanceModel::None {
-        return Err(SimError::InvalidModel(format!(
-            "fidelity.source={} needs an inductance in the loop: choose fidelity.inductance=linear, two-in-series or nonlinear",
-            f.electrical.as_str()
-        )));
+        return Err(SimError::invalid_model(
+            "motor circuit",
+            format!("fidelity.source={} needs an inductance in the loop: choose fidelity.inductance=linear, two-in-series or nonlinear",
+            f.electrical.as_str()),
+        ));
     }
     Ok(())
 }
@@ -262,8 +265,9 @@ pub fn build(p: &Parameters, f: &Fidelity) -> Result<Model, SimError> {
     let mut holding_input = None;
     if f.start == Start::Equilibrium {
         let anchor = arm_flange.ok_or_else(|| {
-            SimError::InvalidModel(
-                "fidelity.start=equilibrium needs the whole robot (fidelity.load=robot): the motor alone has no static load".into(),
+            SimError::invalid_model(
+                "fidelity.start=equilibrium",
+                "it needs the whole robot (fidelity.load=robot): the motor alone has no static load",
             )
         })?;
         let (xe, hold) = system.static_equilibrium(anchor)?;

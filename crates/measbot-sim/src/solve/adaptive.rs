@@ -4,7 +4,7 @@
 //! so no step straddles it. Samples come from the method's dense-output interpolant.
 
 use super::{grid, Dynamics, Method, SolverStats, StateRows, StateSamples, Tolerances};
-use crate::error::SimError;
+use crate::error::{InvalidConfig, SimError, SolveStage};
 use diffsol::{NalgebraLU, NalgebraMat, OdeBuilder, OdeSolverMethod, OdeSolverStopReason, Vector};
 use std::cell::Cell;
 use web_time::Instant;
@@ -13,7 +13,7 @@ use web_time::Instant;
 pub const MAX_STEPS_PER_SEGMENT: usize = 5_000_000;
 
 fn ds_err(e: diffsol::DiffsolError) -> SimError {
-    SimError::SolveFailed(format!("solver: {e}"))
+    SimError::solve_failed(SolveStage::Simulation, format!("solver: {e}"))
 }
 
 /// Samples at k·dt.
@@ -88,7 +88,11 @@ pub fn integrate(
             Method::TrBdf2 => run(problem.tr_bdf2::<NalgebraLU<f64>>().map_err(ds_err)?, t1, &mut sink)?,
             Method::Tsit45 => run(problem.tsit45().map_err(ds_err)?, t1, &mut sink)?,
             Method::Auto | Method::ExactZoh => {
-                return Err(SimError::InvalidModel(format!("{} is not an adaptive method", method.as_str())));
+                return Err(SimError::Invalid(InvalidConfig::BadChoice {
+                    key: Method::KEY.into(),
+                    value: method.as_str().into(),
+                    allowed: "an adaptive method (bdf, esdirk34, tr-bdf2, tsit45)".into(),
+                }));
             }
         };
         stats.steps += seg_stats.0;
@@ -99,11 +103,10 @@ pub fn integrate(
     }
     stats.wall_ms = start.elapsed().as_secs_f64() * 1e3;
     if states.len() != times.len() {
-        return Err(SimError::SolveFailed(format!(
-            "solver produced {} of {} samples",
-            states.len(),
-            times.len()
-        )));
+        return Err(SimError::solve_failed(
+            SolveStage::Simulation,
+            format!("solver produced {} of {} samples", states.len(), times.len()),
+        ));
     }
     Ok(StateSamples { times, states, stats })
 }
@@ -139,7 +142,7 @@ where
     loop {
         let reason = solver
             .step()
-            .map_err(|e| SimError::SolveFailed(format!("solver stopped at t = {:.6} s: {e}", solver.state().t)))?;
+            .map_err(|e| SimError::simulation_failed_at(solver.state().t, format!("solver stopped: {e}")))?;
         let t = solver.state().t;
         while *next < times.len() && times[*next] <= t {
             let tk = times[*next];

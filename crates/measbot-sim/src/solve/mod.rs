@@ -10,7 +10,7 @@
 pub mod adaptive;
 pub mod zoh;
 
-use crate::error::SimError;
+use crate::error::{InvalidConfig, SimError};
 use nalgebra::DMatrix;
 
 /// Number of inputs: u₀ (source signal) and u₁ ≡ 1 (constant forces).
@@ -81,15 +81,14 @@ impl Method {
     }
     /// Parses a method name.
     pub fn parse(s: &str) -> Result<Self, SimError> {
-        Self::ALL
-            .iter()
-            .copied()
-            .find(|m| m.as_str() == s)
-            .ok_or_else(|| SimError::BadChoice {
+        Self::ALL.iter().copied().find(|m| m.as_str() == s).ok_or_else(|| {
+            InvalidConfig::BadChoice {
                 key: Self::KEY.into(),
                 value: s.into(),
                 allowed: Self::ALL.iter().map(|m| m.as_str()).collect::<Vec<_>>().join(" | "),
-            })
+            }
+            .into()
+        })
     }
     /// True for implicit methods.
     pub fn is_implicit(self) -> bool {
@@ -215,28 +214,28 @@ pub const MAX_SAMPLES: usize = 5_000_000;
 /// Checks the horizon and the sample step.
 pub fn check_horizon(t_end: f64, dt: f64) -> Result<(), SimError> {
     if !(t_end.is_finite() && t_end > 0.0 && t_end <= 1e4) {
-        return Err(SimError::OutOfRange {
+        return Err(SimError::Invalid(InvalidConfig::OutOfRange {
             key: "t-end".into(),
             value: t_end,
             range: "> 0 and ≤ 10000 s".into(),
-        });
+        }));
     }
     if !(dt.is_finite() && dt > 0.0 && dt <= t_end) {
-        return Err(SimError::OutOfRange {
+        return Err(SimError::Invalid(InvalidConfig::OutOfRange {
             key: "dt".into(),
             value: dt,
             range: format!("> 0 and ≤ t-end = {t_end} s"),
-        });
+        }));
     }
     if t_end / dt > MAX_SAMPLES as f64 {
-        return Err(SimError::OutOfRange {
+        return Err(SimError::Invalid(InvalidConfig::OutOfRange {
             key: "dt".into(),
             value: dt,
             range: format!(
                 "≥ t-end/{MAX_SAMPLES} = {} s (at most {MAX_SAMPLES} samples)",
                 t_end / MAX_SAMPLES as f64
             ),
-        });
+        }));
     }
     Ok(())
 }
@@ -254,7 +253,7 @@ pub fn integrate(
     let method = match method {
         Method::Auto if system.is_linear() => Method::ExactZoh,
         Method::Auto => {
-            if stiffness_ratio(system, x0) > 1e5 {
+            if stiffness(system, x0).ratio > 1e5 {
                 Method::Bdf
             } else {
                 Method::Tsit45
@@ -265,8 +264,9 @@ pub fn integrate(
     let out = match method {
         Method::ExactZoh => {
             if !system.is_linear() {
-                return Err(SimError::InvalidModel(
-                    "solver.method=exact needs a linear model (linear spring and inductor, no controller saturation); use auto, bdf, esdirk34, tr-bdf2 or tsit45".into(),
+                return Err(SimError::invalid_model(
+                    "solver.method=exact",
+                    "it needs a linear model (linear spring and inductor, no controller saturation); use auto, bdf, esdirk34, tr-bdf2 or tsit45",
                 ));
             }
             zoh::integrate(system, x0, t_end, dt)?
@@ -274,31 +274,52 @@ pub fn integrate(
         m => adaptive::integrate(system, x0, t_end, dt, m, tol)?,
     };
     if let Some(bad) = out.states.iter().position(|x| x.iter().any(|v| !v.is_finite())) {
-        return Err(SimError::SolveFailed(format!(
-            "the solution is not finite at t = {} s",
-            out.times[bad]
-        )));
+        return Err(SimError::simulation_failed_at(out.times[bad], "the solution is not finite"));
     }
     for (t, x) in out.times.iter().zip(out.states.iter()) {
         if let Some(msg) = system.domain_error(x) {
-            return Err(SimError::SolveFailed(format!("{msg} (t = {t} s)")));
+            return Err(SimError::simulation_failed_at(*t, msg));
         }
     }
     Ok(out)
 }
 
-/// max|λ|/min|λ| over the nonzero eigenvalues of the Jacobian at x₀ (after the step).
-pub fn stiffness_ratio(system: &dyn Dynamics, x0: &[f64]) -> f64 {
+/// How stiff a model is at a state: the spread of the magnitudes |λ| of the Jacobian's
+/// eigenvalues. Eigenvalues below 1e-9 of the largest count as zero (pure integrators such as a
+/// body's position, and rounding), so they neither make a model stiff nor hide its slowest mode.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Stiffness {
+    /// Largest |λ| [1/s].
+    pub fastest_per_s: f64,
+    /// Smallest nonzero |λ| [1/s] (infinite when every eigenvalue is zero).
+    pub slowest_per_s: f64,
+    /// fastest/slowest (1 when there is no nonzero eigenvalue or A is not finite).
+    pub ratio: f64,
+}
+
+/// [`Stiffness`] of the Jacobian at x₀ with the input after the step.
+pub fn stiffness(system: &dyn Dynamics, x0: &[f64]) -> Stiffness {
     let (a, _) = system.jacobians(x0, &system.input(system.step_time()));
+    let none = Stiffness {
+        fastest_per_s: 0.0,
+        slowest_per_s: f64::INFINITY,
+        ratio: 1.0,
+    };
     if a.nrows() == 0 || a.iter().any(|v| !v.is_finite()) {
-        return 1.0;
+        return none;
     }
     let mags: Vec<f64> = a.complex_eigenvalues().iter().map(|l| l.norm()).collect();
-    let big = mags.iter().copied().fold(0.0, f64::max);
-    let small = mags.iter().copied().filter(|m| *m > 1e-9 * big).fold(f64::INFINITY, f64::min);
-    if small.is_finite() && small > 0.0 {
-        big / small
-    } else {
-        1.0
+    let fastest = mags.iter().copied().fold(0.0, f64::max);
+    let slowest = mags.iter().copied().filter(|m| *m > 1e-9 * fastest).fold(f64::INFINITY, f64::min);
+    if !(slowest.is_finite() && slowest > 0.0) {
+        return Stiffness {
+            fastest_per_s: fastest,
+            ..none
+        };
+    }
+    Stiffness {
+        fastest_per_s: fastest,
+        slowest_per_s: slowest,
+        ratio: fastest / slowest,
     }
 }
