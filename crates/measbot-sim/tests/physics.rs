@@ -357,6 +357,107 @@ fn nonlinear_inductor_is_linear_for_small_currents_and_saturates_for_large() {
     }
 }
 
+/// Seed 001, Session 1 exercise 5, relation (1): Φ = k₁·atan(k₂·i) and dΦ/dt = k₃·u_L. With the
+/// shaft held the loop is U = R·i + (1/k₃)·dΦ/dt, i.e. dt = L(i)/(U − R·i)·di with
+/// L(i) = k₁k₂/(k₃·(1 + (k₂i)²)). By partial fractions, with a = k₂, A = R²/(R² + a²U²),
+/// B = A·a²/R, C = B·U/R:
+///
+///   t(i) = (k₁k₂/k₃)·[−(A/R)·ln(1 − R·i/U) + (B/(2a²))·ln(1 + a²i²) + (C/a)·atan(a·i)].
+///
+/// At k₃ = 2.5 the simulated current is the inverse of t(i) at every sample (u = k₃·dΦ/dt, the
+/// old reading, would make the coil k₃² = 6.25 times slower), and the stored magnetic energy is
+/// the work ∫ i·u_L dt = ∫ (U·i − R·i²) dt done on the coil, and ∫ i·(1/k₃)·dΦ/di di.
+#[test]
+fn nonlinear_inductor_follows_the_seed_relation_at_k3_not_one() {
+    let (k1, k2, k3, u) = (3.39e-3, 1.0, 2.5, 6.0);
+    let res = run_with(
+        Scenario::MotorLockedRotor,
+        &[
+            ("fidelity.inductance", "nonlinear"),
+            ("inductor.k1", "3.39e-3"),
+            ("inductor.k2", "1"),
+            ("inductor.k3", "2.5"),
+            ("input.voltage", "6"),
+            ("t-end", "0.03"),
+            ("dt", "1e-6"),
+        ],
+    )
+    .simulate()
+    .unwrap();
+    let r = Parameters::default().get(K::MotorResistance);
+    let t_step = 0.01;
+    let a = k2;
+    let ca = r * r / (r * r + a * a * u * u);
+    let cb = ca * a * a / r;
+    let cc = cb * u / r;
+    let t_of_i =
+        |i: f64| k1 * k2 / k3 * (-(ca / r) * (-r * i / u).ln_1p() + cb / (2.0 * a * a) * (a * a * i * i).ln_1p() + cc / a * (a * i).atan());
+    // the inductance of the seed's relation, from Φ by differences (not the hand-derived L(i))
+    let phi = |i: f64| k1 * (k2 * i).atan();
+    let l_of_i = |i: f64| (phi(i + 1e-6) - phi(i - 1e-6)) / 2e-6 / k3;
+    // the closed form is the integral it claims to be
+    for i in [0.1, 1.0, 3.0, 5.0] {
+        let dtdi = (t_of_i(i + 1e-6) - t_of_i(i - 1e-6)) / 2e-6;
+        assert!(rel(dtdi, l_of_i(i) / (u - r * i)) < 1e-6, "i = {i}: {dtdi}");
+    }
+    let i_final = u / r;
+    let i_exact = |t: f64| {
+        if t <= 0.0 {
+            return 0.0;
+        }
+        let (mut lo, mut hi) = (0.0, i_final);
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if t_of_i(mid) < t {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    };
+    let i = res.channel("motor.current").unwrap();
+    let mut worst = 0.0f64;
+    for (t, v) in res.times.iter().zip(i).step_by(50) {
+        worst = worst.max((v - i_exact(t - t_step)).abs());
+    }
+    assert!(worst < 1e-9 * i_final, "worst current error {worst:e} A");
+    // the coil is nonlinear here: 1.5 ms after the step the current is not the linear coil's
+    let tau0 = k1 * k2 / k3 / r;
+    let k = res.times.iter().position(|&t| t >= t_step + 1.5e-3).unwrap();
+    let linear = i_final * (1.0 - (-(res.times[k] - t_step) / tau0).exp());
+    assert!(i[k] > 1.1 * linear, "{} vs linear {linear}", i[k]);
+    // magnetic energy: the work done on the coil (trapezoid over the samples) …
+    let w: f64 = i
+        .windows(2)
+        .zip(res.times.windows(2))
+        .map(|(c, t)| 0.5 * ((u * c[0] - r * c[0] * c[0]) + (u * c[1] - r * c[1] * c[1])) * (t[1] - t[0]))
+        .sum();
+    let sys = &res.model.system;
+    let t_last = *res.times.last().unwrap();
+    let stored = sys.stored_energy(res.states.last().unwrap(), &sys.input(t_last));
+    assert!(rel(stored, w) < 2e-5, "stored {stored} J vs work {w} J");
+    // … and ∫₀^I i·(1/k₃)·dΦ/di di by Simpson's rule, at several currents
+    let coil = measbot_sim::elements::Inductor::Nonlinear {
+        name: "coil".into(),
+        k1,
+        k2,
+        k3,
+    };
+    for big_i in [0.5, 2.0, i_final] {
+        let n = 2000;
+        let h = big_i / n as f64;
+        let f = |x: f64| x * l_of_i(x);
+        let simpson = h / 3.0 * (f(0.0) + f(big_i) + (1..n).map(|j| if j % 2 == 1 { 4.0 } else { 2.0 } * f(j as f64 * h)).sum::<f64>());
+        assert!(
+            rel(coil.energy(big_i), simpson) < 1e-8,
+            "I = {big_i}: {} vs {simpson}",
+            coil.energy(big_i)
+        );
+        assert!(rel(coil.inductance(big_i), l_of_i(big_i)) < 1e-8);
+    }
+}
+
 #[test]
 fn ideal_current_source_with_inductance_is_refused_with_the_reason() {
     for ind in ["linear", "two-in-series", "nonlinear"] {

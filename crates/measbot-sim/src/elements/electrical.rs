@@ -67,8 +67,10 @@ pub struct Resistor {
     pub resistance: f64,
 }
 
-/// Inductor: u = L·di/dt (linear) or the saturating coil of seed 001 eq. (1):
-/// Φ = k₁·atan(k₂·i), u = k₃·dΦ/dt, i.e. u = L(i)·di/dt with L(i) = k₁k₂k₃/(1 + (k₂i)²).
+/// Inductor: u_L = L·di_L/dt (linear) or the saturating coil of seed 001, Session 1
+/// exercise 5, relation (1): Φ = k₁·atan(k₂·i_L) and dΦ/dt = k₃·u_L (the text extraction lost
+/// the dot over the second Φ). So u_L = (1/k₃)·dΦ/dt = L(i_L)·di_L/dt with the incremental
+/// inductance L(i) = k₁k₂/(k₃·(1 + (k₂i)²)); at the lab's k₃ = 1 that is k₁k₂/(1 + (k₂i)²).
 #[derive(Clone, Debug)]
 pub enum Inductor {
     /// Constant inductance L [H].
@@ -78,7 +80,7 @@ pub enum Inductor {
         /// L [H].
         inductance: f64,
     },
-    /// Φ = k₁·atan(k₂·i), u = k₃·dΦ/dt.
+    /// Φ = k₁·atan(k₂·i_L), dΦ/dt = k₃·u_L (seed 001, Session 1 exercise 5).
     Nonlinear {
         /// Name.
         name: String,
@@ -86,30 +88,32 @@ pub enum Inductor {
         k1: f64,
         /// k₂ [1/A].
         k2: f64,
-        /// k₃ [1].
+        /// k₃ [1]: dΦ/dt = k₃·u_L, so a larger k₃ means a smaller voltage for the same flux change.
         k3: f64,
     },
 }
 
 impl Inductor {
-    /// Incremental inductance dΦ_total/di = L(i) [H] (with the k₃ factor).
+    /// Incremental inductance L(i) = u_L/(di_L/dt) [H]: the constant L, or for the saturating coil
+    /// (1/k₃)·dΦ/di = k₁k₂/(k₃·(1 + (k₂i)²)).
     pub fn inductance<T: Real>(&self, current: T) -> T {
         match self {
             Inductor::Linear { inductance, .. } => T::from(*inductance),
             Inductor::Nonlinear { k1, k2, k3, .. } => {
                 let x = T::from(*k2) * current;
-                T::from(k1 * k2 * k3) / (T::from(1.0) + x * x)
+                T::from(k1 * k2 / k3) / (T::from(1.0) + x * x)
             }
         }
     }
 
-    /// Magnetic energy ∫ i dΦ stored at current i [J].
+    /// Magnetic energy stored at current i [J]: the work ∫ i·u_L dt done on the coil from i = 0,
+    /// ½·L·i² for the linear one, ∫ i dΦ/k₃ for the saturating one.
     pub fn energy(&self, current: f64) -> f64 {
         match self {
             Inductor::Linear { inductance, .. } => 0.5 * inductance * current * current,
             Inductor::Nonlinear { k1, k2, k3, .. } => {
-                // ∫₀^i i'·k₁k₂k₃/(1+(k₂i')²) di' = (k₁k₃/(2k₂))·ln(1+(k₂i)²)
-                k1 * k3 / (2.0 * k2) * (1.0 + (k2 * current).powi(2)).ln()
+                // ∫₀^i i'·k₁k₂/(k₃·(1+(k₂i')²)) di' = (k₁/(2k₂k₃))·ln(1+(k₂i)²)
+                k1 / (2.0 * k2 * k3) * (1.0 + (k2 * current).powi(2)).ln()
             }
         }
     }
