@@ -1,4 +1,4 @@
-//! SUNDIALS CVODE on the measbot model (shared by the `robot` bench and the `cli_vs_cvode`
+//! SUNDIALS CVODE on the measbot model (shared by the `task8` bench and the `cli_vs_cvode`
 //! example): BDF, dense LU, analytic Jacobian (measbot's own J·v), rtol 1e-8, atol 1e-10,
 //! restarted at the input step like measbot's adaptive path.
 
@@ -43,6 +43,12 @@ pub fn cvode(sys: &System, x0: &[f64], t_end: f64, dt: f64) -> Vec<f64> {
 pub fn cvode_with_stats(sys: &System, x0: &[f64], t_end: f64, dt: f64) -> (Vec<f64>, i64, i64) {
     let times = solve::grid(t_end, dt);
     let ts = sys.step_time();
+    if !(ts > 0.0 && ts < t_end) {
+        // no step inside the horizon: one segment with the input of t = 0
+        let seg = Segment { sys, u: sys.input(0.0) };
+        let (out, _, s) = measbot_cvode::solve_segment(&seg, x0, 0.0, t_end, &times, RTOL, ATOL).expect("cvode");
+        return (out, s.steps, s.rhs_evaluations);
+    }
     let (first, second): (Vec<f64>, Vec<f64>) = times.iter().partition(|&&t| t <= ts);
     let seg1 = Segment { sys, u: sys.input(0.0) };
     let (mut out, mid, s1) = measbot_cvode::solve_segment(&seg1, x0, 0.0, ts, &first, RTOL, ATOL).expect("cvode");

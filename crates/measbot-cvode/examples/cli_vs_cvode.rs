@@ -1,9 +1,9 @@
 //! Issue 7's CLI target: the whole `measbot-cli simulate` process (start, simulate, format and
 //! write the CSV to a file, as `> run.csv` does) against SUNDIALS CVODE's solve alone on the same run — Task 8, 10 s at 1 ms, the
-//! `robot` bench's model, BDF with rtol 1e-8. Medians of repeated runs; prints the ratio
+//! `task8` bench's model, BDF with rtol 1e-8. Medians of repeated runs; prints the ratio
 //! (target ≤ 0.1). Timings are printed, never asserted.
 //!
-//!   cargo run --release -p measbot-sim --example cli_vs_cvode -- target/release/measbot-cli
+//!   cargo run --release -p measbot-cvode --example cli_vs_cvode -- target/release/measbot-cli
 
 #[path = "../benches/support/cvode_task8.rs"]
 mod cvode_task8;
