@@ -163,8 +163,8 @@ impl AppState {
             .split('&')
             .filter(|p| !p.is_empty())
             .map(|p| match p.split_once('=') {
-                Some((k, v)) => (decode(k), decode(v)),
-                None => (decode(p), String::new()),
+                Some((k, v)) => (crate::link::decode(k), crate::link::decode(v)),
+                None => (crate::link::decode(p), String::new()),
             })
             .collect();
         let mut ignored = Vec::new();
@@ -436,25 +436,6 @@ impl AppState {
     }
 }
 
-fn decode(s: &str) -> String {
-    // percent-decoding for links pasted from browsers
-    let bytes = s.as_bytes();
-    let mut out = Vec::with_capacity(bytes.len());
-    let mut i = 0;
-    while i < bytes.len() {
-        if bytes[i] == b'%' && i + 2 < bytes.len() {
-            if let Ok(b) = u8::from_str_radix(&s[i + 1..i + 3], 16) {
-                out.push(b);
-                i += 3;
-                continue;
-            }
-        }
-        out.push(if bytes[i] == b'+' { b' ' } else { bytes[i] });
-        i += 1;
-    }
-    String::from_utf8_lossy(&out).into_owned()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -480,7 +461,7 @@ mod tests {
         );
         let inv = AppState::from_fragment("#scenario=robot-current-step&fidelity.inductance=linear");
         assert!(inv.error.is_none() && inv.notices[0].contains("defaults kept"));
-        assert_eq!(decode("a%3Db+c"), "a=b c");
+        assert_eq!(crate::link::decode("a%3Db+c"), "a=b+c");
     }
 
     #[test]
