@@ -72,7 +72,20 @@ fn mechanical_time_constant_tends_to_the_first_order_limit_without_inductance() 
     // with the real inductance the lag makes it slower, and the data sheet's 10.2 ms is J·R_I/k²
     let tc0 = time_constants::compute(&Parameters::default(), &Fidelity::default()).unwrap();
     assert!(tc0.mechanical_s > tc0.mechanical_first_order_s);
-    assert!(rel(tc0.mechanical_datasheet_formula_s, 3.88e-5 * 0.8 / (0.056f64 * 0.056)) < 1e-12);
+    // the data-sheet formula J·R_I/k² is the simulated time constant of a motor with only the
+    // armature resistance, no friction and no inductance, and it is the data sheet's 10.2 ms
+    let mut q = Parameters::default();
+    q.set(K::MotorResistance, q.get(K::MotorArmatureResistance)).unwrap();
+    q.set(K::MotorFriction, 0.0).unwrap();
+    q.set(K::MotorInductance, 1e-9).unwrap();
+    let tq = time_constants::compute(&q, &Fidelity::default()).unwrap();
+    assert!(
+        rel(tc0.mechanical_datasheet_formula_s, tq.mechanical_s) < 1e-5,
+        "{} vs simulated {}",
+        tc0.mechanical_datasheet_formula_s,
+        tq.mechanical_s
+    );
+    assert!(rel(tc0.mechanical_datasheet_formula_s, time_constants::DATASHEET_MECHANICAL_S) < 0.05);
     assert!(tc0.explanation.contains("armature resistance"));
 }
 
@@ -275,6 +288,16 @@ fn two_body_eigenvalues_rigid_belt() {
         w / std::f64::consts::TAU
     );
     assert!(an.modes[0].damping_ratio.abs() < 1e-9);
+    // free two-body oscillation: the momenta cancel (m_drive·v_drive = −m·v_arm), so the kinetic
+    // energies split inversely to the masses: the arm carries m_drive/(m_drive + m)
+    let arm = an.modes[0].shape.iter().find(|s| s.body == "arm").unwrap();
+    assert!(
+        (arm.energy_share - m_drive / (m_drive + m)).abs() < 1e-9,
+        "{} vs {}",
+        arm.energy_share,
+        m_drive / (m_drive + m)
+    );
+    assert!((arm.phase_deg.abs() < 1e-6) && an.modes[0].shape.iter().any(|s| (s.phase_deg.abs() - 180.0).abs() < 1e-6));
     // f ∝ √k: d f/d ln k = f/2
     let s = an.sensitivity.iter().find(|s| s.key == "arm.spring_stiffness").unwrap();
     assert!(rel(s.d_frequency_hz_per_ln_p, an.modes[0].frequency_hz / 2.0) < 1e-6);
