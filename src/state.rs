@@ -5,6 +5,7 @@
 use measbot_sim::analysis::{self, Analysis, AnalysisOptions, SolverComparison};
 use measbot_sim::params::{fmt_num, ParamKey, Parameters};
 use measbot_sim::scenario::{Channel, Run, Scenario, SimResult};
+use measbot_sim::SimError;
 use std::collections::BTreeMap;
 use web_time::Instant;
 
@@ -90,8 +91,10 @@ pub struct AppState {
     analysis_cache: analysis::Cache,
     /// Task 10 comparison (computed on request).
     pub solver_comparison: Option<Vec<SolverComparison>>,
-    /// Why the current settings cannot be simulated (the last valid result stays on screen).
-    pub error: Option<String>,
+    /// Why the current settings were not simulated: a solver failure on valid settings (an
+    /// invalid change is refused and reverted by [`AppState::set`]); the last valid result stays
+    /// on screen.
+    pub error: Option<SimError>,
     /// Messages for the user: refused values, ignored link parts, saved files.
     pub notices: Vec<String>,
     /// Baselines.
@@ -190,7 +193,7 @@ impl AppState {
             let old = std::mem::replace(&mut s.run, run);
             s.recompute();
             if let Some(e) = s.error.take() {
-                ignored.push(format!("the link's settings cannot be simulated ({e}); defaults kept"));
+                ignored.push(format!("the link's settings could not be simulated ({e}); defaults kept"));
                 s.run = old;
                 s.recompute();
             }
@@ -216,20 +219,26 @@ impl AppState {
     }
 
     /// Applies `key=value` exactly as the CLI's `--set` (parameter, fidelity option, solver
-    /// method, `t-end`, `dt`). On error nothing changes and the message is kept in `notices`.
+    /// method, `t-end`, `dt`). An invalid value or combination changes nothing and the message
+    /// is kept in `notices`; valid settings on which the solver fails are kept, with `error`
+    /// saying why (the last valid run stays on screen), so the user sees what failed.
     pub fn set(&mut self, key: &str, value: &str) -> Result<(), String> {
         let before = self.run.clone();
         match self.run.set(key, value) {
             Ok(()) => {
                 self.recompute();
-                if let Some(e) = self.error.clone() {
-                    // a combination that cannot be built: refuse it, keep the previous settings
-                    self.run = before;
-                    self.recompute();
-                    self.notices.push(format!("{key}={value} refused: {e}"));
-                    return Err(e);
+                match &self.error {
+                    Some(e) if e.is_invalid() => {
+                        // a combination that cannot be built: refuse it, keep the previous settings
+                        let msg = format!("{key}={value} refused: {e}");
+                        self.run = before;
+                        self.recompute();
+                        self.notices.push(msg.clone());
+                        Err(msg)
+                    }
+                    Some(e) => Err(format!("{key}={value}: {e}")),
+                    None => Ok(()),
                 }
-                Ok(())
             }
             Err(e) => {
                 let msg = e.to_string();
@@ -277,7 +286,7 @@ impl AppState {
                 self.error = None;
                 self.generation += 1;
             }
-            Err(e) => self.error = Some(e.to_string()),
+            Err(e) => self.error = Some(e),
         }
         self.cursor_s = self.cursor_s.clamp(0.0, self.run.t_end);
         self.solve_ms = start.elapsed().as_secs_f64() * 1e3;
@@ -293,29 +302,7 @@ impl AppState {
 
     /// The settings that differ from the scenario's defaults, as `key=value` pairs.
     pub fn differences(&self) -> Vec<(String, String)> {
-        let base = Run::new(self.run.scenario);
-        let mut out = Vec::new();
-        for k in ParamKey::ALL {
-            let v = self.run.params.get(*k);
-            if v != base.params.get(*k) {
-                out.push((k.as_str().to_string(), fmt_num(v)));
-            }
-        }
-        for ((k, v), (_, b)) in self.run.fidelity.options().into_iter().zip(base.fidelity.options()) {
-            if v != b {
-                out.push((k.to_string(), v.to_string()));
-            }
-        }
-        if self.run.method != base.method {
-            out.push(("solver.method".into(), self.run.method.as_str().into()));
-        }
-        if self.run.t_end != base.t_end {
-            out.push(("t-end".into(), fmt_num(self.run.t_end)));
-        }
-        if self.run.dt != base.dt {
-            out.push(("dt".into(), fmt_num(self.run.dt)));
-        }
-        out
+        self.run.differences()
     }
 
     /// The URL fragment for the current state (without `#`).
@@ -383,22 +370,34 @@ impl AppState {
     /// The scripting snapshot: the same keys and numbers as `measbot-cli analyse --format json`
     /// (`modes`, `time_constants`, `limits`, …) plus `scenario`, `params`, `last` and `solve_ms`.
     pub fn snapshot_json(&self) -> String {
-        let mut v = match &self.analysis {
-            Some(a) => serde_json::to_value(a).unwrap_or(serde_json::Value::Null),
+        let mut error = self.error.as_ref().map(|e| {
+            serde_json::json!({
+                "kind": if e.is_invalid() { "invalid configuration" } else { "solver failed" },
+                "message": e.to_string(),
+            })
+        });
+        let mut v = match self.analysis.as_ref().map(serde_json::to_value) {
+            Some(Ok(a)) => a,
+            Some(Err(e)) => {
+                error =
+                    Some(serde_json::json!({ "kind": "snapshot", "message": format!("the analysis could not be written as JSON: {e}") }));
+                serde_json::json!({})
+            }
             None => serde_json::json!({}),
         };
         if let Some(obj) = v.as_object_mut() {
             obj.insert("scenario".into(), serde_json::json!(self.run.scenario.name()));
             obj.insert("solve_ms".into(), serde_json::json!(self.solve_ms));
             obj.insert("simulate_ms".into(), serde_json::json!(self.simulate_ms));
-            obj.insert("error".into(), serde_json::json!(self.error));
+            obj.insert("error".into(), serde_json::json!(error));
             obj.insert("fragment".into(), serde_json::json!(self.fragment()));
             obj.insert(
                 "pinned".into(),
                 serde_json::json!(self.pinned.iter().map(|p| p.label.clone()).collect::<Vec<_>>()),
             );
         }
-        serde_json::to_string(&v).unwrap_or_default()
+        // a Value's Display is its JSON text (infallible, unlike `to_string` on a generic value)
+        v.to_string()
     }
 
     /// The first data-sheet limit the run crosses, in words with its time (Task 9).

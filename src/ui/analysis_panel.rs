@@ -52,13 +52,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                     ui.label(t(format!("{:.3}", m.frequency_hz)));
                     ui.label(t(format!("{:.5}", m.damping_ratio)));
                     ui.label(t(format!("{:.3}", m.damped_frequency_hz)));
-                    let shape: Vec<String> = m
-                        .shape
-                        .iter()
-                        .filter(|e| e.energy_share > 0.005)
-                        .map(|e| format!("{} {:.0} %", e.body, e.energy_share * 100.0))
-                        .collect();
-                    ui.label(t(format!("{}{}", shape.join(", "), if dom { "  (dominant)" } else { "" })));
+                    ui.label(t(format!("{}{}", m.shape_text(), if dom { "  (dominant)" } else { "" })));
                     ui.end_row();
                 }
             });
@@ -103,19 +97,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         .default_open(true)
         .show(ui, |ui| {
             for l in &a.limits {
-                let text = format!(
-                    "{} {}: limit {} {} — {}; extreme {} {} at {} s",
-                    if l.exceeded { "EXCEEDED" } else { "ok" },
-                    l.description,
-                    fmt_num(l.limit),
-                    l.unit,
-                    l.first_time_s
-                        .map(|t| format!("first exceeded at t = {} s", fmt_num(t)))
-                        .unwrap_or_else(|| "never exceeded".into()),
-                    fmt_num(l.extreme_value),
-                    l.unit,
-                    fmt_num(l.extreme_time_s)
-                );
+                let text = format!("{} {}: {}", l.status(), l.description, l.outcome_text());
                 let r = if l.exceeded {
                     ui.colored_label(ui.visuals().warn_fg_color, text)
                 } else {
@@ -181,12 +163,20 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             if let Some(rows) = &state.solver_comparison {
                 egui::Grid::new("cmp").striped(true).show(ui, |ui| {
                     ui.strong("configuration");
+                    ui.strong("fastest |λ| [1/s]");
                     ui.strong("steps");
                     ui.strong("RHS");
                     ui.strong("ms");
                     ui.end_row();
                     for r in rows {
                         ui.label(&r.configuration);
+                        ui.label(format!("{:.4e}", r.fastest_eigenvalue_per_s))
+                            .on_hover_text(format!(
+                                "|λ| = {} 1/s, i.e. {} Hz; stiffness ratio |λ|max/|λ|min = {:.3e}",
+                                fmt_num(r.fastest_eigenvalue_per_s),
+                                fmt_num(r.fastest_eigenvalue_per_s / std::f64::consts::TAU),
+                                r.stiffness_ratio
+                            ));
                         ui.label(r.solver.steps.to_string());
                         ui.label(r.solver.rhs_evaluations.to_string());
                         ui.label(format!("{:.1}", r.solver.wall_ms));
@@ -195,7 +185,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                 });
                 ui.label(
                 egui::RichText::new(
-                    "The elastic belt adds a fast mode (~140 Hz) that every method must resolve: more steps than the extra states explain.",
+                    "The elastic belt adds a fast mode (its fastest |λ| above) that every method must resolve: more steps than the extra states explain.",
                 )
                 .small(),
             );

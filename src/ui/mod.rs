@@ -175,7 +175,11 @@ fn limit_banner(ui: &mut egui::Ui, state: &mut AppState) {
 fn status_line(ui: &mut egui::Ui, state: &mut AppState) {
     ui.horizontal_centered(|ui| {
         if let Some(e) = &state.error {
-            let text = format!("Cannot simulate: {e} — showing the last valid run");
+            let text = if e.is_invalid() {
+                format!("Cannot simulate: {e} — showing the last valid run")
+            } else {
+                format!("The solver failed on these settings: {e} — showing the last valid run")
+            };
             ui.add(egui::Label::new(egui::RichText::new(text.clone()).color(ui.visuals().error_fg_color)).truncate())
                 .on_hover_text(text);
             return;

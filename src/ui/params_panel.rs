@@ -11,36 +11,14 @@ pub const FINE_DRAG_FACTOR: f64 = 10.0;
 
 const OPEN: &[Group] = &[Group::Motor, Group::Belt, Group::Screw, Group::Arm, Group::Input];
 
-fn group_title(g: Group) -> &'static str {
-    match g {
-        Group::Motor => "Motor M 586 0585",
-        Group::Belt => "Belt transmission",
-        Group::Screw => "Screw B-8000",
-        Group::Arm => "Arm and spring",
-        Group::Input => "Input and controller",
-        Group::Tachometer => "Tachometer",
-        Group::Limits => "Limits (Task 9)",
-        Group::Solver => "Solver",
-    }
-}
-
 /// Draws the panel.
 pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     ui.heading("Parameters");
     ui.label("SI units. Drag a slider (Shift: fine; arrow keys: one step) or type a value and press Enter (7,5e4 and 75 000 work too).");
     let cat = catalogue();
     let defaults = state.defaults();
-    for group in [
-        Group::Motor,
-        Group::Belt,
-        Group::Screw,
-        Group::Arm,
-        Group::Input,
-        Group::Tachometer,
-        Group::Limits,
-        Group::Solver,
-    ] {
-        egui::CollapsingHeader::new(group_title(group))
+    for &group in Group::ALL {
+        egui::CollapsingHeader::new(group.title())
             .default_open(OPEN.contains(&group))
             .show(ui, |ui| {
                 for (info, key) in cat.iter().zip(ParamKey::ALL).filter(|(i, _)| i.group == group) {

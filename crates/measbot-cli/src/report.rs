@@ -61,16 +61,12 @@ fn opt(v: Option<f64>, unit: &str) -> String {
 pub fn analysis_text(run: &Run, a: &Analysis) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "scenario {}: {}", run.scenario.name(), run.scenario.description());
-    let changed = run.params.changed();
+    let changed = run.differences();
     if !changed.is_empty() {
         let _ = writeln!(
             s,
-            "changed parameters: {}",
-            changed
-                .iter()
-                .map(|(k, v)| format!("{k}={}", fmt_num(*v)))
-                .collect::<Vec<_>>()
-                .join(" ")
+            "changed from the scenario's defaults: {}",
+            changed.iter().map(|(k, v)| format!("{k}={v}")).collect::<Vec<_>>().join(" ")
         );
     }
     let _ = writeln!(s, "\nstates ({}):", a.states.len());
@@ -87,19 +83,13 @@ pub fn analysis_text(run: &Run, a: &Analysis) -> String {
         "f_n [Hz]", "ζ", "f_d [Hz]"
     );
     for (k, m) in a.modes.iter().enumerate() {
-        let shape: Vec<String> = m
-            .shape
-            .iter()
-            .filter(|e| e.energy_share > 0.005)
-            .map(|e| format!("{} {:.0} %", e.body, e.energy_share * 100.0))
-            .collect();
         let _ = writeln!(
             s,
             "  {:>12.4} {:>10.5} {:>12.4}  {}{}",
             m.frequency_hz,
             m.damping_ratio,
             m.damped_frequency_hz,
-            shape.join(", "),
+            m.shape_text(),
             if a.dominant_mode == Some(k) {
                 "   ← dominant in the response"
             } else {
@@ -140,17 +130,10 @@ pub fn analysis_text(run: &Run, a: &Analysis) -> String {
     for l in &a.limits {
         let _ = writeln!(
             s,
-            "  {} {:<26} limit {} {}: {}; extreme {} {} at {} s{}",
-            if l.exceeded { "EXCEEDED" } else { "ok      " },
+            "  {:<8} {:<26} {}{}",
+            l.status(),
             l.key,
-            fmt_num(l.limit),
-            l.unit,
-            l.first_time_s
-                .map(|t| format!("first exceeded at {} s", fmt_num(t)))
-                .unwrap_or_else(|| "never exceeded".into()),
-            fmt_num(l.extreme_value),
-            l.unit,
-            fmt_num(l.extreme_time_s),
+            l.outcome_text(),
             l.note.as_ref().map(|n| format!("\n           ({n})")).unwrap_or_default()
         );
     }

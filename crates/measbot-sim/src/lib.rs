@@ -13,6 +13,7 @@
 //! * [`analysis`]: time constants, modes, step metrics, sensitivities, Bode, limit checks.
 //! * [`block_diagram`]: the Preparation 1 state-space form as a Simulink-style block diagram.
 //! * [`scenario`]: the lab scenarios, runnable by name.
+//! * [`signals`]: the names of the output channels, defined once.
 //!
 //! ```
 //! use measbot_sim::scenario::{Run, Scenario};
@@ -33,6 +34,7 @@ pub mod error;
 pub mod params;
 pub mod robot;
 pub mod scenario;
+pub mod signals;
 pub mod solve;
 
 pub use error::{InvalidConfig, SimError, SolveFailure, SolveStage};

@@ -55,6 +55,34 @@ pub enum Group {
     Solver,
 }
 
+impl Group {
+    /// Every group, in the order the parameter panel shows them.
+    pub const ALL: &'static [Group] = &[
+        Group::Motor,
+        Group::Belt,
+        Group::Screw,
+        Group::Arm,
+        Group::Input,
+        Group::Tachometer,
+        Group::Limits,
+        Group::Solver,
+    ];
+
+    /// Heading of the group, with the part's data-sheet name.
+    pub fn title(self) -> &'static str {
+        match self {
+            Group::Motor => "Motor M 586 0585",
+            Group::Belt => "Belt transmission",
+            Group::Screw => "Screw B-8000",
+            Group::Arm => "Arm and spring",
+            Group::Input => "Input and controller",
+            Group::Tachometer => "Tachometer",
+            Group::Limits => "Limits (Task 9)",
+            Group::Solver => "Solver",
+        }
+    }
+}
+
 macro_rules! param_keys {
     ($( $variant:ident => $key:literal ),* $(,)?) => {
         /// Identifier of one model constant.

@@ -6,6 +6,7 @@ use crate::compose::StateInfo;
 use crate::error::{InvalidConfig, SimError, SolveStage};
 use crate::params::{ParamKey as K, Parameters};
 use crate::robot::{self, Compliance, Electrical, Fidelity, InductanceModel, Load, Model, SpringLawChoice};
+use crate::signals::Signal;
 use crate::solve::{self, Method, SolverStats, Tolerances};
 
 /// A lab scenario.
@@ -223,9 +224,29 @@ pub struct SimResult {
 }
 
 impl SimResult {
-    /// Samples of a channel.
+    /// Samples of a channel by name (None when this model has no such channel).
     pub fn channel(&self, name: &str) -> Option<&[f64]> {
         self.channels.iter().find(|c| c.name == name).map(|c| c.values.as_slice())
+    }
+
+    /// Samples of one of the lab's channels, when this model has it (the motor-only models
+    /// have no arm).
+    pub fn signal(&self, signal: Signal) -> Option<&[f64]> {
+        self.channel(signal.name())
+    }
+
+    /// Samples of a channel the caller needs: a miss is an error naming the channel and the
+    /// channels the model has.
+    pub fn require(&self, signal: Signal) -> Result<&[f64], SimError> {
+        self.signal(signal).ok_or_else(|| {
+            SimError::invalid_model(
+                format!("channel {signal}"),
+                format!(
+                    "this model has no such output (it has {})",
+                    self.channels.iter().map(|c| c.name.as_str()).collect::<Vec<_>>().join(", ")
+                ),
+            )
+        })
     }
 
     /// CSV text: the header `time [s],<channel> [<unit>],…` then one row per sample, every value
@@ -297,6 +318,35 @@ impl Run {
             return Ok(());
         }
         Err(SimError::unknown_key(key))
+    }
+
+    /// The settings that differ from this scenario's own defaults (not the data sheet's: a
+    /// motor scenario's step time is its default), as `key=value` pairs: parameters, modelling
+    /// choices, solver method, `t-end` and `dt`. What a link or a report names as changed.
+    pub fn differences(&self) -> Vec<(String, String)> {
+        let base = Run::new(self.scenario);
+        let mut out = Vec::new();
+        for k in K::ALL {
+            let v = self.params.get(*k);
+            if v != base.params.get(*k) {
+                out.push((k.as_str().to_string(), crate::params::fmt_num(v)));
+            }
+        }
+        for ((k, v), (_, b)) in self.fidelity.options().into_iter().zip(base.fidelity.options()) {
+            if v != b {
+                out.push((k.to_string(), v.to_string()));
+            }
+        }
+        if self.method != base.method {
+            out.push((Method::KEY.into(), self.method.as_str().into()));
+        }
+        if self.t_end != base.t_end {
+            out.push(("t-end".into(), crate::params::fmt_num(self.t_end)));
+        }
+        if self.dt != base.dt {
+            out.push(("dt".into(), crate::params::fmt_num(self.dt)));
+        }
+        out
     }
 
     /// What happens before the input step that a student may take for the step response: from
@@ -414,16 +464,20 @@ impl Run {
             method,
             self.tolerances(),
         )?;
-        let comp_i = channels
-            .iter()
-            .find(|c| c.name == "motor.current")
-            .map(|c| c.values.clone())
-            .unwrap_or_default();
-        let comp_w = channels
-            .iter()
-            .find(|c| c.name == "motor.speed")
-            .map(|c| c.values.clone())
-            .unwrap_or_default();
+        let component = |signal: Signal| {
+            channels
+                .iter()
+                .find(|c| c.name == signal.name())
+                .map(|c| c.values.clone())
+                .ok_or_else(|| {
+                    SimError::invalid_model(
+                        format!("channel {signal}"),
+                        "the component model has no such output to compare with",
+                    )
+                })
+        };
+        let comp_i = component(Signal::MotorCurrent)?;
+        let comp_w = component(Signal::MotorSpeed)?;
         let bi: Vec<f64> = bs.states.iter().map(|x| x[0]).collect();
         let bw: Vec<f64> = bs.states.iter().map(|x| x[1]).collect();
         let maxdiff = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
@@ -432,13 +486,13 @@ impl Run {
         let dw = if locked { 0.0 } else { maxdiff(&bw, &comp_w) };
         let rel = (di / peak(&comp_i)).max(if locked { 0.0 } else { dw / peak(&comp_w) });
         channels.push(Channel {
-            name: "block_diagram.motor.current".into(),
-            unit: "A",
+            name: Signal::BlockDiagramMotorCurrent.name().into(),
+            unit: Signal::BlockDiagramMotorCurrent.unit(),
             values: bi,
         });
         channels.push(Channel {
-            name: "block_diagram.motor.speed".into(),
-            unit: "rad/s",
+            name: Signal::BlockDiagramMotorSpeed.name().into(),
+            unit: Signal::BlockDiagramMotorSpeed.unit(),
             values: bw,
         });
         Ok(BlockComparison {

@@ -1,9 +1,11 @@
 //! Task 9: the data-sheet limits the simulation may exceed (the model itself has none), each
 //! with the first time it is exceeded and the extreme value.
 
-use crate::params::{ParamKey as K, Parameters};
-use crate::robot::{Electrical, Fidelity};
+use crate::error::SimError;
+use crate::params::{fmt_num, ParamKey as K, Parameters, RAD_PER_S_PER_RPM};
+use crate::robot::{Electrical, Fidelity, Load};
 use crate::scenario::SimResult;
+use crate::signals::Signal;
 
 /// One limit check.
 #[derive(Clone, Debug, serde::Serialize)]
@@ -30,6 +32,33 @@ pub struct LimitCheck {
     pub extreme_time_s: f64,
     /// Remarks (e.g. the impulse an ideal current step would need with the real inductance).
     pub note: Option<String>,
+}
+
+impl LimitCheck {
+    /// `EXCEEDED` or `ok`.
+    pub fn status(&self) -> &'static str {
+        if self.exceeded {
+            "EXCEEDED"
+        } else {
+            "ok"
+        }
+    }
+
+    /// The outcome in words: the limit, when it was first exceeded and the extreme value
+    /// (`limit 628.3 rad/s: first exceeded at t = 1.2 s; extreme 2083 rad/s at t = 10 s`).
+    pub fn outcome_text(&self) -> String {
+        format!(
+            "limit {} {}: {}; extreme {} {} at t = {} s",
+            fmt_num(self.limit),
+            self.unit,
+            self.first_time_s
+                .map(|t| format!("first exceeded at t = {} s", fmt_num(t)))
+                .unwrap_or_else(|| "never exceeded".into()),
+            fmt_num(self.extreme_value),
+            self.unit,
+            fmt_num(self.extreme_time_s)
+        )
+    }
 }
 
 #[allow(clippy::too_many_arguments)] // one row of the limits table
@@ -84,112 +113,133 @@ fn check_one(
     }
 }
 
-/// Checks all limits on a result.
-pub fn check(res: &SimResult, p: &Parameters, f: Fidelity) -> Vec<LimitCheck> {
+/// Checks all limits on a result. Every number in the texts is the value in force (an edited
+/// limit or k_τ shows as edited). The motor's limits apply to every model; the belt's and the
+/// arm's to the robot: a channel those models must have and do not is an error naming it.
+pub fn check(res: &SimResult, p: &Parameters, f: Fidelity) -> Result<Vec<LimitCheck>, SimError> {
     let t = &res.times;
     let mut out = Vec::new();
     let k = p.get(K::MotorTorqueConstant);
     let ts = p.get(K::InputStepTime);
-    if let Some(w) = res.channel("motor.speed") {
-        let rpm: Vec<f64> = w.to_vec();
+    let speed_limit = p.get(K::LimitSpeed);
+    out.push(check_one(
+        (Signal::MotorSpeed.name(), Signal::MotorSpeed.name(), speed_limit),
+        &format!("motor speed (max {} rpm)", fmt_num(speed_limit / RAD_PER_S_PER_RPM)),
+        "rad/s",
+        speed_limit,
+        t,
+        res.require(Signal::MotorSpeed)?,
+        None,
+        ts,
+    ));
+    let i = res.require(Signal::MotorCurrent)?;
+    let torque: Vec<f64> = i.iter().map(|i| k * i).collect();
+    let peak_torque = p.get(K::LimitPeakTorque);
+    out.push(check_one(
+        ("motor.torque_peak", Signal::MotorCurrent.name(), peak_torque / k),
+        &format!("motor torque k_τ·i vs peak stall torque {} N·m", fmt_num(peak_torque)),
+        "N·m",
+        peak_torque,
+        t,
+        &torque,
+        None,
+        ts,
+    ));
+    // the lab's current step against the continuous rating, with the values in force
+    let continuous_torque = p.get(K::LimitContinuousTorque);
+    let step_current = match f.electrical {
+        Electrical::VoltageSource => None,
+        Electrical::CurrentSource | Electrical::CurrentController => Some(p.get(K::InputCurrent)),
+    };
+    let step_note = step_current.filter(|i_step| k * i_step.abs() > continuous_torque).map(|i_step| {
+        format!(
+            "k_τ·{} A = {} N·m already exceeds the {} N·m continuous rating: the step itself is beyond it (with the data sheet's values, k_τ and the stall ratings are not exactly consistent, ±10 % tolerance)",
+            fmt_num(i_step.abs()),
+            fmt_num(k * i_step.abs()),
+            fmt_num(continuous_torque)
+        )
+    });
+    out.push(check_one(
+        ("motor.torque_continuous", Signal::MotorCurrent.name(), continuous_torque / k),
+        &format!(
+            "motor torque k_τ·i vs continuous stall torque {} N·m (a thermal limit: brief excursions are allowed)",
+            fmt_num(continuous_torque)
+        ),
+        "N·m",
+        continuous_torque,
+        t,
+        &torque,
+        step_note,
+        ts,
+    ));
+    let pulse = p.get(K::LimitPulseCurrent);
+    out.push(check_one(
+        ("motor.current_pulse", Signal::MotorCurrent.name(), pulse),
+        &format!("motor current vs maximum pulse current {} A", fmt_num(pulse)),
+        "A",
+        pulse,
+        t,
+        i,
+        None,
+        ts,
+    ));
+    let continuous_current = p.get(K::LimitContinuousCurrent);
+    out.push(check_one(
+        ("motor.current_continuous", Signal::MotorCurrent.name(), continuous_current),
+        &format!("motor current vs continuous stall current {} A", fmt_num(continuous_current)),
+        "A",
+        continuous_current,
+        t,
+        i,
+        None,
+        ts,
+    ));
+    let voltage_note = match f.electrical {
+        Electrical::CurrentSource => Some(format!(
+            "ideal current source: u = R·i + k_τ·ω (the model has no inductance). With the real l_I = {} mH the current step itself would need u = l_I·di/dt → ∞ at t = {} s (Preparation 5)",
+            fmt_num(p.get(K::MotorInductance) * 1e3),
+            fmt_num(ts)
+        )),
+        Electrical::CurrentController => Some(format!(
+            "the controller output is limited to ±{} V",
+            fmt_num(p.get(K::ControllerVoltageLimit))
+        )),
+        Electrical::VoltageSource => None,
+    };
+    let voltage_limit = p.get(K::LimitVoltage);
+    out.push(check_one(
+        (Signal::MotorVoltage.name(), Signal::MotorVoltage.name(), voltage_limit),
+        &format!("terminal voltage u = R·i + L·di/dt + k_τ·ω vs {} V", fmt_num(voltage_limit)),
+        "V",
+        voltage_limit,
+        t,
+        res.require(Signal::MotorVoltage)?,
+        voltage_note,
+        ts,
+    ));
+    if f.load == Load::Robot {
+        let belt_limit = p.get(K::LimitBeltLoad);
         out.push(check_one(
-            ("motor.speed", "motor.speed", p.get(K::LimitSpeed)),
-            "motor speed (max 6000 rpm)",
-            "rad/s",
-            p.get(K::LimitSpeed),
-            t,
-            &rpm,
-            None,
-            ts,
-        ));
-    }
-    if let Some(i) = res.channel("motor.current") {
-        let torque: Vec<f64> = i.iter().map(|i| k * i).collect();
-        out.push(check_one(
-            ("motor.torque_peak", "motor.current", p.get(K::LimitPeakTorque) / k),
-            "motor torque k_τ·i vs peak stall torque",
-            "N·m",
-            p.get(K::LimitPeakTorque),
-            t,
-            &torque,
-            None,
-            ts,
-        ));
-        out.push(check_one(
-            ("motor.torque_continuous", "motor.current", p.get(K::LimitContinuousTorque) / k),
-            "motor torque k_τ·i vs continuous stall torque (a thermal limit: brief excursions are allowed)",
-            "N·m",
-            p.get(K::LimitContinuousTorque),
-            t,
-            &torque,
-            Some(format!("k_τ·3.9 A = {:.4} N·m already exceeds the 0.2 N·m rating: the data sheet's k_τ and stall ratings are not exactly consistent (±10 % tolerance)", k * 3.9)),
-            ts,
-        ));
-        out.push(check_one(
-            ("motor.current_pulse", "motor.current", p.get(K::LimitPulseCurrent)),
-            "motor current vs maximum pulse current",
-            "A",
-            p.get(K::LimitPulseCurrent),
-            t,
-            i,
-            None,
-            ts,
-        ));
-        out.push(check_one(
-            ("motor.current_continuous", "motor.current", p.get(K::LimitContinuousCurrent)),
-            "motor current vs continuous stall current",
-            "A",
-            p.get(K::LimitContinuousCurrent),
-            t,
-            i,
-            None,
-            ts,
-        ));
-    }
-    if let Some(u) = res.channel("motor.voltage") {
-        let note = match f.electrical {
-            Electrical::CurrentSource => Some(format!(
-                "ideal current source: u = R·i + k_τ·ω (the model has no inductance). With the real l_I = {} mH the current step itself would need u = l_I·di/dt → ∞ at t = {} s (Preparation 5)",
-                crate::params::fmt_num(p.get(K::MotorInductance) * 1e3),
-                crate::params::fmt_num(ts)
-            )),
-            Electrical::CurrentController => Some(format!("the controller output is limited to ±{} V", p.get(K::ControllerVoltageLimit))),
-            Electrical::VoltageSource => None,
-        };
-        out.push(check_one(
-            ("motor.voltage", "motor.voltage", p.get(K::LimitVoltage)),
-            "terminal voltage u = R·i + L·di/dt + k_τ·ω",
-            "V",
-            p.get(K::LimitVoltage),
-            t,
-            u,
-            note,
-            ts,
-        ));
-    }
-    if let Some(fb) = res.channel("belt.force") {
-        out.push(check_one(
-            ("belt.force", "belt.force", p.get(K::LimitBeltLoad)),
-            "belt load (max 200 N)",
+            (Signal::BeltForce.name(), Signal::BeltForce.name(), belt_limit),
+            &format!("belt load (max {} N)", fmt_num(belt_limit)),
             "N",
-            p.get(K::LimitBeltLoad),
+            belt_limit,
             t,
-            fb,
+            res.require(Signal::BeltForce)?,
             None,
             ts,
         ));
-    }
-    if let Some(x) = res.channel("arm.position") {
+        let travel = p.get(K::LimitArmTravel);
         out.push(check_one(
-            ("arm.position", "arm.position", p.get(K::LimitArmTravel)),
-            "arm travel along the 1 m screw (starting mid-screw)",
+            (Signal::ArmPosition.name(), Signal::ArmPosition.name(), travel),
+            &format!("arm travel along the screw (±{} m from the start, mid-screw)", fmt_num(travel)),
             "m",
-            p.get(K::LimitArmTravel),
+            travel,
             t,
-            x,
+            res.require(Signal::ArmPosition)?,
             Some("the model has no end stops: past this the arm would leave the screw".into()),
             ts,
         ));
     }
-    out
+    Ok(out)
 }

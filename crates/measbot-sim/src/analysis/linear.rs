@@ -42,6 +42,19 @@ pub struct Mode {
     pub participation: f64,
 }
 
+impl Mode {
+    /// Which bodies move, in words: each body with more than 0.5 % of the mode's kinetic energy
+    /// and its share (`arm 78 %, belt.large_disc 20 %`).
+    pub fn shape_text(&self) -> String {
+        self.shape
+            .iter()
+            .filter(|e| e.energy_share > 0.005)
+            .map(|e| format!("{} {:.0} %", e.body, e.energy_share * 100.0))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+}
+
 /// A real pole.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct Pole {

@@ -18,6 +18,7 @@ use crate::compose::StateInfo;
 use crate::error::SimError;
 use crate::robot::{Compliance, Load};
 use crate::scenario::{BlockComparison, Run, SimResult};
+use crate::signals::Signal;
 use crate::solve::{self, Method, SolverStats, Tolerances};
 use nalgebra::DVector;
 
@@ -110,8 +111,8 @@ fn output_rows(res: &SimResult) -> (DVector<f64>, String) {
     let sys = &res.model.system;
     let mut vel = DVector::zeros(sys.n());
     let (flange, label) = match res.model.arm_flange {
-        Some(a) => (a, "arm.position"),
-        None => (res.model.motor_flange, "motor.speed"),
+        Some(a) => (a, Signal::ArmPosition.name()),
+        None => (res.model.motor_flange, Signal::MotorSpeed.name()),
     };
     if let Some((b, ratio)) = sys.flange_body(flange) {
         vel[sys.bodies[b].v] = ratio;
@@ -153,8 +154,8 @@ pub fn analyse_result_cached(run: &Run, res: &SimResult, opts: AnalysisOptions, 
     let (a, b) = sys.jacobians(&x_op, &u_op);
     let (c_vel, out_name) = output_rows(res);
     // the oscillation a student sees: in the spring force (robot), in the motor speed otherwise
-    let (c_dominance, dominance_output) = match linear::output_row(sys, &x_op, &u_op, "spring.force") {
-        Some(c) => (c, "spring.force".to_string()),
+    let (c_dominance, dominance_output) = match linear::output_row(sys, &x_op, &u_op, Signal::SpringForce.name()) {
+        Some(c) => (c, Signal::SpringForce.name().to_string()),
         None => (c_vel.clone(), out_name.clone()),
     };
     let step_metrics = step_metrics::compute(res, run.params.get(crate::params::ParamKey::InputStepTime));
@@ -164,7 +165,7 @@ pub fn analyse_result_cached(run: &Run, res: &SimResult, opts: AnalysisOptions, 
         .and_then(|m| m.oscillation_frequency_hz);
     let lin = linear::modes(sys, &a, &b, &c_dominance, observed_hz)?;
     let time_constants = cache.time_constants.compute(&run.params, &run.fidelity)?;
-    let limits = limits::check(res, &run.params, run.fidelity);
+    let limits = limits::check(res, &run.params, run.fidelity)?;
     let sensitivity = if opts.sensitivity {
         sensitivity::compute(run, &x_op, &u_op, &lin)?
     } else {

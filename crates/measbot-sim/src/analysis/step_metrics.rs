@@ -5,6 +5,7 @@
 //! for the motor alone. Only samples after the step are used.
 
 use crate::scenario::SimResult;
+use crate::signals::Signal;
 
 /// Metrics of one signal.
 #[derive(Clone, Debug, serde::Serialize)]
@@ -36,12 +37,14 @@ pub struct StepMetrics {
 
 /// Computes the metrics; None when the run has no samples after the step.
 pub fn compute(res: &SimResult, step_time: f64) -> Option<StepMetrics> {
-    let (name, unit) = if res.channel("spring.force").is_some() {
-        ("spring.force", "N")
+    // the spring force of the robot, the motor speed of the motor models
+    let signal = if res.signal(Signal::SpringForce).is_some() {
+        Signal::SpringForce
     } else {
-        ("motor.speed", "rad/s")
+        Signal::MotorSpeed
     };
-    let y = res.channel(name)?;
+    let (name, unit) = (signal.name(), signal.unit());
+    let y = res.signal(signal)?;
     let t = &res.times;
     let k0 = t.iter().position(|&tt| tt >= step_time)?;
     if y.len() - k0 < 5 {

@@ -1,0 +1,117 @@
+//! The output channels of the lab's models, named once.
+//!
+//! The robot builder names its probes with these, and the analyses, the CLI and the app look
+//! channels up with them, so a renamed channel is renamed everywhere, and a lookup that misses is
+//! an error naming the channel ([`crate::scenario::SimResult::require`]) instead of a limit check
+//! or a difference that silently disappears.
+
+use std::fmt;
+
+/// One output channel: a column of the CSV, a key of the JSON, a trace of the plots.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Signal {
+    /// Arm position x_a [m] (0 = mid-screw, up positive).
+    ArmPosition,
+    /// Arm velocity v_a [m/s].
+    ArmVelocity,
+    /// Force in the arm's spring(-damper), nut to arm [N].
+    SpringForce,
+    /// Motor shaft speed ω [rad/s].
+    MotorSpeed,
+    /// Motor (loop) current i [A].
+    MotorCurrent,
+    /// Motor terminal voltage u = R·i + L(i)·di/dt + k_τ·ω [V].
+    MotorVoltage,
+    /// Motor shaft angle φ [rad].
+    MotorAngle,
+    /// Force transmitted by the toothed belt [N].
+    BeltForce,
+    /// Angle of the large belt disc, i.e. of the lead screw, φ₂ [rad].
+    LargeDiscAngle,
+    /// Position of the nut on the lead screw [m] (the spring's lower end).
+    NutPosition,
+    /// Tachometer voltage u_t [V].
+    TachoVoltage,
+    /// The block diagram's motor current (Task 2) [A].
+    BlockDiagramMotorCurrent,
+    /// The block diagram's motor speed (Task 2) [rad/s].
+    BlockDiagramMotorSpeed,
+}
+
+impl Signal {
+    /// Every channel, in the order the robot builder adds them.
+    pub const ALL: &'static [Signal] = &[
+        Signal::ArmPosition,
+        Signal::ArmVelocity,
+        Signal::MotorSpeed,
+        Signal::MotorCurrent,
+        Signal::MotorVoltage,
+        Signal::SpringForce,
+        Signal::BeltForce,
+        Signal::LargeDiscAngle,
+        Signal::NutPosition,
+        Signal::MotorAngle,
+        Signal::TachoVoltage,
+        Signal::BlockDiagramMotorCurrent,
+        Signal::BlockDiagramMotorSpeed,
+    ];
+
+    /// The channel's name (`arm.position`): CSV column, JSON key, `--set`-style reference.
+    pub fn name(self) -> &'static str {
+        match self {
+            Signal::ArmPosition => "arm.position",
+            Signal::ArmVelocity => "arm.velocity",
+            Signal::SpringForce => "spring.force",
+            Signal::MotorSpeed => "motor.speed",
+            Signal::MotorCurrent => "motor.current",
+            Signal::MotorVoltage => "motor.voltage",
+            Signal::MotorAngle => "motor.angle",
+            Signal::BeltForce => "belt.force",
+            Signal::LargeDiscAngle => "belt.large_disc.angle",
+            Signal::NutPosition => "screw.nut.position",
+            Signal::TachoVoltage => "tacho.voltage",
+            Signal::BlockDiagramMotorCurrent => "block_diagram.motor.current",
+            Signal::BlockDiagramMotorSpeed => "block_diagram.motor.speed",
+        }
+    }
+
+    /// SI unit.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Signal::ArmPosition | Signal::NutPosition => "m",
+            Signal::ArmVelocity => "m/s",
+            Signal::SpringForce | Signal::BeltForce => "N",
+            Signal::MotorSpeed | Signal::BlockDiagramMotorSpeed => "rad/s",
+            Signal::MotorCurrent | Signal::BlockDiagramMotorCurrent => "A",
+            Signal::MotorVoltage | Signal::TachoVoltage => "V",
+            Signal::MotorAngle | Signal::LargeDiscAngle => "rad",
+        }
+    }
+
+    /// The channel of a name, if it is one.
+    pub fn from_name(name: &str) -> Option<Signal> {
+        Signal::ALL.iter().copied().find(|s| s.name() == name)
+    }
+}
+
+impl fmt::Display for Signal {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_are_unique_and_round_trip() {
+        for (i, a) in Signal::ALL.iter().enumerate() {
+            assert_eq!(Signal::from_name(a.name()), Some(*a));
+            for b in &Signal::ALL[i + 1..] {
+                assert_ne!(a.name(), b.name());
+            }
+        }
+        assert_eq!(Signal::from_name("motor.spede"), None);
+    }
+}
