@@ -2,8 +2,9 @@
 //! solver statistics.
 
 mod common;
-use common::{rel_diff, run_with};
+use common::{free_shaft_speed, locked_rotor_current, rel_diff, run_with};
 use measbot_sim::analysis::solver_comparison;
+use measbot_sim::params::Parameters;
 use measbot_sim::scenario::Scenario;
 
 #[test]
@@ -17,16 +18,32 @@ fn zoh_and_adaptive_paths_agree() {
         let d = rel_diff(&exact, &tsit, &c.name);
         assert!(d < 1e-7, "tsit45 {}: {d:e}", c.name);
     }
-    // the implicit methods over a shorter horizon (the nearly undamped belt mode costs them phase)
+    // the implicit methods over a shorter horizon (the nearly undamped belt mode costs them phase);
+    // the tolerance is what buys the accuracy: at rtol = 1e-6 they take several times fewer steps
+    // and land farther from the exact solution, but still within 1e-3
     let exact = run_with(Scenario::RobotCurrentStep, &[("t-end", "3")]).simulate().unwrap();
     for m in ["bdf", "esdirk34"] {
         let r = run_with(Scenario::RobotCurrentStep, &[("t-end", "3"), ("solver.method", m)])
             .simulate()
             .unwrap();
-        assert!(r.stats.rejected_steps > 0 || r.stats.steps > 100);
+        let loose = run_with(
+            Scenario::RobotCurrentStep,
+            &[("t-end", "3"), ("solver.method", m), ("solver.rtol", "1e-6")],
+        )
+        .simulate()
+        .unwrap();
+        assert!(
+            r.stats.steps > 3 * loose.stats.steps,
+            "{m}: {} steps at rtol 1e-12, {} at 1e-6",
+            r.stats.steps,
+            loose.stats.steps
+        );
         for c in ["arm.position", "arm.velocity", "spring.force"] {
             let d = rel_diff(&exact, &r, c);
             assert!(d < 1e-7, "{m} {c}: {d:e}");
+            let dl = rel_diff(&exact, &loose, c);
+            assert!(dl < 1e-3, "{m} {c} at rtol 1e-6: {dl:e}");
+            assert!(dl > 10.0 * d, "{m} {c}: rtol 1e-6 gives {dl:e}, 1e-12 gives {d:e}");
         }
     }
 }
@@ -56,22 +73,41 @@ fn samples_lie_exactly_on_k_dt_also_when_the_step_falls_between_samples() {
     }
 }
 
+/// The block diagram (integrated by Tsit45) against the component model and against the closed
+/// forms of the motor: first order with the shaft held, second order with it free.
 #[test]
-fn block_diagram_agrees_with_the_component_model() {
+fn block_diagram_agrees_with_the_component_model_and_the_closed_forms() {
+    let mut tight_steps = 0;
     for lock in ["free-shaft", "locked-shaft"] {
-        let r = run_with(Scenario::MotorBlockDiagram, &[("fidelity.load", lock)])
-            .simulate()
-            .unwrap();
+        let run = run_with(Scenario::MotorBlockDiagram, &[("fidelity.load", lock)]);
+        let r = run.simulate().unwrap();
         let b = r.block_diagram.as_ref().unwrap();
         assert!(b.max_relative_difference < 1e-8, "{lock}: {}", b.max_relative_difference);
-        assert!(b.solver.steps > 10);
-        assert!(r.channel("block_diagram.motor.current").is_some());
+        let (channel, exact): (_, fn(&Parameters, f64) -> f64) = if lock == "locked-shaft" {
+            ("block_diagram.motor.current", locked_rotor_current)
+        } else {
+            ("block_diagram.motor.speed", free_shaft_speed)
+        };
+        let p = &run.params;
+        let scale = exact(p, 1e3);
+        let y = r.channel(channel).unwrap();
+        let worst = r.times.iter().zip(y).map(|(t, v)| (v - exact(p, *t)).abs()).fold(0.0, f64::max);
+        assert!(worst < 1e-9 * scale, "{lock} {channel}: {worst:e} off the closed form");
+        if lock == "free-shaft" {
+            tight_steps = b.solver.steps;
+        }
     }
-    // with Simulink's default tolerance the difference is visible
+    // with Simulink's default tolerance the difference is visible, and it costs far fewer steps
     let r = run_with(Scenario::MotorBlockDiagram, &[("solver.rtol", "1e-3"), ("solver.atol", "1e-6")])
         .simulate()
         .unwrap();
-    assert!(r.block_diagram.unwrap().max_relative_difference > 1e-6);
+    let b = r.block_diagram.unwrap();
+    assert!(b.max_relative_difference > 1e-6);
+    assert!(
+        tight_steps > 5 * b.solver.steps,
+        "{tight_steps} steps at rtol 1e-12, {} at 1e-3",
+        b.solver.steps
+    );
 }
 
 #[test]
