@@ -5,6 +5,7 @@
 use measbot_sim::analysis::{self, Analysis, AnalysisOptions, SolverComparison};
 use measbot_sim::params::{fmt_num, ParamKey, Parameters};
 use measbot_sim::scenario::{Channel, Run, Scenario, SimResult};
+use measbot_sim::signals::Signal;
 use measbot_sim::SimError;
 use std::collections::BTreeMap;
 use web_time::Instant;
@@ -39,15 +40,15 @@ pub enum Request {
 }
 
 /// Channels offered for plotting, in panel order, and which are shown at start.
-pub const PLOT_CHANNELS: &[(&str, bool)] = &[
-    ("arm.position", true),
-    ("arm.velocity", false),
-    ("spring.force", true),
-    ("motor.speed", true),
-    ("motor.current", true),
-    ("motor.voltage", false),
-    ("belt.force", false),
-    ("tacho.voltage", false),
+pub const PLOT_CHANNELS: &[(Signal, bool)] = &[
+    (Signal::ArmPosition, true),
+    (Signal::ArmVelocity, false),
+    (Signal::SpringForce, true),
+    (Signal::MotorSpeed, true),
+    (Signal::MotorCurrent, true),
+    (Signal::MotorVoltage, false),
+    (Signal::BeltForce, false),
+    (Signal::TachoVoltage, false),
 ];
 
 /// Which panel a narrow window shows (a wide one shows all three).
@@ -106,7 +107,7 @@ pub struct AppState {
     /// Playback speed factor.
     pub speed: f64,
     /// Which channels are plotted.
-    pub shown: Vec<(String, bool)>,
+    pub shown: Vec<(Signal, bool)>,
     /// Text typed into the value fields (kept until accepted or refused).
     pub value_text: BTreeMap<ParamKey, String>,
     /// Wall time of the last recompute [ms]: simulation and every analysis the panels show.
@@ -143,7 +144,7 @@ impl AppState {
             cursor_s: 0.0,
             playing: false,
             speed: 1.0,
-            shown: PLOT_CHANNELS.iter().map(|(n, on)| (n.to_string(), *on)).collect(),
+            shown: PLOT_CHANNELS.to_vec(),
             value_text: BTreeMap::new(),
             solve_ms: 0.0,
             simulate_ms: 0.0,

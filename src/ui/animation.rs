@@ -1,18 +1,22 @@
 //! A 2-D schematic of the robot driven by the time cursor: the motor, both discs turning with
 //! the belt, the screw's thread moving, the spring stretching (deflection exaggerated, with
-//! the factor shown) and the arm travelling along its 1 m screw — with a warning when it leaves it.
+//! the factor shown) and the arm travelling along the screw — with a warning when it leaves it.
+//! Every position and angle drawn is a channel of the run (the large disc's angle, the nut's
+//! position): the drawing re-derives no ratio and no sign of the model.
 
 use crate::state::AppState;
 use egui::{pos2, vec2, Color32, Pos2, Stroke};
-use measbot_sim::params::ParamKey;
+use measbot_sim::params::{fmt_num, ParamKey};
+use measbot_sim::signals::Signal;
 
 /// Width [px] the schematic needs at full spacing, its label included.
 const DRAWING_WIDTH: f32 = 540.0;
 
 /// How much the drawn spring exaggerates its deflection: px per m (0.1 mm → 2 px).
 pub const SPRING_EXAGGERATION: f32 = 20_000.0;
-/// The exaggeration relative to the drawn travel scale (1 m ≈ 150 px), for the label.
-const SPRING_EXAGGERATION_LABEL: &str = "≈130";
+/// Vertical room [px] the drawing keeps below the screw and above it (discs, labels): the
+/// screw's drawn length is the drawing's height minus this.
+const SCREW_MARGIN: f32 = 78.0;
 
 fn spokes(p: &egui::Painter, c: Pos2, r: f32, angle: f64, stroke: Stroke) {
     p.circle_stroke(c, r, stroke);
@@ -48,36 +52,42 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     });
     let Some(res) = &state.result else { return };
     let Some(k) = state.cursor_index() else { return };
-    let st = |name: &str| res.state_info.iter().position(|s| s.name == name).map(|i| res.states[k][i]);
-    let ch = |name: &str| res.channel(name).map(|v| v[k]);
+    let ch = |signal: Signal| res.signal(signal).map(|v| v[k]);
     let p = &state.run.params;
-    let (r1, r2) = (p.get(ParamKey::BeltSmallDiscRadius), p.get(ParamKey::BeltLargeDiscRadius));
-    let motor_angle = ch("motor.angle").unwrap_or(0.0);
-    let large_angle = st("belt.large_disc.phi").unwrap_or(motor_angle * r1 / r2);
+    let motor_angle = ch(Signal::MotorAngle).unwrap_or(0.0);
+    let large_angle = ch(Signal::LargeDiscAngle).unwrap_or(0.0);
     let travel = p.get(ParamKey::LimitArmTravel);
+    let rigid_arm = state.run.fidelity.arm_coupling == measbot_sim::robot::Compliance::Rigid;
+    // the spring's deflection as drawn: nut − arm (both channels of the run)
+    let deflection = match (ch(Signal::NutPosition), ch(Signal::ArmPosition)) {
+        (Some(nut), Some(arm)) if !rigid_arm => Some(nut - arm),
+        _ => None,
+    };
 
-    let deflection_mm = st("arm.spring.deflection").map(|d| d * 1e3);
+    // the drawing takes a share of the height, so that the plots keep room on small screens
+    let row = ui.text_style_height(&egui::TextStyle::Body) + ui.spacing().item_spacing.y;
+    let height = ((ui.available_height() - row) * 0.3).clamp(150.0, 230.0);
+    // the screw spans 2·travel over (height − margin) px; the spring is drawn at SPRING_EXAGGERATION px/m
+    let exaggeration = SPRING_EXAGGERATION as f64 * 2.0 * travel / (height - SCREW_MARGIN) as f64;
     // one line, always there, numbers in one format (fixed decimals in mm, N, rpm)
-    let readout = match ch("arm.position") {
+    let readout = match ch(Signal::ArmPosition) {
         Some(x) => format!(
-            "t = {:.3} s   arm x = {:+.3} mm   spring force {:+.2} N   spring deflection {}{}",
+            "t = {:.3} s   arm x = {:+.3} mm   spring force {:+.2} N   spring deflection (nut − arm) {}{}",
             res.times[k],
             x * 1e3,
-            ch("spring.force").unwrap_or(0.0),
-            deflection_mm
-                .map(|d| format!("{d:+.4} mm (drawn ×{SPRING_EXAGGERATION_LABEL})"))
+            ch(Signal::SpringForce).unwrap_or(0.0),
+            deflection
+                .map(|d| format!("{:+.4} mm (drawn ×{:.0})", d * 1e3, exaggeration))
                 .unwrap_or_else(|| "— (rigid)".into()),
             if x.abs() > travel {
-                "   — off the 1 m screw (no end stops in the model)"
+                format!("   — off the screw's ±{} m (no end stops in the model)", fmt_num(travel))
             } else {
-                ""
+                String::new()
             }
         ),
         None => format!("t = {:.4} s", res.times[k]),
     };
     ui.add(egui::Label::new(readout).truncate());
-    // the drawing takes a share of the height, so that the plots keep room on small screens
-    let height = (ui.available_height() * 0.3).clamp(150.0, 230.0);
     let (rect, _) = ui.allocate_exact_size(vec2(ui.available_width(), height), egui::Sense::hover());
     let painter = ui.painter_at(rect);
     let fg = ui.visuals().widgets.noninteractive.fg_stroke.color;
@@ -110,7 +120,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     for s in [-1.0f32, 1.0] {
         painter.line_segment([motor_c + vec2(0.0, s * small_r), large_c + vec2(0.0, s * large_r)], stroke);
     }
-    if let Some(fb) = ch("belt.force") {
+    if let Some(fb) = ch(Signal::BeltForce) {
         painter.text(
             pos2((motor_c.x + large_c.x) / 2.0, base_y + large_r + 4.0),
             egui::Align2::CENTER_TOP,
@@ -119,7 +129,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             fg,
         );
     }
-    if let Some(w) = ch("motor.speed") {
+    if let Some(w) = ch(Signal::MotorSpeed) {
         painter.text(
             motor_c + vec2(-28.0, 24.0),
             egui::Align2::CENTER_TOP,
@@ -128,7 +138,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             fg,
         );
     }
-    let Some(x_arm) = ch("arm.position") else {
+    let Some(x_arm) = ch(Signal::ArmPosition) else {
         painter.text(
             rect.center(),
             egui::Align2::CENTER_CENTER,
@@ -141,8 +151,8 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     // the screw: vertical from above the large disc, 1 m = the drawn height
     let screw_x = large_c.x + large_r + 70.0 * sx;
     let top = rect.top() + 12.0;
-    let bottom = base_y - 8.0;
-    let span = bottom - top;
+    let span = rect.height() - SCREW_MARGIN;
+    let bottom = top + span;
     let y_of = |x: f64| bottom - ((x + travel) / (2.0 * travel)) as f32 * span;
     painter.line_segment(
         [pos2(screw_x, top), pos2(screw_x, bottom)],
@@ -157,7 +167,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         painter.line_segment([pos2(screw_x - 5.0, y), pos2(screw_x + 5.0, y + 3.0)], Stroke::new(1.0, fg));
         y += pitch_px;
     }
-    let deflection = st("arm.spring.deflection").unwrap_or(0.0);
+    let deflection = deflection.unwrap_or(0.0);
     let x_nut = x_arm + deflection;
     let inside = x_arm.abs() <= travel;
     let nut_y = y_of(x_nut.clamp(-travel, travel));
@@ -188,12 +198,12 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     painter.text(
         pos2(arm_x + 80.0 * sx - 6.0, arm_top + 8.0),
         egui::Align2::LEFT_CENTER,
-        format!("arm {} kg", measbot_sim::params::fmt_num(p.get(ParamKey::ArmMass))),
+        format!("arm {} kg", fmt_num(p.get(ParamKey::ArmMass))),
         egui::FontId::proportional(11.0),
         fg,
     );
     // travel scale
-    let travel_text = measbot_sim::params::fmt_num(travel);
+    let travel_text = fmt_num(travel);
     for (x, label) in [
         (-travel, format!("−{travel_text} m")),
         (0.0, "0".to_string()),

@@ -162,9 +162,9 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     };
     ui.horizontal_wrapped(|ui| {
         ui.label("Plot:");
-        for (name, on) in state.shown.iter_mut() {
-            if res.channel(name).is_some() {
-                ui.checkbox(on, name.as_str());
+        for (signal, on) in state.shown.iter_mut() {
+            if res.signal(*signal).is_some() {
+                ui.checkbox(on, signal.name());
             }
         }
     });
@@ -173,7 +173,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         .shown
         .iter()
         .filter(|(_, on)| *on)
-        .filter_map(|(n, _)| res.channels.iter().position(|c| &c.name == n))
+        .filter_map(|(signal, _)| res.channels.iter().position(|c| c.name == signal.name()))
         .collect();
     if shown.is_empty() {
         ui.label("pick a signal to plot");
