@@ -465,6 +465,27 @@ mod tests {
     }
 
     #[test]
+    fn a_solver_failure_keeps_the_settings_and_says_so() {
+        // 100 A drives the tan-law spring into its singularity: valid settings, failed solve
+        let mut s = AppState::new(Scenario::RobotNonlinearSpring);
+        let last_valid = s.result.as_ref().map(|r| r.times.len());
+        let e = s.set("input.current", "100").unwrap_err();
+        assert!(e.contains("failed at t ="), "{e}");
+        assert_eq!(s.run.params.get(ParamKey::InputCurrent), 100.0, "the user's value stays");
+        let err = s.error.as_ref().expect("the failure is shown");
+        assert!(!err.is_invalid(), "{err}");
+        assert_eq!(
+            s.result.as_ref().map(|r| r.times.len()),
+            last_valid,
+            "the last valid run stays on screen"
+        );
+        let snap: serde_json::Value = serde_json::from_str(&s.snapshot_json()).unwrap();
+        assert_eq!(snap["error"]["kind"], "solver failed");
+        s.set("input.current", "3.9").unwrap();
+        assert!(s.error.is_none());
+    }
+
+    #[test]
     fn refused_combination_keeps_the_previous_settings() {
         let mut s = AppState::new(Scenario::RobotCurrentStep);
         let before = s.run.clone();
