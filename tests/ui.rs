@@ -9,6 +9,10 @@ use measbot_sim::params::ParamKey;
 use measbot_sim::robot::Compliance;
 use measbot_sim::scenario::Scenario;
 
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
 fn harness() -> Harness<'static, AppState> {
     Harness::builder()
         .with_size(egui::vec2(1440.0, 900.0))
@@ -24,17 +28,110 @@ fn dominant_hz(state: &AppState) -> f64 {
     a.modes[a.dominant_mode.unwrap()].frequency_hz
 }
 
+/// Just enough complex arithmetic for a 3×3 determinant (the app's crates bring none).
+#[derive(Clone, Copy, Debug)]
+struct Cx(f64, f64);
+
+impl std::ops::Add for Cx {
+    type Output = Cx;
+    fn add(self, o: Cx) -> Cx {
+        Cx(self.0 + o.0, self.1 + o.1)
+    }
+}
+impl std::ops::Sub for Cx {
+    type Output = Cx;
+    fn sub(self, o: Cx) -> Cx {
+        Cx(self.0 - o.0, self.1 - o.1)
+    }
+}
+impl std::ops::Mul for Cx {
+    type Output = Cx;
+    fn mul(self, o: Cx) -> Cx {
+        Cx(self.0 * o.0 - self.1 * o.1, self.0 * o.1 + self.1 * o.0)
+    }
+}
+impl std::ops::Div for Cx {
+    type Output = Cx;
+    fn div(self, o: Cx) -> Cx {
+        let d = o.0 * o.0 + o.1 * o.1;
+        Cx((self.0 * o.0 + self.1 * o.1) / d, (self.1 * o.0 - self.0 * o.1) / d)
+    }
+}
+
+/// The undamped natural frequency |λ|/2π [Hz] of the robot's arm mode under the ideal current
+/// source, derived from the lab's equations of motion (sections 1.2.3–1.2.5) independently of the
+/// app: coordinates q = (φ₁, φ₂, x) for the motor with the small disc, the large disc with the
+/// screw, and the arm; M·q̈ + C·q̇ + K·q = 0 with M = diag(J_m + J_1, J_2 + J_s, m), the belt
+/// (stiffness k_b, damping d_b) on r₁φ₁ − r₂φ₂, the arm spring (k_a, d_a) on φ₂/n − x and the
+/// viscous frictions on the diagonal of C. λ solves det(λ²M + λC + K) = 0; the secant iteration
+/// starts at the rigid-belt, frictionless two-mass value ω² = k_a·(1/M_drive + 1/m).
+fn arm_mode_hz(p: &measbot_sim::params::Parameters) -> f64 {
+    use ParamKey as K;
+    let (r1, r2, n) = (p.get(K::BeltSmallDiscRadius), p.get(K::BeltLargeDiscRadius), p.get(K::ScrewRatio));
+    let mass = [
+        p.get(K::MotorInertia) + p.get(K::BeltSmallDiscInertia),
+        p.get(K::BeltLargeDiscInertia) + p.get(K::ScrewInertia),
+        p.get(K::ArmMass),
+    ];
+    let friction = [
+        p.get(K::MotorFriction) + p.get(K::BeltSmallDiscFriction),
+        p.get(K::BeltLargeDiscFriction),
+        p.get(K::ArmFriction),
+    ];
+    let belt = [r1, -r2, 0.0];
+    let spring = [0.0, 1.0 / n, -1.0];
+    let (kb, db) = (p.get(K::BeltStiffness), p.get(K::BeltDamping));
+    let (ka, da) = (p.get(K::ArmSpringStiffness), p.get(K::ArmSpringDamping));
+    let det = |l: Cx| {
+        let e = |i: usize, j: usize| {
+            let k = kb * belt[i] * belt[j] + ka * spring[i] * spring[j];
+            let mut c = db * belt[i] * belt[j] + da * spring[i] * spring[j];
+            let mut m = 0.0;
+            if i == j {
+                c += friction[i];
+                m = mass[i];
+            }
+            Cx(m, 0.0) * l * l + Cx(c, 0.0) * l + Cx(k, 0.0)
+        };
+        e(0, 0) * (e(1, 1) * e(2, 2) - e(1, 2) * e(2, 1)) - e(0, 1) * (e(1, 0) * e(2, 2) - e(1, 2) * e(2, 0))
+            + e(0, 2) * (e(1, 0) * e(2, 1) - e(1, 1) * e(2, 0))
+    };
+    let g = r2 / r1 * n;
+    let m_drive = mass[0] * g * g + mass[1] * n * n;
+    let w0 = (ka * (1.0 / m_drive + 1.0 / mass[2])).sqrt();
+    let (mut a, mut b) = (Cx(0.0, w0), Cx(0.0, 1.01 * w0));
+    let (mut fa, mut fb) = (det(a), det(b));
+    for _ in 0..100 {
+        let step = fb * (b - a) / (fb - fa);
+        (a, fa) = (b, fb);
+        b = b - step;
+        fb = det(b);
+        if step.0.hypot(step.1) < 1e-14 * w0 {
+            break;
+        }
+    }
+    b.0.hypot(b.1) / std::f64::consts::TAU
+}
+
 #[test]
 fn moving_the_spring_slider_resimulates() {
     let mut h = harness();
     h.run();
     let f0 = dominant_hz(h.state());
+    let defaults = h.state().run.params.clone();
+    assert!(rel(f0, arm_mode_hz(&defaults)) < 1e-8, "{f0} vs {}", arm_mode_hz(&defaults));
     h.get_by_label("arm.spring_stiffness slider").set_value_accesskit(30_000.0);
     h.run();
     let st = h.state();
     assert_eq!(st.run.params.get(ParamKey::ArmSpringStiffness), 30_000.0);
     let f1 = dominant_hz(st);
-    assert!((f1 - 12.3748).abs() < 1e-3, "softer spring, lower arm mode: {f0} → {f1}");
+    let mut softer = defaults;
+    softer.set(ParamKey::ArmSpringStiffness, 30_000.0).unwrap();
+    let expected = arm_mode_hz(&softer);
+    assert!(
+        rel(f1, expected) < 1e-8 && f1 < 0.7 * f0,
+        "softer spring, lower arm mode: {f0} → {f1}, the lab's equations give {expected}"
+    );
     assert!(st.fragment().contains("arm.spring_stiffness=30000"));
 }
 
@@ -135,23 +232,108 @@ fn scenario_switch_and_space_toggles_play() {
     assert!(h.state().playing);
 }
 
+/// A horizontal band of rows holding pixels of the live trace colour (gaps of at most 4 rows).
+#[derive(Debug)]
+struct TraceBand {
+    top: u32,
+    bottom: u32,
+    /// Distinct pixel columns with the trace colour.
+    columns: usize,
+    /// Mean row of the trace in the leftmost and the rightmost tenth of the band's columns.
+    left_row: f64,
+    right_row: f64,
+}
+
+/// The bands of `LIVE_COLOUR` pixels (within 60 of it, summed over R, G, B: the anti-aliased
+/// line's core) in an RGBA frame. `web/e2e.mjs` runs the same search on the page's screenshot.
+fn trace_bands(width: u32, height: u32, rgba: &[u8]) -> Vec<TraceBand> {
+    let live = measbot::ui::plots::LIVE_COLOUR;
+    let near = |x: u32, y: u32| {
+        let i = 4 * (y * width + x) as usize;
+        (rgba[i] as i32 - live.r() as i32).abs()
+            + (rgba[i + 1] as i32 - live.g() as i32).abs()
+            + (rgba[i + 2] as i32 - live.b() as i32).abs()
+            < 60
+    };
+    let mut bands = Vec::new();
+    // per column of the current band: (sum of rows, count)
+    let mut cols: std::collections::BTreeMap<u32, (f64, f64)> = Default::default();
+    let (mut top, mut last) = (None::<u32>, 0u32);
+    let mut close = |cols: &mut std::collections::BTreeMap<u32, (f64, f64)>, top: u32, bottom: u32| {
+        let (lo, hi) = (*cols.keys().next().unwrap(), *cols.keys().last().unwrap());
+        let tenth = ((hi - lo) / 10).max(1);
+        let mean = |range: std::ops::RangeInclusive<u32>| {
+            let (s, n) = cols.range(range).fold((0.0, 0.0), |(s, n), (_, (a, b))| (s + a, n + b));
+            s / n
+        };
+        bands.push(TraceBand {
+            top,
+            bottom,
+            columns: cols.len(),
+            left_row: mean(lo..=lo + tenth),
+            right_row: mean(hi - tenth..=hi),
+        });
+        cols.clear();
+    };
+    for y in 0..height {
+        let xs: Vec<u32> = (0..width).filter(|&x| near(x, y)).collect();
+        if xs.is_empty() {
+            continue;
+        }
+        if let Some(t) = top {
+            if y - last > 5 {
+                close(&mut cols, t, last);
+                top = Some(y);
+            }
+        } else {
+            top = Some(y);
+        }
+        last = y;
+        for x in xs {
+            let e = cols.entry(x).or_insert((0.0, 0.0));
+            e.0 += y as f64;
+            e.1 += 1.0;
+        }
+    }
+    if let Some(t) = top {
+        close(&mut cols, t, last);
+    }
+    bands
+}
+
+/// The frame drawn by the real renderer (wgpu on Mesa's software rasterizer) shows the plots with
+/// their traces: at least two bands of trace-coloured pixels (the arm position and the spring
+/// force) each crossing most of the plot's width, and the arm-position trace climbs from left to
+/// right, as the arm does after the step. A blank frame, plots without data, or a plot drawn
+/// upside down fail.
 #[test]
-fn software_rendered_frame_is_not_blank() {
+fn software_rendered_frame_shows_the_traces() {
     let mut h = Harness::builder().with_size(egui::vec2(1200.0, 800.0)).wgpu().build_ui_state(
         |ui, state: &mut AppState| measbot::ui::show(ui, state),
         AppState::new(Scenario::RobotCurrentStep),
     );
     h.run();
     let img = h.render().expect("render with Mesa's software rasterizer");
-    let mut colours: Vec<[u8; 4]> = img.pixels().map(|p| p.0).collect();
-    colours.sort_unstable();
-    colours.dedup();
-    assert!(colours.len() > 50, "only {} colours", colours.len());
+    let (w, hgt) = img.dimensions();
+    let bands = trace_bands(w, hgt, img.as_raw());
+    let wide: Vec<&TraceBand> = bands.iter().filter(|b| b.columns as u32 >= 3 * w / 10).collect();
+    assert!(wide.len() >= 2, "trace bands {bands:?}");
+    let arm = wide[0];
+    let height = (arm.bottom - arm.top) as f64;
+    assert!(
+        arm.right_row < arm.left_row - 0.3 * height,
+        "the arm-position trace does not climb: {arm:?}"
+    );
+    // and the same search finds nothing in a blank frame
+    let blank = vec![30u8; (4 * w * hgt) as usize];
+    assert!(trace_bands(w, hgt, &blank).is_empty());
 }
 
 /// Every text the core hands the UI (task texts, parameter cards with their derivations, analysis
-/// explanations and notes, limit messages, refusals) has a glyph in the app's only font, the DejaVu
-/// subset (`assets/fonts/subset.sh`): nothing is drawn as a box on the web page or the desktop.
+/// explanations and notes, limit messages, refusals) and every string or char literal of the app's
+/// own code (`src/**/*.rs`: labels such as "∠G [deg]", "−0.5 m", "1×") has a glyph in the app's
+/// only font, the DejaVu subset (`assets/fonts/subset.sh`), in both families it is installed for:
+/// nothing is drawn as a box on the web page or the desktop.
 #[test]
 fn every_text_the_app_shows_has_a_glyph_in_its_font() {
     let ctx = egui::Context::default();
@@ -178,15 +360,151 @@ fn every_text_the_app_shows_has_a_glyph_in_its_font() {
     }
     texts.extend(AppState::from_fragment("#scenario=nope&arm.spring_stiffness=-1&x=1").notices);
     assert!(texts.len() > 200, "collected {} texts", texts.len());
+    let mut literals = Vec::new();
+    let mut files = Vec::new();
+    rust_files(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src"), &mut files);
+    for file in &files {
+        let src = std::fs::read_to_string(file).unwrap();
+        literals.extend(rust_literals(&src).into_iter().map(|l| (file.display().to_string(), l)));
+    }
+    for needle in ["∠G [deg]", "×", "−"] {
+        assert!(
+            literals.iter().any(|(_, l)| l.contains(needle)),
+            "the literal scan misses {needle:?}: {} literals from {} files",
+            literals.len(),
+            files.len()
+        );
+    }
     ctx.fonts_mut(|fonts| {
+        let fonts_ids = [egui::FontId::proportional(14.0), egui::FontId::monospace(14.0)];
+        let mut missing = |text: &str| -> String {
+            text.chars()
+                .filter(|&c| !c.is_control() && fonts_ids.iter().any(|f| !fonts.has_glyph(f, c)))
+                .collect()
+        };
         for text in &texts {
-            let missing: String = text
-                .chars()
-                .filter(|&c| !c.is_control() && !fonts.has_glyph(&egui::FontId::proportional(14.0), c))
-                .collect();
-            assert!(missing.is_empty(), "no glyph for {missing:?} in {text:?}");
+            let m = missing(text);
+            assert!(m.is_empty(), "no glyph for {m:?} in {text:?}");
+        }
+        for (file, text) in &literals {
+            let m = missing(text);
+            assert!(m.is_empty(), "no glyph for {m:?} in the literal {text:?} of {file}");
         }
     });
+}
+
+/// The `.rs` files under `dir`, recursively.
+fn rust_files(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            rust_files(&path, out);
+        } else if path.extension().is_some_and(|e| e == "rs") {
+            out.push(path);
+        }
+    }
+}
+
+/// The string and char literals of Rust source `src` with their escapes decoded, outside comments
+/// and before the file's `#[cfg(test)]` module (a test's strings are not drawn by the app).
+fn rust_literals(src: &str) -> Vec<String> {
+    let src = src.split("#[cfg(test)]").next().unwrap_or_default();
+    let c: Vec<char> = src.chars().collect();
+    let ident = |k: usize| k > 0 && (c[k - 1].is_alphanumeric() || c[k - 1] == '_');
+    // decodes the escape at c[k] == '\\', returning the char (None for a line continuation) and the next index
+    let escape = |k: usize| -> (Option<char>, usize) {
+        match c[k + 1] {
+            'n' => (Some('\n'), k + 2),
+            'r' => (Some('\r'), k + 2),
+            't' => (Some('\t'), k + 2),
+            '0' => (Some('\0'), k + 2),
+            'x' => {
+                let hex: String = c[k + 2..k + 4].iter().collect();
+                (char::from_u32(u32::from_str_radix(&hex, 16).unwrap()), k + 4)
+            }
+            'u' => {
+                let close = (k + 3..c.len()).find(|&j| c[j] == '}').unwrap();
+                let hex: String = c[k + 3..close].iter().collect();
+                (char::from_u32(u32::from_str_radix(&hex, 16).unwrap()), close + 1)
+            }
+            '\n' => {
+                let mut j = k + 2;
+                while c[j].is_whitespace() {
+                    j += 1;
+                }
+                (None, j)
+            }
+            other => (Some(other), k + 2),
+        }
+    };
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < c.len() {
+        if c[i] == '/' && c.get(i + 1) == Some(&'/') {
+            while i < c.len() && c[i] != '\n' {
+                i += 1;
+            }
+        } else if c[i] == '/' && c.get(i + 1) == Some(&'*') {
+            let mut depth = 0;
+            loop {
+                if c[i] == '/' && c[i + 1] == '*' {
+                    depth += 1;
+                    i += 2;
+                } else if c[i] == '*' && c[i + 1] == '/' {
+                    depth -= 1;
+                    i += 2;
+                    if depth == 0 {
+                        break;
+                    }
+                } else {
+                    i += 1;
+                }
+            }
+        } else if c[i] == 'r' && !ident(i) && matches!(c.get(i + 1), Some('"') | Some('#')) {
+            let hashes = c[i + 1..].iter().take_while(|&&x| x == '#').count();
+            if c.get(i + 1 + hashes) != Some(&'"') {
+                i += 1;
+                continue;
+            }
+            let start = i + 2 + hashes;
+            let mut j = start;
+            while !(c[j] == '"' && c[j + 1..].iter().take(hashes).filter(|&&x| x == '#').count() == hashes) {
+                j += 1;
+            }
+            out.push(c[start..j].iter().collect());
+            i = j + 1 + hashes;
+        } else if c[i] == '"' {
+            let mut s = String::new();
+            let mut j = i + 1;
+            while c[j] != '"' {
+                if c[j] == '\\' {
+                    let (ch, next) = escape(j);
+                    s.extend(ch);
+                    j = next;
+                } else {
+                    s.push(c[j]);
+                    j += 1;
+                }
+            }
+            out.push(s);
+            i = j + 1;
+        } else if c[i] == '\'' {
+            // a char literal ('x', '\n', '\u{2212}') or a lifetime ('a, 'static)
+            if c.get(i + 1) == Some(&'\\') {
+                let (ch, next) = escape(i + 1);
+                out.extend(ch.map(String::from));
+                i = next + 1;
+            } else if c.get(i + 2) == Some(&'\'') {
+                out.push(c[i + 1].to_string());
+                i += 3;
+            } else {
+                i += 1;
+            }
+        } else {
+            i += 1;
+        }
+    }
+    out
 }
 
 fn collect_strings(v: &serde_json::Value, out: &mut Vec<String>) {
