@@ -2,9 +2,10 @@
 //
 //   node web/e2e.mjs            (after `bash web/build.sh` and `cargo build --release -p measbot-cli`)
 //
-// Checks: first frame drawn, canvas not blank, window.measbot.snapshot() equals
-// `measbot-cli analyse --format json` for the same state, a shared link is restored, set()
-// changes the results and refuses bad input, and a browser without WebGL2 gets a message.
+// Checks: first frame drawn, the plots show their traces, window.measbot.snapshot() equals
+// `measbot-cli analyse --format json` for the same state, a shared link is restored, a bad link
+// applies its valid parts and names each bad one, set() changes the results and refuses bad
+// input, and a browser without WebGL2 gets a message.
 // Prints (never asserts) the timings a student feels, in software WebGL (SwiftShader) at 1440×900
 // with every panel open: time to first frame; over a sweep of 50 slider changes, set()'s time plus
 // the CPU time of the next drawn frame (window.measbot.frameMs); and the wall time of set() plus
@@ -67,10 +68,47 @@ function decodePng(buf) {
   }
   return { width, height, bpp, data: out };
 }
-function distinctColours(png) {
-  const s = new Set();
-  for (let i = 0; i < png.data.length; i += png.bpp * 7) s.add(png.data.readUIntBE(i, 3));
-  return s.size;
+// Bands of rows holding pixels of the live trace colour (LIVE_COLOUR in src/ui/plots.rs,
+// rgb(60, 130, 220); within 60 of it summed over R, G, B), split where 5 or more rows have none:
+// each band's number of distinct columns and the trace's mean row in its leftmost and rightmost
+// tenth. The same search as tests/ui.rs::trace_bands on the software-rendered frame.
+const LIVE = [60, 130, 220];
+function traceBands(png) {
+  const near = (i) => Math.abs(png.data[i] - LIVE[0]) + Math.abs(png.data[i + 1] - LIVE[1]) + Math.abs(png.data[i + 2] - LIVE[2]) < 60;
+  const bands = [];
+  let cols = null, top = -1, last = -1;
+  const close = () => {
+    const xs = [...cols.keys()].sort((a, b) => a - b);
+    const lo = xs[0], hi = xs[xs.length - 1], tenth = Math.max(1, Math.floor((hi - lo) / 10));
+    const mean = (from, to) => {
+      let s = 0, n = 0;
+      for (const x of xs) if (x >= from && x <= to) { const [a, b] = cols.get(x); s += a; n += b; }
+      return s / n;
+    };
+    bands.push({ top, bottom: last, columns: xs.length, leftRow: mean(lo, lo + tenth), rightRow: mean(hi - tenth, hi) });
+  };
+  for (let y = 0; y < png.height; y++) {
+    const xs = [];
+    for (let x = 0; x < png.width; x++) if (near((y * png.width + x) * png.bpp)) xs.push(x);
+    if (xs.length === 0) continue;
+    if (top < 0) { top = y; cols = new Map(); }
+    else if (y - last > 5) { close(); top = y; cols = new Map(); }
+    last = y;
+    for (const x of xs) { const e = cols.get(x) || [0, 0]; e[0] += y; e[1] += 1; cols.set(x, e); }
+  }
+  if (top >= 0) close();
+  return bands;
+}
+// The plots carry their traces: two bands (arm position, spring force) that cross most of the plot
+// width, and the arm-position trace climbs from left to right as the arm does after the step.
+// Fails on a blank page, on plots drawn without data and on a plot drawn upside down.
+function tracesDrawn(png) {
+  const bands = traceBands(png);
+  const wide = bands.filter(b => b.columns >= 0.3 * png.width);
+  const arm = wide[0];
+  const ok = wide.length >= 2 && arm.rightRow < arm.leftRow - 0.3 * (arm.bottom - arm.top);
+  const text = bands.map(b => `rows ${b.top}–${b.bottom}: ${b.columns} columns, left row ${b.leftRow.toFixed(0)}, right row ${b.rightRow.toFixed(0)}`).join('; ');
+  return { ok, text: text || 'no trace-coloured pixels' };
 }
 
 const rel = (a, b) => Math.abs(a - b) / Math.max(Math.abs(b), 1e-300);
@@ -119,8 +157,8 @@ try {
   check('loading indicator gone, no error shown', hidden);
   const shot = await page.screenshot({ path: path.join(shots, 'robot-current-step.png') });
   const png = decodePng(shot);
-  const colours = distinctColours(png);
-  check(`canvas is not blank (${colours} distinct colours in ${png.width}×${png.height})`, colours > 100);
+  const traces = tracesDrawn(png);
+  check(`the plots show their traces in ${png.width}×${png.height}`, traces.ok, traces.text);
 
   let snap = await snapshot();
   check('default scenario is robot-current-step', snap.scenario === 'robot-current-step');
@@ -134,10 +172,18 @@ try {
   check('shared link restored (parameter and fidelity)', snap.params['arm.spring_stiffness'] === 30000 && snap.fidelity['fidelity.belt'] === 'rigid', JSON.stringify(snap.fidelity));
   compareWithCli(snap, ['--scenario', 'robot-current-step', '--set', 'arm.spring_stiffness=30000', '--set', 'fidelity.belt=rigid'], 'shared link');
 
-  const bad = 'scenario=robot-current-step&arm.mass=-5&colour=red';
+  // a link with two good and two bad parts: the good ones apply, the bad ones keep their defaults
+  // and the message names each of them (AppState::from_fragment: "link: ignored 2 parts: …")
+  const bad = 'scenario=robot-current-step&arm.friction=100&arm.mass=-5&fidelity.belt=rigid&colour=red';
   await open(bad);
   snap = await snapshot();
-  check('bad link keeps defaults for what it could not apply', snap.params['arm.mass'] === 5.5);
+  check('bad link: its valid parts apply', snap.params['arm.friction'] === 100 && snap.fidelity['fidelity.belt'] === 'rigid',
+    `arm.friction=${snap.params['arm.friction']} fidelity.belt=${snap.fidelity['fidelity.belt']}`);
+  check('bad link: what it could not apply keeps its default', snap.params['arm.mass'] === 5.5, `arm.mass=${snap.params['arm.mass']}`);
+  const linkNotice = Array.isArray(snap.notices) ? snap.notices.find(n => /^link: ignored/.test(n)) : undefined;
+  check('bad link: the message names each ignored part',
+    typeof linkNotice === 'string' && /ignored 2 parts/.test(linkNotice) && /arm\.mass/.test(linkNotice) && /colour/.test(linkNotice),
+    Array.isArray(snap.notices) ? JSON.stringify(snap.notices) : 'snapshot() carries no notices');
 
   await open('scenario=robot-current-step');
   const before = (await snapshot()).modes[0].damping_ratio;
