@@ -391,6 +391,7 @@ impl AppState {
             obj.insert("solve_ms".into(), serde_json::json!(self.solve_ms));
             obj.insert("simulate_ms".into(), serde_json::json!(self.simulate_ms));
             obj.insert("error".into(), serde_json::json!(error));
+            obj.insert("notices".into(), serde_json::json!(self.notices));
             obj.insert("fragment".into(), serde_json::json!(self.fragment()));
             obj.insert(
                 "pinned".into(),

@@ -447,7 +447,7 @@ fn build_catalogue() -> Vec<ParamInfo> {
             p
         },
         info(K::InductorK1, "k₁", 3.39e-3, "Wb", "saturation flux scale of the nonlinear inductor Φ = k₁·atan(k₂·i)",
-            "seed 001, Session 1 exercise 5: k₁ = 3.39·10⁻³", "k₁ = 3.39e-3 Wb: the small-signal inductance k₁·k₂·k₃ equals l_I".into(), Motor, pos(10.0), Log),
+            "seed 001, Session 1 exercise 5: k₁ = 3.39·10⁻³", "k₁ = 3.39e-3 Wb: the small-signal inductance k₁·k₂/k₃ equals l_I".into(), Motor, pos(10.0), Log),
         info(K::InductorK2, "k₂", 1.0, "1/A", "current scale of the nonlinear inductor",
             "seed 001, Session 1 exercise 5: k₂ = 1", "k₂ = 1 A⁻¹".into(), Motor, pos(1e3), Log),
         info(K::InductorK3, "k₃", 1.0, "1", "flux-rate factor of the nonlinear inductor: dΦ/dt = k₃·u_L, so u_L = (1/k₃)·dΦ/dt",

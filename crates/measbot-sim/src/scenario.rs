@@ -80,7 +80,7 @@ impl Scenario {
             Scenario::MotorFreeShaft => "Task 1 (mechanical time constant): a voltage step with no load torque. The speed rises with τm; compare with the data sheet's 10.2 ms — it is the less accurate one. Why?",
             Scenario::MotorBlockDiagram => "Task 2: the Preparation 1 state-space form built from integrators, gains and sums (Simulink style), run next to the component (Modelica-style) model. Same equations, same results up to the solver tolerance.",
             Scenario::MotorTwoInductors => "Seed 001, exercise 4: two inductors in series with the same total inductance. Their currents cannot both be states (causality conflict); the composer keeps one.",
-            Scenario::MotorNonlinearInductor => "Seed 001, exercise 5: a saturating coil Φ = k₁·atan(k₂·i), u = k₃·dΦ/dt. Raise input.voltage until the current no longer scales with it.",
+            Scenario::MotorNonlinearInductor => "Seed 001, exercise 5: a saturating coil Φ = k₁·atan(k₂·i), dΦ/dt = k₃·u. Raise input.voltage until the current no longer scales with it.",
             Scenario::RobotCurrentStep => "Tasks 7–8 and 11: the whole robot, a 3.9 A current step at t = 2 s from an ideal current source. Watch the arm oscillate on its spring; check the limits (Task 9).",
             Scenario::RobotNonlinearSpring => "Seed 001, exercise 6: the arm spring follows F = (0.0012·K/π)·tan(π/0.0012·(s − s0)), stiffening towards its 0.6 mm singularity. Compare with the linear spring.",
             Scenario::RobotCurrentController => "Section 1.2.1: a PI current controller (output saturated at ±60 V) drives the motor with its real R and L instead of an ideal current source.",
