@@ -14,6 +14,7 @@
 //! * [`block_diagram`]: the Preparation 1 state-space form as a Simulink-style block diagram.
 //! * [`scenario`]: the lab scenarios, runnable by name.
 //! * [`signals`]: the names of the output channels, defined once.
+//! * [`modelica`]: Modelica source text ⇄ syntax tree (the workbench's file format), constant evaluation.
 //!
 //! ```
 //! use measbot_sim::scenario::{Run, Scenario};
@@ -31,6 +32,7 @@ pub mod compose;
 pub mod dual;
 pub mod elements;
 pub mod error;
+pub mod modelica;
 pub mod params;
 pub mod robot;
 pub mod scenario;

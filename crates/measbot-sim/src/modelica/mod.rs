@@ -1,0 +1,49 @@
+//! The Modelica syntax layer of the model workbench: Modelica source text ⇄ syntax tree. It
+//! knows nothing about physics (a later step maps the tree
+//! onto the component network).
+//!
+//! * [`parse`]: text → [`StoredDefinition`], or a [`ParseError`] naming line, column, what was
+//!   expected and what was found (it never panics, whatever the input).
+//! * [`print`](fn@print): tree → canonical, readable text (two-space indentation, one declaration or
+//!   equation per line, annotations after them, as OMEdit writes them); `parse(print(x)) == x`.
+//!
+//! # The subset
+//!
+//! Read and written: `within`; class definitions (`package model block connector record type
+//! function class`, `expandable connector`, prefixes `partial encapsulated final inner outer
+//! replaceable`), short class definitions (`type Voltage = Real(unit = "V");`) and
+//! enumerations; `import` in its four forms; `extends` with modifications; `public`,
+//! `protected`, `equation`, `initial equation`, `algorithm`, `initial algorithm` sections;
+//! component clauses with all type prefixes, array dimensions, modifications (`each`, `final`,
+//! nested, dotted names), bindings, description strings and annotations; equations (`=`,
+//! `connect`, `if`, `for`, `when`, calls such as `assert(…)`); statements (`:=`, calls, `if`,
+//! `for`, `while`, `when`, `return`, `break`); expressions with Modelica's precedence
+//! (`-2^2` is `-(2^2)`, `^` is not associative, comparisons do not chain), `if` expressions,
+//! ranges, arrays `{…}`, matrices `[…; …]`, calls with positional and named arguments.
+//! Comments are skipped (description strings, which are not comments, are kept). Numbers and
+//! strings keep their text, so that a file is written back as it was written.
+//!
+//! Refused with a [`ParseError`] saying so: `redeclare` and `replaceable` inside modifications,
+//! `constrainedby`, conditional components (`… if cond`), `:=` bindings and modifications,
+//! `external` functions, `class extends`, `der` class definitions, `operator`/`pure`/`impure`
+//! classes, `enumeration(:)`, names starting with `.`, element-wise operators (`.+` …),
+//! reductions and array comprehensions (`sum(x for …)`), tuple expressions and assignments,
+//! function partial application, a sign directly after an operator (`a*-b`: write `a*(-b)`),
+//! and nesting deeper than [`MAX_DEPTH`].
+//!
+//! ```
+//! use measbot_sim::modelica::{parse, print};
+//! let src = "model M\n  parameter Real Rhalf = 0.5;\n  parameter Real R = 2*Rhalf;\nend M;\n";
+//! assert_eq!(print(&parse(src).unwrap()), src);
+//! ```
+
+pub mod ast;
+pub mod error;
+mod lexer;
+pub mod parser;
+pub mod printer;
+
+pub use ast::*;
+pub use error::ParseError;
+pub use parser::{parse, parse_expression, MAX_DEPTH};
+pub use printer::{print, print_expr, print_modification};
