@@ -1,11 +1,15 @@
-//! The Modelica syntax layer of the model workbench: Modelica source text ⇄ syntax tree. It
-//! knows nothing about physics (a later step maps the tree
+//! The Modelica syntax layer of the model workbench: Modelica source text ⇄ syntax tree, and
+//! constant-expression evaluation. It knows nothing about physics (a later step maps the tree
 //! onto the component network).
 //!
 //! * [`parse`]: text → [`StoredDefinition`], or a [`ParseError`] naming line, column, what was
 //!   expected and what was found (it never panics, whatever the input).
 //! * [`print`](fn@print): tree → canonical, readable text (two-space indentation, one declaration or
 //!   equation per line, annotations after them, as OMEdit writes them); `parse(print(x)) == x`.
+//! * [`eval`](fn@eval): the value of a constant expression such as `2*Rhalf` or `Modelica.Constants.pi/4`.
+//! * Lookups ([`StoredDefinition::find_class`], [`StoredDefinition::last_model`],
+//!   [`ClassDef::components`], [`ClassDef::connections`], [`ClassDef::parameters`],
+//!   [`ClassDef::parameter_values`], [`ClassDef::experiment`]).
 //!
 //! # The subset
 //!
@@ -32,18 +36,25 @@
 //! and nesting deeper than [`MAX_DEPTH`].
 //!
 //! ```
-//! use measbot_sim::modelica::{parse, print};
+//! use measbot_sim::modelica::{parse, print, eval};
 //! let src = "model M\n  parameter Real Rhalf = 0.5;\n  parameter Real R = 2*Rhalf;\nend M;\n";
-//! assert_eq!(print(&parse(src).unwrap()), src);
+//! let file = parse(src).unwrap();
+//! assert_eq!(print(&file), src);
+//! let m = file.find_class("M").unwrap();
+//! assert_eq!(m.parameter_values()["R"], Ok(1.0));
 //! ```
 
 pub mod ast;
 pub mod error;
+pub mod eval;
 mod lexer;
+pub mod lookup;
 pub mod parser;
 pub mod printer;
 
 pub use ast::*;
 pub use error::ParseError;
+pub use eval::{builtin_constant, eval, EvalError};
+pub use lookup::{Component, Connect, Experiment};
 pub use parser::{parse, parse_expression, MAX_DEPTH};
 pub use printer::{print, print_expr, print_modification};
