@@ -52,6 +52,9 @@ pub mod lookup;
 pub mod parser;
 pub mod printer;
 
+#[cfg(test)]
+mod tests;
+
 pub use ast::*;
 pub use error::ParseError;
 pub use eval::{builtin_constant, eval, EvalError};
