@@ -1,10 +1,23 @@
-//! Property test over the parameter space: every run returns results or a typed error,
-//! never a panic, and no NaN reaches the output.
+//! Property tests over the parameter space: every run returns results or an error that names
+//! what it refuses, never a panic, and no NaN or infinity reaches a channel or the analysis.
+//!
+//! * `scaled_model_constants`: the model constants scaled by up to 10^±3 with every combination
+//!   of modelling choices. A refused value names its key and leaves the old one; a refused
+//!   combination is exactly one of the known conflicts and names the options in conflict; every
+//!   other run simulates and analyses.
+//! * `every_constant_anywhere_in_its_range`: every constant of the catalogue drawn anywhere in its
+//!   allowed range (log-uniform over twelve decades below the maximum for the strictly positive
+//!   ones, exact zeros where zero is allowed). Such runs may fail to solve (a 1 µg arm on a
+//!   10¹² N/m spring): then the error says which computation failed, and that is all it may do.
+//! * `slider_spans`: every constant within the span a slider explores, all at once: every run
+//!   simulates and analyses.
 
-use measbot_sim::analysis::{analyse_result, AnalysisOptions};
-use measbot_sim::params::{catalogue, Group, ParamKey as K};
-use measbot_sim::scenario::{Run, Scenario};
+use measbot_sim::analysis::{analyse_result, Analysis, AnalysisOptions};
+use measbot_sim::params::{catalogue, Group, ParamInfo, ParamKey as K, Scale};
+use measbot_sim::scenario::{Run, Scenario, SimResult};
+use measbot_sim::SimError;
 use proptest::prelude::*;
+use std::collections::BTreeMap;
 
 const FIDELITY: &[(&str, &[&str])] = &[
     ("fidelity.source", &["voltage", "current", "controller"]),
@@ -24,45 +37,518 @@ fn model_keys() -> Vec<K> {
         .collect()
 }
 
+/// A short horizon (the properties are about values, not about long runs), stepping inside it,
+/// and everyday tolerances instead of the 1e-12 default: a stiff corner then costs thousands of
+/// steps, not millions.
+fn short(run: &mut Run) {
+    let (t_end, step) = if run.scenario.is_motor() {
+        ("0.05", "0.01")
+    } else {
+        ("0.5", "0.1")
+    };
+    for (k, v) in [
+        ("t-end", t_end),
+        ("input.step_time", step),
+        ("solver.rtol", "1e-6"),
+        ("solver.atol", "1e-9"),
+    ] {
+        run.set(k, v).unwrap();
+    }
+}
+
+/// Applies the modelling choices (every value is a valid choice: no refusal allowed).
+fn choose(run: &mut Run, choices: &[usize]) {
+    for ((key, opts), c) in FIDELITY.iter().zip(choices) {
+        run.set(key, opts[c % opts.len()]).unwrap();
+    }
+}
+
+/// The options of the run, by key.
+fn options(run: &Run) -> BTreeMap<&'static str, &'static str> {
+    run.fidelity.options().into_iter().collect()
+}
+
+/// The conflict a combination of modelling choices has, if any: the words its refusal must
+/// contain (the options in conflict, as `key=value`).
+fn conflict(run: &Run) -> Option<Vec<String>> {
+    let o = options(run);
+    let (source, inductance) = (o["fidelity.source"], o["fidelity.inductance"]);
+    let named = |keys: &[&str]| Some(keys.iter().map(|k| format!("{k}={}", o[k])).collect());
+    if source == "current" && inductance != "none" {
+        return named(&["fidelity.source", "fidelity.inductance"]);
+    }
+    if source != "current" && inductance == "none" {
+        return named(&["fidelity.source"]);
+    }
+    if o["fidelity.start"] == "equilibrium" && o["fidelity.load"] != "robot" {
+        return named(&["fidelity.start"]);
+    }
+    if run.scenario == Scenario::MotorBlockDiagram && (source != "voltage" || inductance != "linear") {
+        return Some(vec!["fidelity.source=voltage".into(), "fidelity.inductance=linear".into()]);
+    }
+    None
+}
+
+/// Checks a refused combination: exactly the expected conflict, in words that name it.
+fn check_refusal(run: &Run, e: &SimError) -> Result<(), TestCaseError> {
+    let Some(words) = conflict(run) else {
+        return Err(TestCaseError::fail(format!("{run:?}: refused without a known conflict: {e}")));
+    };
+    prop_assert!(e.is_invalid(), "{e}: a conflict of options is an invalid configuration");
+    let msg = e.to_string();
+    for w in &words {
+        prop_assert!(msg.contains(w.as_str()), "the refusal {msg:?} does not name {w}");
+    }
+    Ok(())
+}
+
+/// The failures of valid configurations that are known (reported in issue 8, reproduced by the
+/// ignored tests at the end): the only ones a run in the slider spans may end in.
+fn known_failure(run: &Run, e: &SimError) -> Option<&'static str> {
+    let msg = e.to_string();
+    if options(run)["fidelity.inductance"] == "nonlinear" && msg.contains("maximum number of timesteps") {
+        return Some("Method::Auto picks tsit45 from the stiffness at x0; the saturating inductor turns stiff later");
+    }
+    if msg.contains("solver produced") {
+        return Some(
+            "solve::grid's last sample may lie past t_end by rounding (t-end 0.3, dt 0.1); the adaptive path stops at t_end without it",
+        );
+    }
+    if options(run)["fidelity.spring_law"] == "nonlinear" && msg.contains("Step size is too small") {
+        return Some("the nonlinear spring stiffens without bound towards its 0.6 mm singularity");
+    }
+    if options(run)["fidelity.start"] == "equilibrium" && msg.starts_with("static equilibrium failed") {
+        return Some("no holding state within the source's limits (a 1 m small disc needs a holding current the controller's ±60 V cannot drive); the message says 'singular Jacobian'");
+    }
+    if msg.starts_with("t-end = ") && msg.contains("out of range") {
+        return Some("the time-constant experiment's horizon (40/|slowest decay|) refused as if it were the user's t-end");
+    }
+    None
+}
+
+/// Fails unless `e`, from a valid configuration, is a known failure.
+fn check_known(run: &Run, what: &str, e: &SimError) -> Result<(), TestCaseError> {
+    match known_failure(run, e) {
+        Some(_) => Ok(()),
+        None => Err(TestCaseError::fail(format!(
+            "{what} of a valid configuration {:?} failed: {e}",
+            options(run)
+        ))),
+    }
+}
+
+/// Checks a result and its analysis: every channel and every number of the analysis finite.
+fn check_result(run: &Run, res: &SimResult, a: &Analysis) -> Result<(), TestCaseError> {
+    for c in &res.channels {
+        prop_assert_eq!(c.values.len(), res.times.len(), "{} has a sample per time", &c.name);
+        if let Some(k) = c.values.iter().position(|v| !v.is_finite()) {
+            return Err(TestCaseError::fail(format!(
+                "{} = {} at t = {} s",
+                c.name, c.values[k], res.times[k]
+            )));
+        }
+    }
+    let bad = finite::non_finite(a);
+    prop_assert!(
+        bad.is_empty(),
+        "non-finite numbers in the analysis of {:?}: {:?}",
+        options(run),
+        bad
+    );
+    // serde_json turns a NaN into null: the maps built from numbers must hold numbers only
+    for (what, map) in [("last", &a.last), ("params", &a.params)] {
+        for (k, v) in map {
+            prop_assert!(v.is_number(), "{}.{} = {} in the analysis JSON", what, k, v);
+        }
+    }
+    prop_assert!(!serde_json::to_string(a).unwrap().contains("NaN"));
+    for m in &a.modes {
+        prop_assert!(m.frequency_hz > 0.0, "a mode at {} Hz", m.frequency_hz);
+    }
+    Ok(())
+}
+
+const OPTS: AnalysisOptions = AnalysisOptions {
+    sensitivity: true,
+    solver_comparison: false,
+    bode_points: 12,
+};
+
+/// A value anywhere in a constant's allowed range: `u` in [0, 1] picks it, `zero` asks for an
+/// exact zero where zero is allowed.
+fn anywhere(p: &ParamInfo, u: f64, zero: bool) -> f64 {
+    if zero && p.min == 0.0 && !p.min_exclusive {
+        return 0.0;
+    }
+    let v = match p.scale {
+        Scale::Log => {
+            let lo = if p.min > 0.0 { p.min } else { p.max * 1e-12 };
+            (lo.ln() + u * (p.max.ln() - lo.ln())).exp()
+        }
+        Scale::Linear => p.min + u * (p.max - p.min),
+    };
+    // the ends of the range are allowed unless the minimum is exclusive
+    let v = v.clamp(p.min, p.max);
+    if p.min_exclusive && v <= p.min {
+        p.min + (p.max - p.min) * 1e-9
+    } else {
+        v
+    }
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 96, .. ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 64, max_shrink_time: 30_000, .. ProptestConfig::default() })]
+
     #[test]
-    fn every_run_returns_results_or_a_typed_error(
+    fn scaled_model_constants(
         scen in 0usize..Scenario::ALL.len(),
         factors in proptest::collection::vec(-3.0f64..3.0, 32),
         choices in proptest::collection::vec(0usize..4, FIDELITY.len()),
         current in -20.0f64..20.0,
     ) {
         let mut run = Run::new(Scenario::ALL[scen]);
-        run.set("t-end", if run.scenario.is_motor() { "0.05" } else { "0.6" }).unwrap();
-        run.set("input.step_time", if run.scenario.is_motor() { "0.01" } else { "0.1" }).unwrap();
+        short(&mut run);
         run.set("input.current", &current.to_string()).unwrap();
         for (k, f) in model_keys().iter().zip(&factors) {
             let v = run.params.get(*k);
-            // scale by 10^f within the allowed range; refused values must leave the old one
+            // scale by 10^f; a refused value must name its key and leave the old one
             let proposed = if v == 0.0 { 10f64.powf(*f) } else { v * 10f64.powf(*f) };
             let before = run.params.get(*k);
-            if run.params.set(*k, proposed).is_err() {
+            if let Err(e) = run.params.set(*k, proposed) {
                 prop_assert_eq!(run.params.get(*k), before);
+                prop_assert!(e.to_string().contains(k.as_str()), "refusal of {}={}: {}", k, proposed, e);
             }
         }
-        for ((key, opts), c) in FIDELITY.iter().zip(&choices) {
-            run.set(key, opts[c % opts.len()]).unwrap();
-        }
+        choose(&mut run, &choices);
         match run.simulate() {
             Ok(res) => {
-                for c in &res.channels {
-                    prop_assert!(c.values.iter().all(|v| v.is_finite()), "{} has a non-finite sample", c.name);
-                }
-                if let Ok(a) = analyse_result(&run, &res, AnalysisOptions { sensitivity: false, solver_comparison: false, bode_points: 20 }) {
-                    let json = serde_json::to_string(&a).unwrap();
-                    prop_assert!(!json.contains("NaN"));
-                    for m in &a.modes {
-                        prop_assert!(m.frequency_hz.is_finite() && m.damping_ratio.is_finite());
-                    }
+                prop_assert!(conflict(&run).is_none(), "{:?} should have been refused", conflict(&run));
+                match analyse_result(&run, &res, OPTS) {
+                    Ok(a) => check_result(&run, &res, &a)?,
+                    Err(e) => check_known(&run, "the analysis", &e)?,
                 }
             }
-            Err(e) => prop_assert!(!e.to_string().is_empty()),
+            Err(e) if e.is_invalid() && conflict(&run).is_some() => check_refusal(&run, &e)?,
+            Err(e) => check_known(&run, "the simulation", &e)?,
         }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, max_shrink_time: 30_000, .. ProptestConfig::default() })]
+
+    #[test]
+    fn every_constant_anywhere_in_its_range(
+        scen in 0usize..Scenario::ALL.len(),
+        us in proptest::collection::vec(0.0f64..=1.0, K::ALL.len()),
+        zeros in proptest::collection::vec(proptest::bool::weighted(0.2), K::ALL.len()),
+        choices in proptest::collection::vec(0usize..4, FIDELITY.len()),
+        step in 0.0f64..1.0,
+    ) {
+        let mut run = Run::new(Scenario::ALL[scen]);
+        short(&mut run);
+        for ((p, u), z) in catalogue().iter().zip(&us).zip(&zeros) {
+            let v = anywhere(p, *u, *z);
+            if let Err(e) = run.set(p.key, &format!("{v:e}")) {
+                return Err(TestCaseError::fail(format!("{} = {v:e} is in its range ({}) but refused: {e}", p.key, p.range_text())));
+            }
+        }
+        let step = step * run.t_end;
+        run.set("input.step_time", &format!("{step:e}")).unwrap();
+        choose(&mut run, &choices);
+        match run.simulate() {
+            Ok(res) => {
+                prop_assert!(conflict(&run).is_none());
+                match analyse_result(&run, &res, OPTS) {
+                    Ok(a) => check_result(&run, &res, &a)?,
+                    // a valid configuration on which a computation failed: it must say which
+                    Err(e) if !e.is_invalid() => prop_assert!(e.to_string().contains(" failed"), "analysis: {}", e),
+                    Err(e) => check_known(&run, "the analysis", &e)?,
+                }
+            }
+            Err(e) if e.is_invalid() && conflict(&run).is_some() => check_refusal(&run, &e)?,
+            Err(e) if !e.is_invalid() => prop_assert!(e.to_string().contains(" failed"), "simulation: {}", e),
+            Err(e) => check_known(&run, "the simulation", &e)?,
+        }
+    }
+
+    #[test]
+    fn slider_spans(
+        scen in 0usize..Scenario::ALL.len(),
+        us in proptest::collection::vec(0.0f64..=1.0, K::ALL.len()),
+        choices in proptest::collection::vec(0usize..4, FIDELITY.len()),
+    ) {
+        let mut run = Run::new(Scenario::ALL[scen]);
+        short(&mut run);
+        let defaults = run.params.clone();
+        for ((p, k), u) in catalogue().iter().zip(K::ALL).zip(&us) {
+            if matches!(k, K::InputStepTime | K::SolverRtol | K::SolverAtol) {
+                continue; // the step stays inside the short horizon; the tolerances at their defaults
+            }
+            let (lo, hi) = p.explore_range(defaults.get(*k));
+            let v = match p.scale {
+                Scale::Log if lo > 0.0 => (lo.ln() + u * (hi.ln() - lo.ln())).exp(),
+                _ => lo + u * (hi - lo),
+            };
+            run.params.set(*k, v.clamp(lo, hi)).map_err(|e| TestCaseError::fail(format!("slider value refused: {e}")))?;
+        }
+        choose(&mut run, &choices);
+        match run.simulate() {
+            Ok(res) => {
+                prop_assert!(conflict(&run).is_none());
+                match analyse_result(&run, &res, OPTS) {
+                    Ok(a) => check_result(&run, &res, &a)?,
+                    Err(e) => check_known(&run, "the analysis", &e)?,
+                }
+            }
+            Err(e) if e.is_invalid() && conflict(&run).is_some() => check_refusal(&run, &e)?,
+            Err(e) => check_known(&run, "the simulation", &e)?,
+        }
+    }
+}
+
+/// The known failures of [`known_failure`], reduced to one run each: they fail today; each
+/// should pass once its cause is fixed (then its clause in `known_failure` goes too).
+mod known {
+    use super::*;
+
+    fn run(scenario: Scenario, settings: &[(&str, &str)]) -> Run {
+        let mut run = Run::new(scenario);
+        for (k, v) in settings {
+            run.set(k, v).unwrap();
+        }
+        run
+    }
+
+    #[test]
+    #[ignore = "known bug: solve::grid admits a last sample past t_end (0.1·3 > 0.3) that the adaptive path never reaches"]
+    fn a_horizon_that_is_a_rounded_multiple_of_the_step_simulates() {
+        for scenario in [Scenario::MotorNonlinearInductor, Scenario::RobotNonlinearSpring] {
+            let r = run(scenario, &[("t-end", "0.3"), ("dt", "0.1")]);
+            let res = r.simulate().unwrap_or_else(|e| panic!("{}: {e}", scenario.name()));
+            assert_eq!(res.times.len(), 4);
+        }
+    }
+
+    #[test]
+    #[ignore = "known bug: the time-constant experiment's horizon 40/|slowest decay| is refused as the user's t-end"]
+    fn a_slow_electrical_time_constant_is_analysed() {
+        // τe = L/R = 3.39 mH / 10 µΩ = 339 s: the experiment runs 40·τ = 13 560 s > 10 000 s
+        let r = run(Scenario::RobotCurrentStep, &[("motor.resistance", "1e-5"), ("t-end", "0.5")]);
+        let res = r.simulate().unwrap();
+        if let Err(e) = analyse_result(&r, &res, OPTS) {
+            panic!("motor.resistance = 1e-5 (allowed: > 0 Ω): the analysis says {e}");
+        }
+    }
+
+    #[test]
+    #[ignore = "known bug: Method::Auto picks tsit45 from the stiffness at x0; the saturating inductor turns stiff as the current grows (bdf: 40 000 steps)"]
+    fn the_automatic_method_copes_with_a_saturating_inductor() {
+        let settings = [
+            ("fidelity.source", "controller"),
+            ("fidelity.inductance", "nonlinear"),
+            ("inductor.k2", "108"),
+            ("input.current", "-19.65"),
+            ("belt.small_disc_friction", "0.0133"),
+        ];
+        let res = run(Scenario::RobotCurrentStep, &settings).simulate();
+        assert!(res.is_ok(), "{}", res.unwrap_err());
+    }
+}
+
+/// Finds the non-finite numbers of a serializable value (serde_json would write them as null,
+/// indistinguishable from an absent value).
+mod finite {
+    use serde::ser::{self, Serialize};
+    use std::cell::RefCell;
+    use std::fmt;
+
+    /// The paths (`/modes/0/damping_ratio = NaN`) of every non-finite number in `v`.
+    pub fn non_finite<T: Serialize>(v: &T) -> Vec<String> {
+        let bad = RefCell::new(Vec::new());
+        let _ = v.serialize(Walk {
+            path: String::new(),
+            bad: &bad,
+            next: 0,
+            key: String::new(),
+        });
+        bad.into_inner()
+    }
+
+    #[derive(Debug)]
+    pub struct Never;
+    impl fmt::Display for Never {
+        fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            f.write_str("custom serialization error")
+        }
+    }
+    impl std::error::Error for Never {}
+    impl ser::Error for Never {
+        fn custom<T: fmt::Display>(_: T) -> Self {
+            Never
+        }
+    }
+
+    pub struct Walk<'a> {
+        path: String,
+        bad: &'a RefCell<Vec<String>>,
+        next: usize,
+        key: String,
+    }
+
+    type R = Result<(), Never>;
+
+    impl<'a> Walk<'a> {
+        fn child(&self, segment: impl fmt::Display) -> Walk<'a> {
+            Walk {
+                path: format!("{}/{segment}", self.path),
+                bad: self.bad,
+                next: 0,
+                key: String::new(),
+            }
+        }
+        fn element(&mut self) -> Walk<'a> {
+            self.next += 1;
+            self.child(self.next - 1)
+        }
+        fn number(&self, v: f64) -> R {
+            if !v.is_finite() {
+                self.bad.borrow_mut().push(format!("{} = {v}", self.path));
+            }
+            Ok(())
+        }
+    }
+
+    macro_rules! ignore {
+        ($($f:ident: $t:ty),*) => { $(fn $f(self, _: $t) -> R { Ok(()) })* };
+    }
+
+    impl<'a> ser::Serializer for Walk<'a> {
+        type Ok = ();
+        type Error = Never;
+        type SerializeSeq = Self;
+        type SerializeTuple = Self;
+        type SerializeTupleStruct = Self;
+        type SerializeTupleVariant = Self;
+        type SerializeMap = Self;
+        type SerializeStruct = Self;
+        type SerializeStructVariant = Self;
+        ignore!(serialize_bool: bool, serialize_i8: i8, serialize_i16: i16, serialize_i32: i32, serialize_i64: i64,
+            serialize_u8: u8, serialize_u16: u16, serialize_u32: u32, serialize_u64: u64, serialize_char: char,
+            serialize_str: &str, serialize_bytes: &[u8], serialize_unit_struct: &'static str);
+        fn serialize_f32(self, v: f32) -> R {
+            self.number(v.into())
+        }
+        fn serialize_f64(self, v: f64) -> R {
+            self.number(v)
+        }
+        fn serialize_none(self) -> R {
+            Ok(())
+        }
+        fn serialize_unit(self) -> R {
+            Ok(())
+        }
+        fn serialize_unit_variant(self, _: &'static str, _: u32, _: &'static str) -> R {
+            Ok(())
+        }
+        fn serialize_some<T: ?Sized + Serialize>(self, v: &T) -> R {
+            v.serialize(self)
+        }
+        fn serialize_newtype_struct<T: ?Sized + Serialize>(self, _: &'static str, v: &T) -> R {
+            v.serialize(self)
+        }
+        fn serialize_newtype_variant<T: ?Sized + Serialize>(self, _: &'static str, _: u32, variant: &'static str, v: &T) -> R {
+            v.serialize(self.child(variant))
+        }
+        fn serialize_seq(self, _: Option<usize>) -> Result<Self, Never> {
+            Ok(self)
+        }
+        fn serialize_tuple(self, _: usize) -> Result<Self, Never> {
+            Ok(self)
+        }
+        fn serialize_tuple_struct(self, _: &'static str, _: usize) -> Result<Self, Never> {
+            Ok(self)
+        }
+        fn serialize_tuple_variant(self, _: &'static str, _: u32, variant: &'static str, _: usize) -> Result<Self, Never> {
+            Ok(self.child(variant))
+        }
+        fn serialize_map(self, _: Option<usize>) -> Result<Self, Never> {
+            Ok(self)
+        }
+        fn serialize_struct(self, _: &'static str, _: usize) -> Result<Self, Never> {
+            Ok(self)
+        }
+        fn serialize_struct_variant(self, _: &'static str, _: u32, variant: &'static str, _: usize) -> Result<Self, Never> {
+            Ok(self.child(variant))
+        }
+    }
+
+    macro_rules! sequence {
+        ($($tr:ident :: $f:ident),*) => {$(
+            impl ser::$tr for Walk<'_> {
+                type Ok = ();
+                type Error = Never;
+                fn $f<T: ?Sized + Serialize>(&mut self, v: &T) -> R {
+                    v.serialize(self.element())
+                }
+                fn end(self) -> R {
+                    Ok(())
+                }
+            }
+        )*};
+    }
+    sequence!(
+        SerializeSeq::serialize_element,
+        SerializeTuple::serialize_element,
+        SerializeTupleStruct::serialize_field,
+        SerializeTupleVariant::serialize_field
+    );
+
+    impl ser::SerializeMap for Walk<'_> {
+        type Ok = ();
+        type Error = Never;
+        fn serialize_key<T: ?Sized + Serialize>(&mut self, k: &T) -> R {
+            self.key = serde_json::to_string(k).unwrap_or_default().trim_matches('"').to_string();
+            Ok(())
+        }
+        fn serialize_value<T: ?Sized + Serialize>(&mut self, v: &T) -> R {
+            v.serialize(self.child(self.key.clone()))
+        }
+        fn end(self) -> R {
+            Ok(())
+        }
+    }
+
+    macro_rules! fields {
+        ($($tr:ident),*) => {$(
+            impl ser::$tr for Walk<'_> {
+                type Ok = ();
+                type Error = Never;
+                fn serialize_field<T: ?Sized + Serialize>(&mut self, name: &'static str, v: &T) -> R {
+                    v.serialize(self.child(name))
+                }
+                fn end(self) -> R {
+                    Ok(())
+                }
+            }
+        )*};
+    }
+    fields!(SerializeStruct, SerializeStructVariant);
+
+    #[test]
+    fn finds_what_serde_json_would_write_as_null() {
+        #[derive(serde::Serialize)]
+        struct S {
+            a: f64,
+            b: Vec<Option<f64>>,
+            c: std::collections::BTreeMap<String, (f64, f32)>,
+        }
+        let s = S {
+            a: f64::NAN,
+            b: vec![Some(1.0), None, Some(f64::INFINITY)],
+            c: [("x".to_string(), (0.0, f32::NEG_INFINITY))].into_iter().collect(),
+        };
+        assert_eq!(non_finite(&s), ["/a = NaN", "/b/2 = inf", "/c/x/1 = -inf"]);
+        assert!(non_finite(&(1.0, [2.0f32], "x")).is_empty());
     }
 }
