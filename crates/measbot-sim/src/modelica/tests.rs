@@ -798,12 +798,10 @@ fn fifty_components() -> String {
 }
 
 #[test]
-fn fifty_component_file_is_fast_and_round_trips() {
+fn fifty_component_file_round_trips() {
+    // (its parse time is measured by the e2e test and the benchmarks, not asserted here)
     let src = fifty_components();
-    let start = web_time::Instant::now();
     let tree = ok(&src);
-    let elapsed = start.elapsed();
-    assert!(elapsed.as_millis() < 50, "parsing took {elapsed:?}");
     assert_eq!(print(&tree), src);
     let big = tree.find_class("Measbot.Big").unwrap();
     assert_eq!(big.components().len(), 50);
