@@ -805,38 +805,15 @@ impl System {
         self.eval(x, u, dx)
     }
 
-    /// Jacobian-vector product (∂f/∂x)·v at (x, u), exact (dual numbers).
+    /// Jacobian-vector product (∂f/∂x)·v at (x, u), exact (dual numbers; [`crate::solve::Dynamics::jac_vec`]).
     pub fn jac_vec(&self, x: &[f64], u: &[f64], v: &[f64], out: &mut [f64]) {
-        let n = self.n();
-        let xd: Vec<Dual> = (0..n).map(|k| Dual::new(x[k], v[k])).collect();
-        let ud: Vec<Dual> = u.iter().map(|&a| Dual::from(a)).collect();
-        let mut dd = vec![Dual::from(0.0); n];
-        self.eval(&xd, &ud, &mut dd);
-        for k in 0..n {
-            out[k] = dd[k].d;
-        }
+        crate::solve::Dynamics::jac_vec(self, x, u, v, out)
     }
 
-    /// Jacobians A = ∂f/∂x and B = ∂f/∂u at (x, u). For a linear system they are the
-    /// state-space matrices ẋ = A·x + B·u, exact to rounding.
+    /// Jacobians A = ∂f/∂x and B = ∂f/∂u at (x, u) ([`crate::solve::Dynamics::jacobians`]). For a
+    /// linear system they are the state-space matrices ẋ = A·x + B·u, exact to rounding.
     pub fn jacobians(&self, x: &[f64], u: &[f64]) -> (DMatrix<f64>, DMatrix<f64>) {
-        let n = self.n();
-        let mut a = DMatrix::zeros(n, n);
-        let mut b = DMatrix::zeros(n, N_INPUTS);
-        let mut dd = vec![Dual::from(0.0); n];
-        for j in 0..n + N_INPUTS {
-            let xd: Vec<Dual> = (0..n).map(|k| Dual::new(x[k], if k == j { 1.0 } else { 0.0 })).collect();
-            let ud: Vec<Dual> = (0..N_INPUTS).map(|k| Dual::new(u[k], if k + n == j { 1.0 } else { 0.0 })).collect();
-            self.eval(&xd, &ud, &mut dd);
-            for k in 0..n {
-                if j < n {
-                    a[(k, j)] = dd[k].d;
-                } else {
-                    b[(k, j - n)] = dd[k].d;
-                }
-            }
-        }
-        (a, b)
+        crate::solve::Dynamics::jacobians(self, x, u)
     }
 
     /// The probes as an affine map y = C·x + D·u, when every probe is affine in (x, u): a linear
@@ -1147,11 +1124,8 @@ impl crate::solve::Dynamics for System {
     fn rhs(&self, x: &[f64], u: &[f64], dx: &mut [f64]) {
         self.eval(x, u, dx)
     }
-    fn jac_vec(&self, x: &[f64], u: &[f64], v: &[f64], out: &mut [f64]) {
-        System::jac_vec(self, x, u, v, out)
-    }
-    fn jacobians(&self, x: &[f64], u: &[f64]) -> (DMatrix<f64>, DMatrix<f64>) {
-        System::jacobians(self, x, u)
+    fn rhs_dual(&self, x: &[Dual], u: &[Dual], dx: &mut [Dual]) {
+        self.eval(x, u, dx)
     }
     fn is_linear(&self) -> bool {
         self.linear

@@ -448,7 +448,15 @@ impl Run {
             inertia: p.get(K::MotorInertia),
             friction: p.get(K::MotorFriction),
         };
-        let d = motor_state_space(c, (0.0, p.get(K::InputVoltage), p.get(K::InputStepTime)), locked);
+        let d = motor_state_space(
+            c,
+            crate::elements::StepSignal {
+                before: 0.0,
+                after: p.get(K::InputVoltage),
+                time: p.get(K::InputStepTime),
+            },
+            locked,
+        )?;
         d.diagram.validate()?;
         // like Simulink's default ode45: an explicit Runge–Kutta method
         let method = if self.method == Method::Auto || self.method == Method::ExactZoh {

@@ -10,6 +10,7 @@
 pub mod adaptive;
 pub mod zoh;
 
+use crate::dual::Dual;
 use crate::error::{InvalidConfig, SimError};
 use nalgebra::DMatrix;
 
@@ -17,6 +18,11 @@ use nalgebra::DMatrix;
 pub const N_INPUTS: usize = 2;
 
 /// What the solvers need of a model: ẋ = f(x, u) with a piecewise-constant input that steps once.
+///
+/// A model writes its equations once, generic over [`crate::dual::Real`], and implements
+/// [`Self::rhs`] (plain numbers) and [`Self::rhs_dual`] (dual numbers) with them; the
+/// derivatives — J·v, the Jacobians A = ∂f/∂x and B = ∂f/∂u, any directional derivative — then
+/// come from the default methods here, exact to rounding, in one implementation for every model.
 pub trait Dynamics {
     /// Number of states.
     fn n(&self) -> usize;
@@ -26,10 +32,51 @@ pub trait Dynamics {
     fn step_time(&self) -> f64;
     /// ẋ = f(x, u).
     fn rhs(&self, x: &[f64], u: &[f64], dx: &mut [f64]);
-    /// (∂f/∂x)·v.
-    fn jac_vec(&self, x: &[f64], u: &[f64], v: &[f64], out: &mut [f64]);
-    /// A = ∂f/∂x and B = ∂f/∂u.
-    fn jacobians(&self, x: &[f64], u: &[f64]) -> (DMatrix<f64>, DMatrix<f64>);
+    /// ẋ = f(x, u) over dual numbers a + b·ε: the same equations as [`Self::rhs`], whose
+    /// ε-parts are the directional derivatives.
+    fn rhs_dual(&self, x: &[Dual], u: &[Dual], dx: &mut [Dual]);
+    /// The directional derivative (∂f/∂x)·v_x + (∂f/∂u)·v_u at (x, u), exact (one dual-number
+    /// evaluation of f).
+    fn directional_derivative(&self, x: &[f64], u: &[f64], vx: &[f64], vu: &[f64], out: &mut [f64]) {
+        let n = self.n();
+        let xd: Vec<Dual> = (0..n).map(|k| Dual::new(x[k], vx[k])).collect();
+        let ud: Vec<Dual> = u.iter().zip(vu).map(|(&a, &b)| Dual::new(a, b)).collect();
+        let mut dd = vec![Dual::from(0.0); n];
+        self.rhs_dual(&xd, &ud, &mut dd);
+        for (o, d) in out.iter_mut().zip(&dd) {
+            *o = d.d;
+        }
+    }
+    /// J·v = (∂f/∂x)·v at (x, u).
+    fn jac_vec(&self, x: &[f64], u: &[f64], v: &[f64], out: &mut [f64]) {
+        self.directional_derivative(x, u, v, &vec![0.0; u.len()], out)
+    }
+    /// A = ∂f/∂x and B = ∂f/∂u at (x, u), column by column. For a linear model they are the
+    /// state-space matrices ẋ = A·x + B·u, exact to rounding.
+    fn jacobians(&self, x: &[f64], u: &[f64]) -> (DMatrix<f64>, DMatrix<f64>) {
+        let n = self.n();
+        let mut a = DMatrix::zeros(n, n);
+        let mut b = DMatrix::zeros(n, N_INPUTS);
+        let mut vx = vec![0.0; n];
+        let mut vu = vec![0.0; u.len()];
+        let mut column = vec![0.0; n];
+        for j in 0..n + N_INPUTS {
+            if j < n {
+                vx[j] = 1.0;
+            } else {
+                vu[j - n] = 1.0;
+            }
+            self.directional_derivative(x, u, &vx, &vu, &mut column);
+            if j < n {
+                vx[j] = 0.0;
+                a.set_column(j, &nalgebra::DVector::from_column_slice(&column));
+            } else {
+                vu[j - n] = 0.0;
+                b.set_column(j - n, &nalgebra::DVector::from_column_slice(&column));
+            }
+        }
+        (a, b)
+    }
     /// Whether f is linear (exact ZOH applies).
     fn is_linear(&self) -> bool;
     /// A message when x lies outside the model's domain (e.g. a spring singularity).
