@@ -1,9 +1,12 @@
 //! Electrical elements of the motor circuit (Modelica.Electrical.Analog): sources, resistor,
-//! inductor and the rotational EMF (gyrator). The lab's motor is one series loop
+//! inductor, the rotational EMF (gyrator) and the ground. The lab's motor is one series loop
 //! (Figure 1.5): source → R_r → R_I → l_I → EMF, so the loop current i is shared by all.
+//!
+//! The structs hold parameters only; the loop is formed by connecting their pins `p` and `n` in a
+//! [`crate::compose::Network`]. Modelica's sign convention: a component's current flows from `p`
+//! to `n` through it, its voltage is v = v_p − v_n.
 
 use crate::dual::Real;
-use crate::elements::FlangeId;
 
 /// A step from `before` to `after` at time `time` [s].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -27,7 +30,7 @@ impl StepSignal {
     }
 }
 
-/// What drives the loop.
+/// What drives the loop, between its pins `p` and `n` (the loop current i leaves through `p`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Source {
     /// Ideal voltage source u_m(t) [V] (Modelica `SignalVoltage` with `Step`).
@@ -58,11 +61,9 @@ impl Source {
     }
 }
 
-/// Resistor: u = R·i.
-#[derive(Clone, Debug)]
+/// Resistor (Modelica `Resistor`) between `p` and `n`: u = R·i.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Resistor {
-    /// Name (`motor.R`).
-    pub name: String,
     /// R [Ω].
     pub resistance: f64,
 }
@@ -126,24 +127,15 @@ impl Inductor {
     }
 }
 
-/// Rotational EMF (gyrator): M = k_τ·i on the flange, U = k_τ·ω in the loop.
-#[derive(Clone, Debug)]
+/// Rotational EMF (Modelica `RotationalEMF`, a gyrator) with pins `p`, `n` and the rotor
+/// `flange`: U = k_τ·ω between the pins, τ = k_τ·i on the flange (i from `p` to `n`).
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Emf {
     /// k_τ [N·m/A] = [V·s/rad].
     pub constant: f64,
-    /// Rotor flange.
-    pub flange: FlangeId,
 }
 
-/// The motor's series loop.
-#[derive(Clone, Debug)]
-pub struct Circuit {
-    /// What drives it.
-    pub source: Source,
-    /// Resistors in series.
-    pub resistors: Vec<Resistor>,
-    /// Inductors in series (zero, one, or several: the composer merges them into one state).
-    pub inductors: Vec<Inductor>,
-    /// The EMF coupling to the mechanics.
-    pub emf: Emf,
-}
+/// The electrical ground (Modelica `Ground`, pin `p`): v = 0. Optional for the composer (a
+/// single series loop has no other node potentials to fix), allowed for Modelica models.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Ground;

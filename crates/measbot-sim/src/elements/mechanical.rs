@@ -3,11 +3,15 @@
 //! Sign convention: every flange has a position `s` (rad or m) positive in the direction of
 //! motion that lifts the arm. A two-flange element (a → b) transmits the force
 //! `F = f(s_a − s_b) + d·(v_a − v_b)` from a to b: it acts with +F on b and −F on a.
+//!
+//! The structs hold parameters only; where an element sits is given by connecting its ports in a
+//! [`crate::compose::Network`] (ports named as in Modelica: `flange_a`, `flange_b`, `flangeR`,
+//! `flangeT`, `flange`; see [`crate::elements::Component::ports`]).
 
 use crate::dual::Real;
 
 /// Rotational (angle in rad, torque in N·m) or translational (position in m, force in N).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Domain {
     /// Angle φ [rad], angular velocity ω [rad/s], torque τ [N·m].
     Rotational,
@@ -15,31 +19,67 @@ pub enum Domain {
     Translational,
 }
 
-/// Handle of a flange (a connection point) in a [`crate::compose::Network`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub struct FlangeId(pub usize);
+impl Domain {
+    /// The domain in words (`rotational`).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Domain::Rotational => "rotational",
+            Domain::Translational => "translational",
+        }
+    }
+    /// Unit of a position: rad or m.
+    pub fn position_unit(self) -> &'static str {
+        match self {
+            Domain::Rotational => "rad",
+            Domain::Translational => "m",
+        }
+    }
+    /// Unit of a velocity: rad/s or m/s.
+    pub fn velocity_unit(self) -> &'static str {
+        match self {
+            Domain::Rotational => "rad/s",
+            Domain::Translational => "m/s",
+        }
+    }
+    /// Unit of a force: N·m (torque) or N.
+    pub fn force_unit(self) -> &'static str {
+        match self {
+            Domain::Rotational => "N·m",
+            Domain::Translational => "N",
+        }
+    }
+    /// Unit of an inertia: kg·m² (J) or kg (m).
+    pub fn inertia_unit(self) -> &'static str {
+        match self {
+            Domain::Rotational => "kg·m²",
+            Domain::Translational => "kg",
+        }
+    }
+}
 
-/// A rigid body on one flange: J·φ̈ = Σ τ (rotational inertia) or m·s̈ = Σ f (mass).
-#[derive(Clone, Debug)]
+/// A rotating rigid body (Modelica `Rotational.Components.Inertia`): J·φ̈ = τ_a + τ_b.
+/// Ports `flange_a`, `flange_b` (both at the same angle φ).
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Inertia {
-    /// Name shown in state reports (`motor.rotor`).
-    pub name: String,
-    /// The body's flange.
-    pub flange: FlangeId,
-    /// J [kg·m²] for rotational flanges, m [kg] for translational ones.
+    /// J [kg·m²].
     pub inertia: f64,
 }
 
-/// Viscous damper between two flanges, or from a flange to the fixed frame:
-/// τ = d·(ω_a − ω_b) opposing the relative motion.
-#[derive(Clone, Debug)]
+/// A sliding rigid body (Modelica `Translational.Components.Mass`): m·s̈ = f_a + f_b.
+/// Ports `flange_a`, `flange_b` (both at the same position s).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mass {
+    /// m [kg].
+    pub mass: f64,
+}
+
+/// Viscous damper (Modelica `Damper`) between `flange_a` and `flange_b`:
+/// F = d·(v_a − v_b) from a to b, opposing the relative motion. Connect `flange_b` to a
+/// [`Fixed`] for friction against the frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Damper {
-    /// Name.
-    pub name: String,
-    /// Moving flange.
-    pub a: FlangeId,
-    /// Other flange; `None` is the fixed frame (Modelica `Fixed`).
-    pub b: Option<FlangeId>,
+    /// Rotational or translational.
+    pub domain: Domain,
     /// d [N·m·s/rad] or [N·s/m].
     pub damping: f64,
 }
@@ -104,47 +144,57 @@ impl SpringLaw {
             }
         }
     }
+
+    /// True for Hooke's law (the composed system stays linear).
+    pub fn is_linear(&self) -> bool {
+        matches!(self, SpringLaw::Linear { .. })
+    }
 }
 
-/// A spring (with optional parallel damper, Modelica `SpringDamper`) between flanges a → b:
+/// A spring with a parallel damper (Modelica `SpringDamper`) from `flange_a` to `flange_b`:
 /// F = f(s_a − s_b) + d·(v_a − v_b).
-#[derive(Clone, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Spring {
-    /// Name (`belt`, `arm.spring`).
-    pub name: String,
-    /// Driving flange.
-    pub a: FlangeId,
-    /// Driven flange.
-    pub b: FlangeId,
-    /// Force law.
+    /// Rotational or translational.
+    pub domain: Domain,
+    /// Force law f(δ).
     pub law: SpringLaw,
-    /// Parallel damping d [N·s/m].
+    /// Parallel damping d [N·s/m] or [N·m·s/rad] (0 for a pure spring).
     pub damping: f64,
 }
 
-/// Ideal rotational-to-translational gear (Modelica `IdealGearR2T`): φ = ratio·s and
-/// τ·ratio = f (power conserving, no inertia). A rigid constraint: the composer merges both
-/// flanges into one body.
-#[derive(Clone, Debug)]
+/// A massless rigid connection from `flange_a` to `flange_b` (s_a = s_b; Modelica's
+/// `Translational.Components.Rod` of length 0, or a rotational `IdealGear` with ratio 1).
+/// Unlike a plain `connect`, it has a name, so the force it transmits can be probed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RigidConnection {
+    /// Rotational or translational.
+    pub domain: Domain,
+}
+
+/// Ideal rotational-to-translational gear (Modelica `IdealGearR2T`) from `flangeR` (rotational)
+/// to `flangeT` (translational): φ = ratio·s and τ·ratio = f (power conserving, no inertia).
+/// A rigid constraint: the composer merges both flanges into one body.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct IdealGearR2T {
-    /// Name (`belt.small_disc.gear`).
-    pub name: String,
-    /// Rotational flange.
-    pub rotational: FlangeId,
-    /// Translational flange.
-    pub translational: FlangeId,
     /// ratio [rad/m].
     pub ratio_rad_per_m: f64,
 }
 
-/// A constant force (Modelica `ConstantForce`) on a flange, e.g. gravity −m·g on the arm.
-#[derive(Clone, Debug)]
+/// The fixed frame (Modelica `Fixed`): its `flange` does not move.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Fixed {
+    /// Rotational or translational.
+    pub domain: Domain,
+}
+
+/// A constant force f (Modelica `ConstantForce`) or torque τ (`ConstantTorque`) on its `flange`,
+/// e.g. gravity −m·g on the arm.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ConstantForce {
-    /// Name.
-    pub name: String,
-    /// Flange it acts on.
-    pub flange: FlangeId,
-    /// f [N] (or τ [N·m]); positive in the flange's positive direction.
+    /// Rotational (a torque) or translational (a force).
+    pub domain: Domain,
+    /// f [N] or τ [N·m]; positive in the flange's positive direction.
     pub force: f64,
 }
 

@@ -4,48 +4,73 @@
 //! Each disc is an IdealGearR2T with ratio 1/r to the belt; the belt is a spring
 //! F_b = k_b·(r_1·φ_1 − r_2·φ_2) + d_b·(r_1·ω_1 − r_2·ω_2), or rigid (r_1·φ_1 = r_2·φ_2).
 
-use super::{rot, trans, Compliance, Fidelity};
+use super::{friction, Compliance, Fidelity};
 use crate::compose::Network;
-use crate::elements::{FlangeId, IdealGearR2T, SpringLaw};
+use crate::elements::{Domain, IdealGearR2T, Inertia, RigidConnection, Spring, SpringLaw};
+use crate::error::SimError;
 use crate::params::{ParamKey as K, Parameters};
 
 /// Name of the belt element (spring or rigid connection), probed as `belt.force`.
 pub const BELT: &str = "belt";
 
-/// Adds both discs and the belt; connects the small disc to `input`; returns the large disc flange.
-pub fn add(net: &mut Network, p: &Parameters, f: &Fidelity, input: FlangeId) -> FlangeId {
-    let small = rot(net, "belt.small_disc");
-    net.connect("belt.small_disc.shaft", input, small);
-    net.inertia("belt.small_disc", small, p.get(K::BeltSmallDiscInertia));
-    net.damper("belt.small_disc.friction", small, None, p.get(K::BeltSmallDiscFriction));
-    let small_side = trans(net, "belt.small_side");
-    net.gear_r2t(IdealGearR2T {
-        name: "belt.small_disc.gear".into(),
-        rotational: small,
-        translational: small_side,
-        ratio_rad_per_m: 1.0 / p.get(K::BeltSmallDiscRadius),
-    });
-    let large = rot(net, "belt.large_disc");
-    net.inertia("belt.large_disc", large, p.get(K::BeltLargeDiscInertia));
-    net.damper("belt.large_disc.friction", large, None, p.get(K::BeltLargeDiscFriction));
-    let large_side = trans(net, "belt.large_side");
-    net.gear_r2t(IdealGearR2T {
-        name: "belt.large_disc.gear".into(),
-        rotational: large,
-        translational: large_side,
-        ratio_rad_per_m: 1.0 / p.get(K::BeltLargeDiscRadius),
-    });
+/// The large disc's output flange (drives the screw).
+pub const OUTPUT: &str = "belt.large_disc.flange_b";
+
+/// Adds one disc `name` (inertia, friction to the frame, gear R2T to the belt).
+fn disc(net: &mut Network, name: &str, inertia: f64, damping: f64, radius: f64) -> Result<(), SimError> {
+    net.add(name, Inertia { inertia })?;
+    friction(
+        net,
+        &format!("{name}.friction"),
+        &format!("{name}.flange_a"),
+        Domain::Rotational,
+        damping,
+    )?;
+    let gear = format!("{name}.gear");
+    net.add(
+        &gear,
+        IdealGearR2T {
+            ratio_rad_per_m: 1.0 / radius,
+        },
+    )?;
+    net.connect(&format!("{name}.flange_a"), &format!("{gear}.flangeR"))
+}
+
+/// Adds both discs and the belt; connects the small disc to the flange `input`.
+pub fn add(net: &mut Network, p: &Parameters, f: &Fidelity, input: &str) -> Result<(), SimError> {
+    disc(
+        net,
+        "belt.small_disc",
+        p.get(K::BeltSmallDiscInertia),
+        p.get(K::BeltSmallDiscFriction),
+        p.get(K::BeltSmallDiscRadius),
+    )?;
+    net.connect(input, "belt.small_disc.flange_b")?;
+    disc(
+        net,
+        "belt.large_disc",
+        p.get(K::BeltLargeDiscInertia),
+        p.get(K::BeltLargeDiscFriction),
+        p.get(K::BeltLargeDiscRadius),
+    )?;
     match f.belt {
-        Compliance::Elastic => net.spring(
+        Compliance::Elastic => net.add(
             BELT,
-            small_side,
-            large_side,
-            SpringLaw::Linear {
-                stiffness: p.get(K::BeltStiffness),
+            Spring {
+                domain: Domain::Translational,
+                law: SpringLaw::Linear {
+                    stiffness: p.get(K::BeltStiffness),
+                },
+                damping: p.get(K::BeltDamping),
             },
-            p.get(K::BeltDamping),
-        ),
-        Compliance::Rigid => net.connect(BELT, small_side, large_side),
+        )?,
+        Compliance::Rigid => net.add(
+            BELT,
+            RigidConnection {
+                domain: Domain::Translational,
+            },
+        )?,
     }
-    large
+    net.connect("belt.small_disc.gear.flangeT", "belt.flange_a")?;
+    net.connect("belt.flange_b", "belt.large_disc.gear.flangeT")
 }

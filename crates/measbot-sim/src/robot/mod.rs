@@ -1,8 +1,9 @@
 //! The measurement robot, assembled from its physical components (Preparation 9):
 //! [`motor`] → [`belt`] → [`screw`] → [`arm`], driven by one of the [`sources`].
 //!
-//! Each submodule adds its elements to a [`Network`]; [`build`] connects them according to the
-//! chosen [`Fidelity`] and composes the state-space system.
+//! Each submodule adds its components to a [`Network`] by name and connects their ports
+//! (the robot is the first user of the network-building API); [`build`] assembles them
+//! according to the chosen [`Fidelity`] and composes the state-space system.
 
 pub mod arm;
 pub mod belt;
@@ -10,8 +11,8 @@ pub mod motor;
 pub mod screw;
 pub mod sources;
 
-use crate::compose::{Network, ProbeKind, System};
-use crate::elements::{Domain, FlangeId, StepSignal};
+use crate::compose::{CausalityConflict, FlangeId, Network, ProbeKind, System};
+use crate::elements::{Damper, Domain, Fixed, StepSignal};
 use crate::error::{InvalidConfig, SimError};
 use crate::params::{ParamKey as K, Parameters};
 
@@ -204,63 +205,92 @@ pub struct Model {
     pub holding_input: Option<f64>,
 }
 
-/// Checks the parameter combination for things single ranges cannot catch.
-fn check_combination(f: &Fidelity) -> Result<(), SimError> {
-    if f.electrical == Electrical::CurrentSource && f.inductance != InductanceModel::None {
-        return Err(SimError::invalid_model(
-            "motor circuit",
-            format!("fidelity.source=current with fidelity.inductance={}: an ideal current source in series with an inductance cannot be simulated (Preparation 5): the step would need di/dt → ∞, i.e. an infinite voltage L·di/dt. Use fidelity.inductance=none (the lab's choice), or fidelity.source=voltage or controller",
-            f.inductance.as_str()),
-        ));
-    }
-    if f.electrical != Electrical::CurrentSource && f.inductance == InductanceModel::None {
-        return Err(SimError::invalid_model(
-            "motor circuit",
-            format!("fidelity.source={} needs an inductance in the loop: choose fidelity.inductance=linear, two-in-series or nonlinear",
-            f.electrical.as_str()),
-        ));
-    }
-    Ok(())
+/// The composer's causality rule for the motor loop, worded in the fidelity keys that produce
+/// the conflicting combination.
+fn refusal(conflict: &CausalityConflict, f: &Fidelity) -> SimError {
+    let remedy = match conflict {
+        CausalityConflict::CurrentSourceWithInductance { .. } => {
+            "Use fidelity.inductance=none (the lab's choice), or fidelity.source=voltage or controller"
+        }
+        CausalityConflict::VoltageSourceWithoutInductance { .. } => "Choose fidelity.inductance=linear, two-in-series or nonlinear",
+    };
+    SimError::invalid_model(
+        "motor circuit",
+        format!(
+            "{}={} with {}={}: {conflict}. {remedy}",
+            Electrical::KEY,
+            f.electrical.as_str(),
+            InductanceModel::KEY,
+            f.inductance.as_str()
+        ),
+    )
 }
 
-/// Builds and composes the model for these parameters and modelling choices.
-pub fn build(p: &Parameters, f: &Fidelity) -> Result<Model, SimError> {
-    check_combination(f)?;
+/// Adds a damper `name` from the flange `port` to the frame (its own `Fixed`, `name.frame`).
+pub(crate) fn friction(net: &mut Network, name: &str, port: &str, domain: Domain, damping: f64) -> Result<(), SimError> {
+    net.add(name, Damper { domain, damping })?;
+    let frame = format!("{name}.frame");
+    net.add(&frame, Fixed { domain })?;
+    net.connect(port, &format!("{name}.flange_a"))?;
+    net.connect(&format!("{name}.flange_b"), &format!("{frame}.flange"))
+}
+
+/// The robot's network for these parameters and modelling choices, not yet composed.
+pub fn network(p: &Parameters, f: &Fidelity) -> Result<Network, SimError> {
     let mut net = Network::new();
-    let motor = motor::add(&mut net, p, f);
-    let mut arm_flange = None;
+    motor::add(&mut net, p)?;
     match f.load {
         Load::FreeShaft => {}
-        Load::LockedShaft => net.fix(motor.shaft),
+        Load::LockedShaft => {
+            net.add(
+                "motor.lock",
+                Fixed {
+                    domain: Domain::Rotational,
+                },
+            )?;
+            net.connect(motor::SHAFT, "motor.lock.flange")?;
+        }
         Load::Robot => {
-            let large = belt::add(&mut net, p, f, motor.shaft);
-            let nut = screw::add(&mut net, p, large);
-            let a = arm::add(&mut net, p, f, nut);
-            arm_flange = Some(a);
-            net.probe("arm.position", "m", ProbeKind::Position(a));
-            net.probe("arm.velocity", "m/s", ProbeKind::Velocity(a));
+            belt::add(&mut net, p, f, motor::SHAFT)?;
+            screw::add(&mut net, p, belt::OUTPUT)?;
+            arm::add(&mut net, p, f, screw::NUT)?;
+            net.probe("arm.position", ProbeKind::Position(arm::FLANGE.into()))?;
+            net.probe("arm.velocity", ProbeKind::Velocity(arm::FLANGE.into()))?;
         }
     }
-    net.probe("motor.speed", "rad/s", ProbeKind::Velocity(motor.shaft));
-    net.probe("motor.current", "A", ProbeKind::Current);
-    net.probe("motor.voltage", "V", ProbeKind::TerminalVoltage);
+    net.probe("motor.speed", ProbeKind::Velocity(motor::SHAFT.into()))?;
+    net.probe("motor.current", ProbeKind::Current)?;
+    net.probe("motor.voltage", ProbeKind::TerminalVoltage)?;
     if f.load == Load::Robot {
-        net.probe("spring.force", "N", ProbeKind::Force(arm::SPRING.into()));
-        net.probe("belt.force", "N", ProbeKind::Force(belt::BELT.into()));
+        net.probe("spring.force", ProbeKind::Force(arm::SPRING.into()))?;
+        net.probe("belt.force", ProbeKind::Force(belt::BELT.into()))?;
     }
-    net.probe("motor.angle", "rad", ProbeKind::Position(motor.shaft));
+    net.probe("motor.angle", ProbeKind::Position(motor::SHAFT.into()))?;
     net.probe(
         "tacho.voltage",
-        "V",
         ProbeKind::Tachometer {
-            flange: motor.shaft,
+            port: motor::SHAFT.into(),
             gradient: p.get(K::TachoGradient),
             ripple: if f.tacho_ripple == Ripple::On { p.get(K::TachoRipple) } else { 0.0 },
             cycles_per_rev: p.get(K::TachoRippleCycles),
         },
-    );
-    sources::add(&mut net, p, f, &motor);
+    )?;
+    sources::add(&mut net, p, f, motor::SHAFT)?;
+    Ok(net)
+}
+
+/// Builds and composes the model for these parameters and modelling choices.
+pub fn build(p: &Parameters, f: &Fidelity) -> Result<Model, SimError> {
+    let net = network(p, f)?;
+    if let Some(conflict) = net.causality_conflict()? {
+        return Err(refusal(&conflict, f));
+    }
     let mut system = net.compose()?;
+    let arm_flange = match f.load {
+        Load::Robot => Some(system.flange(arm::FLANGE)?),
+        _ => None,
+    };
+    let motor_flange = system.flange(motor::SHAFT)?;
     let mut x0 = vec![0.0; system.n()];
     let mut holding_input = None;
     if f.start == Start::Equilibrium {
@@ -270,8 +300,9 @@ pub fn build(p: &Parameters, f: &Fidelity) -> Result<Model, SimError> {
                 "it needs the whole robot (fidelity.load=robot): the motor alone has no static load",
             )
         })?;
-        let (xe, hold) = system.static_equilibrium(anchor)?;
-        x0 = xe;
+        let equilibrium = system.static_equilibrium(anchor)?;
+        x0 = equilibrium.state;
+        let hold = equilibrium.holding_input;
         let s = system.signal;
         system.signal = StepSignal {
             before: hold,
@@ -284,16 +315,7 @@ pub fn build(p: &Parameters, f: &Fidelity) -> Result<Model, SimError> {
         system,
         x0,
         arm_flange,
-        motor_flange: motor.shaft,
+        motor_flange,
         holding_input,
     })
-}
-
-/// Domain helper for submodules.
-pub(crate) fn rot(net: &mut Network, name: &str) -> FlangeId {
-    net.flange(name, Domain::Rotational)
-}
-/// Domain helper for submodules.
-pub(crate) fn trans(net: &mut Network, name: &str) -> FlangeId {
-    net.flange(name, Domain::Translational)
 }

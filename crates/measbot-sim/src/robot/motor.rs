@@ -2,24 +2,26 @@
 //!
 //! u_m = (R_r + R_I)·i + l_I·di/dt + k_τ·ω,   J_m·dω/dt = k_τ·i − b_m·ω − T_load.
 //!
-//! Here: the rotor inertia J_m, the viscous friction b_m (a damper to the frame) and the shaft
-//! flange. The winding (R, L) and the EMF gyrator are added with the source in [`super::sources`].
+//! Here: the rotor inertia J_m (`motor`), the viscous friction b_m (`motor.friction`, a damper
+//! to the frame) and the shaft [`SHAFT`]. The winding (R, L) and the EMF gyrator are added with
+//! the source in [`super::sources`].
 
-use super::{rot, Fidelity};
+use super::friction;
 use crate::compose::Network;
-use crate::elements::FlangeId;
+use crate::elements::{Domain, Inertia};
+use crate::error::SimError;
 use crate::params::{ParamKey as K, Parameters};
 
-/// Flanges of the motor.
-pub struct MotorFlanges {
-    /// The motor shaft (rotational).
-    pub shaft: FlangeId,
-}
+/// The motor shaft: the port the belt, the EMF and the tachometer attach to.
+pub const SHAFT: &str = "motor.flange_b";
 
 /// Adds rotor inertia and friction.
-pub fn add(net: &mut Network, p: &Parameters, _f: &Fidelity) -> MotorFlanges {
-    let shaft = rot(net, "motor.shaft");
-    net.inertia("motor", shaft, p.get(K::MotorInertia));
-    net.damper("motor.friction", shaft, None, p.get(K::MotorFriction));
-    MotorFlanges { shaft }
+pub fn add(net: &mut Network, p: &Parameters) -> Result<(), SimError> {
+    net.add(
+        "motor",
+        Inertia {
+            inertia: p.get(K::MotorInertia),
+        },
+    )?;
+    friction(net, "motor.friction", "motor.flange_a", Domain::Rotational, p.get(K::MotorFriction))
 }

@@ -1,37 +1,49 @@
 //! The motor winding and what drives it (Tasks 1 and 4, section 1.2.1): voltage step,
 //! ideal current step (no inductance, Preparation 5) or a PI current controller with a
 //! saturated ±u_max output.
+//!
+//! One series loop: source `p` → `motor.R` → the inductors → `motor.emf` → source `n` (grounded),
+//! the EMF's flange on the motor shaft.
 
-use super::motor::MotorFlanges;
 use super::{Electrical, Fidelity, InductanceModel};
 use crate::compose::Network;
-use crate::elements::{Circuit, Emf, Inductor, Resistor, Source, StepSignal};
+use crate::elements::{Emf, Ground, Inductor, Resistor, Source, StepSignal};
+use crate::error::SimError;
 use crate::params::{ParamKey as K, Parameters};
 
-/// Adds the series loop (source, R, L, EMF).
-pub fn add(net: &mut Network, p: &Parameters, f: &Fidelity, motor: &MotorFlanges) {
+/// Adds the series loop (source, R, L, EMF) driving the flange `shaft`.
+pub fn add(net: &mut Network, p: &Parameters, f: &Fidelity, shaft: &str) -> Result<(), SimError> {
     let t = p.get(K::InputStepTime);
-    let source = match f.electrical {
-        Electrical::VoltageSource => Source::Voltage(StepSignal {
-            before: 0.0,
-            after: p.get(K::InputVoltage),
-            time: t,
-        }),
-        Electrical::CurrentSource => Source::Current(StepSignal {
-            before: 0.0,
-            after: p.get(K::InputCurrent),
-            time: t,
-        }),
-        Electrical::CurrentController => Source::PiController {
-            reference: StepSignal {
+    let (name, source) = match f.electrical {
+        Electrical::VoltageSource => (
+            "source",
+            Source::Voltage(StepSignal {
+                before: 0.0,
+                after: p.get(K::InputVoltage),
+                time: t,
+            }),
+        ),
+        Electrical::CurrentSource => (
+            "source",
+            Source::Current(StepSignal {
                 before: 0.0,
                 after: p.get(K::InputCurrent),
                 time: t,
+            }),
+        ),
+        Electrical::CurrentController => (
+            "controller",
+            Source::PiController {
+                reference: StepSignal {
+                    before: 0.0,
+                    after: p.get(K::InputCurrent),
+                    time: t,
+                },
+                kp: p.get(K::ControllerKp),
+                ki: p.get(K::ControllerKi),
+                voltage_limit: p.get(K::ControllerVoltageLimit),
             },
-            kp: p.get(K::ControllerKp),
-            ki: p.get(K::ControllerKi),
-            voltage_limit: p.get(K::ControllerVoltageLimit),
-        },
+        ),
     };
     let l = p.get(K::MotorInductance);
     let inductors = match f.inductance {
@@ -60,16 +72,30 @@ pub fn add(net: &mut Network, p: &Parameters, f: &Fidelity, motor: &MotorFlanges
             k3: p.get(K::InductorK3),
         }],
     };
-    net.circuit(Circuit {
-        source,
-        resistors: vec![Resistor {
-            name: "motor.R".into(),
+    net.add(name, source)?;
+    net.add(
+        "motor.R",
+        Resistor {
             resistance: p.get(K::MotorResistance),
-        }],
-        inductors,
-        emf: Emf {
-            constant: p.get(K::MotorTorqueConstant),
-            flange: motor.shaft,
         },
-    });
+    )?;
+    net.connect(&format!("{name}.p"), "motor.R.p")?;
+    let mut last = "motor.R.n".to_string();
+    for inductor in inductors {
+        let name = inductor.name().to_string();
+        net.add(&name, inductor)?;
+        net.connect(&last, &format!("{name}.p"))?;
+        last = format!("{name}.n");
+    }
+    net.add(
+        "motor.emf",
+        Emf {
+            constant: p.get(K::MotorTorqueConstant),
+        },
+    )?;
+    net.connect(&last, "motor.emf.p")?;
+    net.connect("motor.emf.n", &format!("{name}.n"))?;
+    net.add("motor.ground", Ground)?;
+    net.connect(&format!("{name}.n"), "motor.ground.p")?;
+    net.connect("motor.emf.flange", shaft)
 }
