@@ -403,3 +403,25 @@ fn hand_built_a(p: &Parameters) -> nalgebra::DMatrix<f64> {
     a[(4, 2)] = -1.0;
     a
 }
+
+/// A current-driven motor with its shaft held has no states at all (the current is imposed, the
+/// shaft cannot move): it simulates and analyses, every method included, and its outputs follow
+/// the input directly: u = R·i (ω = 0), torque k_τ·i.
+#[test]
+fn a_model_without_states_simulates_and_analyses() {
+    let run = run_with(Scenario::RobotCurrentStep, &[("fidelity.load", "locked-shaft")]);
+    let opts = AnalysisOptions {
+        sensitivity: true,
+        solver_comparison: true,
+        bode_points: 20,
+    };
+    let a = analyse(&run, opts).expect("a model without states is still a model");
+    assert!(a.states.is_empty() && a.modes.is_empty());
+    assert!(a.solver_comparison.iter().all(|r| r.states == 0 && r.solver.steps == 0));
+    let res = run.simulate().unwrap();
+    let (i, u) = (res.channel("motor.current").unwrap(), res.channel("motor.voltage").unwrap());
+    let r = run.params.get(K::MotorResistance);
+    let last = i.len() - 1;
+    assert_eq!(i[last], run.params.get(K::InputCurrent));
+    assert!((u[last] - r * i[last]).abs() < 1e-12 * u[last].abs(), "u = R·i with the shaft held");
+}

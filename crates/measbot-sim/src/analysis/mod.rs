@@ -116,7 +116,7 @@ fn output_rows(res: &SimResult) -> (DVector<f64>, String) {
     };
     if let Some((b, ratio)) = sys.flange_body(flange) {
         vel[sys.bodies[b].v] = ratio;
-    } else if let Some(k) = sys.state_index("motor.current") {
+    } else if let Some(k) = sys.current_state() {
         // locked shaft: the current is what moves
         vel[k] = 1.0;
     }
@@ -255,12 +255,12 @@ pub fn solver_comparison(run: &Run) -> Result<Vec<SolverComparison>, SimError> {
         let model = r.model()?;
         let stiffness = solve::stiffness(&model.system, &model.x0);
         for &m in &[Method::Bdf, Method::Tsit45] {
-            let label = format!(
-                "belt {}, {} ({})",
-                belt.as_str(),
-                m.as_str(),
-                if m.is_implicit() { "implicit" } else { "explicit" }
-            );
+            let kind = if m.is_implicit() { "implicit" } else { "explicit" };
+            let label = if run.fidelity.load == Load::Robot {
+                format!("belt {}, {} ({kind})", belt.as_str(), m.as_str())
+            } else {
+                format!("{}, {} ({kind})", run.fidelity.load.as_str(), m.as_str())
+            };
             let stats = match solve::integrate(&model.system, &model.x0, r.t_end, r.dt, m, tol) {
                 Ok(s) => s.stats,
                 Err(e) => SolverStats {

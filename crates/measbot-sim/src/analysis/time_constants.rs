@@ -57,7 +57,7 @@ fn rise_time(p: &Parameters, f: &Fidelity, which: &str) -> Result<f64, SimError>
     let mut c = vec![0.0; n];
     if which == "current" {
         c[sys
-            .state_index("motor.current")
+            .current_state()
             .ok_or_else(|| SimError::invalid_model("motor circuit", "the time-constant model has no current state"))?] = 1.0;
     } else {
         let (b, r) = sys

@@ -15,6 +15,7 @@ use crate::compose::{CausalityConflict, FlangeId, Network, ProbeKind, System};
 use crate::elements::{Damper, Domain, Fixed, StepSignal};
 use crate::error::{InvalidConfig, SimError};
 use crate::params::{ParamKey as K, Parameters};
+use crate::signals::Signal;
 
 macro_rules! choice {
     ($(#[$m:meta])* $name:ident, $key:literal { $( $(#[$vm:meta])* $v:ident => $s:literal ),* $(,)? }) => {
@@ -59,7 +60,7 @@ choice!(
         Linear => "linear",
         /// Two inductors in series with the same total (seed 001, exercise 4).
         TwoInSeries => "two-in-series",
-        /// Φ = k₁·atan(k₂·i), u = k₃·dΦ/dt (seed 001, exercise 5).
+        /// Φ = k₁·atan(k₂·i), dΦ/dt = k₃·u (seed 001, exercise 5).
         Nonlinear => "nonlinear",
     }
 );
@@ -254,20 +255,23 @@ pub fn network(p: &Parameters, f: &Fidelity) -> Result<Network, SimError> {
             belt::add(&mut net, p, f, motor::SHAFT)?;
             screw::add(&mut net, p, belt::OUTPUT)?;
             arm::add(&mut net, p, f, screw::NUT)?;
-            net.probe("arm.position", ProbeKind::Position(arm::FLANGE.into()))?;
-            net.probe("arm.velocity", ProbeKind::Velocity(arm::FLANGE.into()))?;
+            net.probe(Signal::ArmPosition.name(), ProbeKind::Position(arm::FLANGE.into()))?;
+            net.probe(Signal::ArmVelocity.name(), ProbeKind::Velocity(arm::FLANGE.into()))?;
         }
     }
-    net.probe("motor.speed", ProbeKind::Velocity(motor::SHAFT.into()))?;
-    net.probe("motor.current", ProbeKind::Current)?;
-    net.probe("motor.voltage", ProbeKind::TerminalVoltage)?;
+    net.probe(Signal::MotorSpeed.name(), ProbeKind::Velocity(motor::SHAFT.into()))?;
+    net.probe(Signal::MotorCurrent.name(), ProbeKind::Current)?;
+    net.probe(Signal::MotorVoltage.name(), ProbeKind::TerminalVoltage)?;
     if f.load == Load::Robot {
-        net.probe("spring.force", ProbeKind::Force(arm::SPRING.into()))?;
-        net.probe("belt.force", ProbeKind::Force(belt::BELT.into()))?;
+        net.probe(Signal::SpringForce.name(), ProbeKind::Force(arm::SPRING.into()))?;
+        net.probe(Signal::BeltForce.name(), ProbeKind::Force(belt::BELT.into()))?;
+        // what the schematic draws: the screw's angle and the spring's lower end
+        net.probe(Signal::LargeDiscAngle.name(), ProbeKind::Position(belt::OUTPUT.into()))?;
+        net.probe(Signal::NutPosition.name(), ProbeKind::Position(screw::NUT.into()))?;
     }
-    net.probe("motor.angle", ProbeKind::Position(motor::SHAFT.into()))?;
+    net.probe(Signal::MotorAngle.name(), ProbeKind::Position(motor::SHAFT.into()))?;
     net.probe(
-        "tacho.voltage",
+        Signal::TachoVoltage.name(),
         ProbeKind::Tachometer {
             port: motor::SHAFT.into(),
             gradient: p.get(K::TachoGradient),

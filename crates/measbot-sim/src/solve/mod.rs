@@ -297,6 +297,20 @@ pub fn integrate(
     tol: Tolerances,
 ) -> Result<StateSamples, SimError> {
     check_horizon(t_end, dt)?;
+    if system.n() == 0 {
+        // nothing to integrate (a current-driven motor with its shaft held): every output is
+        // algebraic in the input; no method runs, whichever was asked for
+        let times = grid(t_end, dt);
+        let mut states = StateRows::with_capacity(0, times.len());
+        for _ in &times {
+            states.push(&[]);
+        }
+        let stats = SolverStats {
+            method: "none (the model has no states: every output follows the input directly)".into(),
+            ..Default::default()
+        };
+        return Ok(StateSamples { times, states, stats });
+    }
     let method = match method {
         Method::Auto if system.is_linear() => Method::ExactZoh,
         Method::Auto => {
