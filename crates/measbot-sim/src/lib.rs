@@ -28,6 +28,7 @@
 
 pub mod analysis;
 pub mod block_diagram;
+mod choice;
 pub mod compose;
 pub mod dual;
 pub mod elements;

@@ -11,34 +11,12 @@ pub mod motor;
 pub mod screw;
 pub mod sources;
 
+use crate::choice::choice;
 use crate::compose::{CausalityConflict, FlangeId, Network, ProbeKind, System};
 use crate::elements::{Damper, Domain, Fixed, StepSignal};
 use crate::error::{InvalidConfig, SimError};
 use crate::params::{ParamKey as K, Parameters};
 use crate::signals::Signal;
-
-macro_rules! choice {
-    ($(#[$m:meta])* $name:ident, $key:literal { $( $(#[$vm:meta])* $v:ident => $s:literal ),* $(,)? }) => {
-        $(#[$m])*
-        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-        pub enum $name { $( $(#[$vm])* $v ),* }
-        impl $name {
-            /// Option key (`fidelity.belt`).
-            pub const KEY: &'static str = $key;
-            /// All choices.
-            pub const ALL: &'static [$name] = &[ $( $name::$v ),* ];
-            /// Name as written on the command line.
-            pub fn as_str(self) -> &'static str { match self { $( $name::$v => $s ),* } }
-            /// Parses a choice, with a message naming the allowed values.
-            pub fn parse(s: &str) -> Result<Self, SimError> {
-                Self::ALL.iter().copied().find(|c| c.as_str() == s).ok_or_else(|| InvalidConfig::BadChoice {
-                    key: $key.into(), value: s.into(),
-                    allowed: Self::ALL.iter().map(|c| c.as_str()).collect::<Vec<_>>().join(" | "),
-                }.into())
-            }
-        }
-    };
-}
 
 choice!(
     /// What drives the motor loop.

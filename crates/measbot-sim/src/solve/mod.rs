@@ -10,6 +10,7 @@
 pub mod adaptive;
 pub mod zoh;
 
+use crate::choice::choice;
 use crate::dual::Dual;
 use crate::error::{InvalidConfig, SimError};
 use nalgebra::DMatrix;
@@ -85,58 +86,26 @@ pub trait Dynamics {
     }
 }
 
-/// Integration method.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Method {
-    /// Exact ZOH for linear systems; otherwise Tsit45 when the linearisation at x₀ is not stiff
-    /// (stiffness ratio ≤ 1e5), BDF when it is.
-    Auto,
-    /// Exact zero-order-hold discretisation (linear systems only).
-    ExactZoh,
-    /// Variable-order BDF (implicit, like CVODE's BDF).
-    Bdf,
-    /// ESDIRK34 (implicit Runge–Kutta).
-    Esdirk34,
-    /// TR-BDF2 (implicit Runge–Kutta).
-    TrBdf2,
-    /// Tsitouras 4(5) (explicit Runge–Kutta, like Simulink's ode45).
-    Tsit45,
-}
+choice!(
+    /// Integration method.
+    Method, "solver.method" {
+        /// Exact ZOH for linear systems; otherwise Tsit45 when the linearisation at x₀ is not stiff
+        /// (stiffness ratio ≤ 1e5), BDF when it is.
+        Auto => "auto",
+        /// Exact zero-order-hold discretisation (linear systems only).
+        ExactZoh => "exact",
+        /// Variable-order BDF (implicit, like CVODE's BDF).
+        Bdf => "bdf",
+        /// ESDIRK34 (implicit Runge–Kutta).
+        Esdirk34 => "esdirk34",
+        /// TR-BDF2 (implicit Runge–Kutta).
+        TrBdf2 => "tr-bdf2",
+        /// Tsitouras 4(5) (explicit Runge–Kutta, like Simulink's ode45).
+        Tsit45 => "tsit45",
+    }
+);
 
 impl Method {
-    /// Option key.
-    pub const KEY: &'static str = "solver.method";
-    /// All methods.
-    pub const ALL: &'static [Method] = &[
-        Method::Auto,
-        Method::ExactZoh,
-        Method::Bdf,
-        Method::Esdirk34,
-        Method::TrBdf2,
-        Method::Tsit45,
-    ];
-    /// Name as written on the command line.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Method::Auto => "auto",
-            Method::ExactZoh => "exact",
-            Method::Bdf => "bdf",
-            Method::Esdirk34 => "esdirk34",
-            Method::TrBdf2 => "tr-bdf2",
-            Method::Tsit45 => "tsit45",
-        }
-    }
-    /// Parses a method name.
-    pub fn parse(s: &str) -> Result<Self, SimError> {
-        Self::ALL.iter().copied().find(|m| m.as_str() == s).ok_or_else(|| {
-            InvalidConfig::BadChoice {
-                key: Self::KEY.into(),
-                value: s.into(),
-                allowed: Self::ALL.iter().map(|m| m.as_str()).collect::<Vec<_>>().join(" | "),
-            }
-            .into()
-        })
-    }
     /// True for implicit methods.
     pub fn is_implicit(self) -> bool {
         matches!(self, Method::Bdf | Method::Esdirk34 | Method::TrBdf2)
