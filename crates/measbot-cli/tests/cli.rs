@@ -192,7 +192,7 @@ fn bad_input_exits_2_with_one_line_naming_the_problem() {
             &["simulate", "--scenario", "robot-current-step", "--set", "arm.mass=inf"],
             "arm.mass",
         ),
-        (&["simulate", "--scenario", "robot-current-step", "--set", "arm.mass=0"], "> 0"),
+        (&["simulate", "--scenario", "robot-current-step", "--set", "arm.mass=0"], "arm.mass = 0 is out of range: allowed >"),
         (
             &["simulate", "--scenario", "robot-current-step", "--set", "motor.inertia=-1"],
             "motor.inertia",

@@ -181,10 +181,23 @@ impl fmt::Display for InvalidConfig {
             InvalidConfig::NotANumber { key, value } => {
                 write!(f, "{key}: '{value}' is not a number (write e.g. 75000, 7.5e4, 7,5e4 or 75 000)")
             }
-            InvalidConfig::OutOfRange { key, value, range } => write!(f, "{key} = {value} is out of range: allowed {range}"),
+            InvalidConfig::OutOfRange { key, value, range } => {
+                write!(f, "{key} = {} is out of range: allowed {range}", readable(*value))
+            }
             InvalidConfig::BadChoice { key, value, allowed } => write!(f, "{key}: '{value}' is not one of {allowed}"),
             InvalidConfig::Model { element, problem } => write!(f, "invalid model: {element}: {problem}"),
         }
+    }
+}
+
+/// A number as typed: plain decimals for ordinary magnitudes, an exponent for tiny or huge
+/// ones (1e-160, not 160 zeros), the shortest text that reads back to the same value.
+fn readable(v: f64) -> String {
+    let a = v.abs();
+    if a == 0.0 || !a.is_finite() || (1e-4..1e15).contains(&a) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
     }
 }
 
@@ -222,6 +235,12 @@ mod tests {
         });
         assert!(e.is_invalid() && e.key() == Some("arm.mass"));
         assert_eq!(e.to_string(), "arm.mass = -1 is out of range: allowed > 0 kg");
+        let tiny = SimError::from(InvalidConfig::OutOfRange {
+            key: "motor.torque_constant".into(),
+            value: 1e-160,
+            range: "> 1e-11".into(),
+        });
+        assert_eq!(tiny.to_string(), "motor.torque_constant = 1e-160 is out of range: allowed > 1e-11");
         let e = SimError::invalid_model("belt.large_disc", "no inertia");
         assert_eq!(e.to_string(), "invalid model: belt.large_disc: no inertia");
         let e = SimError::simulation_failed_at(1.25, "step size too small");

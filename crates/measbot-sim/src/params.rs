@@ -383,9 +383,10 @@ fn info(
     }
 }
 
-/// Strictly positive, up to `max`.
+/// Strictly positive, up to `max`, and more than 10⁻¹² of `max`: a constant must stay a number
+/// the closed forms can square and divide by (k_τ = 10⁻¹⁶⁰ made J·R/k_τ² infinite).
 const fn pos(max: f64) -> (f64, bool, f64) {
-    (0.0, true, max)
+    (max * 1e-12, true, max)
 }
 /// Zero or positive, up to `max`.
 const fn nonneg(max: f64) -> (f64, bool, f64) {

@@ -381,6 +381,7 @@ impl Run {
     /// Simulates.
     pub fn simulate(&self) -> Result<SimResult, SimError> {
         let model = self.model()?;
+        solve::check_horizon(self.t_end, self.dt)?;
         let samples = solve::integrate(&model.system, &model.x0, self.t_end, self.dt, self.method, self.tolerances())?;
         let sys = &model.system;
         let mut channels: Vec<Channel> = sys

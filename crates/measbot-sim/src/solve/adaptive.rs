@@ -36,11 +36,13 @@ pub fn integrate(
         ..Default::default()
     };
     let ts = system.step_time();
+    // the last sample k·dt may lie a rounding error past t_end (0.1·3 > 0.3): integrate to it
+    let t_last = times.last().copied().unwrap_or(t_end).max(t_end);
     let mut bounds = vec![0.0];
-    if ts > 0.0 && ts < t_end {
+    if ts > 0.0 && ts < t_last {
         bounds.push(ts);
     }
-    bounds.push(t_end);
+    bounds.push(t_last);
     let mut x = x0.to_vec();
     let mut next_sample = 0;
     for seg in 0..bounds.len() - 1 {

@@ -227,13 +227,29 @@ pub fn grid(t_end: f64, dt: f64) -> Vec<f64> {
 /// Largest number of samples a run may produce.
 pub const MAX_SAMPLES: usize = 5_000_000;
 
-/// Checks the horizon and the sample step.
+/// Longest horizon a user's run may ask for [s] (the analyses' own experiments may run longer).
+pub const MAX_T_END_S: f64 = 1e4;
+
+/// Checks a user's horizon (`t-end` ≤ [`MAX_T_END_S`]) and sample step ([`check_grid`]).
 pub fn check_horizon(t_end: f64, dt: f64) -> Result<(), SimError> {
-    if !(t_end.is_finite() && t_end > 0.0 && t_end <= 1e4) {
+    if !(t_end.is_finite() && t_end > 0.0 && t_end <= MAX_T_END_S) {
         return Err(SimError::Invalid(InvalidConfig::OutOfRange {
             key: "t-end".into(),
             value: t_end,
-            range: "> 0 and ≤ 10000 s".into(),
+            range: format!("> 0 and ≤ {MAX_T_END_S} s"),
+        }));
+    }
+    check_grid(t_end, dt)
+}
+
+/// Checks that a horizon and a sample step make a sample grid: both finite and positive,
+/// dt ≤ t_end, at most [`MAX_SAMPLES`] samples. What [`integrate`] needs of any caller.
+pub fn check_grid(t_end: f64, dt: f64) -> Result<(), SimError> {
+    if !(t_end.is_finite() && t_end > 0.0) {
+        return Err(SimError::Invalid(InvalidConfig::OutOfRange {
+            key: "t-end".into(),
+            value: t_end,
+            range: "> 0 s".into(),
         }));
     }
     if !(dt.is_finite() && dt > 0.0 && dt <= t_end) {
@@ -265,7 +281,8 @@ pub fn integrate(
     method: Method,
     tol: Tolerances,
 ) -> Result<StateSamples, SimError> {
-    check_horizon(t_end, dt)?;
+    check_grid(t_end, dt)?;
+    let auto = method == Method::Auto;
     if system.n() == 0 {
         // nothing to integrate (a current-driven motor with its shaft held): every output is
         // algebraic in the input; no method runs, whichever was asked for
@@ -301,6 +318,17 @@ pub fn integrate(
             }
             zoh::integrate(system, x0, t_end, dt)?
         }
+        // Auto chose the explicit method from the stiffness at x₀; a nonlinear model may turn
+        // stiff later (a saturating inductor at high current): then BDF takes over, and says so
+        Method::Tsit45 if auto => match adaptive::integrate(system, x0, t_end, dt, Method::Tsit45, tol) {
+            Ok(out) => out,
+            Err(SimError::SolveFailed(explicit)) => {
+                let mut out = adaptive::integrate(system, x0, t_end, dt, Method::Bdf, tol)?;
+                out.stats.method = format!("{} (auto: tsit45 {explicit}; the model is stiff there)", out.stats.method);
+                out
+            }
+            Err(e) => return Err(e),
+        },
         m => adaptive::integrate(system, x0, t_end, dt, m, tol)?,
     };
     if let Some(bad) = out.states.iter().position(|x| x.iter().any(|v| !v.is_finite())) {
