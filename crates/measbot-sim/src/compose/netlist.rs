@@ -197,6 +197,12 @@ impl Netlist {
                     b: port(1),
                     ratio: g.ratio_rad_per_m,
                 }),
+                Component::IdealGear(g) => list.links.push(RigidLink {
+                    name,
+                    a: port(0),
+                    b: port(1),
+                    ratio: g.ratio,
+                }),
                 Component::Fixed(_) => list.fixed.push(port(0)),
                 Component::ConstantForce(c) => list.forces.push(ForceElement {
                     node: port(0),

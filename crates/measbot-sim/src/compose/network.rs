@@ -185,6 +185,7 @@ impl Network {
                     Component::Damper(d) => d.domain.force_unit(),
                     Component::Rigid(r) => r.domain.force_unit(),
                     Component::IdealGearR2T(_) => Domain::Translational.force_unit(),
+                    Component::IdealGear(_) => Domain::Rotational.force_unit(),
                     c => {
                         return Err(SimError::invalid_model(
                             element(),

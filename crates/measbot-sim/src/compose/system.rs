@@ -59,7 +59,7 @@ pub struct System {
     pub(super) node_names: Vec<String>,
     /// Flange port (`arm.flange_a`) → node.
     pub(super) port_nodes: HashMap<String, usize>,
-    pub(super) couplings: Vec<Coupling>,
+    pub(crate) couplings: Vec<Coupling>,
     /// (location, node, f) of each constant force.
     pub(super) forces: Vec<(FlangeLocation, usize, f64)>,
     /// (node, J) of each inertia on a moving body.

@@ -181,6 +181,16 @@ pub struct IdealGearR2T {
     pub ratio_rad_per_m: f64,
 }
 
+/// Ideal rotational gear (Modelica `Rotational.Components.IdealGear`, without support) from
+/// `flange_a` to `flange_b`: φ_a = ratio·φ_b and ratio·τ_a + τ_b = 0 (power conserving, no
+/// inertia). A rigid constraint like [`IdealGearR2T`]: the composer merges both flanges into one
+/// body.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IdealGear {
+    /// ratio = φ_a/φ_b [1].
+    pub ratio: f64,
+}
+
 /// The fixed frame (Modelica `Fixed`): its `flange` does not move.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Fixed {

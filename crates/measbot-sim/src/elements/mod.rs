@@ -13,7 +13,7 @@ pub mod electrical;
 pub mod mechanical;
 
 pub use electrical::{Emf, Ground, Inductor, Resistor, Source, StepSignal};
-pub use mechanical::{ConstantForce, Damper, Domain, Fixed, IdealGearR2T, Inertia, Mass, RigidConnection, Spring, SpringLaw};
+pub use mechanical::{ConstantForce, Damper, Domain, Fixed, IdealGear, IdealGearR2T, Inertia, Mass, RigidConnection, Spring, SpringLaw};
 
 /// What a port connects to: a mechanical flange of one domain or an electrical pin.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -91,6 +91,8 @@ pub enum Component {
     Rigid(RigidConnection),
     /// Ideal gear φ = ratio·s (`flangeR`, `flangeT`).
     IdealGearR2T(IdealGearR2T),
+    /// Ideal rotational gear φ_a = ratio·φ_b (`flange_a`, `flange_b`).
+    IdealGear(IdealGear),
     /// The fixed frame (`flange`).
     Fixed(Fixed),
     /// Constant force or torque (`flange`).
@@ -118,6 +120,7 @@ impl Component {
             Component::Spring(s) => two_flanges(s.domain),
             Component::Rigid(r) => two_flanges(r.domain),
             Component::IdealGearR2T(_) => GEAR_R2T,
+            Component::IdealGear(_) => ROT_AB,
             Component::Fixed(f) => one_flange(f.domain),
             Component::ConstantForce(c) => one_flange(c.domain),
             Component::Resistor(_) | Component::Inductor(_) | Component::Source(_) => PINS,
@@ -135,6 +138,7 @@ impl Component {
             Component::Spring(_) => "SpringDamper",
             Component::Rigid(_) => "RigidConnection",
             Component::IdealGearR2T(_) => "IdealGearR2T",
+            Component::IdealGear(_) => "IdealGear",
             Component::Fixed(_) => "Fixed",
             Component::ConstantForce(_) => "ConstantForce",
             Component::Resistor(_) => "Resistor",
@@ -163,6 +167,7 @@ into_component!(
     Damper,
     Spring,
     IdealGearR2T,
+    IdealGear,
     Fixed,
     ConstantForce,
     Resistor,

@@ -48,16 +48,23 @@ pub mod ast;
 pub mod error;
 pub mod eval;
 mod lexer;
+pub mod export;
+pub mod import;
 pub mod lookup;
+pub mod msl;
 pub mod parser;
 pub mod printer;
 
+#[cfg(test)]
+mod import_tests;
 #[cfg(test)]
 mod tests;
 
 pub use ast::*;
 pub use error::ParseError;
 pub use eval::{builtin_constant, eval, EvalError};
+pub use export::{export_network, export_run, identifier, model_name};
+pub use import::{import, import_with, ImportError, ImportedModel, SimSettings, Simulation};
 pub use lookup::{Component, Connect, Experiment};
 pub use parser::{parse, parse_expression, MAX_DEPTH};
 pub use printer::{print, print_expr, print_modification};

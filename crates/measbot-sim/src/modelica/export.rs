@@ -1,0 +1,481 @@
+//! Export: a [`Network`] → Modelica text (through the syntax tree and [`print`](fn@super::print)),
+//! loadable as it is by a Modelica tool with MSL 4.0: `package Measbot` holds the measbot-own
+//! classes the model uses ([`super::msl::MEASBOT_PACKAGE`]) and the system model, whose
+//! components are MSL classes with their parameters as modifiers, `connect` equations with
+//! `Line` annotations, `Placement` annotations laid out left to right (source, motor, belt,
+//! screw, spring, arm, as in the lab's Figure 1.3) and `experiment(StopTime, Interval)`.
+//!
+//! # Names
+//!
+//! A measbot component name becomes a Modelica identifier by [`identifier`]: every character
+//! that is not a letter, digit or `_` becomes `_`, runs of `_` collapse, a trailing `_` is
+//! dropped and a leading digit gets a `_` before it (`motor.R` → `motor_R`,
+//! `belt.small_disc.gear` → `belt_small_disc_gear`, `motor.L(i)` → `motor_L_i`; the arm's mass
+//! stays `arm`). Names that collide get `_2`, `_3`, …. The model stays flat (no subsystems),
+//! so the imported names are these identifiers and a second export writes the same text. The
+//! tachometer probe `tacho.voltage` becomes a `Measbot.Tachometer` named `tacho`.
+//!
+//! Signs: measbot's current source drives its loop current out of its pin `p`; MSL's
+//! `StepCurrent` drives `i` from `p` through itself to `n`, so the export connects the MSL
+//! source's `n` where measbot's `p` was. Gravity is a `ConstantForce` with
+//! `f_constant = −m·g` (MSL's flange.f = −f_constant pushes the arm with f_constant).
+
+use super::ast::*;
+use super::lookup::Experiment;
+use super::msl::MEASBOT_PACKAGE;
+use crate::compose::{Network, ProbeKind};
+use crate::elements::{Component, Domain, Inductor, Source, SpringLaw};
+use crate::error::SimError;
+use crate::scenario::Run;
+use std::collections::HashMap;
+
+/// A Modelica identifier for a measbot component name (see the [module documentation](self)).
+pub fn identifier(name: &str) -> String {
+    let mut s = String::with_capacity(name.len());
+    for c in name.chars() {
+        let c = if c.is_ascii_alphanumeric() { c } else { '_' };
+        if c == '_' && (s.ends_with('_') || s.is_empty()) {
+            continue;
+        }
+        s.push(c);
+    }
+    while s.ends_with('_') {
+        s.pop();
+    }
+    if s.is_empty() {
+        s.push_str("component");
+    }
+    if s.starts_with(|c: char| c.is_ascii_digit()) {
+        s.insert(0, '_');
+    }
+    if KEYWORDS.contains(&s.as_str()) {
+        s.push('_');
+    }
+    s
+}
+
+const KEYWORDS: &[&str] = &[
+    "algorithm",
+    "and",
+    "annotation",
+    "block",
+    "break",
+    "class",
+    "connect",
+    "connector",
+    "constant",
+    "constrainedby",
+    "der",
+    "discrete",
+    "each",
+    "else",
+    "elseif",
+    "elsewhen",
+    "encapsulated",
+    "end",
+    "enumeration",
+    "equation",
+    "expandable",
+    "extends",
+    "external",
+    "false",
+    "final",
+    "flow",
+    "for",
+    "function",
+    "if",
+    "import",
+    "impure",
+    "in",
+    "initial",
+    "inner",
+    "input",
+    "loop",
+    "model",
+    "not",
+    "operator",
+    "or",
+    "outer",
+    "output",
+    "package",
+    "parameter",
+    "partial",
+    "protected",
+    "public",
+    "pure",
+    "record",
+    "redeclare",
+    "replaceable",
+    "return",
+    "stream",
+    "then",
+    "true",
+    "type",
+    "when",
+    "while",
+    "within",
+    "time",
+];
+
+/// `robot-current-step` → `RobotCurrentStep`.
+pub fn model_name(scenario: &str) -> String {
+    let mut out = String::new();
+    for part in scenario.split(|c: char| !c.is_ascii_alphanumeric()).filter(|p| !p.is_empty()) {
+        let mut chars = part.chars();
+        if let Some(f) = chars.next() {
+            out.push(f.to_ascii_uppercase());
+            out.extend(chars);
+        }
+    }
+    if out.is_empty() || out.starts_with(|c: char| c.is_ascii_digit()) {
+        out.insert(0, 'M');
+    }
+    out
+}
+
+/// One exported component: its identifier, class path, modifiers and ports (MSL name of each
+/// measbot port).
+struct Exported {
+    name: String,
+    class: &'static str,
+    mods: Vec<(&'static str, f64)>,
+    group: String,
+}
+
+fn class_of(c: &Component) -> Result<(&'static str, Vec<(&'static str, f64)>), String> {
+    Ok(match c {
+        Component::Inertia(i) => ("Modelica.Mechanics.Rotational.Components.Inertia", vec![("J", i.inertia)]),
+        Component::Mass(m) => ("Modelica.Mechanics.Translational.Components.Mass", vec![("m", m.mass)]),
+        Component::Damper(d) => (
+            match d.domain {
+                Domain::Rotational => "Modelica.Mechanics.Rotational.Components.Damper",
+                Domain::Translational => "Modelica.Mechanics.Translational.Components.Damper",
+            },
+            vec![("d", d.damping)],
+        ),
+        Component::Spring(s) => match (s.law, s.domain) {
+            (SpringLaw::Linear { stiffness }, d) if s.damping == 0.0 => (
+                match d {
+                    Domain::Rotational => "Modelica.Mechanics.Rotational.Components.Spring",
+                    Domain::Translational => "Modelica.Mechanics.Translational.Components.Spring",
+                },
+                vec![("c", stiffness)],
+            ),
+            (SpringLaw::Linear { stiffness }, d) => (
+                match d {
+                    Domain::Rotational => "Modelica.Mechanics.Rotational.Components.SpringDamper",
+                    Domain::Translational => "Modelica.Mechanics.Translational.Components.SpringDamper",
+                },
+                vec![("c", stiffness), ("d", s.damping)],
+            ),
+            (SpringLaw::Tangent { stiffness, period_m }, Domain::Translational) => {
+                ("Measbot.TanSpring", vec![("c", stiffness), ("w", period_m), ("d", s.damping)])
+            }
+            (SpringLaw::Tangent { .. }, Domain::Rotational) => return Err("a rotational tangent spring has no Modelica class".into()),
+        },
+        Component::Rigid(r) => match r.domain {
+            Domain::Translational => ("Modelica.Mechanics.Translational.Components.Rod", vec![]),
+            Domain::Rotational => ("Modelica.Mechanics.Rotational.Components.IdealGear", vec![("ratio", 1.0)]),
+        },
+        Component::IdealGearR2T(g) => (
+            "Modelica.Mechanics.Translational.Components.IdealGearR2T",
+            vec![("ratio", g.ratio_rad_per_m)],
+        ),
+        Component::IdealGear(g) => ("Modelica.Mechanics.Rotational.Components.IdealGear", vec![("ratio", g.ratio)]),
+        Component::Fixed(f) => (
+            match f.domain {
+                Domain::Rotational => "Modelica.Mechanics.Rotational.Components.Fixed",
+                Domain::Translational => "Modelica.Mechanics.Translational.Components.Fixed",
+            },
+            vec![],
+        ),
+        Component::ConstantForce(f) => match f.domain {
+            Domain::Rotational => (
+                "Modelica.Mechanics.Rotational.Sources.ConstantTorque",
+                vec![("tau_constant", f.force)],
+            ),
+            Domain::Translational => (
+                "Modelica.Mechanics.Translational.Sources.ConstantForce",
+                vec![("f_constant", f.force)],
+            ),
+        },
+        Component::Resistor(r) => ("Modelica.Electrical.Analog.Basic.Resistor", vec![("R", r.resistance)]),
+        Component::Inductor(Inductor::Linear { inductance, .. }) => ("Modelica.Electrical.Analog.Basic.Inductor", vec![("L", *inductance)]),
+        Component::Inductor(Inductor::Nonlinear { k1, k2, k3, .. }) => {
+            ("Measbot.SaturatingInductor", vec![("k1", *k1), ("k2", *k2), ("k3", *k3)])
+        }
+        Component::Emf(e) => ("Modelica.Electrical.Analog.Basic.RotationalEMF", vec![("k", e.constant)]),
+        Component::Ground(_) => ("Modelica.Electrical.Analog.Basic.Ground", vec![]),
+        Component::Source(Source::Voltage(s)) => (
+            "Modelica.Electrical.Analog.Sources.StepVoltage",
+            vec![("V", s.after - s.before), ("offset", s.before), ("startTime", s.time)],
+        ),
+        Component::Source(Source::Current(s)) => (
+            "Modelica.Electrical.Analog.Sources.StepCurrent",
+            vec![("I", s.after - s.before), ("offset", s.before), ("startTime", s.time)],
+        ),
+        Component::Source(Source::PiController {
+            reference,
+            kp,
+            ki,
+            voltage_limit,
+        }) => (
+            "Measbot.PIController",
+            vec![
+                ("Kp", *kp),
+                ("Ki", *ki),
+                ("Umax", *voltage_limit),
+                ("I", reference.after - reference.before),
+                ("offset", reference.before),
+                ("startTime", reference.time),
+            ],
+        ),
+    })
+}
+
+/// Where a port sits relative to its component's origin, for the `Line` annotations.
+fn port_offset(port: &str) -> [f64; 2] {
+    match port {
+        "flange_a" | "p" | "flangeR" => [-10.0, 0.0],
+        "flange_b" | "n" | "flangeT" => [10.0, 0.0],
+        _ => [0.0, -10.0],
+    }
+}
+
+fn num(v: f64) -> Expr {
+    Expr::number(v)
+}
+
+fn points(ps: &[[f64; 2]]) -> Expr {
+    Expr::Array(ps.iter().map(|p| Expr::Array(vec![num(p[0]), num(p[1])])).collect())
+}
+
+/// The Modelica text of network `net` as model `Measbot.<model>` (an identifier), with the
+/// experiment `experiment` (StopTime, Interval); see the [module documentation](self).
+/// Refused (naming the component): an element without a Modelica class (a rotational
+/// tangent spring).
+pub fn export_network(net: &Network, model: &str, experiment: Option<Experiment>) -> Result<String, SimError> {
+    Ok(super::print(&export_tree(net, model, experiment)?))
+}
+
+/// The syntax tree [`export_network`] prints.
+pub fn export_tree(net: &Network, model: &str, experiment: Option<Experiment>) -> Result<StoredDefinition, SimError> {
+    let mut ids: HashMap<String, String> = HashMap::new();
+    let mut used: Vec<String> = Vec::new();
+    let unique = |name: &str, used: &mut Vec<String>| {
+        let base = identifier(name);
+        let mut id = base.clone();
+        let mut k = 2;
+        while used.contains(&id) {
+            id = format!("{base}_{k}");
+            k += 1;
+        }
+        used.push(id.clone());
+        id
+    };
+    let mut comps: Vec<Exported> = Vec::new();
+    let mut current_sources: Vec<String> = Vec::new();
+    for (name, c) in net.components() {
+        let (class, mods) = class_of(c).map_err(|e| SimError::invalid_model(name, e))?;
+        let id = unique(name, &mut used);
+        if matches!(c, Component::Source(Source::Current(_))) {
+            current_sources.push(id.clone());
+        }
+        ids.insert(name.to_string(), id.clone());
+        comps.push(Exported {
+            group: id.split('_').next().unwrap_or(&id).to_string(),
+            name: id,
+            class,
+            mods,
+        });
+    }
+    // tachometers
+    let mut tacho_links: Vec<(String, String)> = Vec::new();
+    for p in net.probes() {
+        if let ProbeKind::Tachometer {
+            port,
+            gradient,
+            ripple,
+            cycles_per_rev,
+        } = &p.kind
+        {
+            let base = p.name.rsplit_once('.').map_or(p.name.as_str(), |x| x.0);
+            let id = unique(base, &mut used);
+            comps.push(Exported {
+                group: id.split('_').next().unwrap_or(&id).to_string(),
+                name: id.clone(),
+                class: "Measbot.Tachometer",
+                mods: vec![("k", *gradient), ("r", *ripple), ("n", *cycles_per_rev)],
+            });
+            tacho_links.push((port.clone(), format!("{id}.flange")));
+        }
+    }
+    // layout: groups left to right in order of appearance, members stacked downwards
+    let mut groups: Vec<String> = Vec::new();
+    let mut origin: HashMap<String, [f64; 2]> = HashMap::new();
+    let mut in_group: HashMap<String, usize> = HashMap::new();
+    for c in &comps {
+        if !groups.contains(&c.group) {
+            groups.push(c.group.clone());
+        }
+        let g = groups.iter().position(|x| x == &c.group).unwrap_or(0);
+        let k = in_group.entry(c.group.clone()).or_insert(0);
+        origin.insert(c.name.clone(), [-100.0 + 40.0 * g as f64, 60.0 - 30.0 * *k as f64]);
+        *k += 1;
+    }
+    let port_ref = |measbot_port: &str| -> String {
+        let (comp, port) = measbot_port.rsplit_once('.').unwrap_or((measbot_port, ""));
+        let id = ids.get(comp).cloned().unwrap_or_else(|| identifier(comp));
+        let port = if current_sources.contains(&id) {
+            match port {
+                "p" => "n",
+                "n" => "p",
+                p => p,
+            }
+        } else {
+            port
+        };
+        format!("{id}.{port}")
+    };
+    let mut elements: Vec<Element> = Vec::new();
+    for c in &comps {
+        let o = origin[&c.name];
+        let placement = Modification {
+            args: vec![Arg::nested(
+                "Placement",
+                vec![Arg::nested(
+                    "transformation",
+                    vec![
+                        Arg::value("origin", points(&[o]).array_first()),
+                        Arg::value("extent", points(&[[-10.0, -10.0], [10.0, 10.0]])),
+                    ],
+                )],
+            )],
+        };
+        elements.push(Element::Component(ComponentClause {
+            pos: Pos::default(),
+            element_prefixes: ElementPrefixes::default(),
+            flow: FlowPrefix::None,
+            variability: Variability::Continuous,
+            causality: Causality::None,
+            type_path: Path::new(c.class),
+            dims: vec![],
+            components: vec![ComponentDecl {
+                pos: Pos::default(),
+                name: c.name.clone(),
+                dims: vec![],
+                modification: (!c.mods.is_empty()).then(|| Modification {
+                    args: c.mods.iter().map(|(n, v)| Arg::value(n, num(*v))).collect(),
+                }),
+                binding: None,
+                description: None,
+                annotation: Some(placement),
+            }],
+        }));
+    }
+    let mut equations = Vec::new();
+    let mut links: Vec<(String, String)> = net.connections().map(|(a, b)| (port_ref(&a), port_ref(&b))).collect();
+    links.extend(tacho_links.iter().map(|(a, b)| (port_ref(a), b.clone())));
+    for (a, b) in links {
+        let at = |r: &str| {
+            let (c, p) = r.rsplit_once('.').unwrap_or((r, ""));
+            let o = origin.get(c).copied().unwrap_or([0.0, 0.0]);
+            let d = port_offset(p);
+            [o[0] + d[0], o[1] + d[1]]
+        };
+        let electrical = matches!(b.rsplit('.').next(), Some("p" | "n"));
+        let mut line = vec![Arg::value("points", points(&[at(&a), at(&b)]))];
+        if electrical {
+            line.push(Arg::value(
+                "color",
+                Expr::Array(vec![Expr::integer(0), Expr::integer(0), Expr::integer(255)]),
+            ));
+        }
+        equations.push(Equation {
+            pos: Pos::default(),
+            kind: EquationKind::Connect(ComponentRef::new(&a), ComponentRef::new(&b)),
+            description: None,
+            annotation: Some(Modification {
+                args: vec![Arg::nested("Line", line)],
+            }),
+        });
+    }
+    let mut exp_args = Vec::new();
+    if let Some(e) = experiment {
+        for (n, v) in [
+            ("StartTime", e.start_time),
+            ("StopTime", e.stop_time),
+            ("Tolerance", e.tolerance),
+            ("Interval", e.interval),
+        ] {
+            if let Some(v) = v {
+                exp_args.push(Arg::value(n, num(v)));
+            }
+        }
+    }
+    let system = ClassDef {
+        pos: Pos::default(),
+        element_prefixes: ElementPrefixes::default(),
+        prefixes: ClassPrefixes::default(),
+        kind: ClassKind::Model,
+        name: model.to_string(),
+        description: None,
+        body: ClassBody::Long(vec![Section::Public(elements), Section::Equations { initial: false, equations }]),
+        annotation: (!exp_args.is_empty()).then(|| Modification {
+            args: vec![Arg::nested("experiment", exp_args)],
+        }),
+    };
+    let lib = super::parse(MEASBOT_PACKAGE).map_err(|e| SimError::invalid_model("package Measbot", e.to_string()))?;
+    let mut package = lib
+        .classes
+        .into_iter()
+        .next()
+        .ok_or_else(|| SimError::invalid_model("package Measbot", "empty"))?;
+    let own: Vec<ClassDef> = package
+        .classes()
+        .filter(|k| comps.iter().any(|c| c.class.strip_prefix("Measbot.") == Some(k.name.as_str())))
+        .cloned()
+        .collect();
+    let mut els: Vec<Element> = own.into_iter().map(Element::Class).collect();
+    els.push(Element::Class(system));
+    package.body = ClassBody::Long(vec![Section::Public(els)]);
+    Ok(StoredDefinition {
+        within: None,
+        classes: vec![package],
+    })
+}
+
+trait ArrayFirst {
+    fn array_first(self) -> Expr;
+}
+impl ArrayFirst for Expr {
+    fn array_first(self) -> Expr {
+        match self {
+            Expr::Array(mut v) if !v.is_empty() => v.remove(0),
+            e => e,
+        }
+    }
+}
+
+/// The Modelica text of a configured run: `robot::network(params, fidelity)` as
+/// `Measbot.<CamelCase scenario name>` with `experiment(StopTime = t_end, Interval = dt)`.
+/// Refused: a start at equilibrium (its nonzero start values are not exported yet).
+pub fn export_run(run: &Run) -> Result<String, SimError> {
+    if run.fidelity.start == crate::robot::Start::Equilibrium {
+        return Err(SimError::invalid_model(
+            "fidelity.start=equilibrium",
+            "the Modelica export writes a start at rest only (the equilibrium's start values are not exported yet)",
+        ));
+    }
+    let net = crate::robot::network(&run.params, &run.fidelity)?;
+    export_network(
+        &net,
+        &model_name(run.scenario.name()),
+        Some(Experiment {
+            start_time: None,
+            stop_time: Some(run.t_end),
+            tolerance: None,
+            interval: Some(run.dt),
+        }),
+    )
+}

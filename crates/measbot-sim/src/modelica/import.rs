@@ -1,0 +1,1413 @@
+//! Import: a Modelica model (AST) → a [`Network`] of measbot elements, the front end of the one
+//! composer.
+//!
+//! [`import`] parses the text, picks the class (by default the file's last model), flattens
+//! it (a subsystem `motor` with its own connectors becomes components `motor.resistor`, … and
+//! its connectors disappear into the connection sets), evaluates every parameter declaration and
+//! modifier (`R = 2*Rhalf`, `Modelica.Constants.pi`, `g_n` through imports), reads
+//! `experiment(StopTime, Interval)` and the start values (`w(start = 1, fixed = true)`), and maps
+//! every instance of a class of the table ([`super::msl`]) onto its measbot element. Every
+//! problem is an [`ImportError`] with the file position, the component or port and what is wrong.
+//!
+//! Variables are addressed by MSL paths ([`ImportedModel::output`]): `arm.s`, `arm.v`,
+//! `rotor.phi`, `rotor.w`, `motor.rotor.w`, `inductor.i`, `resistor.v`, `spring.f`,
+//! `spring.s_rel`, `emf.i`, `emf.w`, `source.v`, `tacho.u`, `inertia.flange_b.phi`, …
+
+use super::ast::*;
+use super::eval::{builtin_constant, eval, EvalError};
+use super::lookup::Experiment;
+use super::msl::{self, ClassRole, MslClass};
+use crate::compose::{Network, ProbeKind, StateRole, System};
+use crate::elements::{
+    Component, ConstantForce, Damper, Domain, Emf, Fixed, Ground, IdealGear, IdealGearR2T, Inductor, Inertia, Mass, PortKind, Resistor,
+    RigidConnection, Source, Spring, SpringLaw, StepSignal,
+};
+use crate::error::SimError;
+use crate::scenario::Channel;
+use crate::solve::{self, Method, Tolerances};
+use std::cell::RefCell;
+use std::collections::{BTreeMap, HashMap};
+use std::fmt;
+
+/// A problem with a Modelica model: where (line and column, 1-based; 0 when unknown), which
+/// component or port, and what is wrong.
+///
+/// Displayed as `line 12, column 5: motor.resistor: unknown parameter 'Rx' of Modelica…Resistor (its parameters: R, T_ref, alpha)`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ImportError {
+    /// Line (1-based; 0 when the problem has no position).
+    pub line: usize,
+    /// Column (1-based; 0 when the problem has no position).
+    pub column: usize,
+    /// The component, port, parameter or class concerned (`motor.resistor.R`, `connect(a, b)`).
+    pub element: String,
+    /// What is wrong.
+    pub problem: String,
+}
+
+impl ImportError {
+    fn at(pos: Pos, element: impl Into<String>, problem: impl Into<String>) -> Self {
+        ImportError {
+            line: pos.line,
+            column: pos.column,
+            element: element.into(),
+            problem: problem.into(),
+        }
+    }
+}
+
+impl fmt::Display for ImportError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.line > 0 {
+            write!(f, "line {}, column {}: ", self.line, self.column)?;
+        }
+        if self.element.is_empty() {
+            write!(f, "{}", self.problem)
+        } else {
+            write!(f, "{}: {}", self.element, self.problem)
+        }
+    }
+}
+
+impl std::error::Error for ImportError {}
+
+/// One instance of a table class in the flattened model.
+#[derive(Clone, Debug)]
+pub struct ImportedComponent {
+    /// Flattened name (`motor.resistor`).
+    pub name: String,
+    /// The table class.
+    pub class: &'static MslClass,
+    /// Every parameter of the class with its value (set or default), in the table's order.
+    pub params: Vec<(&'static str, f64)>,
+    /// Where it is declared.
+    pub pos: Pos,
+}
+
+/// A tachometer (`Measbot.Tachometer`): a sensor, a probe on the shaft it is connected to.
+#[derive(Clone, Debug)]
+pub struct Sensor {
+    /// Flattened name (`tacho`).
+    pub name: String,
+    /// The network port it measures (`motor.flange_b`).
+    pub port: String,
+    /// Gradient k [V·s/rad], ripple r [1], cycles per revolution n.
+    pub k: f64,
+    /// Peak-to-peak ripple r as a fraction.
+    pub r: f64,
+    /// Ripple cycles per revolution n.
+    pub n: f64,
+}
+
+/// A flattened, mapped model: the network (what the composer composes), the table instances it
+/// came from, the experiment, the start values and the sensors.
+#[derive(Clone, Debug)]
+pub struct ImportedModel {
+    /// Full path of the imported class (`Measbot.RobotCurrentStep`).
+    pub class: String,
+    /// The network of measbot elements (component names are the flattened instance names).
+    pub network: Network,
+    /// The table instances, in declaration order (flattened).
+    pub components: Vec<ImportedComponent>,
+    /// Tachometers.
+    pub sensors: Vec<Sensor>,
+    /// `experiment(…)` of the class, if any.
+    pub experiment: Option<Experiment>,
+    /// Start values (`inertia.w(start = 2)`) by MSL variable path (`inertia.w`).
+    pub starts: Vec<(String, f64)>,
+    /// What the import ignored or assumed (a parameter left at MSL's start value, a variable
+    /// declaration that is not simulated).
+    pub notes: Vec<String>,
+}
+
+/// A variable of the model as a linear combination Σ c_k·probe_k of composer probes.
+#[derive(Clone, Debug)]
+pub struct Output {
+    /// Its MSL path (`arm.s`).
+    pub name: String,
+    /// SI unit.
+    pub unit: &'static str,
+    /// (probe, coefficient) terms.
+    pub terms: Vec<(ProbeKind, f64)>,
+}
+
+/// The samples of a simulated imported model.
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    /// Sample times [s].
+    pub times: Vec<f64>,
+    /// The requested outputs, in order.
+    pub channels: Vec<Channel>,
+}
+
+/// Settings of a simulation of an imported model.
+#[derive(Clone, Copy, Debug)]
+pub struct SimSettings {
+    /// Horizon [s].
+    pub t_end: f64,
+    /// Sample step [s].
+    pub dt: f64,
+    /// Integration method.
+    pub method: Method,
+    /// Tolerances of the adaptive solvers.
+    pub tolerances: Tolerances,
+}
+
+/// Parses `source` and imports class `class` (a full dotted path; by default the file's last
+/// model), see the [module documentation](self).
+pub fn import(source: &str, class: Option<&str>) -> Result<ImportedModel, ImportError> {
+    import_with(source, class, &[])
+}
+
+/// [`import`] with parameter overrides by flattened path: `("motor.resistor.R", 2.5)` sets a
+/// component's parameter, `("Rhalf", 0.8)` or `("motor.Rhalf", 0.8)` a model's parameter
+/// declaration (the value replaces its binding and any modifier). An override that names
+/// nothing is an error.
+pub fn import_with(source: &str, class: Option<&str>, sets: &[(String, f64)]) -> Result<ImportedModel, ImportError> {
+    let file = super::parse(source).map_err(|e| ImportError {
+        line: e.line,
+        column: e.column,
+        element: String::new(),
+        problem: format!("syntax error: expected {}, found {}", e.expected, e.found),
+    })?;
+    let (path, def) = match class {
+        Some(name) => {
+            let def = file.find_class(name).ok_or_else(|| {
+                let models: Vec<String> = file
+                    .all_classes()
+                    .into_iter()
+                    .filter(|(_, c)| c.kind == ClassKind::Model)
+                    .map(|(p, _)| p)
+                    .collect();
+                ImportError::at(
+                    Pos::default(),
+                    name,
+                    format!("no such class in the file (its models: {})", models.join(", ")),
+                )
+            })?;
+            let full = file
+                .all_classes()
+                .into_iter()
+                .find(|(_, c)| std::ptr::eq(*c, def))
+                .map(|(p, _)| p)
+                .unwrap_or_else(|| name.to_string());
+            (full, def)
+        }
+        None => file
+            .last_model()
+            .ok_or_else(|| ImportError::at(Pos::default(), "", "the file has no model to simulate"))?,
+    };
+    let mut flat = Flattener {
+        file: &file,
+        sets: sets.iter().map(|(k, v)| (k.clone(), (*v, false))).collect(),
+        components: Vec::new(),
+        connectors: HashMap::new(),
+        connections: Vec::new(),
+        starts: Vec::new(),
+        notes: Vec::new(),
+        tachometers: Vec::new(),
+        leaf_kinds: HashMap::new(),
+    };
+    flat.instantiate(def, &path, "", &BTreeMap::new(), 0)?;
+    if let Some((k, _)) = flat.sets.iter().find(|(_, (_, used))| !used) {
+        return Err(ImportError::at(
+            def.pos,
+            k.as_str(),
+            "--set names no parameter of the model (write component.parameter, e.g. motor.resistor.R, or a declared parameter)",
+        ));
+    }
+    let experiment = def
+        .experiment()
+        .map_err(|e| ImportError::at(def.pos, "experiment", e.to_string()))?;
+    flat.finish(path, experiment, def.pos)
+}
+
+/// How a type name resolved.
+enum Resolved<'a> {
+    Table(&'static MslClass),
+    Local(String, &'a ClassDef),
+    Scalar,
+}
+
+struct Flattener<'a> {
+    file: &'a StoredDefinition,
+    sets: BTreeMap<String, (f64, bool)>,
+    components: Vec<ImportedComponent>,
+    /// Pseudo connectors (a subsystem's own ports, a sensor's flange): full name → kind, position.
+    connectors: HashMap<String, (PortKind, Pos)>,
+    /// (a, b, position) with flattened names of MSL ports.
+    connections: Vec<(String, String, Pos)>,
+    starts: Vec<(String, f64)>,
+    notes: Vec<String>,
+    tachometers: Vec<(String, f64, f64, f64)>,
+    /// Leaf port (flattened MSL name) → kind.
+    leaf_kinds: HashMap<String, PortKind>,
+}
+
+/// The deepest nesting of subsystems that is flattened.
+const MAX_INSTANCE_DEPTH: usize = 32;
+
+fn scalar_type(path: &str) -> bool {
+    matches!(path, "Real" | "Integer" | "Boolean" | "String")
+        || path.starts_with("Modelica.Units.SI.")
+        || path.starts_with("Modelica.SIunits.")
+        || path.starts_with("Modelica.Units.NonSI.")
+        || path.starts_with("Modelica.Blocks.Interfaces.Real")
+}
+
+/// The imports visible in class `path` (its own and its enclosing classes'), innermost first.
+fn imports_of<'a>(file: &'a StoredDefinition, path: &str) -> Vec<&'a Import> {
+    let parts: Vec<&str> = path.split('.').collect();
+    let mut out = Vec::new();
+    for k in (1..=parts.len()).rev() {
+        if let Some(c) = file.find_class(&parts[..k].join(".")) {
+            out.extend(c.imports());
+        }
+    }
+    out
+}
+
+/// Full-path candidates for the dotted name `name` seen from class `context`.
+fn candidates(file: &StoredDefinition, context: &str, name: &str) -> Vec<String> {
+    let (first, rest) = name.split_once('.').map_or((name, None), |(a, b)| (a, Some(b)));
+    let join = |base: String| match rest {
+        Some(r) => format!("{base}.{r}"),
+        None => base,
+    };
+    let mut out = Vec::new();
+    for i in imports_of(file, context) {
+        match &i.kind {
+            ImportKind::Qualified(p) if p.last() == first => out.push(join(p.to_string())),
+            ImportKind::Renamed { alias, path } if alias == first => out.push(join(path.to_string())),
+            ImportKind::Multiple { package, names } if names.iter().any(|n| n == first) => out.push(join(format!("{package}.{first}"))),
+            ImportKind::Unqualified(p) => out.push(format!("{p}.{name}")),
+            _ => {}
+        }
+    }
+    let parts: Vec<&str> = context.split('.').collect();
+    for k in (1..=parts.len()).rev() {
+        out.push(format!("{}.{name}", parts[..k].join(".")));
+    }
+    out.push(name.to_string());
+    out
+}
+
+impl<'a> Flattener<'a> {
+    fn resolve(&self, context: &str, name: &str) -> Option<Resolved<'a>> {
+        for c in candidates(self.file, context, name) {
+            if let Some(t) = msl::lookup(&c) {
+                return Some(Resolved::Table(t));
+            }
+            if scalar_type(&c) {
+                return Some(Resolved::Scalar);
+            }
+            if let Some(def) = self.file.find_class(&c) {
+                if matches!(def.kind, ClassKind::Type) || matches!(def.body, ClassBody::Short(_) | ClassBody::Enumeration(_)) {
+                    return Some(Resolved::Scalar);
+                }
+                return Some(Resolved::Local(c, def));
+            }
+        }
+        None
+    }
+
+    /// Flattens class `def` (full path `path`) as instance `prefix` (`""` at the top, else
+    /// ending in '.'), its parameter declarations overridden by `overrides`.
+    fn instantiate(
+        &mut self,
+        def: &'a ClassDef,
+        path: &str,
+        prefix: &str,
+        overrides: &BTreeMap<String, f64>,
+        depth: usize,
+    ) -> Result<(), ImportError> {
+        if depth > MAX_INSTANCE_DEPTH {
+            return Err(ImportError::at(
+                def.pos,
+                path,
+                format!("subsystems nested deeper than {MAX_INSTANCE_DEPTH} (a class containing itself?)"),
+            ));
+        }
+        for e in def.extends() {
+            let base = e.base.to_string();
+            if !base.starts_with("Modelica.Icons.") {
+                return Err(ImportError::at(
+                    e.pos,
+                    format!("{prefix}extends {base}"),
+                    "extends is not simulated by measbot (only Modelica.Icons.*): declare the components in the model",
+                ));
+            }
+        }
+        // the parameter scope of this instance
+        let mut scope = Scope {
+            file: self.file,
+            context: path.to_string(),
+            defs: BTreeMap::new(),
+            fixed: BTreeMap::new(),
+            cache: RefCell::new(BTreeMap::new()),
+            stack: RefCell::new(Vec::new()),
+        };
+        let comps = def.components();
+        for c in &comps {
+            let scalar = matches!(self.resolve(path, &c.type_path().to_string()), Some(Resolved::Scalar));
+            if !scalar {
+                continue;
+            }
+            let is_param = matches!(c.clause.variability, Variability::Parameter | Variability::Constant);
+            if !is_param {
+                self.notes.push(format!(
+                    "{prefix}{}: a variable declaration, not simulated (use --output with MSL paths such as inertia.w)",
+                    c.name()
+                ));
+                continue;
+            }
+            let full = format!("{prefix}{}", c.name());
+            if let Some((v, used)) = self.sets.get_mut(&full) {
+                *used = true;
+                scope.fixed.insert(c.name().to_string(), *v);
+            } else if let Some(v) = overrides.get(c.name()) {
+                scope.fixed.insert(c.name().to_string(), *v);
+            } else if let Some(b) = c.binding() {
+                scope.defs.insert(c.name().to_string(), (b, c.decl.pos));
+            } else if let Some(start) = c.modifier("start") {
+                scope.defs.insert(c.name().to_string(), (start, c.decl.pos));
+            }
+        }
+        for name in overrides.keys() {
+            if !comps.iter().any(|c| c.name() == name && c.is_parameter()) {
+                return Err(ImportError::at(
+                    def.pos,
+                    format!("{prefix}{name}"),
+                    format!("unknown parameter '{name}' of {path}"),
+                ));
+            }
+        }
+        // every parameter must evaluate
+        for (name, (_, pos)) in &scope.defs {
+            if let Err(e) = scope.value(name) {
+                return Err(ImportError::at(
+                    *pos,
+                    format!("{prefix}{name}"),
+                    format!("the value does not evaluate: {e}"),
+                ));
+            }
+        }
+        for c in &comps {
+            let type_name = c.type_path().to_string();
+            let name = format!("{prefix}{}", c.name());
+            if !c.decl.dims.is_empty() || !c.clause.dims.is_empty() {
+                if matches!(self.resolve(path, &type_name), Some(Resolved::Scalar)) {
+                    continue;
+                }
+                return Err(ImportError::at(c.decl.pos, name, "arrays of components are not simulated"));
+            }
+            match self.resolve(path, &type_name) {
+                Some(Resolved::Scalar) => {}
+                Some(Resolved::Table(t)) => self.table_instance(t, &name, c, &scope)?,
+                Some(Resolved::Local(sub_path, sub)) => {
+                    if sub.kind == ClassKind::Connector || sub.kind == ClassKind::Package || sub.kind == ClassKind::Function {
+                        return Err(ImportError::at(
+                            c.decl.pos,
+                            name,
+                            format!(
+                                "{sub_path} is a {} of the file; measbot simulates models built from the Modelica Standard Library classes it knows (connectors: Modelica.Mechanics.*.Interfaces.Flange_a/Flange_b, Modelica.Electrical.Analog.Interfaces.PositivePin/NegativePin)",
+                                sub.kind.keyword()
+                            ),
+                        ));
+                    }
+                    let mut sub_overrides = BTreeMap::new();
+                    if let Some(m) = c.modification() {
+                        for arg in &m.args {
+                            let arg_name = arg.name.to_string();
+                            let Some(v) = &arg.value else {
+                                return Err(ImportError::at(
+                                    c.decl.pos,
+                                    format!("{name}.{arg_name}"),
+                                    "a nested modification of a subsystem's component is not read: declare a parameter in the subsystem and set it",
+                                ));
+                            };
+                            let value = scope.eval(v).map_err(|e| {
+                                ImportError::at(
+                                    c.decl.pos,
+                                    format!("{name}.{arg_name}"),
+                                    format!("the value does not evaluate: {e}"),
+                                )
+                            })?;
+                            sub_overrides.insert(arg_name, value);
+                        }
+                    }
+                    self.instantiate(sub, &sub_path, &format!("{name}."), &sub_overrides, depth + 1)?;
+                }
+                None => {
+                    return Err(ImportError::at(
+                        c.decl.pos,
+                        name,
+                        format!(
+                            "unknown class '{type_name}' (measbot knows {} and the models of the file)",
+                            msl::CLASSES.iter().map(|c| c.short_name()).collect::<Vec<_>>().join(", ")
+                        ),
+                    ))
+                }
+            }
+        }
+        for eq in def.equations() {
+            match &eq.kind {
+                EquationKind::Connect(a, b) => {
+                    let ra = self.connector_ref(def, path, prefix, a, eq.pos)?;
+                    let rb = self.connector_ref(def, path, prefix, b, eq.pos)?;
+                    let (ka, kb) = (self.kind_of(&ra), self.kind_of(&rb));
+                    if let (Some(ka), Some(kb)) = (ka, kb) {
+                        if ka != kb {
+                            return Err(ImportError::at(
+                                eq.pos,
+                                format!("connect({ra}, {rb})"),
+                                format!(
+                                    "cross-domain connect: {ra} is a {} and {rb} a {} (an IdealGearR2T converts rotation to translation, a RotationalEMF current to torque)",
+                                    ka.describe(),
+                                    kb.describe()
+                                ),
+                            ));
+                        }
+                    }
+                    self.connections.push((ra, rb, eq.pos));
+                }
+                _ => {
+                    return Err(ImportError::at(
+                        eq.pos,
+                        format!("{prefix}{}", path.rsplit('.').next().unwrap_or(path)),
+                        "only connect equations are simulated in a model: write the physics as components (measbot's own elements are in package Measbot)",
+                    ))
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn kind_of(&self, full: &str) -> Option<PortKind> {
+        self.leaf_kinds
+            .get(full)
+            .copied()
+            .or_else(|| self.connectors.get(full).map(|c| c.0))
+    }
+
+    /// The flattened name of a connect argument, checked against the declarations.
+    fn connector_ref(&self, def: &ClassDef, path: &str, prefix: &str, r: &ComponentRef, pos: Pos) -> Result<String, ImportError> {
+        let Some(name) = r.as_name() else {
+            return Err(ImportError::at(
+                pos,
+                format!("{prefix}{r:?}"),
+                "subscripted connectors are not simulated",
+            ));
+        };
+        let full = format!("{prefix}{name}");
+        let (head, _) = name.split_once('.').unwrap_or((&name, ""));
+        let Some(c) = def.component(head) else {
+            return Err(ImportError::at(pos, full, format!("'{head}' is not a component of {path}")));
+        };
+        if self.leaf_kinds.contains_key(&full) || self.connectors.contains_key(&full) {
+            return Ok(full);
+        }
+        let ports: Vec<String> = match self.resolve(path, &c.type_path().to_string()) {
+            Some(Resolved::Table(t)) => t.ports.iter().map(|p| p.0.to_string()).collect(),
+            Some(Resolved::Local(..)) => {
+                let inner = format!("{prefix}{head}.");
+                let mut v: Vec<String> = self
+                    .connectors
+                    .keys()
+                    .filter_map(|k| k.strip_prefix(&inner))
+                    .filter(|k| !k.contains('.'))
+                    .map(str::to_string)
+                    .collect();
+                v.sort();
+                v
+            }
+            _ => Vec::new(),
+        };
+        Err(ImportError::at(
+            pos,
+            full,
+            format!(
+                "unknown port: '{head}' ({}) has {}",
+                c.type_path(),
+                if ports.is_empty() {
+                    "no ports".to_string()
+                } else {
+                    format!("the ports {}", ports.join(", "))
+                }
+            ),
+        ))
+    }
+
+    fn table_instance(
+        &mut self,
+        t: &'static MslClass,
+        name: &str,
+        c: &super::lookup::Component<'_>,
+        scope: &Scope<'_>,
+    ) -> Result<(), ImportError> {
+        let pos = c.decl.pos;
+        if let ClassRole::Connector(kind) = t.role {
+            self.connectors.insert(name.to_string(), (kind, pos));
+            return Ok(());
+        }
+        let mut values: BTreeMap<&'static str, f64> = BTreeMap::new();
+        if let Some(m) = c.modification() {
+            for arg in &m.args {
+                let arg_name = arg.name.to_string();
+                let element = format!("{name}.{arg_name}");
+                if let Some(spec) = t.param(&arg_name) {
+                    let Some(v) = &arg.value else {
+                        return Err(ImportError::at(pos, element, "the parameter has no value (write name = value)"));
+                    };
+                    let value = scope
+                        .eval(v)
+                        .map_err(|e| ImportError::at(pos, &element, format!("the value does not evaluate: {e}")))?;
+                    values.insert(spec.name, value);
+                } else if let Some((_, default)) = t.ignored.iter().find(|i| i.0 == arg_name) {
+                    let ok = match &arg.value {
+                        Some(Expr::Bool(b)) => (*b as u8 as f64) == *default,
+                        Some(v) => scope.eval(v).map(|x| x == *default).unwrap_or(false),
+                        None => false,
+                    };
+                    if !ok {
+                        return Err(ImportError::at(
+                            pos,
+                            element,
+                            "measbot simulates this class only with its default here (false)",
+                        ));
+                    }
+                } else if let (Some(m), true) = (&arg.modification, is_variable(t.role, &arg_name)) {
+                    if let Some(start) = m.value(&["start"]) {
+                        let v = scope
+                            .eval(start)
+                            .map_err(|e| ImportError::at(pos, format!("{element}.start"), format!("the value does not evaluate: {e}")))?;
+                        self.starts.push((element.clone(), v));
+                    }
+                } else {
+                    return Err(ImportError::at(
+                        pos,
+                        element,
+                        format!(
+                            "unknown parameter '{arg_name}' of {} (its parameters: {})",
+                            t.path,
+                            t.params.iter().map(|p| p.name).collect::<Vec<_>>().join(", ")
+                        ),
+                    ));
+                }
+            }
+        }
+        for spec in t.params {
+            let key = format!("{name}.{}", spec.name);
+            if let Some((v, used)) = self.sets.get_mut(&key) {
+                *used = true;
+                values.insert(spec.name, *v);
+            }
+        }
+        let mut params = Vec::new();
+        for spec in t.params {
+            let v = match (values.get(spec.name), spec.default) {
+                (Some(v), _) => *v,
+                (None, Some(d)) => {
+                    if spec.start_only {
+                        self.notes.push(format!(
+                            "{name}.{} is not set: MSL's start value {} {} is used (as a Modelica tool does, with a warning)",
+                            spec.name,
+                            crate::params::fmt_num(d),
+                            spec.unit
+                        ));
+                    }
+                    d
+                }
+                (None, None) => {
+                    return Err(ImportError::at(
+                        pos,
+                        format!("{name}.{}", spec.name),
+                        format!("the parameter {} of {} has no default: set it", spec.name, t.short_name()),
+                    ))
+                }
+            };
+            params.push((spec.name, v));
+        }
+        if t.role == ClassRole::Tachometer {
+            let get = |n: &str| params.iter().find(|p| p.0 == n).map_or(0.0, |p| p.1);
+            self.connectors
+                .insert(format!("{name}.flange"), (PortKind::Flange(Domain::Rotational), pos));
+            self.tachometers.push((name.to_string(), get("k"), get("r"), get("n")));
+        } else {
+            for (port, kind) in t.ports {
+                self.leaf_kinds.insert(format!("{name}.{port}"), *kind);
+            }
+        }
+        self.components.push(ImportedComponent {
+            name: name.to_string(),
+            class: t,
+            params,
+            pos,
+        });
+        Ok(())
+    }
+
+    fn finish(self, class: String, experiment: Option<Experiment>, class_pos: Pos) -> Result<ImportedModel, ImportError> {
+        // connection sets over leaf ports and pseudo connectors
+        let mut index: HashMap<&str, usize> = HashMap::new();
+        let mut names: Vec<&str> = Vec::new();
+        for (a, b, _) in &self.connections {
+            for n in [a, b] {
+                if !index.contains_key(n.as_str()) {
+                    index.insert(n, names.len());
+                    names.push(n);
+                }
+            }
+        }
+        let mut parent: Vec<usize> = (0..names.len()).collect();
+        fn root(p: &mut [usize], mut x: usize) -> usize {
+            while p[x] != x {
+                p[x] = p[p[x]];
+                x = p[x];
+            }
+            x
+        }
+        for (a, b, _) in &self.connections {
+            let (ra, rb) = (root(&mut parent, index[a.as_str()]), root(&mut parent, index[b.as_str()]));
+            if ra != rb {
+                parent[rb] = ra;
+            }
+        }
+        // representative leaf port of each set: the first leaf port in order of appearance
+        let mut rep: HashMap<usize, &str> = HashMap::new();
+        for (k, n) in names.iter().enumerate() {
+            if self.leaf_kinds.contains_key(*n) {
+                let r = root(&mut parent, k);
+                rep.entry(r).or_insert(n);
+            }
+        }
+        let mut connectors: Vec<(&String, &(PortKind, Pos))> = self.connectors.iter().collect();
+        connectors.sort_by_key(|c| (c.1 .1.line, c.1 .1.column, c.0.clone()));
+        let mut resolved_connector: HashMap<&str, &str> = HashMap::new();
+        for (name, (_, pos)) in &connectors {
+            let leaf = index.get(name.as_str()).and_then(|&k| {
+                let r = root(&mut parent, k);
+                rep.get(&r).copied()
+            });
+            match leaf {
+                Some(l) => {
+                    resolved_connector.insert(name.as_str(), l);
+                }
+                None => {
+                    return Err(ImportError::at(
+                        *pos,
+                        name.as_str(),
+                        "the connector is connected to nothing (connect it to a component's port)",
+                    ))
+                }
+            }
+        }
+        let comp_of = |port: &str| -> Option<&ImportedComponent> {
+            let (c, _) = port.rsplit_once('.')?;
+            self.components.iter().find(|x| x.name == c)
+        };
+        let net_port = |port: &str| -> String {
+            // MSL's current sources: p/n are measbot's n/p (see msl)
+            match (comp_of(port), port.rsplit_once('.')) {
+                (Some(c), Some((name, pin))) if matches!(c.class.role, ClassRole::StepCurrent | ClassRole::ConstantCurrent) => {
+                    format!("{name}.{}", if pin == "p" { "n" } else { "p" })
+                }
+                _ => port.to_string(),
+            }
+        };
+        let mut network = Network::new();
+        let mut positions: HashMap<String, Pos> = HashMap::new();
+        for c in &self.components {
+            positions.insert(c.name.clone(), c.pos);
+            if let Some(component) = element(c) {
+                network
+                    .add(&c.name, component)
+                    .map_err(|e| ImportError::at(c.pos, &c.name, sim_problem(&e)))?;
+            }
+        }
+        // a tachometer's flange connected once, to a component's port: a probe on that port,
+        // no connection (it carries no torque)
+        let mut sensor_port: HashMap<String, String> = HashMap::new();
+        for (name, ..) in &self.tachometers {
+            let flange = format!("{name}.flange");
+            let uses: Vec<&(String, String, Pos)> = self.connections.iter().filter(|(a, b, _)| *a == flange || *b == flange).collect();
+            if let [(a, b, _)] = uses.as_slice() {
+                let other = if *a == flange { b } else { a };
+                if self.leaf_kinds.contains_key(other) {
+                    sensor_port.insert(flange, net_port(other));
+                }
+            }
+        }
+        for (a, b, pos) in &self.connections {
+            if sensor_port.contains_key(a) || sensor_port.contains_key(b) {
+                continue;
+            }
+            let map = |n: &str| -> String { resolved_connector.get(n).map_or_else(|| n.to_string(), |l| l.to_string()) };
+            let (ma, mb) = (map(a), map(b));
+            if ma == mb {
+                continue;
+            }
+            network
+                .connect(&net_port(&ma), &net_port(&mb))
+                .map_err(|e| ImportError::at(*pos, format!("connect({a}, {b})"), sim_problem(&e)))?;
+        }
+        let has_pins = self.components.iter().any(|c| c.class.ports.iter().any(|p| p.1 == PortKind::Pin));
+        let has_ground = self.components.iter().any(|c| c.class.role == ClassRole::Ground);
+        if has_pins && !has_ground {
+            return Err(ImportError::at(
+                class_pos,
+                class.as_str(),
+                "missing ground: the circuit needs a Modelica.Electrical.Analog.Basic.Ground connected to it (a Modelica tool refuses a floating circuit)",
+            ));
+        }
+        let has_moving = self.components.iter().any(|c| {
+            matches!(
+                c.class.role,
+                ClassRole::Damper(_)
+                    | ClassRole::Spring(_)
+                    | ClassRole::SpringDamper(_)
+                    | ClassRole::TanSpring
+                    | ClassRole::ConstantForce(_)
+            )
+        });
+        let has_fixed = self.components.iter().any(|c| matches!(c.class.role, ClassRole::Fixed(_)));
+        if has_moving && !has_fixed && !self.components.iter().any(|c| c.class.role == ClassRole::Emf) {
+            return Err(ImportError::at(
+                class_pos,
+                class.as_str(),
+                "missing fixed reference: springs, dampers and forces act against a Fixed (Modelica.Mechanics.*.Components.Fixed)",
+            ));
+        }
+        let mut sensors = Vec::new();
+        for (name, k, r, n) in &self.tachometers {
+            let flange = format!("{name}.flange");
+            let port = match sensor_port.get(&flange) {
+                Some(p) => p.clone(),
+                None => resolved_connector.get(flange.as_str()).map_or(flange, |s| net_port(s)),
+            };
+            network
+                .probe(
+                    &format!("{name}.u"),
+                    ProbeKind::Tachometer {
+                        port: port.clone(),
+                        gradient: *k,
+                        ripple: *r,
+                        cycles_per_rev: *n,
+                    },
+                )
+                .map_err(|e| {
+                    ImportError::at(
+                        self.components.iter().find(|c| &c.name == name).map_or(class_pos, |c| c.pos),
+                        name.as_str(),
+                        sim_problem(&e),
+                    )
+                })?;
+            sensors.push(Sensor {
+                name: name.clone(),
+                port,
+                k: *k,
+                r: *r,
+                n: *n,
+            });
+        }
+        Ok(ImportedModel {
+            class,
+            network,
+            components: self.components,
+            sensors,
+            experiment,
+            starts: self.starts,
+            notes: self.notes,
+        })
+    }
+}
+
+/// Whether `name` is a variable of the class whose `start` may be modified.
+fn is_variable(role: ClassRole, name: &str) -> bool {
+    match role {
+        ClassRole::Inertia => matches!(name, "phi" | "w" | "a"),
+        ClassRole::Mass => matches!(name, "s" | "v" | "a"),
+        ClassRole::Inductor | ClassRole::SaturatingInductor => matches!(name, "i" | "v"),
+        ClassRole::Spring(_) | ClassRole::SpringDamper(_) | ClassRole::Damper(_) | ClassRole::TanSpring => {
+            matches!(name, "s_rel" | "phi_rel" | "v_rel" | "w_rel" | "f" | "tau")
+        }
+        ClassRole::Emf => matches!(name, "phi" | "w" | "i" | "v"),
+        ClassRole::PiController => matches!(name, "z" | "i" | "v"),
+        _ => matches!(name, "i" | "v"),
+    }
+}
+
+fn sim_problem(e: &SimError) -> String {
+    e.to_string()
+}
+
+/// The measbot element of a table instance (`None` for a sensor).
+fn element(c: &ImportedComponent) -> Option<Component> {
+    let g = |n: &str| c.params.iter().find(|p| p.0 == n).map_or(0.0, |p| p.1);
+    let step = |height: f64, offset: f64, time: f64| StepSignal {
+        before: offset,
+        after: offset + height,
+        time,
+    };
+    Some(match c.class.role {
+        ClassRole::Ground => Ground.into(),
+        ClassRole::Resistor => Resistor { resistance: g("R") }.into(),
+        ClassRole::Inductor => Inductor::Linear {
+            name: c.name.clone(),
+            inductance: g("L"),
+        }
+        .into(),
+        ClassRole::SaturatingInductor => Inductor::Nonlinear {
+            name: c.name.clone(),
+            k1: g("k1"),
+            k2: g("k2"),
+            k3: g("k3"),
+        }
+        .into(),
+        ClassRole::Emf => Emf { constant: g("k") }.into(),
+        ClassRole::StepVoltage => Source::Voltage(step(g("V"), g("offset"), g("startTime"))).into(),
+        ClassRole::ConstantVoltage => Source::Voltage(step(0.0, g("V"), 0.0)).into(),
+        ClassRole::StepCurrent => Source::Current(step(g("I"), g("offset"), g("startTime"))).into(),
+        ClassRole::ConstantCurrent => Source::Current(step(0.0, g("I"), 0.0)).into(),
+        ClassRole::PiController => Source::PiController {
+            reference: step(g("I"), g("offset"), g("startTime")),
+            kp: g("Kp"),
+            ki: g("Ki"),
+            voltage_limit: g("Umax"),
+        }
+        .into(),
+        ClassRole::Inertia => Inertia { inertia: g("J") }.into(),
+        ClassRole::Mass => Mass { mass: g("m") }.into(),
+        ClassRole::Damper(domain) => Damper { domain, damping: g("d") }.into(),
+        ClassRole::Spring(domain) => Spring {
+            domain,
+            law: SpringLaw::Linear { stiffness: g("c") },
+            damping: 0.0,
+        }
+        .into(),
+        ClassRole::SpringDamper(domain) => Spring {
+            domain,
+            law: SpringLaw::Linear { stiffness: g("c") },
+            damping: g("d"),
+        }
+        .into(),
+        ClassRole::TanSpring => Spring {
+            domain: Domain::Translational,
+            law: SpringLaw::Tangent {
+                stiffness: g("c"),
+                period_m: g("w"),
+            },
+            damping: g("d"),
+        }
+        .into(),
+        ClassRole::IdealGear => IdealGear { ratio: g("ratio") }.into(),
+        ClassRole::Rod => RigidConnection {
+            domain: Domain::Translational,
+        }
+        .into(),
+        ClassRole::IdealGearR2T => IdealGearR2T {
+            ratio_rad_per_m: g("ratio"),
+        }
+        .into(),
+        ClassRole::Fixed(domain) => Fixed { domain }.into(),
+        ClassRole::ConstantForce(domain) => ConstantForce {
+            domain,
+            force: g(if domain == Domain::Rotational {
+                "tau_constant"
+            } else {
+                "f_constant"
+            }),
+        }
+        .into(),
+        ClassRole::Tachometer | ClassRole::Connector(_) => return None,
+    })
+}
+
+/// Values of a class's parameter declarations, evaluated on demand (`R = 2*Rhalf`).
+struct Scope<'a> {
+    file: &'a StoredDefinition,
+    context: String,
+    defs: BTreeMap<String, (&'a Expr, Pos)>,
+    fixed: BTreeMap<String, f64>,
+    cache: RefCell<BTreeMap<String, Result<f64, EvalError>>>,
+    stack: RefCell<Vec<String>>,
+}
+
+impl Scope<'_> {
+    fn value(&self, name: &str) -> Result<f64, EvalError> {
+        if let Some(v) = self.fixed.get(name) {
+            return Ok(*v);
+        }
+        if let Some(r) = self.cache.borrow().get(name) {
+            return r.clone();
+        }
+        let Some((expr, _)) = self.defs.get(name) else {
+            return Err(EvalError::UnknownReference { name: name.to_string() });
+        };
+        if let Some(i) = self.stack.borrow().iter().position(|n| n == name) {
+            let mut names = self.stack.borrow()[i..].to_vec();
+            names.push(name.to_string());
+            return Err(EvalError::Circular { names });
+        }
+        if self.stack.borrow().len() > 64 {
+            return Err(EvalError::TooDeep {
+                name: name.to_string(),
+                depth: 64,
+            });
+        }
+        self.stack.borrow_mut().push(name.to_string());
+        let r = self.eval(expr);
+        self.stack.borrow_mut().pop();
+        self.cache.borrow_mut().insert(name.to_string(), r.clone());
+        r
+    }
+
+    fn eval(&self, expr: &Expr) -> Result<f64, EvalError> {
+        let failed: RefCell<Option<EvalError>> = RefCell::new(None);
+        let env = |n: &str| -> Option<f64> {
+            if self.defs.contains_key(n) || self.fixed.contains_key(n) {
+                return match self.value(n) {
+                    Ok(v) => Some(v),
+                    Err(e) => {
+                        failed.borrow_mut().get_or_insert(e);
+                        None
+                    }
+                };
+            }
+            candidates(self.file, &self.context, n).iter().find_map(|c| builtin_constant(c))
+        };
+        match eval(expr, &env) {
+            Err(EvalError::UnknownReference { name }) => Err(failed.into_inner().unwrap_or(EvalError::UnknownReference { name })),
+            r => r,
+        }
+    }
+}
+
+impl ImportedModel {
+    /// The table instance named `name`.
+    pub fn component(&self, name: &str) -> Option<&ImportedComponent> {
+        self.components.iter().find(|c| c.name == name)
+    }
+
+    /// The position of the declaration of the component `name` (or of the component a dotted
+    /// name starts with).
+    fn pos_of(&self, element: &str) -> Pos {
+        self.components
+            .iter()
+            .filter(|c| element.contains(c.name.as_str()))
+            .max_by_key(|c| c.name.len())
+            .map_or(Pos::default(), |c| c.pos)
+    }
+
+    /// The variables shown by default: every state in MSL's terms (`phi`, `w` of each inertia,
+    /// `s`, `v` of each mass, `i` of each inductor; with a current source and no inductor, the
+    /// source's `i`) and every tachometer's `u`.
+    pub fn default_outputs(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        for c in &self.components {
+            match c.class.role {
+                ClassRole::Inertia => out.extend([format!("{}.phi", c.name), format!("{}.w", c.name)]),
+                ClassRole::Mass => out.extend([format!("{}.s", c.name), format!("{}.v", c.name)]),
+                ClassRole::Inductor | ClassRole::SaturatingInductor => out.push(format!("{}.i", c.name)),
+                ClassRole::Tachometer => out.push(format!("{}.u", c.name)),
+                _ => {}
+            }
+        }
+        let inductors = self
+            .components
+            .iter()
+            .any(|c| matches!(c.class.role, ClassRole::Inductor | ClassRole::SaturatingInductor));
+        if !inductors {
+            if let Some(s) = self.components.iter().find(|c| is_source(c.class.role)) {
+                out.push(format!("{}.i", s.name));
+            }
+        }
+        out
+    }
+
+    /// The variable at MSL path `path` as a combination of composer probes, or an error naming
+    /// what it can be.
+    pub fn output(&self, path: &str) -> Result<Output, ImportError> {
+        let bad = |problem: String| ImportError::at(self.pos_of(path), path, problem);
+        let (comp, var) = path
+            .rsplit_once('.')
+            .ok_or_else(|| bad("not a variable path: write component.variable, e.g. inertia.w".into()))?;
+        // flange variables: component.flange_a.phi
+        if let Some((c2, port)) = comp.rsplit_once('.') {
+            if let Some(c) = self.component(c2) {
+                if c.class.port(port).is_some() {
+                    return self.flange_var(path, c, port, var);
+                }
+            }
+        }
+        if let Some(s) = self.sensors.iter().find(|s| s.name == comp) {
+            let tacho = ProbeKind::Tachometer {
+                port: s.port.clone(),
+                gradient: s.k,
+                ripple: s.r,
+                cycles_per_rev: s.n,
+            };
+            return match var {
+                "u" => Ok(out(path, "V", vec![(tacho, 1.0)])),
+                "w" => Ok(out(path, "rad/s", vec![(ProbeKind::Velocity(s.port.clone()), 1.0)])),
+                "phi" => Ok(out(path, "rad", vec![(ProbeKind::Position(s.port.clone()), 1.0)])),
+                _ => Err(bad(format!("a Tachometer has the variables u, w, phi, not '{var}'"))),
+            };
+        }
+        let c = self.component(comp).ok_or_else(|| {
+            bad(format!(
+                "there is no component '{comp}' (components: {})",
+                self.components.iter().map(|c| c.name.as_str()).collect::<Vec<_>>().join(", ")
+            ))
+        })?;
+        let n = &c.name;
+        let pos = |port: &str, k: f64| (ProbeKind::Position(format!("{n}.{port}")), k);
+        let vel = |port: &str, k: f64| (ProbeKind::Velocity(format!("{n}.{port}")), k);
+        let role = c.class.role;
+        let no = |vars: &str| Err(bad(format!("a {} has the variables {vars}, not '{var}'", c.class.short_name())));
+        match role {
+            ClassRole::Inertia => match var {
+                "phi" => Ok(out(path, "rad", vec![pos("flange_a", 1.0)])),
+                "w" => Ok(out(path, "rad/s", vec![vel("flange_a", 1.0)])),
+                _ => no("phi, w"),
+            },
+            ClassRole::Mass => match var {
+                "s" => Ok(out(path, "m", vec![pos("flange_a", 1.0)])),
+                "v" => Ok(out(path, "m/s", vec![vel("flange_a", 1.0)])),
+                _ => no("s, v"),
+            },
+            ClassRole::Spring(d) | ClassRole::SpringDamper(d) | ClassRole::Damper(d) => self.compliant(path, n, d, var, &no),
+            ClassRole::TanSpring => self.compliant(path, n, Domain::Translational, var, &no),
+            ClassRole::Resistor
+            | ClassRole::Inductor
+            | ClassRole::SaturatingInductor
+            | ClassRole::Emf
+            | ClassRole::StepVoltage
+            | ClassRole::ConstantVoltage
+            | ClassRole::StepCurrent
+            | ClassRole::ConstantCurrent
+            | ClassRole::PiController => {
+                let o = self.orientation(n).map_err(|e| bad(e))?;
+                let i = |k: f64| (ProbeKind::Current, k);
+                match (role, var) {
+                    (ClassRole::Emf, "w") => Ok(out(path, "rad/s", vec![vel("flange", 1.0)])),
+                    (ClassRole::Emf, "v") => {
+                        let k = c.params.iter().find(|p| p.0 == "k").map_or(0.0, |p| p.1);
+                        Ok(out(path, "V", vec![vel("flange", k)]))
+                    }
+                    (ClassRole::Resistor, "v") => {
+                        let r = c.params.iter().find(|p| p.0 == "R").map_or(0.0, |p| p.1);
+                        Ok(out(path, "V", vec![i(o * r)]))
+                    }
+                    (ClassRole::StepVoltage | ClassRole::ConstantVoltage | ClassRole::PiController, "v") => {
+                        Ok(out(path, "V", vec![(ProbeKind::TerminalVoltage, 1.0)]))
+                    }
+                    (ClassRole::StepCurrent | ClassRole::ConstantCurrent, "v") => {
+                        Ok(out(path, "V", vec![(ProbeKind::TerminalVoltage, -1.0)]))
+                    }
+                    // i = p.i: a voltage source's p is measbot's p (the loop current leaves it),
+                    // a current source's p is measbot's n
+                    (ClassRole::StepVoltage | ClassRole::ConstantVoltage | ClassRole::PiController, "i") => {
+                        Ok(out(path, "A", vec![i(-1.0)]))
+                    }
+                    (ClassRole::StepCurrent | ClassRole::ConstantCurrent, "i") => Ok(out(path, "A", vec![i(1.0)])),
+                    (_, "i") => Ok(out(path, "A", vec![i(o)])),
+                    (ClassRole::Emf, _) => no("i, v, w"),
+                    (ClassRole::Resistor, _) => no("i, v"),
+                    (ClassRole::Inductor | ClassRole::SaturatingInductor, _) => no("i"),
+                    _ => no("i, v"),
+                }
+            }
+            _ => Err(bad(format!(
+                "a {} has no variable measbot outputs (ask for a flange: {}.<port>.s or .phi)",
+                c.class.short_name(),
+                n
+            ))),
+        }
+    }
+
+    fn compliant(
+        &self,
+        path: &str,
+        n: &str,
+        d: Domain,
+        var: &str,
+        no: &dyn Fn(&str) -> Result<Output, ImportError>,
+    ) -> Result<Output, ImportError> {
+        let (rel, vrel, force) = match d {
+            Domain::Rotational => ("phi_rel", "w_rel", "tau"),
+            Domain::Translational => ("s_rel", "v_rel", "f"),
+        };
+        let a = format!("{n}.flange_a");
+        let b = format!("{n}.flange_b");
+        if var == rel {
+            Ok(out(
+                path,
+                d.position_unit(),
+                vec![(ProbeKind::Position(b), 1.0), (ProbeKind::Position(a), -1.0)],
+            ))
+        } else if var == vrel {
+            Ok(out(
+                path,
+                d.velocity_unit(),
+                vec![(ProbeKind::Velocity(b), 1.0), (ProbeKind::Velocity(a), -1.0)],
+            ))
+        } else if var == force {
+            // MSL's f = flange_b.f is minus measbot's F (which acts with +F on flange_b)
+            Ok(out(path, d.force_unit(), vec![(ProbeKind::Force(n.to_string()), -1.0)]))
+        } else {
+            no(&format!("{rel}, {vrel}, {force}"))
+        }
+    }
+
+    fn flange_var(&self, path: &str, c: &ImportedComponent, port: &str, var: &str) -> Result<Output, ImportError> {
+        let bad = |problem: String| ImportError::at(c.pos, path, problem);
+        let kind = c.class.port(port).ok_or_else(|| bad(format!("no port {port}")))?;
+        let name = format!("{}.{port}", c.name);
+        match (kind, var) {
+            (PortKind::Flange(Domain::Rotational), "phi") | (PortKind::Flange(Domain::Translational), "s") => {
+                let d = if var == "phi" { Domain::Rotational } else { Domain::Translational };
+                Ok(out(path, d.position_unit(), vec![(ProbeKind::Position(name), 1.0)]))
+            }
+            (PortKind::Flange(Domain::Rotational), "w") | (PortKind::Flange(Domain::Translational), "v") => {
+                let d = if var == "w" { Domain::Rotational } else { Domain::Translational };
+                Ok(out(path, d.velocity_unit(), vec![(ProbeKind::Velocity(name), 1.0)]))
+            }
+            (PortKind::Flange(Domain::Rotational), _) => Err(bad(format!("a rotational flange has phi (and its speed w), not '{var}'"))),
+            (PortKind::Flange(Domain::Translational), _) => {
+                Err(bad(format!("a translational flange has s (and its speed v), not '{var}'")))
+            }
+            (PortKind::Pin, _) => Err(bad("pin potentials are not output (ask for the component's v or i)".into())),
+        }
+    }
+
+    /// +1 when the loop current (leaving the source's measbot pin p) flows from p to n through
+    /// element `name`, −1 when from n to p.
+    fn orientation(&self, name: &str) -> Result<f64, String> {
+        let pins: Vec<(String, String)> = self.network.connections().collect();
+        let mut parent: HashMap<String, String> = HashMap::new();
+        fn root(p: &HashMap<String, String>, x: &str) -> String {
+            let mut x = x.to_string();
+            while let Some(n) = p.get(&x).cloned() {
+                if n == x {
+                    break;
+                }
+                x = n;
+            }
+            x
+        }
+        for (a, b) in &pins {
+            let (ra, rb) = (root(&parent, a), root(&parent, b));
+            parent.entry(ra.clone()).or_insert(ra.clone());
+            if ra != rb {
+                parent.insert(rb, ra);
+            }
+        }
+        let two_pin: Vec<&str> = self
+            .network
+            .components()
+            .filter(|(_, c)| {
+                matches!(
+                    c,
+                    Component::Resistor(_) | Component::Inductor(_) | Component::Emf(_) | Component::Source(_)
+                )
+            })
+            .map(|(n, _)| n)
+            .collect();
+        let source = self
+            .network
+            .components()
+            .find(|(_, c)| matches!(c, Component::Source(_)))
+            .map(|(n, _)| n)
+            .ok_or("the circuit has no source")?;
+        if source == name {
+            return Ok(1.0);
+        }
+        let node = |pin: String| root(&parent, &pin);
+        let mut at = node(format!("{source}.p"));
+        let mut current = source;
+        for _ in 0..two_pin.len() + 1 {
+            let Some((next, entered_p)) = two_pin.iter().filter(|&&c| c != current).find_map(|&c| {
+                if node(format!("{c}.p")) == at {
+                    Some((c, true))
+                } else if node(format!("{c}.n")) == at {
+                    Some((c, false))
+                } else {
+                    None
+                }
+            }) else {
+                break;
+            };
+            if next == source {
+                break;
+            }
+            if next == name {
+                return Ok(if entered_p { 1.0 } else { -1.0 });
+            }
+            at = node(format!("{next}.{}", if entered_p { "n" } else { "p" }));
+            current = next;
+        }
+        Err(format!("'{name}' is not in the loop of the source {source}"))
+    }
+
+    /// Composes the network; an error names the declaration of the component concerned.
+    pub fn compose(&self) -> Result<System, ImportError> {
+        self.network.compose().map_err(|e| self.locate(e))
+    }
+
+    fn locate(&self, e: SimError) -> ImportError {
+        let element = match &e {
+            SimError::Invalid(crate::error::InvalidConfig::Model { element, .. }) => element.clone(),
+            _ => String::new(),
+        };
+        ImportError::at(self.pos_of(&element), "", e.to_string())
+    }
+
+    /// The initial state for the composed system `sys` from the start values: positions and
+    /// velocities of inertias and masses, currents of inductors (the rest start at 0, as
+    /// OpenModelica starts them).
+    pub fn initial_state(&self, sys: &System) -> Result<Vec<f64>, ImportError> {
+        let mut x0 = vec![0.0; sys.n()];
+        let mut position_set = false;
+        for (var, value) in &self.starts {
+            if *value == 0.0 {
+                continue;
+            }
+            let bad = |problem: String| ImportError::at(self.pos_of(var), format!("{var}.start"), problem);
+            let (comp, v) = var.rsplit_once('.').unwrap_or((var, ""));
+            let c = self.component(comp).ok_or_else(|| bad("no such component".into()))?;
+            match (c.class.role, v) {
+                (ClassRole::Inertia, "phi" | "w") | (ClassRole::Mass, "s" | "v") => {
+                    let f = sys.flange(&format!("{comp}.flange_a")).map_err(|e| bad(e.to_string()))?;
+                    let (b, ratio) = sys
+                        .flange_body(f)
+                        .ok_or_else(|| bad("the body is fixed: its start value must be 0".into()))?;
+                    let body = &sys.bodies[b];
+                    let k = if matches!(v, "phi" | "s") {
+                        position_set = true;
+                        body.q
+                    } else {
+                        body.v
+                    };
+                    x0[k] = value / ratio;
+                }
+                (ClassRole::Inductor | ClassRole::SaturatingInductor, "i") => {
+                    let k = sys.current_state().ok_or_else(|| bad("the loop current is not a state".into()))?;
+                    let o = self.orientation(comp).map_err(bad)?;
+                    x0[k] = o * value;
+                }
+                _ => {
+                    return Err(bad(
+                        "measbot sets only start values of phi, w (Inertia), s, v (Mass) and i (Inductor) that are not 0".into(),
+                    ))
+                }
+            }
+        }
+        if position_set {
+            // deflections follow from the positions: δ = s_a − s_b
+            for cpl in &sys.couplings {
+                if let Some(k) = cpl.deflection_state {
+                    let s = |l: crate::compose::FlangeLocation| match l {
+                        crate::compose::FlangeLocation::Fixed => 0.0,
+                        crate::compose::FlangeLocation::OnBody { body, ratio } => ratio * x0[sys.bodies[body].q],
+                    };
+                    x0[k] = s(cpl.a) - s(cpl.b);
+                }
+            }
+        }
+        let _ = StateRole::Current;
+        Ok(x0)
+    }
+
+    /// Simulates the model and samples the outputs at `outputs` (MSL paths; empty: the
+    /// [default outputs](Self::default_outputs)).
+    pub fn simulate(&self, outputs: &[String], settings: SimSettings) -> Result<Simulation, ImportError> {
+        let names = if outputs.is_empty() {
+            self.default_outputs()
+        } else {
+            outputs.to_vec()
+        };
+        let outs: Vec<Output> = names.iter().map(|n| self.output(n)).collect::<Result<_, _>>()?;
+        let mut net = self.network.clone();
+        let mut probe_index: Vec<Vec<(usize, f64)>> = Vec::new();
+        // the network's own probes (tachometers) come first in the system's outputs
+        let first = net.probes().len();
+        let mut count = first;
+        for o in &outs {
+            let mut terms = Vec::new();
+            for (kind, k) in &o.terms {
+                let name = format!("#{} {}", count - first, o.name);
+                net.probe(&name, kind.clone())
+                    .map_err(|e| ImportError::at(self.pos_of(&o.name), &o.name, e.to_string()))?;
+                terms.push((count, *k));
+                count += 1;
+            }
+            probe_index.push(terms);
+        }
+        let sys = net.compose().map_err(|e| self.locate(e))?;
+        let x0 = self.initial_state(&sys)?;
+        let samples = solve::integrate(&sys, &x0, settings.t_end, settings.dt, settings.method, settings.tolerances)
+            .map_err(|e| ImportError::at(Pos::default(), "", e.to_string()))?;
+        let mut channels: Vec<Channel> = outs
+            .iter()
+            .map(|o| Channel {
+                name: o.name.clone(),
+                unit: o.unit,
+                values: Vec::with_capacity(samples.times.len()),
+            })
+            .collect();
+        let mut buf = vec![0.0; count];
+        let affine = sys.affine_outputs();
+        for (t, x) in samples.times.iter().zip(samples.states.iter()) {
+            match &affine {
+                Some(map) => map.apply(x, &sys.input(*t), &mut buf),
+                None => sys.outputs(x, &sys.input(*t), &mut buf),
+            }
+            for (c, terms) in channels.iter_mut().zip(&probe_index) {
+                c.values.push(terms.iter().map(|(k, coef)| coef * buf[*k]).sum());
+            }
+        }
+        if let Some(c) = channels.iter().find(|c| c.values.iter().any(|v| !v.is_finite())) {
+            return Err(ImportError::at(
+                Pos::default(),
+                c.name.clone(),
+                "the output is not finite (the simulation diverged)",
+            ));
+        }
+        Ok(Simulation {
+            times: samples.times,
+            channels,
+        })
+    }
+}
+
+fn is_source(role: ClassRole) -> bool {
+    matches!(
+        role,
+        ClassRole::StepVoltage | ClassRole::ConstantVoltage | ClassRole::StepCurrent | ClassRole::ConstantCurrent | ClassRole::PiController
+    )
+}
+
+fn out(name: &str, unit: &'static str, terms: Vec<(ProbeKind, f64)>) -> Output {
+    Output {
+        name: name.to_string(),
+        unit,
+        terms,
+    }
+}
+
+impl SimSettings {
+    /// `t_end`, `dt`, the automatic method and the default tolerances of measbot's parameters.
+    pub fn new(t_end: f64, dt: f64) -> Self {
+        let p = crate::params::Parameters::default();
+        SimSettings {
+            t_end,
+            dt,
+            method: Method::Auto,
+            tolerances: Tolerances {
+                rtol: p.get(crate::params::ParamKey::SolverRtol),
+                atol: p.get(crate::params::ParamKey::SolverAtol),
+            },
+        }
+    }
+}

@@ -1,0 +1,420 @@
+//! Tests of the import, the export and their round trip against measbot's own scenarios.
+
+use super::export::{export_run, identifier};
+use super::import::{import, import_with, SimSettings};
+use crate::scenario::{Run, Scenario};
+
+/// The MSL path (and sign) of a scenario channel in the exported model, if it has one.
+fn msl_path(run: &Run, channel: &str) -> Option<(String, f64)> {
+    let current_source = run.fidelity.electrical == crate::robot::Electrical::CurrentSource;
+    let source = if run.fidelity.electrical == crate::robot::Electrical::CurrentController {
+        "controller"
+    } else {
+        "source"
+    };
+    Some(match channel {
+        "arm.position" => ("arm.s".into(), 1.0),
+        "arm.velocity" => ("arm.v".into(), 1.0),
+        "motor.speed" => ("motor.w".into(), 1.0),
+        "motor.angle" => ("motor.phi".into(), 1.0),
+        "motor.current" => ("motor_R.i".into(), 1.0),
+        "motor.voltage" => (format!("{source}.v"), if current_source { -1.0 } else { 1.0 }),
+        "spring.force" if run.fidelity.arm_coupling == crate::robot::Compliance::Elastic => ("arm_spring.f".into(), -1.0),
+        "belt.force" if run.fidelity.belt == crate::robot::Compliance::Elastic => ("belt.f".into(), -1.0),
+        "tacho.voltage" => ("tacho.u".into(), 1.0),
+        "belt.large_disc.angle" => (format!("{}.flange_b.phi", identifier("belt.large_disc")), 1.0),
+        "screw.nut.position" => (format!("{}.flangeT.s", identifier("screw.gear")), 1.0),
+        _ => return None,
+    })
+}
+
+fn round_trip(run: &Run) -> (usize, f64) {
+    let own = run.simulate().expect("scenario simulates");
+    let text = export_run(run).expect("exports");
+    let model = import(&text, None).unwrap_or_else(|e| panic!("{}: {e}\n{text}", run.scenario.name()));
+    assert_eq!(model.class, format!("Measbot.{}", super::export::model_name(run.scenario.name())));
+    let again = super::export::export_network(&model.network, &super::export::model_name(run.scenario.name()), model.experiment)
+        .expect("exports again");
+    for (x, y) in again.lines().zip(text.lines()) {
+        assert_eq!(x, y, "{}: export → import → export is a fixed point", run.scenario.name());
+    }
+    assert_eq!(again, text, "export → import → export is a fixed point");
+    let exp = model.experiment.expect("experiment");
+    assert_eq!(exp.stop_time, Some(run.t_end));
+    assert_eq!(exp.interval, Some(run.dt));
+    let mut pairs = Vec::new();
+    for c in &own.channels {
+        if let Some((path, sign)) = msl_path(run, &c.name) {
+            pairs.push((c, path, sign));
+        }
+    }
+    let outputs: Vec<String> = pairs.iter().map(|p| p.1.clone()).collect();
+    let mut settings = SimSettings::new(run.t_end, run.dt);
+    settings.method = run.method;
+    settings.tolerances = run.tolerances();
+    let sim = model
+        .simulate(&outputs, settings)
+        .unwrap_or_else(|e| panic!("{}: {e}", run.scenario.name()));
+    assert_eq!(sim.times.len(), own.times.len());
+    let mut worst: f64 = 0.0;
+    for ((c, path, sign), ch) in pairs.iter().zip(&sim.channels) {
+        let peak = c.values.iter().map(|v| v.abs()).fold(0.0, f64::max).max(1e-300);
+        let diff = c
+            .values
+            .iter()
+            .zip(&ch.values)
+            .map(|(a, b)| (a - sign * b).abs())
+            .fold(0.0, f64::max);
+        let rel = diff / peak;
+        if rel > 1e-9 {
+            eprintln!(
+                "{:?}\n{:?}",
+                &c.values[..c.values.len().min(5)],
+                &ch.values[..ch.values.len().min(5)]
+            );
+            eprintln!("{:?}\n{:?}", &c.values[c.values.len() - 3..], &ch.values[ch.values.len() - 3..]);
+        }
+        assert!(rel <= 1e-9, "{}: {} vs {path}: {rel:e} of the peak", run.scenario.name(), c.name);
+        worst = worst.max(rel);
+    }
+    (pairs.len(), worst)
+}
+
+#[test]
+fn every_scenario_round_trips_through_modelica_to_1e_9() {
+    for s in Scenario::ALL {
+        let (n, worst) = round_trip(&Run::new(*s));
+        assert!(n >= 4, "{}: {n} channels compared", s.name());
+        eprintln!("{}: {n} channels, worst {worst:e}", s.name());
+    }
+}
+
+#[test]
+fn fidelity_variants_round_trip() {
+    let variants: &[(Scenario, &[(&str, &str)])] = &[
+        (Scenario::RobotCurrentStep, &[("fidelity.belt", "rigid")]),
+        (
+            Scenario::RobotCurrentStep,
+            &[("fidelity.arm_coupling", "rigid"), ("fidelity.tacho_ripple", "on")],
+        ),
+        (
+            Scenario::RobotCurrentStep,
+            &[("fidelity.source", "voltage"), ("fidelity.inductance", "linear")],
+        ),
+        (
+            Scenario::RobotCurrentStep,
+            &[("fidelity.source", "voltage"), ("fidelity.inductance", "nonlinear")],
+        ),
+        (Scenario::MotorLockedRotor, &[("fidelity.inductance", "two-in-series")]),
+        (Scenario::RobotCurrentStep, &[("arm.spring_damping", "3"), ("belt.damping", "2")]),
+    ];
+    for (s, sets) in variants {
+        let mut run = Run::new(*s);
+        for (k, v) in *sets {
+            run.set(k, v).unwrap_or_else(|e| panic!("{k}={v}: {e}"));
+        }
+        let (n, worst) = round_trip(&run);
+        eprintln!("{} {sets:?}: {n} channels, worst {worst:e}", s.name());
+    }
+}
+
+#[test]
+fn equilibrium_start_is_refused_by_the_export_with_its_key() {
+    let mut run = Run::new(Scenario::RobotCurrentStep);
+    run.set("fidelity.start", "equilibrium").unwrap();
+    let e = export_run(&run).unwrap_err().to_string();
+    assert!(e.contains("fidelity.start=equilibrium"), "{e}");
+}
+
+const MOTOR: &str = r#"model Motor "a voltage step into a DC motor"
+  Modelica.Electrical.Analog.Sources.StepVoltage step(V = 10, startTime = 0);
+  Modelica.Electrical.Analog.Basic.Resistor resistor(R = 1.63);
+  Modelica.Electrical.Analog.Basic.Inductor inductor(L = 4.6e-3);
+  Modelica.Electrical.Analog.Basic.RotationalEMF emf(k = 0.0533);
+  Modelica.Electrical.Analog.Basic.Ground ground;
+  Modelica.Mechanics.Rotational.Components.Inertia rotor(J = 2.5e-5);
+  Modelica.Mechanics.Rotational.Components.Damper friction(d = 1e-5);
+  Modelica.Mechanics.Rotational.Components.Fixed fixed;
+equation
+  connect(step.p, resistor.p);
+  connect(resistor.n, inductor.p);
+  connect(inductor.n, emf.p);
+  connect(emf.n, step.n);
+  connect(step.n, ground.p);
+  connect(emf.flange, rotor.flange_a);
+  connect(rotor.flange_b, friction.flange_a);
+  connect(friction.flange_b, fixed.flange);
+  annotation(experiment(StopTime = 0.2, Interval = 1e-4));
+end Motor;
+"#;
+
+#[test]
+fn a_hand_written_motor_matches_the_closed_form_two_pole_solution() {
+    let m = import(MOTOR, None).unwrap();
+    let exp = m.experiment.unwrap();
+    let sim = m
+        .simulate(
+            &["inductor.i".into(), "rotor.w".into(), "resistor.v".into(), "emf.i".into()],
+            SimSettings::new(exp.stop_time.unwrap(), exp.interval.unwrap()),
+        )
+        .unwrap();
+    // L di/dt = u − R i − k w, J dw/dt = k i − d w: eigenvalues of A, response by modal sum
+    let (r, l, k, j, d, u): (f64, f64, f64, f64, f64, f64) = (1.63, 4.6e-3, 0.0533, 2.5e-5, 1e-5, 10.0);
+    let a = [[-r / l, -k / l], [k / j, -d / j]];
+    let tr = a[0][0] + a[1][1];
+    let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+    let disc = tr * tr / 4.0 - det;
+    assert!(disc > 0.0, "two real poles");
+    let (l1, l2) = (tr / 2.0 + disc.sqrt(), tr / 2.0 - disc.sqrt());
+    // steady state
+    let i_inf = u * d / (r * d + k * k);
+    let w_inf = k * i_inf / d;
+    // x(t) = x_inf + c1 v1 e^{l1 t} + c2 v2 e^{l2 t}, x(0) = 0; v = (a01, l − a00)
+    let v1 = [a[0][1], l1 - a[0][0]];
+    let v2 = [a[0][1], l2 - a[0][0]];
+    let detv = v1[0] * v2[1] - v2[0] * v1[1];
+    let c1 = (-i_inf * v2[1] + w_inf * v2[0]) / detv;
+    let c2 = (-w_inf * v1[0] + i_inf * v1[1]) / detv;
+    let ch = |n: &str| &sim.channels.iter().find(|c| c.name == n).unwrap().values;
+    let (i, w, vr, ie) = (ch("inductor.i"), ch("rotor.w"), ch("resistor.v"), ch("emf.i"));
+    for (kk, t) in sim.times.iter().enumerate() {
+        let ie_ = i_inf + c1 * v1[0] * (l1 * t).exp() + c2 * v2[0] * (l2 * t).exp();
+        let we_ = w_inf + c1 * v1[1] * (l1 * t).exp() + c2 * v2[1] * (l2 * t).exp();
+        assert!((i[kk] - ie_).abs() < 1e-8 * 6.0, "i at {t}: {} vs {ie_}", i[kk]);
+        assert!((w[kk] - we_).abs() < 1e-8 * w_inf, "w at {t}: {} vs {we_}", w[kk]);
+        assert!((vr[kk] - r * i[kk]).abs() < 1e-12);
+        assert_eq!(ie[kk], i[kk]);
+    }
+    assert!((w.last().unwrap() - w_inf).abs() < 1e-6 * w_inf, "steady speed");
+    // locked rotor: τe = L/R
+    let locked = MOTOR.replace(
+        "connect(emf.flange, rotor.flange_a);",
+        "connect(emf.flange, rotor.flange_a);\n  connect(rotor.flange_a, fixed.flange);",
+    );
+    let m = import(&locked, None).unwrap();
+    let sim = m.simulate(&["inductor.i".into()], SimSettings::new(0.05, 1e-5)).unwrap();
+    let tau = l / r;
+    for (t, i) in sim.times.iter().zip(&sim.channels[0].values) {
+        let e = u / r * (1.0 - (-t / tau).exp());
+        assert!((i - e).abs() < 1e-9 * u / r, "{t}: {i} vs {e}");
+    }
+}
+
+const TASK7: &str = r#"within;
+package Student "Task 7: the robot, with the motor as a subsystem"
+  import SI = Modelica.Units.SI;
+  import Modelica.Constants.g_n;
+  import Modelica.Mechanics.Translational.Components;
+  model Motor "DC motor M 586 0585"
+    parameter SI.Resistance Rhalf = 0.815;
+    parameter SI.Resistance R = 2*Rhalf;
+    parameter Real k = 0.0533;
+    parameter SI.Inertia J = 2.5e-5;
+    Modelica.Electrical.Analog.Interfaces.PositivePin p;
+    Modelica.Electrical.Analog.Interfaces.NegativePin n;
+    Modelica.Mechanics.Rotational.Interfaces.Flange_b flange;
+    Modelica.Electrical.Analog.Basic.Resistor resistor(R = R);
+    Modelica.Electrical.Analog.Basic.RotationalEMF emf(k = k);
+    Modelica.Mechanics.Rotational.Components.Inertia rotor(J = J);
+  equation
+    connect(p, resistor.p);
+    connect(resistor.n, emf.p);
+    connect(emf.n, n);
+    connect(emf.flange, rotor.flange_a);
+    connect(rotor.flange_b, flange);
+  end Motor;
+  model Robot
+    parameter Real m = 5.5 "arm mass";
+    parameter Real ratio = 2*Modelica.Constants.pi/0.0254;
+    Motor motor(Rhalf = 0.8);
+    Modelica.Electrical.Analog.Sources.StepCurrent source(I = 8, startTime = 0.1);
+    Modelica.Electrical.Analog.Basic.Ground ground;
+    Modelica.Mechanics.Rotational.Components.Inertia screw(J = 1e-5);
+    Components.IdealGearR2T gear(ratio = ratio);
+    Components.Spring spring(c = 75e3);
+    Components.Mass arm(m = m);
+    Modelica.Mechanics.Translational.Sources.ConstantForce gravity(f_constant = -m*g_n);
+    Components.Fixed fixed;
+  equation
+    connect(source.n, motor.p);
+    connect(motor.n, source.p);
+    connect(source.p, ground.p);
+    connect(motor.flange, screw.flange_a);
+    connect(screw.flange_b, gear.flangeR);
+    connect(gear.flangeT, spring.flange_a);
+    connect(spring.flange_b, arm.flange_a);
+    connect(arm.flange_b, gravity.flange);
+    annotation(experiment(StopTime = 0.5, Interval = 1e-4));
+  end Robot;
+end Student;
+"#;
+
+#[test]
+fn a_student_task7_robot_with_a_motor_subsystem_matches_an_independent_integration() {
+    let m = import(TASK7, None).unwrap();
+    assert_eq!(m.class, "Student.Robot");
+    assert!(m.component("motor.resistor").is_some());
+    assert_eq!(m.component("motor.resistor").unwrap().params[0], ("R", 1.6));
+    let outs: Vec<String> = [
+        "arm.s",
+        "arm.v",
+        "motor.rotor.w",
+        "spring.f",
+        "spring.s_rel",
+        "source.i",
+        "motor.emf.i",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let sim = m.simulate(&outs, SimSettings::new(0.5, 1e-4)).unwrap();
+    // independent model: one rotating body (rotor + screw, J) at angle φ, the arm at x:
+    // J φ̈ = k i − (c (φ/n − x))/n, m ẍ = c (φ/n − x) − m g; i = 3.9 A from 0.1 s (the current
+    // enters the motor at p: MSL's StepCurrent pushes i out of its n)
+    let (jt, k, n, c, m_, g) = (2.5e-5 + 1e-5, 0.0533, 2.0 * std::f64::consts::PI / 0.0254, 75e3, 5.5, 9.80665);
+    let f = |i: f64, y: [f64; 4]| {
+        let fs = c * (y[0] / n - y[2]);
+        [y[1], (k * i - fs / n) / jt, y[3], (fs - m_ * g) / m_]
+    };
+    let mut y = [0.0; 4];
+    let h: f64 = 1e-6;
+    let mut t: f64 = 0.0;
+    let ch = |name: &str| &sim.channels.iter().find(|c| c.name == name).unwrap().values;
+    let mut steps = 0usize;
+    for (kk, ts) in sim.times.iter().enumerate() {
+        while t < ts - 1e-12 {
+            let step = h;
+            // the current over the step: its value at the step's start (the step at 0.1 s falls on a grid point)
+            let i = if steps < 100_000 { 0.0 } else { 8.0 };
+            // RK4 (the step at 0.1 s falls on a grid point)
+            let k1 = f(i, y);
+            let a = |kv: [f64; 4], s: f64| [y[0] + s * kv[0], y[1] + s * kv[1], y[2] + s * kv[2], y[3] + s * kv[3]];
+            let k2 = f(i, a(k1, step / 2.0));
+            let k3 = f(i, a(k2, step / 2.0));
+            let k4 = f(i, a(k3, step));
+            for q in 0..4 {
+                y[q] += step / 6.0 * (k1[q] + 2.0 * k2[q] + 2.0 * k3[q] + k4[q]);
+            }
+            steps += 1;
+            t = steps as f64 * h;
+        }
+        let tol = 1e-6;
+        assert!(
+            (ch("arm.s")[kk] - y[2]).abs() < tol * 0.01 + 1e-9,
+            "arm.s at {ts}: {} vs {}",
+            ch("arm.s")[kk],
+            y[2]
+        );
+        assert!((ch("motor.rotor.w")[kk] - y[1]).abs() < tol * 100.0, "w at {ts}");
+        let fs = c * (y[0] / n - y[2]);
+        assert!(
+            (ch("spring.f")[kk] + fs).abs() < 1e-3,
+            "spring.f at {ts}: {} vs {}",
+            ch("spring.f")[kk],
+            -fs
+        );
+        assert!((ch("spring.s_rel")[kk] - (y[2] - y[0] / n)).abs() < 1e-9);
+        let i = if *ts < 0.1 { 0.0 } else { 8.0 };
+        assert_eq!(ch("source.i")[kk], i);
+        assert_eq!(ch("motor.emf.i")[kk], i, "the current enters the motor at p");
+    }
+    // the motor turns up (lifts the arm) after the step
+    assert!(ch("motor.rotor.w").last().unwrap() > &0.0);
+    // overriding a parameter of the subsystem and of a component
+    let m2 = import_with(TASK7, None, &[("motor.Rhalf".into(), 1.0), ("arm.m".into(), 6.0)]).unwrap();
+    assert_eq!(m2.component("motor.resistor").unwrap().params[0], ("R", 2.0));
+    assert_eq!(m2.component("arm").unwrap().params[0], ("m", 6.0));
+    assert!(import_with(TASK7, None, &[("motor.nothing".into(), 1.0)]).is_err());
+}
+
+#[test]
+fn the_omedit_style_testdata_file_imports_and_simulates() {
+    let src = include_str!("testdata/omedit_motor_step.mo");
+    let m = import(src, None).unwrap();
+    assert_eq!(m.class, "MotorStep");
+    assert_eq!(m.experiment.unwrap().stop_time, Some(10.0));
+    let sim = m.simulate(&[], SimSettings::new(0.5, 1e-4)).unwrap();
+    let names: Vec<&str> = sim.channels.iter().map(|c| c.name.as_str()).collect();
+    assert_eq!(names, ["inductor.i", "inertia.phi", "inertia.w"]);
+    // free inertia driven by the EMF: steady speed V/k once the current has died
+    let (w, i) = (&sim.channels[2].values, &sim.channels[0].values);
+    assert!(i.iter().all(|x| x.is_finite()));
+    assert!(w.last().unwrap() > &0.0);
+}
+
+#[test]
+fn errors_name_line_column_and_component() {
+    let cases: &[(&str, &str, usize, &[&str])] = &[
+        (
+            "unknown class",
+            "  Modelica.Electrical.Analog.Basic.Resistor resistor(R = 1.63);",
+            3,
+            &["Resistorx", "unknown class"],
+        ),
+        (
+            "unknown parameter",
+            "  Modelica.Electrical.Analog.Basic.Resistor resistor(R = 1.63);",
+            3,
+            &["resistor.Rx", "unknown parameter"],
+        ),
+        (
+            "unknown port",
+            "  connect(resistor.n, inductor.p);",
+            12,
+            &["resistor.x", "unknown port"],
+        ),
+        ("cross-domain", "  connect(resistor.n, inductor.p);", 12, &["cross-domain"]),
+        (
+            "value",
+            "  Modelica.Electrical.Analog.Basic.Resistor resistor(R = 1.63);",
+            3,
+            &["resistor.R", "does not evaluate", "Rq"],
+        ),
+    ];
+    for (what, line, lineno, needles) in cases {
+        let bad = match *what {
+            "unknown class" => line.replace("Resistor resistor", "Resistorx resistor"),
+            "unknown parameter" => line.replace("R = 1.63", "Rx = 1.63"),
+            "unknown port" => line.replace("resistor.n", "resistor.x"),
+            "cross-domain" => line.replace("inductor.p", "rotor.flange_a"),
+            _ => line.replace("1.63", "2*Rq"),
+        };
+        let src = MOTOR.replace(line, &bad);
+        let e = import(&src, None).unwrap_err();
+        assert_eq!(e.line, *lineno, "{what}: {e}");
+        assert!(e.column > 0, "{what}: {e}");
+        let text = e.to_string();
+        for n in *needles {
+            assert!(text.contains(n), "{what}: {text}");
+        }
+    }
+    // missing ground
+    let e = import(
+        &MOTOR
+            .replace("  connect(step.n, ground.p);\n", "")
+            .replace("  Modelica.Electrical.Analog.Basic.Ground ground;\n", ""),
+        None,
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("missing ground"), "{e}");
+    assert_eq!(e.line, 1);
+    // a subsystem connector connected to nothing
+    let e = import(
+        &TASK7
+            .replace("    connect(rotor.flange_b, flange);\n", "")
+            .replace("    connect(motor.flange, screw.flange_a);\n", ""),
+        None,
+    )
+    .unwrap_err();
+    assert!(
+        e.to_string().contains("motor.flange") && e.to_string().contains("connected to nothing"),
+        "{e}"
+    );
+    assert_eq!(e.line, 13);
+    // a syntax error
+    let e = import("model M\n  Real x\nend M;\n", None).unwrap_err();
+    assert_eq!((e.line, e.column), (3, 1), "{e}");
+    // an equation that is not a connect
+    let e = import(&MOTOR.replace("equation\n", "equation\n  resistor.v = 1;\n"), None).unwrap_err();
+    assert!(e.to_string().contains("only connect equations"), "{e}");
+}

@@ -1,0 +1,537 @@
+//! The class table: the Modelica Standard Library 4.0 classes measbot reads and writes, under
+//! their exact class paths, with MSL's port names, parameter names and defaults, and the
+//! measbot-own classes of [`MEASBOT_PACKAGE`] (what MSL lacks), written as real Modelica models.
+//!
+//! Sign conventions (MSL's, which the import maps onto measbot's elements):
+//!
+//! * Electrical: every two-pin class has `i = p.i` flowing from `p` through the component to
+//!   `n` and `v = p.v − n.v`. A current source (`StepCurrent`, `ConstantCurrent`) imposes that
+//!   `i`, so its current *enters* the external circuit at `n`; measbot's current source drives
+//!   its loop current out of its `p`, hence MSL's `p`/`n` are measbot's `n`/`p`.
+//! * `RotationalEMF`: v = k·w, flange.tau = −k·i (the rotor is driven by +k·i).
+//! * Mechanics: `flange.f` (`flange.tau`) is the cut force acting *on* the component, so
+//!   `ConstantForce` (flange.f = −f_constant) pushes the connected body with +f_constant, and
+//!   `ConstantTorque` likewise with +tau_constant.
+//! * Springs: f = c·(s_rel − s_rel0), s_rel = flange_b.s − flange_a.s, f = flange_b.f; the force
+//!   on the body at `flange_b` is −f. measbot's spring force F = c·δ with δ = s_a − s_b acts with
+//!   +F on `flange_b`: F = −f.
+//! * `IdealGearR2T`: flangeR.phi = ratio·flangeT.s (ratio in rad/m); `IdealGear`:
+//!   flange_a.phi = ratio·flange_b.phi.
+
+use crate::elements::{Domain, PortKind};
+
+/// What a class of the table is, as measbot builds it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum ClassRole {
+    /// `Basic.Ground`: v = 0 at `p`.
+    Ground,
+    /// `Basic.Resistor`: v = R·i.
+    Resistor,
+    /// `Basic.Inductor`: v = L·der(i).
+    Inductor,
+    /// `Basic.RotationalEMF`: v = k·w, flange.tau = −k·i.
+    Emf,
+    /// `Sources.StepVoltage`: v = offset + (if time < startTime then 0 else V).
+    StepVoltage,
+    /// `Sources.ConstantVoltage`: v = V.
+    ConstantVoltage,
+    /// `Sources.StepCurrent`: i = offset + (if time < startTime then 0 else I).
+    StepCurrent,
+    /// `Sources.ConstantCurrent`: i = I.
+    ConstantCurrent,
+    /// `Rotational.Components.Inertia`: J·der(w) = flange_a.tau + flange_b.tau.
+    Inertia,
+    /// `Rotational.Components.Damper` or `Translational.Components.Damper`: f = d·v_rel.
+    Damper(Domain),
+    /// `…Components.Spring`: f = c·(s_rel − s_rel0).
+    Spring(Domain),
+    /// `…Components.SpringDamper`: f = c·(s_rel − s_rel0) + d·v_rel.
+    SpringDamper(Domain),
+    /// `Rotational.Components.IdealGear`: flange_a.phi = ratio·flange_b.phi.
+    IdealGear,
+    /// `Translational.Components.Rod` (of length L = 0): flange_a.s = flange_b.s.
+    Rod,
+    /// `…Components.Fixed`: flange.phi = phi0 (flange.s = s0).
+    Fixed(Domain),
+    /// `Rotational.Sources.ConstantTorque` / `Translational.Sources.ConstantForce`.
+    ConstantForce(Domain),
+    /// `Translational.Components.Mass`: m·der(v) = flange_a.f + flange_b.f.
+    Mass,
+    /// `Translational.Components.IdealGearR2T`: flangeR.phi = ratio·flangeT.s.
+    IdealGearR2T,
+    /// `Measbot.SaturatingInductor`: Φ = k1·atan(k2·i), der(Φ) = k3·v.
+    SaturatingInductor,
+    /// `Measbot.TanSpring`: f = (w·c/π)·tan(π·s_rel/w) + d·der(s_rel).
+    TanSpring,
+    /// `Measbot.PIController`: PI current controller acting as a voltage source, limited to ±Umax.
+    PiController,
+    /// `Measbot.Tachometer`: u = k·w·(1 + r/2·sin(n·phi)), a sensor (no torque on its flange).
+    Tachometer,
+    /// A connector class (a subsystem's own port).
+    Connector(PortKind),
+}
+
+/// A parameter of a class: its MSL name, its default (a binding or MSL's `start` value, which
+/// a Modelica tool uses, with a warning, when the parameter is not set) and its unit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ParamSpec {
+    /// The parameter's name (`R`, `tau_constant`).
+    pub name: &'static str,
+    /// Its default value, if MSL has one.
+    pub default: Option<f64>,
+    /// Whether the default is only MSL's `start` value (the tool warns when it is used).
+    pub start_only: bool,
+    /// Its SI unit as MSL writes it (`Ohm`, `N.m`).
+    pub unit: &'static str,
+}
+
+/// One class of the table.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MslClass {
+    /// The full class path (`Modelica.Electrical.Analog.Basic.Resistor`).
+    pub path: &'static str,
+    /// What measbot builds from it.
+    pub role: ClassRole,
+    /// Its ports (MSL names) and their kinds.
+    pub ports: &'static [(&'static str, PortKind)],
+    /// Its parameters.
+    pub params: &'static [ParamSpec],
+    /// Modifiers that are accepted and ignored when they have their default value
+    /// (`useHeatPort = false`), with that value.
+    pub ignored: &'static [(&'static str, f64)],
+    /// Its equations, in MSL's symbols.
+    pub equations: &'static str,
+}
+
+impl MslClass {
+    /// The parameter named `name`.
+    pub fn param(&self, name: &str) -> Option<&'static ParamSpec> {
+        self.params.iter().find(|p| p.name == name)
+    }
+
+    /// The kind of port `name`.
+    pub fn port(&self, name: &str) -> Option<PortKind> {
+        self.ports.iter().find(|p| p.0 == name).map(|p| p.1)
+    }
+
+    /// The class's name without its package (`Resistor`).
+    pub fn short_name(&self) -> &'static str {
+        self.path.rsplit('.').next().unwrap_or(self.path)
+    }
+
+    /// Whether the class is one of measbot's own (`Measbot.…`).
+    pub fn is_measbot(&self) -> bool {
+        self.path.starts_with("Measbot.")
+    }
+}
+
+const fn p(name: &'static str, default: f64, unit: &'static str) -> ParamSpec {
+    ParamSpec {
+        name,
+        default: Some(default),
+        start_only: false,
+        unit,
+    }
+}
+const fn s(name: &'static str, start: f64, unit: &'static str) -> ParamSpec {
+    ParamSpec {
+        name,
+        default: Some(start),
+        start_only: true,
+        unit,
+    }
+}
+const fn r(name: &'static str, unit: &'static str) -> ParamSpec {
+    ParamSpec {
+        name,
+        default: None,
+        start_only: false,
+        unit,
+    }
+}
+
+const PIN: PortKind = PortKind::Pin;
+const ROT: PortKind = PortKind::Flange(Domain::Rotational);
+const TRA: PortKind = PortKind::Flange(Domain::Translational);
+const PINS: &[(&str, PortKind)] = &[("p", PIN), ("n", PIN)];
+const ROT_AB: &[(&str, PortKind)] = &[("flange_a", ROT), ("flange_b", ROT)];
+const TRA_AB: &[(&str, PortKind)] = &[("flange_a", TRA), ("flange_b", TRA)];
+const HEAT: &[(&str, f64)] = &[("useHeatPort", 0.0)];
+const SUPPORT: &[(&str, f64)] = &[("useSupport", 0.0)];
+
+/// The table: every class measbot reads and writes.
+pub const CLASSES: &[MslClass] = &[
+    MslClass {
+        path: "Modelica.Electrical.Analog.Basic.Ground",
+        role: ClassRole::Ground,
+        ports: &[("p", PIN)],
+        params: &[],
+        ignored: &[],
+        equations: "p.v = 0",
+    },
+    MslClass {
+        path: "Modelica.Electrical.Analog.Basic.Resistor",
+        role: ClassRole::Resistor,
+        ports: PINS,
+        params: &[s("R", 1.0, "Ohm"), p("T_ref", 300.15, "K"), p("alpha", 0.0, "1/K")],
+        ignored: HEAT,
+        equations: "v = R*(1 + alpha*(T_heatPort - T_ref))*i (measbot: alpha = 0)",
+    },
+    MslClass {
+        path: "Modelica.Electrical.Analog.Basic.Inductor",
+        role: ClassRole::Inductor,
+        ports: PINS,
+        params: &[s("L", 1.0, "H")],
+        ignored: &[],
+        equations: "L*der(i) = v",
+    },
+    MslClass {
+        path: "Modelica.Electrical.Analog.Basic.RotationalEMF",
+        role: ClassRole::Emf,
+        ports: &[("p", PIN), ("n", PIN), ("flange", ROT)],
+        params: &[s("k", 1.0, "N.m/A")],
+        ignored: SUPPORT,
+        equations: "v = p.v - n.v; 0 = p.i + n.i; i = p.i; w = der(flange.phi); k*w = v; flange.tau = -k*i",
+    },
+    MslClass {
+        path: "Modelica.Electrical.Analog.Sources.StepVoltage",
+        role: ClassRole::StepVoltage,
+        ports: PINS,
+        params: &[s("V", 1.0, "V"), p("offset", 0.0, "V"), p("startTime", 0.0, "s")],
+        ignored: &[],
+        equations: "v = offset + (if time < startTime then 0 else V)",
+    },
+    MslClass {
+        path: "Modelica.Electrical.Analog.Sources.ConstantVoltage",
+        role: ClassRole::ConstantVoltage,
+        ports: PINS,
+        params: &[s("V", 1.0, "V")],
+        ignored: &[],
+        equations: "v = V",
+    },
+    MslClass {
+        path: "Modelica.Electrical.Analog.Sources.StepCurrent",
+        role: ClassRole::StepCurrent,
+        ports: PINS,
+        params: &[s("I", 1.0, "A"), p("offset", 0.0, "A"), p("startTime", 0.0, "s")],
+        ignored: &[],
+        equations: "i = offset + (if time < startTime then 0 else I) (i = p.i flows from p through the source to n)",
+    },
+    MslClass {
+        path: "Modelica.Electrical.Analog.Sources.ConstantCurrent",
+        role: ClassRole::ConstantCurrent,
+        ports: PINS,
+        params: &[s("I", 1.0, "A")],
+        ignored: &[],
+        equations: "i = I (i = p.i flows from p through the source to n)",
+    },
+    MslClass {
+        path: "Modelica.Mechanics.Rotational.Components.Inertia",
+        role: ClassRole::Inertia,
+        ports: ROT_AB,
+        params: &[s("J", 1.0, "kg.m2")],
+        ignored: &[],
+        equations: "phi = flange_a.phi = flange_b.phi; w = der(phi); a = der(w); J*a = flange_a.tau + flange_b.tau",
+    },
+    MslClass {
+        path: "Modelica.Mechanics.Rotational.Components.Damper",
+        role: ClassRole::Damper(Domain::Rotational),
+        ports: ROT_AB,
+        params: &[s("d", 0.0, "N.m.s/rad")],
+        ignored: HEAT,
+        equations: "phi_rel = flange_b.phi - flange_a.phi; w_rel = der(phi_rel); tau = d*w_rel; flange_b.tau = tau; flange_a.tau = -tau",
+    },
+    MslClass {
+        path: "Modelica.Mechanics.Rotational.Components.Spring",
+        role: ClassRole::Spring(Domain::Rotational),
+        ports: ROT_AB,
+        params: &[s("c", 1.0e5, "N.m/rad"), p("phi_rel0", 0.0, "rad")],
+        ignored: &[],
+        equations: "phi_rel = flange_b.phi - flange_a.phi; tau = c*(phi_rel - phi_rel0); flange_b.tau = tau; flange_a.tau = -tau",
+    },
+    MslClass {
+        path: "Modelica.Mechanics.Rotational.Components.SpringDamper",
+        role: ClassRole::SpringDamper(Domain::Rotational),
+        ports: ROT_AB,
+        params: &[s("c", 1.0e5, "N.m/rad"), s("d", 0.0, "N.m.s/rad"), p("phi_rel0", 0.0, "rad")],
+        ignored: HEAT,
+        equations: "tau = c*(phi_rel - phi_rel0) + d*w_rel",
+    },
+    MslClass {
+        path: "Modelica.Mechanics.Rotational.Components.IdealGear",
+        role: ClassRole::IdealGear,
+        ports: ROT_AB,
+        params: &[s("ratio", 1.0, "1")],
+        ignored: SUPPORT,
+        equations: "flange_a.phi = ratio*flange_b.phi; 0 = ratio*flange_a.tau + flange_b.tau",
+    },
+    MslClass {
+        path: "Modelica.Mechanics.Rotational.Components.Fixed",
+        role: ClassRole::Fixed(Domain::Rotational),
+        ports: &[("flange", ROT)],
+        params: &[p("phi0", 0.0, "rad")],
+        ignored: &[],
+        equations: "flange.phi = phi0",
+    },
+    MslClass {
+        path: "Modelica.Mechanics.Rotational.Sources.ConstantTorque",
+        role: ClassRole::ConstantForce(Domain::Rotational),
+        ports: &[("flange", ROT)],
+        params: &[r("tau_constant", "N.m")],
+        ignored: SUPPORT,
+        equations: "tau = -flange.tau; tau = tau_constant (drives the connected body with +tau_constant)",
+    },
+    MslClass {
+        path: "Modelica.Mechanics.Translational.Components.Mass",
+        role: ClassRole::Mass,
+        ports: TRA_AB,
+        params: &[s("m", 1.0, "kg"), p("L", 0.0, "m")],
+        ignored: &[],
+        equations: "flange_a.s = s - L/2; flange_b.s = s + L/2; v = der(s); a = der(v); m*a = flange_a.f + flange_b.f",
+    },
+    MslClass {
+        path: "Modelica.Mechanics.Translational.Components.Spring",
+        role: ClassRole::Spring(Domain::Translational),
+        ports: TRA_AB,
+        params: &[s("c", 1.0, "N/m"), p("s_rel0", 0.0, "m")],
+        ignored: &[],
+        equations: "s_rel = flange_b.s - flange_a.s; f = c*(s_rel - s_rel0); flange_b.f = f; flange_a.f = -f",
+    },
+    MslClass {
+        path: "Modelica.Mechanics.Translational.Components.SpringDamper",
+        role: ClassRole::SpringDamper(Domain::Translational),
+        ports: TRA_AB,
+        params: &[s("c", 1.0, "N/m"), s("d", 0.0, "N.s/m"), p("s_rel0", 0.0, "m")],
+        ignored: HEAT,
+        equations: "f = c*(s_rel - s_rel0) + d*v_rel",
+    },
+    MslClass {
+        path: "Modelica.Mechanics.Translational.Components.Damper",
+        role: ClassRole::Damper(Domain::Translational),
+        ports: TRA_AB,
+        params: &[s("d", 0.0, "N.s/m")],
+        ignored: HEAT,
+        equations: "s_rel = flange_b.s - flange_a.s; v_rel = der(s_rel); f = d*v_rel; flange_b.f = f; flange_a.f = -f",
+    },
+    MslClass {
+        path: "Modelica.Mechanics.Translational.Components.Rod",
+        role: ClassRole::Rod,
+        ports: TRA_AB,
+        params: &[p("L", 0.0, "m")],
+        ignored: &[],
+        equations: "flange_a.s = s - L/2; flange_b.s = s + L/2; 0 = flange_a.f + flange_b.f",
+    },
+    MslClass {
+        path: "Modelica.Mechanics.Translational.Components.IdealGearR2T",
+        role: ClassRole::IdealGearR2T,
+        ports: &[("flangeR", ROT), ("flangeT", TRA)],
+        params: &[s("ratio", 1.0, "rad/m")],
+        ignored: SUPPORT,
+        equations: "flangeR.phi = ratio*flangeT.s; 0 = ratio*flangeR.tau + flangeT.f",
+    },
+    MslClass {
+        path: "Modelica.Mechanics.Translational.Components.Fixed",
+        role: ClassRole::Fixed(Domain::Translational),
+        ports: &[("flange", TRA)],
+        params: &[p("s0", 0.0, "m")],
+        ignored: &[],
+        equations: "flange.s = s0",
+    },
+    MslClass {
+        path: "Modelica.Mechanics.Translational.Sources.ConstantForce",
+        role: ClassRole::ConstantForce(Domain::Translational),
+        ports: &[("flange", TRA)],
+        params: &[r("f_constant", "N")],
+        ignored: SUPPORT,
+        equations: "f = -flange.f; f = f_constant (pushes the connected body with +f_constant)",
+    },
+    MslClass {
+        path: "Modelica.Mechanics.Rotational.Interfaces.Flange_a",
+        role: ClassRole::Connector(ROT),
+        ports: &[],
+        params: &[],
+        ignored: &[],
+        equations: "connector: SI.Angle phi; flow SI.Torque tau",
+    },
+    MslClass {
+        path: "Modelica.Mechanics.Rotational.Interfaces.Flange_b",
+        role: ClassRole::Connector(ROT),
+        ports: &[],
+        params: &[],
+        ignored: &[],
+        equations: "connector: SI.Angle phi; flow SI.Torque tau",
+    },
+    MslClass {
+        path: "Modelica.Mechanics.Translational.Interfaces.Flange_a",
+        role: ClassRole::Connector(TRA),
+        ports: &[],
+        params: &[],
+        ignored: &[],
+        equations: "connector: SI.Position s; flow SI.Force f",
+    },
+    MslClass {
+        path: "Modelica.Mechanics.Translational.Interfaces.Flange_b",
+        role: ClassRole::Connector(TRA),
+        ports: &[],
+        params: &[],
+        ignored: &[],
+        equations: "connector: SI.Position s; flow SI.Force f",
+    },
+    MslClass {
+        path: "Modelica.Electrical.Analog.Interfaces.PositivePin",
+        role: ClassRole::Connector(PIN),
+        ports: &[],
+        params: &[],
+        ignored: &[],
+        equations: "connector: SI.ElectricPotential v; flow SI.Current i",
+    },
+    MslClass {
+        path: "Modelica.Electrical.Analog.Interfaces.NegativePin",
+        role: ClassRole::Connector(PIN),
+        ports: &[],
+        params: &[],
+        ignored: &[],
+        equations: "connector: SI.ElectricPotential v; flow SI.Current i",
+    },
+    MslClass {
+        path: "Modelica.Electrical.Analog.Interfaces.Pin",
+        role: ClassRole::Connector(PIN),
+        ports: &[],
+        params: &[],
+        ignored: &[],
+        equations: "connector: SI.ElectricPotential v; flow SI.Current i",
+    },
+    MslClass {
+        path: "Measbot.SaturatingInductor",
+        role: ClassRole::SaturatingInductor,
+        ports: PINS,
+        params: &[p("k1", 1.0, "Wb"), p("k2", 1.0, "1/A"), p("k3", 1.0, "1")],
+        ignored: &[],
+        equations: "Phi = k1*atan(k2*i); der(Phi) = k3*v",
+    },
+    MslClass {
+        path: "Measbot.TanSpring",
+        role: ClassRole::TanSpring,
+        ports: TRA_AB,
+        params: &[p("c", 75000.0, "N/m"), p("w", 0.0012, "m"), p("d", 0.0, "N.s/m")],
+        ignored: &[],
+        equations: "s_rel = flange_b.s - flange_a.s; f = w*c/pi*tan(pi*s_rel/w) + d*der(s_rel); flange_b.f = f; flange_a.f = -f",
+    },
+    MslClass {
+        path: "Measbot.PIController",
+        role: ClassRole::PiController,
+        ports: PINS,
+        params: &[
+            r("Kp", "V/A"),
+            r("Ki", "V/(A.s)"),
+            r("Umax", "V"),
+            p("I", 1.0, "A"),
+            p("offset", 0.0, "A"),
+            p("startTime", 0.0, "s"),
+        ],
+        ignored: &[],
+        equations: "iref = offset + (if time < startTime then 0 else I); e = iref + i; u_unsat = Kp*e + Ki*z; v = max(-Umax, min(Umax, u_unsat)); der(z) = e + (v - u_unsat)/Kp",
+    },
+    MslClass {
+        path: "Measbot.Tachometer",
+        role: ClassRole::Tachometer,
+        ports: &[("flange", ROT)],
+        params: &[r("k", "V.s/rad"), p("r", 0.0, "1"), p("n", 11.0, "1")],
+        ignored: &[],
+        equations: "flange.tau = 0; u = k*w*(1 + r/2*sin(n*phi))",
+    },
+];
+
+/// The class at full path `path`, if the table has it.
+pub fn lookup(path: &str) -> Option<&'static MslClass> {
+    CLASSES.iter().find(|c| c.path == path)
+}
+
+/// The table's class of role `role` (the first, for roles two paths share).
+pub fn by_role(role: ClassRole) -> Option<&'static MslClass> {
+    CLASSES.iter().find(|c| c.role == role)
+}
+
+/// `package Measbot`: measbot's own classes as Modelica models with their equations, over MSL
+/// connectors, so that another tool (OpenModelica) loads an exported file as it is. The import
+/// recognises `Measbot.<Name>` by name and builds measbot's element; these equations document
+/// the same physics for other tools.
+pub const MEASBOT_PACKAGE: &str = r#"package Measbot "measbot's own components (what MSL 4.0 lacks) and the exported system models"
+  model SaturatingInductor "Saturating coil of seed 001, Session 1 ex. 5: Phi = k1*atan(k2*i), der(Phi) = k3*v"
+    extends Modelica.Electrical.Analog.Interfaces.OnePort;
+    parameter Real k1(unit = "Wb") = 1 "Flux scale k1";
+    parameter Real k2(unit = "1/A") = 1 "Current scale k2";
+    parameter Real k3 = 1 "Voltage factor k3";
+    Real Phi(unit = "Wb") "Flux linkage";
+  equation
+    Phi = k1*atan(k2*i);
+    der(Phi) = k3*v;
+  end SaturatingInductor;
+  model TanSpring "Nonlinear spring of seed 001 eq. (2): f = (w*c/pi)*tan(pi*s_rel/w) + d*der(s_rel)"
+    extends Modelica.Mechanics.Translational.Interfaces.PartialCompliant;
+    parameter Real c(unit = "N/m") = 75000 "Stiffness at s_rel = 0";
+    parameter Real w(unit = "m") = 0.0012 "Period of the tangent (singular at |s_rel| = w/2)";
+    parameter Real d(unit = "N.s/m") = 0 "Parallel damping";
+  equation
+    f = w*c/Modelica.Constants.pi*tan(Modelica.Constants.pi*s_rel/w) + d*der(s_rel);
+  end TanSpring;
+  model PIController "PI current controller with anti-windup acting as a voltage source, output limited to +-Umax"
+    extends Modelica.Electrical.Analog.Interfaces.OnePort;
+    parameter Real Kp(unit = "V/A") "Proportional gain";
+    parameter Real Ki(unit = "V/(A.s)") "Integral gain";
+    parameter Real Umax(unit = "V") "Output limit";
+    parameter Real I(unit = "A") = 1 "Height of the current reference step";
+    parameter Real offset(unit = "A") = 0 "Current reference before the step";
+    parameter Real startTime(unit = "s") = 0 "Step time";
+    Real iref(unit = "A") "Current reference";
+    Real e(unit = "A") "Control error: iref minus the current leaving p";
+    Real z(unit = "A.s", start = 0, fixed = true) "Integral of the error";
+    Real u_unsat(unit = "V") "Unlimited output";
+  equation
+    iref = offset + (if time < startTime then 0 else I);
+    e = iref + i;
+    u_unsat = Kp*e + Ki*z;
+    v = max(-Umax, min(Umax, u_unsat));
+    der(z) = e + (v - u_unsat)/Kp;
+  end PIController;
+  model Tachometer "Tachometer on a shaft: u = k*w*(1 + r/2*sin(n*phi)), no torque"
+    parameter Real k(unit = "V.s/rad") "Gradient";
+    parameter Real r = 0 "Peak-to-peak ripple as a fraction";
+    parameter Real n = 11 "Ripple cycles per revolution";
+    Modelica.Mechanics.Rotational.Interfaces.Flange_a flange "Measured shaft";
+    Real phi(unit = "rad") "Shaft angle";
+    Real w(unit = "rad/s") "Shaft speed";
+    output Real u(unit = "V") "Tachometer voltage";
+  equation
+    phi = flange.phi;
+    w = der(phi);
+    flange.tau = 0;
+    u = k*w*(1 + r/2*sin(n*phi));
+  end Tachometer;
+  annotation(uses(Modelica(version = "4.0.0")));
+end Measbot;
+"#;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_measbot_package_parses_and_declares_every_measbot_class_of_the_table() {
+        let file = crate::modelica::parse(MEASBOT_PACKAGE).expect("parses");
+        for c in CLASSES.iter().filter(|c| c.is_measbot()) {
+            let class = file.find_class(c.path).unwrap_or_else(|| panic!("{} declared", c.path));
+            let declared: Vec<String> = class.parameters().iter().map(|p| p.name().to_string()).collect();
+            for p in c.params {
+                assert!(declared.iter().any(|d| d == p.name), "{}.{}", c.path, p.name);
+            }
+        }
+    }
+
+    #[test]
+    fn paths_are_unique() {
+        for (i, a) in CLASSES.iter().enumerate() {
+            assert!(CLASSES[i + 1..].iter().all(|b| b.path != a.path), "{}", a.path);
+        }
+    }
+}
