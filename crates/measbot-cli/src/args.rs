@@ -7,6 +7,9 @@ USAGE
   measbot-cli params    [--format text|json]
   measbot-cli scenarios
   measbot-cli simulate  --scenario NAME [--set KEY=VALUE]... [--t-end S] [--dt S] [--format csv|json] [--out FILE]
+  measbot-cli simulate  --model FILE.mo [--class PACKAGE.MODEL] [--output PATH,PATH,...] [--t-end S] [--dt S]
+                        [--set COMPONENT.PARAMETER=VALUE]... [--format csv|json] [--out FILE]
+  measbot-cli export    --scenario NAME --format modelica [--set KEY=VALUE]... [--t-end S] [--dt S] [--out FILE]
   measbot-cli analyse   --scenario NAME [--set KEY=VALUE]... [--format text|json] [--out FILE]
   measbot-cli sweep     --scenario NAME --param KEY --from A --to B --steps N [--log] [--set KEY=VALUE]... [--format csv|json]
 
@@ -15,6 +18,11 @@ KEYS for --set: every key of `measbot-cli params` (SI units; overrides exactly t
   fidelity.belt=elastic|rigid   fidelity.arm_coupling=elastic|rigid   fidelity.spring_law=linear|nonlinear
   fidelity.load=free-shaft|locked-shaft|robot  fidelity.start=rest|equilibrium   fidelity.tacho_ripple=off|on
   solver.method=auto|exact|bdf|esdirk34|tr-bdf2|tsit45
+
+MODELICA (--model): the file's last model unless --class names one; --output takes MSL paths
+  (arm.s, arm.v, motor.rotor.w, inductor.i, resistor.v, spring.f, spring.s_rel, emf.i, tacho.u);
+  by default every state; --t-end and --dt default to experiment(StopTime, Interval);
+  --set motor.resistor.R=2.5 sets a component's parameter, --set Rhalf=0.8 a declared parameter.
 ";
 
 /// Sub-command.
@@ -32,6 +40,8 @@ pub enum Command {
     Analyse,
     /// Parameter sweep.
     Sweep,
+    /// Export a scenario as Modelica.
+    Export,
 }
 
 /// Output format.
@@ -43,6 +53,8 @@ pub enum Format {
     Csv,
     /// JSON.
     Json,
+    /// Modelica text.
+    Modelica,
 }
 
 /// Parsed arguments.
@@ -60,6 +72,9 @@ pub struct Args {
     pub to: Option<String>,
     pub steps: Option<String>,
     pub log: bool,
+    pub model: Option<String>,
+    pub class: Option<String>,
+    pub outputs: Option<String>,
 }
 
 /// Parses argv (without the program name).
@@ -72,9 +87,10 @@ pub fn parse(argv: &[String]) -> Result<Args, String> {
         Some("simulate") => Command::Simulate,
         Some("analyse") | Some("analyze") => Command::Analyse,
         Some("sweep") => Command::Sweep,
+        Some("export") => Command::Export,
         Some(other) => {
             return Err(format!(
-                "unknown command '{other}': use params, scenarios, simulate, analyse or sweep (see --help)"
+                "unknown command '{other}': use params, scenarios, simulate, analyse, sweep or export (see --help)"
             ))
         }
     };
@@ -91,6 +107,9 @@ pub fn parse(argv: &[String]) -> Result<Args, String> {
         to: None,
         steps: None,
         log: false,
+        model: None,
+        class: None,
+        outputs: None,
     };
     while let Some(flag) = it.next() {
         let (name, inline) = match flag.split_once('=') {
@@ -119,13 +138,17 @@ pub fn parse(argv: &[String]) -> Result<Args, String> {
             "--to" => a.to = Some(value("a number")?),
             "--steps" => a.steps = Some(value("a whole number")?),
             "--log" => a.log = true,
+            "--model" => a.model = Some(value("a Modelica file")?),
+            "--class" => a.class = Some(value("a class path such as Measbot.RobotCurrentStep")?),
+            "--output" => a.outputs = Some(value("variable paths separated by commas")?),
             "--format" => {
-                let f = value("text, csv or json")?;
+                let f = value("text, csv, json or modelica")?;
                 a.format = Some(match f.as_str() {
                     "text" => Format::Text,
                     "csv" => Format::Csv,
                     "json" => Format::Json,
-                    _ => return Err(format!("--format '{f}' is not one of text | csv | json")),
+                    "modelica" => Format::Modelica,
+                    _ => return Err(format!("--format '{f}' is not one of text | csv | json | modelica")),
                 });
             }
             other => return Err(format!("unknown option '{other}' (see --help)")),

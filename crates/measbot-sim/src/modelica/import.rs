@@ -442,10 +442,12 @@ impl<'a> Flattener<'a> {
                     return Err(ImportError::at(
                         c.decl.pos,
                         name,
-                        format!(
-                            "unknown class '{type_name}' (measbot knows {} and the models of the file)",
-                            msl::CLASSES.iter().map(|c| c.short_name()).collect::<Vec<_>>().join(", ")
-                        ),
+                        format!("unknown class '{type_name}' (measbot knows {} and the models of the file)", {
+                            let mut names: Vec<&str> = msl::CLASSES.iter().map(|c| c.short_name()).collect();
+                            names.sort_unstable();
+                            names.dedup();
+                            names.join(", ")
+                        }),
                     ))
                 }
             }
@@ -1364,7 +1366,8 @@ impl ImportedModel {
                 None => sys.outputs(x, &sys.input(*t), &mut buf),
             }
             for (c, terms) in channels.iter_mut().zip(&probe_index) {
-                c.values.push(terms.iter().map(|(k, coef)| coef * buf[*k]).sum());
+                // + 0.0 turns −0 into 0
+                c.values.push(terms.iter().map(|(k, coef)| coef * buf[*k]).sum::<f64>() + 0.0);
             }
         }
         if let Some(c) = channels.iter().find(|c| c.values.iter().any(|v| !v.is_finite())) {

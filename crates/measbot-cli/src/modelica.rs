@@ -1,0 +1,98 @@
+//! The Modelica commands: `simulate --model FILE.mo` and `export --scenario NAME --format modelica`.
+
+use crate::args::{Args, Format};
+use crate::write_out;
+use measbot_sim::modelica::{export_run, import_with, SimSettings};
+
+/// `simulate --model FILE.mo [--class …] [--output …] [--t-end S] [--dt S] [--set C.P=V]… [--format csv|json]`:
+/// the file's model imported, simulated and sampled; the CSV header names each variable with its
+/// unit (`time [s],arm.s [m],…`). Every problem is one line naming the file, line and column.
+pub fn simulate(a: &Args) -> Result<(), String> {
+    let path = a.model.as_deref().ok_or("missing --model FILE.mo")?;
+    if a.scenario.is_some() {
+        return Err("simulate: give --model or --scenario, not both".into());
+    }
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: cannot read: {e}"))?;
+    let mut sets = Vec::new();
+    for (k, v) in &a.sets {
+        let x = number(v).ok_or(format!("--set {k}={v}: '{v}' is not a finite number"))?;
+        sets.push((k.clone(), x));
+    }
+    let model = import_with(&text, a.class.as_deref(), &sets).map_err(|e| format!("{path}: {e}"))?;
+    let exp = model.experiment.unwrap_or_default();
+    let t_end = match &a.t_end {
+        Some(t) => number(t).ok_or(format!("--t-end '{t}' is not a finite number"))?,
+        None => exp
+            .stop_time
+            .map(|s| s - exp.start_time.unwrap_or(0.0))
+            .ok_or(format!("{path}: the model has no experiment(StopTime = …): give --t-end S"))?,
+    };
+    let dt = match &a.dt {
+        Some(t) => number(t).ok_or(format!("--dt '{t}' is not a finite number"))?,
+        None => exp.interval.unwrap_or(t_end / 500.0),
+    };
+    if !(t_end > 0.0) || !(dt > 0.0) {
+        return Err(format!("--t-end {t_end} and --dt {dt} must be > 0"));
+    }
+    let outputs: Vec<String> = a
+        .outputs
+        .as_deref()
+        .map(|o| o.split(',').map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).collect())
+        .unwrap_or_default();
+    let sim = model
+        .simulate(&outputs, SimSettings::new(t_end, dt))
+        .map_err(|e| format!("{path}: {e}"))?;
+    let text = match a.format.unwrap_or(Format::Csv) {
+        Format::Csv => {
+            let mut s = String::from("time [s]");
+            for c in &sim.channels {
+                s.push_str(&format!(",{} [{}]", c.name, c.unit));
+            }
+            s.push('\n');
+            // Rust's Display of f64 is the shortest text that reads back to the same value
+            for (k, t) in sim.times.iter().enumerate() {
+                s.push_str(&t.to_string());
+                for c in &sim.channels {
+                    s.push(',');
+                    s.push_str(&c.values[k].to_string());
+                }
+                s.push('\n');
+            }
+            s
+        }
+        Format::Json => {
+            let channels: Vec<serde_json::Value> = sim
+                .channels
+                .iter()
+                .map(|c| serde_json::json!({"name": c.name, "unit": c.unit, "values": c.values}))
+                .collect();
+            serde_json::json!({
+                "model": path,
+                "class": model.class,
+                "times": sim.times,
+                "channels": channels,
+                "notes": model.notes,
+            })
+            .to_string()
+                + "\n"
+        }
+        _ => return Err("simulate: --format must be csv or json".into()),
+    };
+    write_out(&text, a.out.as_deref())
+}
+
+/// `export --scenario NAME --format modelica [--set KEY=VALUE]… [--out FILE]`: the scenario's
+/// robot as a Modelica file (package Measbot with the system model).
+pub fn export(a: &Args) -> Result<(), String> {
+    match a.format {
+        Some(Format::Modelica) => {}
+        _ => return Err("export: give --format modelica".into()),
+    }
+    let run = crate::configured(a)?;
+    let text = export_run(&run).map_err(|e| e.to_string())?;
+    write_out(&text, a.out.as_deref())
+}
+
+fn number(s: &str) -> Option<f64> {
+    s.trim().parse::<f64>().ok().filter(|x| x.is_finite())
+}

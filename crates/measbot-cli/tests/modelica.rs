@@ -1,0 +1,90 @@
+//! The Modelica commands: `simulate --model`, `export --format modelica`, and one-line errors
+//! naming the file, line and problem (exit status 2).
+
+use std::process::Command;
+
+fn cli(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_measbot-cli"))
+        .args(args)
+        .output()
+        .expect("run measbot-cli");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn tmp(name: &str) -> String {
+    let dir = std::env::temp_dir().join(format!("measbot-cli-modelica-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir.join(name).to_string_lossy().into_owned()
+}
+
+#[test]
+fn exported_scenario_simulates_to_the_scenarios_own_numbers() {
+    let file = tmp("robot.mo");
+    let (code, _, err) = cli(&["export", "--scenario", "robot-current-step", "--format", "modelica", "--out", &file]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&file).unwrap();
+    assert!(text.starts_with("package Measbot"));
+    assert!(text.contains("model RobotCurrentStep"));
+    assert!(text.contains("experiment(StopTime = 10, Interval = 0.001)"));
+    let (code, out, err) = cli(&["simulate", "--model", &file, "--output", "arm.s,motor.w", "--t-end", "3"]);
+    assert_eq!(code, 0, "{err}");
+    let (code2, own, _) = cli(&["simulate", "--scenario", "robot-current-step", "--t-end", "3"]);
+    assert_eq!(code2, 0);
+    let mut lines = out.lines();
+    assert_eq!(lines.next(), Some("time [s],arm.s [m],motor.w [rad/s]"));
+    let header: Vec<&str> = own.lines().next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| h.starts_with(name)).unwrap();
+    let (cx, cw) = (col("arm.position"), col("motor.speed"));
+    let mut n = 0;
+    for (a, b) in lines.zip(own.lines().skip(1)) {
+        let a: Vec<f64> = a.split(',').map(|x| x.parse().unwrap()).collect();
+        let b: Vec<f64> = b.split(',').map(|x| x.parse().unwrap()).collect();
+        assert_eq!(a[0], b[0]);
+        assert!((a[1] - b[cx]).abs() <= 1e-9 * 2.0, "{a:?} {b:?}");
+        assert!((a[2] - b[cw]).abs() <= 1e-9 * 300.0, "{a:?} {b:?}");
+        n += 1;
+    }
+    assert_eq!(n, 3001);
+    // --set on a component parameter changes the run
+    let (code, out2, err) = cli(&[
+        "simulate", "--model", &file, "--output", "arm.s", "--t-end", "1", "--dt", "0.5", "--set", "arm.m=7", "--format", "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out2).unwrap();
+    assert_eq!(v["class"], "Measbot.RobotCurrentStep");
+    assert_eq!(v["channels"][0]["name"], "arm.s");
+    assert_eq!(v["times"].as_array().unwrap().len(), 3);
+}
+
+#[test]
+fn errors_are_one_line_with_file_line_and_problem() {
+    let file = tmp("bad.mo");
+    std::fs::write(
+        &file,
+        "model M\n  Modelica.Mechanics.Rotational.Components.Inertia j(J = 1, Jx = 2);\nend M;\n",
+    )
+    .unwrap();
+    let (code, _, err) = cli(&["simulate", "--model", &file]);
+    assert_eq!(code, 2);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains(&file) && err.contains("line 2, column") && err.contains("j.Jx") && err.contains("unknown parameter"),
+        "{err}"
+    );
+    std::fs::write(&file, "model M\n  Real x\nend M;\n").unwrap();
+    let (code, _, err) = cli(&["simulate", "--model", &file, "--t-end", "1"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("line 3, column 1") && err.contains("syntax error"), "{err}");
+    let (code, _, err) = cli(&["simulate", "--model", "/nonexistent/x.mo"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("cannot read"), "{err}");
+    let (code, _, err) = cli(&["export", "--scenario", "robot-current-step"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--format modelica"), "{err}");
+    let (code, _, err) = cli(&["export", "--scenario", "nope", "--format", "modelica"]);
+    assert_eq!(code, 2, "{err}");
+}
