@@ -418,3 +418,55 @@ fn errors_name_line_column_and_component() {
     let e = import(&MOTOR.replace("equation\n", "equation\n  resistor.v = 1;\n"), None).unwrap_err();
     assert!(e.to_string().contains("only connect equations"), "{e}");
 }
+
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+
+    const SNIPPETS: &[&str] = &[
+        "connect(a.p, b.n);",
+        "Modelica.Mechanics.Rotational.Components.Inertia j(J = 0);",
+        "(",
+        ")",
+        ";",
+        "= -1",
+        "parameter Real q = q;",
+        "Motor",
+        ".flange",
+        "1e400",
+        "0",
+        "end",
+        "Modelica.Electrical.Analog.Sources.StepCurrent",
+        "extends X;",
+        "x(start = 1/0)",
+    ];
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 300, .. ProptestConfig::default() })]
+        /// Whatever a file becomes, the import (and a short simulation of what imports) returns
+        /// without panicking.
+        #[test]
+        fn mutated_files_never_panic(which in 0usize..3, cuts in proptest::collection::vec((0usize..4000, 0usize..40, 0usize..SNIPPETS.len() + 1), 1..6)) {
+            let base = match which {
+                0 => MOTOR.to_string(),
+                1 => TASK7.to_string(),
+                _ => export_run(&Run::new(Scenario::RobotCurrentController)).unwrap(),
+            };
+            let mut text: Vec<char> = base.chars().collect();
+            for (at, len, snippet) in cuts {
+                let at = at % (text.len() + 1);
+                let end = (at + len).min(text.len());
+                let insert: Vec<char> = SNIPPETS.get(snippet).map_or(Vec::new(), |s| s.chars().collect());
+                text.splice(at..end, insert);
+            }
+            let text: String = text.into_iter().collect();
+            if let Ok(m) = import(&text, None) {
+                let _ = m.simulate(&[], SimSettings::new(0.01, 1e-3));
+                for c in &m.components {
+                    let _ = m.output(&format!("{}.w", c.name));
+                    let _ = m.output(&format!("{}.i", c.name));
+                }
+            }
+        }
+    }
+}
