@@ -15,25 +15,23 @@ pub fn simulate(a: &Args) -> Result<(), String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: cannot read: {e}"))?;
     let mut sets = Vec::new();
     for (k, v) in &a.sets {
-        let x = number(v).ok_or(format!("--set {k}={v}: '{v}' is not a finite number"))?;
+        let x = number(k, v)?;
         sets.push((k.clone(), x));
     }
     let model = import_with(&text, a.class.as_deref(), &sets).map_err(|e| format!("{path}: {e}"))?;
     let exp = model.experiment.unwrap_or_default();
     let t_end = match &a.t_end {
-        Some(t) => number(t).ok_or(format!("--t-end '{t}' is not a finite number"))?,
+        Some(t) => number("t-end", t)?,
         None => exp
             .stop_time
             .map(|s| s - exp.start_time.unwrap_or(0.0))
             .ok_or(format!("{path}: the model has no experiment(StopTime = …): give --t-end S"))?,
     };
     let dt = match &a.dt {
-        Some(t) => number(t).ok_or(format!("--dt '{t}' is not a finite number"))?,
+        Some(t) => number("dt", t)?,
         None => exp.interval.unwrap_or(t_end / 500.0),
     };
-    if !(t_end > 0.0) || !(dt > 0.0) {
-        return Err(format!("--t-end {t_end} and --dt {dt} must be > 0"));
-    }
+    measbot_sim::solve::check_horizon(t_end, dt).map_err(|e| e.to_string())?;
     let outputs: Vec<String> = a
         .outputs
         .as_deref()
@@ -43,23 +41,7 @@ pub fn simulate(a: &Args) -> Result<(), String> {
         .simulate(&outputs, SimSettings::new(t_end, dt))
         .map_err(|e| format!("{path}: {e}"))?;
     let text = match a.format.unwrap_or(Format::Csv) {
-        Format::Csv => {
-            let mut s = String::from("time [s]");
-            for c in &sim.channels {
-                s.push_str(&format!(",{} [{}]", c.name, c.unit));
-            }
-            s.push('\n');
-            // Rust's Display of f64 is the shortest text that reads back to the same value
-            for (k, t) in sim.times.iter().enumerate() {
-                s.push_str(&t.to_string());
-                for c in &sim.channels {
-                    s.push(',');
-                    s.push_str(&c.values[k].to_string());
-                }
-                s.push('\n');
-            }
-            s
-        }
+        Format::Csv => measbot_sim::scenario::channels_csv(&sim.times, &sim.channels),
         Format::Json => {
             let channels: Vec<serde_json::Value> = sim
                 .channels
@@ -93,6 +75,13 @@ pub fn export(a: &Args) -> Result<(), String> {
     write_out(&text, a.out.as_deref())
 }
 
-fn number(s: &str) -> Option<f64> {
-    s.trim().parse::<f64>().ok().filter(|x| x.is_finite())
+/// A number as the rest of measbot reads it (decimal comma, digit groups), finite; the error
+/// names the key.
+fn number(key: &str, text: &str) -> Result<f64, String> {
+    let v = measbot_sim::params::parse_number(key, text).map_err(|e| e.to_string())?;
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(format!("{key} = {text}: the value must be a finite number"))
+    }
 }

@@ -252,25 +252,32 @@ impl SimResult {
     /// CSV text: the header `time [s],<channel> [<unit>],…` then one row per sample, every value
     /// in the shortest form that reads back to the same f64 (Ryū).
     pub fn to_csv(&self) -> String {
-        use std::fmt::Write;
-        let mut number = ryu::Buffer::new();
-        let mut s = String::with_capacity(self.times.len() * 20 * (self.channels.len() + 1));
-        s.push_str("time [s]");
-        for c in &self.channels {
-            // writing to a String cannot fail
-            write!(s, ",{} [{}]", c.name, c.unit).ok();
+        channels_csv(&self.times, &self.channels)
+    }
+}
+
+/// CSV text of sampled channels: the header `time [s],<channel> [<unit>],…` then one row per
+/// sample, every value in the shortest form that reads back to the same f64 (Ryū). The one CSV
+/// writer of scenario runs and imported Modelica models.
+pub fn channels_csv(times: &[f64], channels: &[Channel]) -> String {
+    use std::fmt::Write;
+    let mut number = ryu::Buffer::new();
+    let mut s = String::with_capacity(times.len() * 20 * (channels.len() + 1));
+    s.push_str("time [s]");
+    for c in channels {
+        // writing to a String cannot fail
+        write!(s, ",{} [{}]", c.name, c.unit).ok();
+    }
+    s.push('\n');
+    for (k, t) in times.iter().enumerate() {
+        s.push_str(number.format(*t));
+        for c in channels {
+            s.push(',');
+            s.push_str(number.format(c.values[k]));
         }
         s.push('\n');
-        for (k, t) in self.times.iter().enumerate() {
-            s.push_str(number.format(*t));
-            for c in &self.channels {
-                s.push(',');
-                s.push_str(number.format(c.values[k]));
-            }
-            s.push('\n');
-        }
-        s
     }
+    s
 }
 
 impl Run {

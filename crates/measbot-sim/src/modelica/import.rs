@@ -628,6 +628,26 @@ impl<'a> Flattener<'a> {
                     ))
                 }
             };
+            // offsets the composer does not model (it composes deflections and positions from 0):
+            // refused when nonzero, never simulated as if they were 0
+            let mechanical = !matches!(t.role, ClassRole::Inductor | ClassRole::SaturatingInductor);
+            if mechanical && UNMODELLED_OFFSETS.contains(&spec.name) && v != 0.0 {
+                return Err(ImportError::at(
+                    pos,
+                    format!("{name}.{}", spec.name),
+                    format!(
+                        "{} = {} {} is not supported yet: measbot composes {} from 0; set it to 0 (shift the positions instead)",
+                        spec.name,
+                        crate::params::fmt_num(v),
+                        spec.unit,
+                        match spec.name {
+                            "L" => "bodies as points (a mass or rod length L would shift its flanges)",
+                            "s0" | "phi0" => "the fixed frame at position 0",
+                            _ => "spring deflections with no rest offset",
+                        }
+                    ),
+                ));
+            }
             params.push((spec.name, v));
         }
         if t.role == ClassRole::Tachometer {
@@ -823,6 +843,11 @@ impl<'a> Flattener<'a> {
         })
     }
 }
+
+/// Parameters of MSL classes that shift positions (`s_rel0`, `phi_rel0` of the springs, `s0`,
+/// `phi0` of `Fixed`, the length `L` of a `Mass` or `Rod`): accepted only at 0. (The inductance
+/// `L` of an `Inductor` is its inductance: the check applies to the mechanical classes only.)
+const UNMODELLED_OFFSETS: &[&str] = &["s_rel0", "phi_rel0", "s0", "phi0", "L"];
 
 /// Whether `name` is a variable of the class whose `start` may be modified.
 fn is_variable(role: ClassRole, name: &str) -> bool {

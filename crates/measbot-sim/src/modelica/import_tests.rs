@@ -470,3 +470,23 @@ mod properties {
         }
     }
 }
+
+/// Offsets the composer does not model are refused with the parameter named, never simulated as 0.
+#[test]
+fn position_offsets_are_refused_not_ignored() {
+    for (decl, param) in [
+        (
+            "Modelica.Mechanics.Translational.Components.Spring spring(c = 100, s_rel0 = 0.01);",
+            "spring.s_rel0",
+        ),
+        ("Modelica.Mechanics.Translational.Components.Fixed fixed(s0 = 0.2);", "fixed.s0"),
+        ("Modelica.Mechanics.Translational.Components.Mass mass(m = 1, L = 0.1);", "mass.L"),
+    ] {
+        let src =
+            format!("model Offsets\n  {decl}\n  Modelica.Mechanics.Translational.Components.Mass arm(m = 2);\nequation\nend Offsets;\n");
+        let e = import(&src, None).err().unwrap_or_else(|| panic!("{decl} was accepted"));
+        let text = e.to_string();
+        assert!(text.contains(param) && text.contains("not supported"), "{text}");
+        assert_eq!(e.line, 2, "{text}");
+    }
+}
