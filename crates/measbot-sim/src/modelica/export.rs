@@ -142,7 +142,11 @@ struct Exported {
     group: String,
 }
 
-fn class_of(c: &Component) -> Result<(&'static str, Vec<(&'static str, f64)>), String> {
+/// An MSL class path and the modifiers (parameter name, value) of one exported component.
+type ClassAndModifiers = (&'static str, Vec<(&'static str, f64)>);
+
+/// The MSL (or Measbot) class of a network component with its modifiers.
+fn class_of(c: &Component) -> Result<ClassAndModifiers, String> {
     Ok(match c {
         Component::Inertia(i) => ("Modelica.Mechanics.Rotational.Components.Inertia", vec![("J", i.inertia)]),
         Component::Mass(m) => ("Modelica.Mechanics.Translational.Components.Mass", vec![("m", m.mass)]),

@@ -1114,7 +1114,7 @@ impl ImportedModel {
             | ClassRole::StepCurrent
             | ClassRole::ConstantCurrent
             | ClassRole::PiController => {
-                let o = self.orientation(n).map_err(|e| bad(e))?;
+                let o = self.orientation(n).map_err(&bad)?;
                 let i = |k: f64| (ProbeKind::Current, k);
                 match (role, var) {
                     (ClassRole::Emf, "w") => Ok(out(path, "rad/s", vec![vel("flange", 1.0)])),

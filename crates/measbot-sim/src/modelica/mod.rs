@@ -47,9 +47,9 @@
 pub mod ast;
 pub mod error;
 pub mod eval;
-mod lexer;
 pub mod export;
 pub mod import;
+mod lexer;
 pub mod lookup;
 pub mod msl;
 pub mod parser;
