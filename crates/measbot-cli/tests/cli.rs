@@ -192,7 +192,10 @@ fn bad_input_exits_2_with_one_line_naming_the_problem() {
             &["simulate", "--scenario", "robot-current-step", "--set", "arm.mass=inf"],
             "arm.mass",
         ),
-        (&["simulate", "--scenario", "robot-current-step", "--set", "arm.mass=0"], "arm.mass = 0 is out of range: allowed >"),
+        (
+            &["simulate", "--scenario", "robot-current-step", "--set", "arm.mass=0"],
+            "arm.mass = 0 is out of range: allowed >",
+        ),
         (
             &["simulate", "--scenario", "robot-current-step", "--set", "motor.inertia=-1"],
             "motor.inertia",
@@ -276,4 +279,142 @@ fn bad_input_exits_2_with_one_line_naming_the_problem() {
         assert!(err.contains(needle), "{args:?}: '{err}' lacks '{needle}'");
         assert!(!err.contains("panicked"));
     }
+}
+
+/// A small deterministic generator for the `--set` property below (each case spawns a process,
+/// so a few dozen fixed cases; measbot-cli needs no proptest for them).
+struct Gen(u64);
+
+impl Gen {
+    fn next(&mut self) -> u64 {
+        // xorshift64*
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+    fn pick<'a, T>(&mut self, v: &'a [T]) -> &'a T {
+        &v[self.below(v.len())]
+    }
+    /// Text from characters people paste: digits, signs, separators, link syntax, non-ASCII.
+    fn text(&mut self) -> String {
+        let pool: Vec<char> = "0123456789.,eE+-−_ '%#&=?/\\\"*aZnNfI€ößλ😀\u{a0}\u{2009}".chars().collect();
+        (0..self.below(12)).map(|_| *self.pick(&pool)).collect()
+    }
+}
+
+#[test]
+fn any_set_value_is_simulated_or_refused_by_name() {
+    let mut keys: Vec<String> = measbot_sim::params::catalogue().iter().map(|p| p.key.to_string()).collect();
+    keys.extend(
+        [
+            "fidelity.source",
+            "fidelity.inductance",
+            "fidelity.belt",
+            "fidelity.arm_coupling",
+            "fidelity.spring_law",
+            "fidelity.load",
+            "fidelity.start",
+            "fidelity.tacho_ripple",
+            "solver.method",
+            "t-end",
+            "dt",
+        ]
+        .map(String::from),
+    );
+    let values = [
+        "0",
+        "-1",
+        "2.5",
+        "7,5",
+        "75 000",
+        "75,000",
+        "1e+5",
+        "−2",
+        "1e308",
+        "-1e308",
+        "1e-320",
+        "1e999",
+        "NaN",
+        "inf",
+        "-inf",
+        "",
+        "%",
+        "%41",
+        "€",
+        "0x10",
+        "1.2.3",
+        "rigid",
+        "nonlinear",
+        "controller",
+        "equilibrium",
+        "bdf",
+        "&",
+        "#",
+    ];
+    let mut g = Gen(0x006d_6561_7362_6f74);
+    let mut exits = [0usize; 2];
+    for case in 0..60 {
+        let key = match g.below(4) {
+            0 => g.text(),
+            _ => g.pick(&keys).clone(),
+        };
+        let value = match g.below(5) {
+            0 => g.text(),
+            1 => format!("{:e}", f64::from_bits(g.next())),
+            2 => g.pick(&values).to_string(),
+            // a value the key accepts: within the slider span, or one of the option's choices
+            _ => match measbot_sim::params::catalogue().iter().find(|p| p.key == key) {
+                Some(p) => {
+                    let (lo, hi) = p.explore_range(p.value);
+                    format!("{}", lo + (hi - lo) * (g.below(1001) as f64 / 1000.0))
+                }
+                None => g
+                    .pick(&[
+                        "rigid", "elastic", "linear", "none", "on", "off", "rest", "bdf", "tsit45", "0.05", "1e-3",
+                    ])
+                    .to_string(),
+            },
+        };
+        let (scenario, t_end) = if case % 2 == 0 {
+            ("motor-free-shaft", "0.01")
+        } else {
+            ("robot-current-step", "0.2")
+        };
+        let set = format!("{key}={value}");
+        let args = ["simulate", "--scenario", scenario, "--set", &set, "--t-end", t_end];
+        let (code, out, err) = cli(&args);
+        // the key as the CLI reads it: up to the first '=', trimmed
+        let named = key.split('=').next().unwrap_or_default().trim().to_string();
+        match code {
+            0 => {
+                exits[0] += 1;
+                let mut lines = out.lines();
+                assert!(lines.next().is_some_and(|h| h.starts_with("time [s],")), "{args:?}: {out:.200}");
+                for l in lines {
+                    assert!(
+                        l.split(',').all(|x| x.parse::<f64>().is_ok_and(f64::is_finite)),
+                        "{args:?}: a non-finite sample in '{l}'"
+                    );
+                }
+            }
+            2 => {
+                exits[1] += 1;
+                assert!(out.is_empty(), "{args:?} printed to stdout");
+                assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
+                assert!(err.starts_with("measbot-cli: "), "{args:?}: {err}");
+                // a refusal names the key; valid settings the solver fails on say what failed
+                assert!(
+                    err.contains(&named) || err.contains(" failed"),
+                    "{args:?}: '{err}' does not name '{named}'"
+                );
+            }
+            _ => panic!("{args:?}: exit {code} (3 is a panic), stderr {err}"),
+        }
+    }
+    // both sides were exercised
+    assert!(exits[0] >= 5 && exits[1] >= 5, "accepted {}, refused {}", exits[0], exits[1]);
 }

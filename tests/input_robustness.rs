@@ -1,0 +1,414 @@
+//! Property tests over what a user can type or paste: link fragments (`--link`, the page
+//! address), and `key=value` settings as the parameter panel and the scripting API pass them.
+//! Whatever the text: no panic, every refusal names the key it refuses, and no NaN or infinity
+//! reaches a plotted channel, the analysis or the JSON snapshot.
+
+use measbot::link::{decode, encode};
+use measbot::state::AppState;
+use measbot_sim::params::catalogue;
+use measbot_sim::scenario::{Run, Scenario};
+use proptest::prelude::*;
+use proptest::sample::select;
+
+/// Every key `AppState::set` knows besides the parameters.
+const OPTION_KEYS: &[&str] = &[
+    "fidelity.source",
+    "fidelity.inductance",
+    "fidelity.belt",
+    "fidelity.arm_coupling",
+    "fidelity.spring_law",
+    "fidelity.load",
+    "fidelity.start",
+    "fidelity.tacho_ripple",
+    "solver.method",
+    "t-end",
+    "dt",
+];
+
+/// Values people type, paste or mistype, valid and not.
+const VALUES: &[&str] = &[
+    "0",
+    "1",
+    "-1",
+    "2.5",
+    "7,5",
+    "75 000",
+    "75,000",
+    "1e+5",
+    "+3",
+    "−2",
+    "1e308",
+    "-1e308",
+    "1e-320",
+    "1e999",
+    "NaN",
+    "nan",
+    "inf",
+    "-inf",
+    "infinity",
+    "",
+    " ",
+    "%",
+    "%41",
+    "%zz",
+    "€",
+    "1€",
+    "0x10",
+    "1/3",
+    "1.2.3",
+    "rigid",
+    "elastic",
+    "linear",
+    "none",
+    "nonlinear",
+    "two-in-series",
+    "current",
+    "voltage",
+    "controller",
+    "robot",
+    "free-shaft",
+    "locked-shaft",
+    "equilibrium",
+    "rest",
+    "on",
+    "off",
+    "bdf",
+    "tsit45",
+    "exact",
+    "auto",
+    "esdirk34",
+    "tr-bdf2",
+    "&",
+    "=",
+    "#",
+    "a=b",
+];
+
+/// A real key (parameter or option) or, one time in four, any text.
+fn key() -> impl Strategy<Value = String> {
+    let real: Vec<String> = catalogue()
+        .iter()
+        .map(|p| p.key.to_string())
+        .chain(OPTION_KEYS.iter().map(|k| k.to_string()))
+        .collect();
+    prop_oneof![3 => select(real), 1 => any::<String>()]
+}
+
+/// A typical value, or any text.
+fn value() -> impl Strategy<Value = String> {
+    prop_oneof![
+        3 => select(VALUES).prop_map(str::to_string),
+        1 => any::<String>(),
+        1 => any::<f64>().prop_map(|v| v.to_string()),
+        1 => (1usize..400).prop_map(|n| "9".repeat(n)),
+    ]
+}
+
+/// Horizons that keep a case cheap: a recompute simulates and analyses.
+fn shortened(scenario: Scenario) -> AppState {
+    let mut s = AppState::new(scenario);
+    let t_end = if scenario.is_motor() { "0.02" } else { "0.5" };
+    s.set("t-end", t_end).unwrap();
+    s.set("input.step_time", if scenario.is_motor() { "0.005" } else { "0.1" }).unwrap();
+    s.notices.clear();
+    s
+}
+
+/// What every state must satisfy: a result on screen, finite channels, a finite analysis and a
+/// snapshot that is JSON with numbers where numbers belong.
+fn check_state(s: &AppState) -> Result<(), TestCaseError> {
+    let res = s.result.as_ref().ok_or_else(|| TestCaseError::fail("no result on screen"))?;
+    for c in &res.channels {
+        if let Some(k) = c.values.iter().position(|v| !v.is_finite()) {
+            return Err(TestCaseError::fail(format!(
+                "{} = {} at t = {} s",
+                c.name, c.values[k], res.times[k]
+            )));
+        }
+    }
+    let a = s.analysis.as_ref().ok_or_else(|| TestCaseError::fail("no analysis on screen"))?;
+    let bad = finite::non_finite(a);
+    prop_assert!(bad.is_empty(), "non-finite numbers in the analysis: {:?}", bad);
+    let snap: serde_json::Value =
+        serde_json::from_str(&s.snapshot_json()).map_err(|e| TestCaseError::fail(format!("snapshot is not JSON: {e}")))?;
+    for map in ["last", "params"] {
+        let m = snap[map]
+            .as_object()
+            .ok_or_else(|| TestCaseError::fail(format!("snapshot has no {map}")))?;
+        for (k, v) in m {
+            prop_assert!(v.is_number(), "snapshot {}.{} = {}", map, k, v);
+        }
+    }
+    for key in ["solve_ms", "simulate_ms"] {
+        prop_assert!(snap[key].as_f64().is_some_and(f64::is_finite), "snapshot {} = {}", key, snap[key]);
+    }
+    prop_assert!(snap["fragment"].is_string());
+    Ok(())
+}
+
+/// `cases` cases with a fixed seed, so that CI runs the same cases every time (a new corner found
+/// at random would fail somebody else's submission); `PROPTEST_RNG_SEED=<n>` explores others.
+fn config(cases: u32) -> ProptestConfig {
+    let mut c = ProptestConfig::with_cases(cases);
+    c.max_shrink_time = 30_000;
+    if std::env::var_os("PROPTEST_RNG_SEED").is_none() {
+        c.rng_seed = proptest::test_runner::RngSeed::Fixed(0x006d_6561_7362_6f74);
+    }
+    c
+}
+
+proptest! {
+    #![proptest_config(config(512))]
+
+    #[test]
+    fn decoding_any_text_never_panics_and_undoes_encoding(s in any::<String>(), t in "[%a-fA-F0-9€+&=#]{0,12}") {
+        prop_assert_eq!(decode(&encode(&s)), s.clone());
+        prop_assert_eq!(decode(&encode(&t)), t.clone());
+        let _ = decode(&t);
+        // text without `%` is left as it is, `+` included
+        if !s.contains('%') {
+            prop_assert_eq!(decode(&s), s.clone());
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(config(160))]
+
+    /// A link of any text, and links built from real and arbitrary parts.
+    #[test]
+    fn any_link_opens(
+        raw in any::<String>(),
+        parts in proptest::collection::vec((key(), value(), any::<bool>()), 0..5),
+        scen in 0usize..Scenario::ALL.len(),
+    ) {
+        for fragment in [raw, {
+            // the scenario first (a motor scenario simulates fast), then the parts, some encoded
+            let mut f = format!("#scenario={}", Scenario::ALL[scen].name());
+            for (k, v, enc) in &parts {
+                let (k, v) = if *enc { (encode(k), encode(v)) } else { (k.clone(), v.clone()) };
+                f.push_str(&format!("&{k}={v}"));
+            }
+            f
+        }] {
+            let s = AppState::from_fragment(&fragment);
+            check_state(&s)?;
+            prop_assert!(s.error.is_none(), "{}: {:?}", fragment, s.error);
+            prop_assert!(s.notices.len() <= 1, "one message for the whole link: {:?}", s.notices);
+            // every part a run refuses is named in that message
+            let frag = fragment.trim_start_matches('#');
+            let mut probe = Run::new(s.run.scenario);
+            for p in frag.split('&').filter(|p| !p.is_empty()) {
+                let (k, v) = p.split_once('=').map(|(k, v)| (decode(k), decode(v))).unwrap_or((decode(p), String::new()));
+                if k == "scenario" {
+                    continue;
+                }
+                if probe.set(&k, &v).is_err() {
+                    prop_assert!(s.notices.first().is_some_and(|n| n.contains(k.as_str())),
+                        "{:?}: the refused part {:?}={:?} is not named in {:?}", fragment, k, v, s.notices);
+                }
+            }
+        }
+    }
+
+    /// Settings one after another on one state, as a session types them.
+    #[test]
+    fn any_setting_is_applied_or_refused_by_name(
+        scen in 0usize..Scenario::ALL.len(),
+        settings in proptest::collection::vec((key(), value()), 1..5),
+    ) {
+        let mut s = shortened(Scenario::ALL[scen]);
+        for (k, v) in &settings {
+            let before = s.run.clone();
+            match s.set(k, v) {
+                Ok(()) => prop_assert!(s.error.is_none(), "{}={}: accepted with {:?}", k, v, s.error),
+                Err(msg) => {
+                    prop_assert!(msg.contains(k.as_str()), "the refusal of {:?}={:?} does not name the key: {}", k, v, msg);
+                    // refused: nothing changed; or valid settings the solver failed on: kept and shown
+                    prop_assert!(s.run == before || s.error.is_some(), "{}={}: {}", k, v, msg);
+                }
+            }
+            check_state(&s)?;
+        }
+    }
+}
+
+/// Finds the non-finite numbers of a serializable value (serde_json would write them as null).
+/// The same walker as measbot-sim's tests/robustness.rs.
+mod finite {
+    use serde::ser::{self, Serialize};
+    use std::cell::RefCell;
+    use std::fmt;
+
+    /// The paths (`/modes/0/damping_ratio = NaN`) of every non-finite number in `v`.
+    pub fn non_finite<T: Serialize>(v: &T) -> Vec<String> {
+        let bad = RefCell::new(Vec::new());
+        let _ = v.serialize(Walk {
+            path: String::new(),
+            bad: &bad,
+            next: 0,
+            key: String::new(),
+        });
+        bad.into_inner()
+    }
+
+    #[derive(Debug)]
+    pub struct Never;
+    impl fmt::Display for Never {
+        fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+            f.write_str("custom serialization error")
+        }
+    }
+    impl std::error::Error for Never {}
+    impl ser::Error for Never {
+        fn custom<T: fmt::Display>(_: T) -> Self {
+            Never
+        }
+    }
+
+    pub struct Walk<'a> {
+        path: String,
+        bad: &'a RefCell<Vec<String>>,
+        next: usize,
+        key: String,
+    }
+
+    type R = Result<(), Never>;
+
+    impl<'a> Walk<'a> {
+        fn child(&self, segment: impl fmt::Display) -> Walk<'a> {
+            Walk {
+                path: format!("{}/{segment}", self.path),
+                bad: self.bad,
+                next: 0,
+                key: String::new(),
+            }
+        }
+        fn element(&mut self) -> Walk<'a> {
+            self.next += 1;
+            self.child(self.next - 1)
+        }
+        fn number(&self, v: f64) -> R {
+            if !v.is_finite() {
+                self.bad.borrow_mut().push(format!("{} = {v}", self.path));
+            }
+            Ok(())
+        }
+    }
+
+    macro_rules! ignore {
+        ($($f:ident: $t:ty),*) => { $(fn $f(self, _: $t) -> R { Ok(()) })* };
+    }
+
+    impl<'a> ser::Serializer for Walk<'a> {
+        type Ok = ();
+        type Error = Never;
+        type SerializeSeq = Self;
+        type SerializeTuple = Self;
+        type SerializeTupleStruct = Self;
+        type SerializeTupleVariant = Self;
+        type SerializeMap = Self;
+        type SerializeStruct = Self;
+        type SerializeStructVariant = Self;
+        ignore!(serialize_bool: bool, serialize_i8: i8, serialize_i16: i16, serialize_i32: i32, serialize_i64: i64,
+            serialize_u8: u8, serialize_u16: u16, serialize_u32: u32, serialize_u64: u64, serialize_char: char,
+            serialize_str: &str, serialize_bytes: &[u8], serialize_unit_struct: &'static str);
+        fn serialize_f32(self, v: f32) -> R {
+            self.number(v.into())
+        }
+        fn serialize_f64(self, v: f64) -> R {
+            self.number(v)
+        }
+        fn serialize_none(self) -> R {
+            Ok(())
+        }
+        fn serialize_unit(self) -> R {
+            Ok(())
+        }
+        fn serialize_unit_variant(self, _: &'static str, _: u32, _: &'static str) -> R {
+            Ok(())
+        }
+        fn serialize_some<T: ?Sized + Serialize>(self, v: &T) -> R {
+            v.serialize(self)
+        }
+        fn serialize_newtype_struct<T: ?Sized + Serialize>(self, _: &'static str, v: &T) -> R {
+            v.serialize(self)
+        }
+        fn serialize_newtype_variant<T: ?Sized + Serialize>(self, _: &'static str, _: u32, variant: &'static str, v: &T) -> R {
+            v.serialize(self.child(variant))
+        }
+        fn serialize_seq(self, _: Option<usize>) -> Result<Self, Never> {
+            Ok(self)
+        }
+        fn serialize_tuple(self, _: usize) -> Result<Self, Never> {
+            Ok(self)
+        }
+        fn serialize_tuple_struct(self, _: &'static str, _: usize) -> Result<Self, Never> {
+            Ok(self)
+        }
+        fn serialize_tuple_variant(self, _: &'static str, _: u32, variant: &'static str, _: usize) -> Result<Self, Never> {
+            Ok(self.child(variant))
+        }
+        fn serialize_map(self, _: Option<usize>) -> Result<Self, Never> {
+            Ok(self)
+        }
+        fn serialize_struct(self, _: &'static str, _: usize) -> Result<Self, Never> {
+            Ok(self)
+        }
+        fn serialize_struct_variant(self, _: &'static str, _: u32, variant: &'static str, _: usize) -> Result<Self, Never> {
+            Ok(self.child(variant))
+        }
+    }
+
+    macro_rules! sequence {
+        ($($tr:ident :: $f:ident),*) => {$(
+            impl ser::$tr for Walk<'_> {
+                type Ok = ();
+                type Error = Never;
+                fn $f<T: ?Sized + Serialize>(&mut self, v: &T) -> R {
+                    v.serialize(self.element())
+                }
+                fn end(self) -> R {
+                    Ok(())
+                }
+            }
+        )*};
+    }
+    sequence!(
+        SerializeSeq::serialize_element,
+        SerializeTuple::serialize_element,
+        SerializeTupleStruct::serialize_field,
+        SerializeTupleVariant::serialize_field
+    );
+
+    impl ser::SerializeMap for Walk<'_> {
+        type Ok = ();
+        type Error = Never;
+        fn serialize_key<T: ?Sized + Serialize>(&mut self, k: &T) -> R {
+            self.key = serde_json::to_string(k).unwrap_or_default().trim_matches('"').to_string();
+            Ok(())
+        }
+        fn serialize_value<T: ?Sized + Serialize>(&mut self, v: &T) -> R {
+            v.serialize(self.child(self.key.clone()))
+        }
+        fn end(self) -> R {
+            Ok(())
+        }
+    }
+
+    macro_rules! fields {
+        ($($tr:ident),*) => {$(
+            impl ser::$tr for Walk<'_> {
+                type Ok = ();
+                type Error = Never;
+                fn serialize_field<T: ?Sized + Serialize>(&mut self, name: &'static str, v: &T) -> R {
+                    v.serialize(self.child(name))
+                }
+                fn end(self) -> R {
+                    Ok(())
+                }
+            }
+        )*};
+    }
+    fields!(SerializeStruct, SerializeStructVariant);
+}
