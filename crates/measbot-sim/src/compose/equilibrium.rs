@@ -82,10 +82,7 @@ impl System {
                     jac[(r, col)] = dx[e];
                 }
             }
-            let step = jac
-                .lu()
-                .solve(&(-&res))
-                .ok_or_else(|| SimError::solve_failed(SolveStage::Equilibrium, "singular Jacobian (no unique holding state)"))?;
+            let step = jac.lu().solve(&(-&res)).ok_or_else(|| self.no_holding_state())?;
             let mut lambda = 1.0;
             loop {
                 let mut xt = x.clone();
@@ -141,5 +138,21 @@ impl System {
             state: x,
             holding_input: u0,
         })
+    }
+}
+
+impl System {
+    /// Why Newton's Jacobian of the holding problem is singular, in words: under the PI
+    /// controller, a holding state beyond its ±u_max output (the clamp has no slope there, so the
+    /// current no longer answers the reference); otherwise no unique holding state.
+    fn no_holding_state(&self) -> SimError {
+        let reason = match self.circuit.as_ref().map(|c| c.source) {
+            Some(crate::elements::Source::PiController { voltage_limit, .. }) => format!(
+                "no holding state within the PI controller's ±{} V output: holding the arm would need a larger voltage (the saturated controller cannot move the current)",
+                crate::params::fmt_num(voltage_limit)
+            ),
+            _ => "no unique holding state (the Jacobian of the holding problem is singular)".to_string(),
+        };
+        SimError::solve_failed(SolveStage::Equilibrium, reason)
     }
 }
