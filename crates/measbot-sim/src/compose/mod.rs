@@ -93,9 +93,17 @@ impl Network {
             after: 0.0,
             time: 0.0,
         });
-        let port_nodes = (0..self.ports.len())
-            .filter(|&p| matches!(self.ports[p].spec.kind, PortKind::Flange(_)))
-            .map(|p| (self.port_name(p), list.node_of_port[p]))
+        // by component, then port: one name per component, not a formatted name per port
+        let port_nodes = self
+            .entries
+            .iter()
+            .map(|e| {
+                let flanges = (e.first_port..e.first_port + e.component.ports().len())
+                    .filter(|&p| matches!(self.ports[p].spec.kind, PortKind::Flange(_)))
+                    .map(|p| (self.ports[p].spec.name, list.node_of_port[p]))
+                    .collect();
+                (e.name.clone(), flanges)
+            })
             .collect();
         let mut notes = rigid.notes;
         notes.extend(choice.notes);

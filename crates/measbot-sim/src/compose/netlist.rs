@@ -14,8 +14,6 @@ pub(crate) struct Node {
     pub name: String,
     /// Rotational or translational.
     pub domain: Domain,
-    /// Every port in it, `component.port`.
-    pub ports: Vec<String>,
 }
 
 /// An inertia J or mass m on a node.
@@ -132,14 +130,14 @@ impl Netlist {
         };
         for p in 0..np {
             let r = find(&mut parent, p);
-            let name = net.port_name(p);
             if r == p {
                 list.node_of_port[p] = match net.ports[p].spec.kind {
                     PortKind::Flange(domain) => {
+                        // one name per node (its first port), formatted once: the composer runs
+                        // on every slider step and once per parameter for the sensitivities
                         list.nodes.push(Node {
-                            name: name.clone(),
+                            name: net.port_name(p),
                             domain,
-                            ports: vec![],
                         });
                         list.nodes.len() - 1
                     }
@@ -151,10 +149,9 @@ impl Netlist {
             } else {
                 list.node_of_port[p] = list.node_of_port[r];
             }
-            let node = list.node_of_port[p];
-            match net.ports[p].spec.kind {
-                PortKind::Flange(_) => list.nodes[node].ports.push(name),
-                PortKind::Pin => list.electrical_nodes[node].push(name),
+            if let PortKind::Pin = net.ports[p].spec.kind {
+                // the pins' names are what the loop's messages quote
+                list.electrical_nodes[list.node_of_port[p]].push(net.port_name(p));
             }
         }
         for e in &net.entries {

@@ -4,7 +4,7 @@
 
 use crate::elements::{Component, Domain, PortKind, PortSpec};
 use crate::error::SimError;
-use std::collections::HashMap;
+use std::collections::BTreeMap;
 
 /// What a probe measures. Ports are named `component.port` (`arm.flange_a`).
 #[derive(Clone, Debug, PartialEq)]
@@ -86,7 +86,7 @@ pub(crate) struct Port {
 #[derive(Clone, Debug, Default)]
 pub struct Network {
     pub(crate) entries: Vec<Entry>,
-    by_name: HashMap<String, usize>,
+    by_name: BTreeMap<String, usize>,
     pub(crate) ports: Vec<Port>,
     /// Pairs of connected ports (indices into `ports`), in the order they were connected.
     pub(crate) connections: Vec<(usize, usize)>,

@@ -18,7 +18,7 @@ use crate::elements::{Source, StepSignal};
 use crate::error::SimError;
 use crate::solve::{Dynamics, N_INPUTS};
 use nalgebra::DMatrix;
-use std::collections::HashMap;
+use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Handle of a flange node of one composed [`System`] (from [`System::flange`]). Opaque: only
@@ -58,7 +58,8 @@ pub struct System {
     pub(super) locations: Vec<FlangeLocation>,
     pub(super) node_names: Vec<String>,
     /// Flange port (`arm.flange_a`) → node.
-    pub(super) port_nodes: HashMap<String, usize>,
+    /// The flange ports' nodes by component name, then port name.
+    pub(super) port_nodes: BTreeMap<String, Vec<(&'static str, usize)>>,
     pub(crate) couplings: Vec<Coupling>,
     /// (location, node, f) of each constant force.
     pub(super) forces: Vec<(FlangeLocation, usize, f64)>,
@@ -383,9 +384,9 @@ impl System {
 
     /// The handle of the flange at a port (`arm.flange_a`).
     pub fn flange(&self, port: &str) -> Result<FlangeId, SimError> {
-        self.port_nodes
-            .get(port)
-            .map(|&node| FlangeId { system: self.id, node })
+        port.rsplit_once('.')
+            .and_then(|(component, name)| self.port_nodes.get(component)?.iter().find(|(p, _)| *p == name))
+            .map(|&(_, node)| FlangeId { system: self.id, node })
             .ok_or_else(|| SimError::invalid_model(port, "no flange port of this name in the composed system"))
     }
 

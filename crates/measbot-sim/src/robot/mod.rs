@@ -264,10 +264,17 @@ pub fn network(p: &Parameters, f: &Fidelity) -> Result<Network, SimError> {
 /// Builds and composes the model for these parameters and modelling choices.
 pub fn build(p: &Parameters, f: &Fidelity) -> Result<Model, SimError> {
     let net = network(p, f)?;
-    if let Some(conflict) = net.causality_conflict()? {
-        return Err(refusal(&conflict, f));
-    }
-    let mut system = net.compose()?;
+    // compose refuses a causality conflict itself; only then is it worded with the fidelity keys
+    // (checking first would build the netlist twice on every slider step)
+    let mut system = match net.compose() {
+        Ok(system) => system,
+        Err(e) => {
+            return Err(match net.causality_conflict()? {
+                Some(conflict) => refusal(&conflict, f),
+                None => e,
+            })
+        }
+    };
     let arm_flange = match f.load {
         Load::Robot => Some(system.flange(arm::FLANGE)?),
         _ => None,
