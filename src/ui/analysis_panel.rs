@@ -172,10 +172,10 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                         ui.label(&r.configuration);
                         ui.label(format!("{:.4e}", r.fastest_eigenvalue_per_s))
                             .on_hover_text(format!(
-                                "|λ| = {} 1/s, i.e. {} Hz; stiffness ratio |λ|max/|λ|min = {:.3e}",
+                                "|λ| = {} 1/s, i.e. {} Hz; stiffness ratio |λ|max/|λ|min = {}",
                                 fmt_num(r.fastest_eigenvalue_per_s),
                                 fmt_num(r.fastest_eigenvalue_per_s / std::f64::consts::TAU),
-                                r.stiffness_ratio
+                                r.stiffness_text()
                             ));
                         ui.label(r.solver.steps.to_string());
                         ui.label(r.solver.rhs_evaluations.to_string());

@@ -99,7 +99,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             state.requests.push(Request::ExportCsv);
         }
     });
-    ui.label(egui::RichText::new(state.run.scenario.description()).italics());
+    ui.label(egui::RichText::new(state.run.description()).italics());
     ui.horizontal_wrapped(|ui| {
         let f = state.run.fidelity;
         choice(

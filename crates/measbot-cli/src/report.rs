@@ -60,7 +60,7 @@ fn opt(v: Option<f64>, unit: &str) -> String {
 /// `analyse --format text`.
 pub fn analysis_text(run: &Run, a: &Analysis) -> String {
     let mut s = String::new();
-    let _ = writeln!(s, "scenario {}: {}", run.scenario.name(), run.scenario.description());
+    let _ = writeln!(s, "scenario {}: {}", run.scenario.name(), run.description());
     let changed = run.differences();
     if !changed.is_empty() {
         let _ = writeln!(
@@ -172,10 +172,10 @@ pub fn analysis_text(run: &Run, a: &Analysis) -> String {
         for r in &a.solver_comparison {
             let _ = writeln!(
                 s,
-                "  {:<40} {} states, stiffness ratio {:.3e}: {} steps, {} rejected, {} RHS, {:.2} ms",
+                "  {:<40} {} states, stiffness ratio {}: {} steps, {} rejected, {} RHS, {:.2} ms",
                 r.configuration,
                 r.states,
-                r.stiffness_ratio,
+                r.stiffness_text(),
                 r.solver.steps,
                 r.solver.rejected_steps,
                 r.solver.rhs_evaluations,

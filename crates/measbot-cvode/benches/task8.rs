@@ -13,7 +13,7 @@ use std::hint::black_box;
 
 #[path = "support/cvode_task8.rs"]
 mod cvode_task8;
-use cvode_task8::{cvode, cvode_with_stats, ATOL, RTOL};
+use cvode_task8::{cvode_with_stats, ATOL, RTOL};
 
 fn task8(c: &mut Criterion) {
     let run = Run::new(Scenario::RobotCurrentStep);
@@ -23,7 +23,11 @@ fn task8(c: &mut Criterion) {
     // accuracy of each path against the exact one (printed once, not timed)
     let exact = solve::integrate(sys, &model.x0, 10.0, 1e-3, Method::ExactZoh, tol).unwrap();
     let n = sys.n();
-    let arm = sys.state_index("arm.s").unwrap();
+    // the arm's position state: the arm flange's body (ratio 1 on its own body)
+    let (arm_body, _) = sys
+        .flange_body(model.arm_flange.expect("the robot has an arm"))
+        .expect("the arm moves");
+    let arm = sys.bodies[arm_body].q;
     let scale = exact.states.iter().map(|x| x[arm].abs()).fold(0.0, f64::max);
     let err = |xs: &dyn Fn(usize) -> f64| {
         (0..exact.times.len())
@@ -47,7 +51,9 @@ fn task8(c: &mut Criterion) {
     g.bench_function("measbot_exact_zoh", |b| {
         b.iter(|| black_box(solve::integrate(sys, &model.x0, 10.0, 1e-3, Method::ExactZoh, tol).unwrap()))
     });
-    g.bench_function("cvode_bdf_rtol1e-8", |b| b.iter(|| black_box(cvode(sys, &model.x0, 10.0, 1e-3))));
+    g.bench_function("cvode_bdf_rtol1e-8", |b| {
+        b.iter(|| black_box(cvode_with_stats(sys, &model.x0, 10.0, 1e-3).0))
+    });
     for m in [Method::Bdf, Method::Tsit45] {
         g.bench_with_input(BenchmarkId::new("measbot_diffsol_rtol1e-8", m.as_str()), &m, |b, &m| {
             b.iter(|| black_box(solve::integrate(sys, &model.x0, 10.0, 1e-3, m, tol).unwrap()))

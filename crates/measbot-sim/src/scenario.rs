@@ -73,7 +73,8 @@ impl Scenario {
         })
     }
 
-    /// Which lab task, and what to look at.
+    /// Which lab task, and what to look at, with the scenario's defaults (see
+    /// [`Run::description`] for the values in force).
     pub fn description(self) -> &'static str {
         match self {
             Scenario::MotorLockedRotor => "Task 1 (electrical time constant): a voltage step with the axle held still. The current rises as 1 − e^(−t/τe); compare τe with the data sheet's 2.95 ms.",
@@ -325,6 +326,24 @@ impl Run {
             return Ok(());
         }
         Err(SimError::unknown_key(key))
+    }
+
+    /// The scenario's description with the values in force where it quotes a parameter (the
+    /// current step and its time, the controller's output limit).
+    pub fn description(&self) -> String {
+        let p = &self.params;
+        match self.scenario {
+            Scenario::RobotCurrentStep => format!(
+                "Tasks 7–8 and 11: the whole robot, a {} A current step at t = {} s from an ideal current source. Watch the arm oscillate on its spring; check the limits (Task 9).",
+                crate::params::fmt_num(p.get(K::InputCurrent)),
+                crate::params::fmt_num(p.get(K::InputStepTime))
+            ),
+            Scenario::RobotCurrentController => format!(
+                "Section 1.2.1: a PI current controller (output saturated at ±{} V) drives the motor with its real R and L instead of an ideal current source.",
+                crate::params::fmt_num(p.get(K::ControllerVoltageLimit))
+            ),
+            s => s.description().to_string(),
+        }
     }
 
     /// The settings that differ from this scenario's own defaults (not the data sheet's: a

@@ -417,11 +417,25 @@ fn a_model_without_states_simulates_and_analyses() {
     };
     let a = analyse(&run, opts).expect("a model without states is still a model");
     assert!(a.states.is_empty() && a.modes.is_empty());
-    assert!(a.solver_comparison.iter().all(|r| r.states == 0 && r.solver.steps == 0));
+    assert!(a
+        .solver_comparison
+        .iter()
+        .all(|r| r.states == 0 && r.solver.steps == 0 && r.stiffness_ratio.is_none()));
     let res = run.simulate().unwrap();
     let (i, u) = (res.channel("motor.current").unwrap(), res.channel("motor.voltage").unwrap());
     let r = run.params.get(K::MotorResistance);
     let last = i.len() - 1;
     assert_eq!(i[last], run.params.get(K::InputCurrent));
     assert!((u[last] - r * i[last]).abs() < 1e-12 * u[last].abs(), "u = R·i with the shaft held");
+}
+
+/// The description of the run quotes the values in force, and equals the scenario's at its defaults.
+#[test]
+fn the_run_description_quotes_the_values_in_force() {
+    for s in Scenario::ALL {
+        assert_eq!(measbot_sim::scenario::Run::new(*s).description(), s.description(), "{}", s.name());
+    }
+    let run = run_with(Scenario::RobotCurrentStep, &[("input.current", "2"), ("input.step_time", "1")]);
+    let text = run.description();
+    assert!(text.contains("a 2 A current step at t = 1 s") && !text.contains("3.9"), "{text}");
 }

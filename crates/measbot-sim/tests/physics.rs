@@ -29,29 +29,18 @@ fn locked_rotor_current_is_first_order_with_tau_l_over_r() {
 
 #[test]
 fn free_shaft_speed_is_the_closed_form_second_order_response() {
-    let res = run_with(Scenario::MotorFreeShaft, &[]).simulate().unwrap();
-    let p = Parameters::default();
-    let (r, l, u, k, j, b) = (
-        p.get(K::MotorResistance),
-        p.get(K::MotorInductance),
-        p.get(K::InputVoltage),
-        p.get(K::MotorTorqueConstant),
-        p.get(K::MotorInertia),
-        p.get(K::MotorFriction),
+    let run = run_with(Scenario::MotorFreeShaft, &[]);
+    let res = run.simulate().unwrap();
+    let (k, u, r, b) = (
+        run.params.get(K::MotorTorqueConstant),
+        run.params.get(K::InputVoltage),
+        run.params.get(K::MotorResistance),
+        run.params.get(K::MotorFriction),
     );
-    // s² + (R/L + b/J)·s + (R·b + k²)/(L·J) = 0
-    let (a1, a0) = (r / l + b / j, (r * b + k * k) / (l * j));
-    let disc = (a1 * a1 - 4.0 * a0).sqrt();
-    let (l1, l2) = ((-a1 + disc) / 2.0, (-a1 - disc) / 2.0);
     let w_inf = k * u / (k * k + r * b);
     let w = res.channel("motor.speed").unwrap();
     for (t, v) in res.times.iter().zip(w) {
-        let tt = t - 0.01;
-        let exact = if tt < 0.0 {
-            0.0
-        } else {
-            w_inf * (1.0 + (l2 * (l1 * tt).exp() - l1 * (l2 * tt).exp()) / (l1 - l2))
-        };
+        let exact = common::free_shaft_speed(&run.params, *t);
         assert!((v - exact).abs() <= 1e-10 * w_inf, "t={t}: {v} vs {exact}");
     }
 }

@@ -135,7 +135,8 @@ fn statistics_report_the_work_done_and_task_10_comparison() {
             "{m}: the fast belt mode must cost steps"
         );
     }
-    assert!(rows[0].stiffness_ratio > rows[2].stiffness_ratio);
+    let ratio = |k: usize| rows[k].stiffness_ratio.expect("the robot has nonzero eigenvalues");
+    assert!(ratio(0) > ratio(2), "the elastic belt is stiffer than the rigid one");
 }
 
 #[test]

@@ -33,13 +33,8 @@ impl measbot_cvode::Model for Segment<'_> {
     }
 }
 
-/// CVODE with a restart at the step, like measbot's adaptive path. Returns samples, row-major.
-#[allow(dead_code)] // the example uses only `cvode_with_stats`
-pub fn cvode(sys: &System, x0: &[f64], t_end: f64, dt: f64) -> Vec<f64> {
-    cvode_with_stats(sys, x0, t_end, dt).0
-}
-
-/// [`cvode`] with CVODE's step and RHS counts.
+/// CVODE with a restart at the step, like measbot's adaptive path: the samples (row-major) with
+/// CVODE's step and RHS counts.
 pub fn cvode_with_stats(sys: &System, x0: &[f64], t_end: f64, dt: f64) -> (Vec<f64>, i64, i64) {
     let times = solve::grid(t_end, dt);
     let ts = sys.step_time();

@@ -50,12 +50,23 @@ pub struct SolverComparison {
     pub configuration: String,
     /// Number of states.
     pub states: usize,
-    /// Stiffness ratio max|λ|/min|λ| over nonzero eigenvalues.
-    pub stiffness_ratio: f64,
+    /// Stiffness ratio max|λ|/min|λ| over nonzero eigenvalues (None without one: a model with
+    /// no states, or only integrators).
+    pub stiffness_ratio: Option<f64>,
     /// Fastest eigenvalue magnitude [1/s].
     pub fastest_eigenvalue_per_s: f64,
     /// Cost.
     pub solver: SolverStats,
+}
+
+impl SolverComparison {
+    /// The stiffness ratio in words (`1.234e5`, or `none (no nonzero eigenvalue)`).
+    pub fn stiffness_text(&self) -> String {
+        match self.stiffness_ratio {
+            Some(r) => format!("{r:.3e}"),
+            None => "none (no nonzero eigenvalue)".into(),
+        }
+    }
 }
 
 /// Everything the analysis panel and `measbot-cli analyse` show.

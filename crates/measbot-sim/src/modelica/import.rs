@@ -17,7 +17,7 @@ use super::ast::*;
 use super::eval::{builtin_constant, eval, EvalError};
 use super::lookup::Experiment;
 use super::msl::{self, ClassRole, MslClass};
-use crate::compose::{Network, ProbeKind, StateRole, System};
+use crate::compose::{Network, ProbeKind, System};
 use crate::elements::{
     Component, ConstantForce, Damper, Domain, Emf, Fixed, Ground, IdealGear, IdealGearR2T, Inductor, Inertia, Mass, PortKind, Resistor,
     RigidConnection, Source, Spring, SpringLaw, StepSignal,
@@ -1342,7 +1342,6 @@ impl ImportedModel {
                 }
             }
         }
-        let _ = StateRole::Current;
         Ok(x0)
     }
 

@@ -300,7 +300,7 @@ pub fn integrate(
     let method = match method {
         Method::Auto if system.is_linear() => Method::ExactZoh,
         Method::Auto => {
-            if stiffness(system, x0).ratio > 1e5 {
+            if stiffness(system, x0).ratio.is_some_and(|r| r > 1e5) {
                 Method::Bdf
             } else {
                 Method::Tsit45
@@ -351,8 +351,9 @@ pub struct Stiffness {
     pub fastest_per_s: f64,
     /// Smallest nonzero |λ| [1/s] (infinite when every eigenvalue is zero).
     pub slowest_per_s: f64,
-    /// fastest/slowest (1 when there is no nonzero eigenvalue or A is not finite).
-    pub ratio: f64,
+    /// fastest/slowest; None when there is no nonzero eigenvalue, no state, or A is not finite
+    /// (a ratio is not defined then).
+    pub ratio: Option<f64>,
 }
 
 /// [`Stiffness`] of the Jacobian at x₀ with the input after the step.
@@ -361,7 +362,7 @@ pub fn stiffness(system: &dyn Dynamics, x0: &[f64]) -> Stiffness {
     let none = Stiffness {
         fastest_per_s: 0.0,
         slowest_per_s: f64::INFINITY,
-        ratio: 1.0,
+        ratio: None,
     };
     if a.nrows() == 0 || a.iter().any(|v| !v.is_finite()) {
         return none;
@@ -378,6 +379,6 @@ pub fn stiffness(system: &dyn Dynamics, x0: &[f64]) -> Stiffness {
     Stiffness {
         fastest_per_s: fastest,
         slowest_per_s: slowest,
-        ratio: fastest / slowest,
+        ratio: Some(fastest / slowest),
     }
 }
