@@ -10,21 +10,6 @@ use measbot_sim::scenario::{Run, Scenario};
 use proptest::prelude::*;
 use proptest::sample::select;
 
-/// Every key `AppState::set` knows besides the parameters.
-const OPTION_KEYS: &[&str] = &[
-    "fidelity.source",
-    "fidelity.inductance",
-    "fidelity.belt",
-    "fidelity.arm_coupling",
-    "fidelity.spring_law",
-    "fidelity.load",
-    "fidelity.start",
-    "fidelity.tacho_ripple",
-    "solver.method",
-    "t-end",
-    "dt",
-];
-
 /// Values people type, paste or mistype, valid and not.
 const VALUES: &[&str] = &[
     "0",
@@ -89,7 +74,7 @@ fn key() -> impl Strategy<Value = String> {
     let real: Vec<String> = catalogue()
         .iter()
         .map(|p| p.key.to_string())
-        .chain(OPTION_KEYS.iter().map(|k| k.to_string()))
+        .chain(Run::setting_keys().into_iter().map(String::from))
         .collect();
     prop_oneof![3 => select(real), 1 => any::<String>()]
 }
@@ -146,16 +131,9 @@ fn check_state(s: &AppState) -> Result<(), TestCaseError> {
     Ok(())
 }
 
-/// `cases` cases with a fixed seed, so that CI runs the same cases every time (a new corner found
-/// at random would fail somebody else's submission); `PROPTEST_RNG_SEED=<n>` explores others.
-fn config(cases: u32) -> ProptestConfig {
-    let mut c = ProptestConfig::with_cases(cases);
-    c.max_shrink_time = 30_000;
-    if std::env::var_os("PROPTEST_RNG_SEED").is_none() {
-        c.rng_seed = proptest::test_runner::RngSeed::Fixed(0x006d_6561_7362_6f74);
-    }
-    c
-}
+#[path = "../crates/measbot-sim/tests/support/seeded.rs"]
+mod seeded;
+use seeded::config;
 
 proptest! {
     #![proptest_config(config(512))]

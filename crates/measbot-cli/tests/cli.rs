@@ -1,18 +1,7 @@
 //! The `measbot-cli` contract: commands, CSV/JSON shapes, and exit status 2 with one line for bad input.
 
-use std::process::Command;
-
-fn cli(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_measbot-cli"))
-        .args(args)
-        .output()
-        .expect("run measbot-cli");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod support;
+use support::cli;
 
 #[test]
 fn params_lists_every_key_with_derivations() {
@@ -309,22 +298,7 @@ impl Gen {
 #[test]
 fn any_set_value_is_simulated_or_refused_by_name() {
     let mut keys: Vec<String> = measbot_sim::params::catalogue().iter().map(|p| p.key.to_string()).collect();
-    keys.extend(
-        [
-            "fidelity.source",
-            "fidelity.inductance",
-            "fidelity.belt",
-            "fidelity.arm_coupling",
-            "fidelity.spring_law",
-            "fidelity.load",
-            "fidelity.start",
-            "fidelity.tacho_ripple",
-            "solver.method",
-            "t-end",
-            "dt",
-        ]
-        .map(String::from),
-    );
+    keys.extend(measbot_sim::scenario::Run::setting_keys().into_iter().map(String::from));
     let values = [
         "0",
         "-1",

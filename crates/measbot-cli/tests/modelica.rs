@@ -1,19 +1,8 @@
 //! The Modelica commands: `simulate --model`, `export --format modelica`, and one-line errors
 //! naming the file, line and problem (exit status 2).
 
-use std::process::Command;
-
-fn cli(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_measbot-cli"))
-        .args(args)
-        .output()
-        .expect("run measbot-cli");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+mod support;
+use support::cli;
 
 fn tmp(name: &str) -> String {
     let dir = std::env::temp_dir().join(format!("measbot-cli-modelica-{}", std::process::id()));

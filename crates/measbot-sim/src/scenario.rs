@@ -294,6 +294,14 @@ impl Run {
         }
     }
 
+    /// Every key [`Run::set`] accepts besides the parameters: the fidelity options, the solver
+    /// method, `t-end` and `dt`.
+    pub fn setting_keys() -> Vec<&'static str> {
+        let mut keys: Vec<&'static str> = Fidelity::default().options().into_iter().map(|(k, _)| k).collect();
+        keys.extend([Method::KEY, "t-end", "dt"]);
+        keys
+    }
+
     /// Sets a parameter (`arm.mass=6`), a fidelity option (`fidelity.belt=rigid`), the method
     /// (`solver.method=bdf`), or `t-end` / `dt`. On error nothing changes.
     pub fn set(&mut self, key: &str, value: &str) -> Result<(), SimError> {

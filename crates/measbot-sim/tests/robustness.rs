@@ -196,16 +196,9 @@ fn anywhere(p: &ParamInfo, u: f64, zero: bool) -> f64 {
     }
 }
 
-/// `cases` cases with a fixed seed, so that CI runs the same cases every time (a new corner found
-/// at random would fail somebody else's submission); `PROPTEST_RNG_SEED=<n>` explores others.
-fn config(cases: u32) -> ProptestConfig {
-    let mut c = ProptestConfig::with_cases(cases);
-    c.max_shrink_time = 30_000;
-    if std::env::var_os("PROPTEST_RNG_SEED").is_none() {
-        c.rng_seed = proptest::test_runner::RngSeed::Fixed(0x006d_6561_7362_6f74);
-    }
-    c
-}
+#[path = "support/seeded.rs"]
+mod seeded;
+use seeded::config;
 
 proptest! {
     #![proptest_config(config(40))]
