@@ -15,6 +15,7 @@
 //! * [`scenario`]: the lab scenarios, runnable by name.
 //! * [`signals`]: the names of the output channels, defined once.
 //! * [`modelica`]: Modelica source text ⇄ syntax tree (the workbench's file format), constant evaluation.
+//! * [`workbench`]: a Modelica file edited as a diagram: components, connections, undo, check model.
 //!
 //! ```
 //! use measbot_sim::scenario::{Run, Scenario};
@@ -39,5 +40,6 @@ pub mod robot;
 pub mod scenario;
 pub mod signals;
 pub mod solve;
+pub mod workbench;
 
 pub use error::{InvalidConfig, SimError, SolveFailure, SolveStage};

@@ -244,8 +244,9 @@ pub(crate) fn choose(list: &Netlist, rigid: &RigidBodies, circuit: Option<&Serie
                     role: StateRole::Current,
                     reason: if c.inductors.len() > 1 {
                         format!(
-                            "{} inductors in series carry the same current, so only one of their currents can be a state (in the bond graph the second inductor gets derivative causality: a causality conflict). The composer merges them into one state i with L = Σ L_k",
-                            c.inductors.len()
+                            "the {} inductors in series ({}) carry the same current, so only one of their currents can be a state (in the bond graph the second inductor gets derivative causality: a causality conflict). The composer merges them into one state i with L = Σ L_k",
+                            c.inductors.len(),
+                            c.inductors.iter().map(|(n, _)| n.as_str()).collect::<Vec<_>>().join(", ")
                         )
                     } else {
                         format!("current through the inductor {} (its energy variable)", c.inductors[0].0)

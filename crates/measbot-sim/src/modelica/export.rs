@@ -55,6 +55,16 @@ pub fn identifier(name: &str) -> String {
     s
 }
 
+/// Whether `name` is a valid Modelica identifier for a component: a letter or `_`, then
+/// letters, digits and `_` (ASCII), and neither a reserved word nor `time`.
+pub fn is_identifier(name: &str) -> bool {
+    let mut chars = name.chars();
+    chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+        && !super::lexer::is_keyword(name)
+        && name != "time"
+}
+
 /// `robot-current-step` → `RobotCurrentStep`.
 pub fn model_name(scenario: &str) -> String {
     let mut out = String::new();
@@ -173,15 +183,6 @@ fn class_of(c: &Component) -> Result<ClassAndModifiers, String> {
             ],
         ),
     })
-}
-
-/// Where a port sits relative to its component's origin, for the `Line` annotations.
-fn port_offset(port: &str) -> [f64; 2] {
-    match port {
-        "flange_a" | "p" | "flangeR" => [-10.0, 0.0],
-        "flange_b" | "n" | "flangeT" => [10.0, 0.0],
-        _ => [0.0, -10.0],
-    }
 }
 
 fn num(v: f64) -> Expr {
@@ -322,8 +323,13 @@ pub fn export_tree(net: &Network, model: &str, experiment: Option<Experiment>) -
         let at = |r: &str| {
             let (c, p) = r.rsplit_once('.').unwrap_or((r, ""));
             let o = origin.get(c).copied().unwrap_or([0.0, 0.0]);
-            let d = port_offset(p);
-            [o[0] + d[0], o[1] + d[1]]
+            // the icon spans ±100, the placement's extent ±10
+            let d = comps
+                .iter()
+                .find(|e| e.name == c)
+                .and_then(|e| super::msl::lookup(e.class))
+                .map_or([0.0, 0.0], |k| k.port_position(p));
+            [o[0] + d[0] / 10.0, o[1] + d[1] / 10.0]
         };
         let electrical = matches!(b.rsplit('.').next(), Some("p" | "n"));
         let mut line = vec![Arg::value("points", points(&[at(&a), at(&b)]))];

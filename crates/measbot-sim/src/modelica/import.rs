@@ -170,6 +170,12 @@ pub fn import_with(source: &str, class: Option<&str>, sets: &[(String, f64)]) ->
         element: String::new(),
         problem: format!("syntax error: expected {}, found {}", e.expected, e.found),
     })?;
+    import_file(&file, class, sets)
+}
+
+/// [`import_with`] of a parsed file (the workbench edits the tree and imports it on every
+/// change, without printing and parsing it again).
+pub fn import_file(file: &StoredDefinition, class: Option<&str>, sets: &[(String, f64)]) -> Result<ImportedModel, ImportError> {
     let (path, def) = match class {
         Some(name) => {
             let def = file.find_class(name).ok_or_else(|| {
@@ -198,7 +204,7 @@ pub fn import_with(source: &str, class: Option<&str>, sets: &[(String, f64)]) ->
             .ok_or_else(|| ImportError::at(Pos::default(), "", "the file has no model to simulate"))?,
     };
     let mut flat = Flattener {
-        file: &file,
+        file,
         sets: sets.iter().map(|(k, v)| (k.clone(), (*v, false))).collect(),
         components: Vec::new(),
         connectors: HashMap::new(),
@@ -222,11 +228,36 @@ pub fn import_with(source: &str, class: Option<&str>, sets: &[(String, f64)]) ->
     flat.finish(path, experiment, def.pos)
 }
 
-/// How a type name resolved.
-enum Resolved<'a> {
+/// What a type name in a class resolves to.
+#[derive(Clone, Debug)]
+pub enum Resolved<'a> {
+    /// A class of the table ([`super::msl`]).
     Table(&'static MslClass),
+    /// A class of the file (a subsystem), with its full path as found.
     Local(String, &'a ClassDef),
+    /// A scalar type (`Real`, `Modelica.Units.SI.Resistance`, a short type of the file).
     Scalar,
+}
+
+/// The class the type name `name` written in class `context` (a full path) denotes, by
+/// Modelica's lookup: imports, then the enclosing classes from the innermost, then the top
+/// level; `None` when it denotes nothing measbot knows.
+pub fn resolve_type<'a>(file: &'a StoredDefinition, context: &str, name: &str) -> Option<Resolved<'a>> {
+    for c in candidates(file, context, name) {
+        if let Some(t) = msl::lookup(&c) {
+            return Some(Resolved::Table(t));
+        }
+        if scalar_type(&c) {
+            return Some(Resolved::Scalar);
+        }
+        if let Some(def) = file.find_class(&c) {
+            if matches!(def.kind, ClassKind::Type) || matches!(def.body, ClassBody::Short(_) | ClassBody::Enumeration(_)) {
+                return Some(Resolved::Scalar);
+            }
+            return Some(Resolved::Local(c, def));
+        }
+    }
+    None
 }
 
 struct Flattener<'a> {
@@ -294,21 +325,7 @@ fn candidates(file: &StoredDefinition, context: &str, name: &str) -> Vec<String>
 
 impl<'a> Flattener<'a> {
     fn resolve(&self, context: &str, name: &str) -> Option<Resolved<'a>> {
-        for c in candidates(self.file, context, name) {
-            if let Some(t) = msl::lookup(&c) {
-                return Some(Resolved::Table(t));
-            }
-            if scalar_type(&c) {
-                return Some(Resolved::Scalar);
-            }
-            if let Some(def) = self.file.find_class(&c) {
-                if matches!(def.kind, ClassKind::Type) || matches!(def.body, ClassBody::Short(_) | ClassBody::Enumeration(_)) {
-                    return Some(Resolved::Scalar);
-                }
-                return Some(Resolved::Local(c, def));
-            }
-        }
-        None
+        resolve_type(self.file, context, name)
     }
 
     /// Flattens class `def` (full path `path`) as instance `prefix` (`""` at the top, else

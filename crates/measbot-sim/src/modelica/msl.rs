@@ -123,6 +123,88 @@ impl MslClass {
     pub fn is_measbot(&self) -> bool {
         self.path.starts_with("Measbot.")
     }
+
+    /// Where port `port` sits on the class's icon, in MSL's icon coordinates (the icon spans
+    /// {{-100,-100},{100,100}}): two-port classes have `p`, `flange_a`, `flangeR` at the left
+    /// (−100, 0) and `n`, `flange_b`, `flangeT` at the right (100, 0); `Ground.p` and
+    /// `RotationalEMF.p` at the top (0, 100), `RotationalEMF.n` at the bottom, its `flange` at
+    /// the right; a source's `flange` at the right, `Fixed.flange` and a connector at the
+    /// centre, a tachometer's `flange` at the left — as the MSL 4.0 icons place them.
+    pub fn port_position(&self, port: &str) -> [f64; 2] {
+        match (self.role, port) {
+            (ClassRole::Ground, _) | (ClassRole::Emf, "p") => [0.0, 100.0],
+            (ClassRole::Emf, "n") => [0.0, -100.0],
+            (ClassRole::Emf, _) | (ClassRole::ConstantForce(_), _) => [100.0, 0.0],
+            (ClassRole::Fixed(_), _) | (ClassRole::Connector(_), _) => [0.0, 0.0],
+            (ClassRole::Tachometer, _) => [-100.0, 0.0],
+            (_, "p" | "flange_a" | "flangeR") => [-100.0, 0.0],
+            (_, "n" | "flange_b" | "flangeT") => [100.0, 0.0],
+            _ => [0.0, -100.0],
+        }
+    }
+
+    /// The palette group the class belongs to.
+    pub fn library(&self) -> Library {
+        if self.is_measbot() {
+            Library::Measbot
+        } else if matches!(self.role, ClassRole::Connector(_)) {
+            Library::Connectors
+        } else if self.path.contains(".Sources.") {
+            Library::Sources
+        } else if self.path.starts_with("Modelica.Electrical.") {
+            Library::Electrical
+        } else if self.path.starts_with("Modelica.Mechanics.Rotational.") {
+            Library::Rotational
+        } else {
+            Library::Translational
+        }
+    }
+}
+
+/// The palette groups of the workbench, by domain.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Library {
+    /// `Modelica.Electrical.Analog.Basic`.
+    Electrical,
+    /// `Modelica.Mechanics.Rotational.Components`.
+    Rotational,
+    /// `Modelica.Mechanics.Translational.Components`.
+    Translational,
+    /// Voltage, current, torque and force sources.
+    Sources,
+    /// measbot's own classes (`Measbot.…`).
+    Measbot,
+    /// A subsystem's own connectors (`…Interfaces.Flange_a`, `PositivePin`, …).
+    Connectors,
+}
+
+impl Library {
+    /// Every group, in the palette's order.
+    pub const ALL: [Library; 6] = [
+        Library::Electrical,
+        Library::Rotational,
+        Library::Translational,
+        Library::Sources,
+        Library::Measbot,
+        Library::Connectors,
+    ];
+
+    /// The group's title.
+    pub fn title(self) -> &'static str {
+        match self {
+            Library::Electrical => "Electrical",
+            Library::Rotational => "Rotational",
+            Library::Translational => "Translational",
+            Library::Sources => "Sources",
+            Library::Measbot => "measbot",
+            Library::Connectors => "Subsystem connectors",
+        }
+    }
+
+    /// The classes of the group, in the table's order.
+    pub fn classes(self) -> impl Iterator<Item = &'static MslClass> {
+        CLASSES.iter().filter(move |c| c.library() == self)
+    }
 }
 
 const fn p(name: &'static str, default: f64, unit: &'static str) -> ParamSpec {

@@ -620,3 +620,10 @@ fn write_expr(out: &mut String, e: &Expr, min: u8) {
         Expr::End => out.push_str("end"),
     }
 }
+
+impl std::fmt::Display for ComponentRef {
+    /// The reference as Modelica writes it (`motor.flange_b`, `a[1].p`).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&print_expr(&Expr::Ref(self.clone())))
+    }
+}

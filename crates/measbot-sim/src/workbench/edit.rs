@@ -1,0 +1,1025 @@
+//! The edits of the diagram, each a change of the syntax tree that the file keeps: add,
+//! remove, move, rotate, flip, rename, duplicate, connect, disconnect, set a parameter, set
+//! the experiment, make a subsystem. An edit either applies whole or returns an
+//! [`EditError`] naming what is wrong and leaves the document as it was.
+
+use super::document::{orthogonal_route, Document, EditError, Kind, Placed};
+use super::placement::Placement;
+use crate::elements::{Domain, PortKind};
+use crate::modelica::ast::*;
+use crate::modelica::msl::{self, MslClass};
+use crate::modelica::{self, is_identifier};
+use std::collections::BTreeSet;
+
+/// How close [diagram units] a point must be to a port to pick it.
+pub const PORT_PICK_RADIUS: f64 = 4.0;
+
+/// Diagram units an added copy is offset by from its original.
+const DUPLICATE_OFFSET: [f64; 2] = [20.0, -20.0];
+
+impl ClassDef {
+    /// The elements of its first public section (created if it has none).
+    fn public_elements_mut(&mut self) -> &mut Vec<Element> {
+        if !matches!(self.body, ClassBody::Long(_)) {
+            self.body = ClassBody::Long(Vec::new());
+        }
+        let ClassBody::Long(sections) = &mut self.body else {
+            unreachable!("just made long")
+        };
+        let k = match sections.iter().position(|s| matches!(s, Section::Public(_))) {
+            Some(k) => k,
+            None => {
+                sections.insert(0, Section::Public(Vec::new()));
+                0
+            }
+        };
+        match &mut sections[k] {
+            Section::Public(els) => els,
+            _ => unreachable!("a public section"),
+        }
+    }
+
+    /// The equations of its last (non-initial) equation section (created if it has none).
+    fn equations_mut(&mut self) -> &mut Vec<Equation> {
+        if !matches!(self.body, ClassBody::Long(_)) {
+            self.body = ClassBody::Long(Vec::new());
+        }
+        let ClassBody::Long(sections) = &mut self.body else {
+            unreachable!("just made long")
+        };
+        let k = match sections
+            .iter()
+            .rposition(|s| matches!(s, Section::Equations { initial: false, .. }))
+        {
+            Some(k) => k,
+            None => {
+                sections.push(Section::Equations {
+                    initial: false,
+                    equations: Vec::new(),
+                });
+                sections.len() - 1
+            }
+        };
+        match &mut sections[k] {
+            Section::Equations { equations, .. } => equations,
+            _ => unreachable!("an equation section"),
+        }
+    }
+
+    /// Every declaration of a component, mutable.
+    fn decls_mut(&mut self) -> impl Iterator<Item = &mut ComponentDecl> {
+        let sections: &mut [Section] = match &mut self.body {
+            ClassBody::Long(s) => s,
+            _ => &mut [],
+        };
+        sections
+            .iter_mut()
+            .flat_map(|s| match s {
+                Section::Public(els) | Section::Protected(els) => els.as_mut_slice(),
+                _ => &mut [],
+            })
+            .filter_map(|e| match e {
+                Element::Component(c) => Some(c.components.iter_mut()),
+                _ => None,
+            })
+            .flatten()
+    }
+
+    /// The connect equations in [`ClassDef::connections`]' order, mutable.
+    fn connects_mut(&mut self) -> impl Iterator<Item = &mut Equation> {
+        let sections: &mut [Section] = match &mut self.body {
+            ClassBody::Long(s) => s,
+            _ => &mut [],
+        };
+        sections
+            .iter_mut()
+            .flat_map(|s| match s {
+                Section::Equations { initial: false, equations } => equations.as_mut_slice(),
+                _ => &mut [],
+            })
+            .filter(|e| matches!(e.kind, EquationKind::Connect(..)))
+    }
+
+    /// Removes the declarations of `names` (and clauses left empty).
+    fn remove_decls(&mut self, names: &BTreeSet<String>) -> Vec<(ComponentClause, ComponentDecl)> {
+        let mut removed = Vec::new();
+        if let ClassBody::Long(sections) = &mut self.body {
+            for s in sections.iter_mut() {
+                if let Section::Public(els) | Section::Protected(els) = s {
+                    for e in els.iter_mut() {
+                        if let Element::Component(c) = e {
+                            let (gone, kept): (Vec<_>, Vec<_>) =
+                                std::mem::take(&mut c.components).into_iter().partition(|d| names.contains(&d.name));
+                            c.components = kept;
+                            for d in gone {
+                                let mut clause = c.clone();
+                                clause.components.clear();
+                                removed.push((clause, d));
+                            }
+                        }
+                    }
+                    els.retain(|e| !matches!(e, Element::Component(c) if c.components.is_empty()));
+                }
+            }
+        }
+        removed
+    }
+}
+
+/// The first name of a connector reference (`resistor` of `resistor.p`).
+fn head(r: &ComponentRef) -> &str {
+    r.0.first().map_or("", |p| p.name.as_str())
+}
+
+/// `Resistor` → `resistor`, `RotationalEMF` → `rotationalEMF` (OMEdit's naming).
+fn lower_camel(class: &str) -> String {
+    let mut chars = class.chars();
+    match chars.next() {
+        Some(f) => f.to_ascii_lowercase().to_string() + chars.as_str(),
+        None => "component".into(),
+    }
+}
+
+fn number_text(v: f64) -> String {
+    modelica::print_expr(&Expr::number(v))
+}
+
+impl Document {
+    /// A name for a new component of class `class`: its short name in lower camel case,
+    /// numbered from 1 when taken (`resistor`, `resistor1`, …).
+    fn fresh_name(&self, base: &str) -> String {
+        let taken: BTreeSet<String> = self.def().components().iter().map(|c| c.name().to_string()).collect();
+        let base = if is_identifier(base) {
+            base.to_string()
+        } else {
+            modelica::identifier(base)
+        };
+        if !taken.contains(&base) {
+            return base;
+        }
+        (1..).map(|k| format!("{base}{k}")).find(|n| !taken.contains(n)).unwrap_or(base)
+    }
+
+    fn insert_component(&mut self, type_path: &str, name: &str, modification: Option<Modification>, placement: Placement) {
+        let mut annotation = None;
+        placement.write(&mut annotation);
+        let clause = ComponentClause {
+            pos: Pos::default(),
+            element_prefixes: ElementPrefixes::default(),
+            flow: FlowPrefix::None,
+            variability: Variability::Continuous,
+            causality: Causality::None,
+            type_path: Path::new(type_path),
+            dims: vec![],
+            components: vec![ComponentDecl {
+                pos: Pos::default(),
+                name: name.to_string(),
+                dims: vec![],
+                modification,
+                binding: None,
+                description: None,
+                annotation,
+            }],
+        };
+        let els = self.def_mut().public_elements_mut();
+        // after the last component clause, before nested classes that follow it
+        let k = els
+            .iter()
+            .rposition(|e| matches!(e, Element::Component(_)))
+            .map_or(els.len(), |k| k + 1);
+        els.insert(k, Element::Component(clause));
+    }
+
+    /// Places a new instance of table class `class` centred at `at`; returns its name. Its
+    /// required parameters (no MSL default) get measbot's data-sheet value; a `Measbot.…`
+    /// class gets its definition added to the file's `Measbot` package, so that the file
+    /// loads in another tool as it is.
+    pub fn add(&mut self, class: &'static MslClass, at: [f64; 2]) -> String {
+        let name = self.fresh_name(&lower_camel(class.short_name()));
+        let args: Vec<Arg> = class
+            .params
+            .iter()
+            .filter(|p| p.default.is_none())
+            .filter_map(|p| {
+                super::datasheet::suggestions(class, p.name)
+                    .first()
+                    .map(|s| Arg::value(p.name, Expr::number(s.value)))
+            })
+            .collect();
+        let modification = (!args.is_empty()).then_some(Modification { args });
+        self.insert_component(class.path, &name, modification, Placement::at(at));
+        if class.is_measbot() {
+            self.ensure_measbot_class(class);
+        }
+        name
+    }
+
+    /// Places a new instance of model `model` of the file (a subsystem made earlier).
+    pub fn add_instance(&mut self, model: &str, at: [f64; 2]) -> Result<String, EditError> {
+        if model == self.class || self.file.find_class(model).is_none_or(|c| c.kind != ClassKind::Model) {
+            return Err(EditError::new(model, "not a model of the file that can be placed here"));
+        }
+        let short = model.rsplit('.').next().unwrap_or(model);
+        let name = self.fresh_name(&lower_camel(short));
+        self.insert_component(model, &name, None, Placement::at(at));
+        Ok(name)
+    }
+
+    /// Adds the definition of measbot class `class` to the file's `Measbot` package (the
+    /// package itself if the file has none).
+    fn ensure_measbot_class(&mut self, class: &MslClass) {
+        if self.file.find_class(class.path).is_some() {
+            return;
+        }
+        let Ok(lib) = modelica::parse(msl::MEASBOT_PACKAGE) else { return };
+        let Some(def) = lib.find_class(class.path).cloned() else { return };
+        match self.file.classes.iter_mut().find(|c| c.name == "Measbot") {
+            Some(pkg) => {
+                let els = pkg.public_elements_mut();
+                els.insert(0, Element::Class(def));
+            }
+            None => {
+                let mut pkg = lib.classes.into_iter().next().unwrap_or_else(|| def.clone());
+                pkg.body = ClassBody::Long(vec![Section::Public(vec![Element::Class(def)])]);
+                // first, so that the user's model stays the file's last
+                self.file.classes.insert(0, pkg);
+            }
+        }
+    }
+
+    /// Removes components `names` and every connection to them.
+    pub fn remove(&mut self, names: &[String]) {
+        let set: BTreeSet<String> = names.iter().cloned().collect();
+        let def = self.def_mut();
+        def.remove_decls(&set);
+        if let ClassBody::Long(sections) = &mut def.body {
+            for s in sections.iter_mut() {
+                if let Section::Equations { equations, .. } = s {
+                    equations.retain(|e| match &e.kind {
+                        EquationKind::Connect(a, b) => !set.contains(head(a)) && !set.contains(head(b)),
+                        _ => true,
+                    });
+                }
+            }
+        }
+    }
+
+    /// Sets the placement of component `name` and re-routes its connections.
+    pub fn set_placement(&mut self, name: &str, placement: Placement) -> Result<(), EditError> {
+        let decl = self
+            .def_mut()
+            .decls_mut()
+            .find(|d| d.name == name)
+            .ok_or_else(|| EditError::new(name, "no such component"))?;
+        placement.write(&mut decl.annotation);
+        self.reroute(&[name.to_string()]);
+        Ok(())
+    }
+
+    fn map_placement(&mut self, name: &str, f: impl Fn(Placement) -> Placement) -> Result<(), EditError> {
+        let c = self.component(name).ok_or_else(|| EditError::new(name, "no such component"))?;
+        self.set_placement(name, f(c.placement))
+    }
+
+    /// Moves components `names` by `delta` (diagram units).
+    pub fn move_by(&mut self, names: &[String], delta: [f64; 2]) -> Result<(), EditError> {
+        for n in names {
+            self.map_placement(n, |mut p| {
+                p.origin = [p.origin[0] + delta[0], p.origin[1] + delta[1]];
+                p
+            })?;
+        }
+        Ok(())
+    }
+
+    /// Rotates component `name` by 90° counter-clockwise.
+    pub fn rotate(&mut self, name: &str) -> Result<(), EditError> {
+        self.map_placement(name, Placement::rotated)
+    }
+
+    /// Mirrors component `name` left–right.
+    pub fn flip(&mut self, name: &str) -> Result<(), EditError> {
+        self.map_placement(name, Placement::flipped)
+    }
+
+    /// Re-routes every connection of components `names` between their ports' new positions.
+    fn reroute(&mut self, names: &[String]) {
+        let wires = self.wires();
+        let comps = self.components();
+        let at = |r: &str| -> Option<[f64; 2]> {
+            let (c, p) = match comps.iter().find(|c| c.name == r) {
+                Some(c) => (c, ""),
+                None => {
+                    let (c, p) = r.rsplit_once('.')?;
+                    (comps.iter().find(|k| k.name == c)?, p)
+                }
+            };
+            c.port(p).map(|p| p.position)
+        };
+        let touched = |r: &str| {
+            names
+                .iter()
+                .any(|n| r == n || r.strip_prefix(n.as_str()).is_some_and(|rest| rest.starts_with('.')))
+        };
+        let routes: Vec<Option<Vec<[f64; 2]>>> = wires
+            .iter()
+            .map(|w| {
+                if touched(&w.a) || touched(&w.b) {
+                    Some(orthogonal_route(at(&w.a)?, at(&w.b)?))
+                } else {
+                    None
+                }
+            })
+            .collect();
+        for (eq, route) in self.def_mut().connects_mut().zip(routes) {
+            if let Some(points) = route {
+                set_line(eq, &points);
+            }
+        }
+    }
+
+    /// Sets the points of connection `index`'s line (its first and last points stay on the
+    /// ports).
+    pub fn set_wire_points(&mut self, index: usize, points: Vec<[f64; 2]>) -> Result<(), EditError> {
+        if points.len() < 2 || points.iter().flatten().any(|v| !v.is_finite()) {
+            return Err(EditError::new(
+                format!("connection {index}"),
+                "a line needs at least two finite points",
+            ));
+        }
+        let eq = self
+            .def_mut()
+            .connects_mut()
+            .nth(index)
+            .ok_or_else(|| EditError::new(format!("connection {index}"), "no such connection"))?;
+        set_line(eq, &points);
+        Ok(())
+    }
+
+    /// Renames component `old` to `new` (a valid Modelica identifier not taken in the model);
+    /// its connections follow.
+    pub fn rename(&mut self, old: &str, new: &str) -> Result<(), EditError> {
+        if old == new {
+            return Ok(());
+        }
+        if !is_identifier(new) {
+            return Err(EditError::new(
+                new,
+                "not a Modelica identifier: a letter or _, then letters, digits or _, and not a reserved word",
+            ));
+        }
+        let def = self.def();
+        if def.component(new).is_some() {
+            return Err(EditError::new(new, "the model already has a component or parameter of that name"));
+        }
+        if def.component(old).is_none() {
+            return Err(EditError::new(old, "no such component"));
+        }
+        let d = self.def_mut();
+        for decl in d.decls_mut().filter(|x| x.name == old) {
+            decl.name = new.to_string();
+        }
+        for eq in d.connects_mut() {
+            if let EquationKind::Connect(a, b) = &mut eq.kind {
+                for r in [a, b] {
+                    if let Some(first) = r.0.first_mut().filter(|p| p.name == old) {
+                        first.name = new.to_string();
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Copies components `names` (with the connections among them), offset down-right;
+    /// returns the copies' names in the same order.
+    pub fn duplicate(&mut self, names: &[String]) -> Vec<String> {
+        let mut map: Vec<(String, String)> = Vec::new();
+        for n in names {
+            let Some(c) = self.def().component(n) else { continue };
+            let (clause, decl) = (c.clause.clone(), c.decl.clone());
+            let placement = Placement::from_annotation(decl.annotation.as_ref()).unwrap_or_default();
+            let new = self.fresh_name(n.trim_end_matches(|c: char| c.is_ascii_digit()));
+            let mut copy = decl;
+            copy.name = new.clone();
+            let mut p = placement;
+            p.origin = [p.origin[0] + DUPLICATE_OFFSET[0], p.origin[1] + DUPLICATE_OFFSET[1]];
+            p.write(&mut copy.annotation);
+            let els = self.def_mut().public_elements_mut();
+            let k = els
+                .iter()
+                .rposition(|e| matches!(e, Element::Component(_)))
+                .map_or(els.len(), |k| k + 1);
+            let mut clause = clause;
+            clause.components = vec![copy];
+            els.insert(k, Element::Component(clause));
+            map.push((n.clone(), new));
+        }
+        let rename = |r: &ComponentRef| -> Option<ComponentRef> {
+            let (_, new) = map.iter().find(|(o, _)| o == head(r))?;
+            let mut r = r.clone();
+            r.0[0].name = new.clone();
+            Some(r)
+        };
+        let copies: Vec<(ComponentRef, ComponentRef)> = self
+            .def()
+            .connections()
+            .iter()
+            .filter_map(|k| Some((rename(k.a)?, rename(k.b)?)))
+            .collect();
+        for (a, b) in copies {
+            self.def_mut().equations_mut().push(Equation {
+                pos: Pos::default(),
+                kind: EquationKind::Connect(a, b),
+                description: None,
+                annotation: None,
+            });
+        }
+        let new: Vec<String> = map.into_iter().map(|(_, n)| n).collect();
+        self.reroute(&new);
+        new
+    }
+
+    /// Finds port `r` (`resistor.p`, or a connector's name) of the diagram.
+    fn find_port(comps: &[Placed], r: &str) -> Result<(PortKind, [f64; 2]), EditError> {
+        if let Some(c) = comps.iter().find(|c| c.name == r) {
+            return c.port("").map(|p| (p.kind, p.position)).ok_or_else(|| {
+                EditError::new(
+                    r,
+                    format!(
+                        "a {} has ports: name one, e.g. {}",
+                        c.class_name(),
+                        c.ports.first().map_or(String::new(), |p| c.port_ref(&p.name))
+                    ),
+                )
+            });
+        }
+        let (c, p) = r
+            .rsplit_once('.')
+            .ok_or_else(|| EditError::new(r, "no such component or connector"))?;
+        let comp = comps
+            .iter()
+            .find(|k| k.name == c)
+            .ok_or_else(|| EditError::new(r, format!("no component '{c}'")))?;
+        let port = comp.port(p).ok_or_else(|| {
+            let names: Vec<String> = comp.ports.iter().map(|x| x.name.clone()).collect();
+            EditError::new(
+                r,
+                format!("{} has no port '{p}' (its ports: {})", comp.class_name(), names.join(", ")),
+            )
+        })?;
+        Ok((port.kind, port.position))
+    }
+
+    /// Connects port `a` to port `b` (`resistor.n`, `inductor.p`); returns the connection's
+    /// index. Refused, naming both ports: ports of different domains (an electrical pin to a
+    /// flange, rotational to translational), a port to itself, two ports already connected.
+    pub fn connect(&mut self, a: &str, b: &str) -> Result<usize, EditError> {
+        let comps = self.components();
+        let (ka, pa) = Self::find_port(&comps, a)?;
+        let (kb, pb) = Self::find_port(&comps, b)?;
+        let pair = format!("connect({a}, {b})");
+        if a == b {
+            return Err(EditError::new(pair, "a port cannot be connected to itself"));
+        }
+        if ka != kb {
+            return Err(EditError::new(
+                pair,
+                format!(
+                    "{a} is a{} {} and {b} a{} {}: only ports of the same domain connect",
+                    article(ka),
+                    ka.describe(),
+                    article(kb),
+                    kb.describe()
+                ),
+            ));
+        }
+        if self.wires().iter().any(|w| (w.a == a && w.b == b) || (w.a == b && w.b == a)) {
+            return Err(EditError::new(pair, "these ports are already connected"));
+        }
+        let mut eq = Equation {
+            pos: Pos::default(),
+            kind: EquationKind::Connect(ComponentRef::new(a), ComponentRef::new(b)),
+            description: None,
+            annotation: None,
+        };
+        set_line(&mut eq, &orthogonal_route(pa, pb));
+        if ka == PortKind::Pin {
+            // OMEdit's blue for electrical lines
+            if let Some(Arg {
+                modification: Some(line), ..
+            }) = eq.annotation.as_mut().and_then(|m| m.args.first_mut())
+            {
+                line.args.push(Arg::value(
+                    "color",
+                    Expr::Array(vec![Expr::integer(0), Expr::integer(0), Expr::integer(255)]),
+                ));
+            }
+        }
+        self.def_mut().equations_mut().push(eq);
+        Ok(self.def().connections().len() - 1)
+    }
+
+    /// Removes connection `index`.
+    pub fn disconnect(&mut self, index: usize) -> Result<(), EditError> {
+        let target = self
+            .def()
+            .connections()
+            .get(index)
+            .map(|k| (k.a.clone(), k.b.clone()))
+            .ok_or_else(|| EditError::new(format!("connection {index}"), "no such connection"))?;
+        let def = self.def_mut();
+        if let ClassBody::Long(sections) = &mut def.body {
+            let mut k = 0usize;
+            for s in sections.iter_mut() {
+                if let Section::Equations { initial: false, equations } = s {
+                    equations.retain(|e| {
+                        if let EquationKind::Connect(a, b) = &e.kind {
+                            let this = k;
+                            k += 1;
+                            !(this == index && (a, b) == (&target.0, &target.1))
+                        } else {
+                            true
+                        }
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Sets parameter `param` of component `comp` to `value`.
+    pub fn set_param(&mut self, comp: &str, param: &str, value: f64) -> Result<(), EditError> {
+        if !value.is_finite() {
+            return Err(EditError::new(format!("{comp}.{param}"), "the value must be a finite number"));
+        }
+        self.set_param_expr(comp, param, Expr::number(value))
+    }
+
+    /// Sets parameter `param` of component `comp` to the expression `text` (`2*Rhalf`,
+    /// `Modelica.Constants.pi/4`); refused when it does not parse or names no parameter.
+    pub fn set_param_text(&mut self, comp: &str, param: &str, text: &str) -> Result<(), EditError> {
+        let key = format!("{comp}.{param}");
+        let expr = modelica::parse_expression(text)
+            .map_err(|e| EditError::new(&key, format!("'{text}': expected {}, found {}", e.expected, e.found)))?;
+        let env = self.def().parameter_values();
+        let lookup = |n: &str| env.get(n).and_then(|v| v.as_ref().ok()).copied();
+        modelica::eval(&expr, &lookup).map_err(|e| EditError::new(&key, format!("'{text}': {e}")))?;
+        self.set_param_expr(comp, param, expr)
+    }
+
+    fn set_param_expr(&mut self, comp: &str, param: &str, expr: Expr) -> Result<(), EditError> {
+        let key = format!("{comp}.{param}");
+        let c = self.component(comp).ok_or_else(|| EditError::new(comp, "no such component"))?;
+        if !c.params.iter().any(|p| p.name == param) {
+            let names: Vec<&str> = c.params.iter().map(|p| p.name.as_str()).collect();
+            return Err(EditError::new(
+                key,
+                format!(
+                    "{} has no parameter '{param}' (its parameters: {})",
+                    c.class_name(),
+                    names.join(", ")
+                ),
+            ));
+        }
+        let decl = self
+            .def_mut()
+            .decls_mut()
+            .find(|d| d.name == comp)
+            .ok_or_else(|| EditError::new(comp, "no such component"))?;
+        let m = decl.modification.get_or_insert_with(Modification::default);
+        match m.args.iter_mut().find(|a| a.name.0.len() == 1 && a.name.0[0] == param) {
+            Some(a) => a.value = Some(expr),
+            None => m.args.push(Arg::value(param, expr)),
+        }
+        Ok(())
+    }
+
+    /// Removes the modifier of parameter `param` of `comp` (its default applies again).
+    pub fn reset_param(&mut self, comp: &str, param: &str) {
+        if let Some(decl) = self.def_mut().decls_mut().find(|d| d.name == comp) {
+            if let Some(m) = &mut decl.modification {
+                m.args.retain(|a| !(a.name.0.len() == 1 && a.name.0[0] == param));
+                if m.args.is_empty() {
+                    decl.modification = None;
+                }
+            }
+        }
+    }
+
+    /// The experiment (stop time, output interval) [s] of the model's `experiment`
+    /// annotation; the new-model defaults where it says nothing.
+    pub fn experiment(&self) -> (f64, f64) {
+        let e = self.def().experiment().ok().flatten().unwrap_or_default();
+        (e.stop_time.unwrap_or(0.5), e.interval.unwrap_or(5e-4))
+    }
+
+    /// Sets the experiment's stop time and interval [s] (0 < interval ≤ stop ≤ 10⁴ s).
+    pub fn set_experiment(&mut self, stop_s: f64, interval_s: f64) -> Result<(), EditError> {
+        if !(stop_s.is_finite() && stop_s > 0.0 && stop_s <= 1e4) {
+            return Err(EditError::new(
+                "experiment.StopTime",
+                format!("{} s: must be > 0 and ≤ 10000 s", number_text(stop_s)),
+            ));
+        }
+        if !(interval_s.is_finite() && interval_s > 0.0 && interval_s <= stop_s && stop_s / interval_s <= 1e6) {
+            return Err(EditError::new(
+                "experiment.Interval",
+                format!(
+                    "{} s: must be > 0, ≤ the stop time and give at most 10⁶ samples",
+                    number_text(interval_s)
+                ),
+            ));
+        }
+        let def = self.def_mut();
+        let ann = def.annotation.get_or_insert_with(Modification::default);
+        let k = match ann.args.iter().position(|a| a.name.to_string() == "experiment") {
+            Some(k) => k,
+            None => {
+                ann.args.push(Arg::nested("experiment", vec![]));
+                ann.args.len() - 1
+            }
+        };
+        let m = ann.args[k].modification.get_or_insert_with(Modification::default);
+        for (n, v) in [("StopTime", stop_s), ("Interval", interval_s)] {
+            match m.args.iter_mut().find(|a| a.name.to_string() == n) {
+                Some(a) => a.value = Some(Expr::number(v)),
+                None => m.args.push(Arg::value(n, Expr::number(v))),
+            }
+        }
+        Ok(())
+    }
+
+    /// The port nearest to `point` within [`PORT_PICK_RADIUS`]: (component, port).
+    pub fn port_at(&self, point: [f64; 2]) -> Option<(String, String)> {
+        let mut best: Option<(f64, String, String)> = None;
+        for c in self.components() {
+            for p in &c.ports {
+                let d = (p.position[0] - point[0]).hypot(p.position[1] - point[1]);
+                if d <= PORT_PICK_RADIUS && best.as_ref().is_none_or(|b| d < b.0) {
+                    best = Some((d, c.name.clone(), p.name.clone()));
+                }
+            }
+        }
+        best.map(|(_, c, p)| (c, p))
+    }
+
+    /// The ports of components `names` a subsystem made of them would expose by default:
+    /// those connected to a component outside, in the order of the connections.
+    pub fn boundary_ports(&self, names: &[String]) -> Vec<String> {
+        let inside = |r: &str| {
+            names
+                .iter()
+                .any(|n| r == n || r.strip_prefix(n.as_str()).is_some_and(|x| x.starts_with('.')))
+        };
+        let mut out = Vec::new();
+        for w in self.wires() {
+            for (x, y) in [(&w.a, &w.b), (&w.b, &w.a)] {
+                if inside(x) && !inside(y) && !out.contains(x) {
+                    out.push(x.clone());
+                }
+            }
+        }
+        out
+    }
+
+    /// Makes components `names` a subsystem: a new model `model` (an identifier, new in the
+    /// file) next to the edited one holds them, the connections among them and one connector
+    /// per port of `exposed` (`emf.flange`, …; connectors named after the port, or
+    /// `component_port` where two would share a name); in their place an instance of it, to
+    /// which the connections from outside now go. Parameters of the model that the moved
+    /// modifiers use are declared in the subsystem and passed down (`motor(Rhalf = Rhalf)`).
+    /// Returns the instance's name.
+    pub fn make_subsystem(&mut self, names: &[String], model: &str, exposed: &[String]) -> Result<String, EditError> {
+        if names.is_empty() {
+            return Err(EditError::new("make subsystem", "select the components it should contain"));
+        }
+        if !is_identifier(model) || model.chars().next().is_some_and(|c| c.is_ascii_digit()) {
+            return Err(EditError::new(model, "not a Modelica identifier for the new model"));
+        }
+        let package = self.class.rsplit_once('.').map(|(p, _)| p.to_string());
+        let path = package.as_ref().map_or(model.to_string(), |p| format!("{p}.{model}"));
+        if self.file.find_class(&path).is_some() {
+            return Err(EditError::new(model, "the file already has a class of that name"));
+        }
+        let comps = self.components();
+        for n in names {
+            match comps.iter().find(|c| &c.name == n) {
+                None => return Err(EditError::new(n, "no such component")),
+                Some(c)
+                    if matches!(
+                        c.kind,
+                        Kind::Table(MslClass {
+                            role: msl::ClassRole::Connector(_),
+                            ..
+                        })
+                    ) =>
+                {
+                    return Err(EditError::new(n, "a connector of this model cannot move into a subsystem"))
+                }
+                Some(_) => {}
+            }
+        }
+        let inside = |r: &str| {
+            names
+                .iter()
+                .any(|n| r == n || r.strip_prefix(n.as_str()).is_some_and(|x| x.starts_with('.')))
+        };
+        for e in exposed {
+            if !inside(e) {
+                return Err(EditError::new(e, "not a port of the selected components"));
+            }
+            Self::find_port(&comps, e)?;
+        }
+        // connector names: the port's name, or component_port when two share it
+        let port_name = |r: &str| r.rsplit('.').next().unwrap_or(r).to_string();
+        let connector_names: Vec<String> = exposed
+            .iter()
+            .map(|e| {
+                let short = port_name(e);
+                if exposed.iter().filter(|x| port_name(x) == short).count() > 1 || !is_identifier(&short) {
+                    modelica::identifier(e)
+                } else {
+                    short
+                }
+            })
+            .collect();
+        let instance = self.fresh_name(&lower_camel(model));
+        let set: BTreeSet<String> = names.iter().cloned().collect();
+        // the parent's parameters the moved modifiers use
+        let moved_decls = self.def_mut().remove_decls(&set);
+        let params: Vec<String> = self.def().parameters().iter().map(|p| p.name().to_string()).collect();
+        let mut used: BTreeSet<String> = BTreeSet::new();
+        for (_, d) in &moved_decls {
+            if let Some(m) = &d.modification {
+                collect_refs(m, &mut |n| {
+                    if params.iter().any(|p| p == n) {
+                        used.insert(n.to_string());
+                    }
+                });
+            }
+        }
+        let parent_values = self.def().parameter_values();
+        // split the connections
+        let mut internal = Vec::new();
+        let mut rewired = Vec::new();
+        if let ClassBody::Long(sections) = &mut self.def_mut().body {
+            for s in sections.iter_mut() {
+                if let Section::Equations { initial: false, equations } = s {
+                    let mut kept = Vec::new();
+                    for e in std::mem::take(equations) {
+                        match &e.kind {
+                            EquationKind::Connect(a, b) => {
+                                let (ia, ib) = (inside(&a.to_string()), inside(&b.to_string()));
+                                if ia && ib {
+                                    internal.push(e);
+                                } else if ia || ib {
+                                    rewired.push(e);
+                                } else {
+                                    kept.push(e);
+                                }
+                            }
+                            _ => kept.push(e),
+                        }
+                    }
+                    *equations = kept;
+                }
+            }
+        }
+        // the subsystem's layout: its components where they were, connectors beside them
+        let placed: Vec<&Placed> = comps.iter().filter(|c| set.contains(&c.name)).collect();
+        let min_x = placed.iter().map(|c| c.placement.centre()[0]).fold(f64::INFINITY, f64::min);
+        let max_x = placed.iter().map(|c| c.placement.centre()[0]).fold(f64::NEG_INFINITY, f64::max);
+        let cy = placed.iter().map(|c| c.placement.centre()[1]).sum::<f64>() / placed.len() as f64;
+        let cx = (min_x + max_x) / 2.0;
+        let mut elements: Vec<Element> = Vec::new();
+        for p in &used {
+            let value = parent_values.get(p).and_then(|v| v.as_ref().ok()).copied().unwrap_or(0.0);
+            elements.push(Element::Component(ComponentClause {
+                pos: Pos::default(),
+                element_prefixes: ElementPrefixes::default(),
+                flow: FlowPrefix::None,
+                variability: Variability::Parameter,
+                causality: Causality::None,
+                type_path: Path::new("Real"),
+                dims: vec![],
+                components: vec![ComponentDecl {
+                    pos: Pos::default(),
+                    name: p.clone(),
+                    dims: vec![],
+                    modification: None,
+                    binding: Some(Expr::number(value)),
+                    description: None,
+                    annotation: None,
+                }],
+            }));
+        }
+        for (clause, decl) in moved_decls {
+            let mut clause = clause;
+            clause.components = vec![decl];
+            elements.push(Element::Component(clause));
+        }
+        let mut equations = internal;
+        let mut k_left = 0;
+        let mut k_right = 0;
+        for (e, cname) in exposed.iter().zip(&connector_names) {
+            let (kind, pos) = Self::find_port(&comps, e)?;
+            let left = pos[0] <= cx;
+            let class = connector_class(kind, left);
+            let k = if left {
+                k_left += 1;
+                k_left
+            } else {
+                k_right += 1;
+                k_right
+            };
+            let at = [if left { min_x - 30.0 } else { max_x + 30.0 }, cy + 20.0 - 20.0 * k as f64];
+            let mut annotation = None;
+            Placement::at(at).write(&mut annotation);
+            elements.push(Element::Component(ComponentClause {
+                pos: Pos::default(),
+                element_prefixes: ElementPrefixes::default(),
+                flow: FlowPrefix::None,
+                variability: Variability::Continuous,
+                causality: Causality::None,
+                type_path: Path::new(class),
+                dims: vec![],
+                components: vec![ComponentDecl {
+                    pos: Pos::default(),
+                    name: cname.clone(),
+                    dims: vec![],
+                    modification: None,
+                    binding: None,
+                    description: None,
+                    annotation,
+                }],
+            }));
+            let mut eq = Equation {
+                pos: Pos::default(),
+                kind: EquationKind::Connect(ComponentRef::new(cname), ComponentRef::new(e)),
+                description: None,
+                annotation: None,
+            };
+            set_line(&mut eq, &orthogonal_route(at, pos));
+            equations.push(eq);
+        }
+        let sub = ClassDef {
+            pos: Pos::default(),
+            element_prefixes: ElementPrefixes::default(),
+            prefixes: ClassPrefixes::default(),
+            kind: ClassKind::Model,
+            name: model.to_string(),
+            description: Some(StringLit::new("Subsystem made in the measbot workbench")),
+            body: ClassBody::Long(vec![Section::Public(elements), Section::Equations { initial: false, equations }]),
+            annotation: None,
+        };
+        // the new model goes just before the edited one (which stays the file's last model)
+        let edited_name = self.class.rsplit('.').next().unwrap_or(&self.class).to_string();
+        let siblings: &mut Vec<Element> = match &package {
+            Some(p) => match self.file.find_class_mut(p) {
+                Some(pkg) => pkg.public_elements_mut(),
+                None => return Err(EditError::new(p.as_str(), "the edited model's package is missing")),
+            },
+            None => {
+                let k = self.file.classes.iter().position(|c| c.name == edited_name).unwrap_or(0);
+                self.file.classes.insert(k, sub);
+                return self.finish_subsystem(model, &instance, [cx, cy], &used, rewired, exposed, &connector_names);
+            }
+        };
+        let k = siblings
+            .iter()
+            .position(|e| matches!(e, Element::Class(c) if c.name == edited_name))
+            .unwrap_or(siblings.len());
+        siblings.insert(k, Element::Class(sub));
+        self.finish_subsystem(model, &instance, [cx, cy], &used, rewired, exposed, &connector_names)
+    }
+
+    #[allow(clippy::too_many_arguments)] // the pieces make_subsystem computed
+    fn finish_subsystem(
+        &mut self,
+        model: &str,
+        instance: &str,
+        at: [f64; 2],
+        used: &BTreeSet<String>,
+        rewired: Vec<Equation>,
+        exposed: &[String],
+        connector_names: &[String],
+    ) -> Result<String, EditError> {
+        let modification = (!used.is_empty()).then(|| Modification {
+            args: used.iter().map(|p| Arg::value(p, Expr::reference(p))).collect(),
+        });
+        self.insert_component(model, instance, modification, Placement::at(at));
+        for mut e in rewired {
+            if let EquationKind::Connect(a, b) = &mut e.kind {
+                for r in [&mut *a, &mut *b] {
+                    let s = r.to_string();
+                    if let Some(k) = exposed.iter().position(|x| *x == s) {
+                        *r = ComponentRef::new(&format!("{instance}.{}", connector_names[k]));
+                    }
+                }
+                let (a, b) = (a.to_string(), b.to_string());
+                // a connection to a port that was not exposed is dropped
+                let comps = self.components();
+                if Self::find_port(&comps, &a).is_err() || Self::find_port(&comps, &b).is_err() {
+                    continue;
+                }
+            }
+            self.def_mut().equations_mut().push(e);
+        }
+        self.reroute(&[instance.to_string()]);
+        Ok(instance.to_string())
+    }
+}
+
+/// The connector class of a subsystem port of `kind`, on the left (`…_a`, `PositivePin`) or
+/// the right (`…_b`, `NegativePin`).
+fn connector_class(kind: PortKind, left: bool) -> &'static str {
+    match (kind, left) {
+        (PortKind::Pin, true) => "Modelica.Electrical.Analog.Interfaces.PositivePin",
+        (PortKind::Pin, false) => "Modelica.Electrical.Analog.Interfaces.NegativePin",
+        (PortKind::Flange(Domain::Rotational), true) => "Modelica.Mechanics.Rotational.Interfaces.Flange_a",
+        (PortKind::Flange(Domain::Rotational), false) => "Modelica.Mechanics.Rotational.Interfaces.Flange_b",
+        (PortKind::Flange(Domain::Translational), true) => "Modelica.Mechanics.Translational.Interfaces.Flange_a",
+        (PortKind::Flange(Domain::Translational), false) => "Modelica.Mechanics.Translational.Interfaces.Flange_b",
+    }
+}
+
+fn article(k: PortKind) -> &'static str {
+    if k == PortKind::Pin {
+        "n"
+    } else {
+        ""
+    }
+}
+
+/// Every name an expression of modification `m` refers to (first segment).
+fn collect_refs(m: &Modification, f: &mut dyn FnMut(&str)) {
+    fn expr(e: &Expr, f: &mut dyn FnMut(&str)) {
+        match e {
+            Expr::Ref(r) => f(head(r)),
+            Expr::Call(c) => {
+                c.args.iter().for_each(|x| expr(x, f));
+                c.named.iter().for_each(|(_, x)| expr(x, f));
+            }
+            Expr::Array(v) => v.iter().for_each(|x| expr(x, f)),
+            Expr::Matrix(rows) => rows.iter().flatten().for_each(|x| expr(x, f)),
+            Expr::Unary(_, x) => expr(x, f),
+            Expr::Binary(_, a, b) => {
+                expr(a, f);
+                expr(b, f);
+            }
+            Expr::If { branches, otherwise } => {
+                for (c, v) in branches {
+                    expr(c, f);
+                    expr(v, f);
+                }
+                expr(otherwise, f);
+            }
+            Expr::Range { start, step, stop } => {
+                expr(start, f);
+                if let Some(s) = step {
+                    expr(s, f);
+                }
+                expr(stop, f);
+            }
+            _ => {}
+        }
+    }
+    for a in &m.args {
+        if let Some(v) = &a.value {
+            expr(v, f);
+        }
+        if let Some(n) = &a.modification {
+            collect_refs(n, f);
+        }
+    }
+}
+
+/// Sets the `Line(points = …)` of connect equation `eq` (other `Line` arguments and other
+/// annotations kept).
+fn set_line(eq: &mut Equation, points: &[[f64; 2]]) {
+    let value = Expr::Array(
+        points
+            .iter()
+            .map(|p| Expr::Array(vec![Expr::number(round(p[0])), Expr::number(round(p[1]))]))
+            .collect(),
+    );
+    let ann = eq.annotation.get_or_insert_with(Modification::default);
+    let k = match ann.args.iter().position(|a| a.name.to_string() == "Line") {
+        Some(k) => k,
+        None => {
+            ann.args.insert(0, Arg::nested("Line", vec![]));
+            0
+        }
+    };
+    let line = ann.args[k].modification.get_or_insert_with(Modification::default);
+    match line.args.iter_mut().find(|a| a.name.to_string() == "points") {
+        Some(a) => a.value = Some(value),
+        None => line.args.insert(0, Arg::value("points", value)),
+    }
+}
+
+/// Coordinates are written to 0.01 diagram units (they come from mouse positions).
+fn round(v: f64) -> f64 {
+    (v * 100.0).round() / 100.0
+}

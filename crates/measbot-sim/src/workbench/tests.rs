@@ -1,0 +1,384 @@
+//! The workbench's document model against closed forms and the import it shares with the CLI.
+
+use super::*;
+use crate::compose::StateRole;
+use crate::modelica::msl::{self, MslClass};
+use crate::scenario::{Run, Scenario};
+
+fn path(p: &str) -> &'static MslClass {
+    msl::lookup(p).unwrap_or_else(|| panic!("{p}"))
+}
+
+const R_OHM: f64 = 1.63;
+const L_H: f64 = 4.6e-3;
+const K_NM_PER_A: f64 = 0.0533;
+const J_KG_M2: f64 = 2.5e-5;
+
+/// The lab's motor (Preparation 3) wired through the document API as a student wires it:
+/// step voltage → resistor → inductor → EMF → ground, EMF → inertia.
+fn motor() -> Document {
+    let mut d = Document::new("Lab", "Motor");
+    let src = d.add(path("Modelica.Electrical.Analog.Sources.StepVoltage"), [-60.0, 10.0]);
+    let r = d.add(path("Modelica.Electrical.Analog.Basic.Resistor"), [-30.0, 40.0]);
+    let l = d.add(path("Modelica.Electrical.Analog.Basic.Inductor"), [10.0, 40.0]);
+    let emf = d.add(path("Modelica.Electrical.Analog.Basic.RotationalEMF"), [40.0, 10.0]);
+    let g = d.add(path("Modelica.Electrical.Analog.Basic.Ground"), [-60.0, -30.0]);
+    let j = d.add(path("Modelica.Mechanics.Rotational.Components.Inertia"), [80.0, 10.0]);
+    assert_eq!(
+        [&src, &r, &l, &emf, &g, &j],
+        ["stepVoltage", "resistor", "inductor", "rotationalEMF", "ground", "inertia"]
+    );
+    for (a, b) in [
+        ("stepVoltage.p", "resistor.p"),
+        ("resistor.n", "inductor.p"),
+        ("inductor.n", "rotationalEMF.p"),
+        ("rotationalEMF.n", "ground.p"),
+        ("stepVoltage.n", "ground.p"),
+        ("rotationalEMF.flange", "inertia.flange_a"),
+    ] {
+        d.connect(a, b).unwrap_or_else(|e| panic!("{e}"));
+    }
+    d.set_param("resistor", "R", R_OHM).expect("R");
+    d.set_param("inductor", "L", L_H).expect("L");
+    d.set_param("rotationalEMF", "k", K_NM_PER_A).expect("k");
+    d.set_param("inertia", "J", J_KG_M2).expect("J");
+    d.set_param("stepVoltage", "V", 10.0).expect("V");
+    d
+}
+
+#[test]
+fn a_motor_built_from_parts_has_the_closed_form_poles() {
+    let d = motor();
+    let check = d.check();
+    assert!(check.is_ok(), "{:?}", check.findings);
+    assert!(check.errors().next().is_none());
+    let roles: Vec<StateRole> = check.states.iter().map(|s| s.role).collect();
+    assert_eq!(roles, [StateRole::Current, StateRole::BodyPosition, StateRole::BodyVelocity]);
+    assert_eq!(check.equations, check.unknowns);
+    // 6 components with 2 + 2 + 2 + 3 + 1 + 2 ports
+    assert_eq!(check.unknowns, 2 * 12);
+    let model = check.model.as_ref().expect("imports");
+    let run = simulate(model, &["inertia.w".into(), "inductor.i".into()], 0.2, 1e-4).expect("simulates");
+    // L·di/dt = V − R·i − k·w, J·dw/dt = k·i: λ² + (R/L)·λ + k²/(L·J) = 0
+    let (a, b) = (R_OHM / L_H, K_NM_PER_A * K_NM_PER_A / (L_H * J_KG_M2));
+    let disc = a * a - 4.0 * b;
+    assert!(disc > 0.0, "two real poles for these values");
+    let expect = [(-a + disc.sqrt()) / 2.0, (-a - disc.sqrt()) / 2.0];
+    assert_eq!(run.poles.len(), 2);
+    for (p, e) in run.poles.iter().zip(expect) {
+        assert!((p.re - e).abs() < 1e-9 * e.abs(), "{} vs {e}", p.re);
+        assert_eq!(p.im, 0.0);
+    }
+    // the final speed: V/k (no friction, no load)
+    let w = &run.simulation.channels[0].values;
+    let w_end = *w.last().expect("samples");
+    assert!((w_end - 10.0 / K_NM_PER_A).abs() < 1e-4 * 10.0 / K_NM_PER_A, "{w_end}");
+}
+
+#[test]
+fn with_the_rotor_held_the_electrical_time_constant_is_l_over_r() {
+    let mut d = motor();
+    d.add(path("Modelica.Mechanics.Rotational.Components.Fixed"), [100.0, 10.0]);
+    d.connect("inertia.flange_b", "fixed.flange").expect("connects");
+    let check = d.check();
+    assert!(check.is_ok(), "{:?}", check.findings);
+    let model = check.model.as_ref().expect("imports");
+    let run = simulate(model, &["inductor.i".into()], 0.05, 1e-5).expect("simulates");
+    assert_eq!(run.poles.len(), 1);
+    let tau = run.poles[0].time_constant_s().expect("a real pole");
+    assert!((tau - L_H / R_OHM).abs() < 1e-12, "{tau}");
+    // and the current reaches V/R·(1 − e^(−t/τ)) at t = τ
+    let k = (tau / 1e-5).round() as usize;
+    let i = run.simulation.channels[0].values[k];
+    let t = run.simulation.times[k];
+    let expect = 10.0 / R_OHM * (1.0 - (-t / tau).exp());
+    assert!((i - expect).abs() < 1e-6 * expect, "{i} vs {expect}");
+}
+
+#[test]
+fn a_connection_between_domains_is_refused_naming_both_ports() {
+    let mut d = motor();
+    let before = d.clone();
+    let e = d.connect("resistor.n", "inertia.flange_b").expect_err("refused");
+    let text = e.to_string();
+    assert!(text.contains("resistor.n") && text.contains("inertia.flange_b"), "{text}");
+    assert!(text.contains("electrical pin") && text.contains("rotational flange"), "{text}");
+    assert_eq!(d, before);
+    let m = d.add(path("Modelica.Mechanics.Translational.Components.Mass"), [0.0, -60.0]);
+    let e = d.connect("inertia.flange_b", &format!("{m}.flange_a")).expect_err("refused");
+    assert!(e.to_string().contains("translational flange"), "{e}");
+    assert!(d
+        .connect("resistor.q", "inductor.p")
+        .expect_err("no port")
+        .to_string()
+        .contains("its ports: p, n"));
+    assert!(d.connect("resistor.p", "resistor.p").is_err());
+    assert!(d
+        .connect("resistor.p", "stepVoltage.p")
+        .expect_err("twice")
+        .to_string()
+        .contains("already connected"));
+}
+
+#[test]
+fn undo_and_redo_round_trip_every_edit() {
+    let mut e = Editor::new(motor());
+    let start = e.doc().clone();
+    e.edit(|d| d.move_by(&["resistor".into()], [5.0, -5.0])).expect("move");
+    e.edit(|d| d.rename("inertia", "rotor")).expect("rename");
+    e.edit(|d| {
+        d.remove(&["inductor".into()]);
+        Ok(())
+    })
+    .expect("remove");
+    let after = e.doc().clone();
+    assert!(after.component("inductor").is_none());
+    assert!(after
+        .wires()
+        .iter()
+        .all(|w| !w.a.starts_with("inductor") && !w.b.starts_with("inductor")));
+    assert!(after.wires().iter().any(|w| w.b == "rotor.flange_a"));
+    // a refused edit leaves no step
+    assert!(e.edit(|d| d.rename("rotor", "2x")).is_err());
+    for _ in 0..3 {
+        assert!(e.undo());
+    }
+    assert!(!e.undo());
+    assert_eq!(e.doc(), &start);
+    for _ in 0..3 {
+        assert!(e.redo());
+    }
+    assert!(!e.redo());
+    assert_eq!(e.doc(), &after);
+    // a drag: one step however many moves
+    e.checkpoint();
+    for _ in 0..10 {
+        e.edit_in_place(|d| d.move_by(&["resistor".into()], [1.0, 0.0])).expect("drag");
+    }
+    assert!(e.undo());
+    assert_eq!(e.doc(), &after);
+}
+
+#[test]
+fn rename_wants_a_unique_modelica_identifier() {
+    let mut d = motor();
+    for bad in ["2r", "r-1", "", "equation", "time", "resistör"] {
+        assert!(d.rename("resistor", bad).is_err(), "{bad}");
+    }
+    assert!(d.rename("resistor", "inductor").expect_err("taken").to_string().contains("already"));
+    d.rename("resistor", "R_a").expect("valid");
+    assert!(d.text().contains("connect(R_a.n, inductor.p)"), "{}", d.text());
+}
+
+#[test]
+fn save_and_open_keep_the_layout_and_annotations_measbot_does_not_draw() {
+    let src = include_str!("../modelica/testdata/omedit_motor_step.mo");
+    let mut d = Document::open(src).expect("opens");
+    assert_eq!(d.class_path(), "MotorStep");
+    let src_comp = d.component("stepVoltage").expect("source");
+    assert_eq!(src_comp.placement.rotation_deg, -90.0);
+    // the ports land where OMEdit's lines start
+    assert_eq!(src_comp.port("p").expect("p").position, [-60.0, 20.0]);
+    d.move_by(&["inertia".into()], [10.0, 0.0]).expect("moves");
+    let text = d.text();
+    for kept in [
+        "__OpenModelica_simulationFlags",
+        "visible = true",
+        "uses(Modelica(version = \"4.0.0\"))",
+        "i(start = 0, fixed = true)",
+    ] {
+        assert!(text.contains(kept), "{kept} kept:\n{text}");
+    }
+    let again = Document::open(&text).expect("reopens");
+    assert_eq!(again, d);
+    assert_eq!(again.component("inertia").expect("inertia").placement.origin, [90.0, 10.0]);
+    let w = again.wires().into_iter().find(|w| w.b == "inertia.flange_a").expect("wire");
+    assert_eq!(w.points.last().copied(), Some([80.0, 10.0]), "re-routed to the moved port");
+}
+
+#[test]
+fn an_unknown_class_or_a_syntax_error_is_refused_with_line_and_column() {
+    let e = Document::open("model M\n  Modelica.Electrical.Analog.Basic.Resistr r;\nend M;\n").expect_err("unknown");
+    assert_eq!((e.line, e.column), (2, 44));
+    assert!(
+        e.to_string().contains("unknown class 'Modelica.Electrical.Analog.Basic.Resistr'"),
+        "{e}"
+    );
+    let e = Document::open("model M\n  Modelica.Electrical.Analog.Basic.Resistor r(R = );\nend M;\n").expect_err("syntax");
+    assert_eq!(e.line, 2);
+    assert!(e.to_string().contains("expected"), "{e}");
+}
+
+#[test]
+fn the_check_explains_the_labs_conflicts_in_words() {
+    // Preparation 5: an ideal current source driving the inductor
+    let mut d = motor();
+    let before = d.wires().len();
+    d.remove(&["stepVoltage".into()]);
+    let s = d.add(path("Modelica.Electrical.Analog.Sources.StepCurrent"), [-60.0, 10.0]);
+    d.connect(&format!("{s}.p"), "resistor.p").expect("p");
+    d.connect(&format!("{s}.n"), "ground.p").expect("n");
+    assert_eq!(d.wires().len(), before);
+    let c = d.check();
+    assert!(!c.is_ok());
+    let text: String = c.errors().map(|f| format!("{} {}", f.element, f.text)).collect();
+    assert!(text.contains("stepCurrent") && text.contains("inductor"), "{text}");
+    // no ground
+    let mut d = motor();
+    d.remove(&["ground".into()]);
+    d.connect("rotationalEMF.n", "stepVoltage.n").expect("closes the loop");
+    let c = d.check();
+    assert!(c.errors().any(|f| f.text.contains("missing ground")), "{:?}", c.findings);
+    // seed 001 ex. 4: two inductors in series share one current — one state, and why
+    let mut d = motor();
+    d.remove(&["resistor".into()]);
+    let l2 = d.add(path("Modelica.Electrical.Analog.Basic.Inductor"), [-30.0, 40.0]);
+    d.connect("stepVoltage.p", &format!("{l2}.p")).expect("a");
+    d.connect(&format!("{l2}.n"), "inductor.p").expect("b");
+    let c = d.check();
+    // no resistance: refused or one current state, never two
+    let currents = c.states.iter().filter(|s| s.role == StateRole::Current).count();
+    assert!(currents <= 1, "{:?}", c.states);
+    if let Some(s) = c.states.iter().find(|s| s.role == StateRole::Current) {
+        assert!(s.reason.contains("inductor") && s.reason.contains(&l2), "{}", s.reason);
+    }
+    // an open port is a warning naming it
+    let c = motor().check();
+    assert!(c.is_ok());
+    assert!(
+        c.findings
+            .iter()
+            .any(|f| f.severity == Severity::Warning && f.element == "inertia.flange_b"),
+        "{:?}",
+        c.findings
+    );
+}
+
+#[test]
+fn a_motor_subsystem_simulates_as_the_flat_model_did() {
+    let flat = motor();
+    let outputs = vec!["inertia.w".to_string()];
+    let check = flat.check();
+    let model = check.model.as_ref().expect("flat imports");
+    let expect = simulate(model, &outputs, 0.1, 1e-4).expect("flat");
+    let mut d = flat.clone();
+    let parts: Vec<String> = ["resistor", "inductor", "rotationalEMF"].map(String::from).to_vec();
+    let exposed = d.boundary_ports(&parts);
+    assert_eq!(exposed, ["resistor.p", "rotationalEMF.n", "rotationalEMF.flange"]);
+    let inst = d.make_subsystem(&parts, "DCMotor", &exposed).expect("made");
+    assert_eq!(inst, "dCMotor");
+    assert_eq!(d.models(), ["Lab.DCMotor", "Lab.Motor"]);
+    let sub = d.component(&inst).expect("instance");
+    let names: Vec<&str> = sub.ports.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(names, ["p", "n", "flange"]);
+    let check = d.check();
+    assert!(check.is_ok(), "{:?}", check.findings);
+    let model = check.model.as_ref().expect("imports");
+    let got = simulate(model, &outputs, 0.1, 1e-4).expect("with subsystem");
+    let (a, b) = (&expect.simulation.channels[0].values, &got.simulation.channels[0].values);
+    assert_eq!(a.len(), b.len());
+    assert!(a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-12 * x.abs().max(1.0)));
+    // the text reopens as the same document, and the subsystem opens for editing
+    let mut again = Document::open(&d.text()).expect("reopens");
+    assert_eq!(again.class_path(), "Lab.Motor");
+    again.open_class("Lab.DCMotor").expect("opens the subsystem");
+    assert!(again.component("inductor").is_some());
+    assert!(again.component("flange").is_some());
+    // and can be placed again, as a reusable component
+    let mut d2 = d.clone();
+    let second = d2.add_instance("Lab.DCMotor", [0.0, -80.0]).expect("placed");
+    assert_eq!(second, "dCMotor1");
+}
+
+#[test]
+fn a_subsystem_takes_the_model_parameters_its_components_use() {
+    let mut d = Document::open(
+        "package Lab\n  model Motor\n    parameter Real Rhalf = 0.815;\n    Modelica.Electrical.Analog.Basic.Resistor resistor(R = 2*Rhalf);\n    Modelica.Electrical.Analog.Basic.Ground ground;\n    Modelica.Electrical.Analog.Basic.Inductor inductor(L = 1e-3);\n    Modelica.Electrical.Analog.Sources.ConstantVoltage source(V = 1);\n  equation\n    connect(source.p, resistor.p);\n    connect(resistor.n, inductor.p);\n    connect(inductor.n, ground.p);\n    connect(source.n, ground.p);\n  end Motor;\nend Lab;\n",
+    )
+    .expect("opens");
+    let r = d.component("resistor").expect("resistor");
+    assert_eq!(r.params[0].text.as_deref(), Some("2*Rhalf"));
+    assert_eq!(r.params[0].value, Ok(1.63));
+    let exposed = d.boundary_ports(&["resistor".into()]);
+    d.make_subsystem(&["resistor".into()], "Load", &exposed).expect("made");
+    let text = d.text();
+    assert!(text.contains("Load load(Rhalf = Rhalf)"), "{text}");
+    let check = d.check();
+    assert!(check.is_ok(), "{:?}", check.findings);
+    let m = check.model.expect("imports");
+    // i = V/R·(1 − e^(−t·R/L)), leaving the source's p: p.i = −i
+    let i = m
+        .simulate(&["source.i".into()], crate::modelica::SimSettings::new(0.01, 1e-3))
+        .expect("simulates");
+    let expect = -1.0 / 1.63 * (1.0 - (-0.005_f64 * 1.63 / 1e-3).exp());
+    assert!(
+        (i.channels[0].values[5] - expect).abs() < 1e-6 * expect.abs(),
+        "{:?}",
+        i.channels[0].values
+    );
+}
+
+#[test]
+fn every_scenario_opens_as_a_diagram_that_checks_and_is_laid_out() {
+    for s in Scenario::ALL {
+        let run = Run::new(*s);
+        let d = Document::from_run(&run).unwrap_or_else(|e| panic!("{}: {e}", s.name()));
+        let c = d.check();
+        assert!(c.is_ok(), "{}: {:?}", s.name(), c.findings);
+        let comps = d.components();
+        for (i, a) in comps.iter().enumerate() {
+            for b in &comps[i + 1..] {
+                assert_ne!(a.placement.centre(), b.placement.centre(), "{}: {} on {}", s.name(), a.name, b.name);
+            }
+        }
+        // every line starts and ends on its ports
+        for w in d.wires() {
+            let ends = [w.points.first(), w.points.last()];
+            for (end, r) in ends.iter().zip([&w.a, &w.b]) {
+                let (c, p) = r.rsplit_once('.').expect("component.port");
+                let port = d.component(c).and_then(|c| c.port(p).map(|p| p.position));
+                assert_eq!(end.copied(), port, "{}: {r}", s.name());
+            }
+        }
+    }
+}
+
+#[test]
+fn a_measbot_class_brings_its_definition_into_the_file() {
+    let mut d = Document::new("Lab", "Drive");
+    d.add(path("Measbot.TanSpring"), [0.0, 0.0]);
+    d.add(path("Measbot.Tachometer"), [20.0, 0.0]);
+    let text = d.text();
+    assert!(text.contains("model TanSpring") && text.contains("model Tachometer"), "{text}");
+    // the tachometer's required gradient took the data-sheet value
+    let k = d.component("tachometer").expect("tacho").params[0].value.clone();
+    assert!((k.expect("set") - 14.0 / (1000.0 * std::f64::consts::TAU / 60.0)).abs() < 1e-12);
+    let again = Document::open(&text).expect("reopens");
+    assert_eq!(again.class_path(), "Lab.Drive", "the user's model stays the file's last model");
+}
+
+#[test]
+fn parameters_take_expressions_of_the_models_parameters_and_refuse_bad_ones() {
+    let mut d = motor();
+    assert!(d
+        .set_param("resistor", "Rx", 1.0)
+        .expect_err("unknown")
+        .to_string()
+        .contains("its parameters: R"));
+    assert!(d.set_param("resistor", "R", f64::NAN).is_err());
+    assert!(d.set_param_text("resistor", "R", "2*").is_err());
+    assert!(d
+        .set_param_text("resistor", "R", "2*Rhalf")
+        .expect_err("undefined")
+        .to_string()
+        .contains("Rhalf"));
+    d.set_param_text("resistor", "R", "Modelica.Constants.pi/2").expect("constant");
+    let v = d.component("resistor").expect("r").params[0].value.clone().expect("value");
+    assert!((v - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+    d.reset_param("resistor", "R");
+    assert_eq!(d.component("resistor").expect("r").params[0].text, None);
+    assert!(d.set_experiment(0.0, 1e-3).is_err());
+    assert!(d.set_experiment(1.0, 2.0).is_err());
+    d.set_experiment(2.0, 1e-3).expect("valid");
+    assert_eq!(d.experiment(), (2.0, 1e-3));
+}
