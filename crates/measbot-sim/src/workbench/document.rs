@@ -131,6 +131,8 @@ pub struct Wire {
 
 /// A subsystem's connector: name, kind, position on its icon.
 pub(super) type SubsystemPort = (String, PortKind, [f64; 2]);
+/// A subsystem's parameter: name, default value or why it has none.
+pub(super) type SubsystemParam = (String, Result<f64, String>);
 
 /// A Modelica file being edited and the model of it shown as the diagram.
 #[derive(Clone, Debug, PartialEq)]
@@ -385,7 +387,7 @@ impl Document {
     /// parameters (name, default value). Connectors with an `iconTransformation` sit where it
     /// says; the others on the left (`…_a`, `PositivePin`, `Pin`) or the right (`…_b`,
     /// `NegativePin`), spread evenly.
-    pub(super) fn subsystem_interface(&self, path: &str) -> (Vec<SubsystemPort>, Vec<(String, Result<f64, String>)>) {
+    pub(super) fn subsystem_interface(&self, path: &str) -> (Vec<SubsystemPort>, Vec<SubsystemParam>) {
         let Some(def) = self.file.find_class(path) else {
             return (Vec::new(), Vec::new());
         };

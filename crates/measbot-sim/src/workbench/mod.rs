@@ -12,6 +12,7 @@
 //!   the one import ([`crate::modelica::import_file`]) and the one composer.
 //! * [`datasheet::suggestions`]: the catalogue values a parameter can take.
 //! * [`simulate`]: the model's variables over time, through the same solver layer.
+//! * [`compare::compare`]: a built model against a built-in scenario's, signal by signal.
 //!
 //! ```
 //! use measbot_sim::modelica::msl;
@@ -24,6 +25,7 @@
 //! ```
 
 mod check;
+pub mod compare;
 pub mod datasheet;
 mod document;
 mod edit;

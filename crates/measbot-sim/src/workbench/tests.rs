@@ -382,3 +382,46 @@ fn parameters_take_expressions_of_the_models_parameters_and_refuse_bad_ones() {
     d.set_experiment(2.0, 1e-3).expect("valid");
     assert_eq!(d.experiment(), (2.0, 1e-3));
 }
+
+#[test]
+fn a_hand_built_motor_compared_with_the_motor_scenario_matches_by_class() {
+    // the motor-voltage-step scenario's model as a reference, a student's motor with other names
+    let run = Run::new(Scenario::MotorFreeShaft);
+    let reference = Document::from_run(&run).expect("opens");
+    let theirs = reference.check().model.expect("imports");
+    let mut d = Document::open(&reference.text()).expect("reopens");
+    let names: Vec<String> = d.components().iter().map(|c| c.name.clone()).collect();
+    for (k, n) in names.iter().enumerate() {
+        d.rename(n, &format!("part{k}")).expect("renames");
+    }
+    let ours = d.check().model.expect("imports");
+    let cmp = compare::compare(&ours, &theirs, crate::modelica::SimSettings::new(run.t_end, run.dt)).expect("compares");
+    assert!(
+        cmp.iter().any(|c| c.theirs.ends_with(".w")),
+        "{:?}",
+        cmp.iter().map(|c| (&c.ours, &c.theirs)).collect::<Vec<_>>()
+    );
+    for c in &cmp {
+        assert!(
+            c.largest_difference <= 1e-12 * c.reference_peak.max(1.0),
+            "{} vs {}: {}",
+            c.ours,
+            c.theirs,
+            c.largest_difference
+        );
+    }
+    // and a changed resistance shows up as a difference
+    let r = d
+        .components()
+        .into_iter()
+        .find(|c| c.class_name() == "Resistor")
+        .expect("a resistor")
+        .name;
+    d.set_param(&r, "R", 3.0).expect("R");
+    let ours = d.check().model.expect("imports");
+    let cmp = compare::compare(&ours, &theirs, crate::modelica::SimSettings::new(run.t_end, run.dt)).expect("compares");
+    assert!(
+        cmp.iter().any(|c| c.largest_difference > 1e-3 * c.reference_peak),
+        "a 3 Ω resistor differs"
+    );
+}
