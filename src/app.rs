@@ -6,12 +6,28 @@ use std::rc::Rc;
 
 /// Platform services the app needs (different on web and desktop).
 pub trait Platform {
-    /// Saves the CSV text; returns a message for the user.
-    fn save_csv(&self, file_name: &str, csv: &str) -> String;
+    /// Saves text as a file (`mime` its type: `text/csv`, `text/plain`); returns a message for
+    /// the user. The web downloads it, the desktop writes it.
+    fn save_text(&self, file_name: &str, mime: &str, text: &str) -> String;
+    /// Asks for a Modelica file (the web's file picker; the desktop reads `path`); `done` gets
+    /// its name and text, or why there is none — now or later.
+    fn open_text(&self, path: &str, done: OpenDone);
+    /// Keeps the workbench's file so that a reload or a closed window loses nothing.
+    fn autosave(&self, _text: &str) {}
+    /// The autosaved workbench file, if any.
+    fn restore(&self) -> Option<String> {
+        None
+    }
     /// Called with the new URL fragment once the state has rested for [`FRAGMENT_DELAY`] after
     /// a successful recompute.
     fn state_changed(&self, _fragment: &str) {}
 }
+
+/// What [`Platform::open_text`] calls with the chosen file: (name, text) or why there is none.
+pub type OpenDone = Box<dyn FnOnce(Result<(String, String), String>)>;
+
+/// How long the workbench must rest after an edit before it is autosaved.
+pub const AUTOSAVE_DELAY: std::time::Duration = std::time::Duration::from_millis(800);
 
 /// How long the state must rest before the URL fragment is updated.
 pub const FRAGMENT_DELAY: std::time::Duration = std::time::Duration::from_millis(300);
@@ -41,6 +57,8 @@ pub struct MeasbotApp {
     /// The URL fragment of the newest change, not yet handed to the platform, and when it came.
     pending_fragment: Option<(String, web_time::Instant)>,
     frames: u64,
+    /// The workbench revision autosaved last, and when the newest revision was first seen.
+    autosaved: (u64, Option<web_time::Instant>),
     /// Called once per frame after drawing (the native screenshot mode uses it).
     pub after_frame: Option<FrameHook>,
 }
@@ -48,7 +66,9 @@ pub struct MeasbotApp {
 impl MeasbotApp {
     /// An app over a state.
     pub fn new(state: Rc<RefCell<AppState>>, platform: Box<dyn Platform>) -> Self {
+        let revision = state.borrow().workbench.revision;
         MeasbotApp {
+            autosaved: (revision, None),
             state,
             platform,
             seen_generation: 0,
@@ -56,6 +76,27 @@ impl MeasbotApp {
             frames: 0,
             after_frame: None,
         }
+    }
+}
+
+impl MeasbotApp {
+    /// Brings back the autosaved workbench model, if the platform has one (a file that no
+    /// longer opens is left alone and said so).
+    pub fn restore_autosave(&mut self) {
+        let Some(text) = self.platform.restore() else { return };
+        let mut st = self.state.borrow_mut();
+        match measbot_sim::workbench::Document::open(&text) {
+            Ok(doc) => {
+                st.workbench = crate::workbench::WorkbenchState::new(doc);
+                st.workbench
+                    .messages
+                    .push("the autosaved model was restored (Undo is empty; New starts afresh)".into());
+            }
+            Err(e) => st
+                .notices
+                .push(format!("the autosaved workbench model did not open ({e}); a new one was started")),
+        }
+        self.autosaved = (st.workbench.revision, None);
     }
 }
 
@@ -68,11 +109,16 @@ impl eframe::App for MeasbotApp {
             previous_frame: frame.info().cpu_usage.map(|s| (self.frames - 1, f64::from(s) * 1e3)),
             ui_ms: 0.0,
         };
+        let mut open_model = false;
         {
             let mut st = self.state.borrow_mut();
             crate::ui::show(ui, &mut st);
             let requests: Vec<Request> = st.requests.drain(..).collect();
             for r in requests {
+                if r == Request::OpenModel {
+                    open_model = true;
+                    continue;
+                }
                 match r {
                     Request::CopyLink => {
                         let link = st.link();
@@ -81,11 +127,42 @@ impl eframe::App for MeasbotApp {
                     }
                     Request::ExportCsv => {
                         let msg = match st.csv() {
-                            Some(csv) => self.platform.save_csv(&st.csv_file_name(), &csv),
+                            Some(csv) => self.platform.save_text(&st.csv_file_name(), "text/csv", &csv),
                             None => "nothing to export yet".into(),
                         };
                         st.notices.push(msg);
                     }
+                    Request::ExportWorkbenchCsv => {
+                        let wb = &mut st.workbench;
+                        let msg = match wb.csv() {
+                            Some(csv) => self.platform.save_text(&wb.file_name.replace(".mo", ".csv"), "text/csv", &csv),
+                            None => "nothing simulated to export yet".into(),
+                        };
+                        wb.messages.push(msg);
+                    }
+                    Request::SaveModel => {
+                        let wb = &mut st.workbench;
+                        let name = if cfg!(target_arch = "wasm32") {
+                            wb.file_name.clone()
+                        } else {
+                            wb.path_text.clone()
+                        };
+                        let msg = self.platform.save_text(&name, "text/plain", &wb.text());
+                        wb.messages.push(msg);
+                    }
+                    Request::OpenModel => {}
+                }
+            }
+            // autosave once the workbench rests after an edit
+            let revision = st.workbench.revision;
+            if revision != self.autosaved.0 {
+                let first_seen = *self.autosaved.1.get_or_insert_with(web_time::Instant::now);
+                let waited = first_seen.elapsed();
+                if waited >= AUTOSAVE_DELAY {
+                    self.platform.autosave(&st.workbench.text());
+                    self.autosaved = (revision, None);
+                } else {
+                    ui.ctx().request_repaint_after(AUTOSAVE_DELAY - waited);
                 }
             }
             if st.generation != self.seen_generation {
@@ -106,6 +183,25 @@ impl eframe::App for MeasbotApp {
                     ui.ctx().request_repaint_after(FRAGMENT_DELAY - waited);
                 }
             }
+        }
+        if open_model {
+            // outside the borrow: the desktop answers at once
+            let path = self.state.borrow().workbench.path_text.clone();
+            let state = self.state.clone();
+            let ctx = ui.ctx().clone();
+            self.platform.open_text(
+                &path,
+                Box::new(move |r| {
+                    let mut st = state.borrow_mut();
+                    match r {
+                        Ok((name, text)) => {
+                            st.workbench.open_text(&name, &text).ok();
+                        }
+                        Err(e) => st.workbench.messages.push(e),
+                    }
+                    ctx.request_repaint();
+                }),
+            );
         }
         report.ui_ms = started.elapsed().as_secs_f64() * 1e3;
         if let Some(f) = self.after_frame.as_mut() {

@@ -17,6 +17,7 @@ pub mod state;
 pub mod ui;
 #[cfg(target_arch = "wasm32")]
 pub mod web;
+pub mod workbench;
 
 pub use app::MeasbotApp;
 pub use state::AppState;

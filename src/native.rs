@@ -12,8 +12,43 @@ use std::sync::{Arc, Mutex};
 
 struct Desktop;
 
+/// Where the desktop autosaves the workbench: `$XDG_DATA_HOME/measbot/workbench-autosave.mo`
+/// (or `~/.local/share/…`).
+fn autosave_path() -> Option<std::path::PathBuf> {
+    let base = std::env::var_os("XDG_DATA_HOME")
+        .map(std::path::PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").map(|h| std::path::PathBuf::from(h).join(".local/share")))?;
+    Some(base.join("measbot").join("workbench-autosave.mo"))
+}
+
 impl Platform for Desktop {
-    fn save_csv(&self, file_name: &str, csv: &str) -> String {
+    fn open_text(&self, path: &str, done: crate::app::OpenDone) {
+        let name = std::path::Path::new(path)
+            .file_name()
+            .map_or(path.to_string(), |n| n.to_string_lossy().into_owned());
+        done(
+            std::fs::read_to_string(path)
+                .map(|t| (name, t))
+                .map_err(|e| format!("could not open {path}: {e}")),
+        );
+    }
+
+    fn autosave(&self, text: &str) {
+        if let Some(p) = autosave_path() {
+            if let Some(dir) = p.parent() {
+                std::fs::create_dir_all(dir).ok();
+            }
+            if let Err(e) = std::fs::write(&p, text) {
+                eprintln!("measbot: could not autosave the workbench to {}: {e}", p.display());
+            }
+        }
+    }
+
+    fn restore(&self) -> Option<String> {
+        std::fs::read_to_string(autosave_path()?).ok()
+    }
+
+    fn save_text(&self, file_name: &str, _mime: &str, csv: &str) -> String {
         match std::fs::write(file_name, csv) {
             Ok(()) => {
                 let path = std::fs::canonicalize(file_name)
@@ -50,6 +85,7 @@ pub fn run() -> std::process::ExitCode {
     let mut scenario = Scenario::RobotCurrentStep;
     let mut link = None;
     let mut screenshot = None;
+    let mut open = None;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -66,8 +102,15 @@ pub fn run() -> std::process::ExitCode {
             },
             "--link" => link = it.next().cloned(),
             "--screenshot" => screenshot = it.next().cloned(),
+            "--open" => match it.next() {
+                Some(p) => open = Some(p.clone()),
+                None => {
+                    eprintln!("measbot: --open needs a Modelica file");
+                    return std::process::ExitCode::from(2);
+                }
+            },
             "--help" | "-h" => {
-                println!("measbot [--scenario NAME] [--link 'scenario=…&key=value…'] [--screenshot FILE.png]");
+                println!("measbot [--scenario NAME] [--link 'scenario=…&key=value…'] [--open FILE.mo] [--screenshot FILE.png]");
                 return std::process::ExitCode::SUCCESS;
             }
             other => {
@@ -80,6 +123,28 @@ pub fn run() -> std::process::ExitCode {
         Some(l) => AppState::from_fragment(l),
         None => AppState::new(scenario),
     };
+    let mut state = state;
+    if let Some(path) = &open {
+        let text = match std::fs::read_to_string(path) {
+            Ok(t) => t,
+            Err(e) => {
+                eprintln!("measbot: {path}: {e}");
+                return std::process::ExitCode::from(2);
+            }
+        };
+        match measbot_sim::workbench::Document::open(&text) {
+            Ok(doc) => {
+                state.workbench = crate::workbench::WorkbenchState::new(doc);
+                state.workbench.path_text = path.clone();
+                state.mode = crate::state::Mode::Workbench;
+            }
+            Err(e) => {
+                eprintln!("measbot: {path}: {e}");
+                return std::process::ExitCode::from(2);
+            }
+        }
+    }
+    let opened = open.is_some();
     let state = Rc::new(RefCell::new(state));
     let outcome: Arc<Mutex<Option<Result<usize, String>>>> = Arc::new(Mutex::new(None));
     let options = eframe::NativeOptions {
@@ -94,6 +159,9 @@ pub fn run() -> std::process::ExitCode {
         options,
         Box::new(move |_cc| {
             let mut app = MeasbotApp::new(state, Box::new(Desktop));
+            if !opened {
+                app.restore_autosave();
+            }
             if let Some(path) = screenshot {
                 let mut frames = 0u32;
                 let captured: Arc<Mutex<Option<Arc<egui::ColorImage>>>> = Arc::new(Mutex::new(None));

@@ -37,6 +37,21 @@ pub enum Request {
     CopyLink,
     /// Save the current run as CSV.
     ExportCsv,
+    /// Save the workbench's Modelica file.
+    SaveModel,
+    /// Open a Modelica file into the workbench.
+    OpenModel,
+    /// Save the workbench's run as CSV.
+    ExportWorkbenchCsv,
+}
+
+/// The app's two modes: the built-in scenarios with their sliders, or the model workbench.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// The lab's scenarios (Task 12's live sliders, modes, limits).
+    Scenarios,
+    /// Building models from components (Modelica).
+    Workbench,
 }
 
 /// Channels offered for plotting, in panel order, and which are shown at start.
@@ -127,6 +142,10 @@ pub struct AppState {
     /// Set to open every collapsible section of the analysis panel on the next frame
     /// (the scripting API's `openAllPanels()`).
     pub open_all_panels: bool,
+    /// Scenarios or workbench.
+    pub mode: Mode,
+    /// The model workbench.
+    pub workbench: crate::workbench::WorkbenchState,
 }
 
 impl AppState {
@@ -154,6 +173,8 @@ impl AppState {
             view: View::Plots,
             open_all_panels: false,
             pins_made: 0,
+            mode: Mode::Scenarios,
+            workbench: Default::default(),
         };
         s.recompute();
         s
@@ -183,7 +204,15 @@ impl AppState {
             None => Scenario::RobotCurrentStep,
         };
         let mut run = Run::new(scenario);
-        for (k, v) in pairs.iter().filter(|(k, _)| k != "scenario") {
+        let mode = match pairs.iter().find(|(k, _)| k == "mode").map(|(_, v)| v.as_str()) {
+            Some("workbench") => Mode::Workbench,
+            Some("scenarios") | None => Mode::Scenarios,
+            Some(other) => {
+                ignored.push(format!("mode: '{other}' is not a mode (workbench, scenarios)"));
+                Mode::Scenarios
+            }
+        };
+        for (k, v) in pairs.iter().filter(|(k, _)| k != "scenario" && k != "mode") {
             if let Err(e) = run.set(k, v) {
                 ignored.push(e.to_string());
             }
@@ -199,6 +228,7 @@ impl AppState {
                 s.recompute();
             }
         }
+        s.mode = mode;
         // one message for the whole link, so that no ignored part hides behind another
         if !ignored.is_empty() {
             s.notices.push(format!(
@@ -314,6 +344,9 @@ impl AppState {
             s.push_str(&k);
             s.push('=');
             s.push_str(&v);
+        }
+        if self.mode == Mode::Workbench {
+            s.push_str("&mode=workbench");
         }
         s
     }

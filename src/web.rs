@@ -44,12 +44,65 @@ fn show_error(msg: &str) {
 
 struct Web;
 
+/// The browser storage key of the workbench's autosave.
+pub const AUTOSAVE_KEY: &str = "measbot.workbench.mo";
+
+fn local_storage() -> Option<web_sys::Storage> {
+    web_sys::window()?.local_storage().ok().flatten()
+}
+
 impl Platform for Web {
-    fn save_csv(&self, file_name: &str, csv: &str) -> String {
+    fn open_text(&self, _path: &str, done: crate::app::OpenDone) {
+        let pick = || -> Result<(), JsValue> {
+            let doc = document().ok_or("no document")?;
+            let input: web_sys::HtmlInputElement = doc.create_element("input")?.dyn_into()?;
+            input.set_type("file");
+            input.set_accept(".mo,text/plain");
+            let done = Rc::new(RefCell::new(Some(done)));
+            let el = input.clone();
+            let on_change = Closure::<dyn FnMut()>::new(move || {
+                let Some(done) = done.borrow_mut().take() else { return };
+                let Some(file) = el.files().and_then(|f| f.get(0)) else {
+                    done(Err("no file was chosen".into()));
+                    return;
+                };
+                let name = file.name();
+                wasm_bindgen_futures::spawn_local(async move {
+                    let text = wasm_bindgen_futures::JsFuture::from(file.text()).await;
+                    done(match text.ok().and_then(|t| t.as_string()) {
+                        Some(t) => Ok((name, t)),
+                        None => Err(format!("{name}: could not be read as text")),
+                    });
+                });
+            });
+            input.set_onchange(Some(on_change.as_ref().unchecked_ref()));
+            // the input lives as long as the page may still fire it
+            on_change.forget();
+            input.click();
+            Ok(())
+        };
+        if let Err(e) = pick() {
+            web_sys::console::error_1(&e);
+        }
+    }
+
+    fn autosave(&self, text: &str) {
+        if let Some(s) = local_storage() {
+            if s.set_item(AUTOSAVE_KEY, text).is_err() {
+                web_sys::console::warn_1(&JsValue::from_str("measbot: the browser refused to store the workbench autosave"));
+            }
+        }
+    }
+
+    fn restore(&self) -> Option<String> {
+        local_storage()?.get_item(AUTOSAVE_KEY).ok().flatten()
+    }
+
+    fn save_text(&self, file_name: &str, mime: &str, text: &str) -> String {
         let run = || -> Result<(), JsValue> {
-            let parts = js_sys::Array::of1(&JsValue::from_str(csv));
+            let parts = js_sys::Array::of1(&JsValue::from_str(text));
             let opts = web_sys::BlobPropertyBag::new();
-            opts.set_type("text/csv");
+            opts.set_type(mime);
             let blob = web_sys::Blob::new_with_str_sequence_and_options(&parts, &opts)?;
             let url = web_sys::Url::create_object_url_with_blob(&blob)?;
             let a: web_sys::HtmlAnchorElement = document().ok_or("no document")?.create_element("a")?.dyn_into()?;
@@ -208,6 +261,7 @@ pub fn start() {
                     *ctx_cell.borrow_mut() = Some(cc.egui_ctx.clone());
                     crate::ui::install_fonts(&cc.egui_ctx);
                     let mut app = MeasbotApp::new(state, Box::new(Web));
+                    app.restore_autosave();
                     let mut first = true;
                     app.after_frame = Some(Box::new(move |_ctx, report| {
                         set_prop(&api, "frames", &JsValue::from_f64(report.frames as f64));

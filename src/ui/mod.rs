@@ -8,8 +8,9 @@ pub mod animation;
 pub mod params_panel;
 pub mod plots;
 pub mod scenario_bar;
+pub mod workbench;
 
-use crate::state::{AppState, View};
+use crate::state::{AppState, Mode, View};
 
 /// DejaVu Sans, subset to Latin, Greek, arrows and math symbols by `assets/fonts/subset.sh` (free
 /// licence, `assets/fonts/DejaVu-LICENSE.txt`): the app's only font (egui's default fonts are not
@@ -70,6 +71,15 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     }
     let width = ui.available_width();
     let side = panel_frame(ui.style());
+    egui::Panel::top("mode_tabs").frame(side).show(ui, |ui| mode_tabs(ui, state));
+    if state.mode == Mode::Workbench {
+        egui::Panel::bottom("status")
+            .frame(side)
+            .exact_size(STATUS_HEIGHT)
+            .show(ui, |ui| workbench::status_ui(ui, &state.workbench));
+        workbench::show(ui, state);
+        return;
+    }
     egui::Panel::top("scenario_bar")
         .frame(side)
         .show(ui, |ui| scenario_bar::show(ui, state));
@@ -118,6 +128,32 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         });
     });
     egui::CentralPanel::default().frame(centre_frame).show(ui, |ui| centre(ui, state));
+}
+
+/// The two modes as tabs: the lab's scenarios, or the model workbench.
+fn mode_tabs(ui: &mut egui::Ui, state: &mut AppState) {
+    ui.horizontal(|ui| {
+        ui.heading("measbot");
+        for (mode, title, hint) in [
+            (
+                Mode::Scenarios,
+                "Scenarios",
+                "the lab's models with live sliders, modes and limits (Tasks 1–12)",
+            ),
+            (
+                Mode::Workbench,
+                "Workbench",
+                "build models from MSL components in a diagram, saved as Modelica (Tasks 3–7)",
+            ),
+        ] {
+            let r = ui.selectable_value(&mut state.mode, mode, title).on_hover_text(hint);
+            r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::Tab, state.mode == mode, title));
+            if r.changed() {
+                // the link records the mode
+                state.generation += 1;
+            }
+        }
+    });
 }
 
 /// The panels' frame without its fill: the window is cleared to the panel colour

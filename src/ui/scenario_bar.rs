@@ -34,7 +34,6 @@ fn choice<T: Copy + PartialEq>(
 /// Draws the bar.
 pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     ui.horizontal_wrapped(|ui| {
-        ui.heading("measbot");
         let current = state.run.scenario;
         let mut picked = None;
         ui.label("Scenario:");

@@ -87,7 +87,6 @@ struct Exported {
     name: String,
     class: &'static str,
     mods: Vec<(&'static str, f64)>,
-    group: String,
 }
 
 /// An MSL class path and the modifiers (parameter name, value) of one exported component.
@@ -225,12 +224,7 @@ pub fn export_tree(net: &Network, model: &str, experiment: Option<Experiment>) -
             current_sources.push(id.clone());
         }
         ids.insert(name.to_string(), id.clone());
-        comps.push(Exported {
-            group: id.split('_').next().unwrap_or(&id).to_string(),
-            name: id,
-            class,
-            mods,
-        });
+        comps.push(Exported { name: id, class, mods });
     }
     // tachometers
     let mut tacho_links: Vec<(String, String)> = Vec::new();
@@ -245,26 +239,12 @@ pub fn export_tree(net: &Network, model: &str, experiment: Option<Experiment>) -
             let base = p.name.rsplit_once('.').map_or(p.name.as_str(), |x| x.0);
             let id = unique(base, &mut used);
             comps.push(Exported {
-                group: id.split('_').next().unwrap_or(&id).to_string(),
                 name: id.clone(),
                 class: "Measbot.Tachometer",
                 mods: vec![("k", *gradient), ("r", *ripple), ("n", *cycles_per_rev)],
             });
             tacho_links.push((port.clone(), format!("{id}.flange")));
         }
-    }
-    // layout: groups left to right in order of appearance, members stacked downwards
-    let mut groups: Vec<String> = Vec::new();
-    let mut origin: HashMap<String, [f64; 2]> = HashMap::new();
-    let mut in_group: HashMap<String, usize> = HashMap::new();
-    for c in &comps {
-        if !groups.contains(&c.group) {
-            groups.push(c.group.clone());
-        }
-        let g = groups.iter().position(|x| x == &c.group).unwrap_or(0);
-        let k = in_group.entry(c.group.clone()).or_insert(0);
-        origin.insert(c.name.clone(), [-100.0 + 40.0 * g as f64, 60.0 - 30.0 * *k as f64]);
-        *k += 1;
     }
     let port_ref = |measbot_port: &str| -> String {
         let (comp, port) = measbot_port.rsplit_once('.').unwrap_or((measbot_port, ""));
@@ -280,9 +260,12 @@ pub fn export_tree(net: &Network, model: &str, experiment: Option<Experiment>) -
         };
         format!("{id}.{port}")
     };
+    let mut links: Vec<(String, String)> = net.connections().map(|(a, b)| (port_ref(&a), port_ref(&b))).collect();
+    links.extend(tacho_links.iter().map(|(a, b)| (port_ref(a), b.clone())));
+    let origin = layout(&comps, &links);
     let mut elements: Vec<Element> = Vec::new();
     for c in &comps {
-        let o = origin[&c.name];
+        let o = origin.get(&c.name).copied().unwrap_or([0.0, 0.0]);
         let placement = Modification {
             args: vec![Arg::nested(
                 "Placement",
@@ -317,8 +300,6 @@ pub fn export_tree(net: &Network, model: &str, experiment: Option<Experiment>) -
         }));
     }
     let mut equations = Vec::new();
-    let mut links: Vec<(String, String)> = net.connections().map(|(a, b)| (port_ref(&a), port_ref(&b))).collect();
-    links.extend(tacho_links.iter().map(|(a, b)| (port_ref(a), b.clone())));
     for (a, b) in links {
         let at = |r: &str| {
             let (c, p) = r.rsplit_once('.').unwrap_or((r, ""));
@@ -332,7 +313,7 @@ pub fn export_tree(net: &Network, model: &str, experiment: Option<Experiment>) -
             [o[0] + d[0] / 10.0, o[1] + d[1] / 10.0]
         };
         let electrical = matches!(b.rsplit('.').next(), Some("p" | "n"));
-        let mut line = vec![Arg::value("points", points(&[at(&a), at(&b)]))];
+        let mut line = vec![Arg::value("points", points(&orthogonal_route(at(&a), at(&b))))];
         if electrical {
             line.push(Arg::value(
                 "color",
@@ -391,6 +372,111 @@ pub fn export_tree(net: &Network, model: &str, experiment: Option<Experiment>) -
         within: None,
         classes: vec![package],
     })
+}
+
+/// A line from `a` to `b` of horizontal and vertical segments: straight when they share an x
+/// or a y, else over, across at the middle and over again.
+pub fn orthogonal_route(a: [f64; 2], b: [f64; 2]) -> Vec<[f64; 2]> {
+    if a[0] == b[0] || a[1] == b[1] {
+        return vec![a, b];
+    }
+    let mid = (a[0] + b[0]) / 2.0;
+    vec![a, [mid, a[1]], [mid, b[1]], b]
+}
+
+/// Diagram units between the columns of the layout.
+const LAYOUT_STEP: f64 = 40.0;
+/// Diagram units between its rows.
+const ROW_STEP: f64 = 30.0;
+
+/// Where each exported component goes: the chain that carries the power (source, motor,
+/// belt, screw, spring, arm) left to right in the order the connections reach it from the
+/// first component, as in the lab's Figure 1.3; supports (`Fixed`, `Ground`, constant forces,
+/// sensors) and what only ties a chain component to a support (a friction damper to the
+/// frame) hang below the chain component they belong to.
+fn layout(comps: &[Exported], links: &[(String, String)]) -> HashMap<String, [f64; 2]> {
+    let head = |r: &str| r.split('.').next().unwrap_or(r).to_string();
+    let neighbours = |n: &str| -> Vec<String> {
+        let mut v: Vec<String> = Vec::new();
+        for (a, b) in links {
+            for (x, y) in [(head(a), head(b)), (head(b), head(a))] {
+                if x == n && y != n && !v.contains(&y) {
+                    v.push(y);
+                }
+            }
+        }
+        v
+    };
+    let support = |c: &Exported| {
+        c.class.ends_with(".Fixed")
+            || c.class.ends_with(".Ground")
+            || c.class.ends_with(".ConstantForce")
+            || c.class.ends_with(".ConstantTorque")
+            || c.class.ends_with(".Tachometer")
+    };
+    let is_support = |n: &str| comps.iter().any(|c| c.name == n && support(c));
+    // a hanger ties one chain component to supports only
+    let is_hanger = |c: &Exported| {
+        let nb = neighbours(&c.name);
+        !support(c)
+            && nb.iter().any(|n| is_support(n))
+            && nb.iter().filter(|n| !is_support(n)).count() <= 1
+            && !c.class.contains(".Sources.")
+    };
+    let mut main: Vec<&Exported> = comps.iter().filter(|c| !support(c) && !is_hanger(c)).collect();
+    // the chain starts at the source, where the power comes from
+    let source =
+        |c: &&Exported| c.class.contains(".Sources.Step") || c.class.contains(".Sources.Constant") || c.class == "Measbot.PIController";
+    if let Some(k) = main.iter().position(source) {
+        let s = main.remove(k);
+        main.insert(0, s);
+    }
+    let mut column: HashMap<String, usize> = HashMap::new();
+    let mut next_column = 0usize;
+    for start in &main {
+        if column.contains_key(&start.name) {
+            continue;
+        }
+        let base = next_column;
+        let mut queue = std::collections::VecDeque::from([(start.name.clone(), base)]);
+        column.insert(start.name.clone(), base);
+        while let Some((n, k)) = queue.pop_front() {
+            next_column = next_column.max(k + 1);
+            for m in neighbours(&n) {
+                if main.iter().any(|c| c.name == m) && !column.contains_key(&m) {
+                    column.insert(m.clone(), k + 1);
+                    queue.push_back((m, k + 1));
+                }
+            }
+        }
+    }
+    let mut origin: HashMap<String, [f64; 2]> = HashMap::new();
+    let mut filled: HashMap<usize, usize> = HashMap::new();
+    for c in &main {
+        let k = column[&c.name];
+        let row = filled.entry(k).or_insert(0);
+        origin.insert(c.name.clone(), [LAYOUT_STEP * k as f64, -ROW_STEP * *row as f64]);
+        *row += 1;
+    }
+    // hangers, then supports, below what they hang on (free columns to the right otherwise)
+    for pass in 0..2 {
+        for c in comps.iter().filter(|c| if pass == 0 { is_hanger(c) } else { support(c) }) {
+            let anchor = neighbours(&c.name)
+                .into_iter()
+                .find_map(|n| origin.get(&n).copied().map(|o| (n, o)));
+            let (k, x) = match anchor {
+                Some((_, o)) => ((o[0] / LAYOUT_STEP).round() as usize, o[0]),
+                None => {
+                    next_column += 1;
+                    (next_column, LAYOUT_STEP * next_column as f64)
+                }
+            };
+            let row = filled.entry(k).or_insert(0);
+            origin.insert(c.name.clone(), [x, -ROW_STEP * *row as f64]);
+            *row += 1;
+        }
+    }
+    origin
 }
 
 trait ArrayFirst {

@@ -5,6 +5,7 @@
 use super::placement::{Placement, ICON_HALF};
 use crate::elements::PortKind;
 use crate::modelica::ast::*;
+pub use crate::modelica::export::orthogonal_route;
 use crate::modelica::msl::{ClassRole, MslClass};
 use crate::modelica::{self, resolve_type, ImportError, Resolved};
 use std::fmt;
@@ -481,16 +482,6 @@ fn icon_origin(annotation: Option<&Modification>) -> Option<[f64; 2]> {
             (p.len() == 2).then(|| [(p[0][0] + p[1][0]) / 2.0, (p[0][1] + p[1][1]) / 2.0])
         }
     }
-}
-
-/// A line from `a` to `b` of horizontal and vertical segments: straight when they share an x
-/// or a y, else over, across at the middle and over again.
-pub fn orthogonal_route(a: [f64; 2], b: [f64; 2]) -> Vec<[f64; 2]> {
-    if a[0] == b[0] || a[1] == b[1] {
-        return vec![a, b];
-    }
-    let mid = (a[0] + b[0]) / 2.0;
-    vec![a, [mid, a[1]], [mid, b[1]], b]
 }
 
 #[cold]

@@ -652,11 +652,16 @@ impl Document {
 
     /// The port nearest to `point` within [`PORT_PICK_RADIUS`]: (component, port).
     pub fn port_at(&self, point: [f64; 2]) -> Option<(String, String)> {
+        self.port_near(point, PORT_PICK_RADIUS)
+    }
+
+    /// The port nearest to `point` within `radius` [diagram units]: (component, port).
+    pub fn port_near(&self, point: [f64; 2], radius: f64) -> Option<(String, String)> {
         let mut best: Option<(f64, String, String)> = None;
         for c in self.components() {
             for p in &c.ports {
                 let d = (p.position[0] - point[0]).hypot(p.position[1] - point[1]);
-                if d <= PORT_PICK_RADIUS && best.as_ref().is_none_or(|b| d < b.0) {
+                if d <= radius && best.as_ref().is_none_or(|b| d < b.0) {
                     best = Some((d, c.name.clone(), p.name.clone()));
                 }
             }

@@ -58,6 +58,10 @@ pub fn time_constants(sys: &System, x0: &[f64]) -> Result<Vec<Pole>, SimError> {
     let u = sys.input(f64::MAX);
     let (a, _) = sys.jacobians(x0, &u);
     let idx = sys.dynamic_states();
+    if idx.is_empty() {
+        // nalgebra's eigenvalue routine does not take a 0 × 0 matrix
+        return Ok(Vec::new());
+    }
     let a = DMatrix::from_fn(idx.len(), idx.len(), |i, j| a[(idx[i], idx[j])]);
     if a.iter().any(|v| !v.is_finite()) {
         return Err(SimError::solve_failed(

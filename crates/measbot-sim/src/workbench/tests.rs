@@ -425,3 +425,18 @@ fn a_hand_built_motor_compared_with_the_motor_scenario_matches_by_class() {
         "a 3 Ω resistor differs"
     );
 }
+
+#[test]
+fn an_empty_or_a_static_model_checks_without_a_pole() {
+    let d = Document::new("Lab", "Empty");
+    let c = d.check();
+    if let (Some(m), true) = (&c.model, c.is_ok()) {
+        let run = simulate(m, &[], 0.1, 1e-3).expect("simulates nothing");
+        assert!(run.poles.is_empty());
+    }
+    // a fixed flange alone: no state
+    let mut d = Document::new("Lab", "Static");
+    d.add(path("Modelica.Mechanics.Rotational.Components.Fixed"), [0.0, 0.0]);
+    let c = d.check();
+    assert!(c.states.is_empty());
+}

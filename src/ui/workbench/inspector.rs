@@ -1,0 +1,203 @@
+//! The right-hand side of the workbench: the selected component's name and parameters (value
+//! with unit, log slider, the data-sheet value with its derivation), and "Check model".
+
+use crate::workbench::{Change, WorkbenchState};
+use measbot_sim::params::fmt_num;
+use measbot_sim::workbench::{datasheet, Kind, Severity};
+
+/// The selected component's panel, or a hint.
+pub fn selection_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
+    ui.heading("Component");
+    if wb.selection.len() > 1 {
+        ui.label(format!("{} components selected", wb.selection.len()));
+        if ui.button("Make subsystem…").clicked() {
+            wb.begin_subsystem();
+        }
+        return;
+    }
+    let Some(name) = wb.selection.iter().next().cloned() else {
+        if let Some(w) = wb.selected_wire {
+            if let Some(wire) = wb.doc().wires().into_iter().find(|x| x.index == w) {
+                ui.label(format!("connect({}, {})", wire.a, wire.b));
+                if ui.button("Delete connection").clicked() {
+                    wb.delete_selection();
+                }
+            }
+        } else {
+            ui.weak("Select a component to see and set its parameters.");
+        }
+        return;
+    };
+    let Some(c) = wb.doc().component(&name) else { return };
+    // name
+    let key = format!("{name}#name");
+    let mut text = wb.field_text.get(&key).cloned().unwrap_or_else(|| name.clone());
+    ui.horizontal(|ui| {
+        ui.label("Name:");
+        let r = ui.add(egui::TextEdit::singleline(&mut text).desired_width(150.0));
+        r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::TextInput, true, "component name"));
+        if r.lost_focus() && text != name {
+            let new = text.trim().to_string();
+            if wb.edit(Change::Model, |d| d.rename(&name, &new)).is_ok() {
+                wb.selection = [new].into();
+            }
+            wb.field_text.remove(&key);
+        } else if r.changed() {
+            wb.field_text.insert(key.clone(), text.clone());
+        }
+    });
+    ui.label(egui::RichText::new(&c.type_name).monospace().small());
+    if let Kind::Table(class) = &c.kind {
+        ui.label(egui::RichText::new(class.equations).small().weak());
+    }
+    ui.horizontal(|ui| {
+        if ui.button("⟲ Rotate").on_hover_text("90° counter-clockwise (R)").clicked() {
+            wb.edit(Change::Layout, |d| d.rotate(&name)).ok();
+        }
+        if ui.button("⇆ Flip").on_hover_text("mirror left–right (F)").clicked() {
+            wb.edit(Change::Layout, |d| d.flip(&name)).ok();
+        }
+        if let Kind::Subsystem(path) = &c.kind {
+            if ui.button("Open subsystem").on_hover_text("or double-click it").clicked() {
+                let path = path.clone();
+                wb.open_class(&path);
+            }
+        }
+    });
+    ui.separator();
+    if c.params.is_empty() {
+        ui.weak("no parameters");
+    }
+    for p in &c.params {
+        param_row(ui, wb, &c.name, &c.kind, p);
+    }
+}
+
+fn param_row(ui: &mut egui::Ui, wb: &mut WorkbenchState, comp: &str, kind: &Kind, p: &measbot_sim::workbench::ParamView) {
+    let key = format!("{comp}.{}", p.name);
+    ui.horizontal(|ui| {
+        ui.label(egui::RichText::new(&p.name).strong());
+        let shown = match (&p.text, &p.value) {
+            (Some(t), _) => t.clone(),
+            (None, Ok(v)) => fmt_num(*v),
+            (None, Err(_)) => String::new(),
+        };
+        let mut text = wb.field_text.get(&key).cloned().unwrap_or(shown);
+        let r = ui.add(egui::TextEdit::singleline(&mut text).desired_width(110.0));
+        let label = key.clone();
+        r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::TextInput, true, &label));
+        if r.changed() {
+            wb.field_text.insert(key.clone(), text.clone());
+        }
+        let enter = r.lost_focus() || ui.input(|i| i.key_pressed(egui::Key::Enter)) && r.has_focus();
+        if enter && wb.field_text.contains_key(&key) {
+            let t = text.trim().to_string();
+            wb.edit(Change::Model, |d| d.set_param_text(comp, &p.name, &t)).ok();
+            wb.field_text.remove(&key);
+        }
+        ui.label(&p.unit);
+        if p.text.is_some()
+            && ui
+                .small_button("default")
+                .on_hover_text("remove the modifier: the class's default applies")
+                .clicked()
+        {
+            wb.edit(Change::Model, |d| {
+                d.reset_param(comp, &p.name);
+                Ok(())
+            })
+            .ok();
+        }
+    });
+    match &p.value {
+        Ok(v) => {
+            // a log slider over three decades either side (a linear one around 0)
+            let mut x = *v;
+            let (lo, hi, log) = if *v > 0.0 {
+                (v / 1e3, v * 1e3, true)
+            } else if *v < 0.0 {
+                (v * 1e3, v / 1e3, true)
+            } else {
+                (-1.0, 1.0, false)
+            };
+            let r = ui.add(
+                egui::Slider::new(&mut x, lo.min(hi)..=hi.max(lo))
+                    .logarithmic(log)
+                    .show_value(false),
+            );
+            let label = format!("{key} slider");
+            r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::Slider, true, &label));
+            if r.changed() && x != *v {
+                wb.edit(Change::Model, |d| d.set_param(comp, &p.name, x)).ok();
+            }
+        }
+        Err(e) => {
+            ui.colored_label(ui.visuals().error_fg_color, e);
+        }
+    }
+    if let Kind::Table(class) = kind {
+        let options = datasheet::suggestions(class, &p.name);
+        if !options.is_empty() {
+            ui.horizontal_wrapped(|ui| {
+                ui.weak("data sheet:");
+                for o in options {
+                    let r = ui
+                        .small_button(format!("{} = {} {}", o.symbol, fmt_num(o.value), o.unit))
+                        .on_hover_text(format!("{} ({})\n{}\nsource: {}", o.meaning, o.key, o.derivation, o.source));
+                    if r.clicked() {
+                        wb.edit(Change::Model, |d| d.set_param(comp, &p.name, o.value)).ok();
+                    }
+                }
+            });
+        }
+    }
+    ui.add_space(4.0);
+}
+
+/// "Check model": the counts, the states and why, every problem naming its component.
+pub fn check_ui(ui: &mut egui::Ui, wb: &WorkbenchState) {
+    ui.heading("Check model");
+    let c = &wb.check;
+    if c.is_ok() {
+        ui.label(format!("✔ simulates: {} equations, {} unknowns at the connectors", c.equations, c.unknowns))
+            .on_hover_text("a potential and a flow per port; one equation per port from its component (every MSL component is balanced) and, per connection set of k ports, k − 1 equal potentials and one flow sum");
+    } else {
+        ui.colored_label(ui.visuals().error_fg_color, "✖ cannot be simulated as it is");
+    }
+    for f in &c.findings {
+        let colour = match f.severity {
+            Severity::Error => ui.visuals().error_fg_color,
+            Severity::Warning => ui.visuals().warn_fg_color,
+        };
+        let text = if f.element.is_empty() {
+            f.text.clone()
+        } else {
+            format!("{}: {}", f.element, f.text)
+        };
+        ui.add(egui::Label::new(egui::RichText::new(text).color(colour)).wrap());
+    }
+    if !c.states.is_empty() {
+        ui.label(egui::RichText::new(format!("{} states", c.states.len())).strong());
+        for s in &c.states {
+            ui.label(format!("{} [{}]", s.name, s.unit)).on_hover_text(&s.reason);
+            ui.add(egui::Label::new(egui::RichText::new(&s.reason).small().weak()).wrap());
+        }
+    }
+    if let Some(run) = &wb.run {
+        ui.separator();
+        ui.label(
+            egui::RichText::new(if wb.stale {
+                "Time constants (stale: of the last good model)"
+            } else {
+                "Time constants and modes"
+            })
+            .strong(),
+        );
+        if run.poles.is_empty() {
+            ui.weak("no dynamic state");
+        }
+        for p in &run.poles {
+            ui.label(p.describe());
+        }
+    }
+}

@@ -1,0 +1,338 @@
+//! The model workbench (OMEdit style): a toolbar (new, open, save, undo, redo, the built-in
+//! scenarios as diagrams, the path of the model being edited), the palette grouped by domain
+//! on the left, the canvas above the plots in the centre, the selected component's parameters
+//! and "Check model" on the right. Keyboard: Delete, Ctrl+Z, Ctrl+Shift+Z (Ctrl+Y), Ctrl+D,
+//! arrows to nudge (Shift: ×5), R rotate, F flip, Escape to deselect.
+
+pub mod canvas;
+pub mod icons;
+pub mod inspector;
+pub mod results;
+
+use crate::state::{AppState, Request};
+use crate::workbench::{Change, WorkbenchState};
+use canvas::{PaletteItem, SubsystemItem, GRID};
+use measbot_sim::modelica::msl::Library;
+use measbot_sim::scenario::Scenario;
+
+/// Draws the workbench into `ui`.
+pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
+    let frame = egui::Frame::side_top_panel(ui.style()).fill(egui::Color32::TRANSPARENT);
+    egui::Panel::top("wb_toolbar").frame(frame).show(ui, |ui| toolbar_ui(ui, state));
+    let wb = &mut state.workbench;
+    keyboard(ui, wb);
+    egui::Panel::left("wb_palette").frame(frame).exact_size(190.0).show(ui, |ui| {
+        egui::ScrollArea::vertical().show(ui, |ui| palette_ui(ui, wb));
+    });
+    egui::Panel::right("wb_inspector").frame(frame).exact_size(330.0).show(ui, |ui| {
+        let width = ui.available_width();
+        egui::ScrollArea::vertical().show(ui, |ui| {
+            ui.set_max_width(width);
+            inspector::selection_ui(ui, wb);
+            ui.separator();
+            inspector::check_ui(ui, wb);
+        });
+    });
+    let centre = egui::Frame::central_panel(ui.style()).fill(egui::Color32::TRANSPARENT);
+    egui::CentralPanel::default().frame(centre).show(ui, |ui| {
+        let h = ui.available_height();
+        egui::Panel::bottom("wb_results")
+            .resizable(true)
+            .default_size((h * 0.45).max(200.0))
+            .frame(egui::Frame::NONE)
+            .show(ui, |ui| {
+                results::controls_ui(ui, wb);
+                results::plots_ui(ui, wb);
+            });
+        egui::CentralPanel::default()
+            .frame(egui::Frame::NONE)
+            .show(ui, |ui| canvas::show(ui, wb));
+    });
+    if let Some(d) = &mut wb.subsystem_dialog {
+        let mut open = true;
+        let mut make = false;
+        egui::Window::new("Make subsystem")
+            .open(&mut open)
+            .collapsible(false)
+            .show(ui.ctx(), |ui| {
+                ui.label(format!("Contains: {}", d.members.join(", ")));
+                ui.horizontal(|ui| {
+                    ui.label("Model name:");
+                    let r = ui.text_edit_singleline(&mut d.name);
+                    r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::TextInput, true, "subsystem name"));
+                });
+                ui.label("Ports that become its connectors (those connected outside are ticked):");
+                for (port, on) in &mut d.ports {
+                    ui.checkbox(on, port.as_str());
+                }
+                make = ui.button("Make subsystem").clicked();
+            });
+        if make {
+            wb.finish_subsystem().ok();
+        } else if !open {
+            wb.subsystem_dialog = None;
+        }
+    }
+}
+
+/// The status line: why the model is not simulated, or that it is.
+pub fn status_ui(ui: &mut egui::Ui, wb: &WorkbenchState) {
+    ui.horizontal_centered(|ui| match &wb.problem {
+        Some(p) => {
+            let text = if wb.stale {
+                format!("Cannot simulate: {p} — showing the last good model's results (stale)")
+            } else {
+                format!("Cannot simulate: {p}")
+            };
+            ui.add(egui::Label::new(egui::RichText::new(text.clone()).color(ui.visuals().error_fg_color)).truncate())
+                .on_hover_text(text);
+        }
+        None => {
+            ui.label(egui::RichText::new(format!("✔ {} checks and simulates ({:.1} ms)", wb.doc().class_path(), wb.update_ms)).weak());
+        }
+    });
+}
+
+fn toolbar_ui(ui: &mut egui::Ui, state: &mut AppState) {
+    let wb = &mut state.workbench;
+    ui.horizontal_wrapped(|ui| {
+        if ui
+            .button("New")
+            .on_hover_text("an empty model (undo brings the old one back)")
+            .clicked()
+        {
+            wb.new_model();
+        }
+        if ui
+            .button("Open…")
+            .on_hover_text("a Modelica file (.mo): MSL 4.0 classes of the palette, the Measbot package, subsystems")
+            .clicked()
+        {
+            state.requests.push(Request::OpenModel);
+        }
+        if ui
+            .button("Save")
+            .on_hover_text("the Modelica file, layout included, as OMEdit reads it")
+            .clicked()
+        {
+            state.requests.push(Request::SaveModel);
+        }
+        if ui.button("Export CSV").clicked() {
+            state.requests.push(Request::ExportWorkbenchCsv);
+        }
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            let r = ui.add(egui::TextEdit::singleline(&mut wb.path_text).desired_width(160.0));
+            r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::TextInput, true, "file path"));
+        }
+        ui.separator();
+        let undo = ui
+            .add_enabled(wb.editor.can_undo(), egui::Button::new("↶ Undo"))
+            .on_hover_text("Ctrl+Z");
+        if undo.clicked() {
+            wb.undo();
+        }
+        let redo = ui
+            .add_enabled(wb.editor.can_redo(), egui::Button::new("↷ Redo"))
+            .on_hover_text("Ctrl+Shift+Z");
+        if redo.clicked() {
+            wb.redo();
+        }
+        let any = !wb.selection.is_empty();
+        if ui
+            .add_enabled(any || wb.selected_wire.is_some(), egui::Button::new("Delete"))
+            .clicked()
+        {
+            wb.delete_selection();
+        }
+        if ui
+            .add_enabled(any, egui::Button::new("Duplicate"))
+            .on_hover_text("Ctrl+D")
+            .clicked()
+        {
+            wb.duplicate_selection();
+        }
+        if ui.add_enabled(any, egui::Button::new("Make subsystem…")).clicked() {
+            wb.begin_subsystem();
+        }
+        if ui.button("Fit").on_hover_text("the whole diagram in view").clicked() {
+            wb.fit_view();
+        }
+        ui.separator();
+        ui.label("Start from:");
+        let mut picked = None;
+        let r = egui::ComboBox::from_id_salt("wb_scenario")
+            .selected_text("a built-in scenario…")
+            .show_ui(ui, |ui| {
+                for &s in Scenario::ALL {
+                    if ui.selectable_label(false, s.name()).on_hover_text(s.description()).clicked() {
+                        picked = Some(s);
+                    }
+                }
+            });
+        r.response
+            .widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::ComboBox, true, "Start from"));
+        if let Some(s) = picked {
+            if let Err(e) = wb.open_scenario(s) {
+                wb.messages.push(e);
+            }
+        }
+        ui.separator();
+        // where we are: the file's models, the edited one marked
+        let current = wb.doc().class_path().to_string();
+        let models = wb.doc().models();
+        if models.len() > 1 {
+            ui.label("Model:");
+            let mut open = None;
+            egui::ComboBox::from_id_salt("wb_model").selected_text(&current).show_ui(ui, |ui| {
+                for m in &models {
+                    if ui.selectable_label(*m == current, m).clicked() {
+                        open = Some(m.clone());
+                    }
+                }
+            });
+            if let Some(m) = open {
+                wb.open_class(&m);
+            }
+        } else {
+            ui.label(format!("Model: {current}"));
+        }
+        ui.weak(format!("check + simulate {:.1} ms", wb.update_ms));
+    });
+    if let Some(m) = wb.messages.last() {
+        let text = m.clone();
+        ui.horizontal(|ui| {
+            if ui.small_button("dismiss").clicked() {
+                wb.messages.pop();
+            }
+            ui.add(egui::Label::new(egui::RichText::new(text).color(ui.visuals().warn_fg_color)).truncate());
+        });
+    }
+}
+
+/// The palette: every class of the table by domain, and the file's other models (subsystems).
+fn palette_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
+    ui.heading("Library");
+    ui.weak("drag onto the canvas, or click to place");
+    for lib in Library::ALL {
+        egui::CollapsingHeader::new(lib.title())
+            .default_open(lib != Library::Connectors)
+            .show(ui, |ui| {
+                for class in lib.classes() {
+                    let r = ui
+                        .add(egui::Button::new(class.short_name()).sense(egui::Sense::click_and_drag()))
+                        .on_hover_text(format!("{}\n{}", class.path, class.equations));
+                    r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::Button, true, class.path));
+                    if r.drag_started() {
+                        r.dnd_set_drag_payload(PaletteItem(class));
+                    }
+                    if r.clicked() {
+                        let at = free_spot(wb);
+                        if let Ok(name) = wb.edit(Change::Model, |d| Ok(d.add(class, at))) {
+                            wb.selection = [name].into();
+                        }
+                    }
+                }
+            });
+    }
+    let current = wb.doc().class_path().to_string();
+    let subs: Vec<String> = wb
+        .doc()
+        .models()
+        .into_iter()
+        .filter(|m| *m != current && !m.starts_with("Measbot."))
+        .collect();
+    if !subs.is_empty() {
+        egui::CollapsingHeader::new("This file's models").default_open(true).show(ui, |ui| {
+            for m in subs {
+                let short = m.rsplit('.').next().unwrap_or(&m).to_string();
+                let r = ui
+                    .add(egui::Button::new(&short).sense(egui::Sense::click_and_drag()))
+                    .on_hover_text(&m);
+                if r.drag_started() {
+                    r.dnd_set_drag_payload(SubsystemItem(m.clone()));
+                }
+                if r.clicked() {
+                    let at = free_spot(wb);
+                    if let Ok(name) = wb.edit(Change::Model, |d| d.add_instance(&m, at)) {
+                        wb.selection = [name].into();
+                    }
+                }
+            }
+        });
+    }
+}
+
+/// A place for a clicked palette item: right of the rightmost component, on the view's row.
+fn free_spot(wb: &WorkbenchState) -> [f64; 2] {
+    let comps = wb.doc().components();
+    let x = comps.iter().map(|c| c.placement.centre()[0]).fold(f64::NEG_INFINITY, f64::max);
+    if x.is_finite() {
+        let y = comps.iter().map(|c| c.placement.centre()[1]).sum::<f64>() / comps.len() as f64;
+        [((x + 30.0) / GRID).round() * GRID, (y / GRID).round() * GRID]
+    } else {
+        [(wb.view.centre[0] / GRID).round() * GRID, (wb.view.centre[1] / GRID).round() * GRID]
+    }
+}
+
+fn keyboard(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
+    if ui.ctx().egui_wants_keyboard_input() {
+        return;
+    }
+    let (undo, redo, delete, duplicate, rotate, flip, escape, nudge) = ui.input_mut(|i| {
+        let redo = i.consume_key(egui::Modifiers::COMMAND | egui::Modifiers::SHIFT, egui::Key::Z)
+            || i.consume_key(egui::Modifiers::COMMAND, egui::Key::Y);
+        let undo = i.consume_key(egui::Modifiers::COMMAND, egui::Key::Z);
+        let delete = i.consume_key(egui::Modifiers::NONE, egui::Key::Delete) || i.consume_key(egui::Modifiers::NONE, egui::Key::Backspace);
+        let duplicate = i.consume_key(egui::Modifiers::COMMAND, egui::Key::D);
+        let rotate = i.consume_key(egui::Modifiers::NONE, egui::Key::R);
+        let flip = i.consume_key(egui::Modifiers::NONE, egui::Key::F);
+        let escape = i.consume_key(egui::Modifiers::NONE, egui::Key::Escape);
+        let step = if i.modifiers.shift { 5.0 * GRID } else { GRID };
+        let mut nudge = [0.0, 0.0];
+        for (key, d) in [
+            (egui::Key::ArrowLeft, [-step, 0.0]),
+            (egui::Key::ArrowRight, [step, 0.0]),
+            (egui::Key::ArrowUp, [0.0, step]),
+            (egui::Key::ArrowDown, [0.0, -step]),
+        ] {
+            if i.key_pressed(key) {
+                nudge = d;
+            }
+        }
+        (undo, redo, delete, duplicate, rotate, flip, escape, nudge)
+    });
+    if undo {
+        wb.undo();
+    }
+    if redo {
+        wb.redo();
+    }
+    if delete {
+        wb.delete_selection();
+    }
+    if duplicate {
+        wb.duplicate_selection();
+    }
+    let names: Vec<String> = wb.selection.iter().cloned().collect();
+    if rotate || flip {
+        wb.edit(Change::Layout, |d| {
+            for n in &names {
+                if rotate {
+                    d.rotate(n)?;
+                } else {
+                    d.flip(n)?;
+                }
+            }
+            Ok(())
+        })
+        .ok();
+    }
+    if nudge != [0.0, 0.0] && !names.is_empty() {
+        wb.edit(Change::Layout, |d| d.move_by(&names, nudge)).ok();
+    }
+    if escape {
+        wb.selection.clear();
+        wb.selected_wire = None;
+    }
+}

@@ -1,0 +1,206 @@
+//! The workbench's results: the experiment, which variables to plot, the plots (live,
+//! baselines dashed, the compared built-in scenario dotted) and the comparison's largest
+//! difference per signal.
+
+use crate::ui::plots::{baseline_colour, envelope, nice_grid, LIVE_COLOUR};
+use crate::workbench::{Change, WorkbenchState};
+use egui::Color32;
+use egui_plot::{AxisHints, Line, LineStyle, Plot, PlotPoints};
+use measbot_sim::params::fmt_num;
+use measbot_sim::scenario::Scenario;
+
+/// The reference's colour in the plots.
+pub const REFERENCE_COLOUR: Color32 = Color32::from_rgb(200, 60, 60);
+
+/// The experiment's fields and the comparison picker.
+pub fn controls_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
+    ui.horizontal_wrapped(|ui| {
+        let (stop, interval) = wb.doc().experiment();
+        for (label, key, value) in [("Stop time", "#stop", stop), ("Interval", "#interval", interval)] {
+            ui.label(format!("{label}:"));
+            let mut text = wb.field_text.get(key).cloned().unwrap_or_else(|| fmt_num(value));
+            let r = ui.add(egui::TextEdit::singleline(&mut text).desired_width(60.0));
+            r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::TextInput, true, label));
+            if r.changed() {
+                wb.field_text.insert(key.into(), text.clone());
+            }
+            if r.lost_focus() && wb.field_text.contains_key(key) {
+                match text.trim().parse::<f64>() {
+                    Ok(v) => {
+                        let (s, i) = if key == "#stop" { (v, interval) } else { (stop, v) };
+                        wb.edit(Change::Model, |d| d.set_experiment(s, i)).ok();
+                    }
+                    Err(_) => wb.messages.push(format!("{label}: '{text}' is not a number of seconds")),
+                }
+                wb.field_text.remove(key);
+            }
+            ui.label("s");
+        }
+        ui.separator();
+        ui.label("Compare with:");
+        let current = wb.compare_with;
+        let mut picked = None;
+        let r = egui::ComboBox::from_id_salt("wb_compare")
+            .selected_text(current.map_or("—", |s| s.name()))
+            .show_ui(ui, |ui| {
+                if ui.selectable_label(current.is_none(), "—").clicked() {
+                    picked = Some(None);
+                }
+                for &s in Scenario::ALL {
+                    if ui.selectable_label(current == Some(s), s.name()).clicked() {
+                        picked = Some(Some(s));
+                    }
+                }
+            });
+        r.response
+            .widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::ComboBox, true, "Compare with"));
+        if let Some(p) = picked {
+            wb.set_compare(p);
+        }
+        if ui
+            .button("Pin baseline")
+            .on_hover_text("keep this run to compare later ones with (dashed)")
+            .clicked()
+        {
+            wb.pin();
+        }
+        if !wb.pinned.is_empty() && ui.button("Clear baselines").clicked() {
+            wb.pinned.clear();
+        }
+    });
+    // variables
+    ui.horizontal_wrapped(|ui| {
+        ui.label("Plot:");
+        let shown = wb.shown_variables();
+        let mut remove = None;
+        for v in &shown {
+            if ui.small_button(format!("{v} ✖")).on_hover_text("stop plotting it").clicked() {
+                remove = Some(v.clone());
+            }
+        }
+        let mut add = None;
+        egui::ComboBox::from_id_salt("wb_add_variable")
+            .selected_text("add variable…")
+            .height(300.0)
+            .show_ui(ui, |ui| {
+                for v in &wb.variables {
+                    if !shown.contains(v) && ui.selectable_label(false, v).clicked() {
+                        add = Some(v.clone());
+                    }
+                }
+            });
+        if let Some(v) = remove {
+            wb.outputs = shown.iter().filter(|x| **x != v).cloned().collect();
+            if wb.outputs.is_empty() {
+                wb.outputs = vec![v.clone()];
+                wb.messages.push("at least one variable stays plotted".into());
+            }
+            wb.update();
+        }
+        if let Some(v) = add {
+            wb.outputs = shown;
+            wb.outputs.push(v);
+            wb.update();
+        }
+    });
+    if !wb.comparison.is_empty() {
+        let s = wb.compare_with.map_or("", |s| s.name());
+        ui.label(egui::RichText::new(format!("Largest difference from {s}:")).strong());
+        for c in &wb.comparison {
+            let rel = if c.reference_peak > 0.0 {
+                c.largest_difference / c.reference_peak * 100.0
+            } else {
+                0.0
+            };
+            ui.label(format!(
+                "{} vs {}: {} {} ({} % of its peak {} {})",
+                c.ours,
+                c.theirs,
+                fmt_num(c.largest_difference),
+                c.unit,
+                fmt_num(rel),
+                fmt_num(c.reference_peak),
+                c.unit
+            ));
+        }
+    } else if let Some(s) = wb.compare_with {
+        ui.weak(format!(
+            "no variable of this model matches one of {} (same name, or the only component of its class in both)",
+            s.name()
+        ));
+    }
+}
+
+/// The plots of the last good run.
+pub fn plots_ui(ui: &mut egui::Ui, wb: &WorkbenchState) {
+    let Some(run) = &wb.run else {
+        ui.weak("nothing simulated yet: build a model that checks");
+        return;
+    };
+    if wb.stale {
+        ui.colored_label(
+            ui.visuals().warn_fg_color,
+            "⚠ stale: the model has problems now; these are the last good model's results",
+        );
+    }
+    let sim = &run.simulation;
+    let n = sim.channels.len().max(1);
+    let h = ((ui.available_height() - 4.0) / n as f32 - 30.0).max(120.0);
+    let group = egui::Id::unique("workbench time axis");
+    let t_end = sim.times.last().copied().unwrap_or(1.0);
+    egui::ScrollArea::vertical().id_salt("wb_plots").show(ui, |ui| {
+        for ch in &sim.channels {
+            let unit = ch.unit;
+            ui.strong(format!("{} [{unit}]", ch.name));
+            let reference = wb.comparison.iter().find(|c| c.ours == ch.name);
+            Plot::new(("wb_plot", &ch.name))
+                .height(h)
+                .link_axis(group, [true, false])
+                .allow_drag(false)
+                .allow_scroll(false)
+                .allow_zoom([true, false])
+                .show_background(false)
+                .x_grid_spacer(nice_grid)
+                .y_grid_spacer(nice_grid)
+                .custom_x_axes(vec![AxisHints::new_x().label("time [s]")])
+                .custom_y_axes(vec![AxisHints::new_y().min_thickness(48.0)])
+                .show(ui, |pui| {
+                    let columns = pui.transform().frame().width().max(100.0) as usize;
+                    let range = (0.0, t_end);
+                    pui.line(
+                        Line::new(
+                            format!("{} (live)", ch.name),
+                            PlotPoints::from(envelope(&sim.times, &ch.values, range, columns)),
+                        )
+                        .color(LIVE_COLOUR)
+                        .width(1.5),
+                    );
+                    for (i, (label, base)) in wb.pinned.iter().enumerate() {
+                        if let Some(b) = base.channels.iter().find(|c| c.name == ch.name) {
+                            pui.line(
+                                Line::new(
+                                    format!("baseline {}: {label}", i + 1),
+                                    PlotPoints::from(envelope(&base.times, &b.values, range, columns)),
+                                )
+                                .color(baseline_colour(i))
+                                .style(LineStyle::dashed_loose())
+                                .width(2.0),
+                            );
+                        }
+                    }
+                    if let Some(r) = reference {
+                        let name = wb.compare_with.map_or("reference", |s| s.name());
+                        pui.line(
+                            Line::new(
+                                format!("{name}: {}", r.theirs),
+                                PlotPoints::from(envelope(&sim.times, &r.reference, range, columns)),
+                            )
+                            .color(REFERENCE_COLOUR)
+                            .style(LineStyle::dotted_dense())
+                            .width(2.0),
+                        );
+                    }
+                });
+        }
+    });
+}

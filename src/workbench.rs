@@ -1,0 +1,483 @@
+//! The workbench's app state (no drawing): the document with its undo history, the selection,
+//! the check of the model and its last good simulation, what is plotted, the comparison with a
+//! built-in scenario, and the canvas view. The UI (`ui::workbench`) reads it and edits through
+//! it; every rule of the model lives in `measbot_sim::workbench`.
+
+use measbot_sim::modelica::{ImportedModel, SimSettings, Simulation};
+use measbot_sim::scenario::{Run, Scenario};
+use measbot_sim::workbench::compare::{self, Compared};
+use measbot_sim::workbench::{self, Check, Document, EditError, Editor, WorkbenchRun};
+use std::collections::BTreeSet;
+use web_time::Instant;
+
+/// What an edit changes: only the drawing (no new check or simulation), or the model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Change {
+    /// Positions, rotations, lines.
+    Layout,
+    /// Components, connections, names, parameters, the experiment.
+    Model,
+}
+
+/// The canvas's view: the diagram point at the canvas centre and the zoom.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CanvasView {
+    /// Diagram point shown at the centre of the canvas.
+    pub centre: [f64; 2],
+    /// Screen points per diagram unit.
+    pub zoom: f64,
+}
+
+impl Default for CanvasView {
+    fn default() -> Self {
+        CanvasView {
+            centre: [0.0, 0.0],
+            zoom: 2.5,
+        }
+    }
+}
+
+/// The "make subsystem" dialog: the new model's name and which ports become connectors.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SubsystemDialog {
+    /// The components it will contain.
+    pub members: Vec<String>,
+    /// The new model's name.
+    pub name: String,
+    /// Every port of the members, and whether it becomes a connector.
+    pub ports: Vec<(String, bool)>,
+}
+
+/// The workbench.
+pub struct WorkbenchState {
+    /// The document and its history.
+    pub editor: Editor,
+    /// Selected components, by name.
+    pub selection: BTreeSet<String>,
+    /// The selected connection (its index), if any.
+    pub selected_wire: Option<usize>,
+    /// The check of the current model.
+    pub check: Check,
+    /// The last good simulation (kept, marked stale, while the model has problems).
+    pub run: Option<WorkbenchRun>,
+    /// Whether `run` is from an earlier version of the model.
+    pub stale: bool,
+    /// Why the current model was not simulated (a check error or a solver failure).
+    pub problem: Option<String>,
+    /// The variables chosen for plotting (MSL paths); empty: every state.
+    pub outputs: Vec<String>,
+    /// Every variable of the model that can be plotted.
+    pub variables: Vec<String>,
+    /// The scenario compared with, and the comparison.
+    pub compare_with: Option<Scenario>,
+    /// The comparison's signals.
+    pub comparison: Vec<Compared>,
+    /// The canvas's view.
+    pub view: CanvasView,
+    /// The open "make subsystem" dialog.
+    pub subsystem_dialog: Option<SubsystemDialog>,
+    /// Incremented on every change of the document (autosave follows it).
+    pub revision: u64,
+    /// Wall time of the last check + simulation [ms].
+    pub update_ms: f64,
+    /// The file name offered on save.
+    pub file_name: String,
+    /// Messages for the user (refused edits, opened files).
+    pub messages: Vec<String>,
+    /// Text typed into parameter and name fields, by field key, until accepted.
+    pub field_text: std::collections::BTreeMap<String, String>,
+    /// The path typed into the desktop's open/save field.
+    pub path_text: String,
+    /// Runs kept for comparison (label, samples).
+    pub pinned: Vec<(String, Simulation)>,
+    /// Whether the canvas should fit the diagram into view on its next frame.
+    pub fit_pending: bool,
+}
+
+impl Default for WorkbenchState {
+    fn default() -> Self {
+        WorkbenchState::new(Document::new("Lab", "MyModel"))
+    }
+}
+
+impl WorkbenchState {
+    /// A workbench on `doc`, checked and simulated.
+    pub fn new(doc: Document) -> Self {
+        let check = doc.check();
+        let mut s = WorkbenchState {
+            editor: Editor::new(doc),
+            selection: BTreeSet::new(),
+            selected_wire: None,
+            check,
+            run: None,
+            stale: false,
+            problem: None,
+            outputs: Vec::new(),
+            variables: Vec::new(),
+            compare_with: None,
+            comparison: Vec::new(),
+            view: CanvasView::default(),
+            subsystem_dialog: None,
+            revision: 0,
+            update_ms: 0.0,
+            file_name: "MyModel.mo".into(),
+            messages: Vec::new(),
+            field_text: Default::default(),
+            path_text: "MyModel.mo".into(),
+            pinned: Vec::new(),
+            fit_pending: true,
+        };
+        s.update();
+        s.fit_view();
+        s
+    }
+
+    /// The document.
+    pub fn doc(&self) -> &Document {
+        self.editor.doc()
+    }
+
+    /// Applies an edit as one undo step; a refused edit changes nothing and its message is
+    /// kept in `messages`.
+    pub fn edit<T>(&mut self, change: Change, f: impl FnOnce(&mut Document) -> Result<T, EditError>) -> Result<T, String> {
+        match self.editor.edit(f) {
+            Ok(v) => {
+                self.changed(change);
+                Ok(v)
+            }
+            Err(e) => {
+                let msg = e.to_string();
+                self.messages.push(msg.clone());
+                Err(msg)
+            }
+        }
+    }
+
+    /// A step of a continuous edit (a drag) after [`Editor::checkpoint`]: no new undo step.
+    pub fn edit_in_place<T>(&mut self, change: Change, f: impl FnOnce(&mut Document) -> Result<T, EditError>) -> Result<T, String> {
+        let r = self.editor.edit_in_place(f).map_err(|e| e.to_string());
+        if r.is_ok() {
+            self.changed(change);
+        }
+        r
+    }
+
+    /// After any change of the document: a new revision; for a model change, a new check and
+    /// simulation.
+    pub fn changed(&mut self, change: Change) {
+        self.revision += 1;
+        // a selection of removed components or connections goes
+        let names: BTreeSet<String> = self.doc().components().into_iter().map(|c| c.name).collect();
+        self.selection.retain(|n| names.contains(n));
+        if self.selected_wire.is_some_and(|w| w >= self.doc().wires().len()) {
+            self.selected_wire = None;
+        }
+        if change == Change::Model {
+            self.update();
+        }
+    }
+
+    /// Undoes the last edit.
+    pub fn undo(&mut self) {
+        if self.editor.undo() {
+            self.changed(Change::Model);
+        }
+    }
+
+    /// Redoes the last undone edit.
+    pub fn redo(&mut self) {
+        if self.editor.redo() {
+            self.changed(Change::Model);
+        }
+    }
+
+    /// Checks and simulates the current model. With problems, the last good run stays, stale.
+    pub fn update(&mut self) {
+        let start = Instant::now();
+        self.check = self.doc().check();
+        if let Some(e) = self.check.errors().next() {
+            self.problem = Some(if e.element.is_empty() {
+                e.text.clone()
+            } else {
+                format!("{}: {}", e.element, e.text)
+            });
+            self.stale = self.run.is_some();
+            self.update_ms = start.elapsed().as_secs_f64() * 1e3;
+            return;
+        }
+        let Some(model) = self.check.model.clone() else {
+            self.problem = Some("the model could not be imported".into());
+            self.stale = self.run.is_some();
+            return;
+        };
+        self.variables = Document::variables(&model);
+        self.outputs.retain(|o| self.variables.contains(o));
+        if self.outputs.is_empty() {
+            self.outputs = default_plots(&model);
+        }
+        let (stop, interval) = self.doc().experiment();
+        match workbench::simulate(&model, &self.outputs, stop, interval) {
+            Ok(run) => {
+                self.run = Some(run);
+                self.stale = false;
+                self.problem = None;
+            }
+            Err(e) => {
+                self.problem = Some(format!("the solver failed: {e}"));
+                self.stale = self.run.is_some();
+            }
+        }
+        self.update_comparison(&model);
+        self.update_ms = start.elapsed().as_secs_f64() * 1e3;
+    }
+
+    fn update_comparison(&mut self, ours: &ImportedModel) {
+        self.comparison.clear();
+        let Some(s) = self.compare_with else { return };
+        let reference = match Document::from_run(&Run::new(s)) {
+            Ok(d) => d.check().model,
+            Err(e) => {
+                self.messages.push(format!("compare with {}: {e}", s.name()));
+                return;
+            }
+        };
+        let Some(theirs) = reference else { return };
+        let (stop, interval) = self.doc().experiment();
+        match compare::compare(ours, &theirs, SimSettings::new(stop, interval)) {
+            Ok(c) => self.comparison = c,
+            Err(e) => self.messages.push(format!("compare with {}: {e}", s.name())),
+        }
+    }
+
+    /// Compares with scenario `s` (or stops comparing).
+    pub fn set_compare(&mut self, s: Option<Scenario>) {
+        self.compare_with = s;
+        self.update();
+    }
+
+    /// Opens Modelica text as the document (undoable); a refused file leaves the diagram as
+    /// it was and the message names the line and column.
+    pub fn open_text(&mut self, file_name: &str, text: &str) -> Result<(), String> {
+        match Document::open(text) {
+            Ok(doc) => {
+                self.editor.replace(doc);
+                self.selection.clear();
+                self.selected_wire = None;
+                self.file_name = file_name.to_string();
+                self.changed(Change::Model);
+                self.fit_view();
+                self.messages.push(format!("opened {file_name}"));
+                Ok(())
+            }
+            Err(e) => {
+                let msg = format!("{file_name}: {e} — the diagram was kept");
+                self.messages.push(msg.clone());
+                Err(msg)
+            }
+        }
+    }
+
+    /// Opens built-in scenario `s` as a diagram, and compares with it.
+    pub fn open_scenario(&mut self, s: Scenario) -> Result<(), String> {
+        let doc = Document::from_run(&Run::new(s)).map_err(|e| e.to_string())?;
+        self.editor.replace(doc);
+        self.selection.clear();
+        self.selected_wire = None;
+        self.file_name = format!("{}.mo", measbot_sim::modelica::model_name(s.name()));
+        self.compare_with = Some(s);
+        self.changed(Change::Model);
+        self.fit_view();
+        Ok(())
+    }
+
+    /// A new, empty model (undoable).
+    pub fn new_model(&mut self) {
+        self.editor.replace(Document::new("Lab", "MyModel"));
+        self.selection.clear();
+        self.selected_wire = None;
+        self.compare_with = None;
+        self.file_name = "MyModel.mo".into();
+        self.changed(Change::Model);
+        self.view = CanvasView::default();
+    }
+
+    /// The Modelica text to save.
+    pub fn text(&self) -> String {
+        self.doc().text()
+    }
+
+    /// Asks the canvas to fit the diagram into view on its next frame.
+    pub fn fit_view(&mut self) {
+        self.fit_pending = true;
+    }
+
+    /// Fits the diagram into a canvas `width` × `height` [px]: centred, zoomed so that it
+    /// fills it with a margin (at most 6 px per unit).
+    pub fn fit_into(&mut self, width: f64, height: f64) {
+        self.fit_pending = false;
+        let comps = self.doc().components();
+        if comps.is_empty() {
+            self.view = CanvasView::default();
+            return;
+        }
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for c in &comps {
+            let p = c.placement.centre();
+            let h = c.placement.half_size();
+            for k in 0..2 {
+                lo[k] = lo[k].min(p[k] - h[k]);
+                hi[k] = hi[k].max(p[k] + h[k]);
+            }
+        }
+        // names above the icons need room too
+        hi[1] += 8.0;
+        self.view.centre = [(lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0];
+        let margin = 20.0;
+        let zoom = (width / (hi[0] - lo[0] + margin)).min(height / (hi[1] - lo[1] + margin));
+        self.view.zoom = zoom.clamp(0.3, 6.0);
+    }
+
+    /// Opens the "make subsystem" dialog for the selection: its ports, those connected outside
+    /// ticked.
+    pub fn begin_subsystem(&mut self) {
+        let members: Vec<String> = self.selection.iter().cloned().collect();
+        if members.is_empty() {
+            self.messages
+                .push("make subsystem: select the components it should contain first".into());
+            return;
+        }
+        let boundary = self.doc().boundary_ports(&members);
+        let mut ports = Vec::new();
+        for c in self.doc().components().into_iter().filter(|c| members.contains(&c.name)) {
+            for p in &c.ports {
+                let r = c.port_ref(&p.name);
+                let on = boundary.contains(&r);
+                ports.push((r, on));
+            }
+        }
+        let taken = self.doc().models();
+        let name = (1..)
+            .map(|k| if k == 1 { "Subsystem".to_string() } else { format!("Subsystem{k}") })
+            .find(|n| !taken.iter().any(|m| m.rsplit('.').next() == Some(n)))
+            .unwrap_or_else(|| "Subsystem".into());
+        self.subsystem_dialog = Some(SubsystemDialog { members, name, ports });
+    }
+
+    /// Makes the dialog's subsystem.
+    pub fn finish_subsystem(&mut self) -> Result<String, String> {
+        let Some(d) = self.subsystem_dialog.clone() else {
+            return Err("no subsystem dialog open".into());
+        };
+        let exposed: Vec<String> = d.ports.iter().filter(|p| p.1).map(|p| p.0.clone()).collect();
+        let r = self.edit(Change::Model, |doc| doc.make_subsystem(&d.members, &d.name, &exposed));
+        if let Ok(inst) = &r {
+            self.subsystem_dialog = None;
+            self.selection = [inst.clone()].into();
+        }
+        r
+    }
+
+    /// Edits model `class` of the file (a subsystem's inside, or back to the top).
+    pub fn open_class(&mut self, class: &str) {
+        let class = class.to_string();
+        if self.editor.edit_in_place(|d| d.open_class(&class)).is_ok() {
+            self.selection.clear();
+            self.selected_wire = None;
+            self.changed(Change::Model);
+            self.fit_view();
+        }
+    }
+
+    /// Removes the selected components, or the selected connection.
+    pub fn delete_selection(&mut self) {
+        if !self.selection.is_empty() {
+            let names: Vec<String> = self.selection.iter().cloned().collect();
+            self.edit(Change::Model, |d| {
+                d.remove(&names);
+                Ok(())
+            })
+            .ok();
+            self.selection.clear();
+        } else if let Some(w) = self.selected_wire.take() {
+            self.edit(Change::Model, |d| d.disconnect(w)).ok();
+        }
+    }
+
+    /// Duplicates the selection and selects the copies.
+    pub fn duplicate_selection(&mut self) {
+        let names: Vec<String> = self.selection.iter().cloned().collect();
+        if let Ok(copies) = self.edit(Change::Model, |d| Ok(d.duplicate(&names))) {
+            self.selection = copies.into_iter().collect();
+        }
+    }
+
+    /// The variables plotted: the chosen ones, else those of the last run (every state).
+    pub fn shown_variables(&self) -> Vec<String> {
+        if !self.outputs.is_empty() {
+            return self.outputs.clone();
+        }
+        self.run
+            .as_ref()
+            .map(|r| r.simulation.channels.iter().map(|c| c.name.clone()).collect())
+            .unwrap_or_default()
+    }
+
+    /// Keeps the current run as a baseline, labelled with the document's revision.
+    pub fn pin(&mut self) {
+        let Some(run) = &self.run else {
+            self.messages.push("nothing to pin yet".into());
+            return;
+        };
+        let label = format!("revision {}", self.revision);
+        self.pinned.push((label, run.simulation.clone()));
+    }
+
+    /// The CSV of the last run (time and every plotted variable).
+    pub fn csv(&self) -> Option<String> {
+        let run = self.run.as_ref()?;
+        Some(measbot_sim::scenario::channels_csv(&run.simulation.times, &run.simulation.channels))
+    }
+
+    /// The samples of variable `name` in the last run, if plotted.
+    pub fn channel(&self, name: &str) -> Option<&[f64]> {
+        let run = self.run.as_ref()?;
+        run.simulation.channels.iter().find(|c| c.name == name).map(|c| c.values.as_slice())
+    }
+
+    /// A JSON summary for the scripting API and the e2e test: components, connections, check,
+    /// states, poles, timings.
+    pub fn snapshot(&self) -> serde_json::Value {
+        let run = self.run.as_ref();
+        serde_json::json!({
+            "class": self.doc().class_path(),
+            "components": self.doc().components().iter().map(|c| c.name.clone()).collect::<Vec<_>>(),
+            "connections": self.doc().wires().len(),
+            "ok": self.check.is_ok(),
+            "errors": self.check.errors().map(|f| format!("{}: {}", f.element, f.text)).collect::<Vec<_>>(),
+            "states": self.check.states.iter().map(|s| s.name.clone()).collect::<Vec<_>>(),
+            "time_constants_s": run.map(|r| r.poles.iter().filter_map(|p| p.time_constant_s()).collect::<Vec<_>>()).unwrap_or_default(),
+            "stale": self.stale,
+            "update_ms": self.update_ms,
+            "revision": self.revision,
+        })
+    }
+}
+
+/// At most this many variables are plotted when a model opens.
+pub const DEFAULT_PLOTS: usize = 4;
+
+/// What a model opens with in the plots: of its states, the masses' positions, the first
+/// speed, the currents and the sensors' outputs (the rest is a click away), at most
+/// [`DEFAULT_PLOTS`].
+pub fn default_plots(model: &ImportedModel) -> Vec<String> {
+    let all = model.default_outputs();
+    // the positions of masses (the arm), the first speed, the currents, the sensors
+    let mut picked: Vec<String> = all.iter().filter(|v| v.ends_with(".s")).cloned().collect();
+    picked.extend(all.iter().find(|v| v.ends_with(".w")).cloned());
+    picked.extend(all.iter().filter(|v| v.ends_with(".i") || v.ends_with(".u")).cloned());
+    picked.truncate(DEFAULT_PLOTS);
+    if picked.is_empty() {
+        picked = all.into_iter().take(DEFAULT_PLOTS).collect();
+    }
+    picked
+}
