@@ -401,9 +401,6 @@ pub fn show(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
             ui.visuals().weak_text_color(),
         );
     }
-    if !matches!(drag, Drag::None) {
-        ui.ctx().request_repaint();
-    }
     ui.data_mut(|d| d.insert_temp(drag_id, drag));
 }
 

@@ -54,7 +54,7 @@ pub fn selection_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
         if ui.button("⟲ Rotate").on_hover_text("90° counter-clockwise (R)").clicked() {
             wb.edit(Change::Layout, |d| d.rotate(&name)).ok();
         }
-        if ui.button("⇆ Flip").on_hover_text("mirror left–right (F)").clicked() {
+        if ui.button("↔ Flip").on_hover_text("mirror left–right (F)").clicked() {
             wb.edit(Change::Layout, |d| d.flip(&name)).ok();
         }
         if let Kind::Subsystem(path) = &c.kind {

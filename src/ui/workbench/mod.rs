@@ -127,13 +127,13 @@ fn toolbar_ui(ui: &mut egui::Ui, state: &mut AppState) {
         }
         ui.separator();
         let undo = ui
-            .add_enabled(wb.editor.can_undo(), egui::Button::new("↶ Undo"))
+            .add_enabled(wb.editor.can_undo(), egui::Button::new("↺ Undo"))
             .on_hover_text("Ctrl+Z");
         if undo.clicked() {
             wb.undo();
         }
         let redo = ui
-            .add_enabled(wb.editor.can_redo(), egui::Button::new("↷ Redo"))
+            .add_enabled(wb.editor.can_redo(), egui::Button::new("↻ Redo"))
             .on_hover_text("Ctrl+Shift+Z");
         if redo.clicked() {
             wb.redo();
@@ -184,13 +184,15 @@ fn toolbar_ui(ui: &mut egui::Ui, state: &mut AppState) {
         if models.len() > 1 {
             ui.label("Model:");
             let mut open = None;
-            egui::ComboBox::from_id_salt("wb_model").selected_text(&current).show_ui(ui, |ui| {
+            let r = egui::ComboBox::from_id_salt("wb_model").selected_text(&current).show_ui(ui, |ui| {
                 for m in &models {
                     if ui.selectable_label(*m == current, m).clicked() {
                         open = Some(m.clone());
                     }
                 }
             });
+            r.response
+                .widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::ComboBox, true, "Model"));
             if let Some(m) = open {
                 wb.open_class(&m);
             }

@@ -79,7 +79,7 @@ pub fn controls_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
             }
         }
         let mut add = None;
-        egui::ComboBox::from_id_salt("wb_add_variable")
+        let r = egui::ComboBox::from_id_salt("wb_add_variable")
             .selected_text("add variable…")
             .height(300.0)
             .show_ui(ui, |ui| {
@@ -89,6 +89,8 @@ pub fn controls_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
                     }
                 }
             });
+        r.response
+            .widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::ComboBox, true, "add variable"));
         if let Some(v) = remove {
             wb.outputs = shown.iter().filter(|x| **x != v).cloned().collect();
             if wb.outputs.is_empty() {

@@ -1,0 +1,269 @@
+//! The model workbench driven through its UI as a student uses it (egui_kittest over
+//! AccessKit): drag components from the palette onto the canvas, connect them by dragging from
+//! port to port, type values, and read the time constants; a cross-domain connection refused;
+//! undo and redo by keyboard.
+
+use egui_kittest::kittest::Queryable;
+use egui_kittest::Harness;
+use measbot::state::AppState;
+use measbot_sim::scenario::Scenario;
+
+fn harness() -> Harness<'static, AppState> {
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1440.0, 900.0))
+        .with_max_steps(64)
+        .build_ui_state(
+            |ui, state: &mut AppState| measbot::ui::show(ui, state),
+            AppState::new(Scenario::RobotCurrentStep),
+        );
+    h.get_by_label("Workbench").click();
+    h.run();
+    h
+}
+
+/// A pointer drag from `from` to `to` in small steps, as a hand moves.
+fn drag(h: &mut Harness<'static, AppState>, from: egui::Pos2, to: egui::Pos2) {
+    h.hover_at(from);
+    h.run();
+    h.drag_at(from);
+    h.run();
+    for k in 1..=6 {
+        let t = k as f32 / 6.0;
+        h.hover_at(from + (to - from) * t);
+        h.run();
+    }
+    h.drop_at(to);
+    h.run();
+}
+
+fn centre_of(h: &Harness<'static, AppState>, label: &str) -> egui::Pos2 {
+    h.get_by_label(label).rect().center()
+}
+
+/// Drags palette entry `class` onto the canvas at `at` (a fraction of the canvas).
+fn place(h: &mut Harness<'static, AppState>, class: &str, at: (f32, f32)) {
+    let canvas = h.get_by_label("diagram canvas").rect();
+    let to = egui::pos2(canvas.left() + canvas.width() * at.0, canvas.top() + canvas.height() * at.1);
+    let from = centre_of(h, class);
+    drag(h, from, to);
+}
+
+fn connect(h: &mut Harness<'static, AppState>, a: &str, b: &str) {
+    let (pa, pb) = (centre_of(h, a), centre_of(h, b));
+    drag(h, pa, pb);
+}
+
+fn type_into(h: &mut Harness<'static, AppState>, label: &str, text: &str) {
+    h.get_by_label(label).focus();
+    h.run();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    h.run();
+    h.get_by_label(label).type_text(text);
+    h.run();
+    h.key_press(egui::Key::Enter);
+    h.run();
+}
+
+fn select(h: &mut Harness<'static, AppState>, component: &str) {
+    h.get_by_label(component).click();
+    h.run();
+}
+
+const R_OHM: f64 = 1.15;
+const L_H: f64 = 3.0e-3;
+
+/// The lab's motor with the rotor held (Task 1's locked-rotor test), built by hand.
+fn build_locked_motor(h: &mut Harness<'static, AppState>) {
+    // widely spaced, so that no port lands on another component
+    place(h, "Modelica.Electrical.Analog.Sources.StepVoltage", (0.12, 0.35));
+    place(h, "Modelica.Electrical.Analog.Basic.Resistor", (0.30, 0.2));
+    place(h, "Modelica.Electrical.Analog.Basic.Inductor", (0.48, 0.2));
+    place(h, "Modelica.Electrical.Analog.Basic.RotationalEMF", (0.62, 0.45));
+    place(h, "Modelica.Electrical.Analog.Basic.Ground", (0.30, 0.8));
+    place(h, "Modelica.Mechanics.Rotational.Components.Inertia", (0.78, 0.45));
+    place(h, "Modelica.Mechanics.Rotational.Components.Fixed", (0.92, 0.65));
+    let names = h
+        .state()
+        .workbench
+        .doc()
+        .components()
+        .iter()
+        .map(|c| c.name.clone())
+        .collect::<Vec<_>>();
+    assert_eq!(
+        names,
+        ["stepVoltage", "resistor", "inductor", "rotationalEMF", "ground", "inertia", "fixed"]
+    );
+    for (a, b) in [
+        ("stepVoltage.p", "resistor.p"),
+        ("resistor.n", "inductor.p"),
+        ("inductor.n", "rotationalEMF.p"),
+        ("rotationalEMF.n", "ground.p"),
+        ("stepVoltage.n", "ground.p"),
+        ("rotationalEMF.flange", "inertia.flange_a"),
+        ("inertia.flange_b", "fixed.flange"),
+    ] {
+        connect(h, a, b);
+        let wires = h.state().workbench.doc().wires();
+        assert!(
+            wires.iter().any(|w| (w.a == a && w.b == b)),
+            "{a} → {b}: {:?} ({:?})",
+            wires.iter().map(|w| (&w.a, &w.b)).collect::<Vec<_>>(),
+            h.state().workbench.messages
+        );
+    }
+    select(h, "resistor");
+    type_into(h, "resistor.R", &R_OHM.to_string());
+    select(h, "inductor");
+    type_into(h, "inductor.L", "3e-3");
+}
+
+#[test]
+fn a_motor_built_by_dragging_has_tau_e_equal_to_l_over_r() {
+    let mut h = harness();
+    build_locked_motor(&mut h);
+    let wb = &h.state().workbench;
+    assert!(wb.check.is_ok(), "{:?}", wb.check.findings);
+    let run = wb.run.as_ref().expect("simulated");
+    assert!(!wb.stale);
+    let taus: Vec<f64> = run.poles.iter().filter_map(|p| p.time_constant_s()).collect();
+    assert_eq!(taus.len(), 1, "one electrical state with the rotor held: {:?}", run.poles);
+    assert!(
+        (taus[0] - L_H / R_OHM).abs() < 1e-12 * taus[0],
+        "τe = {} s, L/R = {} s",
+        taus[0],
+        L_H / R_OHM
+    );
+    // the time constant is on screen, in ms
+    let shown = format!("τ = {} ms", measbot_sim::params::fmt_num(L_H / R_OHM * 1e3));
+    assert!(h.query_by_label_contains(&shown).is_some(), "{shown} shown");
+    // and the saved file is Modelica that opens as the same model
+    let text = h.state().workbench.text();
+    assert!(
+        text.contains("Modelica.Electrical.Analog.Basic.Resistor resistor(R = 1.15)"),
+        "{text}"
+    );
+    assert!(text.contains("connect(resistor.n, inductor.p)"), "{text}");
+    let again = measbot_sim::workbench::Document::open(&text).expect("reopens");
+    assert_eq!(&again, h.state().workbench.doc());
+}
+
+#[test]
+fn a_connection_across_domains_is_refused_naming_both_ports() {
+    let mut h = harness();
+    place(&mut h, "Modelica.Electrical.Analog.Basic.Resistor", (0.3, 0.3));
+    place(&mut h, "Modelica.Mechanics.Rotational.Components.Inertia", (0.7, 0.6));
+    connect(&mut h, "resistor.n", "inertia.flange_a");
+    let wb = &h.state().workbench;
+    assert!(wb.doc().wires().is_empty());
+    let msg = wb.messages.last().expect("a message");
+    assert!(
+        msg.contains("resistor.n") && msg.contains("inertia.flange_a") && msg.contains("electrical pin"),
+        "{msg}"
+    );
+    // the message is on screen
+    assert!(h.query_by_label_contains("only ports of the same domain connect").is_some());
+}
+
+#[test]
+fn undo_and_redo_by_keyboard_round_trip() {
+    let mut h = harness();
+    place(&mut h, "Modelica.Electrical.Analog.Basic.Resistor", (0.3, 0.3));
+    place(&mut h, "Modelica.Electrical.Analog.Basic.Inductor", (0.6, 0.3));
+    connect(&mut h, "resistor.n", "inductor.p");
+    let built = h.state().workbench.doc().clone();
+    assert_eq!(built.wires().len(), 1);
+    // move a component by dragging its body: one undo step
+    let r = centre_of(&h, "inductor");
+    drag(&mut h, r, r + egui::vec2(0.0, 60.0));
+    let moved = h.state().workbench.doc().clone();
+    assert_ne!(moved, built);
+    assert!(moved.component("inductor").unwrap().placement.origin[1] < built.component("inductor").unwrap().placement.origin[1]);
+    // the line followed the port
+    let w = &moved.wires()[0];
+    assert_eq!(
+        w.points.last().copied(),
+        moved.component("inductor").unwrap().port("p").map(|p| p.position)
+    );
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run();
+    assert_eq!(h.state().workbench.doc(), &built);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run();
+    assert!(h.state().workbench.doc().wires().is_empty(), "the connection undone");
+    h.key_press_modifiers(egui::Modifiers::COMMAND | egui::Modifiers::SHIFT, egui::Key::Z);
+    h.run();
+    assert_eq!(h.state().workbench.doc(), &built);
+    h.key_press_modifiers(egui::Modifiers::COMMAND | egui::Modifiers::SHIFT, egui::Key::Z);
+    h.run();
+    assert_eq!(h.state().workbench.doc(), &moved);
+    // Delete removes the selection, Ctrl+D duplicates it
+    select(&mut h, "resistor");
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::D);
+    h.run();
+    assert!(h.state().workbench.doc().component("resistor1").is_some());
+    h.key_press(egui::Key::Delete);
+    h.run();
+    assert!(h.state().workbench.doc().component("resistor1").is_none());
+}
+
+#[test]
+fn a_scenario_opens_as_a_diagram_and_compares_with_itself() {
+    let mut h = harness();
+    h.state_mut().workbench.open_scenario(Scenario::MotorFreeShaft).expect("opens");
+    h.run();
+    let wb = &h.state().workbench;
+    assert!(wb.check.is_ok(), "{:?}", wb.check.findings);
+    assert!(!wb.comparison.is_empty());
+    for c in &wb.comparison {
+        assert!(
+            c.largest_difference <= 1e-12 * c.reference_peak.max(1.0),
+            "{}: {}",
+            c.ours,
+            c.largest_difference
+        );
+    }
+    // a parameter changed through the UI shows up as a difference
+    let r = wb
+        .doc()
+        .components()
+        .into_iter()
+        .find(|c| c.class_name() == "Resistor")
+        .expect("resistor")
+        .name;
+    select(&mut h, &r);
+    type_into(&mut h, &format!("{r}.R"), "3");
+    let wb = &h.state().workbench;
+    assert!(
+        wb.comparison.iter().any(|c| c.largest_difference > 1e-3 * c.reference_peak),
+        "3 Ω differs"
+    );
+}
+
+#[test]
+fn a_model_with_a_problem_keeps_its_last_good_result_marked_stale() {
+    let mut h = harness();
+    h.state_mut().workbench.open_scenario(Scenario::MotorFreeShaft).expect("opens");
+    h.run();
+    let good = h.state().workbench.run.as_ref().expect("simulated").simulation.channels[0]
+        .values
+        .clone();
+    let ground = h
+        .state()
+        .workbench
+        .doc()
+        .components()
+        .into_iter()
+        .find(|c| c.class_name() == "Ground")
+        .expect("ground")
+        .name;
+    select(&mut h, &ground);
+    h.key_press(egui::Key::Delete);
+    h.run();
+    let wb = &h.state().workbench;
+    assert!(!wb.check.is_ok());
+    assert!(wb.stale);
+    assert_eq!(wb.run.as_ref().expect("kept").simulation.channels[0].values, good);
+    assert!(h.query_all_by_label_contains("stale").next().is_some());
+    assert!(h.query_all_by_label_contains("ground").next().is_some());
+}
