@@ -170,6 +170,7 @@ fn install_api(state: Rc<RefCell<AppState>>, ctx: Rc<RefCell<Option<egui::Contex
     });
     set_prop(&api, "set", set.as_ref());
     set.forget();
+    let ctx5 = ctx4.clone();
     let s4 = state.clone();
     let open_all = Closure::<dyn Fn() -> bool>::new(move || {
         let ok = s4.try_borrow_mut().map(|mut s| s.open_all_panels = true).is_ok();
@@ -180,6 +181,7 @@ fn install_api(state: Rc<RefCell<AppState>>, ctx: Rc<RefCell<Option<egui::Contex
     });
     set_prop(&api, "openAllPanels", open_all.as_ref());
     open_all.forget();
+    install_workbench_api(&api, state.clone(), ctx5);
     if let Some(w) = web_sys::window() {
         set_prop(&w, "measbot", &api);
         // a link edited in the address bar restores too
@@ -190,9 +192,12 @@ fn install_api(state: Rc<RefCell<AppState>>, ctx: Rc<RefCell<Option<egui::Contex
                 if hash.trim_start_matches('#') != s.fragment() {
                     let base = s.base_url.clone();
                     let pinned = std::mem::take(&mut s.pinned);
+                    // the workbench's model is not in the link: it stays
+                    let workbench = std::mem::take(&mut s.workbench);
                     *s = AppState::from_fragment(&hash);
                     s.base_url = base;
                     s.pinned = pinned;
+                    s.workbench = workbench;
                 }
             }
         });
@@ -200,6 +205,63 @@ fn install_api(state: Rc<RefCell<AppState>>, ctx: Rc<RefCell<Option<egui::Contex
         on_hash.forget();
     }
     api
+}
+
+/// The workbench's scripting API (for the e2e test and for scripts):
+///
+/// * `measbot.setMode("workbench" | "scenarios")`;
+/// * `measbot.openModel(TEXT)` → JSON: the workbench's snapshot after opening the Modelica text
+///   (`open_ms`: text → document; `update_ms`: check, compose and simulate), or `{error}`;
+/// * `measbot.setModelParam(COMPONENT, PARAMETER, VALUE)` → JSON snapshot or `{error}`: as the
+///   parameter field does, re-checked and re-simulated at once;
+/// * `measbot.workbench()` → JSON snapshot (`components`, `states`, `time_constants_s`, `ok`,
+///   `errors`, `stale`, `update_ms`, `open_ms`, …).
+fn install_workbench_api(api: &JsValue, state: Rc<RefCell<AppState>>, ctx: Rc<RefCell<Option<egui::Context>>>) {
+    fn answer(state: &Rc<RefCell<AppState>>, ctx: &Rc<RefCell<Option<egui::Context>>>, f: &dyn Fn(&mut AppState) -> Result<(), String>) -> String {
+        let out = match state.try_borrow_mut() {
+            Ok(mut s) => match f(&mut s) {
+                Ok(()) => s.workbench.snapshot().to_string(),
+                Err(e) => serde_json::json!({ "error": e }).to_string(),
+            },
+            Err(_) => serde_json::json!({ "error": "busy: try again" }).to_string(),
+        };
+        if let Some(c) = ctx.borrow().as_ref() {
+            c.request_repaint();
+        }
+        out
+    }
+    let (s, c) = (state.clone(), ctx.clone());
+    let set_mode = Closure::<dyn Fn(String) -> String>::new(move |mode: String| {
+        answer(&s, &c, &|st| {
+            st.mode = match mode.as_str() {
+                "workbench" => crate::state::Mode::Workbench,
+                "scenarios" => crate::state::Mode::Scenarios,
+                other => return Err(format!("'{other}' is not a mode (workbench, scenarios)")),
+            };
+            st.generation += 1;
+            Ok(())
+        })
+    });
+    set_prop(api, "setMode", set_mode.as_ref());
+    set_mode.forget();
+    let (s, c) = (state.clone(), ctx.clone());
+    let open = Closure::<dyn Fn(String) -> String>::new(move |text: String| answer(&s, &c, &|st| st.workbench.open_text("script.mo", &text)));
+    set_prop(api, "openModel", open.as_ref());
+    open.forget();
+    let (s, c) = (state.clone(), ctx.clone());
+    let set_param = Closure::<dyn Fn(String, String, f64) -> String>::new(move |comp: String, param: String, value: f64| {
+        answer(&s, &c, &|st| {
+            st.workbench
+                .edit(crate::workbench::Change::Model, |d| d.set_param(&comp, &param, value))
+                .map(|_| ())
+        })
+    });
+    set_prop(api, "setModelParam", set_param.as_ref());
+    set_param.forget();
+    let (s, c) = (state, ctx);
+    let snap = Closure::<dyn Fn() -> String>::new(move || answer(&s, &c, &|_| Ok(())));
+    set_prop(api, "workbench", snap.as_ref());
+    snap.forget();
 }
 
 /// Starts the web app.

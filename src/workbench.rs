@@ -80,6 +80,9 @@ pub struct WorkbenchState {
     pub revision: u64,
     /// Wall time of the last check + simulation [ms].
     pub update_ms: f64,
+    /// Wall time of the last file opened: text → checked document [ms] (without its check
+    /// and simulation, which `update_ms` has).
+    pub open_ms: f64,
     /// The file name offered on save.
     pub file_name: String,
     /// Messages for the user (refused edits, opened files).
@@ -120,6 +123,7 @@ impl WorkbenchState {
             subsystem_dialog: None,
             revision: 0,
             update_ms: 0.0,
+            open_ms: 0.0,
             file_name: "MyModel.mo".into(),
             messages: Vec::new(),
             field_text: Default::default(),
@@ -258,7 +262,10 @@ impl WorkbenchState {
     /// Opens Modelica text as the document (undoable); a refused file leaves the diagram as
     /// it was and the message names the line and column.
     pub fn open_text(&mut self, file_name: &str, text: &str) -> Result<(), String> {
-        match Document::open(text) {
+        let start = Instant::now();
+        let opened = Document::open(text);
+        self.open_ms = start.elapsed().as_secs_f64() * 1e3;
+        match opened {
             Ok(doc) => {
                 self.editor.replace(doc);
                 self.selection.clear();
@@ -458,6 +465,8 @@ impl WorkbenchState {
             "time_constants_s": run.map(|r| r.poles.iter().filter_map(|p| p.time_constant_s()).collect::<Vec<_>>()).unwrap_or_default(),
             "stale": self.stale,
             "update_ms": self.update_ms,
+            "open_ms": self.open_ms,
+            "variables": self.shown_variables(),
             "revision": self.revision,
         })
     }

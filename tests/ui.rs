@@ -338,7 +338,8 @@ fn software_rendered_frame_shows_the_traces() {
 fn every_text_the_app_shows_has_a_glyph_in_its_font() {
     let ctx = egui::Context::default();
     measbot::ui::install_fonts(&ctx);
-    let _ = ctx.run_ui(egui::RawInput::default(), |_| {});
+    // one frame loads the fonts; its texture changes are not painted anywhere
+    ctx.run_ui(egui::RawInput::default(), |_| {}).textures_delta.clear();
     let mut texts: Vec<String> = Vec::new();
     for info in measbot_sim::params::catalogue() {
         texts.extend([info.key, info.symbol, info.unit, info.meaning, info.source].map(String::from));

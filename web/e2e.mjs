@@ -257,6 +257,65 @@ try {
     await page.screenshot({ path: path.join(shots, `viewport-${w}x${h}.png`) });
   }
   await page.setViewportSize({ width: 1440, height: 900 });
+
+  // the workbench: the robot as a Modelica file (measbot-cli's export of robot-current-step,
+  // 10 s at 1 ms), opened, checked, composed and simulated in the page; a 50-component file
+  // opened; a parameter changed as the field does; the autosave survives a reload
+  const robotMo = execFileSync(cli, ['export', '--scenario', 'robot-current-step', '--format', 'modelica'], { encoding: 'utf8' });
+  const chain = (n) => {
+    const lines = ['package Chain', '  model Chain50', '    Modelica.Mechanics.Translational.Components.Fixed fixed;'];
+    const eqs = [];
+    let prev = 'fixed.flange';
+    for (let k = 1; k <= n; k++) {
+      lines.push(`    Modelica.Mechanics.Translational.Components.Spring spring${k}(c = ${1000 * k});`);
+      lines.push(`    Modelica.Mechanics.Translational.Components.Mass mass${k}(m = ${0.1 * k});`);
+      eqs.push(`    connect(${prev}, spring${k}.flange_a);`, `    connect(spring${k}.flange_b, mass${k}.flange_a);`);
+      prev = `mass${k}.flange_b`;
+    }
+    lines.push('    Modelica.Mechanics.Translational.Sources.ConstantForce force(f_constant = 10);');
+    eqs.push(`    connect(${prev}, force.flange);`);
+    return [...lines, '  equation', ...eqs, '  annotation(experiment(StopTime = 1, Interval = 0.001));', '  end Chain50;', 'end Chain;', ''].join('\n');
+  };
+  const wbResult = await page.evaluate(async ({ robotMo, chainMo }) => {
+    const m = window.measbot;
+    const frame = () => new Promise(r => requestAnimationFrame(() => r()));
+    JSON.parse(m.setMode('workbench'));
+    await frame(); await frame();
+    const robot = JSON.parse(m.openModel(robotMo));
+    const updates = [];
+    let last = robot;
+    for (let i = 0; i < 20; i++) {
+      last = JSON.parse(m.setModelParam('arm', 'm', 5.0 + 0.05 * i));
+      updates.push(last.update_ms);
+    }
+    const chainOpens = [];
+    let chainSnap = null;
+    for (let i = 0; i < 5; i++) {
+      chainSnap = JSON.parse(m.openModel(chainMo));
+      chainOpens.push(chainSnap.open_ms);
+    }
+    const back = JSON.parse(m.openModel(robotMo));
+    await frame(); await frame();
+    return { robot, last, updates, chainOpens, chainSnap, back };
+  }, { robotMo, chainMo: chain(24) });
+  check('the workbench opens the exported robot, checks it and simulates it',
+    wbResult.robot.ok === true && wbResult.robot.components.length >= 20 && wbResult.robot.states.length === 8,
+    JSON.stringify(wbResult.robot).slice(0, 300));
+  check('a changed arm mass in the workbench re-simulates', wbResult.last.ok === true && wbResult.last.revision > wbResult.robot.revision, JSON.stringify(wbResult.last).slice(0, 200));
+  check('a 50-component file opens and checks', wbResult.chainSnap.ok === true && wbResult.chainSnap.components.length === 50,
+    JSON.stringify(wbResult.chainSnap).slice(0, 300));
+  const U = stats(wbResult.updates), O = stats(wbResult.chainOpens);
+  console.log(`workbench: the user-built robot (${wbResult.robot.components.length} components, 10 s at 1 ms): check + compose + simulate after a parameter change median ${U.median.toFixed(1)} ms, max ${U.max.toFixed(1)} ms over ${U.n} changes (target ≤ 5 ms); first open ${wbResult.robot.open_ms.toFixed(1)} ms + ${wbResult.robot.update_ms.toFixed(1)} ms`);
+  console.log(`workbench: opening a 50-component file (text → checked document) median ${O.median.toFixed(1)} ms, max ${O.max.toFixed(1)} ms over ${O.n} opens (target ≤ 50 ms); its check + simulation ${wbResult.chainSnap.update_ms.toFixed(1)} ms`);
+  await page.waitForTimeout(1200);
+  await page.screenshot({ path: path.join(shots, 'workbench-robot.png') });
+  // a reload keeps the workbench: the autosave in the browser and the mode in the link
+  await page.waitForTimeout(1000);
+  await page.reload();
+  await page.waitForFunction(() => window.measbot && window.measbot.frames > 2, null, { timeout: 60000 });
+  const restored = JSON.parse(await page.evaluate(() => window.measbot.workbench()));
+  check('a reload brings the workbench model back (autosave)', restored.components.length === wbResult.back.components.length && restored.class === wbResult.back.class,
+    JSON.stringify(restored).slice(0, 200));
   check('no page errors', errors.length === 0, errors.slice(0, 3).join(' | '));
 
   // a browser without WebGL2: the page says so instead of staying blank
