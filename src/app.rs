@@ -151,6 +151,15 @@ impl eframe::App for MeasbotApp {
                         wb.messages.push(msg);
                     }
                     Request::OpenModel => {}
+                    Request::CopyWorkbenchLink => match st.workbench_link() {
+                        Ok(link) => {
+                            ui.ctx().copy_text(link.clone());
+                            st.workbench
+                                .messages
+                                .push(format!("link copied ({} characters): it opens this model", link.len()));
+                        }
+                        Err(e) => st.workbench.messages.push(e),
+                    },
                 }
             }
             // autosave once the workbench rests after an edit

@@ -43,7 +43,12 @@ pub enum Request {
     OpenModel,
     /// Save the workbench's run as CSV.
     ExportWorkbenchCsv,
+    /// Copy a link that carries the workbench's model.
+    CopyWorkbenchLink,
 }
+
+/// The largest Modelica text a link carries [bytes, before percent-encoding].
+pub const MAX_LINK_MODEL_BYTES: usize = 24 * 1024;
 
 /// The app's two modes: the built-in scenarios with their sliders, or the model workbench.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -212,7 +217,7 @@ impl AppState {
                 Mode::Scenarios
             }
         };
-        for (k, v) in pairs.iter().filter(|(k, _)| k != "scenario" && k != "mode") {
+        for (k, v) in pairs.iter().filter(|(k, _)| k != "scenario" && k != "mode" && k != "model") {
             if let Err(e) = run.set(k, v) {
                 ignored.push(e.to_string());
             }
@@ -229,6 +234,12 @@ impl AppState {
             }
         }
         s.mode = mode;
+        if let Some((_, text)) = pairs.iter().find(|(k, _)| k == "model") {
+            match s.workbench.open_text("the link's model", text) {
+                Ok(()) => s.mode = Mode::Workbench,
+                Err(e) => ignored.push(format!("model: {e}")),
+            }
+        }
         // one message for the whole link, so that no ignored part hides behind another
         if !ignored.is_empty() {
             s.notices.push(format!(
@@ -354,6 +365,20 @@ impl AppState {
     /// The shareable link.
     pub fn link(&self) -> String {
         format!("{}#{}", self.base_url, self.fragment())
+    }
+
+    /// A link that opens the workbench's model (its Modelica text in the fragment), or why
+    /// the model is too large for one (then Save it as a file).
+    pub fn workbench_link(&self) -> Result<String, String> {
+        let text = self.workbench.text();
+        if text.len() > MAX_LINK_MODEL_BYTES {
+            return Err(format!(
+                "the model's text is {} kB, more than a link carries ({} kB): save it as a file instead",
+                text.len() / 1024,
+                MAX_LINK_MODEL_BYTES / 1024
+            ));
+        }
+        Ok(format!("{}#mode=workbench&model={}", self.base_url, crate::link::encode(&text)))
     }
 
     /// Keeps the current run as a baseline, labelled by what differs from the defaults.

@@ -217,7 +217,11 @@ fn install_api(state: Rc<RefCell<AppState>>, ctx: Rc<RefCell<Option<egui::Contex
 /// * `measbot.workbench()` → JSON snapshot (`components`, `states`, `time_constants_s`, `ok`,
 ///   `errors`, `stale`, `update_ms`, `open_ms`, …).
 fn install_workbench_api(api: &JsValue, state: Rc<RefCell<AppState>>, ctx: Rc<RefCell<Option<egui::Context>>>) {
-    fn answer(state: &Rc<RefCell<AppState>>, ctx: &Rc<RefCell<Option<egui::Context>>>, f: &dyn Fn(&mut AppState) -> Result<(), String>) -> String {
+    fn answer(
+        state: &Rc<RefCell<AppState>>,
+        ctx: &Rc<RefCell<Option<egui::Context>>>,
+        f: &dyn Fn(&mut AppState) -> Result<(), String>,
+    ) -> String {
         let out = match state.try_borrow_mut() {
             Ok(mut s) => match f(&mut s) {
                 Ok(()) => s.workbench.snapshot().to_string(),
@@ -245,7 +249,8 @@ fn install_workbench_api(api: &JsValue, state: Rc<RefCell<AppState>>, ctx: Rc<Re
     set_prop(api, "setMode", set_mode.as_ref());
     set_mode.forget();
     let (s, c) = (state.clone(), ctx.clone());
-    let open = Closure::<dyn Fn(String) -> String>::new(move |text: String| answer(&s, &c, &|st| st.workbench.open_text("script.mo", &text)));
+    let open =
+        Closure::<dyn Fn(String) -> String>::new(move |text: String| answer(&s, &c, &|st| st.workbench.open_text("script.mo", &text)));
     set_prop(api, "openModel", open.as_ref());
     open.forget();
     let (s, c) = (state.clone(), ctx.clone());

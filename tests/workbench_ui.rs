@@ -267,3 +267,27 @@ fn a_model_with_a_problem_keeps_its_last_good_result_marked_stale() {
     assert!(h.query_all_by_label_contains("stale").next().is_some());
     assert!(h.query_all_by_label_contains("ground").next().is_some());
 }
+
+#[test]
+fn a_link_carries_a_small_model_and_a_bad_one_is_named() {
+    let mut st = AppState::new(Scenario::MotorFreeShaft);
+    st.workbench.open_scenario(Scenario::MotorFreeShaft).expect("opens");
+    st.workbench
+        .edit(measbot::workbench::Change::Model, |d| d.rename("motor_R", "Ra"))
+        .expect("renames");
+    let link = st.workbench_link().expect("small enough");
+    let fragment = link.split_once('#').expect("a fragment").1;
+    let restored = AppState::from_fragment(fragment);
+    assert_eq!(restored.mode, measbot::state::Mode::Workbench);
+    assert_eq!(restored.workbench.doc(), st.workbench.doc());
+    assert!(restored.notices.is_empty(), "{:?}", restored.notices);
+    // a link whose model does not open says so and keeps an empty workbench
+    let bad = AppState::from_fragment("mode=workbench&model=model%20M%0A%20%20Foo.Bar%20x%3B%0Aend%20M%3B");
+    assert!(
+        bad.notices
+            .iter()
+            .any(|n| n.contains("model") && n.contains("Foo.Bar") && n.contains("line 2")),
+        "{:?}",
+        bad.notices
+    );
+}

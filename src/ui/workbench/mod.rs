@@ -117,6 +117,13 @@ fn toolbar_ui(ui: &mut egui::Ui, state: &mut AppState) {
         {
             state.requests.push(Request::SaveModel);
         }
+        if ui
+            .button("Copy link")
+            .on_hover_text("a link that opens this model (a small one: the Modelica text travels in it)")
+            .clicked()
+        {
+            state.requests.push(Request::CopyWorkbenchLink);
+        }
         if ui.button("Export CSV").clicked() {
             state.requests.push(Request::ExportWorkbenchCsv);
         }
