@@ -68,6 +68,8 @@ pub struct WorkbenchState {
     pub outputs: Vec<String>,
     /// Every variable of the model that can be plotted.
     pub variables: Vec<String>,
+    /// The components (name, class) `variables` was listed for.
+    variables_of: Vec<(String, &'static str)>,
     /// The scenario compared with, and the comparison.
     pub compare_with: Option<Scenario>,
     /// The comparison's signals.
@@ -117,6 +119,7 @@ impl WorkbenchState {
             problem: None,
             outputs: Vec::new(),
             variables: Vec::new(),
+            variables_of: Vec::new(),
             compare_with: None,
             comparison: Vec::new(),
             view: CanvasView::default(),
@@ -214,7 +217,12 @@ impl WorkbenchState {
             self.stale = self.run.is_some();
             return;
         };
-        self.variables = Document::variables(&model);
+        // the variables follow the components and their classes, not the parameters
+        let structure: Vec<(String, &'static str)> = model.components.iter().map(|c| (c.name.clone(), c.class.path)).collect();
+        if structure != self.variables_of {
+            self.variables = Document::variables(&model);
+            self.variables_of = structure;
+        }
         self.outputs.retain(|o| self.variables.contains(o));
         if self.outputs.is_empty() {
             self.outputs = default_plots(&model);
