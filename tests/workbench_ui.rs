@@ -291,3 +291,22 @@ fn a_link_carries_a_small_model_and_a_bad_one_is_named() {
         bad.notices
     );
 }
+
+#[test]
+fn a_freshly_opened_model_has_nothing_to_undo_and_a_click_on_the_canvas_adds_no_step() {
+    let doc = measbot_sim::workbench::Document::from_run(&measbot_sim::scenario::Run::new(Scenario::RobotCurrentStep)).expect("opens");
+    let mut st = AppState::new(Scenario::RobotCurrentStep);
+    st.workbench = measbot::workbench::WorkbenchState::new(doc);
+    st.mode = measbot::state::Mode::Workbench;
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1440.0, 900.0))
+        .with_max_steps(64)
+        .build_ui_state(|ui, state: &mut AppState| measbot::ui::show(ui, state), st);
+    h.run();
+    assert!(!h.state().workbench.editor.can_undo());
+    // a click on a component selects it; no undo step
+    h.get_by_label("arm").click();
+    h.run();
+    assert!(h.state().workbench.selection.contains("arm"));
+    assert!(!h.state().workbench.editor.can_undo(), "a click is not an edit");
+}

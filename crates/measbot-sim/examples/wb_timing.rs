@@ -22,12 +22,19 @@ fn main() {
     time("variables", &mut || {
         Document::variables(&model);
     });
-    let outputs = vec!["arm.s".to_string(), "motor.w".to_string(), "tacho.u".to_string(), "source.i".to_string()];
+    let outputs = vec![
+        "arm.s".to_string(),
+        "motor.w".to_string(),
+        "tacho.u".to_string(),
+        "source.i".to_string(),
+    ];
     time("simulate + poles", &mut || {
         workbench::simulate(&model, &outputs, 10.0, 1e-3).expect("simulates");
     });
     time("model.simulate alone", &mut || {
-        model.simulate(&outputs, measbot_sim::modelica::SimSettings::new(10.0, 1e-3)).expect("simulates");
+        model
+            .simulate(&outputs, measbot_sim::modelica::SimSettings::new(10.0, 1e-3))
+            .expect("simulates");
     });
     time("components()", &mut || {
         doc.components();

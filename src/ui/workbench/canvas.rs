@@ -21,6 +21,10 @@ pub struct SubsystemItem(pub String);
 /// The grid positions snap to [diagram units].
 pub const GRID: f64 = 2.0;
 
+/// The width a component's name may take [diagram units]: a little less than the layout's
+/// column step, so that neighbours' names do not run into each other.
+const NAME_ROOM: f64 = 36.0;
+
 /// Port squares' half size [px].
 const PORT_HALF_PX: f32 = 4.0;
 
@@ -175,11 +179,19 @@ pub fn show(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
                 colour,
             );
         }
-        painter.text(
-            Pos2::new(centre.x, body.top() - 2.0),
-            egui::Align2::CENTER_BOTTOM,
-            &c.name,
-            egui::FontId::proportional(font_px),
+        // the name above the icon, shortened to the room a component has (its full name on hover)
+        let room = (NAME_ROOM * wb.view.zoom) as f32;
+        let font = egui::FontId::proportional(font_px);
+        let mut label = c.name.clone();
+        let mut galley = painter.layout_no_wrap(label.clone(), font.clone(), ui.visuals().text_color());
+        while galley.size().x > room && label.chars().count() > 3 {
+            label.pop();
+            let shown = format!("{}…", label.trim_end_matches('_'));
+            galley = painter.layout_no_wrap(shown, font.clone(), ui.visuals().text_color());
+        }
+        painter.galley(
+            Pos2::new(centre.x - galley.size().x / 2.0, body.top() - 2.0 - galley.size().y),
+            galley,
             ui.visuals().text_color(),
         );
         if selected {

@@ -37,8 +37,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     egui::CentralPanel::default().frame(centre).show(ui, |ui| {
         let h = ui.available_height();
         egui::Panel::bottom("wb_results")
-            .resizable(true)
-            .default_size((h * 0.45).max(200.0))
+            .exact_size((h * 0.48).max(220.0))
             .frame(egui::Frame::NONE)
             .show(ui, |ui| {
                 results::controls_ui(ui, wb);
@@ -206,7 +205,6 @@ fn toolbar_ui(ui: &mut egui::Ui, state: &mut AppState) {
         } else {
             ui.label(format!("Model: {current}"));
         }
-        ui.weak(format!("check + simulate {:.1} ms", wb.update_ms));
     });
     if let Some(m) = wb.messages.last() {
         let text = m.clone();
