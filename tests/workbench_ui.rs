@@ -310,3 +310,53 @@ fn a_freshly_opened_model_has_nothing_to_undo_and_a_click_on_the_canvas_adds_no_
     assert!(h.state().workbench.selection.contains("arm"));
     assert!(!h.state().workbench.editor.can_undo(), "a click is not an edit");
 }
+
+#[test]
+fn a_subsystem_made_through_the_ui_is_tested_alone_with_a_load() {
+    let mut h = harness();
+    h.state_mut().workbench.open_scenario(Scenario::MotorFreeShaft).expect("opens");
+    h.run();
+    // the motor's electrical parts: its resistor, inductor and EMF
+    let parts: Vec<String> = h
+        .state()
+        .workbench
+        .doc()
+        .components()
+        .into_iter()
+        .filter(|c| matches!(c.class_name(), "Resistor" | "Inductor" | "RotationalEMF"))
+        .map(|c| c.name)
+        .collect();
+    assert_eq!(parts.len(), 3, "{parts:?}");
+    select(&mut h, &parts[0]);
+    for p in &parts[1..] {
+        h.get_by_label(p).click_modifiers(egui::Modifiers::SHIFT);
+        h.run();
+    }
+    assert_eq!(h.state().workbench.selection.len(), parts.len());
+    h.get_all_by_label("Make subsystem…").next().expect("button").click();
+    h.run();
+    type_into(&mut h, "subsystem name", "Motor");
+    h.get_by_label("Create subsystem").click();
+    h.run();
+    let wb = &h.state().workbench;
+    assert!(wb.subsystem_dialog.is_none(), "{:?}", wb.messages);
+    assert!(wb.doc().models().iter().any(|m| m.ends_with(".Motor")), "{:?}", wb.doc().models());
+    assert!(wb.check.is_ok(), "{:?}", wb.check.findings);
+    let inst = wb.selection.iter().next().expect("the instance is selected").clone();
+    h.get_by_label("Test alone with a load").click();
+    h.run();
+    let wb = &h.state().workbench;
+    assert!(
+        wb.doc().class_path().ends_with(".MotorTest"),
+        "{} {:?}",
+        wb.doc().class_path(),
+        wb.messages
+    );
+    assert!(wb.check.is_ok(), "{:?}", wb.check.findings);
+    assert!(!wb.run.as_ref().expect("simulated").poles.is_empty());
+    // back to the main model through the model picker's state
+    let main = wb.doc().models().last().expect("main").clone();
+    h.state_mut().workbench.open_class(&main);
+    h.run();
+    assert!(h.state().workbench.doc().component(&inst).is_some());
+}

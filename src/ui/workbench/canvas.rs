@@ -205,14 +205,7 @@ pub fn show(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
         let r = r.on_hover_text(format!("{} ({})", c.name, class));
         if r.clicked() {
             clicked_component = true;
-            if modifiers.shift || modifiers.command {
-                if !wb.selection.remove(&c.name) {
-                    wb.selection.insert(c.name.clone());
-                }
-            } else {
-                wb.selection = [c.name.clone()].into();
-            }
-            wb.selected_wire = None;
+            click_select(wb, &c.name, modifiers);
         }
         if r.double_clicked() {
             if let Kind::Subsystem(path) = &c.kind {
@@ -257,6 +250,11 @@ pub fn show(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
                     from: port_ref.clone(),
                     start: at,
                 };
+            }
+            // a click on a port selects its component (a Fixed's port covers its centre)
+            if resp.clicked() {
+                clicked_component = true;
+                click_select(wb, &c.name, modifiers);
             }
         }
     }
@@ -414,6 +412,18 @@ pub fn show(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
         );
     }
     ui.data_mut(|d| d.insert_temp(drag_id, drag));
+}
+
+/// A click on component `name`: selects it alone, or with Shift/Ctrl adds or removes it.
+fn click_select(wb: &mut WorkbenchState, name: &str, modifiers: egui::Modifiers) {
+    if modifiers.shift || modifiers.command {
+        if !wb.selection.remove(name) {
+            wb.selection.insert(name.to_string());
+        }
+    } else {
+        wb.selection = [name.to_string()].into();
+    }
+    wb.selected_wire = None;
 }
 
 /// The inner segment (not touching a port) of the selected line under `p`, if any.

@@ -25,6 +25,7 @@ pub fn selection_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
             }
         } else {
             ui.weak("Select a component to see and set its parameters.");
+            model_parameters_ui(ui, wb);
         }
         return;
     };
@@ -50,7 +51,7 @@ pub fn selection_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
     if let Kind::Table(class) = &c.kind {
         ui.label(egui::RichText::new(class.equations).small().weak());
     }
-    ui.horizontal(|ui| {
+    ui.horizontal_wrapped(|ui| {
         if ui.button("⟲ Rotate").on_hover_text("90° counter-clockwise (R)").clicked() {
             wb.edit(Change::Layout, |d| d.rotate(&name)).ok();
         }
@@ -62,6 +63,19 @@ pub fn selection_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
                 let path = path.clone();
                 wb.open_class(&path);
             }
+            if ui
+                .button("Test alone with a load")
+                .on_hover_text(
+                    "a new model of the file: this subsystem, a step voltage across its pins, a data-sheet load on each flange (Task 3)",
+                )
+                .clicked()
+            {
+                let path = path.clone();
+                if wb.edit(Change::Model, |d| d.add_test_bench(&path)).is_ok() {
+                    wb.selection.clear();
+                    wb.fit_view();
+                }
+            }
         }
     });
     ui.separator();
@@ -71,6 +85,62 @@ pub fn selection_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
     for p in &c.params {
         param_row(ui, wb, &c.name, &c.kind, p);
     }
+}
+
+/// The model's own parameters (`parameter Real Rhalf = 0.8`): value, slider, and a field to
+/// declare a new one.
+fn model_parameters_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
+    ui.separator();
+    ui.label(egui::RichText::new(format!("Parameters of {}", wb.doc().class_path())).strong());
+    let params = wb.doc().model_parameters();
+    if params.is_empty() {
+        ui.weak("none declared: declare one below and use it in modifiers, e.g. R = 2*Rhalf");
+    }
+    for (name, value) in params {
+        ui.horizontal(|ui| {
+            ui.label(egui::RichText::new(&name).strong());
+            match value {
+                Ok(v) => {
+                    let mut x = v;
+                    let (lo, hi, log) = if v > 0.0 {
+                        (v / 1e3, v * 1e3, true)
+                    } else if v < 0.0 {
+                        (v * 1e3, v / 1e3, true)
+                    } else {
+                        (-1.0, 1.0, false)
+                    };
+                    let r = ui.add(egui::Slider::new(&mut x, lo.min(hi)..=hi.max(lo)).logarithmic(log));
+                    let label = format!("{name} slider");
+                    r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::Slider, true, &label));
+                    if r.changed() && x != v {
+                        wb.edit(Change::Model, |d| d.set_model_parameter(&name, x)).ok();
+                    }
+                }
+                Err(e) => {
+                    ui.colored_label(ui.visuals().error_fg_color, e);
+                }
+            }
+        });
+    }
+    ui.horizontal(|ui| {
+        let key = "#new_parameter";
+        let mut text = wb.field_text.get(key).cloned().unwrap_or_default();
+        let r = ui.add(egui::TextEdit::singleline(&mut text).hint_text("name = value").desired_width(140.0));
+        r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::TextInput, true, "new parameter"));
+        if r.changed() {
+            wb.field_text.insert(key.into(), text.clone());
+        }
+        if ui.button("Declare").clicked() || (r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter))) {
+            match text.split_once('=').map(|(n, v)| (n.trim().to_string(), v.trim().parse::<f64>())) {
+                Some((n, Ok(v))) => {
+                    if wb.edit(Change::Model, |d| d.add_model_parameter(&n, v)).is_ok() {
+                        wb.field_text.remove(key);
+                    }
+                }
+                _ => wb.messages.push(format!("'{text}': write name = value, e.g. Rhalf = 0.8")),
+            }
+        }
+    });
 }
 
 fn param_row(ui: &mut egui::Ui, wb: &mut WorkbenchState, comp: &str, kind: &Kind, p: &measbot_sim::workbench::ParamView) {

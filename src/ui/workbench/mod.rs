@@ -64,7 +64,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                 for (port, on) in &mut d.ports {
                     ui.checkbox(on, port.as_str());
                 }
-                make = ui.button("Make subsystem").clicked();
+                make = ui.button("Create subsystem").clicked();
             });
         if make {
             wb.finish_subsystem().ok();
@@ -160,6 +160,21 @@ fn toolbar_ui(ui: &mut egui::Ui, state: &mut AppState) {
         }
         if ui.add_enabled(any, egui::Button::new("Make subsystem…")).clicked() {
             wb.begin_subsystem();
+        }
+        if ui
+            .button("+ Model")
+            .on_hover_text("a new, empty model in this file (a test bench for a subsystem, a variant), edited next")
+            .clicked()
+        {
+            let taken = wb.doc().models();
+            let name = (1..)
+                .map(|k| format!("Model{k}"))
+                .find(|n| !taken.iter().any(|m| m.rsplit('.').next() == Some(n.as_str())))
+                .unwrap_or_else(|| "Model1".into());
+            if wb.edit(Change::Model, |d| d.add_model(&name)).is_ok() {
+                wb.selection.clear();
+                wb.fit_view();
+            }
         }
         if ui.button("Fit").on_hover_text("the whole diagram in view").clicked() {
             wb.fit_view();

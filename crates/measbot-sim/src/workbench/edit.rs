@@ -1028,3 +1028,200 @@ fn set_line(eq: &mut Equation, points: &[[f64; 2]]) {
 fn round(v: f64) -> f64 {
     (v * 100.0).round() / 100.0
 }
+
+impl Document {
+    /// Sets the binding of the model's parameter declaration `name` (`parameter Real Rhalf =
+    /// 0.8`) to `value`; the modifiers that use it follow.
+    pub fn set_model_parameter(&mut self, name: &str, value: f64) -> Result<(), EditError> {
+        if !value.is_finite() {
+            return Err(EditError::new(name, "the value must be a finite number"));
+        }
+        let def = self.def_mut();
+        let is_param = def.parameters().iter().any(|p| p.name() == name);
+        if !is_param {
+            return Err(EditError::new(name, "the model declares no parameter of that name"));
+        }
+        for decl in def.decls_mut().filter(|d| d.name == name) {
+            decl.binding = Some(Expr::number(value));
+        }
+        Ok(())
+    }
+
+    /// Declares a new model parameter `parameter Real name = value` (a valid identifier not
+    /// taken in the model), usable in the components' modifiers.
+    pub fn add_model_parameter(&mut self, name: &str, value: f64) -> Result<(), EditError> {
+        if !is_identifier(name) {
+            return Err(EditError::new(name, "not a Modelica identifier"));
+        }
+        if self.def().component(name).is_some() {
+            return Err(EditError::new(name, "the model already has a component or parameter of that name"));
+        }
+        if !value.is_finite() {
+            return Err(EditError::new(name, "the value must be a finite number"));
+        }
+        let clause = ComponentClause {
+            pos: Pos::default(),
+            element_prefixes: ElementPrefixes::default(),
+            flow: FlowPrefix::None,
+            variability: Variability::Parameter,
+            causality: Causality::None,
+            type_path: Path::new("Real"),
+            dims: vec![],
+            components: vec![ComponentDecl {
+                pos: Pos::default(),
+                name: name.to_string(),
+                dims: vec![],
+                modification: None,
+                binding: Some(Expr::number(value)),
+                description: None,
+                annotation: None,
+            }],
+        };
+        self.def_mut().public_elements_mut().insert(0, Element::Component(clause));
+        Ok(())
+    }
+
+    /// Adds an empty model `name` to the edited model's package, just before it (so that the
+    /// file's last model, which `measbot-cli simulate --model` runs by default, stays), and
+    /// edits it; returns its path.
+    pub fn add_model(&mut self, name: &str) -> Result<String, EditError> {
+        if !is_identifier(name) {
+            return Err(EditError::new(name, "not a Modelica identifier for the new model"));
+        }
+        let package = self.class.rsplit_once('.').map(|(p, _)| p.to_string());
+        let path = package.as_ref().map_or(name.to_string(), |p| format!("{p}.{name}"));
+        if self.file.find_class(&path).is_some() {
+            return Err(EditError::new(name, "the file already has a class of that name"));
+        }
+        let model = ClassDef {
+            pos: Pos::default(),
+            element_prefixes: ElementPrefixes::default(),
+            prefixes: ClassPrefixes::default(),
+            kind: ClassKind::Model,
+            name: name.to_string(),
+            description: None,
+            body: ClassBody::Long(vec![
+                Section::Public(vec![]),
+                Section::Equations {
+                    initial: false,
+                    equations: vec![],
+                },
+            ]),
+            annotation: Some(Modification {
+                args: vec![Arg::nested(
+                    "experiment",
+                    vec![
+                        Arg::value("StopTime", Expr::number(0.5)),
+                        Arg::value("Interval", Expr::number(5e-4)),
+                    ],
+                )],
+            }),
+        };
+        let edited = self.class.rsplit('.').next().unwrap_or(&self.class).to_string();
+        match &package {
+            Some(p) => {
+                let pkg = self
+                    .file
+                    .find_class_mut(p)
+                    .ok_or_else(|| EditError::new(p.as_str(), "the edited model's package is missing"))?;
+                let els = pkg.public_elements_mut();
+                let k = els
+                    .iter()
+                    .position(|e| matches!(e, Element::Class(c) if c.name == edited))
+                    .unwrap_or(els.len());
+                els.insert(k, Element::Class(model));
+            }
+            None => {
+                let k = self.file.classes.iter().position(|c| c.name == edited).unwrap_or(0);
+                self.file.classes.insert(k, model);
+            }
+        }
+        self.class = path.clone();
+        Ok(path)
+    }
+
+    /// A test bench for subsystem `model` (Task 3: the motor block tested alone): a new model
+    /// `<Name>Test` with an instance of it, a step voltage (its data-sheet height) across its
+    /// first two pins with a ground at the second, and a load on each flange — an inertia of
+    /// the rotor's data-sheet value on a rotational one, the arm's mass on a translational one;
+    /// the new model is edited. Returns its path.
+    pub fn add_test_bench(&mut self, model: &str) -> Result<String, EditError> {
+        let (ports, _) = self.subsystem_interface(model);
+        if self.file.find_class(model).is_none() {
+            return Err(EditError::new(model, "no such model in the file"));
+        }
+        let short = model.rsplit('.').next().unwrap_or(model).to_string();
+        let name = (1..)
+            .map(|k| {
+                if k == 1 {
+                    format!("{short}Test")
+                } else {
+                    format!("{short}Test{k}")
+                }
+            })
+            .find(|n| {
+                let path = self.class.rsplit_once('.').map_or(n.clone(), |(p, _)| format!("{p}.{n}"));
+                self.file.find_class(&path).is_none()
+            })
+            .unwrap_or_else(|| format!("{short}Test"));
+        let bench = self.add_model(&name)?;
+        let inst = self.add_instance(model, [0.0, 0.0])?;
+        let pins: Vec<&(String, PortKind, [f64; 2])> = ports.iter().filter(|p| p.1 == PortKind::Pin).collect();
+        let sheet = |role: msl::ClassRole, param: &str| {
+            msl::by_role(role)
+                .and_then(|c| super::datasheet::suggestions(c, param).first().map(|s| s.value))
+                .unwrap_or(1.0)
+        };
+        // a subsystem with its own ground gets none from the bench (two would short the loop)
+        let grounded = self.file.find_class(model).is_some_and(|def| {
+            def.components().iter().any(|c| {
+                matches!(
+                    crate::modelica::resolve_type(&self.file, model, &c.type_path().to_string()),
+                    Some(crate::modelica::Resolved::Table(MslClass {
+                        role: msl::ClassRole::Ground,
+                        ..
+                    }))
+                )
+            })
+        });
+        if pins.len() >= 2 {
+            let src = self.add(
+                msl::lookup("Modelica.Electrical.Analog.Sources.StepVoltage")
+                    .ok_or_else(|| EditError::new("StepVoltage", "not in the table"))?,
+                [-40.0, 0.0],
+            );
+            self.rotate(&src)?;
+            self.rotate(&src)?;
+            self.rotate(&src)?;
+            self.set_param(&src, "V", sheet(msl::ClassRole::StepVoltage, "V"))?;
+            self.connect(&format!("{src}.p"), &format!("{inst}.{}", pins[0].0))?;
+            self.connect(&format!("{src}.n"), &format!("{inst}.{}", pins[1].0))?;
+            if !grounded {
+                let g = self.add(
+                    msl::lookup("Modelica.Electrical.Analog.Basic.Ground").ok_or_else(|| EditError::new("Ground", "not in the table"))?,
+                    [-40.0, -30.0],
+                );
+                self.connect(&format!("{g}.p"), &format!("{src}.n"))?;
+            }
+        }
+        for (k, (port, kind, _)) in ports.iter().filter(|p| p.1 != PortKind::Pin).enumerate() {
+            let at = [40.0, -30.0 * k as f64];
+            let (class, param, value) = match kind {
+                PortKind::Flange(Domain::Rotational) => (
+                    "Modelica.Mechanics.Rotational.Components.Inertia",
+                    "J",
+                    sheet(msl::ClassRole::Inertia, "J"),
+                ),
+                _ => (
+                    "Modelica.Mechanics.Translational.Components.Mass",
+                    "m",
+                    sheet(msl::ClassRole::Mass, "m"),
+                ),
+            };
+            let load = self.add(msl::lookup(class).ok_or_else(|| EditError::new(class, "not in the table"))?, at);
+            self.set_param(&load, param, value)?;
+            self.connect(&format!("{inst}.{port}"), &format!("{load}.flange_a"))?;
+        }
+        Ok(bench)
+    }
+}

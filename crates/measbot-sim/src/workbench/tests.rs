@@ -440,3 +440,52 @@ fn an_empty_or_a_static_model_checks_without_a_pole() {
     let c = d.check();
     assert!(c.states.is_empty());
 }
+
+#[test]
+fn a_motor_subsystem_tested_alone_has_the_motor_time_constants() {
+    // Task 3: the motor block on its own, with a load
+    let mut d = motor();
+    d.remove(&["inertia".into()]);
+    let parts: Vec<String> = ["resistor", "inductor", "rotationalEMF"].map(String::from).to_vec();
+    let mut exposed = d.boundary_ports(&parts);
+    exposed.push("rotationalEMF.flange".into());
+    exposed.dedup();
+    d.make_subsystem(&parts, "DCMotor", &exposed).expect("made");
+    let bench = d.add_test_bench("Lab.DCMotor").expect("bench");
+    assert_eq!(bench, "Lab.DCMotorTest");
+    assert_eq!(d.class_path(), "Lab.DCMotorTest");
+    assert_eq!(
+        d.models(),
+        ["Lab.DCMotor", "Lab.DCMotorTest", "Lab.Motor"],
+        "the main model stays last"
+    );
+    let c = d.check();
+    assert!(c.is_ok(), "{:?}", c.findings);
+    let run = simulate(c.model.as_ref().expect("imports"), &[], 0.1, 1e-4).expect("simulates");
+    // the bench's load is the rotor's data-sheet inertia: λ² + (R/L)λ + k²/(L·J) = 0
+    let j = crate::params::info_for(crate::params::ParamKey::MotorInertia).value;
+    let (a, b) = (R_OHM / L_H, K_NM_PER_A * K_NM_PER_A / (L_H * j));
+    let sum: f64 = run.poles.iter().map(|p| if p.im == 0.0 { p.re } else { 2.0 * p.re }).sum();
+    let prod: f64 = if run.poles.len() == 2 {
+        run.poles[0].re * run.poles[1].re
+    } else {
+        run.poles[0].re.powi(2) + run.poles[0].im.powi(2)
+    };
+    assert!((sum + a).abs() < 1e-9 * a, "{sum} vs −{a}");
+    assert!((prod - b).abs() < 1e-9 * b, "{prod} vs {b}");
+}
+
+#[test]
+fn model_parameters_are_set_and_declared_through_the_document() {
+    let mut d = motor();
+    d.add_model_parameter("Rhalf", 0.5).expect("declared");
+    assert!(d.add_model_parameter("Rhalf", 1.0).is_err());
+    assert!(d.add_model_parameter("2x", 1.0).is_err());
+    d.set_param_text("resistor", "R", "2*Rhalf").expect("uses it");
+    assert_eq!(d.component("resistor").expect("r").params[0].value, Ok(1.0));
+    d.set_model_parameter("Rhalf", 0.8).expect("set");
+    assert_eq!(d.component("resistor").expect("r").params[0].value, Ok(1.6));
+    assert!(d.set_model_parameter("nope", 1.0).is_err());
+    let again = Document::open(&d.text()).expect("reopens");
+    assert_eq!(again.model_parameters(), vec![("Rhalf".to_string(), Ok(0.8))]);
+}
