@@ -106,7 +106,7 @@ fn build_locked_motor(h: &mut Harness<'static, AppState>) {
         connect(h, a, b);
         let wires = h.state().workbench.doc().wires();
         assert!(
-            wires.iter().any(|w| (w.a == a && w.b == b)),
+            wires.iter().any(|w| w.a == a && w.b == b),
             "{a} → {b}: {:?} ({:?})",
             wires.iter().map(|w| (&w.a, &w.b)).collect::<Vec<_>>(),
             h.state().workbench.messages
