@@ -129,6 +129,8 @@ pub struct Output {
     pub unit: &'static str,
     /// (probe, coefficient) terms.
     pub terms: Vec<(ProbeKind, f64)>,
+    /// A constant added to the sum (a spring's −c·s_rel0).
+    pub offset: f64,
 }
 
 /// The samples of a simulated imported model.
@@ -648,7 +650,10 @@ impl<'a> Flattener<'a> {
             // offsets the composer does not model (it composes deflections and positions from 0):
             // refused when nonzero, never simulated as if they were 0
             let mechanical = !matches!(t.role, ClassRole::Inductor | ClassRole::SaturatingInductor);
-            if mechanical && UNMODELLED_OFFSETS.contains(&spec.name) && v != 0.0 {
+            // a linear spring's rest offset is modelled (a constant force pair, see `element`)
+            let rest_offset =
+                matches!(t.role, ClassRole::Spring(_) | ClassRole::SpringDamper(_)) && matches!(spec.name, "s_rel0" | "phi_rel0");
+            if mechanical && !rest_offset && UNMODELLED_OFFSETS.contains(&spec.name) && v != 0.0 {
                 return Err(ImportError::at(
                     pos,
                     format!("{name}.{}", spec.name),
@@ -763,6 +768,23 @@ impl<'a> Flattener<'a> {
                     .add(&c.name, component)
                     .map_err(|e| ImportError::at(c.pos, &c.name, sim_problem(&e)))?;
             }
+            let rest = rest_force(c);
+            if rest != 0.0 {
+                let domain = match c.class.role {
+                    ClassRole::Spring(d) | ClassRole::SpringDamper(d) => d,
+                    _ => Domain::Translational,
+                };
+                for (port, force) in [("flange_a", -rest), ("flange_b", rest)] {
+                    let name = format!("{}#rest_{port}", c.name);
+                    let at = |e: SimError| ImportError::at(c.pos, &c.name, sim_problem(&e));
+                    network
+                        .add(&name, Component::ConstantForce(ConstantForce { domain, force }))
+                        .map_err(at)?;
+                    network
+                        .connect(&format!("{name}.flange"), &format!("{}.{port}", c.name))
+                        .map_err(at)?;
+                }
+            }
         }
         // a tachometer's flange connected once, to a component's port: a probe on that port,
         // no connection (it carries no torque)
@@ -861,10 +883,23 @@ impl<'a> Flattener<'a> {
     }
 }
 
-/// Parameters of MSL classes that shift positions (`s_rel0`, `phi_rel0` of the springs, `s0`,
-/// `phi0` of `Fixed`, the length `L` of a `Mass` or `Rod`): accepted only at 0. (The inductance
-/// `L` of an `Inductor` is its inductance: the check applies to the mechanical classes only.)
+/// Parameters of MSL classes that shift positions (`s0`, `phi0` of `Fixed`, the length `L` of a
+/// `Mass` or `Rod`, and the rest offset of a spring measbot has no linear law for): accepted
+/// only at 0. (The inductance `L` of an `Inductor` is its inductance: the check applies to the
+/// mechanical classes only; the linear springs' `s_rel0`, `phi_rel0` are modelled.)
 const UNMODELLED_OFFSETS: &[&str] = &["s_rel0", "phi_rel0", "s0", "phi0", "L"];
+
+/// The rest offset of a linear spring (`s_rel0` or `phi_rel0`) times its stiffness: the constant
+/// part −c·s_rel0 of MSL's f = c·(s_rel − s_rel0). measbot's spring is f = c·s_rel; the rest is
+/// a constant force pair: +c·s_rel0 on the body at `flange_b`, −c·s_rel0 on the one at
+/// `flange_a` (the force on the body at `flange_b` is −f).
+fn rest_force(c: &ImportedComponent) -> f64 {
+    let g = |n: &str| c.params.iter().find(|p| p.0 == n).map_or(0.0, |p| p.1);
+    match c.class.role {
+        ClassRole::Spring(_) | ClassRole::SpringDamper(_) => g("c") * (g("s_rel0") + g("phi_rel0")),
+        _ => 0.0,
+    }
+}
 
 /// Whether `name` is a variable of the class whose `start` may be modified.
 fn is_variable(role: ClassRole, name: &str) -> bool {
@@ -1197,8 +1232,11 @@ impl ImportedModel {
                 vec![(ProbeKind::Velocity(b), 1.0), (ProbeKind::Velocity(a), -1.0)],
             ))
         } else if var == force {
-            // MSL's f = flange_b.f is minus measbot's F (which acts with +F on flange_b)
-            Ok(out(path, d.force_unit(), vec![(ProbeKind::Force(n.to_string()), -1.0)]))
+            // MSL's f = flange_b.f is minus measbot's F (which acts with +F on flange_b), and its
+            // rest offset's constant part
+            let mut o = out(path, d.force_unit(), vec![(ProbeKind::Force(n.to_string()), -1.0)]);
+            o.offset = self.component(n).map_or(0.0, |c| -rest_force(c));
+            Ok(o)
         } else {
             no(&format!("{rel}, {vrel}, {force}"))
         }
@@ -1372,7 +1410,7 @@ impl ImportedModel {
         };
         let outs: Vec<Output> = names.iter().map(|n| self.output(n)).collect::<Result<_, _>>()?;
         let mut net = self.network.clone();
-        let mut probe_index: Vec<Vec<(usize, f64)>> = Vec::new();
+        let mut probe_index: Vec<(Vec<(usize, f64)>, f64)> = Vec::new();
         // the network's own probes (tachometers) come first in the system's outputs
         let first = net.probes().len();
         let mut count = first;
@@ -1385,7 +1423,7 @@ impl ImportedModel {
                 terms.push((count, *k));
                 count += 1;
             }
-            probe_index.push(terms);
+            probe_index.push((terms, o.offset));
         }
         let sys = net.compose().map_err(|e| self.locate(e))?;
         let x0 = self.initial_state(&sys)?;
@@ -1406,9 +1444,10 @@ impl ImportedModel {
                 Some(map) => map.apply(x, &sys.input(*t), &mut buf),
                 None => sys.outputs(x, &sys.input(*t), &mut buf),
             }
-            for (c, terms) in channels.iter_mut().zip(&probe_index) {
+            for (c, (terms, offset)) in channels.iter_mut().zip(&probe_index) {
                 // + 0.0 turns −0 into 0
-                c.values.push(terms.iter().map(|(k, coef)| coef * buf[*k]).sum::<f64>() + 0.0);
+                c.values
+                    .push(terms.iter().map(|(k, coef)| coef * buf[*k]).sum::<f64>() + offset + 0.0);
             }
         }
         if let Some(c) = channels.iter().find(|c| c.values.iter().any(|v| !v.is_finite())) {
@@ -1437,6 +1476,7 @@ fn out(name: &str, unit: &'static str, terms: Vec<(ProbeKind, f64)>) -> Output {
         name: name.to_string(),
         unit,
         terms,
+        offset: 0.0,
     }
 }
 

@@ -476,8 +476,8 @@ mod properties {
 fn position_offsets_are_refused_not_ignored() {
     for (decl, param) in [
         (
-            "Modelica.Mechanics.Translational.Components.Spring spring(c = 100, s_rel0 = 0.01);",
-            "spring.s_rel0",
+            "Measbot.TanSpring spring(c = 100, w = 0.01);\n  Modelica.Mechanics.Translational.Components.Fixed fixed(s0 = 0.2);",
+            "fixed.s0",
         ),
         ("Modelica.Mechanics.Translational.Components.Fixed fixed(s0 = 0.2);", "fixed.s0"),
         ("Modelica.Mechanics.Translational.Components.Mass mass(m = 1, L = 0.1);", "mass.L"),
@@ -487,6 +487,49 @@ fn position_offsets_are_refused_not_ignored() {
         let e = import(&src, None).err().unwrap_or_else(|| panic!("{decl} was accepted"));
         let text = e.to_string();
         assert!(text.contains(param) && text.contains("not supported"), "{text}");
-        assert_eq!(e.line, 2, "{text}");
+        assert!(e.line == 2 || e.line == 3, "{text}");
+    }
+}
+
+/// MSL's f = c·(s_rel − s_rel0): a mass on a spring with a rest offset, released at s = 0,
+/// swings about s = s_rel0: s(t) = s_rel0·(1 − cos ω t), f = −c·s_rel0·cos ω t, ω = √(c/m); the
+/// rotational spring with phi_rel0 likewise.
+#[test]
+fn a_spring_rest_offset_follows_the_closed_form() {
+    let (c, m, rest) = (400.0_f64, 2.0_f64, 0.1_f64);
+    for (domain, body, var, force, offset, mass) in [
+        ("Translational", "Mass", "s", "f", "s_rel0", "m"),
+        ("Rotational", "Inertia", "phi", "tau", "phi_rel0", "J"),
+    ] {
+        let src = format!(
+            "model Rest
+  Modelica.Mechanics.{domain}.Components.Fixed fixed;
+  Modelica.Mechanics.{domain}.Components.Spring spring(c = {c}, {offset} = {rest});
+  Modelica.Mechanics.{domain}.Components.{body} body({mass} = {m});
+equation
+  connect(fixed.flange, spring.flange_a);
+  connect(spring.flange_b, body.flange_a);
+end Rest;
+"
+        );
+        let model = import(&src, None).unwrap_or_else(|e| panic!("{domain}: {e}"));
+        let sim = model
+            .simulate(&[format!("body.{var}"), format!("spring.{force}")], SimSettings::new(1.0, 1e-3))
+            .unwrap_or_else(|e| panic!("{domain}: {e}"));
+        let w = (c / m).sqrt();
+        for (k, t) in sim.times.iter().enumerate() {
+            let s = rest * (1.0 - (w * t).cos());
+            let f = -c * rest * (w * t).cos();
+            assert!(
+                (sim.channels[0].values[k] - s).abs() < 1e-6 * rest,
+                "{domain} s at {t}: {} vs {s}",
+                sim.channels[0].values[k]
+            );
+            assert!(
+                (sim.channels[1].values[k] - f).abs() < 1e-6 * c * rest,
+                "{domain} f at {t}: {} vs {f}",
+                sim.channels[1].values[k]
+            );
+        }
     }
 }
