@@ -215,8 +215,16 @@ pub fn import_file(file: &StoredDefinition, class: Option<&str>, sets: &[(String
         notes: Vec::new(),
         tachometers: Vec::new(),
         leaf_kinds: HashMap::new(),
+        nested: BTreeMap::new(),
     };
     flat.instantiate(def, &path, "", &BTreeMap::new(), 0)?;
+    if let Some((k, (_, _, pos))) = flat.nested.iter().find(|(_, (_, used, _))| !used) {
+        return Err(ImportError::at(
+            *pos,
+            k.as_str(),
+            "the modifier names no parameter of the subsystem's components (write instance(component(parameter = value)))",
+        ));
+    }
     if let Some((k, _)) = flat.sets.iter().find(|(_, (_, used))| !used) {
         return Err(ImportError::at(
             def.pos,
@@ -275,6 +283,29 @@ struct Flattener<'a> {
     tachometers: Vec<(String, f64, f64, f64)>,
     /// Leaf port (flattened MSL name) → kind.
     leaf_kinds: HashMap<String, PortKind>,
+    /// Modifiers reaching into a subsystem (`motor(resistor(R = 2))`) by flattened path
+    /// (`motor.resistor.R`): value, whether a declaration took it, where it is written.
+    nested: BTreeMap<String, (f64, bool, Pos)>,
+}
+
+/// The leaves `path.to.parameter = value` of the modification arguments `args` of instance
+/// `prefix`, or (element, problem) for an argument without a value.
+fn collect_leaves<'e>(prefix: &str, args: &'e [Arg], out: &mut Vec<(String, &'e Expr)>) -> Result<(), (String, String)> {
+    for a in args {
+        let key = format!("{prefix}.{}", a.name);
+        match (&a.value, &a.modification) {
+            (Some(v), None) => out.push((key, v)),
+            (None, Some(m)) => collect_leaves(&key, &m.args, out)?,
+            (Some(_), Some(_)) => {
+                return Err((
+                    key,
+                    "a modification with both a value and nested modifiers is not read: write the value of each parameter".into(),
+                ))
+            }
+            (None, None) => return Err((key, "the modifier has no value (write name = value)".into())),
+        }
+    }
+    Ok(())
 }
 
 /// The deepest nesting of subsystems that is flattened.
@@ -384,6 +415,9 @@ impl<'a> Flattener<'a> {
             if let Some((v, used)) = self.sets.get_mut(&full) {
                 *used = true;
                 scope.fixed.insert(c.name().to_string(), *v);
+            } else if let Some((v, used, _)) = self.nested.get_mut(&full) {
+                *used = true;
+                scope.fixed.insert(c.name().to_string(), *v);
             } else if let Some(v) = overrides.get(c.name()) {
                 scope.fixed.insert(c.name().to_string(), *v);
             } else if let Some(b) = c.binding() {
@@ -436,23 +470,21 @@ impl<'a> Flattener<'a> {
                     }
                     let mut sub_overrides = BTreeMap::new();
                     if let Some(m) = c.modification() {
-                        for arg in &m.args {
-                            let arg_name = arg.name.to_string();
-                            let Some(v) = &arg.value else {
-                                return Err(ImportError::at(
-                                    c.decl.pos,
-                                    format!("{name}.{arg_name}"),
-                                    "a nested modification of a subsystem's component is not read: declare a parameter in the subsystem and set it",
-                                ));
-                            };
-                            let value = scope.eval(v).map_err(|e| {
-                                ImportError::at(
-                                    c.decl.pos,
-                                    format!("{name}.{arg_name}"),
-                                    format!("the value does not evaluate: {e}"),
-                                )
-                            })?;
-                            sub_overrides.insert(arg_name, value);
+                        // `Rhalf = 0.8` sets the subsystem's parameter; `resistor(R = 2)` and
+                        // `resistor.R = 2` reach into its components (an outer modification
+                        // wins over the inner one, as in Modelica)
+                        let mut leaves: Vec<(String, &Expr)> = Vec::new();
+                        collect_leaves(&name, &m.args, &mut leaves).map_err(|(el, problem)| ImportError::at(c.decl.pos, el, problem))?;
+                        for (key, v) in leaves {
+                            let value = scope
+                                .eval(v)
+                                .map_err(|e| ImportError::at(c.decl.pos, &key, format!("the value does not evaluate: {e}")))?;
+                            let rest = &key[name.len() + 1..];
+                            if rest.contains('.') {
+                                self.nested.entry(key).or_insert((value, false, c.decl.pos));
+                            } else {
+                                sub_overrides.insert(rest.to_string(), value);
+                            }
                         }
                     }
                     self.instantiate(sub, &sub_path, &format!("{name}."), &sub_overrides, depth + 1)?;
@@ -619,6 +651,10 @@ impl<'a> Flattener<'a> {
         }
         for spec in t.params {
             let key = format!("{name}.{}", spec.name);
+            if let Some((v, used, _)) = self.nested.get_mut(&key) {
+                *used = true;
+                values.insert(spec.name, *v);
+            }
             if let Some((v, used)) = self.sets.get_mut(&key) {
                 *used = true;
                 values.insert(spec.name, *v);

@@ -533,3 +533,32 @@ end Rest;
         }
     }
 }
+
+/// `motor(resistor(R = 2))` and `motor(resistor.R = 2)` reach into the subsystem (an outer
+/// modification wins over the inner one); one that names nothing is refused with its path.
+#[test]
+fn nested_modifiers_reach_into_a_subsystem() {
+    let motor = "  model Motor\n    parameter Real Rhalf = 0.5;\n    Modelica.Electrical.Analog.Interfaces.PositivePin p;\n    Modelica.Electrical.Analog.Interfaces.NegativePin n;\n    Modelica.Mechanics.Rotational.Interfaces.Flange_b flange;\n    Modelica.Electrical.Analog.Basic.Resistor resistor(R = 2*Rhalf);\n    Modelica.Electrical.Analog.Basic.Inductor inductor(L = 1e-3);\n    Modelica.Electrical.Analog.Basic.RotationalEMF emf(k = 0.05);\n    Modelica.Mechanics.Rotational.Components.Inertia rotor(J = 1e-4);\n  equation\n    connect(p, resistor.p);\n    connect(resistor.n, inductor.p);\n    connect(inductor.n, emf.p);\n    connect(emf.n, n);\n    connect(emf.flange, rotor.flange_a);\n    connect(rotor.flange_b, flange);\n  end Motor;\n";
+    let top = |modifier: &str| {
+        format!(
+            "package Lab\n{motor}  model Drive\n    Motor motor{modifier};\n    Modelica.Electrical.Analog.Sources.StepVoltage source(V = 10);\n    Modelica.Electrical.Analog.Basic.Ground ground;\n  equation\n    connect(source.p, motor.p);\n    connect(motor.n, source.n);\n    connect(source.n, ground.p);\n  end Drive;\nend Lab;\n"
+        )
+    };
+    let speed = |modifier: &str| -> Vec<f64> {
+        let m = import(&top(modifier), None).unwrap_or_else(|e| panic!("{modifier}: {e}"));
+        m.simulate(&["motor.rotor.w".into()], SimSettings::new(0.05, 1e-3)).expect("simulates").channels[0].values.clone()
+    };
+    let base = speed("");
+    let two_ohm = speed("(Rhalf = 1)");
+    assert_ne!(base, two_ohm);
+    for modifier in ["(resistor(R = 2))", "(resistor.R = 2)", "(Rhalf = 0.1, resistor(R = 2))"] {
+        let v = speed(modifier);
+        assert!(v.iter().zip(&two_ohm).all(|(a, b)| (a - b).abs() <= 1e-12 * b.abs().max(1.0)), "{modifier}");
+    }
+    // --set still wins over the file's nested modifier
+    let m = import_with(&top("(resistor(R = 2))"), None, &[("motor.resistor.R".into(), 1.0)]).expect("imports");
+    let v = m.simulate(&["motor.rotor.w".into()], SimSettings::new(0.05, 1e-3)).expect("simulates").channels[0].values.clone();
+    assert!(v.iter().zip(&base).all(|(a, b)| (a - b).abs() <= 1e-12 * b.abs().max(1.0)));
+    let e = import(&top("(resistor(Rx = 2))"), None).expect_err("names nothing");
+    assert!(e.to_string().contains("motor.resistor.Rx") && e.line > 0, "{e}");
+}
