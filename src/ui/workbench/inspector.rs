@@ -269,5 +269,19 @@ pub fn check_ui(ui: &mut egui::Ui, wb: &WorkbenchState) {
         for p in &run.poles {
             ui.label(p.describe());
         }
+        ui.separator();
+        ui.label(egui::RichText::new("Data-sheet limits that apply (Task 9)").strong())
+            .on_hover_text("the motor's on the only RotationalEMF and source, the belt's on a spring named belt…, the travel on the Mass named arm (or the only Mass)");
+        if run.limits.is_empty() {
+            ui.weak("none: the model has no RotationalEMF, source, belt spring or arm mass to check");
+        }
+        for (var, l) in &run.limits {
+            let text = format!("{} ({var}): {}", l.description, l.outcome_text());
+            if l.exceeded {
+                ui.add(egui::Label::new(egui::RichText::new(format!("⚠ {text}")).color(ui.visuals().warn_fg_color)).wrap());
+            } else {
+                ui.add(egui::Label::new(egui::RichText::new(format!("ok: {text}")).small()).wrap());
+            }
+        }
     }
 }

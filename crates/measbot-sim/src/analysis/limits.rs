@@ -117,41 +117,57 @@ fn check_one(
 /// limit or k_τ shows as edited). The motor's limits apply to every model; the belt's and the
 /// arm's to the robot: a channel those models must have and do not is an error naming it.
 pub fn check(res: &SimResult, p: &Parameters, f: Fidelity) -> Result<Vec<LimitCheck>, SimError> {
-    let t = &res.times;
+    let mut required = vec![Signal::MotorSpeed, Signal::MotorCurrent, Signal::MotorVoltage];
+    if f.load == Load::Robot {
+        required.extend([Signal::BeltForce, Signal::ArmPosition]);
+    }
+    for s in required {
+        res.require(s)?;
+    }
+    Ok(check_signals(&res.times, &|s| res.signal(s), p, Some(f)))
+}
+
+/// The limits whose signal `signal` gives (motor speed, the current and k_τ·i against the
+/// torque and current ratings, the terminal voltage, the belt load, the arm's travel), with the
+/// values in force of `p`; `f`, when the model is one of measbot's configurations, adds the
+/// notes that depend on its source. A model built in the workbench passes the signals it has.
+pub fn check_signals<'a>(t: &[f64], signal: &dyn Fn(Signal) -> Option<&'a [f64]>, p: &Parameters, f: Option<Fidelity>) -> Vec<LimitCheck> {
     let mut out = Vec::new();
     let k = p.get(K::MotorTorqueConstant);
     let ts = p.get(K::InputStepTime);
     let speed_limit = p.get(K::LimitSpeed);
-    out.push(check_one(
-        (Signal::MotorSpeed.name(), Signal::MotorSpeed.name(), speed_limit),
-        &format!("motor speed (max {} rpm)", fmt_num(speed_limit / RAD_PER_S_PER_RPM)),
-        "rad/s",
-        speed_limit,
-        t,
-        res.require(Signal::MotorSpeed)?,
-        None,
-        ts,
-    ));
-    let i = res.require(Signal::MotorCurrent)?;
-    let torque: Vec<f64> = i.iter().map(|i| k * i).collect();
-    let peak_torque = p.get(K::LimitPeakTorque);
-    out.push(check_one(
-        ("motor.torque_peak", Signal::MotorCurrent.name(), peak_torque / k),
-        &format!("motor torque k_τ·i vs peak stall torque {} N·m", fmt_num(peak_torque)),
-        "N·m",
-        peak_torque,
-        t,
-        &torque,
-        None,
-        ts,
-    ));
-    // the lab's current step against the continuous rating, with the values in force
-    let continuous_torque = p.get(K::LimitContinuousTorque);
-    let step_current = match f.electrical {
-        Electrical::VoltageSource => None,
-        Electrical::CurrentSource | Electrical::CurrentController => Some(p.get(K::InputCurrent)),
-    };
-    let step_note = step_current.filter(|i_step| k * i_step.abs() > continuous_torque).map(|i_step| {
+    if let Some(speed) = signal(Signal::MotorSpeed) {
+        out.push(check_one(
+            (Signal::MotorSpeed.name(), Signal::MotorSpeed.name(), speed_limit),
+            &format!("motor speed (max {} rpm)", fmt_num(speed_limit / RAD_PER_S_PER_RPM)),
+            "rad/s",
+            speed_limit,
+            t,
+            speed,
+            None,
+            ts,
+        ));
+    }
+    if let Some(i) = signal(Signal::MotorCurrent) {
+        let torque: Vec<f64> = i.iter().map(|i| k * i).collect();
+        let peak_torque = p.get(K::LimitPeakTorque);
+        out.push(check_one(
+            ("motor.torque_peak", Signal::MotorCurrent.name(), peak_torque / k),
+            &format!("motor torque k_τ·i vs peak stall torque {} N·m", fmt_num(peak_torque)),
+            "N·m",
+            peak_torque,
+            t,
+            &torque,
+            None,
+            ts,
+        ));
+        // the lab's current step against the continuous rating, with the values in force
+        let continuous_torque = p.get(K::LimitContinuousTorque);
+        let step_current = match f.map(|f| f.electrical) {
+            None | Some(Electrical::VoltageSource) => None,
+            Some(Electrical::CurrentSource | Electrical::CurrentController) => Some(p.get(K::InputCurrent)),
+        };
+        let step_note = step_current.filter(|i_step| k * i_step.abs() > continuous_torque).map(|i_step| {
         format!(
             "k_τ·{} A = {} N·m already exceeds the {} N·m continuous rating: the step itself is beyond it (with the data sheet's values, k_τ and the stall ratings are not exactly consistent, ±10 % tolerance)",
             fmt_num(i_step.abs()),
@@ -159,65 +175,69 @@ pub fn check(res: &SimResult, p: &Parameters, f: Fidelity) -> Result<Vec<LimitCh
             fmt_num(continuous_torque)
         )
     });
-    out.push(check_one(
-        ("motor.torque_continuous", Signal::MotorCurrent.name(), continuous_torque / k),
-        &format!(
-            "motor torque k_τ·i vs continuous stall torque {} N·m (a thermal limit: brief excursions are allowed)",
-            fmt_num(continuous_torque)
-        ),
-        "N·m",
-        continuous_torque,
-        t,
-        &torque,
-        step_note,
-        ts,
-    ));
-    let pulse = p.get(K::LimitPulseCurrent);
-    out.push(check_one(
-        ("motor.current_pulse", Signal::MotorCurrent.name(), pulse),
-        &format!("motor current vs maximum pulse current {} A", fmt_num(pulse)),
-        "A",
-        pulse,
-        t,
-        i,
-        None,
-        ts,
-    ));
-    let continuous_current = p.get(K::LimitContinuousCurrent);
-    out.push(check_one(
-        ("motor.current_continuous", Signal::MotorCurrent.name(), continuous_current),
-        &format!("motor current vs continuous stall current {} A", fmt_num(continuous_current)),
-        "A",
-        continuous_current,
-        t,
-        i,
-        None,
-        ts,
-    ));
-    let voltage_note = match f.electrical {
-        Electrical::CurrentSource => Some(format!(
+        out.push(check_one(
+            ("motor.torque_continuous", Signal::MotorCurrent.name(), continuous_torque / k),
+            &format!(
+                "motor torque k_τ·i vs continuous stall torque {} N·m (a thermal limit: brief excursions are allowed)",
+                fmt_num(continuous_torque)
+            ),
+            "N·m",
+            continuous_torque,
+            t,
+            &torque,
+            step_note,
+            ts,
+        ));
+        let pulse = p.get(K::LimitPulseCurrent);
+        out.push(check_one(
+            ("motor.current_pulse", Signal::MotorCurrent.name(), pulse),
+            &format!("motor current vs maximum pulse current {} A", fmt_num(pulse)),
+            "A",
+            pulse,
+            t,
+            i,
+            None,
+            ts,
+        ));
+        let continuous_current = p.get(K::LimitContinuousCurrent);
+        out.push(check_one(
+            ("motor.current_continuous", Signal::MotorCurrent.name(), continuous_current),
+            &format!("motor current vs continuous stall current {} A", fmt_num(continuous_current)),
+            "A",
+            continuous_current,
+            t,
+            i,
+            None,
+            ts,
+        ));
+    }
+    let voltage_note = match f.map(|f| f.electrical) {
+        Some(Electrical::CurrentSource) => Some(format!(
             "ideal current source: u = R·i + k_τ·ω (the model has no inductance). With the real l_I = {} mH the current step itself would need u = l_I·di/dt → ∞ at t = {} s (Preparation 5)",
             fmt_num(p.get(K::MotorInductance) * 1e3),
             fmt_num(ts)
         )),
-        Electrical::CurrentController => Some(format!(
+        Some(Electrical::CurrentController) => Some(format!(
             "the controller output is limited to ±{} V",
             fmt_num(p.get(K::ControllerVoltageLimit))
         )),
-        Electrical::VoltageSource => None,
+        Some(Electrical::VoltageSource) | None => None,
     };
     let voltage_limit = p.get(K::LimitVoltage);
-    out.push(check_one(
-        (Signal::MotorVoltage.name(), Signal::MotorVoltage.name(), voltage_limit),
-        &format!("terminal voltage u = R·i + L·di/dt + k_τ·ω vs {} V", fmt_num(voltage_limit)),
-        "V",
-        voltage_limit,
-        t,
-        res.require(Signal::MotorVoltage)?,
-        voltage_note,
-        ts,
-    ));
-    if f.load == Load::Robot {
+    if let Some(u) = signal(Signal::MotorVoltage) {
+        out.push(check_one(
+            (Signal::MotorVoltage.name(), Signal::MotorVoltage.name(), voltage_limit),
+            &format!("terminal voltage u = R·i + L·di/dt + k_τ·ω vs {} V", fmt_num(voltage_limit)),
+            "V",
+            voltage_limit,
+            t,
+            u,
+            voltage_note,
+            ts,
+        ));
+    }
+    let robot = f.is_none_or(|f| f.load == Load::Robot);
+    if let (true, Some(belt)) = (robot, signal(Signal::BeltForce)) {
         let belt_limit = p.get(K::LimitBeltLoad);
         out.push(check_one(
             (Signal::BeltForce.name(), Signal::BeltForce.name(), belt_limit),
@@ -225,10 +245,12 @@ pub fn check(res: &SimResult, p: &Parameters, f: Fidelity) -> Result<Vec<LimitCh
             "N",
             belt_limit,
             t,
-            res.require(Signal::BeltForce)?,
+            belt,
             None,
             ts,
         ));
+    }
+    if let (true, Some(arm)) = (robot, signal(Signal::ArmPosition)) {
         let travel = p.get(K::LimitArmTravel);
         out.push(check_one(
             (Signal::ArmPosition.name(), Signal::ArmPosition.name(), travel),
@@ -236,10 +258,10 @@ pub fn check(res: &SimResult, p: &Parameters, f: Fidelity) -> Result<Vec<LimitCh
             "m",
             travel,
             t,
-            res.require(Signal::ArmPosition)?,
+            arm,
             Some("the model has no end stops: past this the arm would leave the screw".into()),
             ts,
         ));
     }
-    Ok(out)
+    out
 }

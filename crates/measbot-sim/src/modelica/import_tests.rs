@@ -546,18 +546,30 @@ fn nested_modifiers_reach_into_a_subsystem() {
     };
     let speed = |modifier: &str| -> Vec<f64> {
         let m = import(&top(modifier), None).unwrap_or_else(|e| panic!("{modifier}: {e}"));
-        m.simulate(&["motor.rotor.w".into()], SimSettings::new(0.05, 1e-3)).expect("simulates").channels[0].values.clone()
+        m.simulate(&["motor.rotor.w".into()], SimSettings::new(0.05, 1e-3))
+            .expect("simulates")
+            .channels[0]
+            .values
+            .clone()
     };
     let base = speed("");
     let two_ohm = speed("(Rhalf = 1)");
     assert_ne!(base, two_ohm);
     for modifier in ["(resistor(R = 2))", "(resistor.R = 2)", "(Rhalf = 0.1, resistor(R = 2))"] {
         let v = speed(modifier);
-        assert!(v.iter().zip(&two_ohm).all(|(a, b)| (a - b).abs() <= 1e-12 * b.abs().max(1.0)), "{modifier}");
+        assert!(
+            v.iter().zip(&two_ohm).all(|(a, b)| (a - b).abs() <= 1e-12 * b.abs().max(1.0)),
+            "{modifier}"
+        );
     }
     // --set still wins over the file's nested modifier
     let m = import_with(&top("(resistor(R = 2))"), None, &[("motor.resistor.R".into(), 1.0)]).expect("imports");
-    let v = m.simulate(&["motor.rotor.w".into()], SimSettings::new(0.05, 1e-3)).expect("simulates").channels[0].values.clone();
+    let v = m
+        .simulate(&["motor.rotor.w".into()], SimSettings::new(0.05, 1e-3))
+        .expect("simulates")
+        .channels[0]
+        .values
+        .clone();
     assert!(v.iter().zip(&base).all(|(a, b)| (a - b).abs() <= 1e-12 * b.abs().max(1.0)));
     let e = import(&top("(resistor(Rx = 2))"), None).expect_err("names nothing");
     assert!(e.to_string().contains("motor.resistor.Rx") && e.line > 0, "{e}");

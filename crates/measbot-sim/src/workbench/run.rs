@@ -2,9 +2,13 @@
 //! the one import, composer and solver layer (`measbot-cli simulate --model` runs the same).
 
 use super::document::Document;
+use crate::analysis::limits::{check_signals, LimitCheck};
 use crate::compose::System;
 use crate::error::SimError;
+use crate::modelica::msl::ClassRole;
 use crate::modelica::{ImportError, ImportedModel, SimSettings, Simulation};
+use crate::params::Parameters;
+use crate::signals::Signal;
 use nalgebra::DMatrix;
 
 /// One eigenvalue λ of the linearised model's dynamic part.
@@ -83,19 +87,104 @@ pub fn time_constants(sys: &System, x0: &[f64]) -> Result<Vec<Pole>, SimError> {
     Ok(poles)
 }
 
-/// A simulated workbench model: the samples and the time constants.
+/// A simulated workbench model: the samples, the time constants and the data-sheet limits
+/// that apply to it.
 #[derive(Clone, Debug)]
 pub struct WorkbenchRun {
     /// The samples of the requested variables.
     pub simulation: Simulation,
     /// The linearised model's poles at the start.
     pub poles: Vec<Pole>,
+    /// The data-sheet limits of the lab's motor, belt and screw that apply to the model, each
+    /// on the variable it bounds (see [`limit_variables`]).
+    pub limits: Vec<(String, LimitCheck)>,
+}
+
+/// Which variables of a built model the data-sheet limits bound, when the model has them:
+/// the motor speed and current on the only `RotationalEMF` (`w`, `i`), the terminal voltage on
+/// the only source (`v`), the belt load on the only spring whose name starts with `belt`
+/// (`f`), the arm's travel on the `Mass` named `arm` or the only `Mass` (`s`).
+pub fn limit_variables(model: &ImportedModel) -> Vec<(Signal, String)> {
+    let only = |pred: &dyn Fn(ClassRole) -> bool| {
+        let mut it = model.components.iter().filter(|c| pred(c.class.role));
+        match (it.next(), it.next()) {
+            (Some(c), None) => Some(c.name.clone()),
+            _ => None,
+        }
+    };
+    let mut out = Vec::new();
+    if let Some(emf) = only(&|r| r == ClassRole::Emf) {
+        out.push((Signal::MotorSpeed, format!("{emf}.w")));
+        out.push((Signal::MotorCurrent, format!("{emf}.i")));
+    }
+    let source = |r: ClassRole| {
+        matches!(
+            r,
+            ClassRole::StepVoltage
+                | ClassRole::ConstantVoltage
+                | ClassRole::StepCurrent
+                | ClassRole::ConstantCurrent
+                | ClassRole::PiController
+        )
+    };
+    if let Some(s) = only(&source) {
+        out.push((Signal::MotorVoltage, format!("{s}.v")));
+    }
+    let belts: Vec<&str> = model
+        .components
+        .iter()
+        .filter(|c| {
+            matches!(c.class.role, ClassRole::Spring(_) | ClassRole::SpringDamper(_))
+                && c.name.rsplit('.').next().is_some_and(|n| n.starts_with("belt"))
+        })
+        .map(|c| c.name.as_str())
+        .collect();
+    if let [belt] = belts.as_slice() {
+        out.push((Signal::BeltForce, format!("{belt}.f")));
+    }
+    let arm = model
+        .components
+        .iter()
+        .find(|c| c.class.role == ClassRole::Mass && c.name == "arm")
+        .map(|c| c.name.clone())
+        .or_else(|| only(&|r| r == ClassRole::Mass));
+    if let Some(arm) = arm {
+        out.push((Signal::ArmPosition, format!("{arm}.s")));
+    }
+    out.retain(|(_, v)| model.output(v).is_ok());
+    out
 }
 
 /// Simulates `model` over its experiment (stop time, interval [s]) and samples `outputs` (MSL
-/// paths; empty: every state).
+/// paths; empty: every state); checks the data-sheet limits that apply on the same run.
 pub fn simulate(model: &ImportedModel, outputs: &[String], stop_s: f64, interval_s: f64) -> Result<WorkbenchRun, ImportError> {
-    let simulation = model.simulate(outputs, SimSettings::new(stop_s, interval_s))?;
+    let requested: Vec<String> = if outputs.is_empty() {
+        model.default_outputs()
+    } else {
+        outputs.to_vec()
+    };
+    let bounded = limit_variables(model);
+    let mut all = requested.clone();
+    for (_, v) in &bounded {
+        if !all.contains(v) {
+            all.push(v.clone());
+        }
+    }
+    let mut simulation = model.simulate(&all, SimSettings::new(stop_s, interval_s))?;
+    let by_signal = |s: Signal| {
+        let var = &bounded.iter().find(|(k, _)| *k == s)?.1;
+        simulation.channels.iter().find(|c| &c.name == var).map(|c| c.values.as_slice())
+    };
+    // the data sheet's limits (a workbench model has no limit parameters of its own)
+    let limits = check_signals(&simulation.times, &by_signal, &Parameters::default(), None)
+        .into_iter()
+        .filter_map(|l| {
+            let s = Signal::ALL.iter().find(|s| s.name() == l.channel)?;
+            let var = bounded.iter().find(|(k, _)| k == s)?.1.clone();
+            Some((var, l))
+        })
+        .collect();
+    simulation.channels.retain(|c| requested.contains(&c.name));
     let sys = model.compose()?;
     let x0 = model.initial_state(&sys)?;
     let poles = time_constants(&sys, &x0).map_err(|e| ImportError {
@@ -104,7 +193,7 @@ pub fn simulate(model: &ImportedModel, outputs: &[String], stop_s: f64, interval
         element: String::new(),
         problem: e.to_string(),
     })?;
-    Ok(WorkbenchRun { simulation, poles })
+    Ok(WorkbenchRun { simulation, poles, limits })
 }
 
 impl Document {

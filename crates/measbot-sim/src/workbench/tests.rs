@@ -489,3 +489,43 @@ fn model_parameters_are_set_and_declared_through_the_document() {
     let again = Document::open(&d.text()).expect("reopens");
     assert_eq!(again.model_parameters(), vec![("Rhalf".to_string(), Ok(0.8))]);
 }
+
+#[test]
+fn the_robot_opened_as_a_diagram_has_the_scenarios_limit_checks() {
+    let run = Run::new(Scenario::RobotCurrentStep);
+    let own = crate::analysis::analyse(&run, crate::analysis::AnalysisOptions::default()).expect("analyses");
+    let d = Document::from_run(&run).expect("opens");
+    let c = d.check();
+    let model = c.model.as_ref().expect("imports");
+    let got = simulate(model, &["arm.s".into()], run.t_end, run.dt).expect("simulates");
+    assert_eq!(got.simulation.channels.len(), 1, "only the requested channel is kept");
+    assert_eq!(
+        got.limits.len(),
+        own.limits.len(),
+        "{:?}",
+        got.limits.iter().map(|l| &l.1.key).collect::<Vec<_>>()
+    );
+    for (var, l) in &got.limits {
+        let o = own.limits.iter().find(|x| x.key == l.key).unwrap_or_else(|| panic!("{}", l.key));
+        assert_eq!(l.exceeded, o.exceeded, "{} on {var}", l.key);
+        assert!(
+            (l.extreme_value.abs() - o.extreme_value.abs()).abs() <= 1e-6 * o.extreme_value.abs().max(1e-9),
+            "{} on {var}: {} vs {}",
+            l.key,
+            l.extreme_value,
+            o.extreme_value
+        );
+    }
+    // a motor alone has the motor's limits only
+    let m = motor().check().model.expect("imports");
+    let keys: Vec<String> = simulate(&m, &[], 0.2, 1e-4)
+        .expect("simulates")
+        .limits
+        .into_iter()
+        .map(|l| l.1.key)
+        .collect();
+    assert!(
+        keys.iter().any(|k| k == "motor.speed") && !keys.iter().any(|k| k == "belt.force" || k == "arm.position"),
+        "{keys:?}"
+    );
+}
