@@ -118,6 +118,12 @@ pub struct ImportedModel {
     /// What the import ignored or assumed (a parameter left at MSL's start value, a variable
     /// declaration that is not simulated).
     pub notes: Vec<String>,
+    /// The position of each flange rigidly attached to a `Fixed(s0 ≠ 0)` (flattened port
+    /// name → s0, through gears scaled by their ratios); measbot measures positions from the
+    /// frames, these are added to what is reported.
+    pub position_offsets: HashMap<String, f64>,
+    /// Each linear spring's constant force part c·(s_rel0 + s_a0 − s_b0) (only the nonzero ones).
+    pub rest_forces: HashMap<String, f64>,
 }
 
 /// A variable of the model as a linear combination Σ c_k·probe_k of composer probes.
@@ -687,8 +693,9 @@ impl<'a> Flattener<'a> {
             // refused when nonzero, never simulated as if they were 0
             let mechanical = !matches!(t.role, ClassRole::Inductor | ClassRole::SaturatingInductor);
             // a linear spring's rest offset is modelled (a constant force pair, see `element`)
-            let rest_offset =
-                matches!(t.role, ClassRole::Spring(_) | ClassRole::SpringDamper(_)) && matches!(spec.name, "s_rel0" | "phi_rel0");
+            let rest_offset = (matches!(t.role, ClassRole::Spring(_) | ClassRole::SpringDamper(_))
+                && matches!(spec.name, "s_rel0" | "phi_rel0"))
+                || (matches!(t.role, ClassRole::Fixed(_)) && matches!(spec.name, "s0" | "phi0"));
             if mechanical && !rest_offset && UNMODELLED_OFFSETS.contains(&spec.name) && v != 0.0 {
                 return Err(ImportError::at(
                     pos,
@@ -795,6 +802,85 @@ impl<'a> Flattener<'a> {
                 _ => port.to_string(),
             }
         };
+        // where a Fixed(s0) puts the flanges rigidly attached to it: through connections,
+        // bodies (points: both flanges at the body's position), rods and ideal gears
+        let mut offsets: HashMap<String, f64> = HashMap::new();
+        let mut queue: std::collections::VecDeque<(String, f64, Pos)> = self
+            .components
+            .iter()
+            .filter(|c| matches!(c.class.role, ClassRole::Fixed(_)))
+            .filter_map(|c| {
+                let v: f64 = c.params.iter().filter(|p| p.0 == "s0" || p.0 == "phi0").map(|p| p.1).sum();
+                (v != 0.0).then(|| (format!("{}.flange", c.name), v, c.pos))
+            })
+            .collect();
+        while let Some((port, x, pos)) = queue.pop_front() {
+            if let Some(old) = offsets.get(&port) {
+                if (old - x).abs() > 1e-12 * x.abs().max(1.0) {
+                    return Err(ImportError::at(
+                        pos,
+                        port.as_str(),
+                        format!(
+                            "rigidly attached to fixed frames at two positions ({} and {}): the model has no solution",
+                            crate::params::fmt_num(*old),
+                            crate::params::fmt_num(x)
+                        ),
+                    ));
+                }
+                continue;
+            }
+            offsets.insert(port.clone(), x);
+            if let Some(&k) = index.get(port.as_str()) {
+                let r = root(&mut parent, k);
+                for j in 0..names.len() {
+                    if root(&mut parent, j) == r && self.leaf_kinds.contains_key(names[j]) {
+                        queue.push_back((names[j].to_string(), x, pos));
+                    }
+                }
+            }
+            let Some((cname, p)) = port.rsplit_once('.') else { continue };
+            let Some(c) = self.components.iter().find(|c| c.name == cname) else {
+                continue;
+            };
+            let ratio = c.params.iter().find(|q| q.0 == "ratio").map_or(1.0, |q| q.1);
+            let next = match c.class.role {
+                ClassRole::Rod | ClassRole::Inertia | ClassRole::Mass => Some((if p == "flange_a" { "flange_b" } else { "flange_a" }, x)),
+                // flange_a.phi = ratio·flange_b.phi; flangeR.phi = ratio·flangeT.s
+                ClassRole::IdealGear => Some(if p == "flange_a" {
+                    ("flange_b", x / ratio)
+                } else {
+                    ("flange_a", ratio * x)
+                }),
+                ClassRole::IdealGearR2T => Some(if p == "flangeR" {
+                    ("flangeT", x / ratio)
+                } else {
+                    ("flangeR", ratio * x)
+                }),
+                _ => None,
+            };
+            if let Some((q, v)) = next {
+                queue.push_back((format!("{cname}.{q}"), v, pos));
+            }
+        }
+        // a nonlinear spring on an offset frame would need its law shifted: refused
+        for c in self.components.iter().filter(|c| c.class.role == ClassRole::TanSpring) {
+            if ["flange_a", "flange_b"]
+                .iter()
+                .any(|p| offsets.get(&format!("{}.{p}", c.name)).is_some_and(|v| *v != 0.0))
+            {
+                return Err(ImportError::at(
+                    c.pos,
+                    c.name.as_str(),
+                    "a Measbot.TanSpring attached to a Fixed with s0 ≠ 0 is not simulated: put the fixed frame at 0",
+                ));
+            }
+        }
+        let rest_forces: HashMap<String, f64> = self
+            .components
+            .iter()
+            .map(|c| (c.name.clone(), rest_force(c, &offsets)))
+            .filter(|(_, f)| *f != 0.0)
+            .collect();
         let mut network = Network::new();
         let mut positions: HashMap<String, Pos> = HashMap::new();
         for c in &self.components {
@@ -804,7 +890,7 @@ impl<'a> Flattener<'a> {
                     .add(&c.name, component)
                     .map_err(|e| ImportError::at(c.pos, &c.name, sim_problem(&e)))?;
             }
-            let rest = rest_force(c);
+            let rest = rest_forces.get(&c.name).copied().unwrap_or(0.0);
             if rest != 0.0 {
                 let domain = match c.class.role {
                     ClassRole::Spring(d) | ClassRole::SpringDamper(d) => d,
@@ -915,6 +1001,8 @@ impl<'a> Flattener<'a> {
             experiment,
             starts: self.starts,
             notes: self.notes,
+            position_offsets: offsets,
+            rest_forces,
         })
     }
 }
@@ -925,14 +1013,16 @@ impl<'a> Flattener<'a> {
 /// mechanical classes only; the linear springs' `s_rel0`, `phi_rel0` are modelled.)
 const UNMODELLED_OFFSETS: &[&str] = &["s_rel0", "phi_rel0", "s0", "phi0", "L"];
 
-/// The rest offset of a linear spring (`s_rel0` or `phi_rel0`) times its stiffness: the constant
-/// part −c·s_rel0 of MSL's f = c·(s_rel − s_rel0). measbot's spring is f = c·s_rel; the rest is
-/// a constant force pair: +c·s_rel0 on the body at `flange_b`, −c·s_rel0 on the one at
-/// `flange_a` (the force on the body at `flange_b` is −f).
-fn rest_force(c: &ImportedComponent) -> f64 {
+/// The constant part of a linear spring's force, −c·(s_rel0 + s_a0 − s_b0), of MSL's
+/// f = c·(s_rel − s_rel0) where s_a0, s_b0 are the positions of a `Fixed(s0)` its flanges are
+/// rigidly attached to (0 on a moving body): measbot's spring is f = c·s_rel over positions
+/// measured from those frames, the rest is a constant force pair +c·(…) on the body at
+/// `flange_b` and −c·(…) on the one at `flange_a` (the force on the body at `flange_b` is −f).
+fn rest_force(c: &ImportedComponent, offsets: &HashMap<String, f64>) -> f64 {
     let g = |n: &str| c.params.iter().find(|p| p.0 == n).map_or(0.0, |p| p.1);
+    let off = |port: &str| offsets.get(&format!("{}.{port}", c.name)).copied().unwrap_or(0.0);
     match c.class.role {
-        ClassRole::Spring(_) | ClassRole::SpringDamper(_) => g("c") * (g("s_rel0") + g("phi_rel0")),
+        ClassRole::Spring(_) | ClassRole::SpringDamper(_) => g("c") * (g("s_rel0") + g("phi_rel0") + off("flange_a") - off("flange_b")),
         _ => 0.0,
     }
 }
@@ -1143,6 +1233,17 @@ impl ImportedModel {
     /// The variable at MSL path `path` as a combination of composer probes, or an error naming
     /// what it can be.
     pub fn output(&self, path: &str) -> Result<Output, ImportError> {
+        let mut o = self.output_terms(path)?;
+        // positions on an offset frame: measbot measures them from the frame
+        for (kind, coef) in &o.terms {
+            if let ProbeKind::Position(port) = kind {
+                o.offset += coef * self.position_offsets.get(port).copied().unwrap_or(0.0);
+            }
+        }
+        Ok(o)
+    }
+
+    fn output_terms(&self, path: &str) -> Result<Output, ImportError> {
         let bad = |problem: String| ImportError::at(self.pos_of(path), path, problem);
         let (comp, var) = path
             .rsplit_once('.')
@@ -1271,7 +1372,7 @@ impl ImportedModel {
             // MSL's f = flange_b.f is minus measbot's F (which acts with +F on flange_b), and its
             // rest offset's constant part
             let mut o = out(path, d.force_unit(), vec![(ProbeKind::Force(n.to_string()), -1.0)]);
-            o.offset = self.component(n).map_or(0.0, |c| -rest_force(c));
+            o.offset = -self.rest_forces.get(n).copied().unwrap_or(0.0);
             Ok(o)
         } else {
             no(&format!("{rel}, {vrel}, {force}"))

@@ -474,21 +474,16 @@ mod properties {
 /// Offsets the composer does not model are refused with the parameter named, never simulated as 0.
 #[test]
 fn position_offsets_are_refused_not_ignored() {
-    for (decl, param) in [
-        (
-            "Measbot.TanSpring spring(c = 100, w = 0.01);\n  Modelica.Mechanics.Translational.Components.Fixed fixed(s0 = 0.2);",
-            "fixed.s0",
-        ),
-        ("Modelica.Mechanics.Translational.Components.Fixed fixed(s0 = 0.2);", "fixed.s0"),
-        ("Modelica.Mechanics.Translational.Components.Mass mass(m = 1, L = 0.1);", "mass.L"),
-    ] {
-        let src =
-            format!("model Offsets\n  {decl}\n  Modelica.Mechanics.Translational.Components.Mass arm(m = 2);\nequation\nend Offsets;\n");
-        let e = import(&src, None).err().unwrap_or_else(|| panic!("{decl} was accepted"));
-        let text = e.to_string();
-        assert!(text.contains(param) && text.contains("not supported"), "{text}");
-        assert!(e.line == 2 || e.line == 3, "{text}");
-    }
+    // a body length (MSL's L) shifts the flanges: refused, naming it
+    let src = "model Offsets\n  Modelica.Mechanics.Translational.Components.Mass mass(m = 1, L = 0.1);\n  Modelica.Mechanics.Translational.Components.Mass arm(m = 2);\nequation\nend Offsets;\n";
+    let e = import(src, None).expect_err("L refused");
+    assert!(e.to_string().contains("mass.L") && e.to_string().contains("not supported"), "{e}");
+    assert_eq!(e.line, 2, "{e}");
+    // a tan-law spring on a frame off zero: refused, naming it
+    let src = "model Offsets\n  Modelica.Mechanics.Translational.Components.Fixed fixed(s0 = 0.2);\n  Measbot.TanSpring spring(c = 100, w = 0.01);\n  Modelica.Mechanics.Translational.Components.Mass arm(m = 2);\nequation\n  connect(fixed.flange, spring.flange_a);\n  connect(spring.flange_b, arm.flange_a);\nend Offsets;\n";
+    let e = import(src, None).expect_err("tan spring on an offset frame refused");
+    assert!(e.to_string().contains("spring") && e.to_string().contains("s0"), "{e}");
+    assert_eq!(e.line, 3, "{e}");
 }
 
 /// MSL's f = c·(s_rel − s_rel0): a mass on a spring with a rest offset, released at s = 0,
@@ -573,4 +568,31 @@ fn nested_modifiers_reach_into_a_subsystem() {
     assert!(v.iter().zip(&base).all(|(a, b)| (a - b).abs() <= 1e-12 * b.abs().max(1.0)));
     let e = import(&top("(resistor(Rx = 2))"), None).expect_err("names nothing");
     assert!(e.to_string().contains("motor.resistor.Rx") && e.line > 0, "{e}");
+}
+
+/// A mass between two springs to fixed frames at s0 = 0 and s0 = 1 m, released at s = 0:
+/// s(t) = s*·(1 − cos ωt) about s* = c2/(c1 + c2), ω = √((c1 + c2)/m); the second spring's
+/// f = c2·(1 − s) and s_rel = 1 − s, the frame's flange at 1 m.
+#[test]
+fn a_fixed_frame_off_zero_follows_the_closed_form() {
+    let (c1, c2, m) = (300.0_f64, 100.0_f64, 4.0_f64);
+    let src = format!(
+        "model TwoFrames\n  Modelica.Mechanics.Translational.Components.Fixed left;\n  Modelica.Mechanics.Translational.Components.Fixed right(s0 = 1);\n  Modelica.Mechanics.Translational.Components.Spring s1(c = {c1});\n  Modelica.Mechanics.Translational.Components.Spring s2(c = {c2});\n  Modelica.Mechanics.Translational.Components.Mass mass(m = {m});\nequation\n  connect(left.flange, s1.flange_a);\n  connect(s1.flange_b, mass.flange_a);\n  connect(mass.flange_b, s2.flange_a);\n  connect(s2.flange_b, right.flange);\nend TwoFrames;\n"
+    );
+    let model = import(&src, None).unwrap_or_else(|e| panic!("{e}"));
+    let outs = ["mass.s", "s2.f", "s2.s_rel", "right.flange.s"].map(String::from);
+    let sim = model.simulate(&outs, SimSettings::new(1.0, 1e-3)).expect("simulates");
+    let (star, w) = (c2 / (c1 + c2), ((c1 + c2) / m).sqrt());
+    for (k, t) in sim.times.iter().enumerate() {
+        let s = star * (1.0 - (w * t).cos());
+        let v = |i: usize| sim.channels[i].values[k];
+        assert!((v(0) - s).abs() < 1e-6, "s at {t}: {} vs {s}", v(0));
+        assert!((v(1) - c2 * (1.0 - s)).abs() < 1e-6 * c2, "f at {t}");
+        assert!((v(2) - (1.0 - s)).abs() < 1e-6, "s_rel at {t}");
+        assert!((v(3) - 1.0).abs() < 1e-12, "the frame at {t}");
+    }
+    // two frames at different positions rigidly joined: refused, naming the flange
+    let bad = "model Clash\n  Modelica.Mechanics.Translational.Components.Fixed a(s0 = 1);\n  Modelica.Mechanics.Translational.Components.Fixed b(s0 = 2);\n  Modelica.Mechanics.Translational.Components.Mass m(m = 1);\nequation\n  connect(a.flange, m.flange_a);\n  connect(m.flange_b, b.flange);\nend Clash;\n";
+    let e = import(bad, None).expect_err("two positions");
+    assert!(e.to_string().contains("two positions"), "{e}");
 }
