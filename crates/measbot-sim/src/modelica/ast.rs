@@ -1,7 +1,7 @@
 //! The syntax tree of a Modelica file, for the subset this module reads and writes.
 //!
 //! Everything needed to write a file back is kept (description strings, annotations as
-//! modification trees, the text of numbers and strings); comments are not. Source positions
+//! modification trees, the text of numbers and strings, the comments as list items). Source positions
 //! ([`Pos`]) are kept for error messages of later steps but compare equal whatever their
 //! value, so that `parse(print(x)) == x` holds.
 
@@ -30,6 +30,9 @@ pub struct StoredDefinition {
     pub within: Option<Path>,
     /// The top-level classes, in file order.
     pub classes: Vec<ClassDef>,
+    /// The comments between the top-level classes, each with the index of the class it comes
+    /// before (`classes.len()`: at the end of the file).
+    pub comments: Vec<(usize, String)>,
 }
 
 /// A dotted name such as `Modelica.Electrical.Analog.Basic.Resistor`.
@@ -210,6 +213,9 @@ pub enum Element {
     Class(ClassDef),
     /// A component clause (one or more components of one type).
     Component(ComponentClause),
+    /// A comment (`// …` or `/* … */`, as written) between elements; one written inside an
+    /// element comes after it.
+    Comment(String),
 }
 
 /// What an import clause imports.
@@ -700,6 +706,8 @@ pub enum EquationKind {
     },
     /// `connect(a, b)`
     Connect(ComponentRef, ComponentRef),
+    /// A comment between equations (as written; one inside an equation comes after it).
+    Comment(String),
     /// `if c then … elseif … else … end if`
     If {
         /// `(condition, equations)` branches.
@@ -739,6 +747,8 @@ pub struct Statement {
 /// The kinds of algorithm statement.
 #[derive(Clone, Debug, PartialEq)]
 pub enum StatementKind {
+    /// A comment between statements (as written; one inside a statement comes after it).
+    Comment(String),
     /// `target := value`
     Assign {
         /// Assigned variable.

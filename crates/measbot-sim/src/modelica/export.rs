@@ -371,6 +371,7 @@ pub fn export_tree(net: &Network, model: &str, experiment: Option<Experiment>) -
     Ok(StoredDefinition {
         within: None,
         classes: vec![package],
+        comments: Vec::new(),
     })
 }
 

@@ -530,6 +530,7 @@ impl<'a> Flattener<'a> {
                     }
                     self.connections.push((ra, rb, eq.pos));
                 }
+                EquationKind::Comment(_) => {}
                 _ => {
                     return Err(ImportError::at(
                         eq.pos,
@@ -832,9 +833,9 @@ impl<'a> Flattener<'a> {
             offsets.insert(port.clone(), x);
             if let Some(&k) = index.get(port.as_str()) {
                 let r = root(&mut parent, k);
-                for j in 0..names.len() {
-                    if root(&mut parent, j) == r && self.leaf_kinds.contains_key(names[j]) {
-                        queue.push_back((names[j].to_string(), x, pos));
+                for (j, n) in names.iter().enumerate() {
+                    if root(&mut parent, j) == r && self.leaf_kinds.contains_key(*n) {
+                        queue.push_back((n.to_string(), x, pos));
                     }
                 }
             }

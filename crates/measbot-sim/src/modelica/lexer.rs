@@ -1,4 +1,5 @@
-//! The lexer: Modelica source text to tokens, dropping whitespace and comments.
+//! The lexer: Modelica source text to tokens, dropping whitespace; comments are kept aside,
+//! each with the index of the token that follows it, so that the parser can keep them.
 //!
 //! Tokens borrow their text from the source. A lexical error (an unterminated string or comment,
 //! a character that starts no token, an exponent without digits) ends the token list with an
@@ -129,6 +130,16 @@ const SYMBOLS1: &[u8] = b"()[]{},;.=:+-*/^<>";
 /// Splits `source` into tokens. The list always ends with an `Eof` token, or with an `Error`
 /// token when a lexical error stopped it (the error is returned alongside).
 pub(crate) fn tokenize(source: &str) -> (Vec<Token<'_>>, Option<ParseError>) {
+    let (tokens, _, error) = tokenize_with_comments(source);
+    (tokens, error)
+}
+
+/// A comment of the source (`// …` or `/* … */`, as written) and the index of the token that
+/// follows it.
+pub(crate) type SourceComment<'a> = (usize, &'a str);
+
+/// [`tokenize`], and the comments.
+pub(crate) fn tokenize_with_comments(source: &str) -> (Vec<Token<'_>>, Vec<SourceComment<'_>>, Option<ParseError>) {
     let mut lexer = Lexer {
         src: source,
         bytes: source.as_bytes(),
@@ -136,6 +147,7 @@ pub(crate) fn tokenize(source: &str) -> (Vec<Token<'_>>, Option<ParseError>) {
         line: 1,
         column: 1,
         tokens: Vec::new(),
+        comments: Vec::new(),
     };
     match lexer.run() {
         Ok(()) => {
@@ -146,7 +158,7 @@ pub(crate) fn tokenize(source: &str) -> (Vec<Token<'_>>, Option<ParseError>) {
                 line,
                 column,
             });
-            (lexer.tokens, None)
+            (lexer.tokens, lexer.comments, None)
         }
         Err(e) => {
             lexer.tokens.push(Token {
@@ -155,7 +167,7 @@ pub(crate) fn tokenize(source: &str) -> (Vec<Token<'_>>, Option<ParseError>) {
                 line: e.line,
                 column: e.column,
             });
-            (lexer.tokens, Some(e))
+            (lexer.tokens, lexer.comments, Some(e))
         }
     }
 }
@@ -167,6 +179,7 @@ struct Lexer<'a> {
     line: usize,
     column: usize,
     tokens: Vec<Token<'a>>,
+    comments: Vec<SourceComment<'a>>,
 }
 
 impl<'a> Lexer<'a> {
@@ -254,12 +267,16 @@ impl<'a> Lexer<'a> {
         loop {
             match (self.peek(0), self.peek(1)) {
                 (Some(b'/'), Some(b'/')) => {
+                    let start = self.pos;
                     while self.peek(0).is_some_and(|c| c != b'\n') {
                         self.bump();
                     }
+                    let text = self.src[start..self.pos].trim_end();
+                    self.comments.push((self.tokens.len(), text));
                 }
                 (Some(b'/'), Some(b'*')) => {
                     let (line, column) = (self.line, self.column);
+                    let start = self.pos;
                     self.bump();
                     self.bump();
                     loop {
@@ -267,6 +284,7 @@ impl<'a> Lexer<'a> {
                             (Some(b'*'), Some(b'/')) => {
                                 self.bump();
                                 self.bump();
+                                self.comments.push((self.tokens.len(), &self.src[start..self.pos]));
                                 break;
                             }
                             (Some(_), _) => self.bump(),

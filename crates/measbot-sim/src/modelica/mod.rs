@@ -24,8 +24,10 @@
 //! `for`, `while`, `when`, `return`, `break`); expressions with Modelica's precedence
 //! (`-2^2` is `-(2^2)`, `^` is not associative, comparisons do not chain), `if` expressions,
 //! ranges, arrays `{…}`, matrices `[…; …]`, calls with positional and named arguments.
-//! Comments are skipped (description strings, which are not comments, are kept). Numbers and
-//! strings keep their text, so that a file is written back as it was written.
+//! Comments are kept as items of the element, equation and statement lists (and between the
+//! top-level classes) and written back as they were written; a comment inside an element comes
+//! after it. Numbers and strings keep their text, so that a file is written back as it was
+//! written.
 //!
 //! Refused with a [`ParseError`] saying so: `redeclare` and `replaceable` inside modifications,
 //! `constrainedby`, conditional components (`… if cond`), `:=` bindings and modifications,

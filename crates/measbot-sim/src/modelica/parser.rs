@@ -8,7 +8,7 @@
 
 use super::ast::*;
 use super::error::ParseError;
-use super::lexer::{tokenize, Kind, Token};
+use super::lexer::{tokenize, tokenize_with_comments, Kind, SourceComment, Token};
 
 /// The deepest nesting accepted (see the module documentation).
 pub const MAX_DEPTH: usize = 100;
@@ -17,13 +17,15 @@ type Result<T> = std::result::Result<T, ParseError>;
 
 /// Parses a whole Modelica file.
 pub fn parse(source: &str) -> Result<StoredDefinition> {
-    let (tokens, lex_error) = tokenize(source);
+    let (tokens, comments, lex_error) = tokenize_with_comments(source);
     let mut p = Parser {
         toks: tokens,
         i: 0,
         lex_error,
         depth: 0,
         in_subscript: 0,
+        comments,
+        next_comment: 0,
     };
     p.stored_definition()
 }
@@ -37,6 +39,8 @@ pub fn parse_expression(source: &str) -> Result<Expr> {
         lex_error,
         depth: 0,
         in_subscript: 0,
+        comments: Vec::new(),
+        next_comment: 0,
     };
     let e = p.expression()?;
     if p.peek().kind != Kind::Eof {
@@ -51,6 +55,10 @@ struct Parser<'a> {
     lex_error: Option<ParseError>,
     depth: usize,
     in_subscript: usize,
+    /// The source's comments (index of the following token, text).
+    comments: Vec<SourceComment<'a>>,
+    /// The first comment not yet placed in the tree.
+    next_comment: usize,
 }
 
 /// The keywords that start a class definition (after the element prefixes).
@@ -207,6 +215,19 @@ impl<'a> Parser<'a> {
         Ok(())
     }
 
+    /// The comments before the current token not yet placed in the tree.
+    fn take_comments(&mut self) -> Vec<String> {
+        let mut out = Vec::new();
+        while let Some((before, text)) = self.comments.get(self.next_comment) {
+            if *before > self.i {
+                break;
+            }
+            out.push(text.to_string());
+            self.next_comment += 1;
+        }
+        out
+    }
+
     // ---------------------------------------------------------------- files and classes
 
     fn stored_definition(&mut self) -> Result<StoredDefinition> {
@@ -221,6 +242,9 @@ impl<'a> Parser<'a> {
             def.within = Some(path);
         }
         loop {
+            for c in self.take_comments() {
+                def.comments.push((def.classes.len(), c));
+            }
             if self.peek().kind == Kind::Eof && !def.classes.is_empty() {
                 return Ok(def);
             }
@@ -429,6 +453,23 @@ impl<'a> Parser<'a> {
         };
         let closing = || format!("'end {class};' closing the class opened at line {}", class_pos.line);
         loop {
+            // comments before this token (and those inside the element just read) go here
+            let comments = self.take_comments();
+            match &mut cur {
+                Cur::Elements { items, .. } => items.extend(comments.into_iter().map(Element::Comment)),
+                Cur::Equations { items, .. } => items.extend(comments.into_iter().map(|c| Equation {
+                    pos: Pos::default(),
+                    kind: EquationKind::Comment(c),
+                    description: None,
+                    annotation: None,
+                })),
+                Cur::Algorithm { items, .. } => items.extend(comments.into_iter().map(|c| Statement {
+                    pos: Pos::default(),
+                    kind: StatementKind::Comment(c),
+                    description: None,
+                    annotation: None,
+                })),
+            }
             let t = self.peek();
             let initial_section = self.is_kw("initial") && (self.is_kw_at(1, "equation") || self.is_kw_at(1, "algorithm"));
             if t.kind == Kind::Eof || t.kind == Kind::Error {

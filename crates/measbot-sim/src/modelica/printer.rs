@@ -23,8 +23,14 @@ pub fn print(def: &StoredDefinition) -> String {
         if i > 0 {
             out.push('\n');
         }
+        for (_, c) in def.comments.iter().filter(|(k, _)| *k == i) {
+            write_source_comment(&mut out, c, 0);
+        }
         write_class(&mut out, class, 0);
         out.push_str(";\n");
+    }
+    for (_, c) in def.comments.iter().filter(|(k, _)| *k >= def.classes.len()) {
+        write_source_comment(&mut out, c, 0);
     }
     out
 }
@@ -197,6 +203,7 @@ fn write_element(out: &mut String, e: &Element, ind: usize) {
             write_class(out, c, ind);
             out.push_str(";\n");
         }
+        Element::Comment(c) => write_source_comment(out, c, ind),
         Element::Component(c) => {
             indent(out, ind);
             write_element_prefixes(out, &c.element_prefixes);
@@ -308,9 +315,21 @@ fn write_equations(out: &mut String, eqs: &[Equation], ind: usize) {
     }
 }
 
+/// A comment as written, on its own line(s).
+fn write_source_comment(out: &mut String, c: &str, ind: usize) {
+    indent(out, ind);
+    out.push_str(c);
+    out.push('\n');
+}
+
 fn write_equation(out: &mut String, e: &Equation, ind: usize) {
+    if let EquationKind::Comment(c) = &e.kind {
+        write_source_comment(out, c, ind);
+        return;
+    }
     indent(out, ind);
     match &e.kind {
+        EquationKind::Comment(_) => {}
         EquationKind::Eq { lhs, rhs } => {
             write_expr(out, lhs, 1);
             out.push_str(" = ");
@@ -388,8 +407,13 @@ fn write_statements(out: &mut String, stmts: &[Statement], ind: usize) {
 }
 
 fn write_statement(out: &mut String, s: &Statement, ind: usize) {
+    if let StatementKind::Comment(c) = &s.kind {
+        write_source_comment(out, c, ind);
+        return;
+    }
     indent(out, ind);
     match &s.kind {
+        StatementKind::Comment(_) => {}
         StatementKind::Assign { target, value } => {
             write_cref(out, target);
             out.push_str(" := ");

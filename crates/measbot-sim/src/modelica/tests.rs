@@ -124,9 +124,37 @@ fn unknown_annotations_survive_a_round_trip() {
     assert!(printed.contains("    __Vendor_y);"), "{printed}");
 }
 
+/// The tree without its comments (in classes, sections and between classes).
+fn without_comments(mut def: StoredDefinition) -> StoredDefinition {
+    fn class(c: &mut ClassDef) {
+        if let ClassBody::Long(sections) = &mut c.body {
+            for s in sections.iter_mut() {
+                match s {
+                    Section::Public(els) | Section::Protected(els) => {
+                        els.retain(|e| !matches!(e, Element::Comment(_)));
+                        for e in els.iter_mut() {
+                            if let Element::Class(c) = e {
+                                class(c);
+                            }
+                        }
+                    }
+                    Section::Equations { equations, .. } => equations.retain(|e| !matches!(e.kind, EquationKind::Comment(_))),
+                    Section::Algorithm { statements, .. } => statements.retain(|x| !matches!(x.kind, StatementKind::Comment(_))),
+                }
+            }
+            // a section left empty by its comments was a section the file did not have
+            sections.retain(|s| !matches!(s, Section::Public(els) if els.is_empty()));
+        }
+    }
+    def.comments.clear();
+    def.classes.iter_mut().for_each(class);
+    def
+}
+
 #[test]
-fn comments_anywhere_are_skipped() {
-    // Rebuild each file with a comment or a line break between every two tokens.
+fn comments_anywhere_are_read_and_kept() {
+    // Rebuild each file with a comment or a line break between every two tokens: the same
+    // tree besides the comments, every comment printed again, and print → parse a fixed point.
     for src in FILES {
         let (tokens, lex_err) = super::lexer::tokenize(src);
         assert!(lex_err.is_none());
@@ -139,7 +167,13 @@ fn comments_anywhere_are_skipped() {
                 _ => "\n",
             });
         }
-        assert_eq!(ok(&with_comments), ok(src));
+        let tree = ok(&with_comments);
+        assert_eq!(without_comments(tree.clone()), without_comments(ok(src)));
+        let printed = print(&tree);
+        let count = |t: &str, c: &str| t.matches(c).count();
+        assert_eq!(count(&printed, "/* c */"), count(&with_comments, "/* c */"));
+        assert_eq!(count(&printed, "// line comment"), count(&with_comments, "// line comment"));
+        assert_eq!(ok(&printed), tree);
     }
 }
 

@@ -529,3 +529,29 @@ fn the_robot_opened_as_a_diagram_has_the_scenarios_limit_checks() {
         "{keys:?}"
     );
 }
+
+#[test]
+fn comments_survive_open_edit_and_save() {
+    let src = "// a student's motor, Task 3\npackage Lab\n  /* the motor block */\n  model Motor\n    // the winding\n    Modelica.Electrical.Analog.Basic.Resistor resistor(R = 1.63); // R_r + R_I\n    Modelica.Electrical.Analog.Basic.Inductor inductor(L = 4.6e-3 /* l_I */);\n    Modelica.Electrical.Analog.Sources.StepVoltage source(V = 10);\n    Modelica.Electrical.Analog.Basic.Ground ground;\n  equation\n    // the loop\n    connect(source.p, resistor.p);\n    connect(resistor.n, inductor.p);\n    connect(inductor.n, ground.p); // closes it\n    connect(source.n, ground.p);\n  end Motor;\nend Lab;\n// end of file\n";
+    let mut d = Document::open(src).expect("opens");
+    assert!(d.check().is_ok(), "{:?}", d.check().findings);
+    d.move_by(&["resistor".into()], [4.0, 0.0]).expect("moves");
+    d.set_param("inductor", "L", 5e-3).expect("sets");
+    let text = d.text();
+    for c in [
+        "// a student's motor, Task 3",
+        "/* the motor block */",
+        "// the winding",
+        "// R_r + R_I",
+        "/* l_I */",
+        "// the loop",
+        "// closes it",
+        "// end of file",
+    ] {
+        assert!(text.contains(c), "{c} kept:\n{text}");
+    }
+    // saved text opens to the same document and prints the same again
+    let again = Document::open(&text).expect("reopens");
+    assert_eq!(again, d);
+    assert_eq!(again.text(), text);
+}
