@@ -279,6 +279,9 @@ impl WorkbenchState {
                 self.selection.clear();
                 self.selected_wire = None;
                 self.file_name = file_name.to_string();
+                if !cfg!(target_arch = "wasm32") && !file_name.contains(' ') {
+                    self.path_text = file_name.to_string();
+                }
                 self.changed(Change::Model);
                 self.fit_view();
                 self.messages.push(format!("opened {file_name}"));
@@ -299,6 +302,7 @@ impl WorkbenchState {
         self.selection.clear();
         self.selected_wire = None;
         self.file_name = format!("{}.mo", measbot_sim::modelica::model_name(s.name()));
+        self.path_text = self.file_name.clone();
         self.compare_with = Some(s);
         self.changed(Change::Model);
         self.fit_view();
@@ -312,6 +316,7 @@ impl WorkbenchState {
         self.selected_wire = None;
         self.compare_with = None;
         self.file_name = "MyModel.mo".into();
+        self.path_text = self.file_name.clone();
         self.changed(Change::Model);
         self.view = CanvasView::default();
     }

@@ -138,7 +138,8 @@ fn cached_envelope(
 }
 
 /// A small line sample in `colour` (dashed for baselines) followed by its label: the legend.
-fn legend_entry(ui: &mut egui::Ui, colour: Color32, dashed: bool, label: &str) {
+/// One legend entry: a short line (dashed for a baseline) in the trace's colour and its label.
+pub fn legend_entry(ui: &mut egui::Ui, colour: Color32, dashed: bool, label: &str) {
     let (rect, _) = ui.allocate_exact_size(egui::vec2(22.0, 12.0), egui::Sense::hover());
     let y = rect.center().y;
     let stroke = egui::Stroke::new(2.0, colour);

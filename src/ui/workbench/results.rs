@@ -2,7 +2,7 @@
 //! baselines dashed, the compared built-in scenario dotted) and the comparison's largest
 //! difference per signal.
 
-use crate::ui::plots::{baseline_colour, envelope, nice_grid, LIVE_COLOUR};
+use crate::ui::plots::{baseline_colour, envelope, legend_entry, nice_grid, LIVE_COLOUR};
 use crate::workbench::{Change, WorkbenchState};
 use egui::Color32;
 use egui_plot::{AxisHints, Line, LineStyle, Plot, PlotPoints};
@@ -153,8 +153,19 @@ pub fn plots_ui(ui: &mut egui::Ui, wb: &WorkbenchState) {
     egui::ScrollArea::vertical().id_salt("wb_plots").show(ui, |ui| {
         for ch in &sim.channels {
             let unit = ch.unit;
-            ui.strong(format!("{} [{unit}]", ch.name));
             let reference = wb.comparison.iter().find(|c| c.ours == ch.name);
+            ui.horizontal_wrapped(|ui| {
+                ui.strong(format!("{} [{unit}]", ch.name));
+                legend_entry(ui, LIVE_COLOUR, false, "live");
+                for (i, (label, base)) in wb.pinned.iter().enumerate() {
+                    if base.channels.iter().any(|c| c.name == ch.name) {
+                        legend_entry(ui, baseline_colour(i), true, &format!("baseline {}: {label}", i + 1));
+                    }
+                }
+                if let (Some(r), Some(s)) = (reference, wb.compare_with) {
+                    legend_entry(ui, REFERENCE_COLOUR, true, &format!("{}: {}", s.name(), r.theirs));
+                }
+            });
             Plot::new(("wb_plot", &ch.name))
                 .height(h)
                 .link_axis(group, [true, false])
@@ -169,14 +180,6 @@ pub fn plots_ui(ui: &mut egui::Ui, wb: &WorkbenchState) {
                 .show(ui, |pui| {
                     let columns = pui.transform().frame().width().max(100.0) as usize;
                     let range = (0.0, t_end);
-                    pui.line(
-                        Line::new(
-                            format!("{} (live)", ch.name),
-                            PlotPoints::from(envelope(&sim.times, &ch.values, range, columns)),
-                        )
-                        .color(LIVE_COLOUR)
-                        .width(1.5),
-                    );
                     for (i, (label, base)) in wb.pinned.iter().enumerate() {
                         if let Some(b) = base.channels.iter().find(|c| c.name == ch.name) {
                             pui.line(
@@ -202,6 +205,15 @@ pub fn plots_ui(ui: &mut egui::Ui, wb: &WorkbenchState) {
                             .width(2.0),
                         );
                     }
+                    // the live trace last, on top of the reference it may coincide with
+                    pui.line(
+                        Line::new(
+                            format!("{} (live)", ch.name),
+                            PlotPoints::from(envelope(&sim.times, &ch.values, range, columns)),
+                        )
+                        .color(LIVE_COLOUR)
+                        .width(1.5),
+                    );
                 });
         }
     });
