@@ -228,7 +228,7 @@ impl WorkbenchState {
             self.outputs = default_plots(&model);
         }
         let (stop, interval) = self.doc().experiment();
-        match workbench::simulate(&model, &self.outputs, stop, interval) {
+        match workbench::simulate_composed(&model, self.check.system.as_ref(), &self.outputs, stop, interval) {
             Ok(run) => {
                 self.run = Some(run);
                 self.stale = false;

@@ -26,6 +26,7 @@ pub fn selection_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
         } else {
             ui.weak("Select a component to see and set its parameters.");
             model_parameters_ui(ui, wb);
+            every_parameter_ui(ui, wb);
         }
         return;
     };
@@ -141,6 +142,28 @@ fn model_parameters_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
             }
         }
     });
+}
+
+/// Every component's parameters, each with its slider, one section per component.
+fn every_parameter_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
+    let comps = wb.doc().components();
+    if comps.iter().all(|c| c.params.is_empty()) {
+        return;
+    }
+    ui.separator();
+    egui::CollapsingHeader::new("Every component's parameters")
+        .default_open(false)
+        .show(ui, |ui| {
+            for c in comps.iter().filter(|c| !c.params.is_empty()) {
+                egui::CollapsingHeader::new(format!("{} ({})", c.name, c.class_name()))
+                    .id_salt(("every_param", &c.name))
+                    .show(ui, |ui| {
+                        for p in &c.params {
+                            param_row(ui, wb, &c.name, &c.kind, p);
+                        }
+                    });
+            }
+        });
 }
 
 fn param_row(ui: &mut egui::Ui, wb: &mut WorkbenchState, comp: &str, kind: &Kind, p: &measbot_sim::workbench::ParamView) {

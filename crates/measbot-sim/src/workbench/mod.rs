@@ -41,4 +41,4 @@ pub use document::{orthogonal_route, Document, EditError, Kind, ParamView, Place
 pub use edit::PORT_PICK_RADIUS;
 pub use history::{Editor, UNDO_DEPTH};
 pub use placement::{Placement, ICON_HALF};
-pub use run::{simulate, time_constants, Pole, WorkbenchRun};
+pub use run::{limit_variables, simulate, simulate_composed, time_constants, Pole, WorkbenchRun};

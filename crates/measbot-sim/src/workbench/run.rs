@@ -158,6 +158,18 @@ pub fn limit_variables(model: &ImportedModel) -> Vec<(Signal, String)> {
 /// Simulates `model` over its experiment (stop time, interval [s]) and samples `outputs` (MSL
 /// paths; empty: every state); checks the data-sheet limits that apply on the same run.
 pub fn simulate(model: &ImportedModel, outputs: &[String], stop_s: f64, interval_s: f64) -> Result<WorkbenchRun, ImportError> {
+    simulate_composed(model, None, outputs, stop_s, interval_s)
+}
+
+/// [`simulate`] reusing `sys`, the model already composed (by [`Document::check`]), for the
+/// poles.
+pub fn simulate_composed(
+    model: &ImportedModel,
+    sys: Option<&System>,
+    outputs: &[String],
+    stop_s: f64,
+    interval_s: f64,
+) -> Result<WorkbenchRun, ImportError> {
     let requested: Vec<String> = if outputs.is_empty() {
         model.default_outputs()
     } else {
@@ -185,9 +197,16 @@ pub fn simulate(model: &ImportedModel, outputs: &[String], stop_s: f64, interval
         })
         .collect();
     simulation.channels.retain(|c| requested.contains(&c.name));
-    let sys = model.compose()?;
-    let x0 = model.initial_state(&sys)?;
-    let poles = time_constants(&sys, &x0).map_err(|e| ImportError {
+    let composed;
+    let sys = match sys {
+        Some(s) => s,
+        None => {
+            composed = model.compose()?;
+            &composed
+        }
+    };
+    let x0 = model.initial_state(sys)?;
+    let poles = time_constants(sys, &x0).map_err(|e| ImportError {
         line: 0,
         column: 0,
         element: String::new(),
