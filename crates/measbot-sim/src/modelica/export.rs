@@ -434,6 +434,55 @@ fn layout(comps: &[Exported], links: &[(String, String)]) -> HashMap<String, [f6
     }
     let mut column: HashMap<String, usize> = HashMap::new();
     let mut next_column = 0usize;
+    // the power's path first, one column each: from the source's pin through each two-port
+    // (in at one port, out at the other: p → n, flange_a → flange_b, flangeR → flangeT), the
+    // EMF turning it from the circuit to its flange
+    if let Some(first) = main.first() {
+        let is_main = |n: &str| main.iter().any(|c| c.name == n);
+        let partner = |class: &str, port: &str| -> Option<&'static str> {
+            Some(match port {
+                "p" if class.ends_with(".RotationalEMF") => "flange",
+                "p" => "n",
+                "n" => "p",
+                "flange_a" => "flange_b",
+                "flange_b" => "flange_a",
+                "flangeR" => "flangeT",
+                "flangeT" => "flangeR",
+                _ => return None,
+            })
+        };
+        let class_of = |n: &str| comps.iter().find(|c| c.name == n).map_or("", |c| c.class);
+        // a voltage source drives its current out of p; MSL's current sources out of n
+        let start = if first.class.contains("Current") && first.class.contains(".Sources.") {
+            "n"
+        } else if first.class.contains(".Sources.") || first.class == "Measbot.PIController" {
+            "p"
+        } else {
+            "flange_b"
+        };
+        let mut at = (first.name.clone(), start);
+        column.insert(at.0.clone(), 0);
+        next_column = 1;
+        loop {
+            let here = format!("{}.{}", at.0, at.1);
+            let next = links.iter().find_map(|(a, b)| {
+                let other = if *a == here {
+                    b
+                } else if *b == here {
+                    a
+                } else {
+                    return None;
+                };
+                let (c, p) = other.rsplit_once('.')?;
+                (is_main(c) && !column.contains_key(c)).then(|| (c.to_string(), p.to_string()))
+            });
+            let Some((c, p)) = next else { break };
+            column.insert(c.clone(), next_column);
+            next_column += 1;
+            let Some(out) = partner(class_of(&c), &p) else { break };
+            at = (c, out);
+        }
+    }
     for start in &main {
         if column.contains_key(&start.name) {
             continue;
@@ -441,6 +490,8 @@ fn layout(comps: &[Exported], links: &[(String, String)]) -> HashMap<String, [f6
         let base = next_column;
         let mut queue = std::collections::VecDeque::from([(start.name.clone(), base)]);
         column.insert(start.name.clone(), base);
+        // what the path reached spreads to its neighbours too
+        queue.extend(column.iter().map(|(n, k)| (n.clone(), *k)));
         while let Some((n, k)) = queue.pop_front() {
             next_column = next_column.max(k + 1);
             for m in neighbours(&n) {
