@@ -135,7 +135,10 @@ impl eframe::App for MeasbotApp {
                     Request::ExportWorkbenchCsv => {
                         let wb = &mut st.workbench;
                         let msg = match wb.csv() {
-                            Some(csv) => self.platform.save_text(&wb.file_name.replace(".mo", ".csv"), "text/csv", &csv),
+                            Some(csv) => {
+                                let stem = wb.file_name.strip_suffix(".mo").unwrap_or(&wb.file_name);
+                                self.platform.save_text(&format!("{stem}.csv"), "text/csv", &csv)
+                            }
                             None => "nothing simulated to export yet".into(),
                         };
                         wb.messages.push(msg);

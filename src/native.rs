@@ -144,7 +144,7 @@ pub fn run() -> std::process::ExitCode {
             }
         }
     }
-    let opened = open.is_some();
+    let opened = open.is_some() || link.as_deref().is_some_and(crate::state::fragment_has_model);
     let state = Rc::new(RefCell::new(state));
     let outcome: Arc<Mutex<Option<Result<usize, String>>>> = Arc::new(Mutex::new(None));
     let options = eframe::NativeOptions {

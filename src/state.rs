@@ -47,6 +47,15 @@ pub enum Request {
     CopyWorkbenchLink,
 }
 
+/// Whether a URL fragment carries a workbench model (`…&model=…`): then it wins over the
+/// autosaved one.
+pub fn fragment_has_model(fragment: &str) -> bool {
+    fragment
+        .trim_start_matches('#')
+        .split('&')
+        .any(|p| p.split('=').next() == Some("model"))
+}
+
 /// The largest Modelica text a link carries [bytes, before percent-encoding].
 pub const MAX_LINK_MODEL_BYTES: usize = 24 * 1024;
 

@@ -192,12 +192,14 @@ fn install_api(state: Rc<RefCell<AppState>>, ctx: Rc<RefCell<Option<egui::Contex
                 if hash.trim_start_matches('#') != s.fragment() {
                     let base = s.base_url.clone();
                     let pinned = std::mem::take(&mut s.pinned);
-                    // the workbench's model is not in the link: it stays
+                    // the workbench stays, unless the new link carries a model of its own
                     let workbench = std::mem::take(&mut s.workbench);
                     *s = AppState::from_fragment(&hash);
                     s.base_url = base;
                     s.pinned = pinned;
-                    s.workbench = workbench;
+                    if !crate::state::fragment_has_model(&hash) {
+                        s.workbench = workbench;
+                    }
                 }
             }
         });
@@ -287,6 +289,7 @@ pub fn start() {
             return;
         };
         let hash = window.location().hash().unwrap_or_default();
+        let link_has_model = crate::state::fragment_has_model(&hash);
         let href = window.location().href().unwrap_or_default();
         let base = href.split('#').next().unwrap_or_default().to_string();
         let mut st = if hash.trim_start_matches('#').is_empty() {
@@ -328,7 +331,10 @@ pub fn start() {
                     *ctx_cell.borrow_mut() = Some(cc.egui_ctx.clone());
                     crate::ui::install_fonts(&cc.egui_ctx);
                     let mut app = MeasbotApp::new(state, Box::new(Web));
-                    app.restore_autosave();
+                    // a link that carries a model wins over the autosave
+                    if !link_has_model {
+                        app.restore_autosave();
+                    }
                     let mut first = true;
                     app.after_frame = Some(Box::new(move |_ctx, report| {
                         set_prop(&api, "frames", &JsValue::from_f64(report.frames as f64));

@@ -97,6 +97,9 @@ pub struct WorkbenchState {
     pub pinned: Vec<(String, Simulation)>,
     /// Whether the canvas should fit the diagram into view on its next frame.
     pub fit_pending: bool,
+    /// The range of each value slider (label → low, high, logarithmic), fixed while it is
+    /// dragged so that the value does not run away with a range centred on it.
+    pub slider_ranges: std::collections::BTreeMap<String, (f64, f64, bool)>,
 }
 
 impl Default for WorkbenchState {
@@ -133,6 +136,7 @@ impl WorkbenchState {
             path_text: "MyModel.mo".into(),
             pinned: Vec::new(),
             fit_pending: true,
+            slider_ranges: Default::default(),
         };
         s.update();
         s.fit_view();
@@ -176,7 +180,8 @@ impl WorkbenchState {
         // a selection of removed components or connections goes
         let names: BTreeSet<String> = self.doc().components().into_iter().map(|c| c.name).collect();
         self.selection.retain(|n| names.contains(n));
-        if self.selected_wire.is_some_and(|w| w >= self.doc().wires().len()) {
+        // a connection is selected by its index: any model change may renumber them
+        if change == Change::Model || self.selected_wire.is_some_and(|w| w >= self.doc().wires().len()) {
             self.selected_wire = None;
         }
         if change == Change::Model {
@@ -228,6 +233,12 @@ impl WorkbenchState {
             self.outputs = default_plots(&model);
         }
         let (stop, interval) = self.doc().experiment();
+        if let Err(e) = measbot_sim::workbench::check_experiment(stop, interval) {
+            self.problem = Some(format!("{e} (set it under the plots)"));
+            self.stale = self.run.is_some();
+            self.update_ms = start.elapsed().as_secs_f64() * 1e3;
+            return;
+        }
         match workbench::simulate_composed(&model, self.check.system.as_ref(), &self.outputs, stop, interval) {
             Ok(run) => {
                 self.run = Some(run);
@@ -278,9 +289,14 @@ impl WorkbenchState {
                 self.editor.replace(doc);
                 self.selection.clear();
                 self.selected_wire = None;
-                self.file_name = file_name.to_string();
-                if !cfg!(target_arch = "wasm32") && !file_name.contains(' ') {
-                    self.path_text = file_name.to_string();
+                // a name to save under: the file's, or the model's when it came from a link
+                self.file_name = if file_name.ends_with(".mo") {
+                    file_name.to_string()
+                } else {
+                    format!("{}.mo", self.doc().class_path().rsplit('.').next().unwrap_or("Model"))
+                };
+                if !cfg!(target_arch = "wasm32") {
+                    self.path_text = self.file_name.clone();
                 }
                 self.changed(Change::Model);
                 self.fit_view();
@@ -389,10 +405,22 @@ impl WorkbenchState {
             return Err("no subsystem dialog open".into());
         };
         let exposed: Vec<String> = d.ports.iter().filter(|p| p.1).map(|p| p.0.clone()).collect();
+        let dropped: Vec<String> = self
+            .doc()
+            .boundary_ports(&d.members)
+            .into_iter()
+            .filter(|p| !exposed.contains(p))
+            .collect();
         let r = self.edit(Change::Model, |doc| doc.make_subsystem(&d.members, &d.name, &exposed));
         if let Ok(inst) = &r {
             self.subsystem_dialog = None;
             self.selection = [inst.clone()].into();
+            if !dropped.is_empty() {
+                self.messages.push(format!(
+                    "{inst}: the connections of {} to the outside were dropped (those ports did not become connectors; Undo brings them back)",
+                    dropped.join(", ")
+                ));
+            }
         }
         r
     }

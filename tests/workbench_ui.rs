@@ -360,3 +360,40 @@ fn a_subsystem_made_through_the_ui_is_tested_alone_with_a_load() {
     h.run();
     assert!(h.state().workbench.doc().component(&inst).is_some());
 }
+
+#[test]
+fn dragging_a_parameter_slider_stays_in_its_range_and_is_one_undo_step() {
+    let mut h = harness();
+    place(&mut h, "Modelica.Electrical.Analog.Basic.Resistor", (0.4, 0.4));
+    select(&mut h, "resistor");
+    let before = h.state().workbench.doc().clone();
+    let r0 = 1.0; // MSL's R default
+    let slider = h.get_by_label("resistor.R slider").rect();
+    let (from, to) = (slider.center(), slider.right_center() - egui::vec2(2.0, 0.0));
+    h.hover_at(from);
+    h.run();
+    h.drag_at(from);
+    h.run();
+    for k in 1..=8 {
+        h.hover_at(from + (to - from) * (k as f32 / 8.0));
+        h.run();
+    }
+    // held at the right end for a while: the value must not keep growing
+    for _ in 0..10 {
+        h.hover_at(to);
+        h.run();
+    }
+    h.drop_at(to);
+    h.run();
+    let r = h.state().workbench.doc().component("resistor").expect("r").params[0]
+        .value
+        .clone()
+        .expect("a value");
+    assert!(
+        r > r0 && r <= r0 * 1e3 * (1.0 + 1e-9),
+        "R = {r} after the drag (range 1e-3 … 1e3 Ω)"
+    );
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run();
+    assert_eq!(h.state().workbench.doc(), &before, "one undo step undoes the whole drag");
+}

@@ -102,20 +102,9 @@ fn model_parameters_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
             ui.label(egui::RichText::new(&name).strong());
             match value {
                 Ok(v) => {
-                    let mut x = v;
-                    let (lo, hi, log) = if v > 0.0 {
-                        (v / 1e3, v * 1e3, true)
-                    } else if v < 0.0 {
-                        (v * 1e3, v / 1e3, true)
-                    } else {
-                        (-1.0, 1.0, false)
-                    };
-                    let r = ui.add(egui::Slider::new(&mut x, lo.min(hi)..=hi.max(lo)).logarithmic(log));
                     let label = format!("{name} slider");
-                    r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::Slider, true, &label));
-                    if r.changed() && x != v {
-                        wb.edit(Change::Model, |d| d.set_model_parameter(&name, x)).ok();
-                    }
+                    let n = name.clone();
+                    value_slider(ui, wb, &label, v, None, move |d, x| d.set_model_parameter(&n, x));
                 }
                 Err(e) => {
                     ui.colored_label(ui.visuals().error_fg_color, e);
@@ -142,6 +131,59 @@ fn model_parameters_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
             }
         }
     });
+}
+
+/// A log slider over three decades either side of the value (a linear one around 0), its
+/// range fixed while it is dragged (kept in `wb.slider_ranges` until the value leaves it), a
+/// drag one undo step; `set` applies a value. `expression`: the parameter's expression, which
+/// the slider replaces by a number (said on hover).
+fn value_slider(
+    ui: &mut egui::Ui,
+    wb: &mut WorkbenchState,
+    label: &str,
+    v: f64,
+    expression: Option<&str>,
+    set: impl Fn(&mut measbot_sim::workbench::Document, f64) -> Result<(), measbot_sim::workbench::EditError>,
+) {
+    let range = match wb.slider_ranges.get(label) {
+        Some(&(lo, hi, log)) if lo <= v && v <= hi => (lo, hi, log),
+        _ => {
+            let r = if v > 0.0 {
+                (v / 1e3, v * 1e3, true)
+            } else if v < 0.0 {
+                (v * 1e3, v / 1e3, true)
+            } else {
+                (-1.0, 1.0, false)
+            };
+            wb.slider_ranges.insert(label.to_string(), r);
+            r
+        }
+    };
+    let mut x = v;
+    let r = ui.add(egui::Slider::new(&mut x, range.0..=range.1).logarithmic(range.2).show_value(false));
+    r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::Slider, true, label));
+    let r = match expression {
+        Some(e) if modelica_number(e).is_none() => r.on_hover_text(format!("moving the slider writes a number in place of {e}")),
+        _ => r,
+    };
+    if r.drag_started() {
+        wb.editor.checkpoint();
+    }
+    if r.changed() && x != v {
+        if r.dragged() {
+            wb.edit_in_place(Change::Model, |d| set(d, x)).ok();
+        } else {
+            wb.edit(Change::Model, |d| set(d, x)).ok();
+        }
+    }
+    if r.drag_stopped() {
+        wb.editor.drop_empty_checkpoint();
+    }
+}
+
+/// The number a parameter's text is, if it is a plain number.
+fn modelica_number(text: &str) -> Option<f64> {
+    text.trim().parse::<f64>().ok()
 }
 
 /// Every component's parameters, each with its slider, one section per component.
@@ -188,7 +230,7 @@ fn param_row(ui: &mut egui::Ui, wb: &mut WorkbenchState, comp: &str, kind: &Kind
             wb.edit(Change::Model, |d| d.set_param_text(comp, &p.name, &t)).ok();
             wb.field_text.remove(&key);
         }
-        ui.label(&p.unit);
+        ui.label(measbot_sim::modelica::msl::pretty_unit(&p.unit));
         if p.text.is_some()
             && ui
                 .small_button("default")
@@ -204,25 +246,9 @@ fn param_row(ui: &mut egui::Ui, wb: &mut WorkbenchState, comp: &str, kind: &Kind
     });
     match &p.value {
         Ok(v) => {
-            // a log slider over three decades either side (a linear one around 0)
-            let mut x = *v;
-            let (lo, hi, log) = if *v > 0.0 {
-                (v / 1e3, v * 1e3, true)
-            } else if *v < 0.0 {
-                (v * 1e3, v / 1e3, true)
-            } else {
-                (-1.0, 1.0, false)
-            };
-            let r = ui.add(
-                egui::Slider::new(&mut x, lo.min(hi)..=hi.max(lo))
-                    .logarithmic(log)
-                    .show_value(false),
-            );
             let label = format!("{key} slider");
-            r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::Slider, true, &label));
-            if r.changed() && x != *v {
-                wb.edit(Change::Model, |d| d.set_param(comp, &p.name, x)).ok();
-            }
+            let (c, n) = (comp.to_string(), p.name.clone());
+            value_slider(ui, wb, &label, *v, p.text.as_deref(), move |d, x| d.set_param(&c, &n, x));
         }
         Err(e) => {
             ui.colored_label(ui.visuals().error_fg_color, e);

@@ -251,6 +251,9 @@ pub fn check_signals<'a>(t: &[f64], signal: &dyn Fn(Signal) -> Option<&'a [f64]>
         ));
     }
     if let (true, Some(arm)) = (robot, signal(Signal::ArmPosition)) {
+        // the travel is measured from where the arm starts
+        let arm: Vec<f64> = arm.iter().map(|s| s - arm.first().copied().unwrap_or(0.0)).collect();
+        let arm = arm.as_slice();
         let travel = p.get(K::LimitArmTravel);
         out.push(check_one(
             (Signal::ArmPosition.name(), Signal::ArmPosition.name(), travel),

@@ -810,9 +810,11 @@ impl<'a> Flattener<'a> {
             .components
             .iter()
             .filter(|c| matches!(c.class.role, ClassRole::Fixed(_)))
-            .filter_map(|c| {
+            .map(|c| {
+                // every frame, at 0 too: two frames at different positions joined rigidly are
+                // found whichever of them is at 0
                 let v: f64 = c.params.iter().filter(|p| p.0 == "s0" || p.0 == "phi0").map(|p| p.1).sum();
-                (v != 0.0).then(|| (format!("{}.flange", c.name), v, c.pos))
+                (format!("{}.flange", c.name), v, c.pos)
             })
             .collect();
         while let Some((port, x, pos)) = queue.pop_front() {

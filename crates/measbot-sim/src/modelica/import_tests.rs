@@ -595,4 +595,7 @@ fn a_fixed_frame_off_zero_follows_the_closed_form() {
     let bad = "model Clash\n  Modelica.Mechanics.Translational.Components.Fixed a(s0 = 1);\n  Modelica.Mechanics.Translational.Components.Fixed b(s0 = 2);\n  Modelica.Mechanics.Translational.Components.Mass m(m = 1);\nequation\n  connect(a.flange, m.flange_a);\n  connect(m.flange_b, b.flange);\nend Clash;\n";
     let e = import(bad, None).expect_err("two positions");
     assert!(e.to_string().contains("two positions"), "{e}");
+    // also when one of them is at 0
+    let e = import(&bad.replace("a(s0 = 1)", "a"), None).expect_err("0 and 2");
+    assert!(e.to_string().contains("two positions"), "{e}");
 }

@@ -524,6 +524,12 @@ pub const CLASSES: &[MslClass] = &[
     },
 ];
 
+/// A unit as MSL writes it (`Ohm`, `kg.m2`, `N.m.s/rad`) as measbot shows units (`Ω`,
+/// `kg·m²`, `N·m·s/rad`).
+pub fn pretty_unit(unit: &str) -> String {
+    unit.replace("Ohm", "Ω").replace("m2", "m²").replace('.', "·")
+}
+
 /// The class at full path `path`, if the table has it.
 pub fn lookup(path: &str) -> Option<&'static MslClass> {
     CLASSES.iter().find(|c| c.path == path)
@@ -608,6 +614,15 @@ mod tests {
                 assert!(declared.iter().any(|d| d == p.name), "{}.{}", c.path, p.name);
             }
         }
+    }
+
+    #[test]
+    fn units_read_as_the_catalogue_writes_them() {
+        assert_eq!(pretty_unit("Ohm"), "Ω");
+        assert_eq!(pretty_unit("kg.m2"), "kg·m²");
+        assert_eq!(pretty_unit("N.m.s/rad"), "N·m·s/rad");
+        assert_eq!(pretty_unit("V/(A.s)"), "V/(A·s)");
+        assert_eq!(pretty_unit("1/A"), "1/A");
     }
 
     #[test]

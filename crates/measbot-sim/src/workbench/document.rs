@@ -288,20 +288,16 @@ impl Document {
         let env = self.def().parameter_values();
         let lookup = |name: &str| env.get(name).and_then(|v| v.as_ref().ok()).copied();
         let mut out = Vec::new();
-        let mut unplaced = 0usize;
-        for c in def.components() {
+        for (k, c) in def.components().into_iter().enumerate() {
             let kind = match resolve_type(&self.file, &self.class, &c.type_path().to_string()) {
                 Some(Resolved::Table(t)) => Kind::Table(t),
                 Some(Resolved::Local(path, _)) => Kind::Subsystem(path),
                 _ => continue,
             };
-            let placement = Placement::from_annotation(c.annotation()).unwrap_or_else(|| {
-                unplaced += 1;
-                Placement::at([
-                    -80.0 + 40.0 * ((unplaced - 1) % 5) as f64,
-                    60.0 - 40.0 * ((unplaced - 1) / 5) as f64,
-                ])
-            });
+            // a component without a Placement: a slot of a grid by its declaration's index, so
+            // that placing one does not move the others
+            let placement = Placement::from_annotation(c.annotation())
+                .unwrap_or_else(|| Placement::at([-80.0 + 40.0 * (k % 5) as f64, 60.0 - 40.0 * (k / 5) as f64]));
             let (ports, params) = match &kind {
                 Kind::Table(t) => (
                     t.ports

@@ -145,6 +145,68 @@ fn number_text(v: f64) -> String {
 }
 
 impl Document {
+    /// The instances of the edited model in the file's other models: (model path, instance
+    /// name). A subsystem's inside edited by name must keep them right.
+    fn instances_of_edited(&self) -> Vec<(String, String)> {
+        let mut out = Vec::new();
+        for (path, def) in self.file.all_classes() {
+            if def.kind != ClassKind::Model || path == self.class {
+                continue;
+            }
+            for c in def.components() {
+                if let Some(crate::modelica::Resolved::Local(p, _)) =
+                    crate::modelica::resolve_type(&self.file, &path, &c.type_path().to_string())
+                {
+                    if p == self.class {
+                        out.push((path.clone(), c.name().to_string()));
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// In every model that uses the edited one, renames (`Some(new)`) or forgets (`None`) its
+    /// element `old`: the connections to `instance.old` and the modifiers `instance(old(…))`.
+    fn follow_in_parents(&mut self, old: &str, new: Option<&str>) {
+        for (model, inst) in self.instances_of_edited() {
+            let Some(def) = self.file.find_class_mut(&model) else { continue };
+            let hits = |r: &ComponentRef| r.0.len() >= 2 && r.0[0].name == inst && r.0[1].name == old;
+            if let ClassBody::Long(sections) = &mut def.body {
+                for sec in sections.iter_mut() {
+                    if let Section::Equations { equations, .. } = sec {
+                        match new {
+                            Some(n) => {
+                                for e in equations.iter_mut() {
+                                    if let EquationKind::Connect(a, b) = &mut e.kind {
+                                        for r in [a, b] {
+                                            if hits(r) {
+                                                r.0[1].name = n.to_string();
+                                            }
+                                        }
+                                    }
+                                }
+                            }
+                            None => equations.retain(|e| !matches!(&e.kind, EquationKind::Connect(a, b) if hits(a) || hits(b))),
+                        }
+                    }
+                }
+            }
+            for decl in def.decls_mut().filter(|d| d.name == inst) {
+                if let Some(m) = &mut decl.modification {
+                    match new {
+                        Some(n) => {
+                            for a in m.args.iter_mut().filter(|a| a.name.0.first().is_some_and(|f| f == old)) {
+                                a.name.0[0] = n.to_string();
+                            }
+                        }
+                        None => m.args.retain(|a| a.name.0.first().is_none_or(|f| f != old)),
+                    }
+                }
+            }
+        }
+    }
+
     /// A name for a new component of class `class`: its short name in lower camel case,
     /// numbered from 1 when taken (`resistor`, `resistor1`, …).
     fn fresh_name(&self, base: &str) -> String {
@@ -247,8 +309,12 @@ impl Document {
         }
     }
 
-    /// Removes components `names` and every connection to them.
+    /// Removes components `names` and every connection to them (in a subsystem also the
+    /// parents' connections to them and modifiers of them).
     pub fn remove(&mut self, names: &[String]) {
+        for n in names {
+            self.follow_in_parents(n, None);
+        }
         let set: BTreeSet<String> = names.iter().cloned().collect();
         let def = self.def_mut();
         def.remove_decls(&set);
@@ -357,7 +423,8 @@ impl Document {
     }
 
     /// Renames component `old` to `new` (a valid Modelica identifier not taken in the model);
-    /// its connections follow.
+    /// its connections follow, in the models that use this one too (`motor.flange`,
+    /// `motor(resistor(R = 2))`).
     pub fn rename(&mut self, old: &str, new: &str) -> Result<(), EditError> {
         if old == new {
             return Ok(());
@@ -388,6 +455,7 @@ impl Document {
                 }
             }
         }
+        self.follow_in_parents(old, Some(new));
         Ok(())
     }
 
@@ -614,23 +682,9 @@ impl Document {
         (e.stop_time.unwrap_or(0.5), e.interval.unwrap_or(5e-4))
     }
 
-    /// Sets the experiment's stop time and interval [s] (0 < interval ≤ stop ≤ 10⁴ s).
+    /// Sets the experiment's stop time and interval [s] (see [`check_experiment`]).
     pub fn set_experiment(&mut self, stop_s: f64, interval_s: f64) -> Result<(), EditError> {
-        if !(stop_s.is_finite() && stop_s > 0.0 && stop_s <= 1e4) {
-            return Err(EditError::new(
-                "experiment.StopTime",
-                format!("{} s: must be > 0 and ≤ 10000 s", number_text(stop_s)),
-            ));
-        }
-        if !(interval_s.is_finite() && interval_s > 0.0 && interval_s <= stop_s && stop_s / interval_s <= 1e6) {
-            return Err(EditError::new(
-                "experiment.Interval",
-                format!(
-                    "{} s: must be > 0, ≤ the stop time and give at most 10⁶ samples",
-                    number_text(interval_s)
-                ),
-            ));
-        }
+        check_experiment(stop_s, interval_s)?;
         let def = self.def_mut();
         let ann = def.annotation.get_or_insert_with(Modification::default);
         let k = match ann.args.iter().position(|a| a.name.to_string() == "experiment") {
@@ -707,6 +761,12 @@ impl Document {
         if self.file.find_class(&path).is_some() {
             return Err(EditError::new(model, "the file already has a class of that name"));
         }
+        if msl::lookup(&path).is_some() {
+            return Err(EditError::new(
+                model,
+                "that is the name of a library class (its instances would be the library's)",
+            ));
+        }
         let comps = self.components();
         for n in names {
             match comps.iter().find(|c| &c.name == n) {
@@ -751,6 +811,22 @@ impl Document {
             .collect();
         let instance = self.fresh_name(&lower_camel(model));
         let set: BTreeSet<String> = names.iter().cloned().collect();
+        // the moved components' classes by their full paths: the new model is a sibling, where
+        // the edited model's imports and nested classes are not seen
+        let full_type: std::collections::BTreeMap<String, String> = self
+            .def()
+            .components()
+            .iter()
+            .filter(|c| set.contains(c.name()))
+            .filter_map(|c| {
+                let path = match crate::modelica::resolve_type(&self.file, &self.class, &c.type_path().to_string())? {
+                    crate::modelica::Resolved::Table(t) => t.path.to_string(),
+                    crate::modelica::Resolved::Local(p, _) => p,
+                    crate::modelica::Resolved::Scalar => return None,
+                };
+                Some((c.name().to_string(), path))
+            })
+            .collect();
         // the parent's parameters the moved modifiers use
         let moved_decls = self.def_mut().remove_decls(&set);
         let params: Vec<String> = self.def().parameters().iter().map(|p| p.name().to_string()).collect();
@@ -821,6 +897,9 @@ impl Document {
         }
         for (clause, decl) in moved_decls {
             let mut clause = clause;
+            if let Some(t) = full_type.get(&decl.name) {
+                clause.type_path = Path::new(t);
+            }
             clause.components = vec![decl];
             elements.push(Element::Component(clause));
         }
@@ -934,6 +1013,27 @@ impl Document {
         self.reroute(&[instance.to_string()]);
         Ok(instance.to_string())
     }
+}
+
+/// The experiments the workbench simulates live: 0 < interval ≤ stop ≤ 10⁴ s and at most 10⁶
+/// samples (an opened file asking for more is not simulated until they are changed).
+pub fn check_experiment(stop_s: f64, interval_s: f64) -> Result<(), EditError> {
+    if !(stop_s.is_finite() && stop_s > 0.0 && stop_s <= 1e4) {
+        return Err(EditError::new(
+            "experiment.StopTime",
+            format!("{} s: must be > 0 and ≤ 10000 s", number_text(stop_s)),
+        ));
+    }
+    if !(interval_s.is_finite() && interval_s > 0.0 && interval_s <= stop_s && stop_s / interval_s <= 1e6) {
+        return Err(EditError::new(
+            "experiment.Interval",
+            format!(
+                "{} s: must be > 0, ≤ the stop time and give at most 10⁶ samples",
+                number_text(interval_s)
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// The connector class of a subsystem port of `kind`, on the left (`…_a`, `PositivePin`) or
@@ -1092,6 +1192,9 @@ impl Document {
         let path = package.as_ref().map_or(name.to_string(), |p| format!("{p}.{name}"));
         if self.file.find_class(&path).is_some() {
             return Err(EditError::new(name, "the file already has a class of that name"));
+        }
+        if msl::lookup(&path).is_some() {
+            return Err(EditError::new(name, "that is the name of a library class"));
         }
         let model = ClassDef {
             pos: Pos::default(),

@@ -38,7 +38,7 @@ mod tests;
 
 pub use check::{Check, Finding, Severity};
 pub use document::{orthogonal_route, Document, EditError, Kind, ParamView, Placed, PortView, Wire};
-pub use edit::PORT_PICK_RADIUS;
+pub use edit::{check_experiment, PORT_PICK_RADIUS};
 pub use history::{Editor, UNDO_DEPTH};
 pub use placement::{Placement, ICON_HALF};
 pub use run::{limit_variables, simulate, simulate_composed, time_constants, Pole, WorkbenchRun};

@@ -187,8 +187,18 @@ pub fn simulate_composed(
         let var = &bounded.iter().find(|(k, _)| *k == s)?.1;
         simulation.channels.iter().find(|c| &c.name == var).map(|c| c.values.as_slice())
     };
-    // the data sheet's limits (a workbench model has no limit parameters of its own)
-    let limits = check_signals(&simulation.times, &by_signal, &Parameters::default(), None)
+    // the data sheet's limits (a workbench model has no limit parameters of its own), the
+    // step at the model's source's startTime
+    let mut p = Parameters::default();
+    let sources: Vec<f64> = model
+        .components
+        .iter()
+        .filter_map(|c| c.params.iter().find(|q| q.0 == "startTime").map(|q| q.1))
+        .collect();
+    if let [t] = sources.as_slice() {
+        p.set(crate::params::ParamKey::InputStepTime, *t).ok();
+    }
+    let limits = check_signals(&simulation.times, &by_signal, &p, None)
         .into_iter()
         .filter_map(|l| {
             let s = Signal::ALL.iter().find(|s| s.name() == l.channel)?;

@@ -555,3 +555,72 @@ fn comments_survive_open_edit_and_save() {
     assert_eq!(again, d);
     assert_eq!(again.text(), text);
 }
+
+#[test]
+fn edits_inside_a_subsystem_keep_the_models_that_use_it_right() {
+    let mut d = motor();
+    let parts: Vec<String> = ["resistor", "inductor", "rotationalEMF"].map(String::from).to_vec();
+    let exposed = d.boundary_ports(&parts);
+    let inst = d.make_subsystem(&parts, "DCMotor", &exposed).expect("made");
+    // a nested modifier written by hand in the parent, then the connector and the resistor renamed inside
+    let text = d
+        .text()
+        .replace(&format!("DCMotor {inst}"), &format!("DCMotor {inst}(resistor(R = 2))"));
+    assert!(text.contains("(resistor(R = 2))"), "{text}");
+    let mut d = Document::open(&text).expect("reopens");
+    assert!(d.check().is_ok(), "{:?}", d.check().findings);
+    d.open_class("Lab.DCMotor").expect("inside");
+    d.rename("flange", "shaft").expect("connector renamed");
+    d.rename("resistor", "Ra").expect("resistor renamed");
+    d.open_class("Lab.Motor").expect("back");
+    let c = d.check();
+    assert!(c.is_ok(), "the parent follows: {:?}\n{}", c.findings, d.text());
+    assert!(
+        d.text().contains(&format!("connect({inst}.shaft")) || d.text().contains(&format!("{inst}.shaft)")),
+        "{}",
+        d.text()
+    );
+    assert!(d.text().contains("Ra(R = 2)"), "{}", d.text());
+    // removing a connector inside removes the parent's connections to it
+    d.open_class("Lab.DCMotor").expect("inside");
+    d.remove(&["shaft".into()]);
+    d.open_class("Lab.Motor").expect("back");
+    assert!(!d.text().contains(&format!("{inst}.shaft")), "{}", d.text());
+}
+
+#[test]
+fn a_subsystem_keeps_working_when_the_model_imported_its_classes_and_library_names_are_refused() {
+    let mut d = Document::open(
+        "package Lab\n  model M\n    import Modelica.Electrical.Analog.Basic.*;\n    Resistor r(R = 1);\n    Inductor l(L = 1e-3);\n    Ground g;\n    Modelica.Electrical.Analog.Sources.ConstantVoltage v(V = 1);\n  equation\n    connect(v.p, r.p);\n    connect(r.n, l.p);\n    connect(l.n, g.p);\n    connect(v.n, g.p);\n  end M;\nend Lab;\n",
+    )
+    .expect("opens");
+    assert!(d.check().is_ok(), "{:?}", d.check().findings);
+    let parts = vec!["r".to_string(), "l".to_string()];
+    let exposed = d.boundary_ports(&parts);
+    d.make_subsystem(&parts, "Coil", &exposed).expect("made");
+    let c = d.check();
+    assert!(c.is_ok(), "{:?}\n{}", c.findings, d.text());
+    assert!(d.text().contains("Modelica.Electrical.Analog.Basic.Resistor r"), "{}", d.text());
+    // in package Measbot (a scenario's file) a library class's name would be the library's
+    let mut d = Document::from_run(&Run::new(Scenario::MotorFreeShaft)).expect("opens");
+    let r = d
+        .components()
+        .into_iter()
+        .find(|c| c.class_name() == "Resistor")
+        .expect("resistor")
+        .name;
+    let exposed = d.boundary_ports(std::slice::from_ref(&r));
+    let e = d.make_subsystem(&[r], "PIController", &exposed).expect_err("refused");
+    assert!(e.to_string().contains("library class"), "{e}");
+}
+
+#[test]
+fn placing_one_unplaced_component_does_not_move_the_others() {
+    let mut d = Document::open(
+        "model M\n  Modelica.Mechanics.Rotational.Components.Inertia a(J = 1);\n  Modelica.Mechanics.Rotational.Components.Inertia b(J = 1);\n  Modelica.Mechanics.Rotational.Components.Inertia c(J = 1);\nend M;\n",
+    )
+    .expect("opens");
+    let before = d.component("c").expect("c").placement;
+    d.move_by(&["a".into()], [0.0, -50.0]).expect("moves");
+    assert_eq!(d.component("c").expect("c").placement, before);
+}
