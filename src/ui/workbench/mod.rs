@@ -26,11 +26,23 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     });
     egui::Panel::right("wb_inspector").frame(frame).exact_size(330.0).show(ui, |ui| {
         let width = ui.available_width();
-        egui::ScrollArea::vertical().show(ui, |ui| {
-            ui.set_max_width(width);
-            inspector::selection_ui(ui, wb);
-            ui.separator();
-            inspector::check_ui(ui, wb);
+        // Check model always in view: the lower part of the panel, scrolling on its own
+        let h = ui.available_height();
+        egui::Panel::bottom("wb_check")
+            .frame(egui::Frame::NONE)
+            .exact_size((h * 0.55).max(200.0))
+            .show(ui, |ui| {
+                ui.separator();
+                egui::ScrollArea::vertical().id_salt("wb_check_scroll").show(ui, |ui| {
+                    ui.set_max_width(width);
+                    inspector::check_ui(ui, wb);
+                });
+            });
+        egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| {
+            egui::ScrollArea::vertical().id_salt("wb_component_scroll").show(ui, |ui| {
+                ui.set_max_width(width);
+                inspector::selection_ui(ui, wb);
+            });
         });
     });
     let centre = egui::Frame::central_panel(ui.style()).fill(egui::Color32::TRANSPARENT);
