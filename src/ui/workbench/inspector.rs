@@ -278,7 +278,7 @@ pub fn check_ui(ui: &mut egui::Ui, wb: &WorkbenchState) {
     ui.heading("Check model");
     let c = &wb.check;
     if c.is_ok() {
-        ui.label(format!("✔ simulates: {} equations, {} unknowns at the connectors", c.equations, c.unknowns))
+        ui.label(format!("✔ simulates: balanced, {} equations for {} unknowns at the connectors", c.equations, c.unknowns))
             .on_hover_text("a potential and a flow per port; one equation per port from its component (every MSL component is balanced) and, per connection set of k ports, k − 1 equal potentials and one flow sum");
     } else {
         ui.colored_label(ui.visuals().error_fg_color, "✖ cannot be simulated as it is");
