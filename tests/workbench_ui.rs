@@ -281,6 +281,9 @@ fn a_link_carries_a_small_model_and_a_bad_one_is_named() {
     assert_eq!(restored.mode, measbot::state::Mode::Workbench);
     assert_eq!(restored.workbench.doc(), st.workbench.doc());
     assert!(restored.notices.is_empty(), "{:?}", restored.notices);
+    // such a link wins over the autosave at start-up (web and desktop ask this)
+    assert!(measbot::state::fragment_has_model(fragment));
+    assert!(!measbot::state::fragment_has_model("#scenario=robot-current-step&mode=workbench"));
     // a link whose model does not open says so and keeps an empty workbench
     let bad = AppState::from_fragment("mode=workbench&model=model%20M%0A%20%20Foo.Bar%20x%3B%0Aend%20M%3B");
     assert!(
