@@ -37,6 +37,44 @@ impl Default for CanvasView {
     }
 }
 
+/// Which part of the workbench a narrow window shows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum NarrowTab {
+    /// The canvas.
+    #[default]
+    Diagram,
+    /// The palette.
+    Library,
+    /// The selected component's panel.
+    Component,
+    /// Check model.
+    Check,
+    /// The experiment and the plots.
+    Plots,
+}
+
+impl NarrowTab {
+    /// Every tab, in order.
+    pub const ALL: [NarrowTab; 5] = [
+        NarrowTab::Diagram,
+        NarrowTab::Library,
+        NarrowTab::Component,
+        NarrowTab::Check,
+        NarrowTab::Plots,
+    ];
+
+    /// The tab's title.
+    pub fn title(self) -> &'static str {
+        match self {
+            NarrowTab::Diagram => "Diagram",
+            NarrowTab::Library => "Library",
+            NarrowTab::Component => "Component",
+            NarrowTab::Check => "Check model",
+            NarrowTab::Plots => "Plots",
+        }
+    }
+}
+
 /// The "make subsystem" dialog: the new model's name and which ports become connectors.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SubsystemDialog {
@@ -100,6 +138,8 @@ pub struct WorkbenchState {
     /// The range of each value slider (label → low, high, logarithmic), fixed while it is
     /// dragged so that the value does not run away with a range centred on it.
     pub slider_ranges: std::collections::BTreeMap<String, (f64, f64, bool)>,
+    /// The part a narrow window shows.
+    pub narrow_tab: NarrowTab,
 }
 
 impl Default for WorkbenchState {
@@ -137,6 +177,7 @@ impl WorkbenchState {
             pinned: Vec::new(),
             fit_pending: true,
             slider_ranges: Default::default(),
+            narrow_tab: NarrowTab::Diagram,
         };
         s.update();
         s.fit_view();

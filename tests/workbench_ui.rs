@@ -400,3 +400,33 @@ fn dragging_a_parameter_slider_stays_in_its_range_and_is_one_undo_step() {
     h.run();
     assert_eq!(h.state().workbench.doc(), &before, "one undo step undoes the whole drag");
 }
+
+#[test]
+fn a_narrow_window_shows_the_workbench_one_part_at_a_time() {
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(390.0, 844.0))
+        .with_max_steps(64)
+        .build_ui_state(
+            |ui, state: &mut AppState| measbot::ui::show(ui, state),
+            AppState::new(Scenario::RobotCurrentStep),
+        );
+    h.get_by_label("Workbench").click();
+    h.run();
+    assert!(h.query_by_label("diagram canvas").is_some());
+    h.get_by_label("Library").click();
+    h.run();
+    h.get_by_label("Modelica.Electrical.Analog.Basic.Resistor").click();
+    h.run();
+    assert!(h.state().workbench.doc().component("resistor").is_some());
+    h.get_by_label("Component").click();
+    h.run();
+    assert!(
+        h.query_by_label("resistor.R").is_some(),
+        "the placed resistor is selected and its panel shown"
+    );
+    h.get_by_label("Check model").click();
+    h.run();
+    h.get_by_label("Diagram").click();
+    h.run();
+    assert!(h.query_by_label("resistor").is_some());
+}

@@ -21,6 +21,11 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     egui::Panel::top("wb_toolbar").frame(frame).show(ui, |ui| toolbar_ui(ui, state));
     let wb = &mut state.workbench;
     keyboard(ui, wb);
+    if ui.available_width() < crate::ui::NARROW_WIDTH {
+        narrow_ui(ui, wb);
+        subsystem_dialog_ui(ui, wb);
+        return;
+    }
     egui::Panel::left("wb_palette").frame(frame).exact_size(190.0).show(ui, |ui| {
         egui::ScrollArea::vertical().show(ui, |ui| palette_ui(ui, wb));
     });
@@ -59,6 +64,48 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             .frame(egui::Frame::NONE)
             .show(ui, |ui| canvas::show(ui, wb));
     });
+    subsystem_dialog_ui(ui, wb);
+}
+
+/// A narrow window (below [`crate::ui::NARROW_WIDTH`]): one part at a time, chosen by tabs.
+fn narrow_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
+    let centre = egui::Frame::central_panel(ui.style()).fill(egui::Color32::TRANSPARENT);
+    egui::CentralPanel::default().frame(centre).show(ui, |ui| {
+        ui.horizontal_wrapped(|ui| {
+            for tab in crate::workbench::NarrowTab::ALL {
+                let r = ui.selectable_value(&mut wb.narrow_tab, tab, tab.title());
+                r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::Tab, wb.narrow_tab == tab, tab.title()));
+            }
+        });
+        ui.separator();
+        let width = ui.available_width();
+        match wb.narrow_tab {
+            crate::workbench::NarrowTab::Diagram => canvas::show(ui, wb),
+            crate::workbench::NarrowTab::Library => {
+                egui::ScrollArea::vertical().show(ui, |ui| palette_ui(ui, wb));
+            }
+            crate::workbench::NarrowTab::Component => {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    ui.set_max_width(width);
+                    inspector::selection_ui(ui, wb);
+                });
+            }
+            crate::workbench::NarrowTab::Check => {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    ui.set_max_width(width);
+                    inspector::check_ui(ui, wb);
+                });
+            }
+            crate::workbench::NarrowTab::Plots => {
+                results::controls_ui(ui, wb);
+                results::plots_ui(ui, wb);
+            }
+        }
+    });
+}
+
+/// The "make subsystem" dialog, when open.
+fn subsystem_dialog_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
     if let Some(d) = &mut wb.subsystem_dialog {
         let mut open = true;
         let mut make = false;
