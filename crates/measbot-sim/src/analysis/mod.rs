@@ -5,12 +5,14 @@
 pub mod limits;
 pub mod linear;
 pub mod sensitivity;
+pub mod state_space;
 pub mod step_metrics;
 pub mod time_constants;
 
 pub use limits::LimitCheck;
 pub use linear::{Bode, Mode, Pole};
 pub use sensitivity::Sensitivity;
+pub use state_space::{OperatingPoint, Selection, StateSpace, Variable};
 pub use step_metrics::StepMetrics;
 pub use time_constants::TimeConstants;
 

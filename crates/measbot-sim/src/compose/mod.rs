@@ -51,6 +51,7 @@
 pub mod circuit;
 pub mod energy;
 pub mod equilibrium;
+pub mod inputs;
 pub mod netlist;
 pub mod network;
 pub mod probes;
@@ -62,6 +63,7 @@ mod tests;
 
 pub use energy::EnergyBalance;
 pub use equilibrium::Equilibrium;
+pub use inputs::{ExternalInput, InputKind};
 pub use network::{Network, Probe, ProbeKind};
 pub use rigid::FlangeLocation;
 pub use states::{BodyInfo, CausalityConflict, StateInfo, StateRole};
