@@ -2,7 +2,7 @@
 //! pinned baselines, the time cursor, the URL fragment and the scripting snapshot.
 //! UI code reads this and edits parameters through it; the physics stays in `measbot-sim`.
 
-use measbot_sim::analysis::{self, Analysis, AnalysisOptions, SolverComparison};
+use measbot_sim::analysis::{self, Analysis, AnalysisOptions, Selection, SolverComparison, StateSpace};
 use measbot_sim::params::{fmt_num, ParamKey, Parameters};
 use measbot_sim::scenario::{Channel, Run, Scenario, SimResult};
 use measbot_sim::signals::Signal;
@@ -160,6 +160,9 @@ pub struct AppState {
     pub mode: Mode,
     /// The model workbench.
     pub workbench: crate::workbench::WorkbenchState,
+    /// The state space A, B, C, D of the current configuration (Preparation 1), computed with
+    /// the simulation; the error says why there is none.
+    pub state_space: Option<Result<StateSpace, String>>,
 }
 
 impl AppState {
@@ -189,6 +192,7 @@ impl AppState {
             pins_made: 0,
             mode: Mode::Scenarios,
             workbench: Default::default(),
+            state_space: None,
         };
         s.recompute();
         s
@@ -334,6 +338,7 @@ impl AppState {
             Ok((res, a)) => {
                 self.result = Some(res);
                 self.analysis = Some(a);
+                self.state_space = Some(StateSpace::of_run(&self.run, &Selection::default()).map_err(|e| e.to_string()));
                 self.error = None;
                 self.generation += 1;
             }

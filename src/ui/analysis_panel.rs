@@ -92,6 +92,22 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             ui.label(egui::RichText::new(&tc.explanation).small());
         });
 
+    egui::CollapsingHeader::new("State space (Preparation 1)")
+        .open(open)
+        .default_open(false)
+        .show(ui, |ui| match &state.state_space {
+            Some(Ok(ss)) => {
+                let shown: Vec<&str> = state.shown.iter().filter(|(_, on)| *on).map(|(s, _)| s.name()).collect();
+                super::state_space::show(ui, ss, &shown);
+            }
+            Some(Err(e)) => {
+                ui.colored_label(ui.visuals().warn_fg_color, format!("no state space: {e}"));
+            }
+            None => {
+                ui.label("no state space");
+            }
+        });
+
     egui::CollapsingHeader::new("Limits (Task 9)")
         .open(open)
         .default_open(true)

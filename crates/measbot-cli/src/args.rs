@@ -12,6 +12,8 @@ USAGE
   measbot-cli export    --scenario NAME --format modelica [--set KEY=VALUE]... [--t-end S] [--dt S] [--out FILE]
   measbot-cli analyse   --scenario NAME [--set KEY=VALUE]... [--format text|json] [--out FILE]
   measbot-cli sweep     --scenario NAME --param KEY --from A --to B --steps N [--log] [--set KEY=VALUE]... [--format csv|json]
+  measbot-cli linearize --scenario NAME [--set KEY=VALUE]... | --model FILE.mo [--class C] [--set PATH=VALUE]...
+                        [--inputs u_m,T_load,...] [--outputs NAME,...] [--format text|json|matlab|numpy] [--out FILE]
 
 KEYS for --set: every key of `measbot-cli params` (SI units; overrides exactly that constant), and
   fidelity.source=voltage|current|controller   fidelity.inductance=none|linear|two-in-series|nonlinear
@@ -23,6 +25,14 @@ MODELICA (--model): the file's last model unless --class names one; --output tak
   (arm.s, arm.v, motor.rotor.w, inductor.i, resistor.v, spring.f, spring.s_rel, emf.i, tacho.u);
   by default every state; --t-end and --dt default to experiment(StopTime, Interval);
   --set motor.resistor.R=2.5 sets a component's parameter, --set Rhalf=0.8 a declared parameter.
+
+STATE SPACE (linearize): A, B, C, D with the names and units of states, inputs and outputs
+  (Preparation 1); a nonlinear model is linearised at its static equilibrium, else at the initial
+  state with the input after the step, and says so. --inputs: the source (u_m [V], i [A] or
+  i_ref [A]), each constant force (arm.gravity), T_load (load torque on the motor shaft), or a
+  flange port (F@arm.flange_a, T@belt.large_disc.flange_a) for an external force or torque there;
+  by default all but the flange forces. --outputs: channel names (scenario) or MSL paths (--model);
+  by default every channel (every state variable for --model).
 ";
 
 /// Sub-command.
@@ -42,6 +52,10 @@ pub enum Command {
     Sweep,
     /// Export a scenario as Modelica.
     Export,
+    // --- linearize (state space) ---
+    /// State space A, B, C, D of a scenario or a Modelica model.
+    Linearize,
+    // --- end linearize ---
 }
 
 /// Output format.
@@ -75,6 +89,14 @@ pub struct Args {
     pub model: Option<String>,
     pub class: Option<String>,
     pub outputs: Option<String>,
+    // --- linearize (state space) ---
+    /// `--inputs` of `linearize`.
+    pub ss_inputs: Option<String>,
+    /// `--outputs` of `linearize`.
+    pub ss_outputs: Option<String>,
+    /// `--format` of `linearize` (text, json, matlab, numpy).
+    pub ss_format: Option<String>,
+    // --- end linearize ---
 }
 
 /// Parses argv (without the program name).
@@ -88,9 +110,10 @@ pub fn parse(argv: &[String]) -> Result<Args, String> {
         Some("analyse") | Some("analyze") => Command::Analyse,
         Some("sweep") => Command::Sweep,
         Some("export") => Command::Export,
+        Some("linearize") | Some("linearise") => Command::Linearize,
         Some(other) => {
             return Err(format!(
-                "unknown command '{other}': use params, scenarios, simulate, analyse, sweep or export (see --help)"
+                "unknown command '{other}': use params, scenarios, simulate, analyse, sweep, export or linearize (see --help)"
             ))
         }
     };
@@ -110,6 +133,9 @@ pub fn parse(argv: &[String]) -> Result<Args, String> {
         model: None,
         class: None,
         outputs: None,
+        ss_inputs: None,
+        ss_outputs: None,
+        ss_format: None,
     };
     while let Some(flag) = it.next() {
         let (name, inline) = match flag.split_once('=') {
@@ -122,6 +148,25 @@ pub fn parse(argv: &[String]) -> Result<Args, String> {
                 None => it.next().cloned().ok_or(format!("{name} needs a value ({what})")),
             }
         };
+        // --- linearize (state space) ---
+        if a.command == Command::Linearize {
+            match name.as_str() {
+                "--inputs" => {
+                    a.ss_inputs = Some(value("input names separated by commas")?);
+                    continue;
+                }
+                "--outputs" => {
+                    a.ss_outputs = Some(value("output names separated by commas")?);
+                    continue;
+                }
+                "--format" => {
+                    a.ss_format = Some(value("text, json, matlab or numpy")?);
+                    continue;
+                }
+                _ => {}
+            }
+        }
+        // --- end linearize ---
         match name.as_str() {
             "--help" | "-h" => a.command = Command::Help,
             "--scenario" => a.scenario = Some(value("a scenario name")?),

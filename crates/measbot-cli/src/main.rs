@@ -8,10 +8,14 @@
 //! measbot-cli sweep     --scenario NAME --param KEY --from A --to B --steps N [--log] [--set ...] [--format csv|json]
 //! measbot-cli simulate  --model FILE.mo [--class P.M] [--output PATH,...] [--t-end S] [--dt S] [--set C.P=V]... [--format csv|json]
 //! measbot-cli export    --scenario NAME --format modelica [--set KEY=VALUE]... [--out FILE]
+//! measbot-cli linearize --scenario NAME | --model FILE.mo [--inputs ...] [--outputs ...] [--format text|json|matlab|numpy]
 //! ```
 //! Bad input exits with status 2 and one line naming the key, the value and the allowed range.
 
 mod args;
+// --- linearize (state space) ---
+mod linearize;
+// --- end linearize ---
 mod modelica;
 mod report;
 
@@ -95,6 +99,9 @@ fn run(argv: &[String]) -> Result<(), String> {
         }
         Command::Simulate if a.model.is_some() => modelica::simulate(&a),
         Command::Export => modelica::export(&a),
+        // --- linearize (state space) ---
+        Command::Linearize => linearize::run(&a),
+        // --- end linearize ---
         Command::Simulate => {
             let run = configured(&a)?;
             let res = run.simulate().map_err(|e| e.to_string())?;

@@ -130,21 +130,23 @@ fn exact(v: f64) -> String {
     format!("{v:e}")
 }
 
-/// ∂y/∂x of every probe at (x, u): unit steps for an affine output map (exact to rounding),
-/// central differences otherwise.
+/// ∂y/∂x of every probe at (x, u): for an affine output map unit steps from the origin,
+/// y(e_j, 0) − y(0, 0) (exact to rounding); central differences at (x, u) otherwise.
 fn output_jacobian(sys: &System, x: &[f64], u: &[f64], affine: bool) -> DMatrix<f64> {
     let (n, m) = (sys.n(), sys.probes.len());
     let mut c = DMatrix::zeros(m, n);
     let (mut yp, mut ym) = (vec![0.0; m], vec![0.0; m]);
+    let (zero_x, zero_u) = (vec![0.0; n], vec![0.0; u.len()]);
+    let x = if affine { &zero_x[..] } else { x };
     let mut xp = x.to_vec();
     let mut y0 = vec![0.0; m];
     if affine {
-        sys.outputs(x, u, &mut y0);
+        sys.outputs(x, &zero_u, &mut y0);
     }
     for j in 0..n {
         if affine {
-            xp[j] = x[j] + 1.0;
-            sys.outputs(&xp, u, &mut yp);
+            xp[j] = 1.0;
+            sys.outputs(&xp, &zero_u, &mut yp);
             for k in 0..m {
                 c[(k, j)] = yp[k] - y0[k];
             }
@@ -440,7 +442,11 @@ impl StateSpace {
             Some(&self.input_descriptions),
         );
         list(&mut s, "outputs y", "y", &self.outputs, None, None);
-        let rows_x: Vec<String> = self.states.iter().map(|v| format!("d{}/dt [{}/s]", v.name, v.unit)).collect();
+        let rows_x: Vec<String> = self
+            .states
+            .iter()
+            .map(|v| format!("d{}/dt [{}]", v.name, per_second(&v.unit)))
+            .collect();
         let rows_y: Vec<String> = self.outputs.iter().map(label).collect();
         let cols_x: Vec<String> = self.states.iter().map(label).collect();
         let cols_u: Vec<String> = self.inputs.iter().map(label).collect();
@@ -547,6 +553,17 @@ impl StateSpace {
             let _ = writeln!(s, "u0 = {}  # operating point of the inputs", vec(&op.inputs));
         }
         s
+    }
+}
+
+/// The unit of a rate: `A` → `A/s`, `m/s` → `m/s²`, `A·s` → `A`.
+fn per_second(unit: &str) -> String {
+    if let Some(u) = unit.strip_suffix("·s") {
+        u.to_string()
+    } else if unit.ends_with("/s") {
+        format!("{unit}²")
+    } else {
+        format!("{unit}/s")
     }
 }
 

@@ -121,16 +121,16 @@ impl System {
         self.circuit.as_ref()?;
         let (name, source) = source_of(net)?;
         let (input, unit, description) = match source {
-            Source::Voltage(_) => ("u_m", "V", format!("motor voltage u_m of the voltage source {name}")),
+            Source::Voltage(_) => ("u_m", "V", format!("motor voltage u_m of the voltage source (component {name})")),
             Source::Current(_) => (
                 "i",
                 "A",
-                format!("motor current i imposed by the ideal current source {name} (Preparation 5: no inductance)"),
+                format!("motor current i imposed by the ideal current source (component {name}; Preparation 5: no inductance)"),
             ),
             Source::PiController { .. } => (
                 "i_ref",
                 "A",
-                format!("current reference i_ref of the PI current controller {name}"),
+                format!("current reference i_ref of the PI current controller (component {name})"),
             ),
         };
         Some(ExternalInput {
@@ -301,8 +301,8 @@ impl System {
     }
 
     /// The column ∂y/∂u_k of D for `input` at (x, u), one entry per probe. The source by
-    /// differences of [`Self::outputs`] (a unit step in u₀ for a linear model, exact to rounding;
-    /// central differences otherwise). A force acts directly only on the force through a rigid
+    /// differences of [`Self::outputs`] (for a linear model y(0, e₀) − y(0, 0), exact to
+    /// rounding; central differences at (x, u) otherwise). A force acts directly only on the force through a rigid
     /// element, f = (M_B·q̈ − Q_ext,B)/ρ_b: a unit force at a flange of body b with ratio ρ changes
     /// q̈ by sign·ρ/M_b (when b is the element's body) and Q_ext,B by sign·ρ (when the flange is
     /// on the element's side B).
@@ -314,17 +314,21 @@ impl System {
                 if self.circuit.is_none() {
                     return Ok(column);
                 }
-                let h = if self.linear { 1.0 } else { 1e-6 * u[0].abs().max(1e-3) };
-                let (mut up, mut um) = (u.to_vec(), u.to_vec());
-                up[0] += h;
                 let mut yp = vec![0.0; m];
                 let mut ym = vec![0.0; m];
-                self.outputs(x, &up, &mut yp);
                 let span = if self.linear {
-                    self.outputs(x, u, &mut ym);
-                    h
+                    // affine: the unit step from the origin, which rounds least
+                    let (zero_x, mut e0) = (vec![0.0; x.len()], vec![0.0; u.len()]);
+                    self.outputs(&zero_x, &e0, &mut ym);
+                    e0[0] = 1.0;
+                    self.outputs(&zero_x, &e0, &mut yp);
+                    1.0
                 } else {
+                    let h = 1e-6 * u[0].abs().max(1e-3);
+                    let (mut up, mut um) = (u.to_vec(), u.to_vec());
+                    up[0] += h;
                     um[0] -= h;
+                    self.outputs(x, &up, &mut yp);
                     self.outputs(x, &um, &mut ym);
                     2.0 * h
                 };
