@@ -14,10 +14,7 @@ const SECTION: &str = "State space (Preparation 1)";
 fn harness(scenario: Scenario, size: egui::Vec2, wgpu: bool) -> Harness<'static, AppState> {
     let b = Harness::builder().with_size(size).with_max_steps(64);
     let b = if wgpu { b.wgpu() } else { b };
-    b.build_ui_state(
-        |ui, state: &mut AppState| measbot::ui::show(ui, state),
-        AppState::new(scenario),
-    )
+    b.build_ui_state(|ui, state: &mut AppState| measbot::ui::show(ui, state), AppState::new(scenario))
 }
 
 /// The text the last frame put on the clipboard.
@@ -64,7 +61,10 @@ fn section_shows_t_load_and_a_and_copies_matlab() {
     let first_row = text.split("A = [").nth(1).unwrap().split(';').next().unwrap();
     let row: Vec<f64> = first_row.split(',').map(|x| x.trim().parse().unwrap()).collect();
     assert_eq!(row.len(), 3);
-    assert!((row[0] + r / l).abs() < 1e-12 * (r / l) && row[1] == 0.0 && (row[2] + k / l).abs() < 1e-12 * (k / l), "{row:?}");
+    assert!(
+        (row[0] + r / l).abs() < 1e-12 * (r / l) && row[1] == 0.0 && (row[2] + k / l).abs() < 1e-12 * (k / l),
+        "{row:?}"
+    );
 
     // a parameter change recomputes it: R doubled, −R/L doubles
     h.state_mut().set_param(K::MotorResistance, 2.0 * r).unwrap();
@@ -82,7 +82,10 @@ fn robot_section_shows_the_linearisation_and_renders() {
     h.run();
     h.get_by_label(SECTION).click();
     h.run();
-    assert!(h.query_by_label_contains("static equilibrium").is_some(), "the operating point is stated");
+    assert!(
+        h.query_by_label_contains("static equilibrium").is_some(),
+        "the operating point is stated"
+    );
     assert!(h.query_by_label("arm.gravity").is_some() && h.query_by_label("T_load").is_some());
     h.get_by_label("Copy as text").scroll_to_me();
     h.run();

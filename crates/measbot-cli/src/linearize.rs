@@ -53,11 +53,7 @@ fn of_model(a: &Args, path: &str) -> Result<StateSpace, String> {
     }
     let model = import_with(&text, a.class.as_deref(), &sets).map_err(|e| format!("{path}: {e}"))?;
     let names: Vec<String> = match a.ss_outputs.as_deref() {
-        Some(list) => list
-            .split(',')
-            .map(|s| s.trim().to_string())
-            .filter(|s| !s.is_empty())
-            .collect(),
+        Some(list) => list.split(',').map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).collect(),
         None => model.default_outputs(),
     };
     let mut net = model.network.clone();

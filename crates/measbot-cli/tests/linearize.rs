@@ -28,7 +28,14 @@ fn matrix(v: &serde_json::Value) -> Vec<Vec<f64>> {
 fn motor_text_names_u_m_and_t_load_with_units() {
     let (code, out, err) = cli(&["linearize", "--scenario", "motor-free-shaft"]);
     assert_eq!(code, 0, "{err}");
-    for needle in ["u_m [V]", "T_load [N·m]", "motor.current [A]", "motor.w [rad/s]", "A (3×3):", "B (3×2):"] {
+    for needle in [
+        "u_m [V]",
+        "T_load [N·m]",
+        "motor.current [A]",
+        "motor.w [rad/s]",
+        "A (3×3):",
+        "B (3×2):",
+    ] {
         assert!(out.contains(needle), "{needle} missing:\n{out}");
     }
     assert!(out.contains("linear model: exact"), "{out}");
@@ -103,9 +110,20 @@ fn matlab_and_numpy_formats() {
     let (code, out, err) = cli(&["linearize", "--scenario", "robot-nonlinear-spring", "--format", "matlab"]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("sys = ss(A, B, C, D);") && out.contains("sys.InputName = {'i'; 'arm.gravity'; 'T_load'};"));
-    assert!(out.contains("x0 = [") && out.contains("% operating point: nonlinear model"), "{out}");
+    assert!(
+        out.contains("x0 = [") && out.contains("% operating point: nonlinear model"),
+        "{out}"
+    );
     let file = tmp("robot.py");
-    let (code, _, err) = cli(&["linearize", "--scenario", "robot-nonlinear-spring", "--format", "numpy", "--out", &file]);
+    let (code, _, err) = cli(&[
+        "linearize",
+        "--scenario",
+        "robot-nonlinear-spring",
+        "--format",
+        "numpy",
+        "--out",
+        &file,
+    ]);
     assert_eq!(code, 0, "{err}");
     let py = std::process::Command::new("python3")
         .arg("-c")

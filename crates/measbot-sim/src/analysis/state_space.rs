@@ -60,12 +60,7 @@ impl Selection {
     /// A selection from comma-separated lists (`"u_m,T_load"`, `"motor.speed"`); empty items are
     /// skipped, a missing list means the defaults.
     pub fn from_lists(inputs: Option<&str>, outputs: Option<&str>) -> Selection {
-        let split = |s: &str| -> Vec<String> {
-            s.split(',')
-                .map(|x| x.trim().to_string())
-                .filter(|x| !x.is_empty())
-                .collect()
-        };
+        let split = |s: &str| -> Vec<String> { s.split(',').map(|x| x.trim().to_string()).filter(|x| !x.is_empty()).collect() };
         Selection {
             inputs: inputs.map(split),
             outputs: outputs.map(split),

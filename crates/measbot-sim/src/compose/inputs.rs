@@ -224,7 +224,9 @@ impl System {
                 });
             }
         }
-        let emf = net.components().find_map(|(name, c)| matches!(c, Component::Emf(_)).then_some(name));
+        let emf = net
+            .components()
+            .find_map(|(name, c)| matches!(c, Component::Emf(_)).then_some(name));
         if let Some(emf) = emf {
             if !out.iter().any(|i| i.name == LOAD_TORQUE) {
                 out.push(self.load_torque_input(net, &format!("{emf}.flange"))?);
@@ -244,9 +246,7 @@ impl System {
             return Ok(i.clone());
         }
         let port = spec.strip_prefix("F@").or_else(|| spec.strip_prefix("T@")).unwrap_or(spec);
-        let is_flange = net
-            .port(port)
-            .is_ok_and(|p| matches!(net.ports[p].spec.kind, PortKind::Flange(_)));
+        let is_flange = net.port(port).is_ok_and(|p| matches!(net.ports[p].spec.kind, PortKind::Flange(_)));
         if is_flange {
             let input = self.flange_input(net, port)?;
             if spec != port && input.name != spec {

@@ -156,9 +156,15 @@ fn mass_spring_damper_from_the_network_api() {
         .unwrap_err()
         .to_string();
     assert!(err.contains("F_ext") && err.contains("flange port"), "{err}");
-    let err = StateSpace::build("msd", &net, &sys, &vec![0.0; sys.n()], &Selection::from_lists(None, Some("mass1.v")))
-        .unwrap_err()
-        .to_string();
+    let err = StateSpace::build(
+        "msd",
+        &net,
+        &sys,
+        &vec![0.0; sys.n()],
+        &Selection::from_lists(None, Some("mass1.v")),
+    )
+    .unwrap_err()
+    .to_string();
     assert!(err.contains("mass1.v") && err.contains("mass1.s, spring1.f"), "{err}");
 }
 
@@ -183,9 +189,9 @@ fn robot_inputs_eigenvalues_and_output_rows() {
     let eig = ss.a.complex_eigenvalues();
     assert!(!an.modes.is_empty());
     for mode in &an.modes {
-        let hit = eig.iter().any(|l| {
-            (l.re - mode.eigenvalue_re).abs() <= 1e-6 * l.norm() && (l.im - mode.eigenvalue_im).abs() <= 1e-6 * l.norm()
-        });
+        let hit = eig
+            .iter()
+            .any(|l| (l.re - mode.eigenvalue_re).abs() <= 1e-6 * l.norm() && (l.im - mode.eigenvalue_im).abs() <= 1e-6 * l.norm());
         assert!(hit, "mode {} ± {}j not among {eig:?}", mode.eigenvalue_re, mode.eigenvalue_im);
     }
     // C rows: the arm position is the arm's position state, the motor speed the motor's velocity
@@ -243,7 +249,12 @@ fn force_inputs_add_up_to_the_solvers_unit_column() {
         }
     }
     for r in 0..sys.n() {
-        assert!(close(sum_b[r], b_solver[(r, 1)], 1e-12), "B row {r}: {} ≠ {}", sum_b[r], b_solver[(r, 1)]);
+        assert!(
+            close(sum_b[r], b_solver[(r, 1)], 1e-12),
+            "B row {r}: {} ≠ {}",
+            sum_b[r],
+            b_solver[(r, 1)]
+        );
     }
     // D column of u₁ by the composer's own outputs: y(u₁ = 1) − y(u₁ = 0)
     let (mut y1, mut y0) = (vec![0.0; sys.probes.len()], vec![0.0; sys.probes.len()]);
@@ -255,7 +266,12 @@ fn force_inputs_add_up_to_the_solvers_unit_column() {
     assert!(sum_d[spring].abs() > 1.0, "gravity acts through the rigid coupling");
     for k in 0..sys.probes.len() {
         let want = y1[k] - y0[k];
-        assert!((sum_d[k] - want).abs() <= 1e-9 * want.abs().max(1.0), "D {}: {} ≠ {want}", sys.probes[k].name, sum_d[k]);
+        assert!(
+            (sum_d[k] - want).abs() <= 1e-9 * want.abs().max(1.0),
+            "D {}: {} ≠ {want}",
+            sys.probes[k].name,
+            sum_d[k]
+        );
     }
 }
 
@@ -293,7 +309,11 @@ fn flange_torque_matches_a_constant_torque_component() {
     let col = sys.input_column(&input, &x, &u).unwrap();
     for r in 0..sys.n() {
         let want = f2[r] - f1[r];
-        assert!((tau * col[r] - want).abs() <= 1e-9 * want.abs().max(1e-9), "ẋ {r}: {} ≠ {want}", tau * col[r]);
+        assert!(
+            (tau * col[r] - want).abs() <= 1e-9 * want.abs().max(1e-9),
+            "ẋ {r}: {} ≠ {want}",
+            tau * col[r]
+        );
     }
     let m = sys.probes.len();
     let (mut y1, mut y2) = (vec![0.0; m], vec![0.0; m]);
@@ -339,7 +359,12 @@ fn nonlinear_spring_is_linearised_at_its_static_equilibrium() {
     assert!(close(op.states[dl], d0, 1e-9), "δ₀ = {} ≠ {d0}", op.states[dl]);
     let arm_v = ss.state_index("arm.v").unwrap();
     let k_local = k / (pi * d0 / w).cos().powi(2);
-    assert!(close(ss.a[(arm_v, dl)], k_local / m, 1e-9), "{} ≠ {}", ss.a[(arm_v, dl)], k_local / m);
+    assert!(
+        close(ss.a[(arm_v, dl)], k_local / m, 1e-9),
+        "{} ≠ {}",
+        ss.a[(arm_v, dl)],
+        k_local / m
+    );
     assert!(k_local > 1.0001 * k, "the tangent spring is stiffer there than its linear part");
     // the operating input of gravity is its force, of T_load zero
     let g_in = ss.input_index("arm.gravity").unwrap();
@@ -391,7 +416,13 @@ fn text_json_and_matlab_carry_names_units_and_the_numbers() {
     let run = Run::new(Scenario::MotorFreeShaft);
     let ss = StateSpace::of_run(&run, &Selection::from_lists(None, Some("motor.speed,motor.current"))).unwrap();
     let text = ss.to_text();
-    for needle in ["u_m [V]", "T_load [N·m]", "motor.w [rad/s]", "dmotor.current/dt [A/s]", "motor.speed [rad/s]"] {
+    for needle in [
+        "u_m [V]",
+        "T_load [N·m]",
+        "motor.w [rad/s]",
+        "dmotor.current/dt [A/s]",
+        "motor.speed [rad/s]",
+    ] {
         assert!(text.contains(needle), "{needle} missing in\n{text}");
     }
     assert!(text.contains(&entry_text(ss.a[(0, 0)])), "{text}");
@@ -401,16 +432,14 @@ fn text_json_and_matlab_carry_names_units_and_the_numbers() {
     assert_eq!(json["d"].as_array().unwrap().len(), 2);
     // MATLAB: read A back from its literal
     let mat = ss.to_matlab();
-    assert!(mat.contains("sys = ss(A, B, C, D);") && mat.contains("sys.InputName = {'u_m'; 'T_load'};"), "{mat}");
+    assert!(
+        mat.contains("sys = ss(A, B, C, D);") && mat.contains("sys.InputName = {'u_m'; 'T_load'};"),
+        "{mat}"
+    );
     let a_lit = mat.split("A = [").nth(1).unwrap().split("];").next().unwrap();
     let rows: Vec<Vec<f64>> = a_lit
         .split(';')
-        .map(|r| {
-            r.replace("...", "")
-                .split(',')
-                .map(|v| v.trim().parse::<f64>().unwrap())
-                .collect()
-        })
+        .map(|r| r.replace("...", "").split(',').map(|v| v.trim().parse::<f64>().unwrap()).collect())
         .collect();
     assert_eq!(rows.len(), ss.states.len());
     for (r, row) in rows.iter().enumerate() {
