@@ -34,7 +34,6 @@ fn matrix_ui(
         ui.label(egui::RichText::new("(empty)").weak());
         return;
     }
-    let mono = egui::TextStyle::Small;
     egui::ScrollArea::horizontal().id_salt(format!("ss_scroll_{name}")).show(ui, |ui| {
         egui::Grid::new(format!("ss_{name}"))
             .striped(true)
@@ -42,13 +41,13 @@ fn matrix_ui(
             .show(ui, |ui| {
                 ui.label("");
                 for (j, v) in cols.1.iter().enumerate() {
-                    ui.label(egui::RichText::new(sub(cols.0, j)).text_style(mono.clone()).strong())
+                    ui.label(egui::RichText::new(sub(cols.0, j)).size(12.0).strong())
                         .on_hover_text(label(v));
                 }
                 ui.end_row();
                 for &r in keep {
                     let rv = &rows.1[r];
-                    ui.label(egui::RichText::new(sub(rows.0, r)).text_style(mono.clone()).strong())
+                    ui.label(egui::RichText::new(sub(rows.0, r)).size(12.0).strong())
                         .on_hover_text(label(rv));
                     for (j, cv) in cols.1.iter().enumerate() {
                         let v = entry(r, j);

@@ -9,7 +9,7 @@
 
 use crate::args::Args;
 use crate::write_out;
-use measbot_sim::analysis::state_space::{Selection, StateSpace, Variable};
+use measbot_sim::analysis::state_space::{Selection, StateSpace};
 use measbot_sim::modelica::import_with;
 
 /// Runs the command: the state space of `--scenario` or `--model`, in `--format`.
@@ -40,7 +40,7 @@ pub fn run(a: &Args) -> Result<(), String> {
 }
 
 /// The state space of a Modelica model: its outputs are MSL variable paths (by default every
-/// state variable), each a combination of composer probes.
+/// state variable).
 fn of_model(a: &Args, path: &str) -> Result<StateSpace, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: cannot read: {e}"))?;
     let mut sets = Vec::new();
@@ -52,37 +52,6 @@ fn of_model(a: &Args, path: &str) -> Result<StateSpace, String> {
         sets.push((k.clone(), x));
     }
     let model = import_with(&text, a.class.as_deref(), &sets).map_err(|e| format!("{path}: {e}"))?;
-    let names: Vec<String> = match a.ss_outputs.as_deref() {
-        Some(list) => list.split(',').map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).collect(),
-        None => model.default_outputs(),
-    };
-    let mut net = model.network.clone();
-    let mut combined = Vec::new();
-    let mut probes = Vec::new();
-    for name in &names {
-        let o = model.output(name).map_err(|e| format!("{path}: {e}"))?;
-        let mut terms = Vec::new();
-        for (t, (kind, coef)) in o.terms.iter().enumerate() {
-            let probe = format!("#{}.{t} {}", combined.len(), o.name);
-            net.probe(&probe, kind.clone()).map_err(|e| format!("{path}: {}: {e}", o.name))?;
-            probes.push(probe.clone());
-            terms.push((probe, *coef));
-        }
-        combined.push((
-            Variable {
-                name: o.name.clone(),
-                unit: o.unit.to_string(),
-            },
-            terms,
-        ));
-    }
-    let sys = net.compose().map_err(|e| format!("{path}: {e}"))?;
-    let x0 = model.initial_state(&sys).map_err(|e| format!("{path}: {e}"))?;
-    let selection = Selection {
-        inputs: Selection::from_lists(a.ss_inputs.as_deref(), None).inputs,
-        outputs: Some(probes),
-        shaft: None,
-    };
-    let ss = StateSpace::build(&model.class, &net, &sys, &x0, &selection).map_err(|e| format!("linearize: {path}: {e}"))?;
-    ss.combine_outputs(&combined).map_err(|e| format!("{path}: {e}"))
+    let selection = Selection::from_lists(a.ss_inputs.as_deref(), a.ss_outputs.as_deref());
+    StateSpace::of_imported(&model, &selection).map_err(|e| format!("linearize: {path}: {e}"))
 }

@@ -89,6 +89,17 @@ fn model_file_exported_from_the_scenario_gives_the_same_a() {
         // the same source input, named by what it is
         assert_eq!(own["inputs"][0]["name"], imported["inputs"][0]["name"]);
     }
+    // MSL paths as outputs; a bad one names itself
+    let file = tmp("motor-free-shaft.mo");
+    let v = json(&["linearize", "--model", &file, "--outputs", "motor.w", "--format", "json"]);
+    assert_eq!(v["outputs"][0]["name"], "motor.w");
+    assert_eq!(v["outputs"][0]["unit"], "rad/s");
+    let c = matrix(&v["c"]);
+    let w = v["states"].as_array().unwrap().iter().position(|s| s["name"] == "motor.w").unwrap();
+    assert!(c[0].iter().enumerate().all(|(j, x)| *x == if j == w { 1.0 } else { 0.0 }), "{c:?}");
+    let (code, _, err) = cli(&["linearize", "--model", &file, "--outputs", "motor.q"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("motor.q"), "{err}");
 }
 
 #[test]

@@ -19,6 +19,7 @@
 
 use crate::compose::{ExternalInput, InputKind, Network, System};
 use crate::error::{SimError, SolveStage};
+use crate::modelica::{ImportError, ImportedModel};
 use crate::robot;
 use crate::scenario::Run;
 use nalgebra::DMatrix;
@@ -50,7 +51,8 @@ pub struct Selection {
     /// Input names ([`System::external_input`]: `u_m`, `T_load`, `arm.gravity`, a flange port
     /// for an external force there); `None`: the model's inputs ([`System::external_inputs`]).
     pub inputs: Option<Vec<String>>,
-    /// Output (probe) names; `None`: every probe.
+    /// Output (probe) names; `None`: every probe. For [`StateSpace::of_imported`]: MSL variable
+    /// paths (`arm.s`, `motor.w`); `None`: every state variable.
     pub outputs: Option<Vec<String>>,
     /// The motor shaft `T_load` acts on; `None`: the flange of the EMF.
     pub shaft: Option<String>,
@@ -340,6 +342,58 @@ impl StateSpace {
             selection.shaft = Some(robot::motor::SHAFT.to_string());
         }
         StateSpace::build(run.scenario.name(), &net, &model.system, &model.x0, &selection)
+    }
+
+    /// The state space of an imported Modelica model (`measbot-cli linearize --model`, the
+    /// workbench): its outputs are MSL variable paths ([`ImportedModel::output`], by default
+    /// [`ImportedModel::default_outputs`]), each a combination of probes; `T_load` acts on the
+    /// EMF's flange unless `selection.shaft` names another. The initial state from the model's
+    /// start values. Errors name the variable or input and, where known, the line.
+    pub fn of_imported(model: &ImportedModel, selection: &Selection) -> Result<StateSpace, ImportError> {
+        let problem = |e: SimError| ImportError {
+            line: 0,
+            column: 0,
+            element: String::new(),
+            problem: e.to_string(),
+        };
+        let names = match &selection.outputs {
+            Some(list) => list.clone(),
+            None => model.default_outputs(),
+        };
+        let mut net = model.network.clone();
+        let mut combined = Vec::new();
+        let mut probes = Vec::new();
+        for name in &names {
+            let o = model.output(name.trim())?;
+            let mut terms = Vec::new();
+            for (t, (kind, coef)) in o.terms.iter().enumerate() {
+                // a name no Modelica path has: `#` starts no identifier
+                let probe = format!("#{}.{t} {}", combined.len(), o.name);
+                net.probe(&probe, kind.clone()).map_err(|e| ImportError {
+                    element: o.name.clone(),
+                    ..problem(e)
+                })?;
+                probes.push(probe.clone());
+                terms.push((probe, *coef));
+            }
+            combined.push((
+                Variable {
+                    name: o.name.clone(),
+                    unit: o.unit.to_string(),
+                },
+                terms,
+            ));
+        }
+        let sys = net.compose().map_err(problem)?;
+        let x0 = model.initial_state(&sys)?;
+        let probe_selection = Selection {
+            inputs: selection.inputs.clone(),
+            outputs: Some(probes),
+            shaft: selection.shaft.clone(),
+        };
+        StateSpace::build(&model.class, &net, &sys, &x0, &probe_selection)
+            .and_then(|ss| ss.combine_outputs(&combined))
+            .map_err(problem)
     }
 
     /// The same state space with outputs that are linear combinations of its outputs:

@@ -258,12 +258,18 @@ impl System {
             return Ok(input);
         }
         let names: Vec<&str> = named.iter().map(|i| i.name.as_str()).collect();
+        // an example that works in this model: its first flange, with the letter of its domain
+        let example = self
+            .node_names
+            .iter()
+            .find_map(|port| self.flange_input(net, port).ok())
+            .map(|i| format!(", e.g. {}", i.name))
+            .unwrap_or_default();
         Err(SimError::invalid_model(
             format!("input {spec}"),
             format!(
-                "no such input: the model's inputs are {}, or a flange port (component.port, e.g. F@{}) for an external force or torque there",
+                "no such input: the model's inputs are {}, or a flange port (F@component.port for a force, T@component.port for a torque{example}) for an external force or torque there",
                 if names.is_empty() { "none".to_string() } else { names.join(", ") },
-                self.node_names.first().map(String::as_str).unwrap_or("mass1.flange_a")
             ),
         ))
     }

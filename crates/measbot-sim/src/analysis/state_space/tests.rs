@@ -56,8 +56,8 @@ fn motor_matches_preparation_1_by_hand() {
         for (col, sc) in [i, w].into_iter().enumerate() {
             assert_entry(&ss, &ss.a, "A", sr, sc, a_hand[row][col]);
         }
-        for col in 0..2 {
-            assert_entry(&ss, &ss.b, "B", sr, col, b_hand[row][col]);
+        for (col, &expected) in b_hand[row].iter().enumerate() {
+            assert_entry(&ss, &ss.b, "B", sr, col, expected);
         }
         // nothing depends on the angle
         assert_entry(&ss, &ss.a, "A", sr, phi, 0.0);
