@@ -200,7 +200,7 @@ impl Dynamics for Diagram {
         self.integrators.len()
     }
     fn input(&self, t: f64) -> [f64; N_INPUTS] {
-        [self.step.at(t), 1.0]
+        [self.step.at(t), 1.0, 1.0]
     }
     fn step_time(&self) -> f64 {
         self.step.time

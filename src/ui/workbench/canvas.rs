@@ -7,6 +7,7 @@
 use super::icons;
 use crate::workbench::{Change, WorkbenchState};
 use egui::{Color32, Pos2, Rect, Sense, Stroke, Vec2};
+use measbot_sim::elements::{PortKind, SignalDirection};
 use measbot_sim::modelica::msl::MslClass;
 use measbot_sim::workbench::{Kind, Placement};
 
@@ -156,6 +157,32 @@ pub fn show(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
             if selected { selected_colour } else { colour },
         );
         painter.add(egui::Shape::line(w.points.iter().map(|p| t.to_screen(*p)).collect(), stroke));
+        // a signal line points at its input: an arrowhead there
+        if let Some(PortKind::Signal(_)) = kind {
+            let into_a = comps
+                .iter()
+                .find_map(|c| c.ports.iter().find(|p| c.port_ref(&p.name) == w.a).map(|p| p.kind))
+                == Some(PortKind::Signal(SignalDirection::Input));
+            let pts: Vec<Pos2> = w.points.iter().map(|p| t.to_screen(*p)).collect();
+            let (tip, from) = if into_a {
+                (pts.first(), pts.get(1))
+            } else {
+                (pts.last(), pts.len().checked_sub(2).and_then(|k| pts.get(k)))
+            };
+            if let (Some(&tip), Some(&from)) = (tip, from) {
+                let dir = (tip - from).normalized();
+                if dir.is_finite() {
+                    let size = line_px * 4.0 + 2.0;
+                    let side = Vec2::new(-dir.y, dir.x) * size * 0.5;
+                    let base = tip - dir * size;
+                    painter.add(egui::Shape::convex_polygon(
+                        vec![tip, base + side, base - side],
+                        stroke.color,
+                        Stroke::NONE,
+                    ));
+                }
+            }
+        }
     }
     // components
     let pointer = ui.input(|i| i.pointer.interact_pos());
@@ -238,7 +265,33 @@ pub fn show(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
         for p in &c.ports {
             let at = t.to_screen(p.position);
             let r = Rect::from_center_size(at, Vec2::splat(PORT_HALF_PX * 2.0));
-            painter.rect_filled(r, 0.0, icons::port_colour(p.kind));
+            match p.kind {
+                // MSL: a filled triangle for an input, a hollow one for an output, pointing
+                // away from the block's centre (the direction the signal flows)
+                PortKind::Signal(direction) => {
+                    let centre = t.to_screen(c.placement.centre());
+                    let mut dir = (at - centre).normalized();
+                    if !dir.is_finite() {
+                        dir = Vec2::X;
+                    }
+                    if direction == SignalDirection::Input {
+                        dir = -dir;
+                    }
+                    let h = PORT_HALF_PX * 1.3;
+                    let side = Vec2::new(-dir.y, dir.x) * h;
+                    let pts = vec![at + dir * h, at - dir * h + side, at - dir * h - side];
+                    let colour = icons::port_colour(p.kind);
+                    let fill = if direction == SignalDirection::Input {
+                        colour
+                    } else {
+                        ui.visuals().extreme_bg_color
+                    };
+                    painter.add(egui::Shape::convex_polygon(pts, fill, Stroke::new(1.5, colour)));
+                }
+                _ => {
+                    painter.rect_filled(r, 0.0, icons::port_colour(p.kind));
+                }
+            }
             let port_ref = c.port_ref(&p.name);
             let id = ui.scope_id().with(("wb_port", &port_ref));
             let resp = ui.interact(r.expand(2.0), id, Sense::click_and_drag());

@@ -16,6 +16,8 @@ pub const ROTATIONAL: Color32 = Color32::from_rgb(95, 95, 95);
 pub const TRANSLATIONAL: Color32 = Color32::from_rgb(0, 127, 0);
 /// measbot's own classes.
 pub const MEASBOT: Color32 = Color32::from_rgb(170, 60, 20);
+/// MSL's dark blue of Modelica.Blocks (signals).
+pub const SIGNAL: Color32 = Color32::from_rgb(0, 0, 127);
 
 /// The colour of a port (and its lines).
 pub fn port_colour(kind: PortKind) -> Color32 {
@@ -23,6 +25,7 @@ pub fn port_colour(kind: PortKind) -> Color32 {
         PortKind::Pin => ELECTRICAL,
         PortKind::Flange(Domain::Rotational) => ROTATIONAL,
         PortKind::Flange(Domain::Translational) => TRANSLATIONAL,
+        PortKind::Signal(_) => SIGNAL,
     }
 }
 
@@ -179,6 +182,86 @@ fn icon(role: ClassRole) -> Vec<Prim> {
             Text([0.0, 0.0], "tacho"),
         ],
         ClassRole::Connector(_) => vec![Poly(rect(-100.0, -100.0, 100.0, 100.0), true)],
+        ClassRole::Integrator => vec![Poly(rect(-80.0, -80.0, 80.0, 80.0), false), Text([0.0, 0.0], "k/s")],
+        ClassRole::Gain => vec![
+            Poly(vec![[-80.0, -80.0], [80.0, 0.0], [-80.0, 80.0]], false),
+            Text([-25.0, 0.0], "k"),
+        ],
+        ClassRole::Add | ClassRole::Add3 => vec![Circle([0.0, 0.0], 70.0), Text([0.0, 0.0], "+")],
+        ClassRole::Feedback => vec![
+            Circle([0.0, 0.0], 60.0),
+            Line(vec![[-100.0, 0.0], [-60.0, 0.0]]),
+            Line(vec![[60.0, 0.0], [100.0, 0.0]]),
+            Line(vec![[0.0, -100.0], [0.0, -60.0]]),
+            Text([-30.0, 25.0], "+"),
+            Text([25.0, -30.0], "−"),
+        ],
+        ClassRole::Product => vec![Circle([0.0, 0.0], 70.0), Text([0.0, 0.0], "×")],
+        ClassRole::Constant => vec![
+            Poly(rect(-80.0, -80.0, 80.0, 80.0), false),
+            Line(vec![[-60.0, 0.0], [60.0, 0.0]]),
+            Text([0.0, -45.0], "k"),
+        ],
+        ClassRole::Step => vec![
+            Poly(rect(-80.0, -80.0, 80.0, 80.0), false),
+            Line(vec![[-60.0, -40.0], [0.0, -40.0], [0.0, 40.0], [60.0, 40.0]]),
+        ],
+        ClassRole::Limiter => vec![
+            Poly(rect(-80.0, -80.0, 80.0, 80.0), false),
+            Line(vec![[-60.0, -40.0], [-30.0, -40.0], [30.0, 40.0], [60.0, 40.0]]),
+        ],
+        ClassRole::TransferFunction => vec![
+            Poly(rect(-80.0, -80.0, 80.0, 80.0), false),
+            Line(vec![[-50.0, 0.0], [50.0, 0.0]]),
+            Text([0.0, 30.0], "b(s)"),
+            Text([0.0, -30.0], "a(s)"),
+        ],
+        ClassRole::Scope => vec![
+            Poly(rect(-80.0, -60.0, 80.0, 60.0), false),
+            Line((0..=16).map(|k| [-60.0 + 7.5 * k as f64, 30.0 * (k as f64 * 0.8).sin()]).collect()),
+        ],
+        ClassRole::SignalVoltage | ClassRole::SignalCurrent => {
+            let mut p = vec![
+                Line(vec![[-100.0, 0.0], [-50.0, 0.0]]),
+                Line(vec![[50.0, 0.0], [100.0, 0.0]]),
+                Line(vec![[0.0, 100.0], [0.0, 50.0]]),
+                Circle([0.0, 0.0], 50.0),
+            ];
+            if role == ClassRole::SignalVoltage {
+                p.push(Line(vec![[-50.0, 0.0], [50.0, 0.0]]));
+                p.push(Text([-70.0, 30.0], "+"));
+            } else {
+                p.push(Line(vec![[0.0, -50.0], [0.0, 50.0]]));
+                p.push(Poly(vec![[25.0, 0.0], [5.0, 8.0], [5.0, -8.0]], true));
+            }
+            p
+        }
+        ClassRole::SignalForce(d) => vec![
+            Line(vec![[-100.0, 0.0], [60.0, 0.0]]),
+            Poly(vec![[100.0, 0.0], [60.0, 20.0], [60.0, -20.0]], true),
+            Text([0.0, -35.0], if d == Domain::Rotational { "τ" } else { "f" }),
+        ],
+        ClassRole::MotionSensor(d, velocity) => vec![
+            Line(vec![[-100.0, 0.0], [-50.0, 0.0]]),
+            Line(vec![[50.0, 0.0], [100.0, 0.0]]),
+            Circle([0.0, 0.0], 50.0),
+            Text(
+                [0.0, 0.0],
+                match (d, velocity) {
+                    (Domain::Rotational, true) => "ω",
+                    (Domain::Rotational, false) => "φ",
+                    (Domain::Translational, true) => "v",
+                    (Domain::Translational, false) => "s",
+                },
+            ),
+        ],
+        ClassRole::CurrentSensor => vec![
+            Line(vec![[-100.0, 0.0], [-50.0, 0.0]]),
+            Line(vec![[50.0, 0.0], [100.0, 0.0]]),
+            Line(vec![[0.0, -100.0], [0.0, -50.0]]),
+            Circle([0.0, 0.0], 50.0),
+            Text([0.0, 0.0], "A"),
+        ],
     }
 }
 
@@ -225,8 +308,20 @@ pub fn draw(painter: &egui::Painter, kind: &Kind, to_screen: &dyn Fn([f64; 2]) -
 /// their own colour.
 pub fn colour(kind: &Kind, ports: &[measbot_sim::workbench::PortView]) -> Color32 {
     match kind {
+        Kind::Table(c) if c.library() == measbot_sim::modelica::msl::Library::Blocks => SIGNAL,
         Kind::Table(c) if c.is_measbot() => MEASBOT,
-        Kind::Table(c) if c.role == ClassRole::Emf => ELECTRICAL,
+        Kind::Table(c)
+            if matches!(
+                c.role,
+                ClassRole::Emf | ClassRole::CurrentSensor | ClassRole::SignalVoltage | ClassRole::SignalCurrent
+            ) =>
+        {
+            ELECTRICAL
+        }
+        Kind::Table(c) if matches!(c.role, ClassRole::MotionSensor(d, _) | ClassRole::SignalForce(d) if d == Domain::Translational) => {
+            TRANSLATIONAL
+        }
+        Kind::Table(c) if matches!(c.role, ClassRole::MotionSensor(..) | ClassRole::SignalForce(_)) => ROTATIONAL,
         _ => ports.first().map_or(ROTATIONAL, |p| port_colour(p.kind)),
     }
 }

@@ -244,13 +244,23 @@ fn param_row(ui: &mut egui::Ui, wb: &mut WorkbenchState, comp: &str, kind: &Kind
             .ok();
         }
     });
-    match &p.value {
-        Ok(v) => {
+    match (&p.elements, &p.value) {
+        (Some(Ok(elements)), _) => {
+            let list: Vec<String> = elements.iter().map(|v| fmt_num(*v)).collect();
+            ui.weak(format!(
+                "{{{}}}: coefficients from the highest power of s down (2·s + 3 is {{2, 3}})",
+                list.join(", ")
+            ));
+        }
+        (Some(Err(e)), _) => {
+            ui.colored_label(ui.visuals().error_fg_color, e);
+        }
+        (None, Ok(v)) => {
             let label = format!("{key} slider");
             let (c, n) = (comp.to_string(), p.name.clone());
             value_slider(ui, wb, &label, *v, p.text.as_deref(), move |d, x| d.set_param(&c, &n, x));
         }
-        Err(e) => {
+        (None, Err(e)) => {
             ui.colored_label(ui.visuals().error_fg_color, e);
         }
     }

@@ -33,6 +33,11 @@ pub(crate) struct SeriesLoop {
     pub inductors: Vec<(String, Inductor)>,
     /// The EMF, if the loop drives a motor.
     pub emf: Option<LoopEmf>,
+    /// The signal node that sets a `SignalVoltage`/`SignalCurrent` source.
+    pub source_input: Option<usize>,
+    /// Current sensors in the loop: (output signal node, +1 when the loop current flows
+    /// through it from `p` to `n`, else −1).
+    pub current_sensors: Vec<(usize, f64)>,
 }
 
 impl SeriesLoop {
@@ -150,9 +155,11 @@ impl SeriesLoop {
         let mut resistances = Vec::new();
         let mut inductors = Vec::new();
         let mut emf = None;
+        let mut current_sensors = Vec::new();
         for (k, e) in parts.iter().enumerate() {
             match &e.kind {
                 ElectricalKind::Resistor(r) => resistances.push(*r),
+                &ElectricalKind::CurrentSensor(output) => current_sensors.push((output, orientation[k])),
                 ElectricalKind::Inductor(l) => inductors.push((e.name.clone(), l.clone())),
                 ElectricalKind::Source(_) => {}
                 &ElectricalKind::Emf(m, node) => {
@@ -170,6 +177,8 @@ impl SeriesLoop {
             resistances,
             inductors,
             emf,
+            source_input: parts[source].signal,
+            current_sensors,
         }))
     }
 }

@@ -44,7 +44,8 @@ impl System {
         if self.circuit.is_none() {
             return 0.0;
         }
-        let (v, _) = self.source_voltage(x, u);
+        let y = self.signal_values(x, u);
+        let (v, _) = self.source_voltage(x, u, &y);
         v * self.current(x, u)
     }
 

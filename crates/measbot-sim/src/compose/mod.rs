@@ -55,6 +55,7 @@ pub mod netlist;
 pub mod network;
 pub mod probes;
 pub mod rigid;
+pub mod signals;
 pub mod states;
 pub mod system;
 #[cfg(test)]
@@ -86,13 +87,25 @@ impl Network {
         let list = netlist::Netlist::of(self);
         let rigid = rigid::merge(&list)?;
         let series_loop = circuit::SeriesLoop::find(&list, Some(&rigid))?;
-        let choice = states::choose(&list, &rigid, series_loop.as_ref())?;
+        let mut choice = states::choose(&list, &rigid, series_loop.as_ref())?;
+        let flow = signals::compose(&list, &rigid, choice.circuit.as_ref(), &mut choice.states)?;
         let probes = probes::resolve(self, &list, &rigid, &choice.couplings, choice.circuit.is_some())?;
         let signal = series_loop.as_ref().map(|c| c.source.signal()).unwrap_or(StepSignal {
             before: 0.0,
             after: 0.0,
             time: 0.0,
         });
+        if let (Some(ts), Some(c)) = (flow.step_time, series_loop.as_ref()) {
+            if signal.before != signal.after && signal.time != ts {
+                return Err(SimError::invalid_model(
+                    &c.source_name,
+                    format!(
+                        "it steps at {} s and the Step blocks at {ts} s: measbot steps every input of a model at one time (give them one start time)",
+                        signal.time
+                    ),
+                ));
+            }
+        }
         // by component, then port: one name per component, not a formatted name per port
         let port_nodes = self
             .entries
@@ -123,7 +136,8 @@ impl Network {
             inertias: rigid.inertias,
             circuit: choice.circuit,
             resolved: probes.resolved,
-            linear: choice.linear,
+            linear: choice.linear && flow.linear,
+            flow,
         })
     }
 }

@@ -5,7 +5,7 @@
 //! order they were added: the `Netlist`.
 
 use super::network::Network;
-use crate::elements::{Component, Domain, Emf, Inductor, PortKind, Source, SpringLaw};
+use crate::elements::{Block, Component, Domain, Emf, Inductor, PortKind, SignalDirection, Source, SpringLaw};
 
 /// A mechanical node: the flanges of one connection set.
 #[derive(Clone, Debug)]
@@ -58,6 +58,8 @@ pub(crate) enum ElectricalKind {
     Inductor(Inductor),
     Emf(Emf, usize),
     Source(Source),
+    /// An ammeter: no voltage drop; its output signal node.
+    CurrentSensor(usize),
 }
 
 /// An electrical element between nodes `p` and `n` (indices of electrical nodes).
@@ -67,6 +69,48 @@ pub(crate) struct ElectricalElement {
     pub kind: ElectricalKind,
     pub p: usize,
     pub n: usize,
+    /// The signal node of its signal port: the input of `SignalVoltage`/`SignalCurrent`, the
+    /// output of a current sensor.
+    pub signal: Option<usize>,
+}
+
+/// A signal node: the signal ports of one connection set (one line of a block diagram).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct SignalNode {
+    /// The ports on the line, `component.port`, with their directions.
+    pub ports: Vec<(String, SignalDirection)>,
+}
+
+/// A signal block between signal nodes.
+#[derive(Clone, Debug)]
+pub(crate) struct BlockElement {
+    pub name: String,
+    pub block: Block,
+    /// Signal node of each input (`u`, or `u1`, `u2`, `u3`), in port order.
+    pub inputs: Vec<usize>,
+    /// Signal node of the output `y`.
+    pub output: Option<usize>,
+}
+
+/// A sensor reading a flange's position or velocity onto a signal node.
+#[derive(Clone, Debug)]
+pub(crate) struct SensorElement {
+    pub name: String,
+    /// Mechanical node of its flange.
+    pub node: usize,
+    /// Velocity (true) or position.
+    pub velocity: bool,
+    /// Signal node of its output.
+    pub output: usize,
+}
+
+/// A torque or force set by a signal.
+#[derive(Clone, Debug)]
+pub(crate) struct SignalForceElement {
+    /// Mechanical node of its flange.
+    pub node: usize,
+    /// Signal node of its input.
+    pub input: usize,
 }
 
 /// The network as elements between nodes.
@@ -86,6 +130,11 @@ pub(crate) struct Netlist {
     pub electrical: Vec<ElectricalElement>,
     /// Electrical nodes with a ground, with the ground's name.
     pub grounds: Vec<(String, usize)>,
+    /// Signal nodes (lines of the block diagram).
+    pub signal_nodes: Vec<SignalNode>,
+    pub blocks: Vec<BlockElement>,
+    pub sensors: Vec<SensorElement>,
+    pub signal_forces: Vec<SignalForceElement>,
     /// Node of each port of the network (mechanical or electrical index by the port's kind).
     pub node_of_port: Vec<usize>,
 }
@@ -145,6 +194,10 @@ impl Netlist {
                         list.electrical_nodes.push(vec![]);
                         list.electrical_nodes.len() - 1
                     }
+                    PortKind::Signal(_) => {
+                        list.signal_nodes.push(SignalNode::default());
+                        list.signal_nodes.len() - 1
+                    }
                 };
             } else {
                 list.node_of_port[p] = list.node_of_port[r];
@@ -152,6 +205,9 @@ impl Netlist {
             if let PortKind::Pin = net.ports[p].spec.kind {
                 // the pins' names are what the loop's messages quote
                 list.electrical_nodes[list.node_of_port[p]].push(net.port_name(p));
+            }
+            if let PortKind::Signal(direction) = net.ports[p].spec.kind {
+                list.signal_nodes[list.node_of_port[p]].ports.push((net.port_name(p), direction));
             }
         }
         for e in &net.entries {
@@ -210,35 +266,73 @@ impl Netlist {
                     kind: ElectricalKind::Resistor(r.resistance),
                     p: port(0),
                     n: port(1),
+                    signal: None,
                 }),
                 Component::Inductor(l) => list.electrical.push(ElectricalElement {
                     name,
                     kind: ElectricalKind::Inductor(l.clone()),
                     p: port(0),
                     n: port(1),
+                    signal: None,
                 }),
                 Component::Emf(k) => list.electrical.push(ElectricalElement {
                     name,
                     kind: ElectricalKind::Emf(*k, port(2)),
                     p: port(0),
                     n: port(1),
+                    signal: None,
                 }),
                 Component::Source(s) => list.electrical.push(ElectricalElement {
                     name,
                     kind: ElectricalKind::Source(*s),
                     p: port(0),
                     n: port(1),
+                    signal: matches!(s, Source::SignalVoltage | Source::SignalCurrent).then(|| port(2)),
                 }),
                 Component::Ground(_) => list.grounds.push((name, port(0))),
+                Component::CurrentSensor(_) => list.electrical.push(ElectricalElement {
+                    name,
+                    kind: ElectricalKind::CurrentSensor(port(2)),
+                    p: port(0),
+                    n: port(1),
+                    signal: Some(port(2)),
+                }),
+                Component::Block(b) => {
+                    let specs = e.component.ports();
+                    let inputs = (0..specs.len())
+                        .filter(|&k| specs[k].kind == PortKind::Signal(SignalDirection::Input))
+                        .map(port)
+                        .collect();
+                    let output = (0..specs.len())
+                        .find(|&k| specs[k].kind == PortKind::Signal(SignalDirection::Output))
+                        .map(port);
+                    list.blocks.push(BlockElement {
+                        name,
+                        block: b.clone(),
+                        inputs,
+                        output,
+                    })
+                }
+                Component::MotionSensor(m) => list.sensors.push(SensorElement {
+                    name,
+                    node: port(0),
+                    velocity: m.velocity,
+                    output: port(1),
+                }),
+                Component::SignalForce(_) => list.signal_forces.push(SignalForceElement {
+                    node: port(0),
+                    input: port(1),
+                }),
             }
         }
         list
     }
 
-    /// True when a spring, damper, force or EMF acts on mechanical node `f`.
+    /// True when a spring, damper, force (constant or signal-driven) or EMF acts on mechanical node `f`.
     pub fn acted_on(&self, f: usize) -> bool {
         self.springs.iter().chain(&self.dampers).any(|s| s.a == f || s.b == f)
             || self.forces.iter().any(|c| c.node == f)
+            || self.signal_forces.iter().any(|c| c.node == f)
             || self
                 .electrical
                 .iter()

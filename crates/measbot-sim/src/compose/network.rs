@@ -19,6 +19,8 @@ pub enum ProbeKind {
     Force(String),
     /// Loop current i [A] (leaving the source's pin `p`).
     Current,
+    /// The value on a signal port's line (`gain1.y`, `scope1.u`): a block diagram's signal.
+    Signal(String),
     /// Terminal voltage of the loop's source u = R·i + L(i)·di/dt + k_τ·ω [V].
     TerminalVoltage,
     /// Tachometer u_t = k_t·ω·(1 + r/2·sin(n·φ)) [V] on a rotational flange.
@@ -137,7 +139,7 @@ impl Network {
         let pa = self.port(a)?;
         let pb = self.port(b)?;
         let (ka, kb) = (self.ports[pa].spec.kind, self.ports[pb].spec.kind);
-        if ka != kb {
+        if !ka.connects_to(kb) {
             return Err(SimError::invalid_model(
                 format!("connect({a}, {b})"),
                 format!(
@@ -199,6 +201,16 @@ impl Network {
             }
             ProbeKind::Current => "A",
             ProbeKind::TerminalVoltage => "V",
+            ProbeKind::Signal(port) => {
+                let p = self.port(port)?;
+                if !matches!(self.ports[p].spec.kind, PortKind::Signal(_)) {
+                    return Err(SimError::invalid_model(
+                        element(),
+                        format!("{port} is a {}, not a signal port", self.ports[p].spec.kind.describe()),
+                    ));
+                }
+                self.signal_unit(p)
+            }
         };
         self.probes.push(Probe {
             name: name.to_string(),
@@ -274,6 +286,34 @@ impl Network {
         Ok(e.first_port + index)
     }
 
+    /// The unit of the signal on port `p`'s line when a sensor drives it (rad/s for a speed
+    /// sensor, A for a current sensor); block signals carry no unit ("").
+    fn signal_unit(&self, p: usize) -> &'static str {
+        let component = &self.entries[self.ports[p].component].component;
+        match component {
+            Component::MotionSensor(m) => m.unit(),
+            Component::CurrentSensor(_) => "A",
+            _ => {
+                // a sensor elsewhere on the same line, directly connected
+                for &(a, b) in &self.connections {
+                    let other = if a == p {
+                        b
+                    } else if b == p {
+                        a
+                    } else {
+                        continue;
+                    };
+                    match &self.entries[self.ports[other].component].component {
+                        Component::MotionSensor(m) => return m.unit(),
+                        Component::CurrentSensor(_) => return "A",
+                        _ => {}
+                    }
+                }
+                ""
+            }
+        }
+    }
+
     /// Domain of a flange port, or an error when the reference is bad or names a pin.
     fn flange_domain(&self, reference: &str) -> Result<Domain, SimError> {
         match self.ports[self.port(reference)?].spec.kind {
@@ -281,6 +321,10 @@ impl Network {
             PortKind::Pin => Err(SimError::invalid_model(
                 reference,
                 "an electrical pin, not a flange: it has no position or velocity",
+            )),
+            PortKind::Signal(_) => Err(SimError::invalid_model(
+                reference,
+                "a signal port, not a flange: it has no position or velocity",
             )),
         }
     }

@@ -27,6 +27,8 @@ pub(crate) enum ResolvedProbe {
     },
     Current,
     TerminalVoltage,
+    /// The value of a block-diagram line (signal node).
+    Signal(usize),
     Tachometer {
         location: FlangeLocation,
         gradient: f64,
@@ -63,6 +65,7 @@ pub(crate) fn resolve(
                 ))
             }
             ProbeKind::Current => ResolvedProbe::Current,
+            ProbeKind::Signal(port) => ResolvedProbe::Signal(list.node_of_port[net.port(port)?]),
             ProbeKind::TerminalVoltage => ResolvedProbe::TerminalVoltage,
             ProbeKind::Tachometer {
                 port,

@@ -33,6 +33,8 @@ pub enum StateRole {
     BodyVelocity,
     /// The deflection δ = s_a − s_b of a spring [rad or m].
     SpringDeflection,
+    /// A state of a signal block: an integrator's output y or a transfer function's x_scaled.
+    Block,
 }
 
 /// One state of the composed system and why the composer chose it.
@@ -90,12 +92,12 @@ impl CausalityConflict {
     /// The conflict of a loop, if any.
     pub(crate) fn of(circuit: &SeriesLoop) -> Option<CausalityConflict> {
         let source = circuit.source_name.clone();
-        match (circuit.source, circuit.inductors.is_empty()) {
-            (Source::Current(_), false) => Some(CausalityConflict::CurrentSourceWithInductance {
+        match (circuit.source.imposes_current(), circuit.inductors.is_empty()) {
+            (true, false) => Some(CausalityConflict::CurrentSourceWithInductance {
                 source,
                 inductors: circuit.inductors.iter().map(|(name, _)| name.clone()).collect(),
             }),
-            (Source::Voltage(_) | Source::PiController { .. }, true) => Some(CausalityConflict::VoltageSourceWithoutInductance { source }),
+            (false, true) => Some(CausalityConflict::VoltageSourceWithoutInductance { source }),
             _ => None,
         }
     }
@@ -175,6 +177,10 @@ pub(crate) struct LoopCircuit {
     pub current_state: Option<usize>,
     /// State index of the PI controller's integral z.
     pub integral_state: Option<usize>,
+    /// Signal node setting a signal-driven source (`SignalVoltage.v`, `SignalCurrent.i`).
+    pub source_input: Option<usize>,
+    /// Current sensors: (output signal node, orientation ±1).
+    pub current_sensors: Vec<(usize, f64)>,
 }
 
 /// The result of state choice.
@@ -227,15 +233,20 @@ pub(crate) fn choose(list: &Netlist, rigid: &RigidBodies, circuit: Option<&Serie
         }
         let inductor_names = || c.inductors.iter().map(|(n, _)| n.clone()).collect::<Vec<_>>().join(" + ");
         let (current_state, integral_state) = match c.source {
-            Source::Current(_) => {
+            Source::Current(_) | Source::SignalCurrent => {
                 notes.push("ideal current source: the loop current i is imposed (an input), so the circuit has no state; no inductance (Preparation 5)".into());
                 (None, None)
             }
-            Source::Voltage(_) | Source::PiController { .. } => {
+            Source::Voltage(_) | Source::PiController { .. } | Source::SignalVoltage => {
                 let passive: Vec<&str> = list
                     .electrical
                     .iter()
-                    .filter(|e| !matches!(e.kind, super::netlist::ElectricalKind::Source(_)))
+                    .filter(|e| {
+                        !matches!(
+                            e.kind,
+                            super::netlist::ElectricalKind::Source(_) | super::netlist::ElectricalKind::CurrentSensor(_)
+                        )
+                    })
                     .map(|e| e.name.as_str())
                     .collect();
                 states.push(StateInfo {
@@ -285,6 +296,8 @@ pub(crate) fn choose(list: &Netlist, rigid: &RigidBodies, circuit: Option<&Serie
             emf_node: c.emf.as_ref().map(|e| e.node),
             current_state,
             integral_state,
+            source_input: c.source_input,
+            current_sensors: c.current_sensors.clone(),
         });
     }
     let mut bodies = Vec::new();

@@ -12,6 +12,7 @@
 use super::network::Probe;
 use super::probes::ResolvedProbe;
 use super::rigid::FlangeLocation;
+use super::signals::{Op, SignalFlow};
 use super::states::{BodyInfo, Coupling, LoopCircuit, StateInfo, StateRole};
 use crate::dual::{Dual, Real};
 use crate::elements::{Source, StepSignal};
@@ -37,10 +38,11 @@ pub(crate) fn next_system_id() -> u64 {
     NEXT_SYSTEM.fetch_add(1, Ordering::Relaxed)
 }
 
-/// The composed state-space system ẋ = f(x, u) with inputs u = [source signal, 1].
+/// The composed state-space system ẋ = f(x, u) with inputs u = [source signal, 1, H(t − t_s)].
 ///
 /// u₀ is the source signal (voltage [V], current [A] or current reference [A]); u₁ = 1 scales
-/// the constant forces (gravity), so that the linear form ẋ = A·x + B·u holds exactly.
+/// the constant forces (gravity) and constant blocks; u₂ is the unit step at the Step blocks'
+/// startTime t_s — so that the linear form ẋ = A·x + B·u holds exactly.
 #[derive(Clone, Debug)]
 pub struct System {
     /// The states in vector order, with the role of and reason for each.
@@ -68,6 +70,8 @@ pub struct System {
     pub(super) circuit: Option<LoopCircuit>,
     pub(super) resolved: Vec<ResolvedProbe>,
     pub(super) linear: bool,
+    /// The block diagram's part (empty without signal blocks).
+    pub(super) flow: SignalFlow,
 }
 
 /// The probes of a linear system as y = C·x + D·u + y₀ (see [`System::affine_outputs`]).
@@ -112,7 +116,74 @@ impl System {
 
     /// Input vector at time t (right-continuous at the step).
     pub fn input(&self, t: f64) -> [f64; N_INPUTS] {
-        [self.signal.at(t), 1.0]
+        let unit_step = match self.flow.step_time {
+            Some(ts) if t < ts => 0.0,
+            _ => 1.0,
+        };
+        [self.signal.at(t), 1.0, unit_step]
+    }
+
+    /// Time of the inputs' discontinuity [s]: the Step blocks' startTime when the model has
+    /// one, else the source's step time.
+    pub fn step_time(&self) -> f64 {
+        self.flow.step_time.unwrap_or(self.signal.time)
+    }
+
+    /// Initial values the blocks give their states (integrators' y_start), as (state, value).
+    pub fn block_initial_values(&self) -> &[(usize, f64)] {
+        &self.flow.initial
+    }
+
+    /// The value of every line of the block diagram at (x, u), by signal node, in evaluation
+    /// order (empty without blocks).
+    pub(super) fn signal_values<T: Real>(&self, x: &[T], u: &[T]) -> Vec<T> {
+        let mut y = vec![T::from(0.0); self.flow.n_values];
+        for step in &self.flow.steps {
+            let v = match &step.op {
+                Op::Gain { k, u: i } => T::from(*k) * y[*i],
+                Op::Sum { terms } => {
+                    let mut acc = T::from(0.0);
+                    for &(k, i) in terms {
+                        acc += T::from(k) * y[i];
+                    }
+                    acc
+                }
+                Op::Product { u1, u2 } => y[*u1] * y[*u2],
+                Op::Source { offset, height } => T::from(*offset) * u[1] + T::from(*height) * u[2],
+                Op::Limiter { lo, hi, u: i } => y[*i].clamp_to(*lo, *hi),
+                Op::State { state } => x[*state],
+                Op::TransferOutput { first, c, a_end, d, u: i } => {
+                    let mut acc = T::from(0.0);
+                    for (k, &ck) in c.iter().enumerate() {
+                        acc += T::from(ck) * x[first + k];
+                    }
+                    acc / T::from(*a_end) + T::from(*d) * y[*i]
+                }
+                Op::Motion { location, velocity } => {
+                    if *velocity {
+                        self.vel(*location, x)
+                    } else {
+                        self.pos(*location, x)
+                    }
+                }
+                Op::LoopCurrent { sign } => T::from(*sign) * self.loop_current(x, u, &y),
+            };
+            y[step.out] = v;
+        }
+        y
+    }
+
+    /// Loop current i given the signal values `y` (a state, the imposed source current u₀, or
+    /// the input of a signal-driven current source).
+    fn loop_current<T: Real>(&self, x: &[T], u: &[T], y: &[T]) -> T {
+        match &self.circuit {
+            Some(c) => match (c.current_state, c.source, c.source_input) {
+                (Some(k), _, _) => x[k],
+                (None, Source::SignalCurrent, Some(node)) => y[node],
+                _ => u[0],
+            },
+            None => T::from(0.0),
+        }
     }
 
     /// Index of a state by name.
@@ -172,26 +243,26 @@ impl System {
 
     /// Loop current i (state, or the imposed source current).
     pub fn current<T: Real>(&self, x: &[T], u: &[T]) -> T {
-        match &self.circuit {
-            Some(c) => match c.current_state {
-                Some(k) => x[k],
-                None => u[0],
-            },
-            None => T::from(0.0),
-        }
+        let signal_driven = self.circuit.as_ref().is_some_and(|c| c.source == Source::SignalCurrent);
+        let y = if signal_driven { self.signal_values(x, u) } else { Vec::new() };
+        self.loop_current(x, u, &y)
     }
 
     /// Voltage applied by the source or controller to the loop, and the controller's unsaturated
     /// output (for a current source: R·i + k_τ·ω, the voltage it must deliver without inductance).
     /// Zero without a loop.
-    pub(super) fn source_voltage<T: Real>(&self, x: &[T], u: &[T]) -> (T, T) {
+    pub(super) fn source_voltage<T: Real>(&self, x: &[T], u: &[T], y: &[T]) -> (T, T) {
         let Some(c) = &self.circuit else {
             return (T::from(0.0), T::from(0.0));
         };
-        let i = self.current(x, u);
+        let i = self.loop_current(x, u, y);
         match c.source {
             Source::Voltage(_) => (u[0], u[0]),
-            Source::Current(_) => {
+            Source::SignalVoltage => {
+                let v = c.source_input.map(|node| y[node]).unwrap_or(T::from(0.0));
+                (v, v)
+            }
+            Source::Current(_) | Source::SignalCurrent => {
                 let v = T::from(c.resistance) * i + T::from(c.emf_constant) * self.vel(c.emf_location, x);
                 (v, v)
             }
@@ -222,11 +293,28 @@ impl System {
         for &(loc, _, f) in &self.forces {
             self.apply(loc, T::from(f) * u[1], dx);
         }
+        let y = self.signal_values(x, u);
+        for &(loc, _, line) in &self.flow.forces {
+            self.apply(loc, y[line], dx);
+        }
+        for g in &self.flow.integrators {
+            dx[g.state] = T::from(g.k) * y[g.u];
+        }
+        for t in &self.flow.transfers {
+            let mut acc = T::from(t.a_end) * y[t.u];
+            for (k, &ak) in t.tail.iter().enumerate() {
+                acc += T::from(-ak) * x[t.first + k];
+            }
+            dx[t.first] = acc / T::from(t.a1);
+            for k in 1..t.tail.len() {
+                dx[t.first + k] = x[t.first + k - 1];
+            }
+        }
         if let Some(c) = &self.circuit {
-            let i = self.current(x, u);
+            let i = self.loop_current(x, u, &y);
             self.apply(c.emf_location, T::from(c.emf_constant) * i, dx);
             if let Some(k) = c.current_state {
-                let (usrc, unsat) = self.source_voltage(x, u);
+                let (usrc, unsat) = self.source_voltage(x, u, &y);
                 if let (Some(z), Source::PiController { kp, .. }) = (c.integral_state, c.source) {
                     let e = u[0] - i;
                     dx[z] = if kp > 0.0 { e + (usrc - unsat) / T::from(kp) } else { e };
@@ -300,14 +388,16 @@ impl System {
         let n = self.n();
         let mut dx = vec![0.0; n];
         self.eval(x, u, &mut dx);
+        let y = self.signal_values(x, u);
         for (k, p) in self.resolved.iter().enumerate() {
             out[k] = match p {
+                ResolvedProbe::Signal(node) => y[*node],
                 ResolvedProbe::Position(l) => self.pos(*l, x),
                 ResolvedProbe::Velocity(l) => self.vel(*l, x),
                 ResolvedProbe::CouplingForce(c) => self.coupling_force(&self.couplings[*c], x),
-                ResolvedProbe::RigidForce { side_b, body, ratio_b } => self.rigid_force(side_b, *body, *ratio_b, x, u, &dx),
-                ResolvedProbe::Current => self.current(x, u),
-                ResolvedProbe::TerminalVoltage => self.terminal_voltage(x, u, &dx),
+                ResolvedProbe::RigidForce { side_b, body, ratio_b } => self.rigid_force(side_b, *body, *ratio_b, x, u, &dx, &y),
+                ResolvedProbe::Current => self.loop_current(x, u, &y),
+                ResolvedProbe::TerminalVoltage => self.terminal_voltage(x, u, &dx, &y),
                 ResolvedProbe::Tachometer {
                     location,
                     gradient,
@@ -324,16 +414,17 @@ impl System {
 
     /// Terminal voltage u = R·i + L(i)·di/dt + k_τ·ω (equals the source voltage for voltage
     /// sources; for the ideal current source there is no L and u = R·i + k_τ·ω).
-    fn terminal_voltage(&self, x: &[f64], u: &[f64], dx: &[f64]) -> f64 {
+    fn terminal_voltage(&self, x: &[f64], u: &[f64], dx: &[f64], y: &[f64]) -> f64 {
         let Some(c) = &self.circuit else { return 0.0 };
-        let i = self.current(x, u);
+        let i = self.loop_current(x, u, y);
         let l: f64 = c.inductors.iter().map(|ind| ind.inductance(i)).sum();
         let didt = c.current_state.map(|k| dx[k]).unwrap_or(0.0);
         c.resistance * i + l * didt + c.emf_constant * self.vel(c.emf_location, x)
     }
 
     /// Force through a rigid element: M_B·q̈ = Q_ext,B + ρ_b·f → f = (M_B·q̈ − Q_ext,B)/ρ_b.
-    fn rigid_force(&self, side_b: &[bool], body: usize, ratio_b: f64, x: &[f64], u: &[f64], dx: &[f64]) -> f64 {
+    #[allow(clippy::too_many_arguments)]
+    fn rigid_force(&self, side_b: &[bool], body: usize, ratio_b: f64, x: &[f64], u: &[f64], dx: &[f64], y: &[f64]) -> f64 {
         let ratio = |node: usize| match self.locations[node] {
             FlangeLocation::OnBody { ratio, .. } => ratio,
             FlangeLocation::Fixed => 0.0,
@@ -359,9 +450,14 @@ impl System {
                 q_ext += ratio(node) * f * u[1];
             }
         }
+        for &(_, node, line) in &self.flow.forces {
+            if side_b[node] {
+                q_ext += ratio(node) * y[line];
+            }
+        }
         if let Some(c) = &self.circuit {
             if let Some(node) = c.emf_node.filter(|&node| side_b[node]) {
-                q_ext += ratio(node) * c.emf_constant * self.current(x, u);
+                q_ext += ratio(node) * c.emf_constant * self.loop_current(x, u, y);
             }
         }
         let acc = dx[self.bodies[body].v];
@@ -447,7 +543,7 @@ impl Dynamics for System {
         System::input(self, t)
     }
     fn step_time(&self) -> f64 {
-        self.signal.time
+        System::step_time(self)
     }
     fn rhs(&self, x: &[f64], u: &[f64], dx: &mut [f64]) {
         self.eval(x, u, dx)

@@ -49,15 +49,31 @@ pub enum Source {
         /// Output saturation u_max [V].
         voltage_limit: f64,
     },
+    /// Ideal voltage source set by a signal (`Sources.SignalVoltage`, input `v`): u = v.
+    SignalVoltage,
+    /// Ideal current source set by a signal (`Sources.SignalCurrent`, input `i`): the loop
+    /// current is the signal (no inductance allowed, as for [`Source::Current`]).
+    SignalCurrent,
 }
 
 impl Source {
-    /// The step signal (voltage, current or reference).
+    /// The step signal (voltage, current or reference); zero for the signal-driven sources,
+    /// whose value comes from their input.
     pub fn signal(&self) -> StepSignal {
         match *self {
             Source::Voltage(s) | Source::Current(s) => s,
             Source::PiController { reference, .. } => reference,
+            Source::SignalVoltage | Source::SignalCurrent => StepSignal {
+                before: 0.0,
+                after: 0.0,
+                time: 0.0,
+            },
         }
+    }
+
+    /// Whether the source imposes the loop current (an ideal current source).
+    pub fn imposes_current(&self) -> bool {
+        matches!(self, Source::Current(_) | Source::SignalCurrent)
     }
 }
 

@@ -9,9 +9,11 @@
 //! (`connect("motor.flange_b", "belt.small_disc.flange_a")`) and composes them into a
 //! state-space system.
 
+pub mod blocks;
 pub mod electrical;
 pub mod mechanical;
 
+pub use blocks::{Block, CurrentSensor, MotionSensor, SignalDirection, SignalForce};
 pub use electrical::{Emf, Ground, Inductor, Resistor, Source, StepSignal};
 pub use mechanical::{ConstantForce, Damper, Domain, Fixed, IdealGear, IdealGearR2T, Inertia, Mass, RigidConnection, Spring, SpringLaw};
 
@@ -22,6 +24,8 @@ pub enum PortKind {
     Flange(Domain),
     /// An electrical pin: potential v and current i.
     Pin,
+    /// A signal port of a block (`RealInput`, `RealOutput`): one value, no flow.
+    Signal(SignalDirection),
 }
 
 impl PortKind {
@@ -31,6 +35,17 @@ impl PortKind {
             PortKind::Flange(Domain::Rotational) => "rotational flange",
             PortKind::Flange(Domain::Translational) => "translational flange",
             PortKind::Pin => "electrical pin",
+            PortKind::Signal(SignalDirection::Input) => "signal input",
+            PortKind::Signal(SignalDirection::Output) => "signal output",
+        }
+    }
+
+    /// Whether ports of these two kinds may be connected: flanges of one domain, pins, or
+    /// signal ports of either direction (which line drives which is checked when composing).
+    pub fn connects_to(self, other: PortKind) -> bool {
+        match (self, other) {
+            (PortKind::Signal(_), PortKind::Signal(_)) => true,
+            (a, b) => a == b,
         }
     }
 }
@@ -53,6 +68,18 @@ const fn flange(name: &'static str, domain: Domain) -> PortSpec {
 const fn pin(name: &'static str) -> PortSpec {
     PortSpec { name, kind: PortKind::Pin }
 }
+const fn input(name: &'static str) -> PortSpec {
+    PortSpec {
+        name,
+        kind: PortKind::Signal(SignalDirection::Input),
+    }
+}
+const fn output(name: &'static str) -> PortSpec {
+    PortSpec {
+        name,
+        kind: PortKind::Signal(SignalDirection::Output),
+    }
+}
 
 const ROT_AB: &[PortSpec] = &[flange("flange_a", Domain::Rotational), flange("flange_b", Domain::Rotational)];
 const TRANS_AB: &[PortSpec] = &[flange("flange_a", Domain::Translational), flange("flange_b", Domain::Translational)];
@@ -62,6 +89,20 @@ const GEAR_R2T: &[PortSpec] = &[flange("flangeR", Domain::Rotational), flange("f
 const PINS: &[PortSpec] = &[pin("p"), pin("n")];
 const EMF: &[PortSpec] = &[pin("p"), pin("n"), flange("flange", Domain::Rotational)];
 const GROUND: &[PortSpec] = &[pin("p")];
+const SISO: &[PortSpec] = &[input("u"), output("y")];
+const MISO2: &[PortSpec] = &[input("u1"), input("u2"), output("y")];
+const MISO3: &[PortSpec] = &[input("u1"), input("u2"), input("u3"), output("y")];
+const SOURCE_ONLY: &[PortSpec] = &[output("y")];
+const SINK_ONLY: &[PortSpec] = &[input("u")];
+const SIGNAL_VOLTAGE: &[PortSpec] = &[pin("p"), pin("n"), input("v")];
+const SIGNAL_CURRENT: &[PortSpec] = &[pin("p"), pin("n"), input("i")];
+const CURRENT_SENSOR: &[PortSpec] = &[pin("p"), pin("n"), output("i")];
+const ANGLE_SENSOR: &[PortSpec] = &[flange("flange", Domain::Rotational), output("phi")];
+const SPEED_SENSOR_ROT: &[PortSpec] = &[flange("flange", Domain::Rotational), output("w")];
+const POSITION_SENSOR: &[PortSpec] = &[flange("flange", Domain::Translational), output("s")];
+const SPEED_SENSOR_TRA: &[PortSpec] = &[flange("flange", Domain::Translational), output("v")];
+const TORQUE: &[PortSpec] = &[flange("flange", Domain::Rotational), input("tau")];
+const FORCE: &[PortSpec] = &[flange("flange", Domain::Translational), input("f")];
 
 fn two_flanges(domain: Domain) -> &'static [PortSpec] {
     match domain {
@@ -108,6 +149,14 @@ pub enum Component {
     Source(Source),
     /// Electrical ground (`p`).
     Ground(Ground),
+    /// A signal block (`u`, `u1`, `u2`, `u3` in; `y` out).
+    Block(Block),
+    /// Angle, position or speed sensor on a flange (`flange`; `phi`, `w`, `s` or `v` out).
+    MotionSensor(MotionSensor),
+    /// Signal-driven torque or force (`flange`; `tau` or `f` in).
+    SignalForce(SignalForce),
+    /// Current sensor in the loop (`p`, `n`; `i` out).
+    CurrentSensor(CurrentSensor),
 }
 
 impl Component {
@@ -123,9 +172,29 @@ impl Component {
             Component::IdealGear(_) => ROT_AB,
             Component::Fixed(f) => one_flange(f.domain),
             Component::ConstantForce(c) => one_flange(c.domain),
+            Component::Source(Source::SignalVoltage) => SIGNAL_VOLTAGE,
+            Component::Source(Source::SignalCurrent) => SIGNAL_CURRENT,
             Component::Resistor(_) | Component::Inductor(_) | Component::Source(_) => PINS,
             Component::Emf(_) => EMF,
             Component::Ground(_) => GROUND,
+            Component::Block(b) => match b {
+                Block::Integrator { .. } | Block::Gain { .. } | Block::Limiter { .. } | Block::TransferFunction { .. } => SISO,
+                Block::Add { .. } | Block::Feedback | Block::Product => MISO2,
+                Block::Add3 { .. } => MISO3,
+                Block::Constant { .. } | Block::Step { .. } => SOURCE_ONLY,
+                Block::Scope => SINK_ONLY,
+            },
+            Component::MotionSensor(m) => match (m.domain, m.velocity) {
+                (Domain::Rotational, false) => ANGLE_SENSOR,
+                (Domain::Rotational, true) => SPEED_SENSOR_ROT,
+                (Domain::Translational, false) => POSITION_SENSOR,
+                (Domain::Translational, true) => SPEED_SENSOR_TRA,
+            },
+            Component::SignalForce(f) => match f.domain {
+                Domain::Rotational => TORQUE,
+                Domain::Translational => FORCE,
+            },
+            Component::CurrentSensor(_) => CURRENT_SENSOR,
         }
     }
 
@@ -147,7 +216,20 @@ impl Component {
             Component::Source(Source::Voltage(_)) => "SignalVoltage",
             Component::Source(Source::Current(_)) => "SignalCurrent",
             Component::Source(Source::PiController { .. }) => "PI current controller",
+            Component::Source(Source::SignalVoltage) => "SignalVoltage",
+            Component::Source(Source::SignalCurrent) => "SignalCurrent",
             Component::Ground(_) => "Ground",
+            Component::Block(b) => b.type_name(),
+            Component::MotionSensor(m) => match (m.domain, m.velocity) {
+                (Domain::Rotational, false) => "AngleSensor",
+                (Domain::Translational, false) => "PositionSensor",
+                (_, true) => "SpeedSensor",
+            },
+            Component::SignalForce(f) => match f.domain {
+                Domain::Rotational => "Torque",
+                Domain::Translational => "Force",
+            },
+            Component::CurrentSensor(_) => "CurrentSensor",
         }
     }
 }
@@ -174,7 +256,11 @@ into_component!(
     Inductor,
     Emf,
     Source,
-    Ground
+    Ground,
+    Block,
+    MotionSensor,
+    SignalForce,
+    CurrentSensor
 );
 
 impl From<RigidConnection> for Component {

@@ -98,6 +98,15 @@ pub fn eval(expr: &Expr, env: &dyn Fn(&str) -> Option<f64>) -> Result<f64, EvalE
     finite(v, expr)
 }
 
+/// The elements of an array expression `{a, b, c}` (a scalar is a one-element array), each
+/// evaluated as [`eval`] does — the coefficients of a `TransferFunction`.
+pub fn eval_elements(expr: &Expr, env: &dyn Fn(&str) -> Option<f64>) -> Result<Vec<f64>, EvalError> {
+    match expr {
+        Expr::Array(items) => items.iter().map(|e| eval(e, env)).collect(),
+        e => Ok(vec![eval(e, env)?]),
+    }
+}
+
 fn finite(v: f64, e: &Expr) -> Result<f64, EvalError> {
     if v.is_finite() {
         Ok(v)

@@ -24,7 +24,7 @@ use super::ast::*;
 use super::lookup::Experiment;
 use super::msl::MEASBOT_PACKAGE;
 use crate::compose::{Network, ProbeKind};
-use crate::elements::{Component, Domain, Inductor, Source, SpringLaw};
+use crate::elements::{Block, Component, Domain, Inductor, Source, SpringLaw};
 use crate::error::SimError;
 use crate::scenario::Run;
 use std::collections::HashMap;
@@ -87,6 +87,8 @@ struct Exported {
     name: String,
     class: &'static str,
     mods: Vec<(&'static str, f64)>,
+    /// Array modifiers (`TransferFunction.b = {1, 2}`).
+    arrays: Vec<(&'static str, Vec<f64>)>,
 }
 
 /// An MSL class path and the modifiers (parameter name, value) of one exported component.
@@ -181,6 +183,45 @@ fn class_of(c: &Component) -> Result<ClassAndModifiers, String> {
                 ("startTime", reference.time),
             ],
         ),
+        Component::Source(Source::SignalVoltage) => ("Modelica.Electrical.Analog.Sources.SignalVoltage", vec![]),
+        Component::Source(Source::SignalCurrent) => ("Modelica.Electrical.Analog.Sources.SignalCurrent", vec![]),
+        Component::Block(b) => match b {
+            Block::Integrator { k, y_start } => ("Modelica.Blocks.Continuous.Integrator", vec![("k", *k), ("y_start", *y_start)]),
+            Block::Gain { k } => ("Modelica.Blocks.Math.Gain", vec![("k", *k)]),
+            Block::Add { k1, k2 } => ("Modelica.Blocks.Math.Add", vec![("k1", *k1), ("k2", *k2)]),
+            Block::Add3 { k1, k2, k3 } => ("Modelica.Blocks.Math.Add3", vec![("k1", *k1), ("k2", *k2), ("k3", *k3)]),
+            Block::Feedback => ("Modelica.Blocks.Math.Feedback", vec![]),
+            Block::Product => ("Modelica.Blocks.Math.Product", vec![]),
+            Block::Constant { k } => ("Modelica.Blocks.Sources.Constant", vec![("k", *k)]),
+            Block::Step {
+                height,
+                offset,
+                start_time,
+            } => (
+                "Modelica.Blocks.Sources.Step",
+                vec![("height", *height), ("offset", *offset), ("startTime", *start_time)],
+            ),
+            Block::Limiter { u_max, u_min } => ("Modelica.Blocks.Nonlinear.Limiter", vec![("uMax", *u_max), ("uMin", *u_min)]),
+            Block::TransferFunction { .. } => ("Modelica.Blocks.Continuous.TransferFunction", vec![]),
+            Block::Scope => ("Measbot.Scope", vec![]),
+        },
+        Component::MotionSensor(m) => (
+            match (m.domain, m.velocity) {
+                (Domain::Rotational, true) => "Modelica.Mechanics.Rotational.Sensors.SpeedSensor",
+                (Domain::Rotational, false) => "Modelica.Mechanics.Rotational.Sensors.AngleSensor",
+                (Domain::Translational, true) => "Modelica.Mechanics.Translational.Sensors.SpeedSensor",
+                (Domain::Translational, false) => "Modelica.Mechanics.Translational.Sensors.PositionSensor",
+            },
+            vec![],
+        ),
+        Component::SignalForce(f) => (
+            match f.domain {
+                Domain::Rotational => "Modelica.Mechanics.Rotational.Sources.Torque",
+                Domain::Translational => "Modelica.Mechanics.Translational.Sources.Force",
+            },
+            vec![],
+        ),
+        Component::CurrentSensor(_) => ("Modelica.Electrical.Analog.Sensors.CurrentSensor", vec![]),
     })
 }
 
@@ -219,12 +260,21 @@ pub fn export_tree(net: &Network, model: &str, experiment: Option<Experiment>) -
     let mut current_sources: Vec<String> = Vec::new();
     for (name, c) in net.components() {
         let (class, mods) = class_of(c).map_err(|e| SimError::invalid_model(name, e))?;
+        let arrays = match c {
+            Component::Block(Block::TransferFunction { b, a }) => vec![("b", b.clone()), ("a", a.clone())],
+            _ => Vec::new(),
+        };
         let id = unique(name, &mut used);
-        if matches!(c, Component::Source(Source::Current(_))) {
+        if matches!(c, Component::Source(Source::Current(_) | Source::SignalCurrent)) {
             current_sources.push(id.clone());
         }
         ids.insert(name.to_string(), id.clone());
-        comps.push(Exported { name: id, class, mods });
+        comps.push(Exported {
+            name: id,
+            class,
+            mods,
+            arrays,
+        });
     }
     // tachometers
     let mut tacho_links: Vec<(String, String)> = Vec::new();
@@ -242,6 +292,7 @@ pub fn export_tree(net: &Network, model: &str, experiment: Option<Experiment>) -
                 name: id.clone(),
                 class: "Measbot.Tachometer",
                 mods: vec![("k", *gradient), ("r", *ripple), ("n", *cycles_per_rev)],
+                arrays: Vec::new(),
             });
             tacho_links.push((port.clone(), format!("{id}.flange")));
         }
@@ -290,8 +341,17 @@ pub fn export_tree(net: &Network, model: &str, experiment: Option<Experiment>) -
                 pos: Pos::default(),
                 name: c.name.clone(),
                 dims: vec![],
-                modification: (!c.mods.is_empty()).then(|| Modification {
-                    args: c.mods.iter().map(|(n, v)| Arg::value(n, num(*v))).collect(),
+                modification: (!c.mods.is_empty() || !c.arrays.is_empty()).then(|| Modification {
+                    args: c
+                        .mods
+                        .iter()
+                        .map(|(n, v)| Arg::value(n, num(*v)))
+                        .chain(
+                            c.arrays
+                                .iter()
+                                .map(|(n, v)| Arg::value(n, Expr::Array(v.iter().map(|x| num(*x)).collect()))),
+                        )
+                        .collect(),
                 }),
                 binding: None,
                 description: None,

@@ -19,8 +19,8 @@ use super::lookup::Experiment;
 use super::msl::{self, ClassRole, MslClass};
 use crate::compose::{Network, ProbeKind, System};
 use crate::elements::{
-    Component, ConstantForce, Damper, Domain, Emf, Fixed, Ground, IdealGear, IdealGearR2T, Inductor, Inertia, Mass, PortKind, Resistor,
-    RigidConnection, Source, Spring, SpringLaw, StepSignal,
+    Block, Component, ConstantForce, CurrentSensor, Damper, Domain, Emf, Fixed, Ground, IdealGear, IdealGearR2T, Inductor, Inertia, Mass,
+    MotionSensor, PortKind, Resistor, RigidConnection, SignalForce, Source, Spring, SpringLaw, StepSignal,
 };
 use crate::error::SimError;
 use crate::scenario::Channel;
@@ -78,8 +78,10 @@ pub struct ImportedComponent {
     pub name: String,
     /// The table class.
     pub class: &'static MslClass,
-    /// Every parameter of the class with its value (set or default), in the table's order.
+    /// Every scalar parameter of the class with its value (set or default), in the table's order.
     pub params: Vec<(&'static str, f64)>,
+    /// Every array parameter (`TransferFunction.b`, `.a`) with its value.
+    pub arrays: Vec<(&'static str, Vec<f64>)>,
     /// Where it is declared.
     pub pos: Pos,
 }
@@ -516,7 +518,7 @@ impl<'a> Flattener<'a> {
                     let rb = self.connector_ref(def, path, prefix, b, eq.pos)?;
                     let (ka, kb) = (self.kind_of(&ra), self.kind_of(&rb));
                     if let (Some(ka), Some(kb)) = (ka, kb) {
-                        if ka != kb {
+                        if !ka.connects_to(kb) {
                             return Err(ImportError::at(
                                 eq.pos,
                                 format!("connect({ra}, {rb})"),
@@ -611,6 +613,7 @@ impl<'a> Flattener<'a> {
             return Ok(());
         }
         let mut values: BTreeMap<&'static str, f64> = BTreeMap::new();
+        let mut arrays: BTreeMap<&'static str, Vec<f64>> = BTreeMap::new();
         if let Some(m) = c.modification() {
             for arg in &m.args {
                 let arg_name = arg.name.to_string();
@@ -619,6 +622,22 @@ impl<'a> Flattener<'a> {
                     let Some(v) = &arg.value else {
                         return Err(ImportError::at(pos, element, "the parameter has no value (write name = value)"));
                     };
+                    if spec.array {
+                        let items: Vec<&Expr> = match v {
+                            Expr::Array(items) => items.iter().collect(),
+                            other => vec![other],
+                        };
+                        let mut list = Vec::with_capacity(items.len());
+                        for item in items {
+                            list.push(
+                                scope.eval(item).map_err(|e| {
+                                    ImportError::at(pos, &element, format!("an element of the array does not evaluate: {e}"))
+                                })?,
+                            );
+                        }
+                        arrays.insert(spec.name, list);
+                        continue;
+                    }
                     let value = scope
                         .eval(v)
                         .map_err(|e| ImportError::at(pos, &element, format!("the value does not evaluate: {e}")))?;
@@ -668,7 +687,21 @@ impl<'a> Flattener<'a> {
             }
         }
         let mut params = Vec::new();
-        for spec in t.params {
+        let mut array_params = Vec::new();
+        for spec in t.params.iter().filter(|p| p.array) {
+            let v = arrays.remove(spec.name).unwrap_or_else(|| spec.default.into_iter().collect());
+            array_params.push((spec.name, v));
+        }
+        // Limiter: uMin defaults to −uMax
+        if t.role == ClassRole::Limiter && !values.contains_key("uMin") {
+            let u_max = values
+                .get("uMax")
+                .copied()
+                .or(t.param("uMax").and_then(|p| p.default))
+                .unwrap_or(1.0);
+            values.insert("uMin", -u_max);
+        }
+        for spec in t.params.iter().filter(|p| !p.array) {
             let v = match (values.get(spec.name), spec.default) {
                 (Some(v), _) => *v,
                 (None, Some(d)) => {
@@ -730,6 +763,7 @@ impl<'a> Flattener<'a> {
             name: name.to_string(),
             class: t,
             params,
+            arrays: array_params,
             pos,
         });
         Ok(())
@@ -797,7 +831,12 @@ impl<'a> Flattener<'a> {
         let net_port = |port: &str| -> String {
             // MSL's current sources: p/n are measbot's n/p (see msl)
             match (comp_of(port), port.rsplit_once('.')) {
-                (Some(c), Some((name, pin))) if matches!(c.class.role, ClassRole::StepCurrent | ClassRole::ConstantCurrent) => {
+                (Some(c), Some((name, pin)))
+                    if matches!(
+                        c.class.role,
+                        ClassRole::StepCurrent | ClassRole::ConstantCurrent | ClassRole::SignalCurrent
+                    ) =>
+                {
                     format!("{name}.{}", if pin == "p" { "n" } else { "p" })
                 }
                 _ => port.to_string(),
@@ -1127,6 +1166,43 @@ fn element(c: &ImportedComponent) -> Option<Component> {
             }),
         }
         .into(),
+        ClassRole::Integrator => Block::Integrator {
+            k: g("k"),
+            y_start: g("y_start"),
+        }
+        .into(),
+        ClassRole::Gain => Block::Gain { k: g("k") }.into(),
+        ClassRole::Add => Block::Add { k1: g("k1"), k2: g("k2") }.into(),
+        ClassRole::Add3 => Block::Add3 {
+            k1: g("k1"),
+            k2: g("k2"),
+            k3: g("k3"),
+        }
+        .into(),
+        ClassRole::Feedback => Block::Feedback.into(),
+        ClassRole::Product => Block::Product.into(),
+        ClassRole::Constant => Block::Constant { k: g("k") }.into(),
+        ClassRole::Step => Block::Step {
+            height: g("height"),
+            offset: g("offset"),
+            start_time: g("startTime"),
+        }
+        .into(),
+        ClassRole::Limiter => Block::Limiter {
+            u_max: g("uMax"),
+            u_min: g("uMin"),
+        }
+        .into(),
+        ClassRole::TransferFunction => {
+            let arr = |n: &str| c.arrays.iter().find(|p| p.0 == n).map_or_else(|| vec![1.0], |p| p.1.clone());
+            Block::TransferFunction { b: arr("b"), a: arr("a") }.into()
+        }
+        ClassRole::Scope => Block::Scope.into(),
+        ClassRole::SignalVoltage => Source::SignalVoltage.into(),
+        ClassRole::SignalCurrent => Source::SignalCurrent.into(),
+        ClassRole::SignalForce(domain) => SignalForce { domain }.into(),
+        ClassRole::MotionSensor(domain, velocity) => MotionSensor { domain, velocity }.into(),
+        ClassRole::CurrentSensor => CurrentSensor.into(),
         ClassRole::Tachometer | ClassRole::Connector(_) => return None,
     })
 }
@@ -1218,6 +1294,8 @@ impl ImportedModel {
                 ClassRole::Mass => out.extend([format!("{}.s", c.name), format!("{}.v", c.name)]),
                 ClassRole::Inductor | ClassRole::SaturatingInductor => out.push(format!("{}.i", c.name)),
                 ClassRole::Tachometer => out.push(format!("{}.u", c.name)),
+                ClassRole::Integrator | ClassRole::TransferFunction => out.push(format!("{}.y", c.name)),
+                ClassRole::Scope => out.push(format!("{}.u", c.name)),
                 _ => {}
             }
         }
@@ -1280,6 +1358,17 @@ impl ImportedModel {
             ))
         })?;
         let n = &c.name;
+        if let Some(PortKind::Signal(_)) = c.class.port(var) {
+            let unit = match c.class.role {
+                ClassRole::MotionSensor(d, true) => d.velocity_unit(),
+                ClassRole::MotionSensor(d, false) => d.position_unit(),
+                ClassRole::CurrentSensor | ClassRole::SignalCurrent => "A",
+                ClassRole::SignalVoltage => "V",
+                ClassRole::SignalForce(d) => d.force_unit(),
+                _ => "",
+            };
+            return Ok(out(path, unit, vec![(ProbeKind::Signal(format!("{n}.{var}")), 1.0)]));
+        }
         let pos = |port: &str, k: f64| (ProbeKind::Position(format!("{n}.{port}")), k);
         let vel = |port: &str, k: f64| (ProbeKind::Velocity(format!("{n}.{port}")), k);
         let role = c.class.role;
@@ -1305,6 +1394,8 @@ impl ImportedModel {
             | ClassRole::ConstantVoltage
             | ClassRole::StepCurrent
             | ClassRole::ConstantCurrent
+            | ClassRole::SignalVoltage
+            | ClassRole::SignalCurrent
             | ClassRole::PiController => {
                 let o = self.orientation(n).map_err(&bad)?;
                 let i = |k: f64| (ProbeKind::Current, k);
@@ -1321,12 +1412,12 @@ impl ImportedModel {
                     (ClassRole::StepVoltage | ClassRole::ConstantVoltage | ClassRole::PiController, "v") => {
                         Ok(out(path, "V", vec![(ProbeKind::TerminalVoltage, 1.0)]))
                     }
-                    (ClassRole::StepCurrent | ClassRole::ConstantCurrent, "v") => {
+                    (ClassRole::StepCurrent | ClassRole::ConstantCurrent | ClassRole::SignalCurrent, "v") => {
                         Ok(out(path, "V", vec![(ProbeKind::TerminalVoltage, -1.0)]))
                     }
                     // i = p.i: a voltage source's p is measbot's p (the loop current leaves it),
                     // a current source's p is measbot's n
-                    (ClassRole::StepVoltage | ClassRole::ConstantVoltage | ClassRole::PiController, "i") => {
+                    (ClassRole::StepVoltage | ClassRole::ConstantVoltage | ClassRole::PiController | ClassRole::SignalVoltage, "i") => {
                         Ok(out(path, "A", vec![i(-1.0)]))
                     }
                     (ClassRole::StepCurrent | ClassRole::ConstantCurrent, "i") => Ok(out(path, "A", vec![i(1.0)])),
@@ -1400,6 +1491,7 @@ impl ImportedModel {
                 Err(bad(format!("a translational flange has s (and its speed v), not '{var}'")))
             }
             (PortKind::Pin, _) => Err(bad("pin potentials are not output (ask for the component's v or i)".into())),
+            (PortKind::Signal(_), _) => Err(bad(format!("a signal port is a value itself: ask for {}.{port}", c.name))),
         }
     }
 
@@ -1431,7 +1523,11 @@ impl ImportedModel {
             .filter(|(_, c)| {
                 matches!(
                     c,
-                    Component::Resistor(_) | Component::Inductor(_) | Component::Emf(_) | Component::Source(_)
+                    Component::Resistor(_)
+                        | Component::Inductor(_)
+                        | Component::Emf(_)
+                        | Component::Source(_)
+                        | Component::CurrentSensor(_)
                 )
             })
             .map(|(n, _)| n)
@@ -1490,6 +1586,10 @@ impl ImportedModel {
     /// OpenModelica starts them).
     pub fn initial_state(&self, sys: &System) -> Result<Vec<f64>, ImportError> {
         let mut x0 = vec![0.0; sys.n()];
+        // integrators start at y_start
+        for &(k, v) in sys.block_initial_values() {
+            x0[k] = v;
+        }
         let mut position_set = false;
         for (var, value) in &self.starts {
             if *value == 0.0 {
@@ -1607,7 +1707,13 @@ impl ImportedModel {
 fn is_source(role: ClassRole) -> bool {
     matches!(
         role,
-        ClassRole::StepVoltage | ClassRole::ConstantVoltage | ClassRole::StepCurrent | ClassRole::ConstantCurrent | ClassRole::PiController
+        ClassRole::StepVoltage
+            | ClassRole::ConstantVoltage
+            | ClassRole::StepCurrent
+            | ClassRole::ConstantCurrent
+            | ClassRole::PiController
+            | ClassRole::SignalVoltage
+            | ClassRole::SignalCurrent
     )
 }
 

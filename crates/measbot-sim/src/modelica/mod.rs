@@ -58,13 +58,15 @@ pub mod parser;
 pub mod printer;
 
 #[cfg(test)]
+mod block_tests;
+#[cfg(test)]
 mod import_tests;
 #[cfg(test)]
 mod tests;
 
 pub use ast::*;
 pub use error::ParseError;
-pub use eval::{builtin_constant, eval, EvalError};
+pub use eval::{builtin_constant, eval, eval_elements, EvalError};
 pub use export::{export_network, export_run, export_tree, identifier, is_identifier, model_name};
 pub use import::{import, import_file, import_with, resolve_type, ImportError, ImportedModel, Resolved, SimSettings, Simulation};
 pub use lookup::{Component, Connect, Experiment};

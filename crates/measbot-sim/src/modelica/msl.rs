@@ -18,7 +18,7 @@
 //! * `IdealGearR2T`: flangeR.phi = ratio·flangeT.s (ratio in rad/m); `IdealGear`:
 //!   flange_a.phi = ratio·flange_b.phi.
 
-use crate::elements::{Domain, PortKind};
+use crate::elements::{Domain, PortKind, SignalDirection};
 
 /// What a class of the table is, as measbot builds it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -67,6 +67,38 @@ pub enum ClassRole {
     PiController,
     /// `Measbot.Tachometer`: u = k·w·(1 + r/2·sin(n·phi)), a sensor (no torque on its flange).
     Tachometer,
+    /// `Blocks.Continuous.Integrator`: der(y) = k·u.
+    Integrator,
+    /// `Blocks.Math.Gain`: y = k·u.
+    Gain,
+    /// `Blocks.Math.Add`: y = k1·u1 + k2·u2.
+    Add,
+    /// `Blocks.Math.Add3`: y = k1·u1 + k2·u2 + k3·u3.
+    Add3,
+    /// `Blocks.Math.Feedback`: y = u1 − u2.
+    Feedback,
+    /// `Blocks.Math.Product`: y = u1·u2.
+    Product,
+    /// `Blocks.Sources.Constant`: y = k.
+    Constant,
+    /// `Blocks.Sources.Step`: y = offset + (if time < startTime then 0 else height).
+    Step,
+    /// `Blocks.Nonlinear.Limiter`: y = clamp(u, uMin, uMax).
+    Limiter,
+    /// `Blocks.Continuous.TransferFunction`: y/u = b(s)/a(s).
+    TransferFunction,
+    /// `Measbot.Scope`: plots its input.
+    Scope,
+    /// `Analog.Sources.SignalVoltage`: v = p.v − n.v set by the input `v`.
+    SignalVoltage,
+    /// `Analog.Sources.SignalCurrent`: i = p.i set by the input `i`.
+    SignalCurrent,
+    /// `Rotational.Sources.Torque` / `Translational.Sources.Force`: flange.tau = −tau.
+    SignalForce(Domain),
+    /// `…Sensors.AngleSensor`, `PositionSensor` (false) or `SpeedSensor` (true).
+    MotionSensor(Domain, bool),
+    /// `Analog.Sensors.CurrentSensor`: i = p.i, p.v = n.v.
+    CurrentSensor,
     /// A connector class (a subsystem's own port).
     Connector(PortKind),
 }
@@ -83,6 +115,9 @@ pub struct ParamSpec {
     pub start_only: bool,
     /// Its SI unit as MSL writes it (`Ohm`, `N.m`).
     pub unit: &'static str,
+    /// Whether it is an array of reals (`TransferFunction.b = {1, 2}`); `default` is then its
+    /// only element's default.
+    pub array: bool,
 }
 
 /// One class of the table.
@@ -132,6 +167,20 @@ impl MslClass {
     /// centre, a tachometer's `flange` at the left — as the MSL 4.0 icons place them.
     pub fn port_position(&self, port: &str) -> [f64; 2] {
         match (self.role, port) {
+            // blocks: inputs on the left, the output on the right; Feedback's u2 below
+            (ClassRole::Feedback, "u2") => [0.0, -100.0],
+            (ClassRole::Add | ClassRole::Product, "u1") => [-100.0, 60.0],
+            (ClassRole::Add | ClassRole::Product, "u2") => [-100.0, -60.0],
+            (ClassRole::Add3, "u1") => [-100.0, 80.0],
+            (ClassRole::Add3, "u3") => [-100.0, -80.0],
+            (_, "u" | "u1" | "u2" | "tau") => [-100.0, 0.0],
+            (ClassRole::SignalForce(Domain::Translational), "f") => [-100.0, 0.0],
+            (_, "y") => [100.0, 0.0],
+            (ClassRole::SignalVoltage, "v") | (ClassRole::SignalCurrent, "i") => [0.0, 100.0],
+            (ClassRole::CurrentSensor, "i") => [0.0, -100.0],
+            (ClassRole::MotionSensor(..), "flange") => [-100.0, 0.0],
+            (ClassRole::MotionSensor(..), _) => [100.0, 0.0],
+            (ClassRole::SignalForce(_), "flange") => [100.0, 0.0],
             (ClassRole::Ground, _) | (ClassRole::Emf, "p") => [0.0, 100.0],
             (ClassRole::Emf, "n") => [0.0, -100.0],
             (ClassRole::Emf, _) | (ClassRole::ConstantForce(_), _) => [100.0, 0.0],
@@ -145,7 +194,11 @@ impl MslClass {
 
     /// The palette group the class belongs to.
     pub fn library(&self) -> Library {
-        if self.is_measbot() {
+        if self.path.starts_with("Modelica.Blocks.") && !matches!(self.role, ClassRole::Connector(_)) || self.role == ClassRole::Scope {
+            Library::Blocks
+        } else if self.path.contains(".Sensors.") {
+            Library::Sensors
+        } else if self.is_measbot() {
             Library::Measbot
         } else if matches!(self.role, ClassRole::Connector(_)) {
             Library::Connectors
@@ -174,17 +227,23 @@ pub enum Library {
     Sources,
     /// measbot's own classes (`Measbot.…`).
     Measbot,
+    /// Signal blocks (`Modelica.Blocks`: integrator, gain, sums, step, …; measbot's scope).
+    Blocks,
+    /// Sensors turning a flange's motion or a loop's current into a signal.
+    Sensors,
     /// A subsystem's own connectors (`…Interfaces.Flange_a`, `PositivePin`, …).
     Connectors,
 }
 
 impl Library {
     /// Every group, in the palette's order.
-    pub const ALL: [Library; 6] = [
+    pub const ALL: [Library; 8] = [
         Library::Electrical,
         Library::Rotational,
         Library::Translational,
         Library::Sources,
+        Library::Blocks,
+        Library::Sensors,
         Library::Measbot,
         Library::Connectors,
     ];
@@ -197,6 +256,8 @@ impl Library {
             Library::Translational => "Translational",
             Library::Sources => "Sources",
             Library::Measbot => "measbot",
+            Library::Blocks => "Blocks",
+            Library::Sensors => "Sensors",
             Library::Connectors => "Subsystem connectors",
         }
     }
@@ -213,6 +274,7 @@ const fn p(name: &'static str, default: f64, unit: &'static str) -> ParamSpec {
         default: Some(default),
         start_only: false,
         unit,
+        array: false,
     }
 }
 const fn s(name: &'static str, start: f64, unit: &'static str) -> ParamSpec {
@@ -221,6 +283,7 @@ const fn s(name: &'static str, start: f64, unit: &'static str) -> ParamSpec {
         default: Some(start),
         start_only: true,
         unit,
+        array: false,
     }
 }
 const fn r(name: &'static str, unit: &'static str) -> ParamSpec {
@@ -229,6 +292,17 @@ const fn r(name: &'static str, unit: &'static str) -> ParamSpec {
         default: None,
         start_only: false,
         unit,
+        array: false,
+    }
+}
+/// An array parameter whose default is the one-element array {default}.
+const fn arr(name: &'static str, default: f64) -> ParamSpec {
+    ParamSpec {
+        name,
+        default: Some(default),
+        start_only: false,
+        unit: "",
+        array: true,
     }
 }
 
@@ -240,6 +314,10 @@ const ROT_AB: &[(&str, PortKind)] = &[("flange_a", ROT), ("flange_b", ROT)];
 const TRA_AB: &[(&str, PortKind)] = &[("flange_a", TRA), ("flange_b", TRA)];
 const HEAT: &[(&str, f64)] = &[("useHeatPort", 0.0)];
 const SUPPORT: &[(&str, f64)] = &[("useSupport", 0.0)];
+const IN: PortKind = PortKind::Signal(SignalDirection::Input);
+const OUT: PortKind = PortKind::Signal(SignalDirection::Output);
+const SISO: &[(&str, PortKind)] = &[("u", IN), ("y", OUT)];
+const MISO2: &[(&str, PortKind)] = &[("u1", IN), ("u2", IN), ("y", OUT)];
 
 /// The table: every class measbot reads and writes.
 pub const CLASSES: &[MslClass] = &[
@@ -484,6 +562,182 @@ pub const CLASSES: &[MslClass] = &[
         equations: "connector: SI.ElectricPotential v; flow SI.Current i",
     },
     MslClass {
+        path: "Modelica.Blocks.Continuous.Integrator",
+        role: ClassRole::Integrator,
+        ports: SISO,
+        params: &[p("k", 1.0, "1"), p("y_start", 0.0, "")],
+        ignored: &[("use_reset", 0.0), ("use_set", 0.0)],
+        equations: "der(y) = k*u; y(0) = y_start",
+    },
+    MslClass {
+        path: "Modelica.Blocks.Math.Gain",
+        role: ClassRole::Gain,
+        ports: SISO,
+        params: &[s("k", 1.0, "1")],
+        ignored: &[],
+        equations: "y = k*u",
+    },
+    MslClass {
+        path: "Modelica.Blocks.Math.Add",
+        role: ClassRole::Add,
+        ports: MISO2,
+        params: &[p("k1", 1.0, ""), p("k2", 1.0, "")],
+        ignored: &[],
+        equations: "y = k1*u1 + k2*u2",
+    },
+    MslClass {
+        path: "Modelica.Blocks.Math.Add3",
+        role: ClassRole::Add3,
+        ports: &[("u1", IN), ("u2", IN), ("u3", IN), ("y", OUT)],
+        params: &[p("k1", 1.0, ""), p("k2", 1.0, ""), p("k3", 1.0, "")],
+        ignored: &[],
+        equations: "y = k1*u1 + k2*u2 + k3*u3",
+    },
+    MslClass {
+        path: "Modelica.Blocks.Math.Feedback",
+        role: ClassRole::Feedback,
+        ports: MISO2,
+        params: &[],
+        ignored: &[],
+        equations: "y = u1 - u2",
+    },
+    MslClass {
+        path: "Modelica.Blocks.Math.Product",
+        role: ClassRole::Product,
+        ports: MISO2,
+        params: &[],
+        ignored: &[],
+        equations: "y = u1*u2",
+    },
+    MslClass {
+        path: "Modelica.Blocks.Sources.Constant",
+        role: ClassRole::Constant,
+        ports: &[("y", OUT)],
+        params: &[s("k", 1.0, "")],
+        ignored: &[],
+        equations: "y = k",
+    },
+    MslClass {
+        path: "Modelica.Blocks.Sources.Step",
+        role: ClassRole::Step,
+        ports: &[("y", OUT)],
+        params: &[p("height", 1.0, ""), p("offset", 0.0, ""), p("startTime", 0.0, "s")],
+        ignored: &[],
+        equations: "y = offset + (if time < startTime then 0 else height)",
+    },
+    MslClass {
+        path: "Modelica.Blocks.Nonlinear.Limiter",
+        role: ClassRole::Limiter,
+        ports: SISO,
+        params: &[s("uMax", 1.0, ""), r("uMin", "")],
+        ignored: &[("strict", 0.0)],
+        equations: "y = if u > uMax then uMax else if u < uMin then uMin else u (uMin = -uMax unless set)",
+    },
+    MslClass {
+        path: "Modelica.Blocks.Continuous.TransferFunction",
+        role: ClassRole::TransferFunction,
+        ports: SISO,
+        params: &[arr("b", 1.0), arr("a", 1.0)],
+        ignored: &[],
+        equations: "y(s)/u(s) = (b[1]*s^(nb-1) + ... + b[nb])/(a[1]*s^(na-1) + ... + a[na]); controller canonical form in x_scaled",
+    },
+    MslClass {
+        path: "Modelica.Electrical.Analog.Sources.SignalVoltage",
+        role: ClassRole::SignalVoltage,
+        ports: &[("p", PIN), ("n", PIN), ("v", IN)],
+        params: &[],
+        ignored: &[],
+        equations: "v = p.v - n.v (v is the input)",
+    },
+    MslClass {
+        path: "Modelica.Electrical.Analog.Sources.SignalCurrent",
+        role: ClassRole::SignalCurrent,
+        ports: &[("p", PIN), ("n", PIN), ("i", IN)],
+        params: &[],
+        ignored: &[],
+        equations: "i = p.i (the input; flows from p through the source to n)",
+    },
+    MslClass {
+        path: "Modelica.Mechanics.Rotational.Sources.Torque",
+        role: ClassRole::SignalForce(Domain::Rotational),
+        ports: &[("flange", ROT), ("tau", IN)],
+        params: &[],
+        ignored: SUPPORT,
+        equations: "flange.tau = -tau (drives the connected body with +tau)",
+    },
+    MslClass {
+        path: "Modelica.Mechanics.Translational.Sources.Force",
+        role: ClassRole::SignalForce(Domain::Translational),
+        ports: &[("flange", TRA), ("f", IN)],
+        params: &[],
+        ignored: SUPPORT,
+        equations: "flange.f = -f (pushes the connected body with +f)",
+    },
+    MslClass {
+        path: "Modelica.Mechanics.Rotational.Sensors.SpeedSensor",
+        role: ClassRole::MotionSensor(Domain::Rotational, true),
+        ports: &[("flange", ROT), ("w", OUT)],
+        params: &[],
+        ignored: &[],
+        equations: "w = der(flange.phi); flange.tau = 0",
+    },
+    MslClass {
+        path: "Modelica.Mechanics.Rotational.Sensors.AngleSensor",
+        role: ClassRole::MotionSensor(Domain::Rotational, false),
+        ports: &[("flange", ROT), ("phi", OUT)],
+        params: &[],
+        ignored: &[],
+        equations: "phi = flange.phi; flange.tau = 0",
+    },
+    MslClass {
+        path: "Modelica.Mechanics.Translational.Sensors.SpeedSensor",
+        role: ClassRole::MotionSensor(Domain::Translational, true),
+        ports: &[("flange", TRA), ("v", OUT)],
+        params: &[],
+        ignored: &[],
+        equations: "v = der(flange.s); flange.f = 0",
+    },
+    MslClass {
+        path: "Modelica.Mechanics.Translational.Sensors.PositionSensor",
+        role: ClassRole::MotionSensor(Domain::Translational, false),
+        ports: &[("flange", TRA), ("s", OUT)],
+        params: &[],
+        ignored: &[],
+        equations: "s = flange.s; flange.f = 0",
+    },
+    MslClass {
+        path: "Modelica.Electrical.Analog.Sensors.CurrentSensor",
+        role: ClassRole::CurrentSensor,
+        ports: &[("p", PIN), ("n", PIN), ("i", OUT)],
+        params: &[],
+        ignored: &[],
+        equations: "p.v = n.v; i = p.i (from p through the sensor to n)",
+    },
+    MslClass {
+        path: "Modelica.Blocks.Interfaces.RealInput",
+        role: ClassRole::Connector(IN),
+        ports: &[],
+        params: &[],
+        ignored: &[],
+        equations: "connector RealInput = input Real",
+    },
+    MslClass {
+        path: "Modelica.Blocks.Interfaces.RealOutput",
+        role: ClassRole::Connector(OUT),
+        ports: &[],
+        params: &[],
+        ignored: &[],
+        equations: "connector RealOutput = output Real",
+    },
+    MslClass {
+        path: "Measbot.Scope",
+        role: ClassRole::Scope,
+        ports: &[("u", IN)],
+        params: &[],
+        ignored: &[],
+        equations: "(plots u; no equation)",
+    },
+    MslClass {
         path: "Measbot.SaturatingInductor",
         role: ClassRole::SaturatingInductor,
         ports: PINS,
@@ -596,6 +850,9 @@ pub const MEASBOT_PACKAGE: &str = r#"package Measbot "measbot's own components (
     flange.tau = 0;
     u = k*w*(1 + r/2*sin(n*phi));
   end Tachometer;
+  block Scope "Plots its input in measbot (a sink: no equation)"
+    Modelica.Blocks.Interfaces.RealInput u "The plotted signal";
+  end Scope;
   annotation(uses(Modelica(version = "4.0.0")));
 end Measbot;
 "#;

@@ -15,8 +15,9 @@ use crate::dual::Dual;
 use crate::error::{InvalidConfig, SimError};
 use nalgebra::DMatrix;
 
-/// Number of inputs: u₀ (source signal) and u₁ ≡ 1 (constant forces).
-pub const N_INPUTS: usize = 2;
+/// Number of inputs: u₀ (source signal), u₁ ≡ 1 (constant forces and constant blocks) and
+/// u₂ = H(t − t_s) (the unit step of Step blocks).
+pub const N_INPUTS: usize = 3;
 
 /// What the solvers need of a model: ẋ = f(x, u) with a piecewise-constant input that steps once.
 ///

@@ -77,10 +77,16 @@ impl Document {
             }
             for p in &c.ports {
                 let r = c.port_ref(&p.name);
-                if !wires.iter().any(|w| w.a == r || w.b == r) {
+                // an output that feeds nothing is fine: its value can still be plotted
+                let dangling_output = p.kind == PortKind::Signal(crate::elements::SignalDirection::Output);
+                if !dangling_output && !wires.iter().any(|w| w.a == r || w.b == r) {
                     let what = match p.kind {
                         PortKind::Pin => "no current flows through it (the circuit is open there)",
                         PortKind::Flange(_) => "a free end: no force or torque acts there",
+                        PortKind::Signal(crate::elements::SignalDirection::Input) => {
+                            "an input needs a line from an output (a block's y or a sensor)"
+                        }
+                        PortKind::Signal(crate::elements::SignalDirection::Output) => "",
                     };
                     findings.push(Finding {
                         severity: Severity::Warning,

@@ -71,8 +71,12 @@ pub struct ParamView {
     pub unit: String,
     /// The modifier's expression as written (`2*Rhalf`), `None` when the default applies.
     pub text: Option<String>,
-    /// Its value, or why it has none (an undefined name, a required parameter not set).
+    /// Its value, or why it has none (an undefined name, a required parameter not set, an
+    /// array parameter: see `elements`).
     pub value: Result<f64, String>,
+    /// The elements of an array parameter (`TransferFunction.b`), or why they do not evaluate;
+    /// `None` for a scalar.
+    pub elements: Option<Result<Vec<f64>, String>>,
 }
 
 /// A component of the diagram.
@@ -312,11 +316,17 @@ impl Document {
                         .iter()
                         .map(|p| {
                             let expr = c.modifier(p.name);
+                            let elements = p.array.then(|| match expr {
+                                Some(e) => modelica::eval_elements(e, &lookup).map_err(|e| e.to_string()),
+                                None => Ok(p.default.into_iter().collect()),
+                            });
                             ParamView {
                                 name: p.name.to_string(),
                                 unit: p.unit.to_string(),
                                 text: expr.map(modelica::print_expr),
+                                elements,
                                 value: match (expr, p.default) {
+                                    _ if p.array => Err("an array: write its elements as {a, b, …}".into()),
                                     (Some(e), _) => modelica::eval(e, &lookup).map_err(|e| e.to_string()),
                                     (None, Some(d)) => Ok(d),
                                     (None, None) => Err("required: no default".into()),
@@ -342,6 +352,7 @@ impl Document {
                                 let expr = c.modifier(&name);
                                 ParamView {
                                     unit: String::new(),
+                                    elements: None,
                                     text: expr.map(modelica::print_expr),
                                     value: match expr {
                                         Some(e) => modelica::eval(e, &lookup).map_err(|e| e.to_string()),

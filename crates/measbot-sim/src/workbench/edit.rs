@@ -550,7 +550,31 @@ impl Document {
         if a == b {
             return Err(EditError::new(pair, "a port cannot be connected to itself"));
         }
-        if ka != kb {
+        if let (PortKind::Signal(da), PortKind::Signal(db)) = (ka, kb) {
+            use crate::elements::SignalDirection::{Input, Output};
+            match (da, db) {
+                (Output, Output) => {
+                    return Err(EditError::new(
+                        pair,
+                        format!("{a} and {b} are both outputs: a signal line runs from one output to inputs"),
+                    ))
+                }
+                (Input, Input) => {
+                    return Err(EditError::new(
+                        pair,
+                        format!("{a} and {b} are both inputs: connect each input to an output (a block's y or a sensor)"),
+                    ))
+                }
+                _ => {}
+            }
+            let input = if da == Input { a } else { b };
+            if self.wires().iter().any(|w| w.a == input || w.b == input) {
+                return Err(EditError::new(
+                    pair,
+                    format!("{input} is connected already: an input takes exactly one line (delete its line first)"),
+                ));
+            }
+        } else if ka != kb {
             return Err(EditError::new(
                 pair,
                 format!(
@@ -572,15 +596,20 @@ impl Document {
             annotation: None,
         };
         set_line(&mut eq, &orthogonal_route(pa, pb));
-        if ka == PortKind::Pin {
-            // OMEdit's blue for electrical lines
+        // OMEdit's blue for electrical lines, dark blue for signals
+        let color = match ka {
+            PortKind::Pin => Some(255),
+            PortKind::Signal(_) => Some(127),
+            PortKind::Flange(_) => None,
+        };
+        if let Some(blue) = color {
             if let Some(Arg {
                 modification: Some(line), ..
             }) = eq.annotation.as_mut().and_then(|m| m.args.first_mut())
             {
                 line.args.push(Arg::value(
                     "color",
-                    Expr::Array(vec![Expr::integer(0), Expr::integer(0), Expr::integer(255)]),
+                    Expr::Array(vec![Expr::integer(0), Expr::integer(0), Expr::integer(blue)]),
                 ));
             }
         }
@@ -632,7 +661,17 @@ impl Document {
             .map_err(|e| EditError::new(&key, format!("'{text}': expected {}, found {}", e.expected, e.found)))?;
         let env = self.def().parameter_values();
         let lookup = |n: &str| env.get(n).and_then(|v| v.as_ref().ok()).copied();
-        modelica::eval(&expr, &lookup).map_err(|e| EditError::new(&key, format!("'{text}': {e}")))?;
+        modelica::eval_elements(&expr, &lookup).map_err(|e| EditError::new(&key, format!("'{text}': {e}")))?;
+        let array = self
+            .component(comp)
+            .and_then(|c| match c.kind {
+                Kind::Table(t) => t.param(param),
+                Kind::Subsystem(_) => None,
+            })
+            .is_some_and(|p| p.array);
+        if matches!(expr, Expr::Array(_)) && !array {
+            return Err(EditError::new(&key, format!("'{text}': an array, but {param} takes one number")));
+        }
         self.set_param_expr(comp, param, expr)
     }
 
@@ -1046,6 +1085,8 @@ fn connector_class(kind: PortKind, left: bool) -> &'static str {
         (PortKind::Flange(Domain::Rotational), false) => "Modelica.Mechanics.Rotational.Interfaces.Flange_b",
         (PortKind::Flange(Domain::Translational), true) => "Modelica.Mechanics.Translational.Interfaces.Flange_a",
         (PortKind::Flange(Domain::Translational), false) => "Modelica.Mechanics.Translational.Interfaces.Flange_b",
+        (PortKind::Signal(crate::elements::SignalDirection::Input), _) => "Modelica.Blocks.Interfaces.RealInput",
+        (PortKind::Signal(crate::elements::SignalDirection::Output), _) => "Modelica.Blocks.Interfaces.RealOutput",
     }
 }
 
