@@ -30,7 +30,7 @@ use std::fmt::Write;
 pub struct Variable {
     /// Name (`motor.current`, `T_load`, `arm.position`).
     pub name: String,
-    /// SI unit (`A`, `N·m`, `m`).
+    /// SI unit (`A`, `N·m`, `m`; `1` for a block's signal, a plain number).
     pub unit: String,
 }
 
@@ -110,6 +110,15 @@ pub struct StateSpace {
     pub operating_point: Option<OperatingPoint>,
     /// True when f is linear and the outputs affine: the matrices are exact everywhere.
     pub linear: bool,
+}
+
+/// A unit as shown: `1` for a block's signal, a plain number (no unit).
+fn unit_text(unit: &str) -> String {
+    if unit.is_empty() {
+        "1".into()
+    } else {
+        unit.to_string()
+    }
 }
 
 /// One entry with 4 significant digits (`-3.392e2`, `0`): what the app's grids and the text
@@ -304,7 +313,7 @@ impl StateSpace {
                 .iter()
                 .map(|s| Variable {
                     name: s.name.clone(),
-                    unit: s.unit.to_string(),
+                    unit: unit_text(s.unit),
                 })
                 .collect(),
             input_descriptions: inputs.iter().map(|i| i.description.clone()).collect(),
@@ -319,7 +328,7 @@ impl StateSpace {
                 .iter()
                 .map(|&k| Variable {
                     name: sys.probes[k].name.clone(),
-                    unit: sys.probes[k].unit.to_string(),
+                    unit: unit_text(sys.probes[k].unit),
                 })
                 .collect(),
             a,
@@ -379,7 +388,7 @@ impl StateSpace {
             combined.push((
                 Variable {
                     name: o.name.clone(),
-                    unit: o.unit.to_string(),
+                    unit: unit_text(o.unit),
                 },
                 terms,
             ));

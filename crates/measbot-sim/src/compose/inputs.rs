@@ -11,6 +11,9 @@
 //! * [`InputKind::ConstantForce`]: the force (or torque) F_k of one `ConstantForce` component,
 //!   as if it could vary. It acts at its flange f on body b, s_f = ρ_f·q_b, so its column has
 //!   ρ_f/M_b in the row of v_b (as [`System::eval`] applies it); u₁'s column is Σ_k F_k·column_k.
+//! * [`InputKind::UnitStep`]: the unit step H(t − t_s) of a block diagram's `Step` blocks
+//!   (each outputs offset + height·H), entry u₂ of the solver's input; a signal-driven source
+//!   (`SignalVoltage`, `SignalCurrent`) has no source input of its own, the blocks drive it.
 //! * [`InputKind::FlangeForce`]: an external force or torque at any flange of the network,
 //!   `sign` = +1 pushing in the flange's positive direction, −1 loading it: `T_load` on the motor
 //!   shaft with J·dω/dt = k_τ·i − b·ω − T_load, as Preparation 1 writes it.
@@ -21,6 +24,7 @@
 use super::network::Network;
 use super::probes::ResolvedProbe;
 use super::rigid::FlangeLocation;
+use super::signals::Op;
 use super::system::{FlangeId, System};
 use crate::elements::{Component, Domain, Inductor, PortKind, Source};
 use crate::error::SimError;
@@ -29,11 +33,20 @@ use crate::solve::Dynamics;
 /// Name of the default load torque on the motor shaft (Preparation 1).
 pub const LOAD_TORQUE: &str = "T_load";
 
+/// Name of the Step blocks' unit step input.
+pub const UNIT_STEP: &str = "step";
+
+/// Index of the Step blocks' unit step H(t − t_s) in the solver's input vector (see
+/// [`super::N_INPUTS`]).
+const UNIT_STEP_ENTRY: usize = 2;
+
 /// How a physical input enters the model.
 #[derive(Clone, Debug, PartialEq)]
 pub enum InputKind {
     /// The source signal u₀ of the electrical loop.
     Source,
+    /// The unit step H(t − t_s) of the Step blocks [1].
+    UnitStep,
     /// The force or torque F [N or N·m] of a `ConstantForce` component.
     ConstantForce {
         /// The component's name (`arm.gravity`).
@@ -75,6 +88,10 @@ fn port_domain(net: &Network, port: &str) -> Result<Domain, SimError> {
         PortKind::Pin => Err(SimError::invalid_model(
             port,
             "an electrical pin, not a flange: a force or torque cannot act there",
+        )),
+        PortKind::Signal(_) => Err(SimError::invalid_model(
+            port,
+            "a signal port of a block, not a flange: a force or torque cannot act there",
         )),
     }
 }
@@ -132,6 +149,8 @@ impl System {
                 "A",
                 format!("current reference i_ref of the PI current controller (component {name})"),
             ),
+            // the blocks set it: their Step blocks are the input
+            Source::SignalVoltage | Source::SignalCurrent => return None,
         };
         Some(ExternalInput {
             name: input.into(),
@@ -196,11 +215,28 @@ impl System {
         })
     }
 
-    /// Every named input of the model: the source signal, each constant force, and `T_load` on
-    /// the shaft the EMF drives (when there is an EMF). These are also the default inputs.
+    /// Whether a Step block of the diagram steps (a nonzero height on the unit step u₂).
+    fn has_step_blocks(&self) -> bool {
+        self.flow
+            .steps
+            .iter()
+            .any(|s| matches!(s.op, Op::Source { height, .. } if height != 0.0))
+    }
+
+    /// Every named input of the model: the source signal, the Step blocks' unit step, each
+    /// constant force, and `T_load` on the shaft the EMF drives (when there is an EMF). These are
+    /// also the default inputs.
     pub fn external_inputs(&self, net: &Network) -> Result<Vec<ExternalInput>, SimError> {
         self.check_network(net)?;
         let mut out: Vec<ExternalInput> = self.source_input(net).into_iter().collect();
+        if self.has_step_blocks() {
+            out.push(ExternalInput {
+                name: UNIT_STEP.into(),
+                unit: "1",
+                description: "the unit step H(t − t_s) of the Step blocks: each outputs offset + height·H".into(),
+                kind: InputKind::UnitStep,
+            });
+        }
         for (name, c) in net.components() {
             if let Component::ConstantForce(f) = c {
                 let flange = self.flange(&format!("{name}.flange"))?;
@@ -274,26 +310,27 @@ impl System {
         ))
     }
 
-    /// The node and sign of a force input; `None` for the source.
+    /// The node and sign of a force input; `None` for the source and the unit step.
     fn force_node(&self, input: &ExternalInput) -> Result<Option<(usize, f64)>, SimError> {
         Ok(match &input.kind {
-            InputKind::Source => None,
+            InputKind::Source | InputKind::UnitStep => None,
             InputKind::ConstantForce { flange, .. } => Some((self.node(*flange)?, 1.0)),
             InputKind::FlangeForce { flange, sign, .. } => Some((self.node(*flange)?, *sign)),
         })
     }
 
-    /// The column ∂ẋ/∂u_k of B for `input` at (x, u): for the source ∂f/∂u₀ (exact, dual
-    /// numbers); for a force at flange f of body b, sign·ρ_f/M_b in the row of v_b. An error for
-    /// a flange handle of another system.
+    /// The column ∂ẋ/∂u_k of B for `input` at (x, u): for the source ∂f/∂u₀ and the unit step
+    /// ∂f/∂u₂ (exact, dual numbers); for a force at flange f of body b, sign·ρ_f/M_b in the row
+    /// of v_b. An error for a flange handle of another system.
     pub fn input_column(&self, input: &ExternalInput, x: &[f64], u: &[f64]) -> Result<Vec<f64>, SimError> {
         let n = self.n();
         let mut column = vec![0.0; n];
         match self.force_node(input)? {
             None => {
-                if self.circuit.is_some() {
+                let entry = self.input_entry(input);
+                if entry < u.len() {
                     let mut vu = vec![0.0; u.len()];
-                    vu[0] = 1.0;
+                    vu[entry] = 1.0;
                     self.directional_derivative(x, u, &vec![0.0; n], &vu, &mut column);
                 }
             }
@@ -317,7 +354,8 @@ impl System {
         let mut column = vec![0.0; m];
         match self.force_node(input)? {
             None => {
-                if self.circuit.is_none() {
+                let entry = self.input_entry(input);
+                if entry >= u.len() {
                     return Ok(column);
                 }
                 let mut yp = vec![0.0; m];
@@ -326,14 +364,14 @@ impl System {
                     // affine: the unit step from the origin, which rounds least
                     let (zero_x, mut e0) = (vec![0.0; x.len()], vec![0.0; u.len()]);
                     self.outputs(&zero_x, &e0, &mut ym);
-                    e0[0] = 1.0;
+                    e0[entry] = 1.0;
                     self.outputs(&zero_x, &e0, &mut yp);
                     1.0
                 } else {
-                    let h = 1e-6 * u[0].abs().max(1e-3);
+                    let h = 1e-6 * u[entry].abs().max(1e-3);
                     let (mut up, mut um) = (u.to_vec(), u.to_vec());
-                    up[0] += h;
-                    um[0] -= h;
+                    up[entry] += h;
+                    um[entry] -= h;
                     self.outputs(x, &up, &mut yp);
                     self.outputs(x, &um, &mut ym);
                     2.0 * h
@@ -368,11 +406,22 @@ impl System {
         Ok(column)
     }
 
-    /// The operating value of `input` in the model at input vector u: u₀ for the source, F for a
-    /// constant force, 0 for an external force.
+    /// The entry of the solver's input vector a signal input maps to: 0 for the source, 2 for
+    /// the unit step; the length of u (none) for forces.
+    fn input_entry(&self, input: &ExternalInput) -> usize {
+        match input.kind {
+            InputKind::Source => 0,
+            InputKind::UnitStep => UNIT_STEP_ENTRY,
+            _ => usize::MAX,
+        }
+    }
+
+    /// The operating value of `input` in the model at input vector u: u₀ for the source, u₂ for
+    /// the unit step, F for a constant force, 0 for an external force.
     pub fn input_value(&self, input: &ExternalInput, u: &[f64]) -> f64 {
         match &input.kind {
             InputKind::Source => u[0],
+            InputKind::UnitStep => u.get(UNIT_STEP_ENTRY).copied().unwrap_or(0.0),
             InputKind::ConstantForce { value, .. } => *value,
             InputKind::FlangeForce { .. } => 0.0,
         }
@@ -392,6 +441,9 @@ impl System {
                     crate::params::fmt_num(voltage_limit)
                 ));
             }
+        }
+        if !self.flow.linear {
+            out.push("a nonlinear block (Product or Limiter)".to_string());
         }
         for c in &self.couplings {
             if c.law.is_some_and(|l| !l.is_linear()) {

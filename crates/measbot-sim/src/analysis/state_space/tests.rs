@@ -485,3 +485,56 @@ fn numpy_output_runs_in_python() {
     let printed: f64 = String::from_utf8_lossy(&out.stdout).trim().parse().unwrap();
     assert_eq!(printed, ss.a[(r, c)], "A[{r},{c}] survives the round trip exactly");
 }
+
+/// Preparation 2's motor drawn from blocks (Modelica.Blocks: Step, Add3, Gain, Integrator):
+/// the same A as Preparation 1 over the integrators' outputs (i, ω), and the Step block's unit
+/// step as the input, B = (height/L, 0).
+#[test]
+fn block_diagram_motor_has_preparation_1_a_and_the_step_as_input() {
+    let (r, l, k, j, b, height) = (1.9, 0.0031, 0.0487, 5.2e-5, 1.8e-5, 10.0);
+    let src = format!(
+        r#"model BlockMotor
+  Modelica.Blocks.Sources.Step um(height = {height}, startTime = 0.01);
+  Modelica.Blocks.Math.Add3 uL(k1 = 1, k2 = -1, k3 = -1);
+  Modelica.Blocks.Math.Gain invL(k = 1/{l});
+  Modelica.Blocks.Continuous.Integrator i;
+  Modelica.Blocks.Math.Gain Ri(k = {r});
+  Modelica.Blocks.Math.Gain emf(k = {k});
+  Modelica.Blocks.Math.Gain torque(k = {k});
+  Modelica.Blocks.Math.Add net(k1 = 1, k2 = -1);
+  Modelica.Blocks.Math.Gain invJ(k = 1/{j});
+  Modelica.Blocks.Continuous.Integrator w;
+  Modelica.Blocks.Math.Gain friction(k = {b});
+equation
+  connect(um.y, uL.u1);
+  connect(Ri.y, uL.u2);
+  connect(emf.y, uL.u3);
+  connect(uL.y, invL.u);
+  connect(invL.y, i.u);
+  connect(i.y, Ri.u);
+  connect(w.y, emf.u);
+  connect(i.y, torque.u);
+  connect(torque.y, net.u1);
+  connect(friction.y, net.u2);
+  connect(net.y, invJ.u);
+  connect(invJ.y, w.u);
+  connect(w.y, friction.u);
+end BlockMotor;
+"#
+    );
+    let model = crate::modelica::import(&src, None).unwrap();
+    let ss = StateSpace::of_imported(&model, &Selection::default()).unwrap();
+    assert!(ss.linear);
+    let names: Vec<&str> = ss.inputs.iter().map(|v| v.name.as_str()).collect();
+    assert_eq!(names, ["step"]);
+    let (si, sw) = (ss.state_index("i.y").unwrap(), ss.state_index("w.y").unwrap());
+    assert_eq!(ss.states[si].unit, "1", "a block's signal is a plain number");
+    let a_hand = [[-r / l, -k / l], [k / j, -b / j]];
+    for (row, sr) in [si, sw].into_iter().enumerate() {
+        for (col, sc) in [si, sw].into_iter().enumerate() {
+            assert!(close(ss.a[(sr, sc)], a_hand[row][col], 1e-12), "A[{sr},{sc}] = {}", ss.a[(sr, sc)]);
+        }
+    }
+    assert!(close(ss.b[(si, 0)], height / l, 1e-12), "B = {}", ss.b[(si, 0)]);
+    assert_eq!(ss.b[(sw, 0)], 0.0);
+}
