@@ -78,6 +78,8 @@ pub const PLOT_CHANNELS: &[(Signal, bool)] = &[
     (Signal::MotorVoltage, false),
     (Signal::BeltForce, false),
     (Signal::TachoVoltage, false),
+    (Signal::BlockDiagramMotorCurrent, false),
+    (Signal::BlockDiagramMotorSpeed, false),
 ];
 
 /// Which panel a narrow window shows (a wide one shows all three).
@@ -341,6 +343,15 @@ impl AppState {
         }
         self.cursor_s = self.cursor_s.clamp(0.0, self.run.t_end);
         self.solve_ms = start.elapsed().as_secs_f64() * 1e3;
+    }
+
+    /// Opens Task 2's block diagram (Preparation 1's integrators, gains and sums) in the
+    /// workbench, compared with the component motor.
+    pub fn open_block_diagram(&mut self) {
+        match self.workbench.open_scenario(measbot_sim::scenario::Scenario::MotorBlockDiagram) {
+            Ok(()) => self.mode = Mode::Workbench,
+            Err(e) => self.workbench.messages.push(e),
+        }
     }
 
     /// Runs the Task 10 solver comparison.

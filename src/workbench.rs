@@ -352,13 +352,19 @@ impl WorkbenchState {
         }
     }
 
-    /// Opens built-in scenario `s` as a diagram, and compares with it.
+    /// Opens built-in scenario `s` as a diagram, and compares with it; Task 2's
+    /// `motor-block-diagram` opens as Preparation 1's block diagram, compared with the
+    /// component motor.
     pub fn open_scenario(&mut self, s: Scenario) -> Result<(), String> {
-        let doc = Document::from_run(&Run::new(s)).map_err(|e| e.to_string())?;
+        let doc = if s == Scenario::MotorBlockDiagram {
+            measbot_sim::workbench::starters::preparation1_motor(&Run::new(s).params, false).map_err(|e| e.to_string())?
+        } else {
+            Document::from_run(&Run::new(s)).map_err(|e| e.to_string())?
+        };
         self.editor.replace(doc);
         self.selection.clear();
         self.selected_wire = None;
-        self.file_name = format!("{}.mo", measbot_sim::modelica::model_name(s.name()));
+        self.file_name = format!("{}.mo", doc_model_name(self.doc(), s));
         self.path_text = self.file_name.clone();
         self.compare_with = Some(s);
         self.changed(Change::Model);
@@ -551,6 +557,14 @@ impl WorkbenchState {
             "variables": self.shown_variables(),
             "revision": self.revision,
         })
+    }
+}
+
+/// The file name a scenario's diagram is saved under: its model's name.
+fn doc_model_name(doc: &Document, s: Scenario) -> String {
+    match doc.class_path().rsplit('.').next() {
+        Some(m) if s == Scenario::MotorBlockDiagram => m.to_string(),
+        _ => measbot_sim::modelica::model_name(s.name()),
     }
 }
 

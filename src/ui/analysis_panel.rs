@@ -92,6 +92,12 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             ui.label(egui::RichText::new(&tc.explanation).small());
         });
 
+    let open_blocks = state
+        .result
+        .as_ref()
+        .and_then(|r| r.block_diagram.as_ref())
+        .is_some_and(|b| super::task2::block_diagram_ui(ui, b, open));
+
     egui::CollapsingHeader::new("Limits (Task 9)")
         .open(open)
         .default_open(true)
@@ -205,6 +211,9 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     state.open_all_panels = false;
     if compare {
         state.compute_solver_comparison();
+    }
+    if open_blocks {
+        state.open_block_diagram();
     }
 }
 

@@ -8,6 +8,7 @@ pub mod animation;
 pub mod params_panel;
 pub mod plots;
 pub mod scenario_bar;
+pub mod task2;
 pub mod workbench;
 
 use crate::state::{AppState, Mode, View};

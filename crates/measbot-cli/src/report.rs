@@ -71,7 +71,7 @@ pub fn analysis_text(run: &Run, a: &Analysis) -> String {
     }
     let _ = writeln!(s, "\nstates ({}):", a.states.len());
     for st in &a.states {
-        let _ = writeln!(s, "  {:<24} [{}]  {}", st.name, st.unit, st.reason);
+        let _ = writeln!(s, "  {:<30}  {}", measbot_sim::signals::with_unit(&st.name, st.unit), st.reason);
     }
     for n in &a.notes {
         let _ = writeln!(s, "  note: {n}");

@@ -77,3 +77,69 @@ fn errors_are_one_line_with_file_line_and_problem() {
     let (code, _, err) = cli(&["export", "--scenario", "nope", "--format", "modelica"]);
     assert_eq!(code, 2, "{err}");
 }
+
+/// A block diagram written by hand in OMEdit's style (annotations, MSL connector names): the
+/// first-order lag y/u = 1/(τ·s + 1) from a feedback loop, ẏ = (u − y)/τ, simulates to its
+/// closed form; `--set` reaches a gain.
+#[test]
+fn a_hand_written_block_diagram_simulates() {
+    let file = tmp("lag.mo");
+    std::fs::write(
+        &file,
+        r#"within ;
+model Lag "first-order lag from an integrator in a loop"
+  parameter Real tau = 0.2 "time constant [s]";
+  Modelica.Blocks.Sources.Step step(height = 2, startTime = 0.1) annotation(Placement(transformation(origin = {-80, 0}, extent = {{-10, -10}, {10, 10}})));
+  Modelica.Blocks.Math.Feedback error annotation(Placement(transformation(origin = {-40, 0}, extent = {{-10, -10}, {10, 10}})));
+  Modelica.Blocks.Math.Gain gain(k = 1/tau) annotation(Placement(transformation(origin = {0, 0}, extent = {{-10, -10}, {10, 10}})));
+  Modelica.Blocks.Continuous.Integrator y annotation(Placement(transformation(origin = {40, 0}, extent = {{-10, -10}, {10, 10}})));
+equation
+  connect(step.y, error.u1) annotation(Line(points = {{-69, 0}, {-48, 0}}, color = {0, 0, 127}));
+  connect(error.y, gain.u) annotation(Line(points = {{-31, 0}, {-12, 0}}, color = {0, 0, 127}));
+  connect(gain.y, y.u) annotation(Line(points = {{11, 0}, {28, 0}}, color = {0, 0, 127}));
+  connect(y.y, error.u2) annotation(Line(points = {{51, 0}, {60, 0}, {60, -20}, {-40, -20}, {-40, -8}}, color = {0, 0, 127}));
+  annotation(experiment(StopTime = 1, Interval = 0.01));
+end Lag;
+"#,
+    )
+    .unwrap();
+    let (code, out, err) = cli(&["simulate", "--model", &file, "--output", "y.y,error.y"]);
+    assert_eq!(code, 0, "{err}");
+    let mut lines = out.lines();
+    assert_eq!(lines.next(), Some("time [s],y.y,error.y"));
+    let mut n = 0;
+    for line in lines {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        let t = v[0];
+        let y = if t < 0.1 { 0.0 } else { 2.0 * (1.0 - (-(t - 0.1) / 0.2).exp()) };
+        assert!((v[1] - y).abs() < 1e-9, "t = {t}: {} vs {y}", v[1]);
+        n += 1;
+    }
+    assert_eq!(n, 101, "StopTime and Interval from the experiment annotation");
+    let (code, out, err) = cli(&[
+        "simulate",
+        "--model",
+        &file,
+        "--output",
+        "y.y",
+        "--set",
+        "gain.k=10",
+        "--t-end",
+        "0.3",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let last: f64 = out.lines().last().unwrap().split(',').nth(1).unwrap().parse().unwrap();
+    let expected = 2.0 * (1.0 - (-(0.3f64 - 0.1) * 10.0).exp());
+    assert!((last - expected).abs() < 1e-9, "{last} vs {expected}");
+    // an algebraic loop is one line naming the blocks
+    std::fs::write(
+        &file,
+        std::fs::read_to_string(&file)
+            .unwrap()
+            .replace("Modelica.Blocks.Continuous.Integrator y", "Modelica.Blocks.Math.Gain y"),
+    )
+    .unwrap();
+    let (code, _, err) = cli(&["simulate", "--model", &file]);
+    assert_eq!(code, 2);
+    assert!(err.contains("algebraic loop") && err.contains("gain"), "{err}");
+}

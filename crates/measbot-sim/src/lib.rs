@@ -6,12 +6,11 @@
 //!
 //! * [`params`]: every constant, derived from the data sheets, with its source and derivation.
 //! * [`elements`]: the component library (inertia, damper, spring, ideal gear R2T, mass,
-//!   constant force, resistor, inductor, EMF, sources).
+//!   constant force, resistor, inductor, EMF, sources; signal blocks and sensors).
 //! * [`robot`]: the robot's components (motor, belt, screw, arm, sources) built from elements.
 //! * [`compose`]: the composer, which connects components through flanges and chooses states.
 //! * [`solve`]: exact zero-order-hold and adaptive (diffsol) solvers.
 //! * [`analysis`]: time constants, modes, step metrics, sensitivities, Bode, limit checks.
-//! * [`block_diagram`]: the Preparation 1 state-space form as a Simulink-style block diagram.
 //! * [`scenario`]: the lab scenarios, runnable by name.
 //! * [`signals`]: the names of the output channels, defined once.
 //! * [`modelica`]: Modelica source text ⇄ syntax tree (the workbench's file format), constant evaluation.
@@ -28,7 +27,6 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
-pub mod block_diagram;
 mod choice;
 pub mod compose;
 pub mod dual;

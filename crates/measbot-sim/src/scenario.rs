@@ -1,7 +1,6 @@
 //! The lab scenarios, by name (part of the CLI contract), and a [`Run`]: a scenario with its
 //! parameters, modelling choices, horizon and solver.
 
-use crate::block_diagram::{motor_state_space, MotorConstants};
 use crate::compose::StateInfo;
 use crate::error::{InvalidConfig, SimError, SolveStage};
 use crate::params::{ParamKey as K, Parameters};
@@ -267,7 +266,7 @@ pub fn channels_csv(times: &[f64], channels: &[Channel]) -> String {
     s.push_str("time [s]");
     for c in channels {
         // writing to a String cannot fail
-        write!(s, ",{} [{}]", c.name, c.unit).ok();
+        write!(s, ",{}", crate::signals::with_unit(&c.name, c.unit)).ok();
     }
     s.push('\n');
     for (k, t) in times.iter().enumerate() {
@@ -476,37 +475,32 @@ impl Run {
                 "it models the motor alone (fidelity.load=free-shaft or locked-shaft)",
             ));
         }
-        let c = MotorConstants {
-            resistance: p.get(K::MotorResistance),
-            inductance: p.get(K::MotorInductance),
-            torque_constant: p.get(K::MotorTorqueConstant),
-            inertia: p.get(K::MotorInertia),
-            friction: p.get(K::MotorFriction),
+        // Preparation 1's block diagram, drawn from blocks in the workbench's editing API and
+        // composed by the same composer as every model (its states: the integrators i.y, w.y)
+        let doc = crate::workbench::starters::preparation1_motor(p, locked)
+            .map_err(|e| SimError::invalid_model("scenario motor-block-diagram", e.to_string()))?;
+        let model = doc
+            .check()
+            .model
+            .ok_or_else(|| SimError::invalid_model("scenario motor-block-diagram", "the Preparation 1 block diagram does not import"))?;
+        let sys = model
+            .compose()
+            .map_err(|e| SimError::invalid_model("scenario motor-block-diagram", e.to_string()))?;
+        let x0 = model
+            .initial_state(&sys)
+            .map_err(|e| SimError::invalid_model("scenario motor-block-diagram", e.to_string()))?;
+        let state = |name: &str| {
+            sys.state_index(name)
+                .ok_or_else(|| SimError::invalid_model("scenario motor-block-diagram", format!("the block diagram has no state {name}")))
         };
-        let d = motor_state_space(
-            c,
-            crate::elements::StepSignal {
-                before: 0.0,
-                after: p.get(K::InputVoltage),
-                time: p.get(K::InputStepTime),
-            },
-            locked,
-        )?;
-        d.diagram.validate()?;
+        let (ki, kw) = (state("i.y")?, state("w.y")?);
         // like Simulink's default ode45: an explicit Runge–Kutta method
         let method = if self.method == Method::Auto || self.method == Method::ExactZoh {
             Method::Tsit45
         } else {
             self.method
         };
-        let bs = solve::integrate(
-            &d.diagram,
-            &d.diagram.initial_state(),
-            self.t_end,
-            self.dt,
-            method,
-            self.tolerances(),
-        )?;
+        let bs = solve::integrate(&sys, &x0, self.t_end, self.dt, method, self.tolerances())?;
         let component = |signal: Signal| {
             channels
                 .iter()
@@ -521,8 +515,8 @@ impl Run {
         };
         let comp_i = component(Signal::MotorCurrent)?;
         let comp_w = component(Signal::MotorSpeed)?;
-        let bi: Vec<f64> = bs.states.iter().map(|x| x[0]).collect();
-        let bw: Vec<f64> = bs.states.iter().map(|x| x[1]).collect();
+        let bi: Vec<f64> = bs.states.iter().map(|x| x[ki]).collect();
+        let bw: Vec<f64> = bs.states.iter().map(|x| x[kw]).collect();
         let maxdiff = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
         let peak = |a: &[f64]| a.iter().map(|v| v.abs()).fold(0.0, f64::max).max(f64::MIN_POSITIVE);
         let di = maxdiff(&bi, &comp_i);

@@ -308,7 +308,7 @@ pub fn check_ui(ui: &mut egui::Ui, wb: &WorkbenchState) {
     if !c.states.is_empty() {
         ui.label(egui::RichText::new(format!("{} states", c.states.len())).strong());
         for s in &c.states {
-            ui.label(format!("{} [{}]", s.name, s.unit)).on_hover_text(&s.reason);
+            ui.label(measbot_sim::signals::with_unit(&s.name, s.unit)).on_hover_text(&s.reason);
             ui.add(egui::Label::new(egui::RichText::new(&s.reason).small().weak()).wrap());
         }
     }

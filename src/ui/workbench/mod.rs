@@ -291,6 +291,25 @@ fn toolbar_ui(ui: &mut egui::Ui, state: &mut AppState) {
     }
 }
 
+/// The buttons of one palette group: drag one onto the canvas, or click to place it.
+fn palette_group_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState, lib: Library) {
+    for class in lib.classes() {
+        let r = ui
+            .add(egui::Button::new(class.short_name()).sense(egui::Sense::click_and_drag()))
+            .on_hover_text(format!("{}\n{}", class.path, class.equations));
+        r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::Button, true, class.path));
+        if r.drag_started() {
+            r.dnd_set_drag_payload(PaletteItem(class));
+        }
+        if r.clicked() {
+            let at = free_spot(wb);
+            if let Ok(name) = wb.edit(Change::Model, |d| Ok(d.add(class, at))) {
+                wb.selection = [name].into();
+            }
+        }
+    }
+}
+
 /// The palette: every class of the table by domain, and the file's other models (subsystems).
 fn palette_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
     ui.heading("Library");
@@ -299,21 +318,8 @@ fn palette_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
         egui::CollapsingHeader::new(lib.title())
             .default_open(lib != Library::Connectors)
             .show(ui, |ui| {
-                for class in lib.classes() {
-                    let r = ui
-                        .add(egui::Button::new(class.short_name()).sense(egui::Sense::click_and_drag()))
-                        .on_hover_text(format!("{}\n{}", class.path, class.equations));
-                    r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::Button, true, class.path));
-                    if r.drag_started() {
-                        r.dnd_set_drag_payload(PaletteItem(class));
-                    }
-                    if r.clicked() {
-                        let at = free_spot(wb);
-                        if let Ok(name) = wb.edit(Change::Model, |d| Ok(d.add(class, at))) {
-                            wb.selection = [name].into();
-                        }
-                    }
-                }
+                // wrapped: the whole library fits a window's height
+                ui.horizontal_wrapped(|ui| palette_group_ui(ui, wb, lib));
             });
     }
     let current = wb.doc().class_path().to_string();

@@ -155,7 +155,7 @@ pub fn plots_ui(ui: &mut egui::Ui, wb: &WorkbenchState) {
             let unit = ch.unit;
             let reference = wb.comparison.iter().find(|c| c.ours == ch.name);
             ui.horizontal_wrapped(|ui| {
-                ui.strong(format!("{} [{unit}]", ch.name));
+                ui.strong(measbot_sim::signals::with_unit(&ch.name, unit));
                 legend_entry(ui, LIVE_COLOUR, false, "live");
                 for (i, (label, base)) in wb.pinned.iter().enumerate() {
                     if base.channels.iter().any(|c| c.name == ch.name) {

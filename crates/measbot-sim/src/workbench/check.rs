@@ -120,9 +120,19 @@ impl Document {
         };
         if let Some(m) = &model {
             // the connector-level count, over the flattened model
-            let ports: usize = m.components.iter().map(|c| c.class.ports.len()).sum::<usize>() + m.sensors.len();
-            unknowns = 2 * ports;
-            equations = 2 * ports;
+            // a flange or pin carries a potential and a flow, a signal port one value (its
+            // line's driver gives the equation, each further port on the line an equality)
+            let (mut physical, mut signal) = (m.sensors.len(), 0);
+            for c in &m.components {
+                for (_, kind) in c.class.ports {
+                    match kind {
+                        PortKind::Signal(_) => signal += 1,
+                        _ => physical += 1,
+                    }
+                }
+            }
+            unknowns = 2 * physical + signal;
+            equations = 2 * physical + signal;
             match m.compose() {
                 Ok(sys) => {
                     states = sys.states.clone();

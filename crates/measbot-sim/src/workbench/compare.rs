@@ -21,9 +21,11 @@ pub struct Compared {
     pub reference_peak: f64,
 }
 
-/// The pairs of variables that mean the same in both models: the same path where both have
-/// it, else — for a class that occurs exactly once in each (one `RotationalEMF`, one `Mass`,
-/// one `Inductor`) — its variables under each model's own name.
+/// The pairs of variables that mean the same in both models: a block diagram's integrator or
+/// scope named `i`/`current` or `w`/`omega`/`speed` and the reference's loop current or shaft
+/// speed; the same path where both have it; else — for a class that occurs exactly once in
+/// each (one `RotationalEMF`, one `Mass`, one `Inductor`) — its variables under each model's
+/// own name.
 pub fn matching_variables(ours: &ImportedModel, theirs: &ImportedModel) -> Vec<(String, String)> {
     let vars = |role: ClassRole| -> &'static [&'static str] {
         match role {
@@ -37,6 +39,42 @@ pub fn matching_variables(ours: &ImportedModel, theirs: &ImportedModel) -> Vec<(
         }
     };
     let mut out: Vec<(String, String)> = Vec::new();
+    // a block diagram's signals mean what their names say: an integrator, transfer function or
+    // scope named i (current) or w (omega, speed) is the reference's loop current or shaft
+    // speed — the names of Preparation 1's states
+    for c in &ours.components {
+        let var = match c.class.role {
+            ClassRole::Integrator | ClassRole::TransferFunction => "y",
+            ClassRole::Scope => "u",
+            _ => continue,
+        };
+        let quantity = match c.name.to_ascii_lowercase().as_str() {
+            "i" | "current" => "i",
+            "w" | "omega" | "speed" => "w",
+            _ => continue,
+        };
+        let unique = |role: ClassRole| {
+            let mut it = theirs.components.iter().filter(move |k| k.class.role == role);
+            match (it.next(), it.next()) {
+                (Some(k), None) => Some(k.name.clone()),
+                _ => None,
+            }
+        };
+        let target = match quantity {
+            "i" => unique(ClassRole::Emf)
+                .or_else(|| unique(ClassRole::Inductor))
+                .map(|n| format!("{n}.i")),
+            _ => unique(ClassRole::Emf)
+                .map(|n| format!("{n}.w"))
+                .or_else(|| unique(ClassRole::Inertia).map(|n| format!("{n}.w"))),
+        };
+        let path = format!("{}.{var}", c.name);
+        if let Some(t) = target {
+            if theirs.output(&t).is_ok() && !out.iter().any(|(_, b)| *b == t) {
+                out.push((path, t));
+            }
+        }
+    }
     for c in &ours.components {
         for v in vars(c.class.role) {
             let path = format!("{}.{v}", c.name);

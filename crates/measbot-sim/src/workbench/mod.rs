@@ -32,6 +32,7 @@ mod edit;
 mod history;
 mod placement;
 mod run;
+pub mod starters;
 
 #[cfg(test)]
 mod tests;
