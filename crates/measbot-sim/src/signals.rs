@@ -100,6 +100,16 @@ impl fmt::Display for Signal {
     }
 }
 
+/// `name [unit]`, or `name` alone for a quantity without a unit (a block diagram's signal):
+/// how every column header and label writes a variable.
+pub fn with_unit(name: &str, unit: &str) -> String {
+    if unit.is_empty() {
+        name.to_string()
+    } else {
+        format!("{name} [{unit}]")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -113,15 +123,5 @@ mod tests {
             }
         }
         assert_eq!(Signal::from_name("motor.spede"), None);
-    }
-}
-
-/// `name [unit]`, or `name` alone for a quantity without a unit (a block diagram's signal):
-/// how every column header and label writes a variable.
-pub fn with_unit(name: &str, unit: &str) -> String {
-    if unit.is_empty() {
-        name.to_string()
-    } else {
-        format!("{name} [{unit}]")
     }
 }

@@ -3,7 +3,7 @@
 //! restarted at the input step like measbot's adaptive path.
 
 use measbot_sim::compose::System;
-use measbot_sim::solve::{self, Dynamics};
+use measbot_sim::solve;
 
 /// CVODE's relative tolerance.
 pub const RTOL: f64 = 1e-8;
@@ -12,7 +12,7 @@ pub const ATOL: f64 = 1e-10;
 
 struct Segment<'a> {
     sys: &'a System,
-    u: [f64; 2],
+    u: [f64; measbot_sim::solve::N_INPUTS],
 }
 
 impl measbot_cvode::Model for Segment<'_> {

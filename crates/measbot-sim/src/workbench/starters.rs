@@ -14,6 +14,9 @@ use super::document::{Document, EditError};
 use crate::modelica::msl;
 use crate::params::{fmt_num, ParamKey as K, Parameters};
 
+/// A block of a starting point: (name, class path, centre, mirrored, modifiers as text).
+type Placed<'a> = (&'a str, &'a str, [f64; 2], bool, &'a [(&'a str, String)]);
+
 /// Name of the Preparation 1 block model.
 pub const PREPARATION1_MODEL: &str = "Preparation1Motor";
 
@@ -34,8 +37,7 @@ pub fn preparation1_motor(p: &Parameters, lock_shaft: bool) -> Result<Document, 
     ] {
         d.add_model_parameter(name, p.get(key))?;
     }
-    // (name, class, centre, mirrored, modifiers)
-    let blocks: [(&str, &str, [f64; 2], bool, &[(&str, String)]); 14] = [
+    let blocks: [Placed; 14] = [
         (
             "um",
             "Modelica.Blocks.Sources.Step",
