@@ -9,6 +9,7 @@ pub mod params_panel;
 pub mod plots;
 pub mod scenario_bar;
 pub mod state_space;
+pub mod task2;
 pub mod workbench;
 
 use crate::state::{AppState, Mode, View};
