@@ -223,4 +223,14 @@ fn the_preparation_1_starting_point_matches_the_component_motor() {
         plotted.iter().any(|v| v == "current.u") && plotted.iter().any(|v| v == "speed.u"),
         "{plotted:?}"
     );
+    // what the student sees, rendered (Mesa's software Vulkan): not blank
+    match h.render() {
+        Ok(image) => {
+            let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("preparation1-blocks.png");
+            image.save(&path).expect("saved");
+            let first = *image.get_pixel(0, 0);
+            assert!(image.pixels().any(|p| *p != first), "the rendered window is blank");
+        }
+        Err(e) => println!("no renderer on this machine, screenshot skipped: {e}"),
+    }
 }

@@ -16,8 +16,8 @@ pub const ROTATIONAL: Color32 = Color32::from_rgb(95, 95, 95);
 pub const TRANSLATIONAL: Color32 = Color32::from_rgb(0, 127, 0);
 /// measbot's own classes.
 pub const MEASBOT: Color32 = Color32::from_rgb(170, 60, 20);
-/// MSL's dark blue of Modelica.Blocks (signals).
-pub const SIGNAL: Color32 = Color32::from_rgb(0, 0, 127);
+/// Signals (Modelica.Blocks): MSL's {0, 0, 127}, lightened to be read on the dark canvas.
+pub const SIGNAL: Color32 = Color32::from_rgb(90, 120, 235);
 
 /// The colour of a port (and its lines).
 pub fn port_colour(kind: PortKind) -> Color32 {
