@@ -109,7 +109,7 @@ pub struct WorkbenchState {
     /// The components (name, class) `variables` was listed for.
     variables_of: Vec<(String, &'static str)>,
     /// The scenario compared with, and the comparison.
-    pub compare_with: Option<Scenario>,
+    pub compare_with: Option<CompareTarget>,
     /// The comparison's signals.
     pub comparison: Vec<Compared>,
     /// The canvas's view.
@@ -297,25 +297,34 @@ impl WorkbenchState {
 
     fn update_comparison(&mut self, ours: &ImportedModel) {
         self.comparison.clear();
-        let Some(s) = self.compare_with else { return };
-        let reference = match Document::from_run(&Run::new(s)) {
-            Ok(d) => d.check().model,
-            Err(e) => {
-                self.messages.push(format!("compare with {}: {e}", s.name()));
-                return;
-            }
+        let Some(target) = self.compare_with.clone() else { return };
+        let reference = match &target {
+            CompareTarget::Scenario(s) => match Document::from_run(&Run::new(*s)) {
+                Ok(d) => d.check().model,
+                Err(e) => {
+                    self.messages.push(format!("compare with {}: {e}", s.name()));
+                    return;
+                }
+            },
+            CompareTarget::Model(class) => match measbot_sim::modelica::import(&self.doc().text(), Some(class)) {
+                Ok(m) => Some(m),
+                Err(e) => {
+                    self.messages.push(format!("compare with {class}: {e}"));
+                    return;
+                }
+            },
         };
         let Some(theirs) = reference else { return };
         let (stop, interval) = self.doc().experiment();
         match compare::compare(ours, &theirs, SimSettings::new(stop, interval)) {
             Ok(c) => self.comparison = c,
-            Err(e) => self.messages.push(format!("compare with {}: {e}", s.name())),
+            Err(e) => self.messages.push(format!("compare with {}: {e}", target.name())),
         }
     }
 
-    /// Compares with scenario `s` (or stops comparing).
-    pub fn set_compare(&mut self, s: Option<Scenario>) {
-        self.compare_with = s;
+    /// Compares with `target` (or stops comparing).
+    pub fn set_compare(&mut self, target: Option<CompareTarget>) {
+        self.compare_with = target;
         self.update();
     }
 
@@ -366,7 +375,7 @@ impl WorkbenchState {
         self.selected_wire = None;
         self.file_name = format!("{}.mo", doc_model_name(self.doc(), s));
         self.path_text = self.file_name.clone();
-        self.compare_with = Some(s);
+        self.compare_with = Some(CompareTarget::Scenario(s));
         self.changed(Change::Model);
         self.fit_view();
         Ok(())
@@ -557,6 +566,26 @@ impl WorkbenchState {
             "variables": self.shown_variables(),
             "revision": self.revision,
         })
+    }
+}
+
+/// What the edited model is compared with: a built-in scenario's model, or another model of the
+/// same file (a block diagram next to the component model it should equal).
+#[derive(Clone, Debug, PartialEq)]
+pub enum CompareTarget {
+    /// The built-in scenario's model, as its diagram.
+    Scenario(Scenario),
+    /// A model of the file, by its full path (`Lab.ComponentMotor`).
+    Model(String),
+}
+
+impl CompareTarget {
+    /// The name shown for it (`robot-current-step`, `Lab.ComponentMotor`).
+    pub fn name(&self) -> String {
+        match self {
+            CompareTarget::Scenario(s) => s.name().to_string(),
+            CompareTarget::Model(m) => m.clone(),
+        }
     }
 }
 

@@ -234,3 +234,51 @@ fn the_preparation_1_starting_point_matches_the_component_motor() {
         Err(e) => println!("no renderer on this machine, screenshot skipped: {e}"),
     }
 }
+
+#[test]
+fn a_block_model_is_compared_with_a_component_model_of_the_same_file() {
+    // J·dω/dt = τ − d·ω twice: from an inertia, a damper and a constant torque, and from blocks
+    let text = r#"package Lab
+  model Parts
+    Modelica.Mechanics.Rotational.Components.Inertia shaft(J = 0.01);
+    Modelica.Mechanics.Rotational.Components.Damper bearing(d = 0.2);
+    Modelica.Mechanics.Rotational.Components.Fixed fixed;
+    Modelica.Mechanics.Rotational.Sources.ConstantTorque drive(tau_constant = 0.5);
+  equation
+    connect(drive.flange, shaft.flange_a);
+    connect(shaft.flange_b, bearing.flange_a);
+    connect(bearing.flange_b, fixed.flange);
+  end Parts;
+  model Blocks
+    Modelica.Blocks.Sources.Constant tau(k = 0.5);
+    Modelica.Blocks.Math.Add net(k2 = -1);
+    Modelica.Blocks.Math.Gain invJ(k = 1/0.01);
+    Modelica.Blocks.Continuous.Integrator w;
+    Modelica.Blocks.Math.Gain bearing(k = 0.2);
+  equation
+    connect(tau.y, net.u1);
+    connect(bearing.y, net.u2);
+    connect(net.y, invJ.u);
+    connect(invJ.y, w.u);
+    connect(w.y, bearing.u);
+    annotation(experiment(StopTime = 0.5, Interval = 0.001));
+  end Blocks;
+end Lab;
+"#;
+    let mut h = harness();
+    h.state_mut().workbench.open_text("two.mo", text).expect("opens");
+    h.run();
+    assert_eq!(h.state().workbench.doc().class_path(), "Lab.Blocks");
+    h.get_by_label("Compare with").click();
+    h.run();
+    h.get_by_label("this file: Lab.Parts").click();
+    h.run();
+    let wb = &h.state().workbench;
+    assert_eq!(wb.compare_with, Some(measbot::workbench::CompareTarget::Model("Lab.Parts".into())));
+    let pairs: Vec<(&str, &str)> = wb.comparison.iter().map(|c| (c.ours.as_str(), c.theirs.as_str())).collect();
+    assert_eq!(pairs, [("w.y", "shaft.w")]);
+    let c = &wb.comparison[0];
+    // ω∞ = τ/d = 2.5 rad/s, reached within 0.5 s (τm = J/d = 0.05 s)
+    assert!((c.reference_peak - 2.5).abs() < 1e-3, "{}", c.reference_peak);
+    assert!(c.largest_difference < 1e-9, "{}", c.largest_difference);
+}

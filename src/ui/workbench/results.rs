@@ -3,7 +3,7 @@
 //! difference per signal.
 
 use crate::ui::plots::{baseline_colour, envelope, legend_entry, nice_grid, LIVE_COLOUR};
-use crate::workbench::{Change, WorkbenchState};
+use crate::workbench::{Change, CompareTarget, WorkbenchState};
 use egui::Color32;
 use egui_plot::{AxisHints, Line, LineStyle, Plot, PlotPoints};
 use measbot_sim::params::fmt_num;
@@ -38,17 +38,32 @@ pub fn controls_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
         }
         ui.separator();
         ui.label("Compare with:");
-        let current = wb.compare_with;
+        let current = wb.compare_with.clone();
         let mut picked = None;
+        let this_model = wb.doc().class_path().to_string();
+        let others: Vec<String> = wb
+            .doc()
+            .models()
+            .into_iter()
+            .filter(|m| *m != this_model && !m.starts_with("Measbot."))
+            .collect();
         let r = egui::ComboBox::from_id_salt("wb_compare")
-            .selected_text(current.map_or("—", |s| s.name()))
+            .selected_text(current.as_ref().map_or("—".to_string(), |s| s.name()))
             .show_ui(ui, |ui| {
                 if ui.selectable_label(current.is_none(), "—").clicked() {
                     picked = Some(None);
                 }
+                for m in others {
+                    let target = CompareTarget::Model(m.clone());
+                    let chosen = current.as_ref() == Some(&target);
+                    if ui.selectable_label(chosen, format!("this file: {m}")).clicked() {
+                        picked = Some(Some(target));
+                    }
+                }
                 for &s in Scenario::ALL {
-                    if ui.selectable_label(current == Some(s), s.name()).clicked() {
-                        picked = Some(Some(s));
+                    let target = CompareTarget::Scenario(s);
+                    if ui.selectable_label(current.as_ref() == Some(&target), s.name()).clicked() {
+                        picked = Some(Some(target));
                     }
                 }
             });
@@ -106,7 +121,7 @@ pub fn controls_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
         }
     });
     if !wb.comparison.is_empty() {
-        let s = wb.compare_with.map_or("", |s| s.name());
+        let s = wb.compare_with.as_ref().map_or(String::new(), |s| s.name());
         ui.label(egui::RichText::new(format!("Largest difference from {s}:")).strong());
         for c in &wb.comparison {
             let rel = if c.reference_peak > 0.0 {
@@ -125,7 +140,7 @@ pub fn controls_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
                 c.unit
             ));
         }
-    } else if let Some(s) = wb.compare_with {
+    } else if let Some(s) = &wb.compare_with {
         ui.weak(format!(
             "no variable of this model matches one of {} (same name, or the only component of its class in both)",
             s.name()
@@ -162,7 +177,7 @@ pub fn plots_ui(ui: &mut egui::Ui, wb: &WorkbenchState) {
                         legend_entry(ui, baseline_colour(i), true, &format!("baseline {}: {label}", i + 1));
                     }
                 }
-                if let (Some(r), Some(s)) = (reference, wb.compare_with) {
+                if let (Some(r), Some(s)) = (reference, &wb.compare_with) {
                     legend_entry(ui, REFERENCE_COLOUR, true, &format!("{}: {}", s.name(), r.theirs));
                 }
             });
@@ -194,7 +209,7 @@ pub fn plots_ui(ui: &mut egui::Ui, wb: &WorkbenchState) {
                         }
                     }
                     if let Some(r) = reference {
-                        let name = wb.compare_with.map_or("reference", |s| s.name());
+                        let name = wb.compare_with.as_ref().map_or("reference".to_string(), |s| s.name());
                         pui.line(
                             Line::new(
                                 format!("{name}: {}", r.theirs),
