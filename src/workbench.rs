@@ -112,6 +112,8 @@ pub struct WorkbenchState {
     pub compare_with: Option<CompareTarget>,
     /// The comparison's signals.
     pub comparison: Vec<Compared>,
+    /// A, B, C, D of the model (linearised when it is nonlinear), or why there is none.
+    pub state_space: Option<Result<measbot_sim::analysis::StateSpace, String>>,
     /// The canvas's view.
     pub view: CanvasView,
     /// The open "make subsystem" dialog.
@@ -165,6 +167,7 @@ impl WorkbenchState {
             variables_of: Vec::new(),
             compare_with: None,
             comparison: Vec::new(),
+            state_space: None,
             view: CanvasView::default(),
             subsystem_dialog: None,
             revision: 0,
@@ -291,6 +294,9 @@ impl WorkbenchState {
                 self.stale = self.run.is_some();
             }
         }
+        self.state_space = Some(
+            measbot_sim::analysis::StateSpace::of_imported(&model, &measbot_sim::analysis::Selection::default()).map_err(|e| e.to_string()),
+        );
         self.update_comparison(&model);
         self.update_ms = start.elapsed().as_secs_f64() * 1e3;
     }

@@ -217,6 +217,10 @@ fn the_preparation_1_starting_point_matches_the_component_motor() {
             c.reference_peak
         );
     }
+    // its state space names Preparation 1's inputs: the Step's u_m and the constant T_load
+    let ss = wb.state_space.as_ref().expect("computed").as_ref().expect("a state space");
+    let inputs: Vec<&str> = ss.inputs.iter().map(|v| v.name.as_str()).collect();
+    assert_eq!(inputs, ["um", "Tload"]);
     // the scopes are plotted
     let plotted = wb.shown_variables();
     assert!(

@@ -343,4 +343,20 @@ pub fn check_ui(ui: &mut egui::Ui, wb: &WorkbenchState) {
             }
         }
     }
+    match &wb.state_space {
+        Some(Ok(ss)) => {
+            ui.separator();
+            egui::CollapsingHeader::new("State space (Preparation 1)")
+                .id_salt("wb_state_space")
+                .show(ui, |ui| {
+                    let shown: Vec<&str> = wb.outputs.iter().map(String::as_str).collect();
+                    crate::ui::state_space::show(ui, ss, &shown);
+                });
+        }
+        Some(Err(e)) if wb.check.is_ok() => {
+            ui.separator();
+            ui.weak(format!("State space: {e}"));
+        }
+        _ => {}
+    }
 }

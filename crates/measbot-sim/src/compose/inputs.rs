@@ -14,6 +14,10 @@
 //! * [`InputKind::UnitStep`]: the unit step H(t − t_s) of a block diagram's `Step` blocks
 //!   (each outputs offset + height·H), entry u₂ of the solver's input; a signal-driven source
 //!   (`SignalVoltage`, `SignalCurrent`) has no source input of its own, the blocks drive it.
+//! * [`InputKind::Signal`]: the output of a source block (`Constant`, `Step`) of a block
+//!   diagram, as if it could vary: Preparation 1's u_m and T_load drawn as blocks. Its columns
+//!   are the derivatives of ẋ and y with respect to that line's value (dual numbers, seeded on
+//!   the line). These are a block diagram's default inputs; `step` (u₂) stays selectable.
 //! * [`InputKind::FlangeForce`]: an external force or torque at any flange of the network,
 //!   `sign` = +1 pushing in the flange's positive direction, −1 loading it: `T_load` on the motor
 //!   shaft with J·dω/dt = k_τ·i − b·ω − T_load, as Preparation 1 writes it.
@@ -26,7 +30,7 @@ use super::probes::ResolvedProbe;
 use super::rigid::FlangeLocation;
 use super::signals::Op;
 use super::system::{FlangeId, System};
-use crate::elements::{Component, Domain, Inductor, PortKind, Source};
+use crate::elements::{Block, Component, Domain, Inductor, PortKind, Source};
 use crate::error::SimError;
 use crate::solve::Dynamics;
 
@@ -55,6 +59,15 @@ pub enum InputKind {
         value: f64,
         /// Its flange.
         flange: FlangeId,
+    },
+    /// The output line of a source block (`Constant`, `Step`) of a block diagram.
+    Signal {
+        /// The block's name (`Tload`).
+        block: String,
+        /// Its output's line (signal node).
+        line: usize,
+        /// Its value in the model after the step (the operating value of this input).
+        value: f64,
     },
     /// An external force or torque at a flange: +1 pushes the flange in its positive
     /// direction, −1 loads it (the force acting on the flange is sign·u_k).
@@ -229,14 +242,7 @@ impl System {
     pub fn external_inputs(&self, net: &Network) -> Result<Vec<ExternalInput>, SimError> {
         self.check_network(net)?;
         let mut out: Vec<ExternalInput> = self.source_input(net).into_iter().collect();
-        if self.has_step_blocks() {
-            out.push(ExternalInput {
-                name: UNIT_STEP.into(),
-                unit: "1",
-                description: "the unit step H(t − t_s) of the Step blocks: each outputs offset + height·H".into(),
-                kind: InputKind::UnitStep,
-            });
-        }
+        out.extend(self.block_inputs(net)?);
         for (name, c) in net.components() {
             if let Component::ConstantForce(f) = c {
                 let flange = self.flange(&format!("{name}.flange"))?;
@@ -271,6 +277,47 @@ impl System {
         Ok(out)
     }
 
+    /// The source blocks' outputs as inputs, one per `Constant` and `Step` block, in the order
+    /// they were added.
+    fn block_inputs(&self, net: &Network) -> Result<Vec<ExternalInput>, SimError> {
+        let list = super::netlist::Netlist::of(net);
+        let mut out = Vec::new();
+        for (name, c) in net.components() {
+            let (value, what) = match c {
+                Component::Block(Block::Constant { k }) => (*k, "constant".to_string()),
+                Component::Block(Block::Step {
+                    height,
+                    offset,
+                    start_time,
+                }) => (
+                    offset + height,
+                    format!(
+                        "step from {} to {} at {} s",
+                        crate::params::fmt_num(*offset),
+                        crate::params::fmt_num(offset + height),
+                        crate::params::fmt_num(*start_time)
+                    ),
+                ),
+                _ => continue,
+            };
+            let line = list.node_of_port[net.port(&format!("{name}.y"))?];
+            out.push(ExternalInput {
+                name: name.to_string(),
+                unit: "1",
+                description: format!(
+                    "the output y of the block {name} ({what}; {} in the model after the step)",
+                    crate::params::fmt_num(value)
+                ),
+                kind: InputKind::Signal {
+                    block: name.to_string(),
+                    line,
+                    value,
+                },
+            });
+        }
+        Ok(out)
+    }
+
     /// The input named `spec`: a name of [`Self::external_inputs`] (`u_m`, `T_load`,
     /// `arm.gravity`), or a flange port, optionally written `F@port` / `T@port`, for an
     /// external force or torque there ([`Self::flange_input`]). An unknown name is an error
@@ -280,6 +327,14 @@ impl System {
         let named = self.external_inputs(net)?;
         if let Some(i) = named.iter().find(|i| i.name == spec) {
             return Ok(i.clone());
+        }
+        if spec == UNIT_STEP && self.has_step_blocks() {
+            return Ok(ExternalInput {
+                name: UNIT_STEP.into(),
+                unit: "1",
+                description: "the unit step H(t − t_s) of the Step blocks: each outputs offset + height·H".into(),
+                kind: InputKind::UnitStep,
+            });
         }
         let port = spec.strip_prefix("F@").or_else(|| spec.strip_prefix("T@")).unwrap_or(spec);
         let is_flange = net.port(port).is_ok_and(|p| matches!(net.ports[p].spec.kind, PortKind::Flange(_)));
@@ -313,7 +368,7 @@ impl System {
     /// The node and sign of a force input; `None` for the source and the unit step.
     fn force_node(&self, input: &ExternalInput) -> Result<Option<(usize, f64)>, SimError> {
         Ok(match &input.kind {
-            InputKind::Source | InputKind::UnitStep => None,
+            InputKind::Source | InputKind::UnitStep | InputKind::Signal { .. } => None,
             InputKind::ConstantForce { flange, .. } => Some((self.node(*flange)?, 1.0)),
             InputKind::FlangeForce { flange, sign, .. } => Some((self.node(*flange)?, *sign)),
         })
@@ -325,6 +380,17 @@ impl System {
     pub fn input_column(&self, input: &ExternalInput, x: &[f64], u: &[f64]) -> Result<Vec<f64>, SimError> {
         let n = self.n();
         let mut column = vec![0.0; n];
+        if let InputKind::Signal { line, .. } = input.kind {
+            // one dual-number evaluation with ε on the block's output line
+            let xd: Vec<crate::dual::Dual> = x.iter().map(|&v| crate::dual::Dual::new(v, 0.0)).collect();
+            let ud: Vec<crate::dual::Dual> = u.iter().map(|&v| crate::dual::Dual::new(v, 0.0)).collect();
+            let mut dd = vec![crate::dual::Dual::from(0.0); n];
+            self.eval_seeded(&xd, &ud, Some((line, crate::dual::Dual::new(0.0, 1.0))), &mut dd);
+            for (c, d) in column.iter_mut().zip(&dd) {
+                *c = d.d;
+            }
+            return Ok(column);
+        }
         match self.force_node(input)? {
             None => {
                 let entry = self.input_entry(input);
@@ -352,6 +418,17 @@ impl System {
     pub fn input_output_column(&self, input: &ExternalInput, x: &[f64], u: &[f64]) -> Result<Vec<f64>, SimError> {
         let m = self.probes.len();
         let mut column = vec![0.0; m];
+        if let InputKind::Signal { line, .. } = input.kind {
+            // by differences of the outputs with the line shifted (exact to rounding when linear)
+            let h = if self.linear { 1.0 } else { 1e-6 };
+            let (mut yp, mut ym) = (vec![0.0; m], vec![0.0; m]);
+            self.outputs_seeded(x, u, Some((line, h)), &mut yp);
+            self.outputs_seeded(x, u, Some((line, -h)), &mut ym);
+            for k in 0..m {
+                column[k] = (yp[k] - ym[k]) / (2.0 * h);
+            }
+            return Ok(column);
+        }
         match self.force_node(input)? {
             None => {
                 let entry = self.input_entry(input);
@@ -423,6 +500,7 @@ impl System {
             InputKind::Source => u[0],
             InputKind::UnitStep => u.get(UNIT_STEP_ENTRY).copied().unwrap_or(0.0),
             InputKind::ConstantForce { value, .. } => *value,
+            InputKind::Signal { value, .. } => *value,
             InputKind::FlangeForce { .. } => 0.0,
         }
     }

@@ -137,6 +137,13 @@ impl System {
     /// The value of every line of the block diagram at (x, u), by signal node, in evaluation
     /// order (empty without blocks).
     pub(super) fn signal_values<T: Real>(&self, x: &[T], u: &[T]) -> Vec<T> {
+        self.signal_values_seeded(x, u, None)
+    }
+
+    /// [`Self::signal_values`] with `seed` = (line, δ) added to that line's value where it is
+    /// computed: the derivative of everything downstream with respect to one block's output
+    /// (a state-space input column of a block diagram).
+    pub(super) fn signal_values_seeded<T: Real>(&self, x: &[T], u: &[T], seed: Option<(usize, T)>) -> Vec<T> {
         let mut y = vec![T::from(0.0); self.flow.n_values];
         for step in &self.flow.steps {
             let v = match &step.op {
@@ -168,7 +175,10 @@ impl System {
                 }
                 Op::LoopCurrent { sign } => T::from(*sign) * self.loop_current(x, u, &y),
             };
-            y[step.out] = v;
+            y[step.out] = match seed {
+                Some((line, d)) if line == step.out => v + d,
+                _ => v,
+            };
         }
         y
     }
@@ -276,6 +286,12 @@ impl System {
 
     /// The model equations ẋ = f(x, u), generic over the number type (values or dual numbers).
     pub fn eval<T: Real>(&self, x: &[T], u: &[T], dx: &mut [T]) {
+        self.eval_seeded(x, u, None, dx)
+    }
+
+    /// [`Self::eval`] with a block-diagram line's value shifted by `seed` = (line, δ) (see
+    /// [`Self::signal_values_seeded`]).
+    pub(super) fn eval_seeded<T: Real>(&self, x: &[T], u: &[T], seed: Option<(usize, T)>, dx: &mut [T]) {
         for d in dx.iter_mut() {
             *d = T::from(0.0);
         }
@@ -293,7 +309,7 @@ impl System {
         for &(loc, _, f) in &self.forces {
             self.apply(loc, T::from(f) * u[1], dx);
         }
-        let y = self.signal_values(x, u);
+        let y = self.signal_values_seeded(x, u, seed);
         for &(loc, _, line) in &self.flow.forces {
             self.apply(loc, y[line], dx);
         }
@@ -385,10 +401,15 @@ impl System {
 
     /// Values of all probes at state x and input u (in `probes` order).
     pub fn outputs(&self, x: &[f64], u: &[f64], out: &mut [f64]) {
+        self.outputs_seeded(x, u, None, out)
+    }
+
+    /// [`Self::outputs`] with a block-diagram line's value shifted by `seed` = (line, δ).
+    pub(super) fn outputs_seeded(&self, x: &[f64], u: &[f64], seed: Option<(usize, f64)>, out: &mut [f64]) {
         let n = self.n();
         let mut dx = vec![0.0; n];
-        self.eval(x, u, &mut dx);
-        let y = self.signal_values(x, u);
+        self.eval_seeded(x, u, seed, &mut dx);
+        let y = self.signal_values_seeded(x, u, seed);
         for (k, p) in self.resolved.iter().enumerate() {
             out[k] = match p {
                 ResolvedProbe::Signal(node) => y[*node],

@@ -158,6 +158,22 @@ mod tests {
                 );
             }
         }
+        // Preparation 1's B over u = (u_m, T_load): the Step and Constant blocks are the inputs
+        let ss = crate::analysis::StateSpace::of_imported(&model, &crate::analysis::Selection::default()).expect("state space");
+        let names: Vec<&str> = ss.inputs.iter().map(|v| v.name.as_str()).collect();
+        assert_eq!(names, ["um", "Tload"]);
+        let (si, sw) = (ss.state_index("i.y").expect("i"), ss.state_index("w.y").expect("ω"));
+        let b_hand = [[1.0 / l, 0.0], [0.0, -1.0 / j]];
+        for (row, &sr) in [si, sw].iter().enumerate() {
+            for col in 0..2 {
+                let e = b_hand[row][col];
+                assert!(
+                    (ss.b[(sr, col)] - e).abs() <= 1e-12 * e.abs(),
+                    "B[{row},{col}] = {} vs {e}",
+                    ss.b[(sr, col)]
+                );
+            }
+        }
         // Task 2's hint: 1/J = 0 holds the axle still
         let locked = preparation1_motor(&p, true).expect("builds").check().model.expect("a model");
         let sim = locked.simulate(&["w.y".into()], SimSettings::new(0.05, 1e-3)).expect("simulates");

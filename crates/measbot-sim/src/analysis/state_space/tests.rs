@@ -526,7 +526,7 @@ end BlockMotor;
     let ss = StateSpace::of_imported(&model, &Selection::default()).unwrap();
     assert!(ss.linear);
     let names: Vec<&str> = ss.inputs.iter().map(|v| v.name.as_str()).collect();
-    assert_eq!(names, ["step"]);
+    assert_eq!(names, ["um"], "the Step block's output is the input u_m");
     let (si, sw) = (ss.state_index("i.y").unwrap(), ss.state_index("w.y").unwrap());
     assert_eq!(ss.states[si].unit, "1", "a block's signal is a plain number");
     let a_hand = [[-r / l, -k / l], [k / j, -b / j]];
@@ -535,6 +535,9 @@ end BlockMotor;
             assert!(close(ss.a[(sr, sc)], a_hand[row][col], 1e-12), "A[{sr},{sc}] = {}", ss.a[(sr, sc)]);
         }
     }
-    assert!(close(ss.b[(si, 0)], height / l, 1e-12), "B = {}", ss.b[(si, 0)]);
+    assert!(close(ss.b[(si, 0)], 1.0 / l, 1e-12), "B = {}", ss.b[(si, 0)]);
     assert_eq!(ss.b[(sw, 0)], 0.0);
+    // the unit step stays selectable: its column is the height times u_m's
+    let step = StateSpace::of_imported(&model, &Selection::from_lists(Some("step"), None)).unwrap();
+    assert!(close(step.b[(si, 0)], height / l, 1e-12), "B = {}", step.b[(si, 0)]);
 }
