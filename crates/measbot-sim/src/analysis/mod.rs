@@ -1,7 +1,9 @@
 //! Analyses that answer the lab's questions with numbers: time constants (Task 1), modes and
 //! their sensitivities (Tasks 11–12), step-response metrics, Bode plot, limit checks (Task 9)
-//! and solver costs (Task 10). They work on composed systems and results, not on robot parts.
+//! and solver costs (Task 10), and the bond graph of a network with its causality (seed 001).
+//! They work on composed systems, networks and results, not on robot parts.
 
+pub mod bond_graph;
 pub mod limits;
 pub mod linear;
 pub mod sensitivity;
