@@ -12,6 +12,8 @@ USAGE
   measbot-cli export    --scenario NAME --format modelica [--set KEY=VALUE]... [--t-end S] [--dt S] [--out FILE]
   measbot-cli analyse   --scenario NAME [--set KEY=VALUE]... [--format text|json] [--out FILE]
   measbot-cli sweep     --scenario NAME --param KEY --from A --to B --steps N [--log] [--set KEY=VALUE]... [--format csv|json]
+  measbot-cli bondgraph --scenario NAME [--set KEY=VALUE]... | --model FILE.mo [--class PACKAGE.MODEL] [--set C.P=V]...
+                        [--format json|svg|text] [--out FILE]
 
 KEYS for --set: every key of `measbot-cli params` (SI units; overrides exactly that constant), and
   fidelity.source=voltage|current|controller   fidelity.inductance=none|linear|two-in-series|nonlinear
@@ -23,6 +25,10 @@ MODELICA (--model): the file's last model unless --class names one; --output tak
   (arm.s, arm.v, motor.rotor.w, inductor.i, resistor.v, spring.f, spring.s_rel, emf.i, tacho.u);
   by default every state; --t-end and --dt default to experiment(StopTime, Interval);
   --set motor.resistor.R=2.5 sets a component's parameter, --set Rhalf=0.8 a declared parameter.
+
+BONDGRAPH: the model's bond graph (0- and 1-junctions, Se, Sf, R, C, I, TF, GY) with causality by
+  SCAP, the states it implies, storages in derivative causality explained, and the states compared
+  with the composer's; JSON by default, --format svg draws it, --format text lists it.
 ";
 
 /// Sub-command.
@@ -42,6 +48,8 @@ pub enum Command {
     Sweep,
     /// Export a scenario as Modelica.
     Export,
+    /// The bond graph of a scenario or a Modelica model.
+    Bondgraph,
 }
 
 /// Output format.
@@ -55,6 +63,8 @@ pub enum Format {
     Json,
     /// Modelica text.
     Modelica,
+    /// SVG drawing (bondgraph).
+    Svg,
 }
 
 /// Parsed arguments.
@@ -88,9 +98,10 @@ pub fn parse(argv: &[String]) -> Result<Args, String> {
         Some("analyse") | Some("analyze") => Command::Analyse,
         Some("sweep") => Command::Sweep,
         Some("export") => Command::Export,
+        Some("bondgraph") => Command::Bondgraph,
         Some(other) => {
             return Err(format!(
-                "unknown command '{other}': use params, scenarios, simulate, analyse, sweep or export (see --help)"
+                "unknown command '{other}': use params, scenarios, simulate, analyse, sweep, export or bondgraph (see --help)"
             ))
         }
     };
@@ -142,13 +153,14 @@ pub fn parse(argv: &[String]) -> Result<Args, String> {
             "--class" => a.class = Some(value("a class path such as Measbot.RobotCurrentStep")?),
             "--output" => a.outputs = Some(value("variable paths separated by commas")?),
             "--format" => {
-                let f = value("text, csv, json or modelica")?;
+                let f = value("text, csv, json, modelica or svg")?;
                 a.format = Some(match f.as_str() {
                     "text" => Format::Text,
                     "csv" => Format::Csv,
                     "json" => Format::Json,
                     "modelica" => Format::Modelica,
-                    _ => return Err(format!("--format '{f}' is not one of text | csv | json | modelica")),
+                    "svg" => Format::Svg,
+                    _ => return Err(format!("--format '{f}' is not one of text | csv | json | modelica | svg")),
                 });
             }
             other => return Err(format!("unknown option '{other}' (see --help)")),

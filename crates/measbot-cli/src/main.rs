@@ -8,10 +8,12 @@
 //! measbot-cli sweep     --scenario NAME --param KEY --from A --to B --steps N [--log] [--set ...] [--format csv|json]
 //! measbot-cli simulate  --model FILE.mo [--class P.M] [--output PATH,...] [--t-end S] [--dt S] [--set C.P=V]... [--format csv|json]
 //! measbot-cli export    --scenario NAME --format modelica [--set KEY=VALUE]... [--out FILE]
+//! measbot-cli bondgraph --scenario NAME [--set KEY=VALUE]... | --model FILE.mo [--class C] [--format json|svg|text] [--out FILE]
 //! ```
 //! Bad input exits with status 2 and one line naming the key, the value and the allowed range.
 
 mod args;
+mod bondgraph;
 mod modelica;
 mod report;
 
@@ -89,19 +91,20 @@ fn run(argv: &[String]) -> Result<(), String> {
             let text = match a.format.unwrap_or(Format::Text) {
                 Format::Json => serde_json::to_string_pretty(&p.list()).map_err(|e| e.to_string())? + "\n",
                 Format::Text => report::params_text(&p),
-                Format::Csv | Format::Modelica => return Err("params: --format must be text or json".into()),
+                Format::Csv | Format::Modelica | Format::Svg => return Err("params: --format must be text or json".into()),
             };
             write_out(&text, a.out.as_deref())
         }
         Command::Simulate if a.model.is_some() => modelica::simulate(&a),
         Command::Export => modelica::export(&a),
+        Command::Bondgraph => bondgraph::run(&a),
         Command::Simulate => {
             let run = configured(&a)?;
             let res = run.simulate().map_err(|e| e.to_string())?;
             let text = match a.format.unwrap_or(Format::Csv) {
                 Format::Csv => res.to_csv(),
                 Format::Json => report::simulate_json(&run, &res) + "\n",
-                Format::Text | Format::Modelica => return Err("simulate: --format must be csv or json".into()),
+                Format::Text | Format::Modelica | Format::Svg => return Err("simulate: --format must be csv or json".into()),
             };
             write_out(&text, a.out.as_deref())
         }
@@ -112,7 +115,7 @@ fn run(argv: &[String]) -> Result<(), String> {
             let text = match a.format.unwrap_or(Format::Text) {
                 Format::Json => serde_json::to_string_pretty(&an).map_err(|e| e.to_string())? + "\n",
                 Format::Text => report::analysis_text(&run, &an),
-                Format::Csv | Format::Modelica => return Err("analyse: --format must be text or json".into()),
+                Format::Csv | Format::Modelica | Format::Svg => return Err("analyse: --format must be text or json".into()),
             };
             write_out(&text, a.out.as_deref())
         }
@@ -176,7 +179,7 @@ fn run(argv: &[String]) -> Result<(), String> {
             let text = match a.format.unwrap_or(Format::Csv) {
                 Format::Csv => report::sweep_csv(key, &rows),
                 Format::Json => report::sweep_json(key, &rows) + "\n",
-                Format::Text | Format::Modelica => return Err("sweep: --format must be csv or json".into()),
+                Format::Text | Format::Modelica | Format::Svg => return Err("sweep: --format must be csv or json".into()),
             };
             write_out(&text, a.out.as_deref())
         }

@@ -182,13 +182,21 @@ pub(crate) fn layout(g: &mut BondGraph) {
             }
         }
     }
+    // to a tenth of a pixel: the JSON carries short numbers
+    let tenth = |v: f64| (v * 10.0).round() / 10.0;
+    for e in g.elements.iter_mut() {
+        e.x = tenth(e.x);
+        e.y = tenth(e.y);
+        e.width = tenth(e.width);
+        e.height = tenth(e.height);
+    }
     let (mut max_x, mut max_y) = (0.0f64, 0.0f64);
     for e in &g.elements {
         max_x = max_x.max(e.x + e.width / 2.0);
         max_y = max_y.max(e.y + e.height / 2.0);
     }
-    g.width = max_x + MARGIN;
-    g.height = max_y + MARGIN;
+    g.width = tenth(max_x + MARGIN);
+    g.height = tenth(max_y + MARGIN);
 }
 
 /// What is drawn for one bond, in layout coordinates: the line between the two label boxes, the

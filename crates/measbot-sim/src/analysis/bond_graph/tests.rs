@@ -1,22 +1,528 @@
-//! Bond-graph tests, each against a graph derived by hand.
+//! Bond-graph tests, each against a graph derived by hand (the derivation in the test's comment).
 
 use super::*;
-use crate::robot::{self, Fidelity};
+use crate::elements::{ConstantForce, Damper, Domain, Emf, Fixed, Ground, Inductor, Inertia, Resistor, Source, StepSignal};
+use crate::robot::{self, Electrical, InductanceModel, Load};
 use crate::scenario::Scenario;
+use std::collections::BTreeSet;
 
-fn graph(s: Scenario) -> BondGraph {
+fn graph_of(s: Scenario) -> BondGraph {
     BondGraph::from_network(&robot::network(&s.parameters(), &s.fidelity()).unwrap()).unwrap()
 }
 
+fn element<'a>(g: &'a BondGraph, component: &str, kind: ElementKind) -> &'a Element {
+    g.elements
+        .iter()
+        .find(|e| e.kind == kind && e.component.as_deref() == Some(component))
+        .unwrap_or_else(|| panic!("no {} for {component} in\n{}", kind.symbol(), g.to_text()))
+}
+
+fn causality(g: &BondGraph, component: &str, kind: ElementKind) -> Causality {
+    element(g, component, kind).causality.unwrap()
+}
+
+/// The components on the elements next to junction `j` (junctions as `0`/`1`).
+fn around(g: &BondGraph, j: usize) -> BTreeSet<String> {
+    g.neighbours(j)
+        .into_iter()
+        .map(|k| g.elements[k].component.clone().unwrap_or_else(|| g.elements[k].kind.symbol().into()))
+        .collect()
+}
+
+/// The junction of `kind` whose neighbours are exactly `expected`.
+fn junction(g: &BondGraph, kind: ElementKind, expected: &[&str]) -> usize {
+    let want: BTreeSet<String> = expected.iter().map(|s| s.to_string()).collect();
+    g.elements
+        .iter()
+        .filter(|e| e.kind == kind)
+        .find(|e| around(g, e.id) == want)
+        .unwrap_or_else(|| panic!("no {}-junction with {want:?} in\n{}", kind.symbol(), g.to_text()))
+        .id
+}
+
+fn count(g: &BondGraph, kind: ElementKind) -> usize {
+    g.elements.iter().filter(|e| e.kind == kind).count()
+}
+
+fn state_names(g: &BondGraph) -> BTreeSet<&str> {
+    g.states.iter().map(|s| s.name.as_str()).collect()
+}
+
+/// The motor alone with a voltage source (Preparation 1, `motor-free-shaft`).
+///
+/// By hand: the loop source → motor.R → motor.L → motor.emf → ground carries one current i:
+/// every branch 1-junction merges into one 1-junction (the node 0-junctions are 2-port
+/// pass-throughs, the ground's is removed) with `Se: source`, `R: motor.R`, `I: motor.L` and the
+/// `GY: motor.emf`. The GY's other bond goes to the rotor's 1-junction ω with `I: motor` and
+/// `R: motor.friction` (its frame end removed: zero velocity). 2 junctions, 7 bonds.
+/// SCAP: Se gives u_m; I: motor first in the network's order gets integral causality and sets ω
+/// → R: motor.friction gets ω (τ = b·ω), the GY gets ω and gives k_τ·ω to the loop; I: motor.L
+/// is free → integral, sets i → R: motor.R gets i. Conflict free; states p of the rotor [N·m·s]
+/// and p of the inductor [V·s] ↔ the composer's ω and i, plus its angle φ as a pure integrator.
+///
+/// With a load torque on the shaft (the lab's hint: "2 effort sources Se") the rotor junction
+/// gains `Se: load` and nothing else changes.
 #[test]
-fn dump() {
-    for s in [Scenario::MotorFreeShaft, Scenario::MotorTwoInductors, Scenario::RobotCurrentStep, Scenario::MotorLockedRotor, Scenario::RobotCurrentController] {
-        println!("===== {}\n{}", s.name(), graph(s).to_text());
+fn the_motor_is_conflict_free_with_the_current_and_speed_as_states() {
+    let g = graph_of(Scenario::MotorFreeShaft);
+    assert_eq!((count(&g, ElementKind::One), count(&g, ElementKind::Zero)), (2, 0), "{}", g.to_text());
+    assert_eq!(g.bonds.len(), 7);
+    junction(&g, ElementKind::One, &["source", "motor.R", "motor.L", "motor.emf"]);
+    junction(&g, ElementKind::One, &["motor", "motor.friction", "motor.emf"]);
+    assert_eq!(causality(&g, "source", ElementKind::Se), Causality::FlowIn);
+    assert_eq!(causality(&g, "motor.L", ElementKind::I), Causality::Integral);
+    assert_eq!(causality(&g, "motor", ElementKind::I), Causality::Integral);
+    assert_eq!(causality(&g, "motor.R", ElementKind::R), Causality::FlowIn);
+    assert_eq!(causality(&g, "motor.friction", ElementKind::R), Causality::FlowIn);
+    assert!(g.conflicts.is_empty(), "{:?}", g.conflicts);
+    assert_eq!(state_names(&g), BTreeSet::from(["motor.L.p", "motor.p"]));
+    let units: Vec<(&str, &str)> = g.states.iter().map(|s| (s.name.as_str(), s.unit.as_str())).collect();
+    assert!(units.contains(&("motor.L.p", "V·s")) && units.contains(&("motor.p", "N·m·s")), "{units:?}");
+    // the GY: both strokes away from it (it receives ω and i, gives k_τ·i and k_τ·ω)
+    let gy = element(&g, "motor.emf", ElementKind::GY).id;
+    assert!(g.bonds_at(gy).all(|b| b.effort_to() != gy));
+    // exercise 3: the composer's i and ω match, its angle φ is the extra pure integrator
+    let rows = &g.comparison.rows;
+    let pair = |bg: &str| rows.iter().find(|r| r.bond_graph.as_deref() == Some(bg)).and_then(|r| r.composer.clone());
+    assert_eq!(pair("motor.L.p").as_deref(), Some("motor.current"));
+    assert_eq!(pair("motor.p").as_deref(), Some("motor.w"));
+    assert!(rows.iter().any(|r| r.composer.as_deref() == Some("motor.phi") && !r.matched && r.explanation.contains("pure integrator")));
+
+    // the lab's second Se: a load torque on the shaft
+    let s = Scenario::MotorFreeShaft;
+    let mut net = robot::network(&s.parameters(), &s.fidelity()).unwrap();
+    net.add(
+        "load",
+        ConstantForce {
+            domain: Domain::Rotational,
+            force: -0.1,
+        },
+    )
+    .unwrap();
+    net.connect("load.flange", "motor.flange_a").unwrap();
+    let g = BondGraph::from_network(&net).unwrap();
+    junction(&g, ElementKind::One, &["motor", "motor.friction", "motor.emf", "load"]);
+    assert_eq!(count(&g, ElementKind::Se), 2);
+    assert_eq!(causality(&g, "load", ElementKind::Se), Causality::FlowIn);
+    assert!(g.conflicts.is_empty());
+    assert_eq!(state_names(&g), BTreeSet::from(["motor.L.p", "motor.p"]));
+}
+
+/// A motor built with the Network API: `source` → `resistor` → `first` → `second` → `emf` →
+/// `source`, grounded, the EMF driving `rotor` with `bearing` friction to the frame.
+fn two_inductor_motor(first: &str, second: &str) -> Network {
+    let mut net = Network::new();
+    let step = StepSignal {
+        before: 0.0,
+        after: 10.0,
+        time: 0.0,
+    };
+    net.add("source", Source::Voltage(step)).unwrap();
+    net.add("resistor", Resistor { resistance: 1.15 }).unwrap();
+    for (name, l) in [(first, 1.0e-3), (second, 2.39e-3)] {
+        net.add(
+            name,
+            Inductor::Linear {
+                name: name.into(),
+                inductance: l,
+            },
+        )
+        .unwrap();
     }
-    let mut f = Scenario::MotorFreeShaft.fidelity();
-    f.electrical = robot::Electrical::CurrentSource;
-    let g = BondGraph::from_network(&robot::network(&Scenario::MotorFreeShaft.parameters(), &f).unwrap()).unwrap();
-    println!("===== current source motor\n{}", g.to_text());
-    std::fs::write("/tmp/robot.svg", graph(Scenario::RobotCurrentStep).to_svg()).unwrap();
-    let _ = Fidelity::default();
+    net.add("emf", Emf { constant: 0.056 }).unwrap();
+    net.add("ground", Ground).unwrap();
+    net.add("rotor", Inertia { inertia: 3.88e-5 }).unwrap();
+    net.add(
+        "bearing",
+        Damper {
+            domain: Domain::Rotational,
+            damping: 3e-5,
+        },
+    )
+    .unwrap();
+    net.add("frame", Fixed { domain: Domain::Rotational }).unwrap();
+    for (a, b) in [
+        ("source.p", "resistor.p"),
+        ("resistor.n", &format!("{first}.p")),
+        (&format!("{first}.n"), &format!("{second}.p")),
+        (&format!("{second}.n"), "emf.p"),
+        ("emf.n", "source.n"),
+        ("source.n", "ground.p"),
+        ("emf.flange", "rotor.flange_a"),
+        ("rotor.flange_b", "bearing.flange_a"),
+        ("bearing.flange_b", "frame.flange"),
+    ] {
+        net.connect(a, b).unwrap();
+    }
+    net
+}
+
+/// Seed 001, exercise 4: two inductors in series with the same total inductance.
+///
+/// By hand: both inductors sit on the loop's one 1-junction (one current i) with Se, R and the
+/// GY. SCAP takes the storages one at a time in the network's order: the first inductor is free
+/// → integral causality, it sets i; the 1-junction then passes i to every other bond, so the
+/// second inductor receives its flow: derivative causality, u₂ = L₂·di/dt is algebraic. One
+/// electrical state (the first inductor's p) instead of two; added the other way round, the
+/// other inductor gets it. The composer merges them into one current, matched with that p.
+#[test]
+fn two_inductors_in_series_leave_one_state_and_the_second_in_derivative_causality() {
+    let g = BondGraph::from_network(&two_inductor_motor("inductor1", "inductor2")).unwrap();
+    junction(&g, ElementKind::One, &["source", "resistor", "inductor1", "inductor2", "emf"]);
+    junction(&g, ElementKind::One, &["rotor", "bearing", "emf"]);
+    assert_eq!(causality(&g, "inductor1", ElementKind::I), Causality::Integral);
+    assert_eq!(causality(&g, "inductor2", ElementKind::I), Causality::Derivative);
+    assert_eq!(causality(&g, "rotor", ElementKind::I), Causality::Integral);
+    assert_eq!(state_names(&g), BTreeSet::from(["inductor1.p", "rotor.p"]));
+    assert_eq!(g.conflicts.len(), 1, "{:?}", g.conflicts);
+    let c = &g.conflicts[0];
+    assert_eq!(c.kind, ConflictKind::DependentStorage);
+    assert_eq!(c.components, ["inductor2", "inductor1"]);
+    assert!(c.explanation.contains("in series") && c.explanation.contains("exercise 4"), "{}", c.explanation);
+    let marked = element(&g, "inductor2", ElementKind::I);
+    assert_eq!(marked.note.as_deref(), Some(c.explanation.as_str()));
+    // the composer's one current ↔ the first inductor's flux linkage; the merge is said
+    let row = g.comparison.rows.iter().find(|r| r.composer.as_deref().is_some_and(|c| c.ends_with("current"))).unwrap();
+    assert_eq!(row.bond_graph.as_deref(), Some("inductor1.p"));
+    assert!(row.explanation.contains("merges") && row.explanation.contains("inductor2"), "{}", row.explanation);
+    // the other order: the inductor added first keeps the state
+    let g = BondGraph::from_network(&two_inductor_motor("inductor2", "inductor1")).unwrap();
+    assert_eq!(causality(&g, "inductor2", ElementKind::I), Causality::Integral);
+    assert_eq!(causality(&g, "inductor1", ElementKind::I), Causality::Derivative);
+    // the built-in scenario says the same about motor.L1 and motor.L2
+    let g = graph_of(Scenario::MotorTwoInductors);
+    assert_eq!(causality(&g, "motor.L2", ElementKind::I), Causality::Derivative);
+    assert_eq!(state_names(&g), BTreeSet::from(["motor.L1.p", "motor.p"]));
+}
+
+/// Preparation 5: an ideal current source driving the motor with its inductance.
+///
+/// By hand: `Sf: source` on the loop's 1-junction with R, I: motor.L and the GY. The Sf is
+/// assigned first: it sets the flow i of the junction, so every other bond there receives i —
+/// the inductor too: derivative causality, its voltage L·di/dt is algebraic (infinite at the
+/// step); the GY gets i and gives τ = k_τ·i to the rotor, whose I is then free → integral.
+/// One state, the rotor's p; the composer refuses the model, the graph is built all the same.
+#[test]
+fn a_current_source_puts_the_inductor_in_derivative_causality_and_the_composer_refuses() {
+    let s = Scenario::MotorFreeShaft;
+    let mut f = s.fidelity();
+    f.electrical = Electrical::CurrentSource;
+    f.inductance = InductanceModel::Linear;
+    let net = robot::network(&s.parameters(), &f).unwrap();
+    assert!(net.compose().is_err(), "the composer refuses an ideal current source with inductance");
+    let g = BondGraph::from_network(&net).unwrap();
+    junction(&g, ElementKind::One, &["source", "motor.R", "motor.L", "motor.emf"]);
+    assert_eq!(causality(&g, "source", ElementKind::Sf), Causality::EffortIn);
+    assert_eq!(causality(&g, "motor.L", ElementKind::I), Causality::Derivative);
+    assert_eq!(causality(&g, "motor", ElementKind::I), Causality::Integral);
+    assert_eq!(state_names(&g), BTreeSet::from(["motor.p"]));
+    let c = g.conflicts.iter().find(|c| c.kind == ConflictKind::ImposedBySource).unwrap();
+    assert_eq!(c.components, ["motor.L", "source"]);
+    for word in ["Preparation 5", "L·di/dt", "algebraic", "refuses"] {
+        assert!(c.explanation.contains(word), "{word}: {}", c.explanation);
+    }
+    let cmp = &g.comparison;
+    assert!(cmp.composer_error.as_deref().is_some_and(|e| e.contains("current source")), "{cmp:?}");
+    assert!(cmp.rows.iter().all(|r| r.composer.is_none() && !r.matched));
+    assert!(cmp.differences.iter().any(|d| d.contains("motor.L") && d.contains("derivative")));
+    // without the inductance (the lab's choice) nothing is in derivative causality
+    f.inductance = InductanceModel::None;
+    let g = BondGraph::from_network(&robot::network(&s.parameters(), &f).unwrap()).unwrap();
+    assert!(g.conflicts.is_empty() && g.comparison.composer_error.is_none());
+}
+
+/// The whole robot of `robot-current-step` (ideal current source, no inductance, elastic belt
+/// and arm spring, damping 0).
+///
+/// By hand, along the power path: `Sf: source` → 1(i){R: motor.R} → GY: motor.emf →
+/// 1(ω₁){I: motor, I: belt.small_disc, R: motor.friction, R: belt.small_disc.friction} — the
+/// motor and the small disc share one shaft node — → TF: belt.small_disc.gear (n = 1/r₁) →
+/// 0(belt force){C: belt} → TF: belt.large_disc.gear → 1(ω₂){I: belt.large_disc, I: screw,
+/// R: belt.large_disc.friction} → TF: screw.gear → 0(spring force){C: arm.spring} →
+/// 1(v){I: arm, R: arm.friction, Se: arm.gravity}. The belt's and the nut's velocity
+/// 1-junctions are 2-port pass-throughs (removed), the frames' 1-junctions too. 6 junctions
+/// (4 one, 2 zero), 24 elements, 23 bonds (a tree).
+/// SCAP: Sf sets i: R and GY receive it, the GY gives τ to 1(ω₁); Se gives −m·g. Storages in
+/// the network's order: I: motor free → integral, sets ω₁ → I: belt.small_disc derivative,
+/// the R's receive ω₁, TF small receives ω₁ and gives its flow to 0(belt); I: belt.large_disc
+/// free → integral, sets ω₂ → I: screw derivative, TF large and TF screw give flows to the
+/// 0-junctions; C: belt free → integral (the one effort of 0(belt)); I: arm → integral;
+/// C: arm.spring → integral. States 5: p of motor, belt.large_disc, arm; q of belt, arm.spring.
+/// The composer has 8: those 5 (as v and δ) and the 3 body positions.
+#[test]
+fn the_whole_robot_has_five_states_and_two_inertias_in_derivative_causality() {
+    let g = graph_of(Scenario::RobotCurrentStep);
+    assert_eq!((count(&g, ElementKind::One), count(&g, ElementKind::Zero)), (4, 2), "{}", g.to_text());
+    assert_eq!(g.elements.len(), 24);
+    assert_eq!(g.bonds.len(), 23);
+    let loop_junction = junction(&g, ElementKind::One, &["source", "motor.R", "motor.emf"]);
+    let shaft = junction(
+        &g,
+        ElementKind::One,
+        &["motor", "belt.small_disc", "motor.friction", "belt.small_disc.friction", "motor.emf", "belt.small_disc.gear"],
+    );
+    junction(&g, ElementKind::Zero, &["belt.small_disc.gear", "belt", "belt.large_disc.gear"]);
+    junction(
+        &g,
+        ElementKind::One,
+        &["belt.large_disc.gear", "belt.large_disc", "screw", "belt.large_disc.friction", "screw.gear"],
+    );
+    let spring = junction(&g, ElementKind::Zero, &["screw.gear", "arm.spring", "1"]);
+    let arm = junction(&g, ElementKind::One, &["0", "arm", "arm.friction", "arm.gravity"]);
+    assert!(g.neighbours(spring).contains(&arm));
+    use Causality::*;
+    use ElementKind as K;
+    for (component, kind, expected) in [
+        ("source", K::Sf, EffortIn),
+        ("motor.R", K::R, FlowIn),
+        ("motor", K::I, Integral),
+        ("belt.small_disc", K::I, Derivative),
+        ("motor.friction", K::R, FlowIn),
+        ("belt.small_disc.friction", K::R, FlowIn),
+        ("belt", K::C, Integral),
+        ("belt.large_disc", K::I, Integral),
+        ("screw", K::I, Derivative),
+        ("belt.large_disc.friction", K::R, FlowIn),
+        ("arm.spring", K::C, Integral),
+        ("arm", K::I, Integral),
+        ("arm.friction", K::R, FlowIn),
+        ("arm.gravity", K::Se, FlowIn),
+    ] {
+        assert_eq!(causality(&g, component, kind), expected, "{component}");
+    }
+    // the junction rules hold at every junction: one bond brings the common variable in
+    for e in g.elements.iter().filter(|e| e.kind.is_junction()) {
+        let bringing = g
+            .bonds_at(e.id)
+            .filter(|b| (b.effort_to() == e.id) == (e.kind == K::Zero))
+            .count();
+        assert_eq!(bringing, 1, "junction #{} {:?}", e.id, around(&g, e.id));
+    }
+    // the Sf sets the loop current: its stroke at the Sf
+    let sf = element(&g, "source", K::Sf).id;
+    assert!(g.bonds_at(loop_junction).any(|b| b.other(loop_junction) == sf && b.effort_to() == sf));
+    // the motor's I sets ω₁: its bond's stroke at the I
+    let motor = element(&g, "motor", K::I).id;
+    assert!(g.bonds_at(shaft).any(|b| b.other(shaft) == motor && b.effort_to() == motor));
+    assert_eq!(
+        state_names(&g),
+        BTreeSet::from(["motor.p", "belt.large_disc.p", "belt.q", "arm.p", "arm.spring.q"])
+    );
+    let deflections: Vec<&str> = g.states.iter().filter(|s| s.name.ends_with(".q")).map(|s| s.unit.as_str()).collect();
+    assert_eq!(deflections, ["m", "m"]);
+    let kinds: Vec<ConflictKind> = g.conflicts.iter().map(|c| c.kind).collect();
+    assert_eq!(kinds, [ConflictKind::DependentStorage; 2]);
+    assert!(g.conflicts[0].explanation.contains("belt.small_disc") && g.conflicts[0].explanation.contains("rigidly"));
+    // exercise 3: 8 composer states, the 5 energy variables matched, 3 positions extra
+    let cmp = &g.comparison;
+    assert_eq!(cmp.rows.iter().filter(|r| r.composer.is_some()).count(), 8);
+    let matched: BTreeSet<(String, String)> = cmp
+        .rows
+        .iter()
+        .filter(|r| r.matched)
+        .map(|r| (r.bond_graph.clone().unwrap(), r.composer.clone().unwrap()))
+        .collect();
+    let expected: BTreeSet<(String, String)> = [
+        ("motor.p", "motor.w"),
+        ("belt.large_disc.p", "belt.large_disc.w"),
+        ("arm.p", "arm.v"),
+        ("belt.q", "belt.deflection"),
+        ("arm.spring.q", "arm.spring.deflection"),
+    ]
+    .iter()
+    .map(|(a, b)| (a.to_string(), b.to_string()))
+    .collect();
+    assert_eq!(matched, expected);
+    let unmatched: BTreeSet<&str> = cmp.rows.iter().filter(|r| !r.matched).filter_map(|r| r.composer.as_deref()).collect();
+    assert_eq!(unmatched, BTreeSet::from(["motor.phi", "belt.large_disc.phi", "arm.s"]));
+    assert!(cmp.differences.iter().any(|d| d.contains("motor + belt.small_disc")));
+}
+
+/// The locked rotor (`motor-locked-rotor`): the shaft is held, ω = 0.
+///
+/// By hand: the rotor's 1-junction is the frame (zero flow), removed with the I: motor and the
+/// friction; the GY then has zero flow on its shaft side, so zero effort (no back-EMF) on the
+/// loop side: it carries no power and goes. Left: Se, R, I: motor.L on one 1-junction, one state.
+#[test]
+fn the_locked_rotor_leaves_the_loop_alone() {
+    let g = graph_of(Scenario::MotorLockedRotor);
+    assert_eq!(g.elements.len(), 4, "{}", g.to_text());
+    junction(&g, ElementKind::One, &["source", "motor.R", "motor.L"]);
+    assert_eq!(state_names(&g), BTreeSet::from(["motor.L.p"]));
+    assert!(g.notes.iter().any(|n| n.starts_with("motor.emf") && n.contains("no back-EMF")));
+    assert!(g.notes.iter().any(|n| n.starts_with("motor:") && n.contains("held by the frame")));
+    assert!(g.comparison.rows.iter().all(|r| r.matched), "{:?}", g.comparison.rows);
+}
+
+/// The PI controller (`robot-current-controller`): a modulated effort source MSe with its PI
+/// law as a signal part; its integral z is the composer's extra signal state.
+///
+/// By hand: like the robot with MSe instead of Sf and the inductor on the loop's 1-junction;
+/// the MSe gives effort, so the inductor is free → integral: 6 states.
+#[test]
+fn the_current_controller_is_a_modulated_source_with_a_signal_part() {
+    let g = graph_of(Scenario::RobotCurrentController);
+    assert_eq!(causality(&g, "controller", ElementKind::MSe), Causality::FlowIn);
+    assert_eq!(causality(&g, "motor.L", ElementKind::I), Causality::Integral);
+    assert_eq!(g.states.len(), 6);
+    assert_eq!(g.signal_parts.len(), 1);
+    assert_eq!(g.signal_parts[0].states, ["controller.integral"]);
+    let row = g.comparison.rows.iter().find(|r| r.composer.as_deref() == Some("controller.integral")).unwrap();
+    assert!(!row.matched && row.explanation.contains("signal"));
+}
+
+/// A Modelica model (OMEdit's motor: step voltage, resistor, inductor, EMF, free inertia).
+///
+/// By hand: Se, R, I: inductor and the GY on the loop's 1-junction; the inertia's 1-junction
+/// holds only the GY's bond and the I's: a 2-port, removed, so the GY drives the I directly.
+/// SCAP: the inductor integral → GY gets i → gives τ to the inertia, which integrates it.
+#[test]
+fn an_imported_model_gets_its_bond_graph() {
+    let model = crate::modelica::import(include_str!("../../modelica/testdata/omedit_motor_step.mo"), None).unwrap();
+    let g = BondGraph::from_network(&model.network).unwrap();
+    junction(&g, ElementKind::One, &["stepVoltage", "resistor", "inductor", "emf"]);
+    let gy = element(&g, "emf", ElementKind::GY).id;
+    let inertia = element(&g, "inertia", ElementKind::I).id;
+    assert!(g.neighbours(gy).contains(&inertia));
+    assert_eq!(state_names(&g), BTreeSet::from(["inductor.p", "inertia.p"]));
+    assert!(g.conflicts.is_empty());
+}
+
+/// Two ideal current sources in series: both would set the loop's one current.
+#[test]
+fn two_current_sources_in_series_are_a_conflict_between_sources() {
+    let mut net = Network::new();
+    let step = StepSignal {
+        before: 0.0,
+        after: 1.0,
+        time: 0.0,
+    };
+    net.add("s1", Source::Current(step)).unwrap();
+    net.add("s2", Source::Current(step)).unwrap();
+    net.add("r", Resistor { resistance: 2.0 }).unwrap();
+    net.connect("s1.p", "s2.n").unwrap();
+    net.connect("s2.p", "r.p").unwrap();
+    net.connect("r.n", "s1.n").unwrap();
+    let g = BondGraph::from_network(&net).unwrap();
+    let c = g.conflicts.iter().find(|c| c.kind == ConflictKind::Sources).unwrap();
+    assert_eq!(c.components, ["s2", "s1"]);
+    assert!(g.notes.iter().any(|n| n.contains("no ground")), "{:?}", g.notes);
+}
+
+#[test]
+fn bad_networks_are_errors_naming_the_problem() {
+    let e = BondGraph::from_network(&Network::new()).unwrap_err().to_string();
+    assert!(e.contains("no components"), "{e}");
+    let mut net = two_inductor_motor("l1", "l2");
+    net.add("bad", Resistor { resistance: f64::NAN }).unwrap();
+    let e = BondGraph::from_network(&net).unwrap_err().to_string();
+    assert!(e.contains("bad") && e.contains("finite"), "{e}");
+}
+
+/// The SVG: a document with every element's label, one group per element, the derivative
+/// ones boxed in red, the legend and the states.
+#[test]
+fn the_svg_has_every_label_and_marks_derivative_causality() {
+    let g = graph_of(Scenario::RobotCurrentStep).with_title("robot-current-step");
+    let svg = g.to_svg();
+    assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+    assert!(svg.contains("Bond graph — robot-current-step"));
+    for e in &g.elements {
+        assert!(svg.contains(&e.label), "{}", e.label);
+    }
+    assert_eq!(svg.matches(r#"<g class="element">"#).count(), g.elements.len());
+    assert_eq!(svg.matches(r#"<g class="bond""#).count(), g.bonds.len());
+    assert_eq!(svg.matches(r##"fill="#fdecea" stroke="#c62828" stroke-width"##).count(), 2);
+    assert!(svg.contains("derivative causality") && svg.contains("arm.spring.q"));
+    assert_eq!(svg.matches("<g").count(), svg.matches("</g>").count());
+    assert_eq!(svg.matches("<text").count(), svg.matches("</text>").count());
+}
+
+/// Equal JSON trees, numbers to 1e-14 relative (serde_json parses the last digit of some floats
+/// differently).
+fn same(a: &serde_json::Value, b: &serde_json::Value) -> bool {
+    use serde_json::Value as V;
+    match (a, b) {
+        (V::Number(x), V::Number(y)) => {
+            let (x, y) = (x.as_f64().unwrap_or(f64::NAN), y.as_f64().unwrap_or(f64::NAN));
+            x == y || (x - y).abs() <= 1e-14 * x.abs().max(y.abs())
+        }
+        (V::Array(x), V::Array(y)) => x.len() == y.len() && x.iter().zip(y).all(|(x, y)| same(x, y)),
+        (V::Object(x), V::Object(y)) => x.len() == y.len() && x.iter().all(|(k, v)| y.get(k).is_some_and(|w| same(v, w))),
+        _ => a == b,
+    }
+}
+
+#[test]
+fn the_json_round_trips() {
+    for s in [Scenario::RobotCurrentStep, Scenario::MotorTwoInductors, Scenario::RobotCurrentController] {
+        let g = graph_of(s);
+        let text = serde_json::to_string(&g).unwrap();
+        let back: BondGraph = serde_json::from_str(&text).unwrap();
+        assert_eq!((&back.elements.len(), &back.bonds, &back.states, &back.conflicts), (&g.elements.len(), &g.bonds, &g.states, &g.conflicts));
+        let (v, w) = (serde_json::to_value(&g).unwrap(), serde_json::to_value(&back).unwrap());
+        assert!(same(&v, &w), "{}", s.name());
+        assert!(v["elements"][0]["kind"].is_string() && v["bonds"][0]["stroke"].is_string());
+        // and a changed graph is not the same
+        let mut other = back.clone();
+        other.elements[3].causality = Some(Causality::Derivative);
+        assert!(!same(&v, &serde_json::to_value(&other).unwrap()));
+    }
+}
+
+/// The layout: left to right along the power path, and no two label boxes overlap (the
+/// whole robot, with the controller's extra inductor).
+#[test]
+fn the_layout_runs_along_the_power_path_without_overlaps() {
+    for s in [Scenario::RobotCurrentStep, Scenario::RobotCurrentController, Scenario::MotorTwoInductors] {
+        let g = graph_of(s);
+        for (i, a) in g.elements.iter().enumerate() {
+            assert!(a.x - a.width / 2.0 >= 0.0 && a.x + a.width / 2.0 <= g.width, "{}", a.label);
+            assert!(a.y - a.height / 2.0 >= 0.0 && a.y + a.height / 2.0 <= g.height, "{}", a.label);
+            for b in &g.elements[i + 1..] {
+                let apart = (a.x - b.x).abs() >= (a.width + b.width) / 2.0 || (a.y - b.y).abs() >= (a.height + b.height) / 2.0;
+                assert!(apart, "{}: {} overlaps {}", s.name(), a.label, b.label);
+            }
+        }
+    }
+    let g = graph_of(Scenario::RobotCurrentStep);
+    let x = |c: &str, k: ElementKind| element(&g, c, k).x;
+    let path = [
+        x("source", ElementKind::Sf),
+        x("motor.emf", ElementKind::GY),
+        x("belt.small_disc.gear", ElementKind::TF),
+        x("belt.large_disc.gear", ElementKind::TF),
+        x("screw.gear", ElementKind::TF),
+        x("arm", ElementKind::I),
+    ];
+    assert!(path.windows(2).all(|w| w[0] < w[1]), "{path:?}");
+    // one row: the spine at one height
+    let spine: BTreeSet<i64> = g
+        .elements
+        .iter()
+        .filter(|e| e.kind.is_junction() || e.kind.is_two_port())
+        .map(|e| e.y.round() as i64)
+        .collect();
+    assert_eq!(spine.len(), 1);
+    // a bond's marks: the half-arrow at `to`, the stroke at the end receiving the effort
+    for b in &g.bonds {
+        let m = g.bond_marks(b);
+        assert_eq!(m.half_arrow[0], m.line[1]);
+        let at = if b.stroke == StrokeEnd::To { m.line[1] } else { m.line[0] };
+        let mid = ((m.stroke[0].0 + m.stroke[1].0) / 2.0, (m.stroke[0].1 + m.stroke[1].1) / 2.0);
+        assert!((mid.0 - at.0).abs() < 1e-9 && (mid.1 - at.1).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn every_scenario_gets_a_graph_and_free_shaft_motors_differ_from_the_robot() {
+    for &s in Scenario::ALL {
+        let g = graph_of(s);
+        assert!(!g.elements.is_empty() && !g.states.is_empty(), "{}", s.name());
+        assert!(g.to_text().contains("STATES"));
+    }
+    let mut f = Scenario::RobotCurrentStep.fidelity();
+    f.load = Load::FreeShaft;
+    let g = BondGraph::from_network(&robot::network(&Scenario::RobotCurrentStep.parameters(), &f).unwrap()).unwrap();
+    assert_eq!(state_names(&g), BTreeSet::from(["motor.p"]));
 }
