@@ -153,6 +153,13 @@ impl eframe::App for MeasbotApp {
                         let msg = self.platform.save_text(&name, "text/plain", &wb.text());
                         wb.messages.push(msg);
                     }
+                    Request::ExportBondGraphSvg => {
+                        let msg = match st.bond_graph_svg() {
+                            Some(svg) => self.platform.save_text(&st.bond_graph_file_name(), "image/svg+xml", &svg),
+                            None => "no bond graph to export (open it first)".into(),
+                        };
+                        st.notices.push(msg);
+                    }
                     Request::OpenModel => {}
                     Request::CopyWorkbenchLink => match st.workbench_link() {
                         Ok(link) => {

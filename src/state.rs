@@ -2,6 +2,7 @@
 //! pinned baselines, the time cursor, the URL fragment and the scripting snapshot.
 //! UI code reads this and edits parameters through it; the physics stays in `measbot-sim`.
 
+use measbot_sim::analysis::bond_graph::BondGraph;
 use measbot_sim::analysis::{self, Analysis, AnalysisOptions, SolverComparison};
 use measbot_sim::params::{fmt_num, ParamKey, Parameters};
 use measbot_sim::scenario::{Channel, Run, Scenario, SimResult};
@@ -45,6 +46,8 @@ pub enum Request {
     ExportWorkbenchCsv,
     /// Copy a link that carries the workbench's model.
     CopyWorkbenchLink,
+    /// Save the current configuration's bond graph as SVG.
+    ExportBondGraphSvg,
 }
 
 /// Whether a URL fragment carries a workbench model (`…&model=…`): then it wins over the
@@ -160,6 +163,16 @@ pub struct AppState {
     pub mode: Mode,
     /// The model workbench.
     pub workbench: crate::workbench::WorkbenchState,
+    // --- bond graph (Scenarios mode) ---
+    /// Whether the bond-graph window is open.
+    pub show_bond_graph: bool,
+    /// The bond graph of the current parameters and modelling choices (or why there is none),
+    /// built by [`AppState::refresh_bond_graph`] when the configuration changes, not per frame.
+    pub bond_graph: Option<Result<BondGraph, String>>,
+    /// The configuration `bond_graph` was built for.
+    bond_graph_for: Option<(Parameters, measbot_sim::robot::Fidelity)>,
+    /// The component whose element the pointer is on in the bond graph.
+    pub bond_graph_highlight: Option<String>,
 }
 
 impl AppState {
@@ -189,6 +202,10 @@ impl AppState {
             pins_made: 0,
             mode: Mode::Scenarios,
             workbench: Default::default(),
+            show_bond_graph: false,
+            bond_graph: None,
+            bond_graph_for: None,
+            bond_graph_highlight: None,
         };
         s.recompute();
         s
@@ -340,7 +357,52 @@ impl AppState {
             Err(e) => self.error = Some(e),
         }
         self.cursor_s = self.cursor_s.clamp(0.0, self.run.t_end);
+        self.refresh_bond_graph();
         self.solve_ms = start.elapsed().as_secs_f64() * 1e3;
+    }
+
+    /// Opens or closes the bond-graph window (building the graph when it opens).
+    pub fn toggle_bond_graph(&mut self) {
+        self.show_bond_graph = !self.show_bond_graph;
+        self.refresh_bond_graph();
+    }
+
+    /// Builds the bond graph of the current parameters and modelling choices when the window is
+    /// open and they changed since it was built; a network the graph cannot represent leaves
+    /// the reason instead.
+    pub fn refresh_bond_graph(&mut self) {
+        let config = (self.run.params.clone(), self.run.fidelity);
+        if !self.show_bond_graph || self.bond_graph_for.as_ref() == Some(&config) {
+            return;
+        }
+        let title = {
+            let diff: Vec<String> = self.differences().into_iter().map(|(k, v)| format!("{k}={v}")).collect();
+            if diff.is_empty() {
+                self.run.scenario.name().to_string()
+            } else {
+                format!("{} ({})", self.run.scenario.name(), diff.join(", "))
+            }
+        };
+        self.bond_graph = Some(
+            measbot_sim::robot::network(&self.run.params, &self.run.fidelity)
+                .and_then(|net| BondGraph::from_network(&net))
+                .map(|g| g.with_title(title))
+                .map_err(|e| e.to_string()),
+        );
+        self.bond_graph_for = Some(config);
+    }
+
+    /// The bond graph as SVG, when there is one.
+    pub fn bond_graph_svg(&self) -> Option<String> {
+        match &self.bond_graph {
+            Some(Ok(g)) => Some(g.to_svg()),
+            _ => None,
+        }
+    }
+
+    /// Suggested file name for the bond graph's SVG.
+    pub fn bond_graph_file_name(&self) -> String {
+        format!("measbot-{}-bond-graph.svg", self.run.scenario.name())
     }
 
     /// Runs the Task 10 solver comparison.

@@ -5,6 +5,7 @@
 
 pub mod analysis_panel;
 pub mod animation;
+pub mod bond_graph;
 pub mod params_panel;
 pub mod plots;
 pub mod scenario_bar;
@@ -87,6 +88,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         .frame(side)
         .exact_size(STATUS_HEIGHT)
         .show(ui, |ui| status_line(ui, state));
+    bond_graph::window(ui.ctx(), state);
     let centre_frame = egui::Frame::central_panel(ui.style()).fill(egui::Color32::TRANSPARENT);
     if width < NARROW_WIDTH {
         egui::CentralPanel::default().frame(centre_frame).show(ui, |ui| {

@@ -97,6 +97,14 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         {
             state.requests.push(Request::ExportCsv);
         }
+        // bond graph (seed 001): the window is drawn by `ui::bond_graph::window`
+        if ui
+            .selectable_label(state.show_bond_graph, "Bond graph")
+            .on_hover_text("the model's bond graph with causality, its states next to the composer's (seed 001, exercises 3–4)")
+            .clicked()
+        {
+            state.toggle_bond_graph();
+        }
     });
     ui.label(egui::RichText::new(state.run.description()).italics());
     ui.horizontal_wrapped(|ui| {

@@ -51,7 +51,10 @@ fn a_set_changes_the_graph_and_svg_and_text_are_written() {
         "text",
     ]);
     assert_eq!(code, 0, "{err}");
-    assert!(out.contains("motor.L is in derivative causality") && out.contains("Preparation 5"), "{out}");
+    assert!(
+        out.contains("motor.L is in derivative causality") && out.contains("Preparation 5"),
+        "{out}"
+    );
     assert!(out.contains("the composer refuses this model"), "{out}");
     let file = std::env::temp_dir().join(format!("measbot-bondgraph-{}.svg", std::process::id()));
     let path = file.to_string_lossy().to_string();

@@ -108,7 +108,10 @@ impl Graph {
     }
 
     fn name(&self, n: usize) -> String {
-        self.nodes[n].component.clone().unwrap_or_else(|| self.nodes[n].kind.symbol().to_string())
+        self.nodes[n]
+            .component
+            .clone()
+            .unwrap_or_else(|| self.nodes[n].kind.symbol().to_string())
     }
 
     /// Removes junction or element `n` and its bonds; queues the zero each bond carried.
@@ -487,7 +490,12 @@ pub(crate) fn build(net: &Network) -> Result<Structure, SimError> {
                 }
                 let (a, b) = oriented(node(0), node(1));
                 let (da, db) = (BondDomain::of(list.nodes[a].domain), BondDomain::of(list.nodes[b].domain));
-                let tf = g.node(ElementKind::TF, da, Some(name), parameter("n", n, "rad/m", "φ = n·s: ω = n·v, F = n·τ"));
+                let tf = g.node(
+                    ElementKind::TF,
+                    da,
+                    Some(name),
+                    parameter("n", n, "rad/m", "φ = n·s: ω = n·v, F = n·τ"),
+                );
                 g.bond(mech[a], tf, da);
                 g.bond(tf, mech[b], db);
             }
@@ -511,7 +519,11 @@ pub(crate) fn build(net: &Network) -> Result<Structure, SimError> {
             Component::ConstantForce(c) => {
                 let d = BondDomain::of(c.domain);
                 let f = finite(name, "F", c.force)?;
-                let (symbol, unit) = if c.domain == Domain::Rotational { ("τ", "N·m") } else { ("F", "N") };
+                let (symbol, unit) = if c.domain == Domain::Rotational {
+                    ("τ", "N·m")
+                } else {
+                    ("F", "N")
+                };
                 let se = g.node(ElementKind::Se, d, Some(name), parameter(symbol, f, unit, "constant effort"));
                 g.bond(se, mech[node(0)], d);
                 forces.push(se);
@@ -519,7 +531,12 @@ pub(crate) fn build(net: &Network) -> Result<Structure, SimError> {
             Component::Resistor(r) => {
                 let value = finite(name, "R", r.resistance)?;
                 let branch = electrical_branch(&mut g, &elec, node(0), node(1), name);
-                let el = g.node(ElementKind::R, BondDomain::Electrical, Some(name), parameter("R", value, "Ω", "u = R·i"));
+                let el = g.node(
+                    ElementKind::R,
+                    BondDomain::Electrical,
+                    Some(name),
+                    parameter("R", value, "Ω", "u = R·i"),
+                );
                 g.bond(branch, el, BondDomain::Electrical);
             }
             Component::Inductor(l) => {
@@ -563,11 +580,21 @@ pub(crate) fn build(net: &Network) -> Result<Structure, SimError> {
                 let (kind, p) = match s {
                     Source::Voltage(v) => (
                         ElementKind::Se,
-                        parameter("u_m", finite(name, "u_m", v.after)?, "V", format!("voltage source u_m(t): {}", step_text(v, "V"))),
+                        parameter(
+                            "u_m",
+                            finite(name, "u_m", v.after)?,
+                            "V",
+                            format!("voltage source u_m(t): {}", step_text(v, "V")),
+                        ),
                     ),
                     Source::Current(c) => (
                         ElementKind::Sf,
-                        parameter("i", finite(name, "i", c.after)?, "A", format!("ideal current source i(t): {}", step_text(c, "A"))),
+                        parameter(
+                            "i",
+                            finite(name, "i", c.after)?,
+                            "A",
+                            format!("ideal current source i(t): {}", step_text(c, "A")),
+                        ),
                     ),
                     Source::PiController {
                         reference,
@@ -631,7 +658,8 @@ pub(crate) fn build(net: &Network) -> Result<Structure, SimError> {
     }
     for (j, name) in &grounds {
         if g.nodes[*j].alive {
-            g.notes.push(format!("{name}: ground, its zero-potential 0-junction is removed with its bonds"));
+            g.notes
+                .push(format!("{name}: ground, its zero-potential 0-junction is removed with its bonds"));
             g.remove_all(*j, Zero::Effort, &mut queue);
         }
     }

@@ -213,7 +213,11 @@ pub(crate) fn assign(s: Structure) -> Result<BondGraph, SimError> {
         if !e.kind.is_junction() && !e.kind.is_two_port() && at[e.id].len() > 1 {
             return Err(SimError::invalid_model(
                 name(e),
-                format!("a one-port {} with {} bonds: the junction structure is inconsistent", e.kind.symbol(), at[e.id].len()),
+                format!(
+                    "a one-port {} with {} bonds: the junction structure is inconsistent",
+                    e.kind.symbol(),
+                    at[e.id].len()
+                ),
             ));
         }
         if e.kind.is_two_port() && at[e.id].len() != 2 {

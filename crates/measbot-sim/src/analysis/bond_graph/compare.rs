@@ -19,11 +19,7 @@ pub(crate) fn compare(graph: &BondGraph, net: &Network) -> StateComparison {
             let mut differences = vec![format!(
                 "the composer refuses this network ({e}), so it has no states to compare; the bond graph is drawn all the same"
             )];
-            if let Some(c) = graph
-                .conflicts
-                .iter()
-                .find(|c| c.kind == super::ConflictKind::ImposedBySource)
-            {
+            if let Some(c) = graph.conflicts.iter().find(|c| c.kind == super::ConflictKind::ImposedBySource) {
                 differences.push(format!(
                     "the reason shows in the bond graph: {} is in derivative causality, imposed by {}",
                     c.components[0],

@@ -239,7 +239,10 @@ impl BondGraph {
         BondMarks {
             line: [p1, p2],
             half_arrow: [p2, barb],
-            stroke: [(at.0 - nx * MARK_PX, at.1 - ny * MARK_PX), (at.0 + nx * MARK_PX, at.1 + ny * MARK_PX)],
+            stroke: [
+                (at.0 - nx * MARK_PX, at.1 - ny * MARK_PX),
+                (at.0 + nx * MARK_PX, at.1 + ny * MARK_PX),
+            ],
         }
     }
 }

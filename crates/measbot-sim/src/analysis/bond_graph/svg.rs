@@ -17,7 +17,10 @@ const GREEN: &str = "#2e7d32";
 
 /// Escapes text for XML.
 fn esc(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
 }
 
 impl BondGraph {
@@ -94,7 +97,11 @@ impl BondGraph {
                 "#000"
             };
             let (x, y) = (e.x, e.y);
-            let _ = write!(s, r#"<g class="element"><title>{}</title>"#, esc(&format!("{}\n{}", e.label, self.describe(e.id))));
+            let _ = write!(
+                s,
+                r#"<g class="element"><title>{}</title>"#,
+                esc(&format!("{}\n{}", e.label, self.describe(e.id)))
+            );
             if derivative {
                 let _ = write!(
                     s,

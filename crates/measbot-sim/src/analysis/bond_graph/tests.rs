@@ -25,7 +25,12 @@ fn causality(g: &BondGraph, component: &str, kind: ElementKind) -> Causality {
 fn around(g: &BondGraph, j: usize) -> BTreeSet<String> {
     g.neighbours(j)
         .into_iter()
-        .map(|k| g.elements[k].component.clone().unwrap_or_else(|| g.elements[k].kind.symbol().into()))
+        .map(|k| {
+            g.elements[k]
+                .component
+                .clone()
+                .unwrap_or_else(|| g.elements[k].kind.symbol().into())
+        })
         .collect()
 }
 
@@ -65,7 +70,12 @@ fn state_names(g: &BondGraph) -> BTreeSet<&str> {
 #[test]
 fn the_motor_is_conflict_free_with_the_current_and_speed_as_states() {
     let g = graph_of(Scenario::MotorFreeShaft);
-    assert_eq!((count(&g, ElementKind::One), count(&g, ElementKind::Zero)), (2, 0), "{}", g.to_text());
+    assert_eq!(
+        (count(&g, ElementKind::One), count(&g, ElementKind::Zero)),
+        (2, 0),
+        "{}",
+        g.to_text()
+    );
     assert_eq!(g.bonds.len(), 7);
     junction(&g, ElementKind::One, &["source", "motor.R", "motor.L", "motor.emf"]);
     junction(&g, ElementKind::One, &["motor", "motor.friction", "motor.emf"]);
@@ -77,16 +87,25 @@ fn the_motor_is_conflict_free_with_the_current_and_speed_as_states() {
     assert!(g.conflicts.is_empty(), "{:?}", g.conflicts);
     assert_eq!(state_names(&g), BTreeSet::from(["motor.L.p", "motor.p"]));
     let units: Vec<(&str, &str)> = g.states.iter().map(|s| (s.name.as_str(), s.unit.as_str())).collect();
-    assert!(units.contains(&("motor.L.p", "V·s")) && units.contains(&("motor.p", "N·m·s")), "{units:?}");
+    assert!(
+        units.contains(&("motor.L.p", "V·s")) && units.contains(&("motor.p", "N·m·s")),
+        "{units:?}"
+    );
     // the GY: both strokes away from it (it receives ω and i, gives k_τ·i and k_τ·ω)
     let gy = element(&g, "motor.emf", ElementKind::GY).id;
     assert!(g.bonds_at(gy).all(|b| b.effort_to() != gy));
     // exercise 3: the composer's i and ω match, its angle φ is the extra pure integrator
     let rows = &g.comparison.rows;
-    let pair = |bg: &str| rows.iter().find(|r| r.bond_graph.as_deref() == Some(bg)).and_then(|r| r.composer.clone());
+    let pair = |bg: &str| {
+        rows.iter()
+            .find(|r| r.bond_graph.as_deref() == Some(bg))
+            .and_then(|r| r.composer.clone())
+    };
     assert_eq!(pair("motor.L.p").as_deref(), Some("motor.current"));
     assert_eq!(pair("motor.p").as_deref(), Some("motor.w"));
-    assert!(rows.iter().any(|r| r.composer.as_deref() == Some("motor.phi") && !r.matched && r.explanation.contains("pure integrator")));
+    assert!(rows
+        .iter()
+        .any(|r| r.composer.as_deref() == Some("motor.phi") && !r.matched && r.explanation.contains("pure integrator")));
 
     // the lab's second Se: a load torque on the shaft
     let s = Scenario::MotorFreeShaft;
@@ -140,7 +159,13 @@ fn two_inductor_motor(first: &str, second: &str) -> Network {
         },
     )
     .unwrap();
-    net.add("frame", Fixed { domain: Domain::Rotational }).unwrap();
+    net.add(
+        "frame",
+        Fixed {
+            domain: Domain::Rotational,
+        },
+    )
+    .unwrap();
     for (a, b) in [
         ("source.p", "resistor.p"),
         ("resistor.n", &format!("{first}.p")),
@@ -178,13 +203,26 @@ fn two_inductors_in_series_leave_one_state_and_the_second_in_derivative_causalit
     let c = &g.conflicts[0];
     assert_eq!(c.kind, ConflictKind::DependentStorage);
     assert_eq!(c.components, ["inductor2", "inductor1"]);
-    assert!(c.explanation.contains("in series") && c.explanation.contains("exercise 4"), "{}", c.explanation);
+    assert!(
+        c.explanation.contains("in series") && c.explanation.contains("exercise 4"),
+        "{}",
+        c.explanation
+    );
     let marked = element(&g, "inductor2", ElementKind::I);
     assert_eq!(marked.note.as_deref(), Some(c.explanation.as_str()));
     // the composer's one current ↔ the first inductor's flux linkage; the merge is said
-    let row = g.comparison.rows.iter().find(|r| r.composer.as_deref().is_some_and(|c| c.ends_with("current"))).unwrap();
+    let row = g
+        .comparison
+        .rows
+        .iter()
+        .find(|r| r.composer.as_deref().is_some_and(|c| c.ends_with("current")))
+        .unwrap();
     assert_eq!(row.bond_graph.as_deref(), Some("inductor1.p"));
-    assert!(row.explanation.contains("merges") && row.explanation.contains("inductor2"), "{}", row.explanation);
+    assert!(
+        row.explanation.contains("merges") && row.explanation.contains("inductor2"),
+        "{}",
+        row.explanation
+    );
     // the other order: the inductor added first keeps the state
     let g = BondGraph::from_network(&two_inductor_motor("inductor2", "inductor1")).unwrap();
     assert_eq!(causality(&g, "inductor2", ElementKind::I), Causality::Integral);
@@ -209,7 +247,10 @@ fn a_current_source_puts_the_inductor_in_derivative_causality_and_the_composer_r
     f.electrical = Electrical::CurrentSource;
     f.inductance = InductanceModel::Linear;
     let net = robot::network(&s.parameters(), &f).unwrap();
-    assert!(net.compose().is_err(), "the composer refuses an ideal current source with inductance");
+    assert!(
+        net.compose().is_err(),
+        "the composer refuses an ideal current source with inductance"
+    );
     let g = BondGraph::from_network(&net).unwrap();
     junction(&g, ElementKind::One, &["source", "motor.R", "motor.L", "motor.emf"]);
     assert_eq!(causality(&g, "source", ElementKind::Sf), Causality::EffortIn);
@@ -222,7 +263,10 @@ fn a_current_source_puts_the_inductor_in_derivative_causality_and_the_composer_r
         assert!(c.explanation.contains(word), "{word}: {}", c.explanation);
     }
     let cmp = &g.comparison;
-    assert!(cmp.composer_error.as_deref().is_some_and(|e| e.contains("current source")), "{cmp:?}");
+    assert!(
+        cmp.composer_error.as_deref().is_some_and(|e| e.contains("current source")),
+        "{cmp:?}"
+    );
     assert!(cmp.rows.iter().all(|r| r.composer.is_none() && !r.matched));
     assert!(cmp.differences.iter().any(|d| d.contains("motor.L") && d.contains("derivative")));
     // without the inductance (the lab's choice) nothing is in derivative causality
@@ -252,20 +296,38 @@ fn a_current_source_puts_the_inductor_in_derivative_causality_and_the_composer_r
 #[test]
 fn the_whole_robot_has_five_states_and_two_inertias_in_derivative_causality() {
     let g = graph_of(Scenario::RobotCurrentStep);
-    assert_eq!((count(&g, ElementKind::One), count(&g, ElementKind::Zero)), (4, 2), "{}", g.to_text());
+    assert_eq!(
+        (count(&g, ElementKind::One), count(&g, ElementKind::Zero)),
+        (4, 2),
+        "{}",
+        g.to_text()
+    );
     assert_eq!(g.elements.len(), 24);
     assert_eq!(g.bonds.len(), 23);
     let loop_junction = junction(&g, ElementKind::One, &["source", "motor.R", "motor.emf"]);
     let shaft = junction(
         &g,
         ElementKind::One,
-        &["motor", "belt.small_disc", "motor.friction", "belt.small_disc.friction", "motor.emf", "belt.small_disc.gear"],
+        &[
+            "motor",
+            "belt.small_disc",
+            "motor.friction",
+            "belt.small_disc.friction",
+            "motor.emf",
+            "belt.small_disc.gear",
+        ],
     );
     junction(&g, ElementKind::Zero, &["belt.small_disc.gear", "belt", "belt.large_disc.gear"]);
     junction(
         &g,
         ElementKind::One,
-        &["belt.large_disc.gear", "belt.large_disc", "screw", "belt.large_disc.friction", "screw.gear"],
+        &[
+            "belt.large_disc.gear",
+            "belt.large_disc",
+            "screw",
+            "belt.large_disc.friction",
+            "screw.gear",
+        ],
     );
     let spring = junction(&g, ElementKind::Zero, &["screw.gear", "arm.spring", "1"]);
     let arm = junction(&g, ElementKind::One, &["0", "arm", "arm.friction", "arm.gravity"]);
@@ -292,15 +354,14 @@ fn the_whole_robot_has_five_states_and_two_inertias_in_derivative_causality() {
     }
     // the junction rules hold at every junction: one bond brings the common variable in
     for e in g.elements.iter().filter(|e| e.kind.is_junction()) {
-        let bringing = g
-            .bonds_at(e.id)
-            .filter(|b| (b.effort_to() == e.id) == (e.kind == K::Zero))
-            .count();
+        let bringing = g.bonds_at(e.id).filter(|b| (b.effort_to() == e.id) == (e.kind == K::Zero)).count();
         assert_eq!(bringing, 1, "junction #{} {:?}", e.id, around(&g, e.id));
     }
     // the Sf sets the loop current: its stroke at the Sf
     let sf = element(&g, "source", K::Sf).id;
-    assert!(g.bonds_at(loop_junction).any(|b| b.other(loop_junction) == sf && b.effort_to() == sf));
+    assert!(g
+        .bonds_at(loop_junction)
+        .any(|b| b.other(loop_junction) == sf && b.effort_to() == sf));
     // the motor's I sets ω₁: its bond's stroke at the I
     let motor = element(&g, "motor", K::I).id;
     assert!(g.bonds_at(shaft).any(|b| b.other(shaft) == motor && b.effort_to() == motor));
@@ -308,7 +369,12 @@ fn the_whole_robot_has_five_states_and_two_inertias_in_derivative_causality() {
         state_names(&g),
         BTreeSet::from(["motor.p", "belt.large_disc.p", "belt.q", "arm.p", "arm.spring.q"])
     );
-    let deflections: Vec<&str> = g.states.iter().filter(|s| s.name.ends_with(".q")).map(|s| s.unit.as_str()).collect();
+    let deflections: Vec<&str> = g
+        .states
+        .iter()
+        .filter(|s| s.name.ends_with(".q"))
+        .map(|s| s.unit.as_str())
+        .collect();
     assert_eq!(deflections, ["m", "m"]);
     let kinds: Vec<ConflictKind> = g.conflicts.iter().map(|c| c.kind).collect();
     assert_eq!(kinds, [ConflictKind::DependentStorage; 2]);
@@ -333,7 +399,12 @@ fn the_whole_robot_has_five_states_and_two_inertias_in_derivative_causality() {
     .map(|(a, b)| (a.to_string(), b.to_string()))
     .collect();
     assert_eq!(matched, expected);
-    let unmatched: BTreeSet<&str> = cmp.rows.iter().filter(|r| !r.matched).filter_map(|r| r.composer.as_deref()).collect();
+    let unmatched: BTreeSet<&str> = cmp
+        .rows
+        .iter()
+        .filter(|r| !r.matched)
+        .filter_map(|r| r.composer.as_deref())
+        .collect();
     assert_eq!(unmatched, BTreeSet::from(["motor.phi", "belt.large_disc.phi", "arm.s"]));
     assert!(cmp.differences.iter().any(|d| d.contains("motor + belt.small_disc")));
 }
@@ -367,7 +438,12 @@ fn the_current_controller_is_a_modulated_source_with_a_signal_part() {
     assert_eq!(g.states.len(), 6);
     assert_eq!(g.signal_parts.len(), 1);
     assert_eq!(g.signal_parts[0].states, ["controller.integral"]);
-    let row = g.comparison.rows.iter().find(|r| r.composer.as_deref() == Some("controller.integral")).unwrap();
+    let row = g
+        .comparison
+        .rows
+        .iter()
+        .find(|r| r.composer.as_deref() == Some("controller.integral"))
+        .unwrap();
     assert!(!row.matched && row.explanation.contains("signal"));
 }
 
@@ -455,11 +531,18 @@ fn same(a: &serde_json::Value, b: &serde_json::Value) -> bool {
 
 #[test]
 fn the_json_round_trips() {
-    for s in [Scenario::RobotCurrentStep, Scenario::MotorTwoInductors, Scenario::RobotCurrentController] {
+    for s in [
+        Scenario::RobotCurrentStep,
+        Scenario::MotorTwoInductors,
+        Scenario::RobotCurrentController,
+    ] {
         let g = graph_of(s);
         let text = serde_json::to_string(&g).unwrap();
         let back: BondGraph = serde_json::from_str(&text).unwrap();
-        assert_eq!((&back.elements.len(), &back.bonds, &back.states, &back.conflicts), (&g.elements.len(), &g.bonds, &g.states, &g.conflicts));
+        assert_eq!(
+            (&back.elements.len(), &back.bonds, &back.states, &back.conflicts),
+            (&g.elements.len(), &g.bonds, &g.states, &g.conflicts)
+        );
         let (v, w) = (serde_json::to_value(&g).unwrap(), serde_json::to_value(&back).unwrap());
         assert!(same(&v, &w), "{}", s.name());
         assert!(v["elements"][0]["kind"].is_string() && v["bonds"][0]["stroke"].is_string());
@@ -474,7 +557,11 @@ fn the_json_round_trips() {
 /// whole robot, with the controller's extra inductor).
 #[test]
 fn the_layout_runs_along_the_power_path_without_overlaps() {
-    for s in [Scenario::RobotCurrentStep, Scenario::RobotCurrentController, Scenario::MotorTwoInductors] {
+    for s in [
+        Scenario::RobotCurrentStep,
+        Scenario::RobotCurrentController,
+        Scenario::MotorTwoInductors,
+    ] {
         let g = graph_of(s);
         for (i, a) in g.elements.iter().enumerate() {
             assert!(a.x - a.width / 2.0 >= 0.0 && a.x + a.width / 2.0 <= g.width, "{}", a.label);

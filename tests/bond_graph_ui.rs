@@ -1,0 +1,164 @@
+//! The bond-graph window driven through the UI by labels (egui_kittest over AccessKit): opened by
+//! its button in the scenario bar, its elements and states shown, hover naming the component,
+//! the graph following a fidelity switch, the SVG export request, and a software-rendered frame.
+
+use egui_kittest::kittest::Queryable;
+use egui_kittest::Harness;
+use measbot::state::{AppState, Request};
+use measbot_sim::analysis::bond_graph::Causality;
+use measbot_sim::scenario::Scenario;
+
+fn harness(scenario: Scenario) -> Harness<'static, AppState> {
+    Harness::builder()
+        .with_size(egui::vec2(1440.0, 900.0))
+        .with_max_steps(64)
+        .build_ui_state(|ui, state: &mut AppState| measbot::ui::show(ui, state), AppState::new(scenario))
+}
+
+fn open(h: &mut Harness<'static, AppState>) {
+    h.get_by_label("Bond graph").click();
+    h.run();
+    assert!(h.state().show_bond_graph);
+}
+
+/// The whole robot: the window shows every element by its label (`I: motor`, `TF: screw.gear`,
+/// …), the five states and the two inertias in derivative causality; hovering one highlights
+/// its component and says why.
+#[test]
+fn the_window_shows_the_robot_graph_and_hover_names_the_component() {
+    let mut h = harness(Scenario::RobotCurrentStep);
+    h.run();
+    assert!(h.state().bond_graph.is_none(), "built only when opened");
+    open(&mut h);
+    let graph = match &h.state().bond_graph {
+        Some(Ok(g)) => g.clone(),
+        other => panic!("no graph: {other:?}"),
+    };
+    assert!(h.query_by_label_contains("Bond graph of robot-current-step").is_some());
+    for e in graph.elements.iter().filter(|e| e.component.is_some()) {
+        assert!(h.query_by_label(&e.label).is_some(), "{} is not shown", e.label);
+    }
+    for s in ["motor.p", "belt.large_disc.p", "belt.q", "arm.p", "arm.spring.q"] {
+        assert!(h.query_by_label_contains(&format!("{s} [")).is_some(), "state {s}");
+    }
+    assert!(h
+        .query_by_label_contains("the composer merges the rigidly connected motor + belt.small_disc")
+        .is_some());
+    assert!(h.query_by_label_contains("screw is in derivative causality").is_some());
+    // hover: the component is highlighted and the tooltip gives parameter and causality
+    h.get_by_label("I: belt.small_disc").hover();
+    h.run();
+    assert_eq!(h.state().bond_graph_highlight.as_deref(), Some("belt.small_disc"));
+    assert!(h.query_by_label_contains("component belt.small_disc").is_some());
+    let j = graph.element_of("belt.small_disc").and_then(|e| e.parameter.clone()).unwrap();
+    let text = format!("J = {} kg·m²", measbot_sim::params::fmt_num(j.value));
+    assert!(h.query_by_label_contains(&text).is_some(), "{text}");
+    assert!(h.query_by_label_contains("derivative causality (no state of its own)").is_some());
+    h.get_by_label("C: arm.spring").hover();
+    h.run();
+    assert_eq!(h.state().bond_graph_highlight.as_deref(), Some("arm.spring"));
+    assert!(h.query_by_label_contains("k = 75000 N/m").is_some());
+    // export: a request with an SVG to save
+    h.get_by_label("Export SVG").click();
+    h.run();
+    assert!(h.state().requests.contains(&Request::ExportBondGraphSvg));
+    let svg = h.state().bond_graph_svg().unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("I: belt.small_disc"));
+    // closing by the toggle
+    h.get_by_label("Bond graph").click();
+    h.run();
+    assert!(!h.state().show_bond_graph && h.query_by_label("Export SVG").is_none());
+}
+
+/// A fidelity switch rebuilds the graph (once, not per frame): with the rigid belt the belt's
+/// C is gone and the large disc's inertia joins the motor's in derivative causality.
+#[test]
+fn the_graph_follows_the_configuration() {
+    let mut h = harness(Scenario::RobotCurrentStep);
+    open(&mut h);
+    assert!(h.query_by_label("C: belt").is_some());
+    h.state_mut().set("fidelity.belt", "rigid").unwrap();
+    h.run();
+    let g = match &h.state().bond_graph {
+        Some(Ok(g)) => g.clone(),
+        other => panic!("{other:?}"),
+    };
+    assert!(g
+        .element_of("belt")
+        .is_none_or(|e| e.kind != measbot_sim::analysis::bond_graph::ElementKind::C));
+    assert_eq!(
+        g.element_of("belt.large_disc").and_then(|e| e.causality),
+        Some(Causality::Derivative)
+    );
+    assert!(h.query_by_label("C: belt").is_none());
+    assert!(g.title.contains("fidelity.belt=rigid"), "{}", g.title);
+    // frames without a change keep the same graph
+    let before = h.state().bond_graph.clone();
+    h.run();
+    assert_eq!(h.state().bond_graph, before);
+}
+
+/// The two-inductor motor: the conflict of exercise 4 in the window's list.
+#[test]
+fn the_two_inductor_conflict_is_listed() {
+    let mut h = harness(Scenario::MotorTwoInductors);
+    open(&mut h);
+    assert!(h.query_by_label_contains("motor.L2 is in derivative causality").is_some());
+    assert!(h.query_by_label("I: motor.L2").is_some());
+}
+
+/// Every text of the bond graphs of all scenarios (what the window, the tooltips and the SVG
+/// show) has a glyph in the app's font, the DejaVu subset.
+#[test]
+fn every_bond_graph_text_has_a_glyph() {
+    let ctx = egui::Context::default();
+    measbot::ui::install_fonts(&ctx);
+    ctx.run_ui(egui::RawInput::default(), |_| {}).textures_delta.clear();
+    let mut texts = Vec::new();
+    for &s in Scenario::ALL {
+        let mut state = AppState::new(s);
+        state.toggle_bond_graph();
+        let Some(Ok(g)) = &state.bond_graph else { panic!("{}", s.name()) };
+        texts.push(g.to_text());
+        texts.extend((0..g.elements.len()).map(|k| g.describe(k)));
+    }
+    ctx.fonts_mut(|fonts| {
+        let font = egui::FontId::proportional(14.0);
+        for t in &texts {
+            let missing: String = t.chars().filter(|&c| !c.is_control() && !fonts.has_glyph(&font, c)).collect();
+            assert!(missing.is_empty(), "no glyph for {missing:?}");
+        }
+    });
+}
+
+/// The window drawn by the real renderer: the red boxes of the two inertias in derivative
+/// causality are there (pixels of the derivative colour), and the frame is written to
+/// `$TMPDIR/measbot-bond-graph-window.png` to look at.
+#[test]
+fn software_rendered_window_shows_the_derivative_boxes() {
+    let mut h = Harness::builder().with_size(egui::vec2(1400.0, 860.0)).wgpu().build_ui_state(
+        |ui, state: &mut AppState| measbot::ui::show(ui, state),
+        AppState::new(Scenario::RobotCurrentStep),
+    );
+    h.run();
+    open(&mut h);
+    h.get_by_label("I: screw").hover();
+    h.run();
+    let img = h.render().expect("render with Mesa's software rasterizer");
+    let (w, hgt) = img.dimensions();
+    let path = std::env::temp_dir().join("measbot-bond-graph-window.png");
+    let file = std::fs::File::create(&path).unwrap();
+    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), w, hgt);
+    enc.set_color(png::ColorType::Rgba);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.write_header().unwrap().write_image_data(img.as_raw()).unwrap();
+    // the derivative colour (dark theme 255,120,110 or light 198,40,40), within a few levels
+    let red = img
+        .pixels()
+        .filter(|p| {
+            let [r, g, b, _] = p.0;
+            (r > 180 && (g as i32 - 120).abs() < 25 && (b as i32 - 110).abs() < 25) || (r > 170 && g < 70 && b < 70)
+        })
+        .count();
+    assert!(red > 200, "{red} pixels of the derivative colour");
+}
