@@ -272,9 +272,8 @@ pub(crate) fn assign(s: Structure) -> Result<BondGraph, SimError> {
         scap.set(b, junction, Some(e.id));
     }
     // 4. whatever is still free: an algebraic loop
-    for b in 0..bonds.len() {
+    for (b, &(f, t, _)) in bonds.iter().enumerate() {
         if scap.effort_to[b].is_none() {
-            let (f, t, _) = bonds[b];
             scap.set(b, t, None);
             conflicts.push(Conflict {
                 kind: ConflictKind::AlgebraicLoop,

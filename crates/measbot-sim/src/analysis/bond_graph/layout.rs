@@ -141,7 +141,7 @@ pub(crate) fn layout(g: &mut BondGraph) {
     // right edge so far per row: [spine, above, below]
     let mut right = vec![[f64::NEG_INFINITY; 3]; rows];
     let mut centre = vec![0.0f64; columns];
-    for c in 0..columns {
+    for (c, centre) in centre.iter_mut().enumerate() {
         let mut x = MARGIN;
         for &k in order.iter().filter(|&&k| column[k] == c) {
             let bands = [
@@ -155,7 +155,7 @@ pub(crate) fn layout(g: &mut BondGraph) {
                 }
             }
         }
-        centre[c] = x;
+        *centre = x;
         for &k in order.iter().filter(|&&k| column[k] == c) {
             let widths = [g.elements[k].width, row_width(&up[k], g), row_width(&down[k], g)];
             for (band, w) in widths.into_iter().enumerate() {
