@@ -173,6 +173,8 @@ pub struct AppState {
     bond_graph_for: Option<(Parameters, measbot_sim::robot::Fidelity)>,
     /// The component whose element the pointer is on in the bond graph.
     pub bond_graph_highlight: Option<String>,
+    /// How many times the bond graph was built this session.
+    pub bond_graph_builds: u64,
 }
 
 impl AppState {
@@ -206,6 +208,7 @@ impl AppState {
             bond_graph: None,
             bond_graph_for: None,
             bond_graph_highlight: None,
+            bond_graph_builds: 0,
         };
         s.recompute();
         s
@@ -371,8 +374,11 @@ impl AppState {
     /// open and they changed since it was built; a network the graph cannot represent leaves
     /// the reason instead.
     pub fn refresh_bond_graph(&mut self) {
+        if !self.show_bond_graph {
+            return;
+        }
         let config = (self.run.params.clone(), self.run.fidelity);
-        if !self.show_bond_graph || self.bond_graph_for.as_ref() == Some(&config) {
+        if self.bond_graph_for.as_ref() == Some(&config) {
             return;
         }
         let title = {
@@ -390,6 +396,7 @@ impl AppState {
                 .map_err(|e| e.to_string()),
         );
         self.bond_graph_for = Some(config);
+        self.bond_graph_builds += 1;
     }
 
     /// The bond graph as SVG, when there is one.

@@ -77,8 +77,10 @@ fn the_graph_follows_the_configuration() {
     let mut h = harness(Scenario::RobotCurrentStep);
     open(&mut h);
     assert!(h.query_by_label("C: belt").is_some());
+    let builds = h.state().bond_graph_builds;
     h.state_mut().set("fidelity.belt", "rigid").unwrap();
     h.run();
+    assert_eq!(h.state().bond_graph_builds, builds + 1);
     let g = match &h.state().bond_graph {
         Some(Ok(g)) => g.clone(),
         other => panic!("{other:?}"),
@@ -92,10 +94,19 @@ fn the_graph_follows_the_configuration() {
     );
     assert!(h.query_by_label("C: belt").is_none());
     assert!(g.title.contains("fidelity.belt=rigid"), "{}", g.title);
-    // frames without a change keep the same graph
-    let before = h.state().bond_graph.clone();
+    // frames without a change, and a change of horizon, build nothing
     h.run();
-    assert_eq!(h.state().bond_graph, before);
+    h.state_mut().set("t-end", "5").unwrap();
+    h.run();
+    assert_eq!(h.state().bond_graph_builds, builds + 1);
+    // while the window is closed nothing is built; opening it catches up
+    h.get_by_label("Bond graph").click();
+    h.run();
+    h.state_mut().set("fidelity.belt", "elastic").unwrap();
+    assert_eq!(h.state().bond_graph_builds, builds + 1);
+    open(&mut h);
+    assert_eq!(h.state().bond_graph_builds, builds + 2);
+    assert!(h.query_by_label("C: belt").is_some());
 }
 
 /// The two-inductor motor: the conflict of exercise 4 in the window's list.

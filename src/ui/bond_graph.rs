@@ -8,7 +8,7 @@
 
 use crate::state::{AppState, Request};
 use egui::{pos2, vec2, Align2, Color32, FontId, Pos2, Rect, Sense, Stroke};
-use measbot_sim::analysis::bond_graph::{BondGraph, Causality, JUNCTION_PX, NAME_PX, SYMBOL_PX};
+use measbot_sim::analysis::bond_graph::{BondGraph, Causality, ANNOTATION_PX, JUNCTION_PX, NAME_PX, SYMBOL_PX};
 
 /// The graph is drawn at most this much larger than its layout.
 const MAX_SCALE: f32 = 1.2;
@@ -111,20 +111,31 @@ pub fn bond_graph_ui(ui: &mut egui::Ui, graph: &BondGraph, highlight: &mut Optio
                     );
                 }
                 Some(c) => {
+                    // as in the SVG: symbol, name and the annotation of derivative causality
+                    let line = |dy: f32| pos2(r.center().x, r.top() + dy * scale);
                     painter.text(
-                        pos2(r.center().x, r.center().y - 3.0 * scale),
-                        Align2::CENTER_BOTTOM,
+                        line(10.0),
+                        Align2::CENTER_CENTER,
                         e.kind.symbol(),
                         FontId::proportional(SYMBOL_PX as f32 * scale),
                         colour,
                     );
                     painter.text(
-                        pos2(r.center().x, r.center().y + 1.0 * scale),
-                        Align2::CENTER_TOP,
+                        line(26.0),
+                        Align2::CENTER_CENTER,
                         c,
                         FontId::proportional(NAME_PX as f32 * scale),
                         colour,
                     );
+                    if let Some(a) = graph.annotation(e.id) {
+                        painter.text(
+                            line(40.0),
+                            Align2::CENTER_CENTER,
+                            a,
+                            FontId::proportional(ANNOTATION_PX as f32 * scale),
+                            colours.derivative,
+                        );
+                    }
                 }
             }
             // hover: the element's component, parameter, causality and note

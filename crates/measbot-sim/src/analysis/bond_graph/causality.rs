@@ -123,7 +123,7 @@ fn explain(x: &Element, by: &Element, shared_junction: bool) -> (ConflictKind, S
     if by.kind.is_source() {
         let text = if x.kind == ElementKind::I && x.domain == BondDomain::Electrical && by.kind == ElementKind::Sf {
             format!(
-                "{xn} is in derivative causality: the ideal current source {bn} imposes the loop current i on the 1-junction it shares with the inductor, so the inductor cannot integrate its voltage — its voltage L·di/dt is algebraic, a derivative of the source current (infinite at a current step), and it has no state. This is Preparation 5's problem with an ideal current source and an inductance, and why measbot's composer refuses this model: leave the inductance out (the lab's choice) or drive the motor with a voltage source or the current controller"
+                "{xn} is in derivative causality: the ideal current source ({bn}) imposes the loop current i on the 1-junction it shares with the inductor, so the inductor cannot integrate its voltage — its voltage L·di/dt is algebraic, a derivative of the source current (infinite at a current step), and it has no state. This is Preparation 5's problem with an ideal current source and an inductance, and why measbot's composer refuses this model: leave the inductance out (the lab's choice) or drive the motor with a voltage source or the current controller"
             )
         } else {
             let what = if by.kind == ElementKind::Sf { "flow" } else { "effort" };

@@ -16,6 +16,10 @@ pub const SYMBOL_PX: f64 = 14.0;
 pub const NAME_PX: f64 = 11.0;
 /// Font size of a junction's symbol (`0`, `1`) [px].
 pub const JUNCTION_PX: f64 = 16.0;
+/// Font size of the annotation under a storage in derivative causality [px].
+pub const ANNOTATION_PX: f64 = 10.0;
+/// Estimated advance of one character at [`ANNOTATION_PX`] [px].
+const ANNOTATION_CHAR: f64 = 5.9;
 /// Estimated advance of one character at [`NAME_PX`] [px] (DejaVu Sans, generous).
 const NAME_CHAR: f64 = 6.4;
 /// Estimated advance of one character at [`SYMBOL_PX`], bold [px].
@@ -33,14 +37,17 @@ const MARGIN: f64 = 20.0;
 /// Length of a half-arrow's barb and half the causal stroke [px].
 pub const MARK_PX: f64 = 8.0;
 
-/// The box size of an element's label: a junction's symbol, or the symbol over the component name.
-fn box_size(kind: ElementKind, component: Option<&str>) -> (f64, f64) {
+/// The box size of an element's label: a junction's symbol, or the symbol over the component
+/// name (and under it the annotation of derivative causality).
+fn box_size(kind: ElementKind, component: Option<&str>, annotation: Option<&str>) -> (f64, f64) {
     if kind.is_junction() {
         return (20.0, 22.0);
     }
     let symbol = kind.symbol().chars().count() as f64 * SYMBOL_CHAR;
     let name = component.map_or(0.0, |c| c.chars().count() as f64 * NAME_CHAR);
-    (symbol.max(name) + 10.0, if component.is_some() { 36.0 } else { 22.0 })
+    let note = annotation.map_or(0.0, |a| a.chars().count() as f64 * ANNOTATION_CHAR);
+    let height = if component.is_some() { 36.0 } else { 22.0 } + if annotation.is_some() { 13.0 } else { 0.0 };
+    (symbol.max(name).max(note) + 10.0, height)
 }
 
 /// Which side of its junction a one-port goes: storages above, the rest below.
@@ -51,8 +58,9 @@ fn above(kind: ElementKind) -> bool {
 /// Lays the graph out: sets every element's x, y, width, height and the graph's size.
 pub(crate) fn layout(g: &mut BondGraph) {
     let n = g.elements.len();
-    for e in g.elements.iter_mut() {
-        let (w, h) = box_size(e.kind, e.component.as_deref());
+    let annotations: Vec<Option<String>> = (0..n).map(|k| g.annotation(k)).collect();
+    for (e, a) in g.elements.iter_mut().zip(&annotations) {
+        let (w, h) = box_size(e.kind, e.component.as_deref(), a.as_deref());
         e.width = w;
         e.height = h;
     }

@@ -45,7 +45,7 @@ mod svg;
 #[cfg(test)]
 mod tests;
 
-pub use layout::{BondMarks, JUNCTION_PX, MARK_PX, NAME_PX, SYMBOL_PX};
+pub use layout::{BondMarks, ANNOTATION_PX, JUNCTION_PX, MARK_PX, NAME_PX, SYMBOL_PX};
 
 use crate::compose::Network;
 use crate::error::SimError;
@@ -440,6 +440,21 @@ impl BondGraph {
     /// The elements joined to `element` by a bond, in bond order.
     pub fn neighbours(&self, element: usize) -> Vec<usize> {
         self.bonds_at(element).map(|b| b.other(element)).collect()
+    }
+
+    /// The short text drawn under a storage in derivative causality (`derivative: set by
+    /// motor.L1`): which source or storage fixed its variable. The reason in full is its note.
+    pub fn annotation(&self, element: usize) -> Option<String> {
+        let e = self.elements.get(element)?;
+        if e.causality != Some(Causality::Derivative) {
+            return None;
+        }
+        let by = self
+            .conflicts
+            .iter()
+            .find(|c| c.element == element)
+            .and_then(|c| c.components.get(1))?;
+        Some(format!("derivative: set by {by}"))
     }
 
     /// The elements in derivative causality.

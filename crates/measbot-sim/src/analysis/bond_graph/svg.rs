@@ -2,7 +2,7 @@
 //! with their component names, bonds with half-arrows and causal strokes, storages in derivative
 //! causality in red, a legend, the states and the conflicts in words below the drawing.
 
-use super::layout::{JUNCTION_PX, NAME_PX, SYMBOL_PX};
+use super::layout::{ANNOTATION_PX, JUNCTION_PX, NAME_PX, SYMBOL_PX};
 use super::{BondGraph, Causality};
 use std::fmt::Write;
 
@@ -122,14 +122,24 @@ impl BondGraph {
                     );
                 }
                 Some(c) => {
+                    // the symbol and the name centred in the box, the annotation in a last line
+                    let top = y - e.height / 2.0;
                     let _ = write!(
                         s,
                         r#"<text x="{x:.1}" y="{:.1}" font-size="{SYMBOL_PX}" font-weight="bold" text-anchor="middle" fill="{colour}">{}</text><text x="{x:.1}" y="{:.1}" font-size="{NAME_PX}" text-anchor="middle" fill="{colour}">{}</text>"#,
-                        y - 3.0,
+                        top + 15.0,
                         e.kind.symbol(),
-                        y + 12.0,
+                        top + 30.0,
                         esc(c)
                     );
+                    if let Some(a) = self.annotation(e.id) {
+                        let _ = write!(
+                            s,
+                            r#"<text x="{x:.1}" y="{:.1}" font-size="{ANNOTATION_PX}" font-style="italic" text-anchor="middle" fill="{RED}">{}</text>"#,
+                            top + 43.0,
+                            esc(&a)
+                        );
+                    }
                 }
             }
             let _ = writeln!(s, "</g>");

@@ -510,6 +510,13 @@ fn the_svg_has_every_label_and_marks_derivative_causality() {
     assert_eq!(svg.matches(r#"<g class="bond""#).count(), g.bonds.len());
     assert_eq!(svg.matches(r##"fill="#fdecea" stroke="#c62828" stroke-width"##).count(), 2);
     assert!(svg.contains("derivative causality") && svg.contains("arm.spring.q"));
+    // on the graph: what fixed each storage in derivative causality
+    assert!(svg.contains("derivative: set by motor<") && svg.contains("derivative: set by belt.large_disc<"));
+    assert_eq!(
+        g.annotation(element(&g, "screw", ElementKind::I).id).as_deref(),
+        Some("derivative: set by belt.large_disc")
+    );
+    assert_eq!(g.annotation(element(&g, "motor", ElementKind::I).id), None);
     assert_eq!(svg.matches("<g").count(), svg.matches("</g>").count());
     assert_eq!(svg.matches("<text").count(), svg.matches("</text>").count());
 }
@@ -554,21 +561,27 @@ fn the_json_round_trips() {
 }
 
 /// The layout: left to right along the power path, and no two label boxes overlap (the
-/// whole robot, with the controller's extra inductor).
+/// whole robot, with the controller's extra inductor, with the rigid belt).
 #[test]
 fn the_layout_runs_along_the_power_path_without_overlaps() {
-    for s in [
-        Scenario::RobotCurrentStep,
-        Scenario::RobotCurrentController,
-        Scenario::MotorTwoInductors,
-    ] {
-        let g = graph_of(s);
+    // the rigid belt puts the large disc and the screw side by side in derivative causality
+    let mut rigid = Scenario::RobotCurrentStep.fidelity();
+    rigid.belt = robot::Compliance::Rigid;
+    let rigid = BondGraph::from_network(&robot::network(&Scenario::RobotCurrentStep.parameters(), &rigid).unwrap()).unwrap();
+    assert_eq!(rigid.derivative_elements().count(), 3, "{}", rigid.to_text());
+    let graphs = [
+        ("robot-current-step", graph_of(Scenario::RobotCurrentStep)),
+        ("robot-current-controller", graph_of(Scenario::RobotCurrentController)),
+        ("motor-two-inductors", graph_of(Scenario::MotorTwoInductors)),
+        ("rigid belt", rigid),
+    ];
+    for (s, g) in graphs {
         for (i, a) in g.elements.iter().enumerate() {
             assert!(a.x - a.width / 2.0 >= 0.0 && a.x + a.width / 2.0 <= g.width, "{}", a.label);
             assert!(a.y - a.height / 2.0 >= 0.0 && a.y + a.height / 2.0 <= g.height, "{}", a.label);
             for b in &g.elements[i + 1..] {
                 let apart = (a.x - b.x).abs() >= (a.width + b.width) / 2.0 || (a.y - b.y).abs() >= (a.height + b.height) / 2.0;
-                assert!(apart, "{}: {} overlaps {}", s.name(), a.label, b.label);
+                assert!(apart, "{s}: {} overlaps {}", a.label, b.label);
             }
         }
     }
