@@ -204,14 +204,36 @@ impl Graph {
         Ok(())
     }
 
-    /// Merges adjacent junctions of one type and removes 2-port junctions, until neither applies.
-    fn simplify(&mut self, rank: &[usize]) {
+    /// Merges adjacent junctions of one type, removes 2-port junctions and pairs of opposite
+    /// bonds between two junctions (their powers cancel), until none applies; whether anything
+    /// changed.
+    fn simplify(&mut self, rank: &[usize]) -> bool {
+        let mut any = false;
         loop {
             let mut changed = false;
+            // a bond there and one back between the same two junctions carry e·f both ways: nothing
+            for b in 0..self.bonds.len() {
+                let RawBond { from, to, alive, .. } = self.bonds[b];
+                if !alive || !self.nodes[from].kind.is_junction() || !self.nodes[to].kind.is_junction() {
+                    continue;
+                }
+                let back = (b + 1..self.bonds.len()).find(|&c| self.bonds[c].alive && self.bonds[c].from == to && self.bonds[c].to == from);
+                if let Some(c) = back {
+                    self.bonds[b].alive = false;
+                    self.bonds[c].alive = false;
+                    changed = true;
+                }
+            }
             // same-type neighbours merge (the joining bond goes; a bond that becomes a loop too)
             for b in 0..self.bonds.len() {
                 let RawBond { from, to, alive, .. } = self.bonds[b];
                 if !alive || !self.nodes[from].alive || !self.nodes[to].alive {
+                    continue;
+                }
+                if from == to {
+                    // a junction bonded to itself (a rigid connection from a node to itself)
+                    self.bonds[b].alive = false;
+                    changed = true;
                     continue;
                 }
                 let (kf, kt) = (self.nodes[from].kind, self.nodes[to].kind);
@@ -269,8 +291,34 @@ impl Graph {
                 changed = true;
             }
             if !changed {
-                break;
+                return any;
             }
+            any = true;
+        }
+    }
+
+    /// Removes the junctions left with one bond (an open pin, a free end), carrying on the zero
+    /// they impose, until there are none.
+    fn settle(&mut self, queue: &mut VecDeque<(usize, Zero)>) -> Result<(), SimError> {
+        self.propagate(queue)?;
+        loop {
+            let dangling: Vec<usize> = (0..self.nodes.len())
+                .filter(|&n| self.nodes[n].alive && self.nodes[n].kind.is_junction() && self.alive_bonds(n).len() <= 1)
+                .collect();
+            if dangling.is_empty() {
+                return Ok(());
+            }
+            for n in dangling {
+                if self.nodes[n].alive {
+                    let zero = if self.nodes[n].kind == ElementKind::One {
+                        Zero::Effort
+                    } else {
+                        Zero::Flow
+                    };
+                    self.remove_all(n, zero, queue);
+                }
+            }
+            self.propagate(queue)?;
         }
     }
 }
@@ -679,29 +727,15 @@ pub(crate) fn build(net: &Network) -> Result<Structure, SimError> {
             g.remove_all(elec[reference], Zero::Effort, &mut queue);
         }
     }
-    g.propagate(&mut queue)?;
-    // a junction left with one bond fixes the zero it cannot balance (an open pin, a free end)
+    // a junction left with one bond fixes the zero it cannot balance (an open pin, a free end);
+    // simplifying can leave such junctions again
     loop {
-        let dangling: Vec<usize> = (0..g.nodes.len())
-            .filter(|&n| g.nodes[n].alive && g.nodes[n].kind.is_junction() && g.alive_bonds(n).len() <= 1)
-            .collect();
-        if dangling.is_empty() {
+        g.settle(&mut queue)?;
+        let rank = ranks(&g, root);
+        if !g.simplify(&rank) {
             break;
         }
-        for n in dangling {
-            if g.nodes[n].alive {
-                let zero = if g.nodes[n].kind == ElementKind::One {
-                    Zero::Effort
-                } else {
-                    Zero::Flow
-                };
-                g.remove_all(n, zero, &mut queue);
-            }
-        }
-        g.propagate(&mut queue)?;
     }
-    let rank = ranks(&g, root);
-    g.simplify(&rank);
     Ok(compact(g, signal_parts))
 }
 

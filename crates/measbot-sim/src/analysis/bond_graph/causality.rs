@@ -286,6 +286,30 @@ pub(crate) fn assign(s: Structure) -> Result<BondGraph, SimError> {
             });
         }
     }
+    // every junction's variable set by exactly one bond, or the loop that prevents it said
+    for j in elements.iter().filter(|e| e.kind.is_junction()) {
+        let setting = scap.at[j.id].iter().filter(|&&b| scap.determines(b, j.id)).count();
+        if setting != 1 {
+            let (what, names) = if j.kind == ElementKind::Zero {
+                ("effort", "0")
+            } else {
+                ("flow", "1")
+            };
+            let components: Vec<String> = scap.at[j.id]
+                .iter()
+                .filter_map(|&b| elements[scap.other(b, j.id)].component.clone())
+                .collect();
+            conflicts.push(Conflict {
+                kind: ConflictKind::OverDetermined,
+                element: j.id,
+                components: components.clone(),
+                explanation: format!(
+                    "a {names}-junction ({}) gets its common {what} from {setting} bonds instead of one: a loop in the junction structure with no storage to break it (e.g. a spring or gear with both ends on one massless node), so no causality satisfies it",
+                    if components.is_empty() { "between junctions".to_string() } else { components.join(", ") }
+                ),
+            });
+        }
+    }
     let effort_to: Vec<usize> = scap.effort_to.iter().map(|e| e.unwrap_or(usize::MAX)).collect();
     let cause = scap.cause.clone();
     let at = scap.at.clone();

@@ -327,6 +327,9 @@ pub enum ConflictKind {
     Sources,
     /// Bonds left free after the R's (an algebraic loop of resistors): causality chosen arbitrarily.
     AlgebraicLoop,
+    /// A junction whose common variable more than one bond sets (a loop in the junction
+    /// structure with no storage to break it): no consistent causality there.
+    OverDetermined,
 }
 
 /// A causality problem in words, with the elements concerned.

@@ -626,3 +626,119 @@ fn every_scenario_gets_a_graph_and_free_shaft_motors_differ_from_the_robot() {
     let g = BondGraph::from_network(&robot::network(&Scenario::RobotCurrentStep.parameters(), &f).unwrap()).unwrap();
     assert_eq!(state_names(&g), BTreeSet::from(["motor.p"]));
 }
+
+/// Random networks (a fixed-seed generator over every component type and random connections
+/// of matching ports, including parallel branches, loops and dangling ports): the graph is
+/// built or refused with an error, never a panic; when built, every junction obeys its rule
+/// unless a conflict between sources or an algebraic loop is reported, every storage has a
+/// causality, and no two label boxes overlap.
+#[test]
+fn random_networks_never_panic_and_keep_the_junction_rules() {
+    use crate::elements::{Component, IdealGear, IdealGearR2T, Mass, RigidConnection, Spring, SpringLaw};
+    let mut seed: u64 = 0x2545_f491_4f6c_dd1d;
+    let mut next = |n: usize| {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed % n as u64) as usize
+    };
+    let step = StepSignal {
+        before: 0.0,
+        after: 1.0,
+        time: 0.0,
+    };
+    let (mut built, mut refused, mut ruleless_count) = (0, 0, 0usize);
+    for _ in 0..3000 {
+        let mut net = Network::new();
+        let mut ports: Vec<(String, crate::elements::PortKind)> = Vec::new();
+        for k in 0..2 + next(9) {
+            let d = if next(2) == 0 { Domain::Rotational } else { Domain::Translational };
+            let c: Component = match next(14) {
+                0 => Inertia { inertia: 1.0 }.into(),
+                1 => Mass { mass: 2.0 }.into(),
+                2 => Damper { domain: d, damping: 0.5 }.into(),
+                3 => Spring {
+                    domain: d,
+                    law: SpringLaw::Linear { stiffness: 10.0 },
+                    damping: next(2) as f64,
+                }
+                .into(),
+                4 => RigidConnection { domain: d }.into(),
+                5 => IdealGearR2T { ratio_rad_per_m: 3.0 }.into(),
+                6 => IdealGear { ratio: 2.0 }.into(),
+                7 => Fixed { domain: d }.into(),
+                8 => ConstantForce { domain: d, force: 1.0 }.into(),
+                9 => Resistor { resistance: 1.0 }.into(),
+                10 => Inductor::Linear {
+                    name: String::new(),
+                    inductance: 0.1,
+                }
+                .into(),
+                11 => Emf { constant: 0.05 }.into(),
+                12 => if next(2) == 0 {
+                    Source::Voltage(step)
+                } else {
+                    Source::Current(step)
+                }
+                .into(),
+                _ => Ground.into(),
+            };
+            let name = format!("c{k}");
+            for p in c.ports() {
+                ports.push((format!("{name}.{}", p.name), p.kind));
+            }
+            net.add(&name, c).unwrap();
+        }
+        for _ in 0..next(2 * ports.len() + 1) {
+            let (a, b) = (next(ports.len()), next(ports.len()));
+            if a != b && ports[a].1 == ports[b].1 {
+                net.connect(&ports[a].0, &ports[b].0).unwrap();
+            }
+        }
+        let g = match BondGraph::from_network(&net) {
+            Ok(g) => g,
+            Err(e) => {
+                // only the refusals of an unsatisfiable source
+                let e = e.to_string();
+                assert!(
+                    e.contains("cannot impose its"),
+                    "{e}\n{:?}\n{:?}",
+                    net.components().map(|(n, c)| format!("{n}: {}", c.type_name())).collect::<Vec<_>>(),
+                    net.connections().collect::<Vec<_>>()
+                );
+                refused += 1;
+                continue;
+            }
+        };
+        built += 1;
+        let ruleless: bool = g.conflicts.iter().any(|c| {
+            matches!(
+                c.kind,
+                ConflictKind::Sources | ConflictKind::AlgebraicLoop | ConflictKind::OverDetermined
+            )
+        });
+        ruleless_count += usize::from(ruleless);
+        for e in &g.elements {
+            if e.kind.is_junction() && !ruleless {
+                let bringing = g
+                    .bonds_at(e.id)
+                    .filter(|b| (b.effort_to() == e.id) == (e.kind == ElementKind::Zero))
+                    .count();
+                assert_eq!(bringing, 1, "junction #{}\n{}", e.id, g.to_text());
+            }
+            if e.kind.is_storage() {
+                assert!(e.causality.is_some(), "{}", e.label);
+            }
+        }
+        for (i, a) in g.elements.iter().enumerate() {
+            for b in &g.elements[i + 1..] {
+                let apart =
+                    (a.x - b.x).abs() >= (a.width + b.width) / 2.0 - 1e-6 || (a.y - b.y).abs() >= (a.height + b.height) / 2.0 - 1e-6;
+                assert!(apart, "{} overlaps {}\n{}", a.label, b.label, g.to_text());
+            }
+        }
+        let _ = g.to_svg();
+    }
+    println!("random networks: {built} built, {refused} refused, {ruleless_count} with a loop or source conflict");
+    assert!(built > 1000, "built {built}, refused {refused}");
+}
