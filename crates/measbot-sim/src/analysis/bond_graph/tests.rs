@@ -742,3 +742,44 @@ fn random_networks_never_panic_and_keep_the_junction_rules() {
     println!("random networks: {built} built, {refused} refused, {ruleless_count} with a loop or source conflict");
     assert!(built > 1000, "built {built}, refused {refused}");
 }
+
+/// The arm spring with parallel damping (`arm.spring_damping` = 40 N·s/m) and the saturating
+/// inductor of exercise 5.
+///
+/// By hand: spring and damper in parallel share the relative velocity v_nut − v_arm and their
+/// forces add, so the spring's 0-junction (its force) bonds to a 1-junction of the relative
+/// velocity carrying `C: arm.spring` and `R: arm.spring`. SCAP: the C is free → integral (it
+/// receives v_rel, gives k·δ), the R then receives v_rel too (F_d = d·v_rel); the 1-junction's
+/// flow comes from the 0-junction. Still 5 states. The saturating coil is one nonlinear I:
+/// its state is p = Φ/k₃ with Φ = k₁·atan(k₂·i).
+#[test]
+fn a_damped_spring_and_a_saturating_inductor() {
+    let s = Scenario::RobotCurrentStep;
+    let mut p = s.parameters();
+    p.set(crate::params::ParamKey::ArmSpringDamping, 40.0).unwrap();
+    let g = BondGraph::from_network(&robot::network(&p, &s.fidelity()).unwrap()).unwrap();
+    let relative = junction(&g, ElementKind::One, &["0", "arm.spring"]);
+    let parts: Vec<ElementKind> = g.neighbours(relative).iter().map(|&k| g.elements[k].kind).collect();
+    assert_eq!(parts.iter().filter(|k| **k == ElementKind::C).count(), 1);
+    assert_eq!(parts.iter().filter(|k| **k == ElementKind::R).count(), 1);
+    let r = g
+        .neighbours(relative)
+        .into_iter()
+        .find(|&k| g.elements[k].kind == ElementKind::R)
+        .unwrap();
+    assert_eq!(g.elements[r].causality, Some(Causality::FlowIn));
+    assert_eq!(g.elements[r].parameter.as_ref().map(|p| p.value), Some(40.0));
+    assert_eq!(causality(&g, "arm.spring", ElementKind::C), Causality::Integral);
+    assert_eq!(g.states.len(), 5);
+    // the force junction: the screw's TF, the relative velocity's 1 and the arm's 1
+    let force = junction(&g, ElementKind::Zero, &["screw.gear", "1"]);
+    assert_eq!(g.neighbours(force).len(), 3);
+    assert!(g.neighbours(force).contains(&relative));
+
+    let g = graph_of(Scenario::MotorNonlinearInductor);
+    let l = element(&g, "motor.L(i)", ElementKind::I);
+    assert_eq!(l.causality, Some(Causality::Integral));
+    assert!(l.parameter.as_ref().is_some_and(|p| p.law.starts_with("nonlinear I")));
+    let st = g.states.iter().find(|s| s.component == "motor.L(i)").unwrap();
+    assert!(st.quantity.contains("Φ = k₁·atan(k₂·i)") && st.unit == "V·s", "{st:?}");
+}
