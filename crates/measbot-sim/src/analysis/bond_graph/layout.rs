@@ -41,7 +41,7 @@ pub const MARK_PX: f64 = 8.0;
 /// name (and under it the annotation of derivative causality).
 fn box_size(kind: ElementKind, component: Option<&str>, annotation: Option<&str>) -> (f64, f64) {
     if kind.is_junction() {
-        return (20.0, 22.0);
+        return (30.0, 30.0);
     }
     let symbol = kind.symbol().chars().count() as f64 * SYMBOL_CHAR;
     let name = component.map_or(0.0, |c| c.chars().count() as f64 * NAME_CHAR);
