@@ -14,6 +14,8 @@ USAGE
   measbot-cli sweep     --scenario NAME --param KEY --from A --to B --steps N [--log] [--set KEY=VALUE]... [--format csv|json]
   measbot-cli linearize --scenario NAME [--set KEY=VALUE]... | --model FILE.mo [--class C] [--set PATH=VALUE]...
                         [--inputs u_m,T_load,...] [--outputs NAME,...] [--format text|json|matlab|numpy] [--out FILE]
+  measbot-cli bondgraph --scenario NAME [--set KEY=VALUE]... | --model FILE.mo [--class PACKAGE.MODEL] [--set C.P=V]...
+                        [--format json|svg|text] [--out FILE]
 
 KEYS for --set: every key of `measbot-cli params` (SI units; overrides exactly that constant), and
   fidelity.source=voltage|current|controller   fidelity.inductance=none|linear|two-in-series|nonlinear
@@ -33,6 +35,9 @@ STATE SPACE (linearize): A, B, C, D with the names and units of states, inputs a
   flange port (F@arm.flange_a, T@belt.large_disc.flange_a) for an external force or torque there;
   by default all but the flange forces. --outputs: channel names (scenario) or MSL paths (--model);
   by default every channel (every state variable for --model).
+BONDGRAPH: the model's bond graph (0- and 1-junctions, Se, Sf, R, C, I, TF, GY) with causality by
+  SCAP, the states it implies, storages in derivative causality explained, and the states compared
+  with the composer's; JSON by default, --format svg draws it, --format text lists it.
 ";
 
 /// Sub-command.
@@ -56,6 +61,8 @@ pub enum Command {
     /// State space A, B, C, D of a scenario or a Modelica model.
     Linearize,
     // --- end linearize ---
+    /// The bond graph of a scenario or a Modelica model.
+    Bondgraph,
 }
 
 /// Output format.
@@ -69,6 +76,8 @@ pub enum Format {
     Json,
     /// Modelica text.
     Modelica,
+    /// SVG drawing (bondgraph).
+    Svg,
 }
 
 /// Parsed arguments.
@@ -111,9 +120,10 @@ pub fn parse(argv: &[String]) -> Result<Args, String> {
         Some("sweep") => Command::Sweep,
         Some("export") => Command::Export,
         Some("linearize") | Some("linearise") => Command::Linearize,
+        Some("bondgraph") => Command::Bondgraph,
         Some(other) => {
             return Err(format!(
-                "unknown command '{other}': use params, scenarios, simulate, analyse, sweep, export or linearize (see --help)"
+                "unknown command '{other}': use params, scenarios, simulate, analyse, sweep, export, linearize or bondgraph (see --help)"
             ))
         }
     };
@@ -187,13 +197,14 @@ pub fn parse(argv: &[String]) -> Result<Args, String> {
             "--class" => a.class = Some(value("a class path such as Measbot.RobotCurrentStep")?),
             "--output" => a.outputs = Some(value("variable paths separated by commas")?),
             "--format" => {
-                let f = value("text, csv, json or modelica")?;
+                let f = value("text, csv, json, modelica or svg")?;
                 a.format = Some(match f.as_str() {
                     "text" => Format::Text,
                     "csv" => Format::Csv,
                     "json" => Format::Json,
                     "modelica" => Format::Modelica,
-                    _ => return Err(format!("--format '{f}' is not one of text | csv | json | modelica")),
+                    "svg" => Format::Svg,
+                    _ => return Err(format!("--format '{f}' is not one of text | csv | json | modelica | svg")),
                 });
             }
             other => return Err(format!("unknown option '{other}' (see --help)")),

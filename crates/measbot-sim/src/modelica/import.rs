@@ -837,7 +837,12 @@ impl<'a> Flattener<'a> {
                         ClassRole::StepCurrent | ClassRole::ConstantCurrent | ClassRole::SignalCurrent
                     ) =>
                 {
-                    format!("{name}.{}", if pin == "p" { "n" } else { "p" })
+                    let swapped = match pin {
+                        "p" => "n",
+                        "n" => "p",
+                        signal => signal,
+                    };
+                    format!("{name}.{swapped}")
                 }
                 _ => port.to_string(),
             }
