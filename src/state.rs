@@ -417,7 +417,12 @@ impl AppState {
 
     /// The bond graph as SVG, when there is one.
     pub fn bond_graph_svg(&self) -> Option<String> {
-        match &self.bond_graph {
+        let graph = if self.mode == Mode::Workbench {
+            &self.workbench.bond_graph
+        } else {
+            &self.bond_graph
+        };
+        match graph {
             Some(Ok(g)) => Some(g.to_svg()),
             _ => None,
         }
@@ -425,6 +430,10 @@ impl AppState {
 
     /// Suggested file name for the bond graph's SVG.
     pub fn bond_graph_file_name(&self) -> String {
+        if self.mode == Mode::Workbench {
+            let model = self.workbench.doc().class_path().rsplit('.').next().unwrap_or("model").to_string();
+            return format!("{model}-bond-graph.svg");
+        }
         format!("measbot-{}-bond-graph.svg", self.run.scenario.name())
     }
 

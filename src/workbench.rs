@@ -112,6 +112,13 @@ pub struct WorkbenchState {
     pub compare_with: Option<CompareTarget>,
     /// The comparison's signals.
     pub comparison: Vec<Compared>,
+    /// Whether the bond-graph window shows this model's graph.
+    pub show_bond_graph: bool,
+    /// The model's bond graph (built on every change while the window is open), or why there is
+    /// none.
+    pub bond_graph: Option<Result<measbot_sim::analysis::bond_graph::BondGraph, String>>,
+    /// The component hovered in the canvas or in the bond graph: highlighted in both.
+    pub bond_graph_highlight: Option<String>,
     /// A, B, C, D of the model (linearised when it is nonlinear), or why there is none.
     pub state_space: Option<Result<measbot_sim::analysis::StateSpace, String>>,
     /// The canvas's view.
@@ -168,6 +175,9 @@ impl WorkbenchState {
             compare_with: None,
             comparison: Vec::new(),
             state_space: None,
+            show_bond_graph: false,
+            bond_graph: None,
+            bond_graph_highlight: None,
             view: CanvasView::default(),
             subsystem_dialog: None,
             revision: 0,
@@ -266,6 +276,7 @@ impl WorkbenchState {
             self.stale = self.run.is_some();
             return;
         };
+        self.refresh_bond_graph(&model);
         // the variables follow the components and their classes, not the parameters
         let structure: Vec<(String, &'static str)> = model.components.iter().map(|c| (c.name.clone(), c.class.path)).collect();
         if structure != self.variables_of {
@@ -299,6 +310,26 @@ impl WorkbenchState {
         );
         self.update_comparison(&model);
         self.update_ms = start.elapsed().as_secs_f64() * 1e3;
+    }
+
+    /// Opens or closes the bond-graph window of the edited model.
+    pub fn toggle_bond_graph(&mut self) {
+        self.show_bond_graph = !self.show_bond_graph;
+        if self.show_bond_graph {
+            self.update();
+        }
+    }
+
+    /// Builds the bond graph of `model` while the window is open (0.2 ms for the robot).
+    fn refresh_bond_graph(&mut self, model: &ImportedModel) {
+        if !self.show_bond_graph {
+            return;
+        }
+        self.bond_graph = Some(
+            measbot_sim::analysis::bond_graph::BondGraph::from_network(&model.network)
+                .map(|g| g.with_title(self.doc().class_path().to_string()))
+                .map_err(|e| e.to_string()),
+        );
     }
 
     fn update_comparison(&mut self, ours: &ImportedModel) {

@@ -173,3 +173,52 @@ fn software_rendered_window_shows_the_derivative_boxes() {
         .count();
     assert!(red > 200, "{red} pixels of the derivative colour");
 }
+
+/// The workbench: the edited model's bond graph from its toolbar, rebuilt on an edit; hovering
+/// an element highlights its component on the canvas, hovering a component highlights its
+/// element; the SVG is named after the model.
+#[test]
+fn the_workbench_shows_the_edited_models_bond_graph_linked_to_the_canvas() {
+    let mut h = harness(Scenario::RobotCurrentStep);
+    h.get_by_label("Workbench").click();
+    h.run();
+    h.get_by_label("Start from").click();
+    h.run();
+    h.get_by_label("motor-free-shaft").click();
+    h.run();
+    assert!(h.state().workbench.bond_graph.is_none(), "built only when opened");
+    h.get_by_role_and_label(egui::accesskit::Role::Button, "Bond graph").click();
+    h.run();
+    let graph = match &h.state().workbench.bond_graph {
+        Some(Ok(g)) => g.clone(),
+        other => panic!("no graph: {other:?}"),
+    };
+    assert!(h.query_by_label_contains("Bond graph of Measbot.MotorFreeShaft").is_some());
+    let states: Vec<&str> = graph.states.iter().map(|s| s.name.as_str()).collect();
+    assert_eq!(states.len(), 2, "the inductor's flux and the rotor's momentum: {states:?}");
+    // an element hovered in the graph highlights its component
+    let inductor = graph
+        .elements
+        .iter()
+        .find(|e| {
+            e.kind == measbot_sim::analysis::bond_graph::ElementKind::I
+                && e.domain == measbot_sim::analysis::bond_graph::BondDomain::Electrical
+        })
+        .expect("an electrical I")
+        .clone();
+    h.get_by_label(&inductor.label).hover();
+    // a few frames (the tooltip's own frames move things around later)
+    for _ in 0..3 {
+        h.step();
+    }
+    assert_eq!(h.state().workbench.bond_graph_highlight, inductor.component);
+    // a component hovered on the canvas is the highlight for the graph
+    let name = inductor.component.clone().expect("a component");
+    h.get_by_label(&name).hover();
+    for _ in 0..3 {
+        h.step();
+    }
+    assert_eq!(h.state().workbench.bond_graph_highlight.as_deref(), Some(name.as_str()));
+    assert!(h.state().bond_graph_file_name().ends_with("MotorFreeShaft-bond-graph.svg"));
+    assert!(h.state().bond_graph_svg().is_some_and(|s| s.starts_with("<svg")));
+}

@@ -250,28 +250,60 @@ fn conflicts_list(ui: &mut egui::Ui, graph: &BondGraph, colours: &Palette) {
     }
 }
 
-/// The Scenarios mode's bond-graph window for the current configuration (open from the
-/// scenario bar), with an "Export SVG" button.
+/// The bond-graph window, with an "Export SVG" button: in the Scenarios mode of the current
+/// configuration (opened from the scenario bar), in the Workbench of the edited model (opened
+/// from its toolbar; hovering a component in either highlights it in both).
 pub fn window(ctx: &egui::Context, state: &mut AppState) {
-    if !state.show_bond_graph {
+    let workbench = state.mode == crate::state::Mode::Workbench;
+    let shown = if workbench {
+        state.workbench.show_bond_graph
+    } else {
+        state.show_bond_graph
+    };
+    if !shown {
         return;
     }
     let mut open = true;
     let mut export = false;
-    let title = match &state.bond_graph {
+    let graph = if workbench {
+        &state.workbench.bond_graph
+    } else {
+        &state.bond_graph
+    };
+    let title = match graph {
         Some(Ok(g)) => format!("Bond graph of {}", g.title),
         _ => "Bond graph of the model".to_string(),
     };
-    state.bond_graph_highlight = None;
+    // the workbench's canvas sets the highlight of the component under the pointer first
+    if !workbench {
+        state.bond_graph_highlight = None;
+    }
     let screen = ctx.content_rect();
+    // in the workbench the window starts in the lower right, leaving the diagram in view
+    let (id, size, pos) = if workbench {
+        (
+            egui::Id::unique("workbench_bond_graph_window"),
+            [
+                (screen.width() * 0.55).clamp(320.0, 1000.0),
+                (screen.height() * 0.45).clamp(240.0, 600.0),
+            ],
+            pos2(screen.width() * 0.42, screen.height() * 0.5),
+        )
+    } else {
+        (
+            egui::Id::unique("bond_graph_window"),
+            [
+                (screen.width() - 80.0).clamp(320.0, 1260.0),
+                (screen.height() - 120.0).clamp(240.0, 720.0),
+            ],
+            pos2(40.0, 80.0),
+        )
+    };
     egui::Window::new(title)
-        .id(egui::Id::unique("bond_graph_window"))
+        .id(id)
         .open(&mut open)
-        .default_size([
-            (screen.width() - 80.0).clamp(320.0, 1260.0),
-            (screen.height() - 120.0).clamp(240.0, 720.0),
-        ])
-        .default_pos(pos2(40.0, 80.0))
+        .default_size(size)
+        .default_pos(pos)
         .resizable(true)
         .vscroll(true)
         .show(ctx, |ui| {
@@ -286,8 +318,13 @@ pub fn window(ctx: &egui::Context, state: &mut AppState) {
                         .italics(),
                 );
             });
-            match &state.bond_graph {
-                Some(Ok(graph)) => bond_graph_ui(ui, graph, &mut state.bond_graph_highlight),
+            let (graph, highlight) = if workbench {
+                (&state.workbench.bond_graph, &mut state.workbench.bond_graph_highlight)
+            } else {
+                (&state.bond_graph, &mut state.bond_graph_highlight)
+            };
+            match graph {
+                Some(Ok(graph)) => bond_graph_ui(ui, graph, highlight),
                 Some(Err(e)) => {
                     ui.label(egui::RichText::new(format!("No bond graph: {e}")).color(ui.visuals().error_fg_color));
                 }
@@ -300,6 +337,10 @@ pub fn window(ctx: &egui::Context, state: &mut AppState) {
         state.requests.push(Request::ExportBondGraphSvg);
     }
     if !open {
-        state.toggle_bond_graph();
+        if workbench {
+            state.workbench.toggle_bond_graph();
+        } else {
+            state.toggle_bond_graph();
+        }
     }
 }

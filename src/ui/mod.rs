@@ -81,6 +81,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             .exact_size(STATUS_HEIGHT)
             .show(ui, |ui| workbench::status_ui(ui, &state.workbench));
         workbench::show(ui, state);
+        bond_graph::window(ui.ctx(), state);
         return;
     }
     egui::Panel::top("scenario_bar")

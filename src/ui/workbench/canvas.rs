@@ -188,10 +188,17 @@ pub fn show(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
     let pointer = ui.input(|i| i.pointer.interact_pos());
     let modifiers = ui.input(|i| i.modifiers);
     let mut clicked_component = false;
+    let mut hovered_component = None;
     for c in &comps {
         let to_screen = |q: [f64; 2]| t.to_screen(c.placement.transform(q));
         let colour = icons::colour(&c.kind, &c.ports);
         let selected = wb.selection.contains(&c.name);
+        // hovered in the bond graph: drawn in the selection colour
+        let colour = if wb.bond_graph_highlight.as_deref() == Some(c.name.as_str()) {
+            selected_colour
+        } else {
+            colour
+        };
         icons::draw(&painter, &c.kind, &to_screen, colour, line_px, font_px * 0.8);
         let centre = t.to_screen(c.placement.centre());
         let half = c.placement.half_size();
@@ -230,6 +237,9 @@ pub fn show(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
         let class = c.class_name().to_string();
         r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::Button, true, &name));
         let r = r.on_hover_text(format!("{} ({})", c.name, class));
+        if r.hovered() {
+            hovered_component = Some(c.name.clone());
+        }
         if r.clicked() {
             clicked_component = true;
             click_select(wb, &c.name, modifiers);
@@ -327,6 +337,11 @@ pub fn show(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
                 None => Drag::Box { start: p },
             };
         }
+    }
+    // the component under the pointer is highlighted in the bond graph (whose own hover may
+    // then take over, for the next frame's canvas)
+    if wb.show_bond_graph {
+        wb.bond_graph_highlight = hovered_component;
     }
     if bg.clicked() && !clicked_component {
         wb.selection.clear();

@@ -238,6 +238,13 @@ fn toolbar_ui(ui: &mut egui::Ui, state: &mut AppState) {
         if ui.button("Fit").on_hover_text("the whole diagram in view").clicked() {
             wb.fit_view();
         }
+        if ui
+            .selectable_label(wb.show_bond_graph, "Bond graph")
+            .on_hover_text("the model's bond graph with causality (SCAP) and its states next to the composer's; hover a component here or an element there to see both")
+            .clicked()
+        {
+            wb.toggle_bond_graph();
+        }
         ui.separator();
         ui.label("Start from:");
         let mut picked = None;
