@@ -164,12 +164,11 @@ mod tests {
         assert_eq!(names, ["um", "Tload"]);
         let (si, sw) = (ss.state_index("i.y").expect("i"), ss.state_index("w.y").expect("ω"));
         let b_hand = [[1.0 / l, 0.0], [0.0, -1.0 / j]];
-        for (row, &sr) in [si, sw].iter().enumerate() {
-            for col in 0..2 {
-                let e = b_hand[row][col];
+        for (&sr, hand) in [si, sw].iter().zip(&b_hand) {
+            for (col, &e) in hand.iter().enumerate() {
                 assert!(
                     (ss.b[(sr, col)] - e).abs() <= 1e-12 * e.abs(),
-                    "B[{row},{col}] = {} vs {e}",
+                    "B[{sr},{col}] = {} vs {e}",
                     ss.b[(sr, col)]
                 );
             }
