@@ -220,5 +220,9 @@ fn the_workbench_shows_the_edited_models_bond_graph_linked_to_the_canvas() {
     }
     assert_eq!(h.state().workbench.bond_graph_highlight.as_deref(), Some(name.as_str()));
     assert!(h.state().bond_graph_file_name().ends_with("MotorFreeShaft-bond-graph.svg"));
+    if let Ok(image) = h.render() {
+        let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("workbench-bond-graph.png");
+        image.save(&path).expect("saved");
+    }
     assert!(h.state().bond_graph_svg().is_some_and(|s| s.starts_with("<svg")));
 }
