@@ -214,6 +214,7 @@ impl Block {
                     None
                 }
             }
+            Block::Limiter { u_max, u_min } if u_max.is_nan() || u_min.is_nan() => Some("uMax or uMin is not a number".into()),
             Block::Limiter { u_max, u_min } if u_max < u_min => Some(format!("uMax = {u_max} is below uMin = {u_min}")),
             _ => None,
         }

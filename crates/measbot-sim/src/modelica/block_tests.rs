@@ -327,3 +327,117 @@ end Improper;
     let e = import(src, None).and_then(|m| m.compose()).unwrap_err().to_string();
     assert!(e.contains("tf") && e.contains("not proper"), "{e}");
 }
+
+#[test]
+fn msl_options_that_keep_the_equations_are_accepted_and_the_others_named() {
+    let model = |integrator: &str, limiter: &str, tf: &str| {
+        format!(
+            r#"model Options
+  Modelica.Blocks.Sources.Constant c(k = 1);
+  Modelica.Blocks.Continuous.Integrator x({integrator});
+  Modelica.Blocks.Nonlinear.Limiter lim({limiter});
+  Modelica.Blocks.Continuous.TransferFunction tf({tf});
+equation
+  connect(c.y, x.u);
+  connect(x.y, lim.u);
+  connect(lim.y, tf.u);
+end Options;
+"#
+        )
+    };
+    let ok = model(
+        "initType = Modelica.Blocks.Types.Init.InitialState, y_start = 0.5",
+        "uMax = 1, strict = true, homotopyType = Modelica.Blocks.Types.LimiterHomotopy.NoHomotopy",
+        "b = {1}, a = {0.1, 1}, initType = Modelica.Blocks.Types.Init.NoInit, x_start = {0}, y_start = 0",
+    );
+    let m = import(&ok, None).unwrap_or_else(|e| panic!("{e}"));
+    let sim = m.simulate(&["x.y".into(), "lim.y".into()], SimSettings::new(1.0, 0.5)).unwrap();
+    let near = |a: &[f64], b: &[f64]| a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-9);
+    assert!(
+        near(&sim.channels[0].values, &[0.5, 1.0, 1.5]),
+        "y(0) = y_start, der(y) = 1: {:?}",
+        sim.channels[0].values
+    );
+    assert!(
+        near(&sim.channels[1].values, &[0.5, 1.0, 1.0]),
+        "clamped at uMax: {:?}",
+        sim.channels[1].values
+    );
+    for (integrator, tf, named) in [
+        (
+            "initType = Modelica.Blocks.Types.Init.SteadyState",
+            "b = {1}, a = {1, 1}",
+            "SteadyState",
+        ),
+        (
+            "k = 1",
+            "b = {1}, a = {1, 1}, initType = Modelica.Blocks.Types.Init.InitialOutput",
+            "InitialOutput",
+        ),
+        ("k = 1", "b = {1}, a = {1, 1}, x_start = {2}", "x_start"),
+    ] {
+        let e = import(&model(integrator, "uMax = 1", tf), None).unwrap_err().to_string();
+        assert!(e.contains(named), "{e}");
+    }
+}
+
+/// A signal-driven current source through a resistor, an ammeter each way round: MSL's
+/// SignalCurrent.i flows from p through the source to n, CurrentSensor.i from p to n.
+#[test]
+fn a_signal_current_and_ammeters_either_way_round_have_msls_signs() {
+    let src = r#"model Driven
+  Modelica.Blocks.Sources.Constant c(k = 2);
+  Modelica.Electrical.Analog.Sources.SignalCurrent source;
+  Modelica.Electrical.Analog.Basic.Resistor resistor(R = 3);
+  Modelica.Electrical.Analog.Sensors.CurrentSensor forward;
+  Modelica.Electrical.Analog.Sensors.CurrentSensor backward;
+  Modelica.Electrical.Analog.Basic.Ground ground;
+equation
+  connect(c.y, source.i);
+  connect(source.n, forward.p);
+  connect(forward.n, resistor.p);
+  connect(resistor.n, backward.n);
+  connect(backward.p, source.p);
+  connect(source.p, ground.p);
+end Driven;
+"#;
+    let m = import(src, None).unwrap();
+    let outs = ["resistor.i", "forward.i", "backward.i", "resistor.v", "source.v"];
+    let sim = m
+        .simulate(&outs.iter().map(|s| s.to_string()).collect::<Vec<_>>(), SimSettings::new(0.1, 0.1))
+        .unwrap();
+    let last = |k: usize| *sim.channels[k].values.last().unwrap();
+    // the source drives 2 A out of its n into the resistor's p
+    assert!((last(0) - 2.0).abs() < 1e-12, "resistor.i = {}", last(0));
+    assert!((last(1) - 2.0).abs() < 1e-12, "forward.i = {}", last(1));
+    assert!((last(2) + 2.0).abs() < 1e-12, "backward.i = {}", last(2));
+    assert!((last(3) - 6.0).abs() < 1e-12, "resistor.v = {}", last(3));
+    assert!((last(4) + 6.0).abs() < 1e-12, "source.v = p.v − n.v = {}", last(4));
+}
+
+/// Force and PositionSensor: m·s̈ = f, a constant 3 N on 1.5 kg from rest: s = t², v = 2·t.
+#[test]
+fn a_signal_force_pushes_and_a_position_sensor_reads() {
+    let src = r#"model Pushed
+  Modelica.Blocks.Sources.Constant f(k = 3);
+  Modelica.Mechanics.Translational.Sources.Force push;
+  Modelica.Mechanics.Translational.Components.Mass body(m = 1.5);
+  Modelica.Mechanics.Translational.Sensors.PositionSensor where;
+  Modelica.Mechanics.Translational.Sensors.SpeedSensor speed;
+equation
+  connect(f.y, push.f);
+  connect(push.flange, body.flange_a);
+  connect(body.flange_b, where.flange);
+  connect(body.flange_b, speed.flange);
+end Pushed;
+"#;
+    let m = import(src, None).unwrap();
+    let sim = m
+        .simulate(&["where.s".into(), "speed.v".into()], SimSettings::new(1.0, 0.25))
+        .unwrap();
+    for (k, t) in sim.times.iter().enumerate() {
+        assert!((sim.channels[0].values[k] - t * t).abs() < 1e-12, "s({t})");
+        assert!((sim.channels[1].values[k] - 2.0 * t).abs() < 1e-12, "v({t})");
+    }
+    assert_eq!((sim.channels[0].unit, sim.channels[1].unit), ("m", "m/s"));
+}

@@ -642,6 +642,14 @@ impl<'a> Flattener<'a> {
                         .eval(v)
                         .map_err(|e| ImportError::at(pos, &element, format!("the value does not evaluate: {e}")))?;
                     values.insert(spec.name, value);
+                } else if let Some(note) = block_option(t.role, &arg_name, arg.value.as_ref(), &scope)
+                    .map_err(|problem| ImportError::at(pos, &element, problem))?
+                {
+                    // MSL options that leave measbot's equations as they are (initType, strict,
+                    // homotopyType, zero start values); the others are refused by name above
+                    if !note.is_empty() {
+                        self.notes.push(format!("{element}: {note}"));
+                    }
                 } else if let Some((_, default)) = t.ignored.iter().find(|i| i.0 == arg_name) {
                     let ok = match &arg.value {
                         Some(Expr::Bool(b)) => (*b as u8 as f64) == *default,
@@ -1072,6 +1080,70 @@ fn rest_force(c: &ImportedComponent, offsets: &HashMap<String, f64>) -> f64 {
         ClassRole::Spring(_) | ClassRole::SpringDamper(_) => g("c") * (g("s_rel0") + g("phi_rel0") + off("flange_a") - off("flange_b")),
         _ => 0.0,
     }
+}
+
+/// The options of Modelica.Blocks classes that do not change what measbot simulates, checked:
+/// `Ok(Some(note))` when `name` is such an option and its value is accepted (the note, maybe
+/// empty, says how it was read), `Ok(None)` when `name` is not one, `Err` naming a value
+/// measbot does not simulate.
+///
+/// * `initType` (an `Modelica.Blocks.Types.Init` literal): the Integrator starts at y = y_start
+///   under InitialState (MSL's default) and InitialOutput; NoInit uses the start value y_start,
+///   as a Modelica tool does. The TransferFunction starts at x_scaled = 0 under NoInit (its
+///   default) and InitialState with x_start = 0. SteadyState (and the TransferFunction's
+///   InitialOutput) would need a solve at t = 0: refused.
+/// * a TransferFunction's `x_start` (only zeros) and `y_start` (used by InitialOutput only).
+/// * the Limiter's `strict` (it only wraps the clamp in noEvent) and `homotopyType` (only the
+///   initialization's homotopy).
+fn block_option(role: ClassRole, name: &str, value: Option<&Expr>, scope: &Scope<'_>) -> Result<Option<String>, String> {
+    let literal = || -> String {
+        match value {
+            Some(Expr::Ref(r)) => r.to_string().rsplit('.').next().unwrap_or_default().to_string(),
+            _ => String::new(),
+        }
+    };
+    Ok(Some(match (role, name) {
+        (ClassRole::Integrator, "initType") => match literal().as_str() {
+            "InitialState" | "InitialOutput" => String::new(),
+            "NoInit" => "NoInit: y starts at its start value y_start, as a Modelica tool uses it".into(),
+            other => {
+                return Err(format!(
+                    "initType = {other} is not simulated: measbot starts the integrator at y = y_start (InitialState, InitialOutput or NoInit)"
+                ))
+            }
+        },
+        (ClassRole::TransferFunction, "initType") => match literal().as_str() {
+            "NoInit" | "InitialState" => String::new(),
+            other => {
+                return Err(format!(
+                    "initType = {other} is not simulated: measbot starts the transfer function at x_scaled = x_start·a_end with x_start = 0 (NoInit or InitialState)"
+                ))
+            }
+        },
+        (ClassRole::TransferFunction, "x_start") => {
+            let zeros = match value {
+                Some(v) => eval_elements_in(v, scope)?.iter().all(|x| *x == 0.0),
+                None => true,
+            };
+            if !zeros {
+                return Err("a nonzero x_start is not simulated: measbot starts the transfer function's states at 0".into());
+            }
+            String::new()
+        }
+        (ClassRole::TransferFunction, "y_start") => "y_start is used by initType = InitialOutput only: it has no effect here".into(),
+        (ClassRole::Limiter, "strict") => String::new(),
+        (ClassRole::Limiter, "homotopyType") => "homotopyType changes only a Modelica tool's initialization homotopy: no effect here".into(),
+        _ => return Ok(None),
+    }))
+}
+
+/// The elements of an array (or scalar) expression in `scope`.
+fn eval_elements_in(expr: &Expr, scope: &Scope<'_>) -> Result<Vec<f64>, String> {
+    let items: Vec<&Expr> = match expr {
+        Expr::Array(items) => items.iter().collect(),
+        other => vec![other],
+    };
+    items.into_iter().map(|e| scope.eval(e).map_err(|e| e.to_string())).collect()
 }
 
 /// Whether `name` is a variable of the class whose `start` may be modified.

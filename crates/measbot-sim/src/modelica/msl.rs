@@ -630,7 +630,7 @@ pub const CLASSES: &[MslClass] = &[
         role: ClassRole::Limiter,
         ports: SISO,
         params: &[s("uMax", 1.0, ""), r("uMin", "")],
-        ignored: &[("strict", 0.0)],
+        ignored: &[],
         equations: "y = if u > uMax then uMax else if u < uMin then uMin else u (uMin = -uMax unless set)",
     },
     MslClass {
