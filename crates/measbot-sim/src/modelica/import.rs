@@ -642,8 +642,8 @@ impl<'a> Flattener<'a> {
                         .eval(v)
                         .map_err(|e| ImportError::at(pos, &element, format!("the value does not evaluate: {e}")))?;
                     values.insert(spec.name, value);
-                } else if let Some(note) = block_option(t.role, &arg_name, arg.value.as_ref(), &scope)
-                    .map_err(|problem| ImportError::at(pos, &element, problem))?
+                } else if let Some(note) =
+                    block_option(t.role, &arg_name, arg.value.as_ref(), scope).map_err(|problem| ImportError::at(pos, &element, problem))?
                 {
                     // MSL options that leave measbot's equations as they are (initType, strict,
                     // homotopyType, zero start values); the others are refused by name above
