@@ -97,17 +97,6 @@ impl Network {
             after: 0.0,
             time: 0.0,
         });
-        if let (Some(ts), Some(c)) = (flow.step_time, series_loop.as_ref()) {
-            if signal.before != signal.after && signal.time != ts {
-                return Err(SimError::invalid_model(
-                    &c.source_name,
-                    format!(
-                        "it steps at {} s and the Step blocks at {ts} s: measbot steps every input of a model at one time (give them one start time)",
-                        signal.time
-                    ),
-                ));
-            }
-        }
         // by component, then port: one name per component, not a formatted name per port
         let port_nodes = self
             .entries

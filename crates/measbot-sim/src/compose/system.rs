@@ -123,10 +123,25 @@ impl System {
         [self.signal.at(t), 1.0, unit_step]
     }
 
-    /// Time of the inputs' discontinuity [s]: the Step blocks' startTime when the model has
-    /// one, else the source's step time.
+    /// Time of the inputs' first discontinuity [s]: the earlier of the source's step and the
+    /// Step blocks' startTime (see [`Self::step_times`]).
     pub fn step_time(&self) -> f64 {
-        self.flow.step_time.unwrap_or(self.signal.time)
+        self.step_times().first().copied().unwrap_or(self.signal.time)
+    }
+
+    /// Every time an input steps, ascending: the source's step (when it changes its value)
+    /// and the Step blocks' common startTime.
+    pub fn step_times(&self) -> Vec<f64> {
+        let mut times = Vec::with_capacity(2);
+        if self.signal.before != self.signal.after || self.flow.step_time.is_none() {
+            times.push(self.signal.time);
+        }
+        if let Some(ts) = self.flow.step_time {
+            times.push(ts);
+        }
+        times.sort_by(f64::total_cmp);
+        times.dedup();
+        times
     }
 
     /// Initial values the blocks give their states (integrators' y_start), as (state, value).
@@ -565,6 +580,9 @@ impl Dynamics for System {
     }
     fn step_time(&self) -> f64 {
         System::step_time(self)
+    }
+    fn step_times(&self) -> Vec<f64> {
+        System::step_times(self)
     }
     fn rhs(&self, x: &[f64], u: &[f64], dx: &mut [f64]) {
         self.eval(x, u, dx)

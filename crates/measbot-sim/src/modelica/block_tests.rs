@@ -441,3 +441,48 @@ end Pushed;
     }
     assert_eq!((sim.channels[0].unit, sim.channels[1].unit), ("m", "m/s"));
 }
+
+/// The motor with the voltage step at 0.01 s and a load torque step at 0.05 s from a Step block
+/// through a Torque (Preparation 1's two inputs stepping at their own times): by superposition
+/// (the model is linear) the speed is the voltage step's response minus the load step's.
+#[test]
+fn a_source_step_and_a_step_block_at_another_time_superpose() {
+    let motor = |volts: f64, load: f64| {
+        format!(
+            r#"model Loaded
+  Modelica.Electrical.Analog.Sources.StepVoltage source(V = {volts}, startTime = 0.01);
+  Modelica.Electrical.Analog.Basic.Resistor resistor(R = 1.9);
+  Modelica.Electrical.Analog.Basic.Inductor inductor(L = 0.0031);
+  Modelica.Electrical.Analog.Basic.RotationalEMF emf(k = 0.0487);
+  Modelica.Electrical.Analog.Basic.Ground ground;
+  Modelica.Mechanics.Rotational.Components.Inertia rotor(J = 5.2e-5);
+  Modelica.Mechanics.Rotational.Components.Damper friction(d = 1.8e-5);
+  Modelica.Mechanics.Rotational.Components.Fixed fixed;
+  Modelica.Blocks.Sources.Step Tload(height = {minus}, startTime = 0.05);
+  Modelica.Mechanics.Rotational.Sources.Torque load;
+equation
+  connect(source.p, resistor.p);
+  connect(resistor.n, inductor.p);
+  connect(inductor.n, emf.p);
+  connect(emf.n, source.n);
+  connect(source.n, ground.p);
+  connect(emf.flange, rotor.flange_a);
+  connect(rotor.flange_b, friction.flange_a);
+  connect(friction.flange_b, fixed.flange);
+  connect(Tload.y, load.tau);
+  connect(load.flange, rotor.flange_b);
+end Loaded;
+"#,
+            minus = -load
+        )
+    };
+    let both = simulate(&motor(10.0, 0.02), &["rotor.w"]);
+    let voltage = simulate(&motor(10.0, 0.0), &["rotor.w"]);
+    let torque = simulate(&motor(0.0, 0.02), &["rotor.w"]);
+    let sum: Vec<f64> = voltage[0].iter().zip(&torque[0]).map(|(a, b)| a + b).collect();
+    assert!(largest_relative_difference(&both[0], &sum) < 1e-9);
+    // the load really steps at 0.05 s: nothing of it before, a speed drop after
+    let k = 50; // t = 0.05 s at 1 ms
+    assert!(torque[0][..=k].iter().all(|w| *w == 0.0), "no load response before 0.05 s");
+    assert!(torque[0][k + 20] < 0.0, "the load slows the rotor after 0.05 s");
+}

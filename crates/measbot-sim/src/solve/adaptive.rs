@@ -35,12 +35,13 @@ pub fn integrate(
         atol: Some(tol.atol),
         ..Default::default()
     };
-    let ts = system.step_time();
     // the last sample k·dt may lie a rounding error past t_end (0.1·3 > 0.3): integrate to it
     let t_last = times.last().copied().unwrap_or(t_end).max(t_end);
     let mut bounds = vec![0.0];
-    if ts > 0.0 && ts < t_last {
-        bounds.push(ts);
+    for ts in system.step_times() {
+        if ts > 0.0 && ts < t_last && bounds.last().is_some_and(|&b| ts > b) {
+            bounds.push(ts);
+        }
     }
     bounds.push(t_last);
     let mut x = x0.to_vec();

@@ -32,6 +32,11 @@ pub trait Dynamics {
     fn input(&self, t: f64) -> [f64; N_INPUTS];
     /// Time of the input's discontinuity.
     fn step_time(&self) -> f64;
+    /// Every time the input steps, ascending (the solvers restart or split there); by default
+    /// the one [`Self::step_time`].
+    fn step_times(&self) -> Vec<f64> {
+        vec![self.step_time()]
+    }
     /// ẋ = f(x, u).
     fn rhs(&self, x: &[f64], u: &[f64], dx: &mut [f64]);
     /// ẋ = f(x, u) over dual numbers a + b·ε: the same equations as [`Self::rhs`], whose

@@ -23,12 +23,15 @@ pub fn discretise(a: &DMatrix<f64>, b: &DMatrix<f64>, h: f64) -> (DMatrix<f64>, 
 /// Exact state at time t of the linear system from x0 at 0 (inputs piecewise constant
 /// with one step), by direct matrix exponentials (used for crossing searches).
 pub fn state_at(system: &dyn Dynamics, a: &DMatrix<f64>, b: &DMatrix<f64>, x0: &[f64], t: f64) -> Vec<f64> {
-    let ts = system.step_time();
     let mut x = nalgebra::DVector::from_column_slice(x0);
     let mut t0 = 0.0;
-    for (seg_end, u) in [(ts.min(t), system.input(0.0)), (t, system.input(ts.max(0.0)))] {
+    // segments between the input's steps, each with the input of its start
+    let mut ends: Vec<f64> = system.step_times().into_iter().filter(|&ts| ts > 0.0 && ts < t).collect();
+    ends.push(t);
+    for seg_end in ends {
         let h = seg_end - t0;
         if h > 0.0 {
+            let u = system.input(t0);
             let (phi, gamma) = discretise(a, b, h);
             x = &phi * &x + &gamma * nalgebra::DVector::from_column_slice(&u);
             t0 = seg_end;
@@ -55,20 +58,22 @@ pub fn integrate(system: &dyn Dynamics, x0: &[f64], t_end: f64, dt: f64) -> Resu
     let mut x = x0.to_vec();
     let mut next = vec![0.0; n];
     states.push(&x);
-    let ts = system.step_time();
+    let steps = system.step_times();
     for k in 1..times.len() {
         let (t0, t1) = (times[k - 1], times[k]);
-        if ts > t0 && ts < t1 {
-            // the step falls inside this interval: split it exactly at the step
-            let xs = nalgebra::DVector::from_column_slice(&x);
-            let (p1, g1) = discretise(&a, &b, ts - t0);
-            let (p2, g2) = discretise(&a, &b, t1 - ts);
-            expm += 2;
-            let u0 = nalgebra::DVector::from_column_slice(&system.input(t0));
-            let u1 = nalgebra::DVector::from_column_slice(&system.input(ts));
-            let mid = &p1 * xs + &g1 * u0;
-            let end = &p2 * mid + &g2 * u1;
-            x.copy_from_slice(end.as_slice());
+        let inside: Vec<f64> = steps.iter().copied().filter(|&ts| ts > t0 && ts < t1).collect();
+        if !inside.is_empty() {
+            // the input steps inside this interval: split it exactly at each step
+            let mut xs = nalgebra::DVector::from_column_slice(&x);
+            let mut from = t0;
+            for end in inside.into_iter().chain(std::iter::once(t1)) {
+                let (p, g) = discretise(&a, &b, end - from);
+                expm += 1;
+                let u = nalgebra::DVector::from_column_slice(&system.input(from));
+                xs = &p * xs + &g * u;
+                from = end;
+            }
+            x.copy_from_slice(xs.as_slice());
         } else {
             let u = system.input(t0);
             for i in 0..n {
