@@ -6,7 +6,10 @@
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
 use measbot::state::AppState;
+
+mod support;
 use measbot_sim::scenario::Scenario;
+use support::pointer::{centre_of, drag, type_into};
 
 fn harness() -> Harness<'static, AppState> {
     let mut h = Harness::builder()
@@ -21,25 +24,6 @@ fn harness() -> Harness<'static, AppState> {
     h
 }
 
-/// A pointer drag from `from` to `to` in small steps, as a hand moves.
-fn drag(h: &mut Harness<'static, AppState>, from: egui::Pos2, to: egui::Pos2) {
-    h.hover_at(from);
-    h.run();
-    h.drag_at(from);
-    h.run();
-    for k in 1..=6 {
-        let t = k as f32 / 6.0;
-        h.hover_at(from + (to - from) * t);
-        h.run();
-    }
-    h.drop_at(to);
-    h.run();
-}
-
-fn centre_of(h: &Harness<'static, AppState>, label: &str) -> egui::Pos2 {
-    h.get_by_label(label).rect().center()
-}
-
 /// Drags palette entry `class` onto the canvas at `at` (a fraction of the canvas).
 fn place(h: &mut Harness<'static, AppState>, class: &str, at: (f32, f32)) {
     let canvas = h.get_by_label("diagram canvas").rect();
@@ -51,17 +35,6 @@ fn place(h: &mut Harness<'static, AppState>, class: &str, at: (f32, f32)) {
 fn connect(h: &mut Harness<'static, AppState>, a: &str, b: &str) {
     let (pa, pb) = (centre_of(h, a), centre_of(h, b));
     drag(h, pa, pb);
-}
-
-fn type_into(h: &mut Harness<'static, AppState>, label: &str, text: &str) {
-    h.get_by_label(label).focus();
-    h.run();
-    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
-    h.run();
-    h.get_by_label(label).type_text(text);
-    h.run();
-    h.key_press(egui::Key::Enter);
-    h.run();
 }
 
 fn select(h: &mut Harness<'static, AppState>, component: &str) {

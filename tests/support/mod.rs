@@ -1,0 +1,3 @@
+//! Shared helpers of the app's UI tests.
+
+pub mod pointer;
