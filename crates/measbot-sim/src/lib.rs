@@ -14,6 +14,7 @@
 //! * [`scenario`]: the lab scenarios, runnable by name.
 //! * [`signals`]: the names of the output channels, defined once.
 //! * [`modelica`]: Modelica source text ⇄ syntax tree (the workbench's file format), constant evaluation.
+//! * [`report`]: figures (SVG) and reports (HTML) a student hands in.
 //! * [`workbench`]: a Modelica file edited as a diagram: components, connections, undo, check model.
 //!
 //! ```
@@ -34,6 +35,7 @@ pub mod elements;
 pub mod error;
 pub mod modelica;
 pub mod params;
+pub mod report;
 pub mod robot;
 pub mod scenario;
 pub mod signals;
