@@ -10,71 +10,28 @@ use crate::state::AppState;
 use egui::Color32;
 use egui_plot::{AxisHints, GridInput, GridMark, HLine, Line, LineStyle, Plot, PlotPoints, Span, VLine};
 use measbot_sim::params::fmt_num;
+use measbot_sim::report::figure;
+
+/// An egui colour from the report module's palette (one palette for plots and exports).
+pub const fn colour(c: figure::Rgb) -> Color32 {
+    Color32::from_rgb(c[0], c[1], c[2])
+}
 
 /// Colour of the live trace.
-pub const LIVE_COLOUR: Color32 = Color32::from_rgb(60, 130, 220);
+pub const LIVE_COLOUR: Color32 = colour(figure::LIVE_RGB);
 
-/// Colours of the baselines, by pin order (the same baseline has the same colour in every plot).
-pub const BASELINE_COLOURS: &[Color32] = &[
-    Color32::from_rgb(230, 140, 30),
-    Color32::from_rgb(50, 170, 90),
-    Color32::from_rgb(190, 80, 190),
-    Color32::from_rgb(150, 110, 70),
-    Color32::from_rgb(220, 70, 90),
-];
-
-/// Colour of baseline `i`.
+/// Colour of baseline `i` (the same baseline has the same colour in every plot and export).
 pub fn baseline_colour(i: usize) -> Color32 {
-    BASELINE_COLOURS[i % BASELINE_COLOURS.len()]
+    colour(figure::baseline_rgb(i))
 }
 
 /// How to zoom and pan, shown above the plots.
 pub const PLOT_HINT: &str =
     "drag: move the time cursor · Ctrl + scroll or pinch: zoom time · right-drag: box zoom · double-click: whole run";
 
-/// The samples of (t, y) inside `t_range` (plus one on either side, so lines reach the edges),
-/// reduced to `columns` equal time columns: in each, the minimum and the maximum in time order.
-/// Unreduced when there are at most two samples per column. `t` must be ascending.
-pub fn envelope(t: &[f64], y: &[f64], t_range: (f64, f64), columns: usize) -> Vec<[f64; 2]> {
-    let n = t.len().min(y.len());
-    let (t, y) = (&t[..n], &y[..n]);
-    let (t0, t1) = if t_range.0 <= t_range.1 { t_range } else { (t_range.1, t_range.0) };
-    let first = t.partition_point(|&s| s < t0).saturating_sub(1);
-    let last = (t.partition_point(|&s| s <= t1) + 1).min(n);
-    if first >= last {
-        return Vec::new();
-    }
-    let columns = columns.max(1);
-    if last - first <= 2 * columns {
-        return (first..last).map(|k| [t[k], y[k]]).collect();
-    }
-    let (a, b) = (t[first], t[last - 1]);
-    let width = (b - a).max(f64::MIN_POSITIVE);
-    let column_of = |s: f64| (((s - a) / width * columns as f64) as usize).min(columns - 1);
-    let mut out = Vec::with_capacity(2 * columns + 2);
-    let mut k = first;
-    while k < last {
-        let c = column_of(t[k]);
-        let (mut imin, mut imax) = (k, k);
-        let mut j = k;
-        while j < last && column_of(t[j]) == c {
-            if y[j] < y[imin] {
-                imin = j;
-            }
-            if y[j] > y[imax] {
-                imax = j;
-            }
-            j += 1;
-        }
-        let (p, q) = if imin <= imax { (imin, imax) } else { (imax, imin) };
-        out.push([t[p], y[p]]);
-        if q != p {
-            out.push([t[q], y[q]]);
-        }
-        k = j;
-    }
-    out
-}
+/// The plots' reduction of a trace to pixel columns (minimum and maximum per column): the
+/// report module's, shared with the exported figures.
+pub use measbot_sim::report::figure::envelope;
 
 /// Grid marks on 1-2-5 steps (0, 2, 4 … or 0, 5, 10 …) rather than only powers of ten, so that
 /// a plot 150 px tall still gets several labelled ticks. Each mark carries the coarsest of three
@@ -82,34 +39,11 @@ pub fn envelope(t: &[f64], y: &[f64], t_range: (f64, f64), columns: usize) -> Ve
 /// divides it, which sets its line's strength and whether it is labelled.
 pub fn nice_grid(input: GridInput) -> Vec<GridMark> {
     let (lo, hi) = input.bounds;
-    let base = input.base_step_size;
-    if !(lo.is_finite() && hi.is_finite() && base.is_finite() && base > 0.0) || (hi - lo) / base > 1e4 {
-        return Vec::new();
-    }
-    // the finest 1-2-5 step at or above the base, and two coarser steps that it divides
-    let decade = 10f64.powf(base.log10().floor());
-    let mantissa = [1.0, 2.0, 5.0, 10.0]
+    measbot_sim::report::ticks::ticks(lo, hi, input.base_step_size)
         .into_iter()
-        .find(|m| m * decade >= base * (1.0 - 1e-9))
-        .unwrap_or(10.0);
-    let fine = mantissa * decade;
-    let steps = match mantissa as u32 {
-        2 => [fine, 5.0 * fine, 10.0 * fine],
-        5 => [fine, 2.0 * fine, 10.0 * fine],
-        _ => [fine, 5.0 * fine, 10.0 * fine],
-    };
-    // at most about 1e4 marks (checked above), so the indices fit
-    let (first, last) = ((lo / fine).ceil() as i64, (hi / fine).floor() as i64);
-    (first..=last)
-        .map(|k| {
-            let value = k as f64 * fine;
-            let step_size = steps
-                .iter()
-                .rev()
-                .copied()
-                .find(|s| ((value / s).round() * s - value).abs() <= 1e-9 * s)
-                .unwrap_or(fine);
-            GridMark { value, step_size }
+        .map(|t| GridMark {
+            value: t.value,
+            step_size: t.step,
         })
         .collect()
 }
@@ -204,7 +138,6 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                     }
                 }
             });
-            let peak = ch.values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
             let resp = Plot::new(("plot", name))
                 .height(h)
                 .link_axis(group, [true, false])
@@ -242,17 +175,14 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                                 .border_width(0.0),
                         );
                     }
-                    for l in limits.iter().filter(|l| l.channel == name) {
-                        // a limit line only where the data come near it (it would flatten the trace otherwise)
-                        if l.channel_limit.is_finite() && l.channel_limit <= 1.1 * peak {
-                            for sign in [1.0, -1.0] {
-                                pui.hline(
-                                    HLine::new(format!("limit: {}", l.description), sign * l.channel_limit)
-                                        .color(Color32::from_rgb(210, 60, 50))
-                                        .style(LineStyle::dashed_dense())
-                                        .width(1.0),
-                                );
-                            }
+                    for l in figure::limits_drawn(limits, name, &ch.values) {
+                        for sign in [1.0, -1.0] {
+                            pui.hline(
+                                HLine::new(format!("limit: {}", l.description), sign * l.channel_limit)
+                                    .color(colour(figure::LIMIT_RGB))
+                                    .style(LineStyle::dashed_dense())
+                                    .width(1.0),
+                            );
                         }
                     }
                     pui.line(

@@ -16,6 +16,7 @@ USAGE
                         [--inputs u_m,T_load,...] [--outputs NAME,...] [--format text|json|matlab|numpy] [--out FILE]
   measbot-cli bondgraph --scenario NAME [--set KEY=VALUE]... | --model FILE.mo [--class PACKAGE.MODEL] [--set C.P=V]...
                         [--format json|svg|text] [--out FILE]
+  measbot-cli report    --scenario NAME [--set KEY=VALUE]... [--t-end S] [--dt S] [--out FILE.html]
 
 KEYS for --set: every key of `measbot-cli params` (SI units; overrides exactly that constant), and
   fidelity.source=voltage|current|controller   fidelity.inductance=none|linear|two-in-series|nonlinear
@@ -38,6 +39,10 @@ STATE SPACE (linearize): A, B, C, D with the names and units of states, inputs a
 BONDGRAPH: the model's bond graph (0- and 1-junctions, Se, Sf, R, C, I, TF, GY) with causality by
   SCAP, the states it implies, storages in derivative causality explained, and the states compared
   with the composer's; JSON by default, --format svg draws it, --format text lists it.
+REPORT: one self-contained HTML file (figures inline as SVG, prints cleanly from a browser): the
+  scenario and fidelity, the parameters that differ from the data sheet, the figures of the main
+  channels (arm position, spring force, motor speed, motor current: those the scenario has), the
+  modes, time constants and limits; the same report as the app's Report button.
 ";
 
 /// Sub-command.
@@ -63,6 +68,8 @@ pub enum Command {
     // --- end linearize ---
     /// The bond graph of a scenario or a Modelica model.
     Bondgraph,
+    /// The HTML report of a configured scenario.
+    Report,
 }
 
 /// Output format.
@@ -121,9 +128,10 @@ pub fn parse(argv: &[String]) -> Result<Args, String> {
         Some("export") => Command::Export,
         Some("linearize") | Some("linearise") => Command::Linearize,
         Some("bondgraph") => Command::Bondgraph,
+        Some("report") => Command::Report,
         Some(other) => {
             return Err(format!(
-                "unknown command '{other}': use params, scenarios, simulate, analyse, sweep, export, linearize or bondgraph (see --help)"
+                "unknown command '{other}': use params, scenarios, simulate, analyse, sweep, export, linearize, bondgraph or report (see --help)"
             ))
         }
     };

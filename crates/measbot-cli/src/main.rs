@@ -10,6 +10,7 @@
 //! measbot-cli export    --scenario NAME --format modelica [--set KEY=VALUE]... [--out FILE]
 //! measbot-cli linearize --scenario NAME | --model FILE.mo [--inputs ...] [--outputs ...] [--format text|json|matlab|numpy]
 //! measbot-cli bondgraph --scenario NAME [--set KEY=VALUE]... | --model FILE.mo [--class C] [--format json|svg|text] [--out FILE]
+//! measbot-cli report    --scenario NAME [--set KEY=VALUE]... [--out FILE.html]
 //! ```
 //! Bad input exits with status 2 and one line naming the key, the value and the allowed range.
 
@@ -105,6 +106,18 @@ fn run(argv: &[String]) -> Result<(), String> {
         Command::Linearize => linearize::run(&a),
         // --- end linearize ---
         Command::Bondgraph => bondgraph::run(&a),
+        Command::Report => {
+            if a.format.is_some() {
+                return Err("report: writes HTML only (no --format)".into());
+            }
+            let run = configured(&a)?;
+            let res = run.simulate().map_err(|e| e.to_string())?;
+            let an = analyse_result(&run, &res, AnalysisOptions::default()).map_err(|e| e.to_string())?;
+            let figures = measbot_sim::report::main_figures(&run, &res, Some(&an));
+            let made_by = format!("Written by measbot-cli {} (report).", env!("CARGO_PKG_VERSION"));
+            let doc = measbot_sim::report::scenario_report(&run, Some(&an), figures, Vec::new(), &made_by);
+            write_out(&doc.to_html(), a.out.as_deref())
+        }
         Command::Simulate => {
             let run = configured(&a)?;
             let res = run.simulate().map_err(|e| e.to_string())?;

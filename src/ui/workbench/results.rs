@@ -10,7 +10,7 @@ use measbot_sim::params::fmt_num;
 use measbot_sim::scenario::Scenario;
 
 /// The reference's colour in the plots.
-pub const REFERENCE_COLOUR: Color32 = Color32::from_rgb(200, 60, 60);
+pub const REFERENCE_COLOUR: Color32 = crate::ui::plots::colour(measbot_sim::report::figure::REFERENCE_RGB);
 
 /// The experiment's fields and the comparison picker.
 pub fn controls_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {

@@ -115,9 +115,7 @@ section.figures{break-before:page;page-break-before:always}a{color:inherit;text-
 /// Whether a cell is a number (right-aligned): digits, sign, decimal point, exponent.
 fn is_numeric(cell: &str) -> bool {
     let c = cell.trim();
-    !c.is_empty()
-        && c.chars().any(|ch| ch.is_ascii_digit())
-        && c.chars().all(|ch| ch.is_ascii_digit() || "+-−.eE ".contains(ch))
+    !c.is_empty() && c.chars().any(|ch| ch.is_ascii_digit()) && c.chars().all(|ch| ch.is_ascii_digit() || "+-−.eE ".contains(ch))
 }
 
 impl ReportDocument {
@@ -222,7 +220,11 @@ mod tests {
         let doc = ReportDocument {
             title: "Lab <1>".into(),
             subtitle: vec!["made by measbot".into()],
-            sections: vec![ReportSection::new("Figures").figure(fig("a")).figure(fig("b")).paragraph("x < y & z"),
+            sections: vec![
+                ReportSection::new("Figures")
+                    .figure(fig("a"))
+                    .figure(fig("b"))
+                    .paragraph("x < y & z"),
                 ReportSection {
                     heading: "Lab".into(),
                     blocks: vec![],
@@ -236,7 +238,8 @@ mod tests {
                     caption: "t".into(),
                     header: vec!["key".into(), "value".into()],
                     rows: vec![vec!["arm.mass".into(), "6.5".into()]],
-                })],
+                }),
+            ],
         };
         let html = doc.to_html();
         assert!(html.starts_with("<!DOCTYPE html>"));

@@ -241,22 +241,19 @@ pub fn channel_figure(
             i,
         ));
     }
-    let peak = values.iter().fold(0.0f64, |m, v| if v.is_finite() { m.max(v.abs()) } else { m });
-    for l in limits.iter().filter(|l| l.channel == name) {
-        if l.channel_limit.is_finite() && l.channel_limit <= 1.1 * peak {
-            for (sign, suffix) in [(1.0, ""), (-1.0, " (−)")] {
-                series.push(Series {
-                    dash: Dash::DenseDashed,
-                    width: 1.0,
-                    ..Series::new(
-                        &format!("limit: {}{suffix}", l.description),
-                        unit,
-                        vec![[t_range.0, sign * l.channel_limit], [t_range.1, sign * l.channel_limit]],
-                        LIMIT_RGB,
-                    )
-                });
-            }
-        }
+    for l in limits_drawn(limits, name, values) {
+        // +limit and −limit as one series (one legend entry), the NaN lifting the pen between them
+        let (a, b, v) = (t_range.0, t_range.1, l.channel_limit);
+        series.push(Series {
+            dash: Dash::DenseDashed,
+            width: 1.0,
+            ..Series::new(
+                &format!("limit: {}", l.description),
+                unit,
+                vec![[a, v], [b, v], [f64::NAN, f64::NAN], [a, -v], [b, -v]],
+                LIMIT_RGB,
+            )
+        });
     }
     series.push(Series::new(
         &format!("{name} (live)"),
@@ -284,6 +281,16 @@ pub fn channel_figure(
         spans,
         size: (800.0, 420.0),
     }
+}
+
+/// The data-sheet limits of `channel` worth a line in its plot: those the data come near
+/// (within 110 % of the peak |value|); a line far above the data would flatten the trace.
+pub fn limits_drawn<'a>(limits: &'a [crate::analysis::LimitCheck], channel: &str, values: &[f64]) -> Vec<&'a crate::analysis::LimitCheck> {
+    let peak = values.iter().fold(0.0f64, |m, v| if v.is_finite() { m.max(v.abs()) } else { m });
+    limits
+        .iter()
+        .filter(|l| l.channel == channel && l.channel_limit.is_finite() && l.channel_limit <= 1.1 * peak)
+        .collect()
 }
 
 /// XML-escapes text for an element or an attribute.
@@ -327,7 +334,9 @@ impl Figure {
     /// The drawn range of one axis (in axis coordinates: log₁₀ for a log axis): the fixed
     /// range, else the finite data with 5 % margin; never empty or non-finite.
     fn axis_range(&self, axis: &Axis, pick: impl Fn(&[f64; 2]) -> f64) -> (f64, f64) {
-        let fixed = axis.range.map(|(a, b)| (Self::to_axis(axis.scale, a), Self::to_axis(axis.scale, b)));
+        let fixed = axis
+            .range
+            .map(|(a, b)| (Self::to_axis(axis.scale, a), Self::to_axis(axis.scale, b)));
         if let Some((a, b)) = fixed {
             if a.is_finite() && b.is_finite() && a < b {
                 return (a, b);
@@ -559,6 +568,24 @@ impl Figure {
     }
 }
 
+/// Figures stacked top to bottom in one SVG document (each keeps its own size and clip id).
+pub fn stack_svg(figures: &[Figure]) -> String {
+    let w = figures.iter().map(|f| f.size.0).fold(0.0, f64::max);
+    let h: f64 = figures.iter().map(|f| f.size.1).sum();
+    let mut svg = format!(
+        r##"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}"><rect width="{w}" height="{h}" fill="#ffffff"/>"##
+    );
+    let mut y = 0.0;
+    for (k, f) in figures.iter().enumerate() {
+        let inner = f.to_svg_with_id(&format!("figure-{}-area", k + 1));
+        // the nested <svg> is placed by its x/y attributes
+        let _ = write!(svg, "<g transform=\"translate(0 {y})\">{inner}</g>");
+        y += f.size.1;
+    }
+    svg.push_str("</svg>");
+    svg
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -640,7 +667,10 @@ mod tests {
 
     #[test]
     fn a_log_axis_ticks_at_decades_and_leaves_out_non_positive_values() {
-        let pts: Vec<[f64; 2]> = [-1.0, 0.0, 0.1, 1.0, 10.0, 100.0, 1000.0].iter().map(|&f| [f, 1.0 / (1.0 + f)]).collect();
+        let pts: Vec<[f64; 2]> = [-1.0, 0.0, 0.1, 1.0, 10.0, 100.0, 1000.0]
+            .iter()
+            .map(|&f| [f, 1.0 / (1.0 + f)])
+            .collect();
         let f = Figure {
             title: "Bode".into(),
             x: Axis {

@@ -20,12 +20,7 @@ use crate::scenario::{Run, SimResult};
 use crate::signals::Signal;
 
 /// The channels a report shows when nobody chose: the ones the app plots at start.
-pub const MAIN_CHANNELS: &[Signal] = &[
-    Signal::ArmPosition,
-    Signal::SpringForce,
-    Signal::MotorSpeed,
-    Signal::MotorCurrent,
-];
+pub const MAIN_CHANNELS: &[Signal] = &[Signal::ArmPosition, Signal::SpringForce, Signal::MotorSpeed, Signal::MotorCurrent];
 
 /// The title of a channel's figure: `arm.position — robot-current-step`.
 pub fn channel_title(channel: &str, scenario: &str) -> String {
@@ -35,7 +30,9 @@ pub fn channel_title(channel: &str, scenario: &str) -> String {
 /// The figures of the [`MAIN_CHANNELS`] that `res` has, over the whole run, without baselines.
 pub fn main_figures(run: &Run, res: &SimResult, analysis: Option<&Analysis>) -> Vec<Figure> {
     let limits = analysis.map(|a| a.limits.as_slice()).unwrap_or(&[]);
-    let before_step = run.before_step_note().map(|_| run.params.get(crate::params::ParamKey::InputStepTime));
+    let before_step = run
+        .before_step_note()
+        .map(|_| run.params.get(crate::params::ParamKey::InputStepTime));
     MAIN_CHANNELS
         .iter()
         .filter_map(|s| {
@@ -90,7 +87,12 @@ fn configuration_section(run: &Run) -> ReportSection {
     if run.method != base.method || run.t_end != base.t_end || run.dt != base.dt {
         settings.push(vec![
             "scenario defaults".into(),
-            format!("t_end {} s, dt {} s, {}", fmt_num(base.t_end), fmt_num(base.dt), base.method.as_str()),
+            format!(
+                "t_end {} s, dt {} s, {}",
+                fmt_num(base.t_end),
+                fmt_num(base.dt),
+                base.method.as_str()
+            ),
             String::new(),
         ]);
     }
@@ -267,10 +269,7 @@ pub fn scenario_report(
         ),
     }
     if lab.is_empty() {
-        sections.push(
-            ReportSection::new("Lab steps and answers")
-                .paragraph("No lab steps or answers are part of this report."),
-        );
+        sections.push(ReportSection::new("Lab steps and answers").paragraph("No lab steps or answers are part of this report."));
     } else {
         sections.extend(lab);
     }
@@ -305,7 +304,10 @@ mod tests {
         assert!(html.contains("fidelity.belt") && html.contains("changed (default elastic)"));
         // the dominant mode, as the analysis has it, and the time constants
         let m = &a.modes[a.dominant_mode.unwrap()];
-        assert!(html.contains(&format!("<td class=\"num\">{:.4}</td><td class=\"num\">{:.5}</td>", m.frequency_hz, m.damping_ratio)));
+        assert!(html.contains(&format!(
+            "<td class=\"num\">{:.4}</td><td class=\"num\">{:.5}</td>",
+            m.frequency_hz, m.damping_ratio
+        )));
         assert!(html.contains("electrical τe") && html.contains("mechanical τm"));
         assert!(html.contains("No lab steps or answers"));
     }
