@@ -9,6 +9,9 @@ pub trait Platform {
     /// Saves text as a file (`mime` its type: `text/csv`, `text/plain`); returns a message for
     /// the user. The web downloads it, the desktop writes it.
     fn save_text(&self, file_name: &str, mime: &str, text: &str) -> String;
+    /// Saves a figure's SVG rasterized as PNG; returns a message for the user. The web lets
+    /// the browser rasterize it and downloads the PNG, the desktop rasterizes and writes it.
+    fn save_png(&self, file_name: &str, svg: &str) -> String;
     /// Asks for a Modelica file (the web's file picker; the desktop reads `path`); `done` gets
     /// its name and text, or why there is none — now or later.
     fn open_text(&self, path: &str, done: OpenDone);
@@ -158,6 +161,29 @@ impl eframe::App for MeasbotApp {
                             Some(svg) => self.platform.save_text(&st.bond_graph_file_name(), "image/svg+xml", &svg),
                             None => "no bond graph to export (open it first)".into(),
                         };
+                        st.notices.push(msg);
+                    }
+                    Request::ExportFigure { key, format } => {
+                        let msg = match st.figure(&key) {
+                            Some(f) => {
+                                let svg = f.to_svg();
+                                let name = st.figure_file_name(&key, format);
+                                match format {
+                                    crate::figures::ImageFormat::Svg => self.platform.save_text(&name, "image/svg+xml", &svg),
+                                    crate::figures::ImageFormat::Png => self.platform.save_png(&name, &svg),
+                                }
+                            }
+                            None => format!("{key}: there is no such plot to export now"),
+                        };
+                        if key.starts_with("workbench:") {
+                            st.workbench.messages.push(msg);
+                        } else {
+                            st.notices.push(msg);
+                        }
+                    }
+                    Request::SaveReport => {
+                        let html = st.report_html();
+                        let msg = self.platform.save_text(&st.report_file_name(), "text/html", &html);
                         st.notices.push(msg);
                     }
                     Request::OpenModel => {}

@@ -10,9 +10,12 @@
 #![warn(missing_docs)]
 
 pub mod app;
+pub mod figures;
 pub mod link;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod native;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod png_export;
 pub mod state;
 pub mod ui;
 #[cfg(target_arch = "wasm32")]

@@ -48,6 +48,21 @@ impl Platform for Desktop {
         std::fs::read_to_string(autosave_path()?).ok()
     }
 
+    fn save_png(&self, file_name: &str, svg: &str) -> String {
+        match crate::png_export::svg_to_png(svg, 2.0) {
+            Ok(png) => match std::fs::write(file_name, png) {
+                Ok(()) => {
+                    let path = std::fs::canonicalize(file_name)
+                        .map(|p| p.display().to_string())
+                        .unwrap_or_else(|_| file_name.into());
+                    format!("saved {path}")
+                }
+                Err(e) => format!("could not save {file_name}: {e}"),
+            },
+            Err(e) => format!("{file_name}: {e}"),
+        }
+    }
+
     fn save_text(&self, file_name: &str, _mime: &str, csv: &str) -> String {
         match std::fs::write(file_name, csv) {
             Ok(()) => {

@@ -48,6 +48,15 @@ pub enum Request {
     CopyWorkbenchLink,
     /// Save the current configuration's bond graph as SVG.
     ExportBondGraphSvg,
+    /// Save a plot (by its figure key, see [`crate::figures`]) as SVG or PNG.
+    ExportFigure {
+        /// Which plot.
+        key: String,
+        /// SVG or PNG.
+        format: crate::figures::ImageFormat,
+    },
+    /// Save the report (HTML).
+    SaveReport,
 }
 
 /// Whether a URL fragment carries a workbench model (`…&model=…`): then it wins over the
@@ -180,6 +189,11 @@ pub struct AppState {
     pub bond_graph_highlight: Option<String>,
     /// How many times the bond graph was built this session.
     pub bond_graph_builds: u64,
+    // --- figures and report ---
+    /// The plots marked for the report (figure keys, in marking order; kept in the link).
+    pub report_marks: Vec<String>,
+    /// Each plot's visible x range, as last drawn (a plot drawn over its whole run has none).
+    pub plot_ranges: BTreeMap<String, (f64, f64)>,
 }
 
 impl AppState {
@@ -215,6 +229,8 @@ impl AppState {
             bond_graph_for: None,
             bond_graph_highlight: None,
             bond_graph_builds: 0,
+            report_marks: Vec::new(),
+            plot_ranges: BTreeMap::new(),
         };
         s.recompute();
         s
@@ -252,7 +268,22 @@ impl AppState {
                 Mode::Scenarios
             }
         };
-        for (k, v) in pairs.iter().filter(|(k, _)| k != "scenario" && k != "mode" && k != "model") {
+        let mut report_marks = Vec::new();
+        if let Some((_, marks)) = pairs.iter().find(|(k, _)| k == "report") {
+            for m in marks.split(',').filter(|m| !m.is_empty()) {
+                if crate::figures::is_figure_key(m) {
+                    report_marks.push(m.to_string());
+                } else {
+                    ignored.push(format!(
+                        "report: '{m}' is not a plot (plot:CHANNEL, bode:magnitude, bode:phase, workbench:VARIABLE)"
+                    ));
+                }
+            }
+        }
+        for (k, v) in pairs
+            .iter()
+            .filter(|(k, _)| k != "scenario" && k != "mode" && k != "model" && k != "report")
+        {
             if let Err(e) = run.set(k, v) {
                 ignored.push(e.to_string());
             }
@@ -269,6 +300,7 @@ impl AppState {
             }
         }
         s.mode = mode;
+        s.report_marks = report_marks;
         if let Some((_, text)) = pairs.iter().find(|(k, _)| k == "model") {
             match s.workbench.open_text("the link's model", text) {
                 Ok(()) => s.mode = Mode::Workbench,
@@ -461,6 +493,10 @@ impl AppState {
         }
         if self.mode == Mode::Workbench {
             s.push_str("&mode=workbench");
+        }
+        if !self.report_marks.is_empty() {
+            s.push_str("&report=");
+            s.push_str(&crate::link::encode(&self.report_marks.join(",")));
         }
         s
     }

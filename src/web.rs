@@ -14,7 +14,9 @@
 //!   next frame's is the whole latency of a change;
 //! * `window.measbot.uiMs`: the app code's share of the last frame (layout, without eframe's
 //!   tessellation and paint); `snapshot().simulate_ms`: the simulation's share of `solve_ms`;
-//! * `window.measbot.openAllPanels()`: opens every collapsible section of the analysis panel.
+//! * `window.measbot.openAllPanels()`: opens every collapsible section of the analysis panel;
+//! * `window.measbot.markForReport(KEY)`, `exportFigure(KEY, "svg" | "png")`, `saveReport()`:
+//!   the plots' Report mark and export buttons and the Report button (see `install_report_api`).
 
 use crate::app::{MeasbotApp, Platform};
 use crate::state::AppState;
@@ -43,6 +45,76 @@ fn show_error(msg: &str) {
 }
 
 struct Web;
+
+/// A Blob of `text` with the MIME type `mime`.
+fn text_blob(text: &str, mime: &str) -> Result<web_sys::Blob, JsValue> {
+    let parts = js_sys::Array::of1(&JsValue::from_str(text));
+    let opts = web_sys::BlobPropertyBag::new();
+    opts.set_type(mime);
+    web_sys::Blob::new_with_str_sequence_and_options(&parts, &opts)
+}
+
+/// Downloads `blob` as `file_name` (a link clicked on the page's behalf).
+fn download_blob(blob: &web_sys::Blob, file_name: &str) -> Result<(), JsValue> {
+    let url = web_sys::Url::create_object_url_with_blob(blob)?;
+    let a: web_sys::HtmlAnchorElement = document().ok_or("no document")?.create_element("a")?.dyn_into()?;
+    a.set_href(&url);
+    a.set_download(file_name);
+    a.click();
+    web_sys::Url::revoke_object_url(&url)
+}
+
+/// PNG export: the SVG loaded as an image, drawn onto a canvas at twice its size, and the
+/// canvas' PNG (`toBlob`) downloaded, all by the browser (no rasterizer in the wasm). A failure
+/// after the start is written to the console.
+fn svg_to_png_download(file_name: &str, svg: &str) -> Result<(), JsValue> {
+    let url = web_sys::Url::create_object_url_with_blob(&text_blob(svg, "image/svg+xml")?)?;
+    let img = web_sys::HtmlImageElement::new()?;
+    let (image, name, source) = (img.clone(), file_name.to_string(), url.clone());
+    let on_load = Closure::once(move || {
+        let draw = || -> Result<(), JsValue> {
+            const SCALE: f64 = 2.0;
+            let canvas: web_sys::HtmlCanvasElement = document().ok_or("no document")?.create_element("canvas")?.dyn_into()?;
+            let (w, h) = (image.natural_width().max(1), image.natural_height().max(1));
+            canvas.set_width((f64::from(w) * SCALE) as u32);
+            canvas.set_height((f64::from(h) * SCALE) as u32);
+            let ctx: web_sys::CanvasRenderingContext2d = canvas.get_context("2d")?.ok_or("the browser gave no 2D canvas")?.dyn_into()?;
+            ctx.set_fill_style_str("#ffffff");
+            ctx.fill_rect(0.0, 0.0, f64::from(w) * SCALE, f64::from(h) * SCALE);
+            ctx.scale(SCALE, SCALE)?;
+            ctx.draw_image_with_html_image_element(&image, 0.0, 0.0)?;
+            let file = name.clone();
+            let on_blob = Closure::once(move |blob: JsValue| match blob.dyn_into::<web_sys::Blob>() {
+                Ok(b) => {
+                    if let Err(e) = download_blob(&b, &file) {
+                        web_sys::console::error_1(&e);
+                    }
+                }
+                Err(_) => web_sys::console::error_1(&JsValue::from_str(&format!("{file}: the canvas gave no PNG"))),
+            });
+            canvas.to_blob_with_type(on_blob.as_ref().unchecked_ref(), "image/png")?;
+            on_blob.forget();
+            Ok(())
+        };
+        if let Err(e) = draw() {
+            web_sys::console::error_1(&e);
+        }
+        web_sys::Url::revoke_object_url(&source).ok();
+    });
+    let failed_name = file_name.to_string();
+    let on_error = Closure::once(move || {
+        web_sys::console::error_1(&JsValue::from_str(&format!(
+            "{failed_name}: the browser could not draw the figure's SVG"
+        )));
+    });
+    img.set_onload(Some(on_load.as_ref().unchecked_ref()));
+    img.set_onerror(Some(on_error.as_ref().unchecked_ref()));
+    // the image element holds the handlers as long as it may fire them
+    on_load.forget();
+    on_error.forget();
+    img.set_src(&url);
+    Ok(())
+}
 
 /// The browser storage key of the workbench's autosave.
 pub const AUTOSAVE_KEY: &str = "measbot.workbench.mo";
@@ -100,21 +172,19 @@ impl Platform for Web {
 
     fn save_text(&self, file_name: &str, mime: &str, text: &str) -> String {
         let run = || -> Result<(), JsValue> {
-            let parts = js_sys::Array::of1(&JsValue::from_str(text));
-            let opts = web_sys::BlobPropertyBag::new();
-            opts.set_type(mime);
-            let blob = web_sys::Blob::new_with_str_sequence_and_options(&parts, &opts)?;
-            let url = web_sys::Url::create_object_url_with_blob(&blob)?;
-            let a: web_sys::HtmlAnchorElement = document().ok_or("no document")?.create_element("a")?.dyn_into()?;
-            a.set_href(&url);
-            a.set_download(file_name);
-            a.click();
-            web_sys::Url::revoke_object_url(&url)?;
-            Ok(())
+            let blob = text_blob(text, mime)?;
+            download_blob(&blob, file_name)
         };
         match run() {
             Ok(()) => format!("downloaded {file_name}"),
             Err(e) => format!("download failed: {e:?}"),
+        }
+    }
+
+    fn save_png(&self, file_name: &str, svg: &str) -> String {
+        match svg_to_png_download(file_name, svg) {
+            Ok(()) => format!("downloading {file_name} (the browser draws the figure's SVG)"),
+            Err(e) => format!("PNG export failed: {e:?}"),
         }
     }
 
@@ -181,6 +251,7 @@ fn install_api(state: Rc<RefCell<AppState>>, ctx: Rc<RefCell<Option<egui::Contex
     });
     set_prop(&api, "openAllPanels", open_all.as_ref());
     open_all.forget();
+    install_report_api(&api, state.clone(), ctx5.clone());
     install_workbench_api(&api, state.clone(), ctx5);
     if let Some(w) = web_sys::window() {
         set_prop(&w, "measbot", &api);
@@ -207,6 +278,71 @@ fn install_api(state: Rc<RefCell<AppState>>, ctx: Rc<RefCell<Option<egui::Contex
         on_hash.forget();
     }
     api
+}
+
+/// The figures' scripting API (for the e2e test and for scripts), doing what the plot buttons do:
+///
+/// * `measbot.markForReport(KEY)` → `"marked"` or `"unmarked"` (KEY: `plot:arm.position`,
+///   `bode:magnitude`, `bode:phase`, `workbench:VARIABLE`), or an error naming the key;
+/// * `measbot.exportFigure(KEY, "svg" | "png")` → `"requested"` (the next frame downloads it)
+///   or an error;
+/// * `measbot.saveReport()` → `"requested"`: the next frame downloads the report.
+fn install_report_api(api: &JsValue, state: Rc<RefCell<AppState>>, ctx: Rc<RefCell<Option<egui::Context>>>) {
+    use crate::figures::{is_figure_key, FigureAction, ImageFormat};
+    fn act(
+        state: &Rc<RefCell<AppState>>,
+        ctx: &Rc<RefCell<Option<egui::Context>>>,
+        f: &dyn Fn(&mut AppState) -> Result<String, String>,
+    ) -> String {
+        let out = match state.try_borrow_mut() {
+            Ok(mut s) => f(&mut s).unwrap_or_else(|e| format!("error: {e}")),
+            Err(_) => "error: busy, try again".into(),
+        };
+        if let Some(c) = ctx.borrow().as_ref() {
+            c.request_repaint();
+        }
+        out
+    }
+    let (s, c) = (state.clone(), ctx.clone());
+    let mark = Closure::<dyn Fn(String) -> String>::new(move |key: String| {
+        act(&s, &c, &|st| {
+            if !is_figure_key(&key) {
+                return Err(format!(
+                    "'{key}' is not a plot (plot:CHANNEL, bode:magnitude, bode:phase, workbench:VARIABLE)"
+                ));
+            }
+            st.figure_action(&key, FigureAction::ToggleMark);
+            Ok(if st.is_marked(&key) { "marked" } else { "unmarked" }.into())
+        })
+    });
+    set_prop(api, "markForReport", mark.as_ref());
+    mark.forget();
+    let (s, c) = (state.clone(), ctx.clone());
+    let export = Closure::<dyn Fn(String, String) -> String>::new(move |key: String, format: String| {
+        act(&s, &c, &|st| {
+            let format = match format.as_str() {
+                "svg" => ImageFormat::Svg,
+                "png" => ImageFormat::Png,
+                other => return Err(format!("'{other}' is not an image format (svg, png)")),
+            };
+            if st.figure(&key).is_none() {
+                return Err(format!("'{key}': there is no such plot now"));
+            }
+            st.figure_action(&key, FigureAction::Export(format));
+            Ok("requested".into())
+        })
+    });
+    set_prop(api, "exportFigure", export.as_ref());
+    export.forget();
+    let (s, c) = (state, ctx);
+    let report = Closure::<dyn Fn() -> String>::new(move || {
+        act(&s, &c, &|st| {
+            st.requests.push(crate::state::Request::SaveReport);
+            Ok("requested".into())
+        })
+    });
+    set_prop(api, "saveReport", report.as_ref());
+    report.forget();
 }
 
 /// The workbench's scripting API (for the e2e test and for scripts):

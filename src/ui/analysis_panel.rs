@@ -24,6 +24,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             state.solve_ms - state.simulate_ms
         ));
     let mut compare = false;
+    let mut figure_actions: Vec<(&str, crate::figures::FigureAction)> = Vec::new();
     let open = state.open_all_panels.then_some(true);
 
     egui::CollapsingHeader::new("Modes (Tasks 11–12)")
@@ -220,11 +221,32 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             .default_open(false)
             .show(ui, |ui| {
                 ui.label(format!("from {} to {}", b.input, b.output));
-                bode_plot_ui(ui, "bode_mag", 140.0, "|G| [dB]", &b.frequency_hz, &b.magnitude_db);
-                bode_plot_ui(ui, "bode_phase", 120.0, "∠G [deg]", &b.frequency_hz, &b.phase_deg);
+                for (key, id, height, label, values) in [
+                    (crate::figures::BODE_MAGNITUDE, "bode_mag", 140.0, "|G| [dB]", &b.magnitude_db),
+                    (crate::figures::BODE_PHASE, "bode_phase", 120.0, "∠G [deg]", &b.phase_deg),
+                ] {
+                    ui.horizontal(|ui| {
+                        ui.label(label);
+                        let what = format!(
+                            "Bode {}",
+                            if key == crate::figures::BODE_MAGNITUDE {
+                                "magnitude"
+                            } else {
+                                "phase"
+                            }
+                        );
+                        if let Some(act) = super::plots::figure_buttons(ui, &what, state.is_marked(key)) {
+                            figure_actions.push((key, act));
+                        }
+                    });
+                    bode_plot_ui(ui, id, height, label, &b.frequency_hz, values);
+                }
             });
     }
     state.open_all_panels = false;
+    for (key, act) in figure_actions {
+        state.figure_action(key, act);
+    }
     if compare {
         state.compute_solver_comparison();
     }

@@ -18,7 +18,7 @@ use crate::state::{AppState, Mode, View};
 /// DejaVu Sans, subset to Latin, Greek, arrows and math symbols by `assets/fonts/subset.sh` (free
 /// licence, `assets/fonts/DejaVu-LICENSE.txt`): the app's only font (egui's default fonts are not
 /// compiled in, to keep the web build small), with the lab's symbols (→ ∞ ≤ Φ ω τ ζ ² ₁ …).
-static FALLBACK_FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans-subset.ttf");
+pub static FALLBACK_FONT: &[u8] = include_bytes!("../../assets/fonts/DejaVuSans-subset.ttf");
 
 /// Square widget corners (buttons, sliders, fields, frames): a rounded corner is tessellated
 /// into a fan of feathered triangles, and at 44 parameter rows that is about 30 % of a frame's

@@ -6,6 +6,7 @@
 //! samples in each column, in time order), from the samples inside the visible time range: a zoomed
 //! plot is drawn from the full data, and no peak is lost at any zoom.
 
+use crate::figures::{plot_key, FigureAction, ImageFormat};
 use crate::state::AppState;
 use egui::Color32;
 use egui_plot::{AxisHints, GridInput, GridMark, HLine, Line, LineStyle, Plot, PlotPoints, Span, VLine};
@@ -89,6 +90,33 @@ pub fn legend_entry(ui: &mut egui::Ui, colour: Color32, dashed: bool, label: &st
     ui.label(egui::RichText::new(label).small());
 }
 
+/// A plot's export buttons (SVG, PNG) and its "report" mark, for the end of its header row;
+/// `what` names the plot in their accessible labels (`export arm.position as SVG`,
+/// `mark arm.position for the report`).
+pub fn figure_buttons(ui: &mut egui::Ui, what: &str, marked: bool) -> Option<FigureAction> {
+    let mut action = None;
+    for (text, format) in [("SVG", ImageFormat::Svg), ("PNG", ImageFormat::Png)] {
+        let r = ui.small_button(text).on_hover_text(format!(
+            "save {what} as {text}: title, axes with units, legend, baselines and the visible time range"
+        ));
+        let label = format!("export {what} as {text}");
+        r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::Button, true, &label));
+        if r.clicked() {
+            action = Some(FigureAction::Export(format));
+        }
+    }
+    let mut on = marked;
+    let r = ui
+        .checkbox(&mut on, egui::RichText::new("report").small())
+        .on_hover_text("put this plot into the report (the Report button writes it)");
+    let label = format!("mark {what} for the report");
+    r.widget_info(|| egui::WidgetInfo::selected(egui::accesskit::Role::CheckBox, true, on, &label));
+    if r.changed() {
+        action = Some(FigureAction::ToggleMark);
+    }
+    action
+}
+
 /// Draws the channel picker and the plots.
 pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     let Some(res) = state.result.as_ref() else {
@@ -124,11 +152,14 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     let generation = state.generation;
     let limits = state.analysis.as_ref().map(|a| a.limits.as_slice()).unwrap_or(&[]);
     let before_step = state.run.before_step_note();
+    let mut actions: Vec<(String, FigureAction)> = Vec::new();
+    let mut ranges: Vec<(String, Option<(f64, f64)>)> = Vec::new();
     egui::ScrollArea::vertical().id_salt("plots").show(ui, |ui| {
         for &c in &shown {
             let ch = &res.channels[c];
             let unit = ch.unit;
             let name = ch.name.as_str();
+            let key = plot_key(name);
             ui.horizontal_wrapped(|ui| {
                 ui.strong(format!("{name} [{unit}]"));
                 legend_entry(ui, LIVE_COLOUR, false, "live");
@@ -136,6 +167,9 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                     if p.channel(name).is_some() {
                         legend_entry(ui, baseline_colour(i), true, &format!("baseline {}: {}", i + 1, p.label));
                     }
+                }
+                if let Some(a) = figure_buttons(ui, name, state.is_marked(&key)) {
+                    actions.push((key.clone(), a));
                 }
             });
             let resp = Plot::new(("plot", name))
@@ -162,11 +196,9 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                 })
                 .show(ui, |pui| {
                     let bounds = pui.plot_bounds();
-                    let range = if pui.auto_bounds().x || !bounds.is_valid() {
-                        (0.0, t_end)
-                    } else {
-                        (bounds.min()[0], bounds.max()[0])
-                    };
+                    let zoomed = !(pui.auto_bounds().x || !bounds.is_valid());
+                    let range = if zoomed { (bounds.min()[0], bounds.max()[0]) } else { (0.0, t_end) };
+                    ranges.push((key.clone(), zoomed.then_some(range)));
                     let columns = pui.transform().frame().width().max(100.0) as usize;
                     if before_step.is_some() {
                         pui.span(
@@ -232,9 +264,27 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             }
         }
     });
+    record_ranges(state, ranges);
+    for (key, a) in actions {
+        state.figure_action(&key, a);
+    }
     if let Some(x) = scrub {
         state.cursor_s = x.clamp(0.0, state.run.t_end);
         state.playing = false;
+    }
+}
+
+/// Keeps each plot's visible x range for its export (`None`: the whole run).
+pub fn record_ranges(state: &mut AppState, ranges: Vec<(String, Option<(f64, f64)>)>) {
+    for (key, range) in ranges {
+        match range {
+            Some(r) if r.0.is_finite() && r.1.is_finite() && r.0 < r.1 => {
+                state.plot_ranges.insert(key, r);
+            }
+            _ => {
+                state.plot_ranges.remove(&key);
+            }
+        }
     }
 }
 

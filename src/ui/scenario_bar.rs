@@ -97,6 +97,17 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         {
             state.requests.push(Request::ExportCsv);
         }
+        let marked = state.report_marks.len();
+        if ui
+            .button("Report")
+            .on_hover_text(format!(
+                "one HTML file to hand in (prints cleanly): scenario and fidelity, the parameters changed from the data sheet, the {marked} plot{} marked \"report\", modes and time constants",
+                if marked == 1 { "" } else { "s" }
+            ))
+            .clicked()
+        {
+            state.requests.push(Request::SaveReport);
+        }
         // bond graph (seed 001): the window is drawn by `ui::bond_graph::window`
         if ui
             .selectable_label(state.show_bond_graph, "Bond graph")

@@ -22,7 +22,14 @@ fn path_numbers(html: &str) -> Vec<f64> {
 fn report_writes_the_figures_the_changed_parameters_and_the_modes() {
     let file = std::env::temp_dir().join(format!("measbot-report-{}.html", std::process::id()));
     let path = file.to_string_lossy().to_string();
-    let config = ["--scenario", "robot-current-step", "--set", "arm.mass=6.5", "--set", "fidelity.belt=rigid"];
+    let config = [
+        "--scenario",
+        "robot-current-step",
+        "--set",
+        "arm.mass=6.5",
+        "--set",
+        "fidelity.belt=rigid",
+    ];
     let mut args = vec!["report"];
     args.extend(config);
     args.extend(["--out", &path]);
@@ -38,10 +45,17 @@ fn report_writes_the_figures_the_changed_parameters_and_the_modes() {
     }
     assert_eq!(html.matches(">time [s]</text>").count(), 4);
     let nums = path_numbers(&html);
-    assert!(nums.len() > 4000 && nums.iter().all(|v| v.is_finite()), "{} coordinates", nums.len());
+    assert!(
+        nums.len() > 4000 && nums.iter().all(|v| v.is_finite()),
+        "{} coordinates",
+        nums.len()
+    );
     // the changed parameter: 6.5 kg against the data sheet's 5.5 kg (seed 000: "the arm weighs 5.5 kg")
     assert!(html.contains("<td>arm.mass</td>"));
-    assert!(html.contains("<td class=\"num\">6.5</td><td>kg</td><td class=\"num\">5.5</td>"), "arm.mass row");
+    assert!(
+        html.contains("<td class=\"num\">6.5</td><td>kg</td><td class=\"num\">5.5</td>"),
+        "arm.mass row"
+    );
     assert!(html.contains("<td>fidelity.belt</td><td>rigid</td><td>changed (default elastic)</td>"));
     // the modes as the analysis computes them for the same configuration
     let (code, json, err) = {

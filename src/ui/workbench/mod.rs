@@ -19,11 +19,14 @@ use measbot_sim::scenario::Scenario;
 pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     let frame = egui::Frame::side_top_panel(ui.style()).fill(egui::Color32::TRANSPARENT);
     egui::Panel::top("wb_toolbar").frame(frame).show(ui, |ui| toolbar_ui(ui, state));
+    let marks = state.report_marks.clone();
+    let mut plot_requests = results::PlotRequests::default();
     let wb = &mut state.workbench;
     keyboard(ui, wb);
     if ui.available_width() < crate::ui::NARROW_WIDTH {
-        narrow_ui(ui, wb);
+        narrow_ui(ui, wb, (&marks, &mut plot_requests));
         subsystem_dialog_ui(ui, wb);
+        plot_requests.apply(state);
         return;
     }
     egui::Panel::left("wb_palette").frame(frame).exact_size(190.0).show(ui, |ui| {
@@ -58,17 +61,18 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             .frame(egui::Frame::NONE)
             .show(ui, |ui| {
                 results::controls_ui(ui, wb);
-                results::plots_ui(ui, wb);
+                results::plots_ui(ui, wb, &marks, &mut plot_requests);
             });
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
             .show(ui, |ui| canvas::show(ui, wb));
     });
     subsystem_dialog_ui(ui, wb);
+    plot_requests.apply(state);
 }
 
 /// A narrow window (below [`crate::ui::NARROW_WIDTH`]): one part at a time, chosen by tabs.
-fn narrow_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
+fn narrow_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState, (marks, plot_requests): (&[String], &mut results::PlotRequests)) {
     let centre = egui::Frame::central_panel(ui.style()).fill(egui::Color32::TRANSPARENT);
     egui::CentralPanel::default().frame(centre).show(ui, |ui| {
         ui.horizontal_wrapped(|ui| {
@@ -98,7 +102,7 @@ fn narrow_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
             }
             crate::workbench::NarrowTab::Plots => {
                 results::controls_ui(ui, wb);
-                results::plots_ui(ui, wb);
+                results::plots_ui(ui, wb, marks, plot_requests);
             }
         }
     });

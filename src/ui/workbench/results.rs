@@ -2,7 +2,8 @@
 //! baselines dashed, the compared built-in scenario dotted) and the comparison's largest
 //! difference per signal.
 
-use crate::ui::plots::{baseline_colour, envelope, legend_entry, nice_grid, LIVE_COLOUR};
+use crate::figures::{workbench_key, FigureAction};
+use crate::ui::plots::{baseline_colour, envelope, figure_buttons, legend_entry, nice_grid, LIVE_COLOUR};
 use crate::workbench::{Change, CompareTarget, WorkbenchState};
 use egui::Color32;
 use egui_plot::{AxisHints, Line, LineStyle, Plot, PlotPoints};
@@ -148,8 +149,26 @@ pub fn controls_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
     }
 }
 
-/// The plots of the last good run.
-pub fn plots_ui(ui: &mut egui::Ui, wb: &WorkbenchState) {
+/// What the plots' buttons asked for in one frame and their visible ranges, carried out by
+/// [`PlotRequests::apply`] once the workbench is no longer borrowed.
+#[derive(Default)]
+pub struct PlotRequests {
+    actions: Vec<(String, FigureAction)>,
+    ranges: Vec<(String, Option<(f64, f64)>)>,
+}
+
+impl PlotRequests {
+    /// Carries out the requests on the app state.
+    pub fn apply(self, state: &mut crate::state::AppState) {
+        crate::ui::plots::record_ranges(state, self.ranges);
+        for (key, a) in self.actions {
+            state.figure_action(&key, a);
+        }
+    }
+}
+
+/// The plots of the last good run; `marks` are the plots marked for the report.
+pub fn plots_ui(ui: &mut egui::Ui, wb: &WorkbenchState, marks: &[String], requests: &mut PlotRequests) {
     let Some(run) = &wb.run else {
         ui.weak("nothing simulated yet: build a model that checks");
         return;
@@ -180,6 +199,10 @@ pub fn plots_ui(ui: &mut egui::Ui, wb: &WorkbenchState) {
                 if let (Some(r), Some(s)) = (reference, &wb.compare_with) {
                     legend_entry(ui, REFERENCE_COLOUR, true, &format!("{}: {}", s.name(), r.theirs));
                 }
+                let key = workbench_key(&ch.name);
+                if let Some(a) = figure_buttons(ui, &ch.name, marks.contains(&key)) {
+                    requests.actions.push((key, a));
+                }
             });
             Plot::new(("wb_plot", &ch.name))
                 .height(h)
@@ -194,7 +217,10 @@ pub fn plots_ui(ui: &mut egui::Ui, wb: &WorkbenchState) {
                 .custom_y_axes(vec![AxisHints::new_y().min_thickness(48.0)])
                 .show(ui, |pui| {
                     let columns = pui.transform().frame().width().max(100.0) as usize;
-                    let range = (0.0, t_end);
+                    let bounds = pui.plot_bounds();
+                    let zoomed = !(pui.auto_bounds().x || !bounds.is_valid());
+                    let range = if zoomed { (bounds.min()[0], bounds.max()[0]) } else { (0.0, t_end) };
+                    requests.ranges.push((workbench_key(&ch.name), zoomed.then_some(range)));
                     for (i, (label, base)) in wb.pinned.iter().enumerate() {
                         if let Some(b) = base.channels.iter().find(|c| c.name == ch.name) {
                             pui.line(
