@@ -5,7 +5,8 @@
 // Checks: first frame drawn, the plots show their traces, window.measbot.snapshot() equals
 // `measbot-cli analyse --format json` for the same state, a shared link is restored, a bad link
 // applies its valid parts and names each bad one, set() changes the results and refuses bad
-// input, and a browser without WebGL2 gets a message.
+// input, the report and a plot's PNG download (the report opened in Chromium), and a browser
+// without WebGL2 gets a message.
 // Prints (never asserts) the timings a student feels, in software WebGL (SwiftShader) at 1440×900
 // with every panel open: time to first frame; over a sweep of 50 slider changes, set()'s time plus
 // the CPU time of the next drawn frame (window.measbot.frameMs); and the wall time of set() plus
@@ -257,6 +258,36 @@ try {
     await page.screenshot({ path: path.join(shots, `viewport-${w}x${h}.png`) });
   }
   await page.setViewportSize({ width: 1440, height: 900 });
+
+  // figures and report: a mark from the link and one by the scripting API (the plots' "report"
+  // boxes), the report downloaded and opened in Chromium (figures inline as SVG with their axis
+  // labels, the changed parameter), and a plot's PNG drawn by the browser from its SVG
+  await open('scenario=robot-current-step&arm.mass=6.5&report=plot:spring.force');
+  const marked = await page.evaluate(() => window.measbot.markForReport('plot:motor.speed'));
+  const [reportDl] = await Promise.all([page.waitForEvent('download', { timeout: 30_000 }), page.evaluate(() => window.measbot.saveReport())]);
+  const reportFile = path.join(shots, 'report.html');
+  await reportDl.saveAs(reportFile);
+  const reportPage = await browser.newPage({ viewport: { width: 1000, height: 900 } });
+  await reportPage.goto(`file://${reportFile}`);
+  const rep = await reportPage.evaluate(() => ({
+    svgs: document.querySelectorAll('figure > svg').length,
+    labels: [...document.querySelectorAll('svg text')].map(t => t.textContent),
+    text: document.body.innerText,
+  }));
+  await reportPage.screenshot({ path: path.join(shots, 'report.png'), fullPage: true });
+  await reportPage.close();
+  check('the report downloads and opens: the two marked figures as SVG with their axis labels, the changed parameter, the modes',
+    marked === 'marked' && reportDl.suggestedFilename() === 'measbot-report-robot-current-step.html' && rep.svgs === 2 &&
+    ['time [s]', 'spring.force [N]', 'motor.speed [rad/s]'].every(l => rep.labels.includes(l)) && /arm\.mass/.test(rep.text) && /f_n \[Hz\]/.test(rep.text),
+    JSON.stringify({ marked, name: reportDl.suggestedFilename(), svgs: rep.svgs, labels: rep.labels.slice(0, 6) }));
+  const [pngDl] = await Promise.all([page.waitForEvent('download', { timeout: 30_000 }), page.evaluate(() => window.measbot.exportFigure('plot:arm.position', 'png'))]);
+  const pngBuf = fs.readFileSync(await pngDl.path());
+  const fig = decodePng(pngBuf);
+  const colours = new Set();
+  for (let i = 0; i < fig.data.length; i += fig.bpp * 7) colours.add((fig.data[i] << 16) | (fig.data[i + 1] << 8) | fig.data[i + 2]);
+  check('a plot exports as PNG: PNG signature, twice the figure size, not one colour',
+    pngBuf.subarray(0, 8).equals(Buffer.from([0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a])) && fig.width === 1600 && fig.height === 840 && colours.size > 20,
+    `${pngDl.suggestedFilename()}: ${fig.width}×${fig.height}, ${colours.size} colours sampled`);
 
   // the workbench: the robot as a Modelica file (measbot-cli's export of robot-current-step,
   // 10 s at 1 ms), opened, checked, composed and simulated in the page; a 50-component file
