@@ -149,7 +149,7 @@ fn section_html(h: &mut String, s: &ReportSection, level: usize, figure_no: &mut
     } else {
         ""
     };
-    let _ = write!(h, "<section{class}><h{level}>{}</h{level}>\n", xml_escape(&s.heading));
+    let _ = writeln!(h, "<section{class}><h{level}>{}</h{level}>", xml_escape(&s.heading));
     for b in &s.blocks {
         match b {
             Block::Paragraph(p) => {

@@ -594,7 +594,7 @@ mod tests {
         let mut out = Vec::new();
         for part in svg.split("<path d=\"").skip(1) {
             let d = &part[..part.find('"').unwrap()];
-            for tok in d.split(|c: char| c == ' ' || c == ',' || c == 'M' || c == 'L') {
+            for tok in d.split([' ', ',', 'M', 'L']) {
                 if !tok.is_empty() {
                     out.push(tok.parse::<f64>().unwrap_or(f64::NAN));
                 }

@@ -179,7 +179,7 @@ fn analysis_section(a: &Analysis) -> ReportSection {
             .map(|p| {
                 vec![
                     format!("{:.6e}", p.eigenvalue),
-                    p.time_constant_s.map_or("— (free position)".into(), |t| fmt_num(t)),
+                    p.time_constant_s.map_or("— (free position)".into(), fmt_num),
                 ]
             })
             .collect();
