@@ -281,6 +281,12 @@ mod tests {
     use measbot_sim::scenario::Scenario;
 
     #[test]
+    fn the_report_s_default_figures_are_the_plots_shown_at_start() {
+        let at_start: Vec<_> = crate::state::PLOT_CHANNELS.iter().filter(|(_, on)| *on).map(|(s, _)| *s).collect();
+        assert_eq!(at_start, measbot_sim::report::MAIN_CHANNELS);
+    }
+
+    #[test]
     fn a_figure_shows_what_the_plot_shows_and_the_marks_go_into_the_report_and_the_link() {
         let mut s = AppState::new(Scenario::RobotCurrentStep);
         s.set("arm.mass", "6.5").unwrap();

@@ -12,6 +12,19 @@ use std::sync::{Arc, Mutex};
 
 struct Desktop;
 
+/// Writes `bytes` to `file_name`; the message names the full path, or why it failed.
+fn write_file(file_name: &str, bytes: &[u8]) -> String {
+    match std::fs::write(file_name, bytes) {
+        Ok(()) => {
+            let path = std::fs::canonicalize(file_name)
+                .map(|p| p.display().to_string())
+                .unwrap_or_else(|_| file_name.into());
+            format!("saved {path}")
+        }
+        Err(e) => format!("could not save {file_name}: {e}"),
+    }
+}
+
 /// Where the desktop autosaves the workbench: `$XDG_DATA_HOME/measbot/workbench-autosave.mo`
 /// (or `~/.local/share/…`).
 fn autosave_path() -> Option<std::path::PathBuf> {
@@ -50,29 +63,13 @@ impl Platform for Desktop {
 
     fn save_png(&self, file_name: &str, svg: &str) -> String {
         match crate::png_export::svg_to_png(svg, 2.0) {
-            Ok(png) => match std::fs::write(file_name, png) {
-                Ok(()) => {
-                    let path = std::fs::canonicalize(file_name)
-                        .map(|p| p.display().to_string())
-                        .unwrap_or_else(|_| file_name.into());
-                    format!("saved {path}")
-                }
-                Err(e) => format!("could not save {file_name}: {e}"),
-            },
+            Ok(png) => write_file(file_name, &png),
             Err(e) => format!("{file_name}: {e}"),
         }
     }
 
-    fn save_text(&self, file_name: &str, _mime: &str, csv: &str) -> String {
-        match std::fs::write(file_name, csv) {
-            Ok(()) => {
-                let path = std::fs::canonicalize(file_name)
-                    .map(|p| p.display().to_string())
-                    .unwrap_or_else(|_| file_name.into());
-                format!("saved {path}")
-            }
-            Err(e) => format!("could not save {file_name}: {e}"),
-        }
+    fn save_text(&self, file_name: &str, _mime: &str, text: &str) -> String {
+        write_file(file_name, text.as_bytes())
     }
 }
 

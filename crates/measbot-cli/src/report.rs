@@ -112,19 +112,7 @@ pub fn analysis_text(run: &Run, a: &Analysis) -> String {
         tc.explanation
     );
     if let Some(m) = &a.step_metrics {
-        let _ = writeln!(
-            s,
-            "\nstep response of {} [{}]: oscillation {} , log decrement {}, ζ from decrement {}, peak {} at {} s, final {}, settling (2 %) {}",
-            m.signal,
-            m.unit,
-            opt(m.oscillation_frequency_hz, "Hz"),
-            opt(m.logarithmic_decrement, ""),
-            opt(m.damping_ratio_from_decrement, ""),
-            fmt_num(m.peak_value),
-            fmt_num(m.peak_time_s),
-            fmt_num(m.final_value),
-            opt(m.settling_time_s, "s after the step")
-        );
+        let _ = writeln!(s, "\n{}", m.summary());
     }
     let _ = writeln!(s, "\nlimits (Task 9):");
     for l in &a.limits {

@@ -35,6 +35,25 @@ pub struct StepMetrics {
     pub cycles: usize,
 }
 
+impl StepMetrics {
+    /// The metrics in one line, as `measbot-cli analyse` and the report print them.
+    pub fn summary(&self) -> String {
+        let o = |v: Option<f64>, unit: &str| v.map_or("—".to_string(), |x| format!("{} {unit}", crate::params::fmt_num(x)));
+        format!(
+            "step response of {} [{}]: oscillation {} , log decrement {}, ζ from decrement {}, peak {} at {} s, final {}, settling (2 %) {}",
+            self.signal,
+            self.unit,
+            o(self.oscillation_frequency_hz, "Hz"),
+            o(self.logarithmic_decrement, ""),
+            o(self.damping_ratio_from_decrement, ""),
+            crate::params::fmt_num(self.peak_value),
+            crate::params::fmt_num(self.peak_time_s),
+            crate::params::fmt_num(self.final_value),
+            o(self.settling_time_s, "s after the step")
+        )
+    }
+}
+
 /// Computes the metrics; None when the run has no samples after the step.
 pub fn compute(res: &SimResult, step_time: f64) -> Option<StepMetrics> {
     // the spring force of the robot, the motor speed of the motor models

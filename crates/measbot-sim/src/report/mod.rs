@@ -204,21 +204,7 @@ fn analysis_section(a: &Analysis) -> ReportSection {
     ));
     s = s.paragraph(tc.explanation.clone());
     if let Some(m) = &a.step_metrics {
-        let o = |v: Option<f64>, unit: &str| v.map_or("—".to_string(), |x| format!("{} {unit}", fmt_num(x)));
-        s = s.paragraph(format!(
-            "Step response of {} [{}]: oscillation {}, logarithmic decrement {} (ζ = {}), first peak {} {} at {} s, final {} {}, settling (swings < 2 %) {}.",
-            m.signal,
-            m.unit,
-            o(m.oscillation_frequency_hz, "Hz"),
-            o(m.logarithmic_decrement, ""),
-            o(m.damping_ratio_from_decrement, ""),
-            fmt_num(m.peak_value),
-            m.unit,
-            fmt_num(m.peak_time_s),
-            fmt_num(m.final_value),
-            m.unit,
-            o(m.settling_time_s, "s after the step")
-        ));
+        s = s.paragraph(m.summary());
     }
     let rows: Vec<Vec<String>> = a
         .limits
