@@ -196,7 +196,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                 })
                 .show(ui, |pui| {
                     let bounds = pui.plot_bounds();
-                    let zoomed = !(pui.auto_bounds().x || !bounds.is_valid());
+                    let zoomed = !pui.auto_bounds().x && bounds.is_valid();
                     let range = if zoomed { (bounds.min()[0], bounds.max()[0]) } else { (0.0, t_end) };
                     ranges.push((key.clone(), zoomed.then_some(range)));
                     let columns = pui.transform().frame().width().max(100.0) as usize;

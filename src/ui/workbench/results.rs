@@ -218,7 +218,7 @@ pub fn plots_ui(ui: &mut egui::Ui, wb: &WorkbenchState, marks: &[String], reques
                 .show(ui, |pui| {
                     let columns = pui.transform().frame().width().max(100.0) as usize;
                     let bounds = pui.plot_bounds();
-                    let zoomed = !(pui.auto_bounds().x || !bounds.is_valid());
+                    let zoomed = !pui.auto_bounds().x && bounds.is_valid();
                     let range = if zoomed { (bounds.min()[0], bounds.max()[0]) } else { (0.0, t_end) };
                     requests.ranges.push((workbench_key(&ch.name), zoomed.then_some(range)));
                     for (i, (label, base)) in wb.pinned.iter().enumerate() {
