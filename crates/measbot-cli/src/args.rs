@@ -10,6 +10,8 @@ USAGE
   measbot-cli simulate  --model FILE.mo [--class PACKAGE.MODEL] [--output PATH,PATH,...] [--t-end S] [--dt S]
                         [--set COMPONENT.PARAMETER=VALUE]... [--format csv|json] [--out FILE]
   measbot-cli export    --scenario NAME --format modelica [--set KEY=VALUE]... [--t-end S] [--dt S] [--out FILE]
+  measbot-cli export    --format fmu (--scenario NAME [--set KEY=VALUE]... | --model FILE.mo [--class C] [--set C.P=V]...)
+                        [--t-end S] [--dt S] --out FILE.fmu [--fmu-binary PATH]
   measbot-cli analyse   --scenario NAME [--set KEY=VALUE]... [--format text|json] [--out FILE]
   measbot-cli sweep     --scenario NAME --param KEY --from A --to B --steps N [--log] [--set KEY=VALUE]... [--format csv|json]
   measbot-cli linearize --scenario NAME [--set KEY=VALUE]... | --model FILE.mo [--class C] [--set PATH=VALUE]...
@@ -35,6 +37,10 @@ STATE SPACE (linearize): A, B, C, D with the names and units of states, inputs a
   flange port (F@arm.flange_a, T@belt.large_disc.flange_a) for an external force or torque there;
   by default all but the flange forces. --outputs: channel names (scenario) or MSL paths (--model);
   by default every channel (every state variable for --model).
+FMU (export --format fmu): an FMI 2.0 FMU (Model Exchange and Co-Simulation) of the configuration:
+  every parameter tunable, the states, the plot channels as outputs. Its binary is
+  libmeasbot_fmu.so (`cargo build --release -p measbot-fmu`), found next to measbot-cli, in
+  $MEASBOT_FMU_BINARY or at --fmu-binary PATH.
 BONDGRAPH: the model's bond graph (0- and 1-junctions, Se, Sf, R, C, I, TF, GY) with causality by
   SCAP, the states it implies, storages in derivative causality explained, and the states compared
   with the composer's; JSON by default, --format svg draws it, --format text lists it.
@@ -78,6 +84,8 @@ pub enum Format {
     Modelica,
     /// SVG drawing (bondgraph).
     Svg,
+    /// FMI 2.0 FMU (export).
+    Fmu,
 }
 
 /// Parsed arguments.
@@ -98,6 +106,8 @@ pub struct Args {
     pub model: Option<String>,
     pub class: Option<String>,
     pub outputs: Option<String>,
+    /// `--fmu-binary` of `export --format fmu`: the built libmeasbot_fmu.so.
+    pub fmu_binary: Option<String>,
     // --- linearize (state space) ---
     /// `--inputs` of `linearize`.
     pub ss_inputs: Option<String>,
@@ -143,6 +153,7 @@ pub fn parse(argv: &[String]) -> Result<Args, String> {
         model: None,
         class: None,
         outputs: None,
+        fmu_binary: None,
         ss_inputs: None,
         ss_outputs: None,
         ss_format: None,
@@ -195,6 +206,7 @@ pub fn parse(argv: &[String]) -> Result<Args, String> {
             "--log" => a.log = true,
             "--model" => a.model = Some(value("a Modelica file")?),
             "--class" => a.class = Some(value("a class path such as Measbot.RobotCurrentStep")?),
+            "--fmu-binary" => a.fmu_binary = Some(value("the path of libmeasbot_fmu.so")?),
             "--output" => a.outputs = Some(value("variable paths separated by commas")?),
             "--format" => {
                 let f = value("text, csv, json, modelica or svg")?;
@@ -204,7 +216,8 @@ pub fn parse(argv: &[String]) -> Result<Args, String> {
                     "json" => Format::Json,
                     "modelica" => Format::Modelica,
                     "svg" => Format::Svg,
-                    _ => return Err(format!("--format '{f}' is not one of text | csv | json | modelica | svg")),
+                    "fmu" => Format::Fmu,
+                    _ => return Err(format!("--format '{f}' is not one of text | csv | json | modelica | svg | fmu")),
                 });
             }
             other => return Err(format!("unknown option '{other}' (see --help)")),

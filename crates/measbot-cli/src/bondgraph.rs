@@ -39,7 +39,7 @@ pub fn run(a: &Args) -> Result<(), String> {
         Format::Json => serde_json::to_string_pretty(&graph).map_err(|e| e.to_string())? + "\n",
         Format::Svg => graph.to_svg(),
         Format::Text => graph.to_text(),
-        Format::Csv | Format::Modelica => return Err("bondgraph: --format must be json, svg or text".into()),
+        Format::Csv | Format::Modelica | Format::Fmu => return Err("bondgraph: --format must be json, svg or text".into()),
     };
     write_out(&text, a.out.as_deref())
 }

@@ -8,6 +8,7 @@
 //! measbot-cli sweep     --scenario NAME --param KEY --from A --to B --steps N [--log] [--set ...] [--format csv|json]
 //! measbot-cli simulate  --model FILE.mo [--class P.M] [--output PATH,...] [--t-end S] [--dt S] [--set C.P=V]... [--format csv|json]
 //! measbot-cli export    --scenario NAME --format modelica [--set KEY=VALUE]... [--out FILE]
+//! measbot-cli export    --format fmu (--scenario NAME [--set KEY=VALUE]... | --model FILE.mo [--class C]) --out FILE.fmu [--fmu-binary PATH]
 //! measbot-cli linearize --scenario NAME | --model FILE.mo [--inputs ...] [--outputs ...] [--format text|json|matlab|numpy]
 //! measbot-cli bondgraph --scenario NAME [--set KEY=VALUE]... | --model FILE.mo [--class C] [--format json|svg|text] [--out FILE]
 //! ```
@@ -18,6 +19,7 @@ mod args;
 mod linearize;
 // --- end linearize ---
 mod bondgraph;
+mod fmu;
 mod modelica;
 mod report;
 
@@ -95,7 +97,7 @@ fn run(argv: &[String]) -> Result<(), String> {
             let text = match a.format.unwrap_or(Format::Text) {
                 Format::Json => serde_json::to_string_pretty(&p.list()).map_err(|e| e.to_string())? + "\n",
                 Format::Text => report::params_text(&p),
-                Format::Csv | Format::Modelica | Format::Svg => return Err("params: --format must be text or json".into()),
+                Format::Csv | Format::Modelica | Format::Svg | Format::Fmu => return Err("params: --format must be text or json".into()),
             };
             write_out(&text, a.out.as_deref())
         }
@@ -111,7 +113,7 @@ fn run(argv: &[String]) -> Result<(), String> {
             let text = match a.format.unwrap_or(Format::Csv) {
                 Format::Csv => res.to_csv(),
                 Format::Json => report::simulate_json(&run, &res) + "\n",
-                Format::Text | Format::Modelica | Format::Svg => return Err("simulate: --format must be csv or json".into()),
+                Format::Text | Format::Modelica | Format::Svg | Format::Fmu => return Err("simulate: --format must be csv or json".into()),
             };
             write_out(&text, a.out.as_deref())
         }
@@ -122,7 +124,7 @@ fn run(argv: &[String]) -> Result<(), String> {
             let text = match a.format.unwrap_or(Format::Text) {
                 Format::Json => serde_json::to_string_pretty(&an).map_err(|e| e.to_string())? + "\n",
                 Format::Text => report::analysis_text(&run, &an),
-                Format::Csv | Format::Modelica | Format::Svg => return Err("analyse: --format must be text or json".into()),
+                Format::Csv | Format::Modelica | Format::Svg | Format::Fmu => return Err("analyse: --format must be text or json".into()),
             };
             write_out(&text, a.out.as_deref())
         }
@@ -186,7 +188,7 @@ fn run(argv: &[String]) -> Result<(), String> {
             let text = match a.format.unwrap_or(Format::Csv) {
                 Format::Csv => report::sweep_csv(key, &rows),
                 Format::Json => report::sweep_json(key, &rows) + "\n",
-                Format::Text | Format::Modelica | Format::Svg => return Err("sweep: --format must be csv or json".into()),
+                Format::Text | Format::Modelica | Format::Svg | Format::Fmu => return Err("sweep: --format must be csv or json".into()),
             };
             write_out(&text, a.out.as_deref())
         }

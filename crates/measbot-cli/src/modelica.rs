@@ -68,7 +68,8 @@ pub fn simulate(a: &Args) -> Result<(), String> {
 pub fn export(a: &Args) -> Result<(), String> {
     match a.format {
         Some(Format::Modelica) => {}
-        _ => return Err("export: give --format modelica".into()),
+        Some(Format::Fmu) => return crate::fmu::export(a),
+        _ => return Err("export: give --format modelica or --format fmu".into()),
     }
     let run = crate::configured(a)?;
     let text = export_run(&run).map_err(|e| e.to_string())?;
@@ -77,7 +78,7 @@ pub fn export(a: &Args) -> Result<(), String> {
 
 /// A number as the rest of measbot reads it (decimal comma, digit groups), finite; the error
 /// names the key.
-fn number(key: &str, text: &str) -> Result<f64, String> {
+pub(crate) fn number(key: &str, text: &str) -> Result<f64, String> {
     let v = measbot_sim::params::parse_number(key, text).map_err(|e| e.to_string())?;
     if v.is_finite() {
         Ok(v)

@@ -1717,9 +1717,10 @@ impl ImportedModel {
         Ok(x0)
     }
 
-    /// Simulates the model and samples the outputs at `outputs` (MSL paths; empty: the
-    /// [default outputs](Self::default_outputs)).
-    pub fn simulate(&self, outputs: &[String], settings: SimSettings) -> Result<Simulation, ImportError> {
+    /// The composed system with a probe for every term of the variables `outputs` (MSL paths;
+    /// empty: the [default outputs](Self::default_outputs)), and its initial state: what a
+    /// simulation, or an FMU of the model, evaluates.
+    pub fn instrumented(&self, outputs: &[String]) -> Result<Instrumented, ImportError> {
         let names = if outputs.is_empty() {
             self.default_outputs()
         } else {
@@ -1727,7 +1728,7 @@ impl ImportedModel {
         };
         let outs: Vec<Output> = names.iter().map(|n| self.output(n)).collect::<Result<_, _>>()?;
         let mut net = self.network.clone();
-        let mut probe_index: Vec<(Vec<(usize, f64)>, f64)> = Vec::new();
+        let mut combinations: Vec<(Vec<(usize, f64)>, f64)> = Vec::new();
         // the network's own probes (tachometers) come first in the system's outputs
         let first = net.probes().len();
         let mut count = first;
@@ -1740,13 +1741,28 @@ impl ImportedModel {
                 terms.push((count, *k));
                 count += 1;
             }
-            probe_index.push((terms, o.offset));
+            combinations.push((terms, o.offset));
         }
-        let sys = net.compose().map_err(|e| self.locate(e))?;
-        let x0 = self.initial_state(&sys)?;
-        let samples = solve::integrate(&sys, &x0, settings.t_end, settings.dt, settings.method, settings.tolerances)
+        let system = net.compose().map_err(|e| self.locate(e))?;
+        let x0 = self.initial_state(&system)?;
+        Ok(Instrumented {
+            system,
+            x0,
+            outputs: outs,
+            combinations,
+            probes: count,
+        })
+    }
+
+    /// Simulates the model and samples the outputs at `outputs` (MSL paths; empty: the
+    /// [default outputs](Self::default_outputs)).
+    pub fn simulate(&self, outputs: &[String], settings: SimSettings) -> Result<Simulation, ImportError> {
+        let ins = self.instrumented(outputs)?;
+        let sys = &ins.system;
+        let samples = solve::integrate(sys, &ins.x0, settings.t_end, settings.dt, settings.method, settings.tolerances)
             .map_err(|e| ImportError::at(Pos::default(), "", e.to_string()))?;
-        let mut channels: Vec<Channel> = outs
+        let mut channels: Vec<Channel> = ins
+            .outputs
             .iter()
             .map(|o| Channel {
                 name: o.name.clone(),
@@ -1754,17 +1770,17 @@ impl ImportedModel {
                 values: Vec::with_capacity(samples.times.len()),
             })
             .collect();
-        let mut buf = vec![0.0; count];
+        let mut buf = vec![0.0; ins.probes];
+        let mut values = vec![0.0; channels.len()];
         let affine = sys.affine_outputs();
         for (t, x) in samples.times.iter().zip(samples.states.iter()) {
             match &affine {
                 Some(map) => map.apply(x, &sys.input(*t), &mut buf),
                 None => sys.outputs(x, &sys.input(*t), &mut buf),
             }
-            for (c, (terms, offset)) in channels.iter_mut().zip(&probe_index) {
-                // + 0.0 turns −0 into 0
-                c.values
-                    .push(terms.iter().map(|(k, coef)| coef * buf[*k]).sum::<f64>() + offset + 0.0);
+            ins.combine(&buf, &mut values);
+            for (c, v) in channels.iter_mut().zip(&values) {
+                c.values.push(*v);
             }
         }
         if let Some(c) = channels.iter().find(|c| c.values.iter().any(|v| !v.is_finite())) {
@@ -1778,6 +1794,38 @@ impl ImportedModel {
             times: samples.times,
             channels,
         })
+    }
+}
+
+/// An imported model composed with probes for its variables ([`ImportedModel::instrumented`]).
+#[derive(Clone, Debug)]
+pub struct Instrumented {
+    /// The composed system; its probes are the terms of [`Self::outputs`].
+    pub system: System,
+    /// The initial state from the start values.
+    pub x0: Vec<f64>,
+    /// The variables, in order.
+    pub outputs: Vec<Output>,
+    /// Each variable as Σ c_k·probe_k + offset: (probe index, c_k) terms and the offset.
+    combinations: Vec<(Vec<(usize, f64)>, f64)>,
+    /// Number of the system's probes.
+    probes: usize,
+}
+
+impl Instrumented {
+    /// The variables' values from the system's probe values `probes` (from [`System::outputs`]).
+    pub fn combine(&self, probes: &[f64], out: &mut [f64]) {
+        for (o, (terms, offset)) in out.iter_mut().zip(&self.combinations) {
+            // + 0.0 turns −0 into 0
+            *o = terms.iter().map(|(k, coef)| coef * probes[*k]).sum::<f64>() + offset + 0.0;
+        }
+    }
+
+    /// The variables' values at state x and input u.
+    pub fn values(&self, x: &[f64], u: &[f64], out: &mut [f64]) {
+        let mut buf = vec![0.0; self.probes];
+        self.system.outputs(x, u, &mut buf);
+        self.combine(&buf, out);
     }
 }
 

@@ -348,6 +348,74 @@ pub fn integrate(
     Ok(out)
 }
 
+/// `system` seen from time `t0` on: τ = t − t0, the same f, its inputs' steps shifted by −t0.
+/// Before the first step the input is the one of any time before it; from step k on the one
+/// at t_k itself (right-continuous), so that rounding in t0 + τ never moves a step.
+struct Shifted<'a> {
+    inner: &'a dyn Dynamics,
+    t0: f64,
+    steps: Vec<f64>,
+}
+
+impl Dynamics for Shifted<'_> {
+    fn n(&self) -> usize {
+        self.inner.n()
+    }
+    fn input(&self, tau: f64) -> [f64; N_INPUTS] {
+        let passed = self.steps.iter().rposition(|&s| s - self.t0 <= tau);
+        match (passed, self.steps.first()) {
+            (Some(k), _) => self.inner.input(self.steps[k]),
+            (None, Some(&first)) => self.inner.input((self.t0 + tau).min(first - 1.0)),
+            (None, None) => self.inner.input(self.t0 + tau),
+        }
+    }
+    fn step_time(&self) -> f64 {
+        self.inner.step_time() - self.t0
+    }
+    fn step_times(&self) -> Vec<f64> {
+        self.steps.iter().map(|s| s - self.t0).collect()
+    }
+    fn rhs(&self, x: &[f64], u: &[f64], dx: &mut [f64]) {
+        self.inner.rhs(x, u, dx)
+    }
+    fn rhs_dual(&self, x: &[Dual], u: &[Dual], dx: &mut [Dual]) {
+        self.inner.rhs_dual(x, u, dx)
+    }
+    fn is_linear(&self) -> bool {
+        self.inner.is_linear()
+    }
+    fn domain_error(&self, x: &[f64]) -> Option<String> {
+        self.inner.domain_error(x)
+    }
+}
+
+/// The state x(t0 + h) from x(t0) = `x`: one step of a co-simulation (FMI's `fmi2DoStep`),
+/// by [`integrate`] on [t0, t0 + h] with the same method choice (exact ZOH when linear), split
+/// at every input step inside the interval.
+pub fn advance(
+    system: &dyn Dynamics,
+    x: &[f64],
+    t0: f64,
+    h: f64,
+    method: Method,
+    tol: Tolerances,
+) -> Result<Vec<f64>, SimError> {
+    let shifted = Shifted {
+        inner: system,
+        t0,
+        steps: system.step_times(),
+    };
+    let out = integrate(&shifted, x, h, h, method, tol).map_err(|e| match e {
+        // a failure time is reported on the caller's clock
+        SimError::SolveFailed(mut f) => {
+            f.time_s = f.time_s.map(|t| t + t0);
+            SimError::SolveFailed(f)
+        }
+        e => e,
+    })?;
+    Ok(out.states.last().map(<[f64]>::to_vec).unwrap_or_else(|| x.to_vec()))
+}
+
 /// How stiff a model is at a state: the spread of the magnitudes |λ| of the Jacobian's
 /// eigenvalues. Eigenvalues below 1e-9 of the largest count as zero (pure integrators such as a
 /// body's position, and rounding), so they neither make a model stiff nor hide its slowest mode.
