@@ -9,6 +9,11 @@ pub trait Platform {
     /// Saves text as a file (`mime` its type: `text/csv`, `text/plain`); returns a message for
     /// the user. The web downloads it, the desktop writes it.
     fn save_text(&self, file_name: &str, mime: &str, text: &str) -> String;
+    /// Saves the configuration `run` as an FMI 2.0 FMU named `file_name`; returns a message
+    /// for the user. Only the desktop can: the FMU carries measbot's native binary.
+    fn export_fmu(&self, _file_name: &str, _run: &measbot_sim::scenario::Run) -> String {
+        FMU_NOT_ON_WEB.into()
+    }
     /// Asks for a Modelica file (the web's file picker; the desktop reads `path`); `done` gets
     /// its name and text, or why there is none — now or later.
     fn open_text(&self, path: &str, done: OpenDone);
@@ -22,6 +27,9 @@ pub trait Platform {
     /// a successful recompute.
     fn state_changed(&self, _fragment: &str) {}
 }
+
+/// Why the web page offers no FMU export.
+pub const FMU_NOT_ON_WEB: &str = "FMU export needs the desktop app: an FMU carries measbot's native Linux binary, which a web page cannot provide (or run `measbot-cli export --format fmu`)";
 
 /// What [`Platform::open_text`] calls with the chosen file: (name, text) or why there is none.
 pub type OpenDone = Box<dyn FnOnce(Result<(String, String), String>)>;
@@ -130,6 +138,10 @@ impl eframe::App for MeasbotApp {
                             Some(csv) => self.platform.save_text(&st.csv_file_name(), "text/csv", &csv),
                             None => "nothing to export yet".into(),
                         };
+                        st.notices.push(msg);
+                    }
+                    Request::ExportFmu => {
+                        let msg = self.platform.export_fmu(&st.fmu_file_name(), &st.run);
                         st.notices.push(msg);
                     }
                     Request::ExportWorkbenchCsv => {

@@ -48,6 +48,18 @@ impl Platform for Desktop {
         std::fs::read_to_string(autosave_path()?).ok()
     }
 
+    fn export_fmu(&self, file_name: &str, run: &measbot_sim::scenario::Run) -> String {
+        match write_fmu(file_name, run, None) {
+            Ok(()) => {
+                let path = std::fs::canonicalize(file_name)
+                    .map(|p| p.display().to_string())
+                    .unwrap_or_else(|_| file_name.into());
+                format!("saved {path} (FMI 2.0, Model Exchange and Co-Simulation)")
+            }
+            Err(e) => format!("could not export the FMU: {e}"),
+        }
+    }
+
     fn save_text(&self, file_name: &str, _mime: &str, csv: &str) -> String {
         match std::fs::write(file_name, csv) {
             Ok(()) => {
@@ -59,6 +71,16 @@ impl Platform for Desktop {
             Err(e) => format!("could not save {file_name}: {e}"),
         }
     }
+}
+
+/// Writes the FMU of `run` to `file_name`, its binary `binary` or the built
+/// `libmeasbot_fmu.so` found next to the executable (see `measbot_fmu::package::find_binary`).
+pub fn write_fmu(file_name: &str, run: &measbot_sim::scenario::Run, binary: Option<&std::path::Path>) -> Result<(), String> {
+    let source = measbot_fmu::Source::of_run(run);
+    let bin = measbot_fmu::package::find_binary(binary)?;
+    let bytes = std::fs::read(&bin).map_err(|e| format!("{}: cannot read: {e}", bin.display()))?;
+    let fmu = measbot_fmu::fmu_archive(&source, &bytes)?;
+    std::fs::write(file_name, fmu).map_err(|e| format!("cannot write {file_name}: {e}"))
 }
 
 /// Number of distinct colours in an image (a blank frame has one or two).

@@ -48,6 +48,8 @@ pub enum Request {
     CopyWorkbenchLink,
     /// Save the current configuration's bond graph as SVG.
     ExportBondGraphSvg,
+    /// Save the current configuration as an FMI 2.0 FMU (desktop only).
+    ExportFmu,
 }
 
 /// Whether a URL fragment carries a workbench model (`…&model=…`): then it wins over the
@@ -510,6 +512,11 @@ impl AppState {
     /// Suggested file name for the CSV export.
     pub fn csv_file_name(&self) -> String {
         format!("measbot-{}.csv", self.run.scenario.name())
+    }
+
+    /// File name of the FMU export.
+    pub fn fmu_file_name(&self) -> String {
+        format!("measbot-{}.fmu", self.run.scenario.name())
     }
 
     /// Moves the time cursor by `wall_dt` seconds of wall time when playing (wraps at the end).

@@ -97,6 +97,17 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         {
             state.requests.push(Request::ExportCsv);
         }
+        // the FMU carries the native binary: the web page shows the button disabled and says why
+        let native = cfg!(not(target_arch = "wasm32"));
+        let fmu = ui.add_enabled(native, egui::Button::new("Export FMU"));
+        let fmu = if native {
+            fmu.on_hover_text("this configuration as an FMI 2.0 FMU (Model Exchange and Co-Simulation) for FMPy, OpenModelica, Simulink, Dymola")
+        } else {
+            fmu.on_disabled_hover_text(crate::app::FMU_NOT_ON_WEB)
+        };
+        if fmu.clicked() {
+            state.requests.push(Request::ExportFmu);
+        }
         // bond graph (seed 001): the window is drawn by `ui::bond_graph::window`
         if ui
             .selectable_label(state.show_bond_graph, "Bond graph")

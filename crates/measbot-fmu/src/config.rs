@@ -61,6 +61,28 @@ impl Source {
         }
     }
 
+    /// The configuration of a [`Run`](measbot_sim::scenario::Run) (the desktop app's): its
+    /// settings that differ from the scenario's defaults, numbers in full precision (shortest
+    /// round-trip text, not the rounded text of [`Run::differences`](measbot_sim::scenario::Run::differences)).
+    pub fn of_run(run: &measbot_sim::scenario::Run) -> Self {
+        let exact = |key: &str| -> Option<f64> {
+            match key {
+                "t-end" => Some(run.t_end),
+                "dt" => Some(run.dt),
+                k => k.parse::<measbot_sim::params::ParamKey>().ok().map(|k| run.params.get(k)),
+            }
+        };
+        let sets: Vec<(String, String)> = run
+            .differences()
+            .into_iter()
+            .map(|(k, v)| match exact(&k) {
+                Some(x) => (k, format!("{x:?}")),
+                None => (k, v),
+            })
+            .collect();
+        Self::scenario(run.scenario.name(), &sets)
+    }
+
     /// A Modelica model.
     pub fn model(file: &str, text: &str, class: Option<&str>, sets: &[(String, f64)]) -> Self {
         Source {
@@ -87,22 +109,23 @@ impl Source {
     pub fn read(resources: &std::path::Path) -> Result<Self, String> {
         let path = resources.join(CONFIG_FILE);
         let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
-        let stored: Stored =
-            serde_json::from_str(&text).map_err(|e| format!("{}: not a measbot FMU configuration: {e}", path.display()))?;
+        let mut source = Self::from_config_json(&text, None).map_err(|e| format!("{}: {e}", path.display()))?;
+        if let Config::Model { .. } = source.config {
+            let path = resources.join(MODEL_FILE);
+            source.modelica = Some(std::fs::read_to_string(&path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?);
+        }
+        Ok(source)
+    }
+
+    /// A configuration from the text of [`CONFIG_FILE`] (and the Modelica text of a model).
+    pub fn from_config_json(text: &str, modelica: Option<String>) -> Result<Self, String> {
+        let stored: Stored = serde_json::from_str(text).map_err(|e| format!("not a measbot FMU configuration: {e}"))?;
         if stored.measbot_fmu != FORMAT {
             return Err(format!(
-                "{}: configuration format {} (this binary reads format {FORMAT})",
-                path.display(),
+                "configuration format {} (this binary reads format {FORMAT})",
                 stored.measbot_fmu
             ));
         }
-        let modelica = match &stored.config {
-            Config::Model { .. } => {
-                let path = resources.join(MODEL_FILE);
-                Some(std::fs::read_to_string(&path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?)
-            }
-            Config::Scenario { .. } => None,
-        };
         Ok(Source {
             config: stored.config,
             modelica,
@@ -171,6 +194,21 @@ mod tests {
         assert_ne!(a.guid(), b.guid());
         assert_eq!(a.guid().len(), 38);
         assert_eq!(a.model_identifier(""), "measbot_robot_current_step");
+    }
+
+    #[test]
+    fn a_run_exports_with_its_exact_values() {
+        use measbot_sim::params::ParamKey;
+        use measbot_sim::scenario::{Run, Scenario};
+        let mut run = Run::new(Scenario::RobotCurrentStep);
+        run.params.set(ParamKey::ArmMass, 6.123456789).unwrap();
+        run.set("fidelity.belt", "rigid").unwrap();
+        run.set("t-end", "2.5").unwrap();
+        let model = crate::Model::build(&Source::of_run(&run)).unwrap();
+        let mass = model.parameters.iter().find(|p| p.name == "arm.mass").unwrap();
+        assert_eq!(mass.value, 6.123456789, "not the 6-digit text of Run::differences");
+        assert_eq!(model.t_end, 2.5);
+        assert!(model.description.contains("fidelity.belt=rigid"), "{}", model.description);
     }
 
     #[test]

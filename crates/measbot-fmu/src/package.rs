@@ -87,6 +87,59 @@ pub fn zip(files: &[(String, Vec<u8>, bool)]) -> Result<Vec<u8>, String> {
     Ok(out)
 }
 
+/// The entries (path, contents) of a zip archive as [`zip`] writes it (stored or deflated,
+/// no zip64): for the tests and the desktop app's check of what it wrote.
+pub fn unzip(bytes: &[u8]) -> Result<Vec<(String, Vec<u8>)>, String> {
+    use std::io::Read;
+    let u16_at = |k: usize| -> Result<u16, String> {
+        bytes.get(k..k + 2).map(|b| u16::from_le_bytes([b[0], b[1]])).ok_or("truncated zip".to_string())
+    };
+    let u32_at = |k: usize| -> Result<u32, String> {
+        bytes
+            .get(k..k + 4)
+            .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+            .ok_or("truncated zip".to_string())
+    };
+    let end = (0..bytes.len().saturating_sub(21))
+        .rev()
+        .find(|&k| u32_at(k) == Ok(0x0605_4b50))
+        .ok_or("no end of central directory: not a zip")?;
+    let count = u16_at(end + 10)? as usize;
+    let mut at = u32_at(end + 16)? as usize;
+    let mut out = Vec::with_capacity(count);
+    for _ in 0..count {
+        if u32_at(at)? != 0x0201_4b50 {
+            return Err("bad central directory entry".into());
+        }
+        let method = u16_at(at + 10)?;
+        let crc = u32_at(at + 16)?;
+        let csize = u32_at(at + 20)? as usize;
+        let (name_len, extra_len, comment_len) = (u16_at(at + 28)? as usize, u16_at(at + 30)? as usize, u16_at(at + 32)? as usize);
+        let local = u32_at(at + 42)? as usize;
+        let name = String::from_utf8(bytes.get(at + 46..at + 46 + name_len).ok_or("truncated zip")?.to_vec())
+            .map_err(|_| "a file name is not UTF-8".to_string())?;
+        at += 46 + name_len + extra_len + comment_len;
+        let data_at = local + 30 + u16_at(local + 26)? as usize + u16_at(local + 28)? as usize;
+        let packed = bytes.get(data_at..data_at + csize).ok_or("truncated zip")?;
+        let data = match method {
+            0 => packed.to_vec(),
+            8 => {
+                let mut d = Vec::new();
+                flate2::read::DeflateDecoder::new(packed)
+                    .read_to_end(&mut d)
+                    .map_err(|e| format!("{name}: {e}"))?;
+                d
+            }
+            m => return Err(format!("{name}: compression method {m} is not read")),
+        };
+        if crc32fast::hash(&data) != crc {
+            return Err(format!("{name}: CRC-32 mismatch"));
+        }
+        out.push((name, data));
+    }
+    Ok(out)
+}
+
 /// The environment variable naming the built binary.
 pub const BINARY_ENV: &str = "MEASBOT_FMU_BINARY";
 
@@ -122,4 +175,63 @@ pub fn find_binary(explicit: Option<&std::path::Path>) -> Result<std::path::Path
         crate::BINARY_FILE,
         dir.display()
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_archive_holds_the_description_binary_and_configuration() {
+        let text = include_str!("../../measbot-sim/src/modelica/testdata/omedit_motor_step.mo");
+        let source = Source::model("omedit_motor_step.mo", text, None, &[("resistor.R".into(), 2.0)]);
+        let binary = b"\x7fELF not really".to_vec();
+        let bytes = fmu_archive(&source, &binary).unwrap();
+        assert_eq!(bytes, fmu_archive(&source, &binary).unwrap(), "deterministic");
+        let entries = unzip(&bytes).unwrap();
+        let names: Vec<&str> = entries.iter().map(|(n, _)| n.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "modelDescription.xml",
+                "binaries/linux64/measbot_MotorStep.so",
+                "resources/measbot-fmu.json",
+                "resources/model.mo"
+            ]
+        );
+        assert_eq!(entries[1].1, binary);
+        assert_eq!(entries[3].1, text.as_bytes());
+        let back = Source::from_config_json(std::str::from_utf8(&entries[2].1).unwrap(), Some(text.into())).unwrap();
+        assert_eq!(back, source);
+        let xml = String::from_utf8(entries[0].1.clone()).unwrap();
+        assert!(xml.contains(&format!("guid=\"{}\"", source.guid())));
+        // the override is the parameter's start value
+        assert!(xml.contains(r#"name="resistor.R" valueReference="0""#), "{xml}");
+        assert!(xml.contains(r#"<Real start="2.0" unit="Ohm"/>"#), "{xml}");
+        // a corrupted byte is caught by the CRC
+        let mut bad = bytes.clone();
+        let k = bad.len() / 3;
+        bad[k] ^= 0xff;
+        assert!(unzip(&bad).is_err());
+    }
+
+    #[test]
+    fn a_configuration_that_does_not_build_is_refused_by_name() {
+        let e = fmu_archive(&Source::scenario("robot-current-step", &[("arm.mass".into(), "-1".into())]), b"").unwrap_err();
+        assert!(e.contains("arm.mass") && e.contains("out of range"), "{e}");
+        let e = fmu_archive(&Source::scenario("no-such", &[]), b"").unwrap_err();
+        assert!(e.contains("no-such"), "{e}");
+    }
+
+    #[test]
+    fn a_missing_binary_says_how_to_build_it() {
+        std::env::remove_var(BINARY_ENV);
+        let e = find_binary(Some(std::path::Path::new("/nonexistent/libmeasbot_fmu.so"))).unwrap_err();
+        assert!(e.contains("--fmu-binary /nonexistent/libmeasbot_fmu.so: cannot read"), "{e}");
+        let not_elf = std::env::temp_dir().join(format!("measbot-not-elf-{}", std::process::id()));
+        std::fs::write(&not_elf, "text").unwrap();
+        let e = find_binary(Some(&not_elf)).unwrap_err();
+        assert!(e.contains("not a Linux shared library"), "{e}");
+        std::fs::remove_file(&not_elf).ok();
+    }
 }
