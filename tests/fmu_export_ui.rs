@@ -13,7 +13,10 @@ fn export_fmu_sits_next_to_export_csv_and_writes_the_configuration_in_force() {
     let mut h = Harness::builder()
         .with_size(egui::vec2(1440.0, 900.0))
         .with_max_steps(64)
-        .build_ui_state(|ui, state: &mut AppState| measbot::ui::show(ui, state), AppState::new(Scenario::RobotCurrentStep));
+        .build_ui_state(
+            |ui, state: &mut AppState| measbot::ui::show(ui, state),
+            AppState::new(Scenario::RobotCurrentStep),
+        );
     h.run();
     assert!(h.query_by_label("Export CSV").is_some());
     h.get_by_label("Export FMU").click();

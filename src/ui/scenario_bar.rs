@@ -101,7 +101,9 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         let native = cfg!(not(target_arch = "wasm32"));
         let fmu = ui.add_enabled(native, egui::Button::new("Export FMU"));
         let fmu = if native {
-            fmu.on_hover_text("this configuration as an FMI 2.0 FMU (Model Exchange and Co-Simulation) for FMPy, OpenModelica, Simulink, Dymola")
+            fmu.on_hover_text(
+                "this configuration as an FMI 2.0 FMU (Model Exchange and Co-Simulation) for FMPy, OpenModelica, Simulink, Dymola",
+            )
         } else {
             fmu.on_disabled_hover_text(crate::app::FMU_NOT_ON_WEB)
         };

@@ -140,7 +140,14 @@ impl Source {
         bytes.extend(self.modelica.as_deref().unwrap_or("").as_bytes());
         let h = fnv1a_128(&bytes);
         let hex = format!("{h:032x}");
-        format!("{{{}-{}-{}-{}-{}}}", &hex[0..8], &hex[8..12], &hex[12..16], &hex[16..20], &hex[20..32])
+        format!(
+            "{{{}-{}-{}-{}-{}}}",
+            &hex[0..8],
+            &hex[8..12],
+            &hex[12..16],
+            &hex[16..20],
+            &hex[20..32]
+        )
     }
 
     /// The model's name: the scenario's, or the class's.

@@ -154,7 +154,10 @@ unsafe fn with(c: Component, f: impl FnOnce(&mut Instance) -> c_int) -> c_int {
         Err(_) => {
             // SAFETY: as above; the panic left the instance's memory valid (it is only logged from).
             let inst = unsafe { &*ptr };
-            inst.fail("measbot FMU", "internal error (a panic in measbot's core); the instance cannot continue");
+            inst.fail(
+                "measbot FMU",
+                "internal error (a panic in measbot's core); the instance cannot continue",
+            );
             FATAL
         }
     }
@@ -173,7 +176,9 @@ pub fn uri_to_path(uri: &str) -> Result<std::path::PathBuf, String> {
     let mut k = 0;
     while k < bytes.len() {
         if bytes[k] == b'%' && k + 2 < bytes.len() {
-            let hex = std::str::from_utf8(&bytes[k + 1..k + 3]).ok().and_then(|h| u8::from_str_radix(h, 16).ok());
+            let hex = std::str::from_utf8(&bytes[k + 1..k + 3])
+                .ok()
+                .and_then(|h| u8::from_str_radix(h, 16).ok());
             if let Some(b) = hex {
                 out.push(b);
                 k += 3;
@@ -248,7 +253,11 @@ pub unsafe extern "C" fn fmi2Instantiate(
             std::ptr::null_mut()
         }
         Err(_) => {
-            logger(Status::Fatal, "logStatusError", "fmi2Instantiate: internal error (a panic in measbot's core)");
+            logger(
+                Status::Fatal,
+                "logStatusError",
+                "fmi2Instantiate: internal error (a panic in measbot's core)",
+            );
             std::ptr::null_mut()
         }
     }
@@ -275,7 +284,11 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     stop_time: f64,
 ) -> c_int {
     // SAFETY: module contract.
-    unsafe { with(c, |i| i.setup_experiment(start_time, (stop_time_defined != 0).then_some(stop_time)) as c_int) }
+    unsafe {
+        with(c, |i| {
+            i.setup_experiment(start_time, (stop_time_defined != 0).then_some(stop_time)) as c_int
+        })
+    }
 }
 
 /// fmi2EnterInitializationMode.
@@ -381,7 +394,11 @@ unsupported!(
     "not supported (maxOutputDerivativeOrder = 0)",
     (_vr: *const ValueReference, _n: usize, _order: *const c_int, _v: *mut f64)
 );
-unsupported!(fmi2CancelStep, "not supported (canRunAsynchronuously = false: fmi2DoStep never returns fmi2Pending)", ());
+unsupported!(
+    fmi2CancelStep,
+    "not supported (canRunAsynchronuously = false: fmi2DoStep never returns fmi2Pending)",
+    ()
+);
 
 // ---- Model Exchange ----
 

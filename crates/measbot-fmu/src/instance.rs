@@ -276,9 +276,10 @@ impl Instance {
     }
 
     fn variable(&self, vr: u32) -> Result<&Variable, String> {
-        self.variables
-            .get(vr as usize)
-            .ok_or(format!("no variable has value reference {vr} (the FMU has {})", self.variables.len()))
+        self.variables.get(vr as usize).ok_or(format!(
+            "no variable has value reference {vr} (the FMU has {})",
+            self.variables.len()
+        ))
     }
 
     /// fmi2GetReal.

@@ -7,12 +7,12 @@
 //! `--set`s, or a Modelica text, class and `--set`s — and builds measbot's system through the
 //! same core calls as `measbot-cli simulate` ([`model::Model`]).
 //!
-//! * [`model::Model::variables`]: the FMI variables and their value references, the one
-//!   layout the modelDescription and the binary share.
-//! * [`description::model_description`]: `modelDescription.xml`.
-//! * [`package::fmu_archive`]: the `.fmu` zip.
-//! * [`instance::Instance`]: the FMI state machine in safe Rust; [`ffi`]: the C functions, the
-//!   only `unsafe` code of measbot.
+//! * The FMI variables and their value references, the one layout the modelDescription and
+//!   the binary share: [`model::Model::variables`].
+//! * `modelDescription.xml`: [`description::model_description`].
+//! * The `.fmu` zip: [`package::fmu_archive`].
+//! * The FMI state machine in safe Rust, [`instance::Instance`]; the C functions, the only
+//!   `unsafe` code of measbot, [`ffi`].
 
 pub mod config;
 pub mod description;

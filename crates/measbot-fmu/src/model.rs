@@ -31,7 +31,10 @@ pub struct Parameter {
 #[derive(Clone, Debug)]
 enum Body {
     /// A scenario's robot: the outputs are the system's probes (the plot channels).
-    Scenario { run: Box<Run>, model: Box<measbot_sim::robot::Model> },
+    Scenario {
+        run: Box<Run>,
+        model: Box<measbot_sim::robot::Model>,
+    },
     /// An imported Modelica model with probes for its variables.
     Modelica { ins: Box<Instrumented> },
 }
@@ -141,7 +144,8 @@ impl Model {
                         .join(", ")
                 ));
                 if sc == Scenario::MotorBlockDiagram {
-                    description.push_str(" The outputs are the component model's; the block-diagram comparison channels are not part of the FMU.");
+                    description
+                        .push_str(" The outputs are the component model's; the block-diagram comparison channels are not part of the FMU.");
                 }
                 Ok(Model {
                     name: source.model_name(""),
@@ -156,10 +160,7 @@ impl Model {
                 })
             }
             Config::Model { file, class, sets } => {
-                let text = source
-                    .modelica
-                    .as_deref()
-                    .ok_or(format!("{file}: the Modelica text is missing"))?;
+                let text = source.modelica.as_deref().ok_or(format!("{file}: the Modelica text is missing"))?;
                 let base = import_with(text, class.as_deref(), sets).map_err(|e| format!("{file}: {e}"))?;
                 let mut parameters = Vec::new();
                 for c in &base.components {
@@ -202,7 +203,10 @@ impl Model {
                     } else {
                         format!(
                             " with {}",
-                            sets.iter().map(|(k, v)| format!("{k}={}", fmt_num(*v))).collect::<Vec<_>>().join(", ")
+                            sets.iter()
+                                .map(|(k, v)| format!("{k}={}", fmt_num(*v)))
+                                .collect::<Vec<_>>()
+                                .join(", ")
                         )
                     }
                 );
@@ -301,7 +305,13 @@ impl Model {
         let taken = |name: &str| outputs.iter().any(|(o, _)| o == name) || self.parameters.iter().any(|p| p.name == name);
         let state_names: Vec<String> = states
             .iter()
-            .map(|s| if taken(&s.name) { format!("state {}", s.name) } else { s.name.clone() })
+            .map(|s| {
+                if taken(&s.name) {
+                    format!("state {}", s.name)
+                } else {
+                    s.name.clone()
+                }
+            })
             .collect();
         for (k, s) in states.iter().enumerate() {
             vars.push(Variable {

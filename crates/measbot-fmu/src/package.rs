@@ -92,7 +92,10 @@ pub fn zip(files: &[(String, Vec<u8>, bool)]) -> Result<Vec<u8>, String> {
 pub fn unzip(bytes: &[u8]) -> Result<Vec<(String, Vec<u8>)>, String> {
     use std::io::Read;
     let u16_at = |k: usize| -> Result<u16, String> {
-        bytes.get(k..k + 2).map(|b| u16::from_le_bytes([b[0], b[1]])).ok_or("truncated zip".to_string())
+        bytes
+            .get(k..k + 2)
+            .map(|b| u16::from_le_bytes([b[0], b[1]]))
+            .ok_or("truncated zip".to_string())
     };
     let u32_at = |k: usize| -> Result<u32, String> {
         bytes

@@ -20,7 +20,9 @@ extern "C" fn log_to_vec(env: Environment, _name: FmiString, status: c_int, _cat
     unsafe {
         assert_eq!(CStr::from_ptr(fmt).to_str().unwrap(), "%s");
         let msgs = &*(env as *const Mutex<Vec<(c_int, String)>>);
-        msgs.lock().unwrap().push((status, CStr::from_ptr(arg).to_string_lossy().into_owned()));
+        msgs.lock()
+            .unwrap()
+            .push((status, CStr::from_ptr(arg).to_string_lossy().into_owned()));
     }
 }
 
@@ -75,7 +77,13 @@ impl Importer {
     }
 
     fn messages(&self) -> String {
-        self.log.lock().unwrap().iter().map(|(_, m)| m.clone()).collect::<Vec<_>>().join("\n")
+        self.log
+            .lock()
+            .unwrap()
+            .iter()
+            .map(|(_, m)| m.clone())
+            .collect::<Vec<_>>()
+            .join("\n")
     }
 }
 
@@ -104,7 +112,11 @@ fn init(c: Component) {
 /// Locked rotor (Task 1): di/dt = (U − R·i)/L, so after the step at t_s
 /// i(t) = U/R·(1 − e^(−(t − t_s)·R/L)), zero before it.
 fn locked_rotor_current(p: &Parameters, t: f64, r: f64) -> f64 {
-    let (u, l, ts) = (p.get(ParamKey::InputVoltage), p.get(ParamKey::MotorInductance), p.get(ParamKey::InputStepTime));
+    let (u, l, ts) = (
+        p.get(ParamKey::InputVoltage),
+        p.get(ParamKey::MotorInductance),
+        p.get(ParamKey::InputStepTime),
+    );
     if t < ts {
         0.0
     } else {
@@ -149,7 +161,12 @@ fn co_simulation_follows_the_closed_form_of_the_locked_rotor_and_a_tuned_resista
     // SAFETY: a live instance.
     assert_eq!(unsafe { fmi2DoStep(c, t, 0.2, 1) }, OK, "{}", imp.messages());
     let u = p.get(ParamKey::InputVoltage);
-    assert!((get(c, current) - u / r2).abs() < 1e-9 * u / r2, "{} vs {}", get(c, current), u / r2);
+    assert!(
+        (get(c, current) - u / r2).abs() < 1e-9 * u / r2,
+        "{} vs {}",
+        get(c, current),
+        u / r2
+    );
     // SAFETY: the instance is freed once.
     unsafe {
         assert_eq!(fmi2Terminate(c), OK);
@@ -165,7 +182,11 @@ fn model_exchange_latches_the_input_at_the_step_event() {
     assert!(!c.is_null(), "{}", imp.messages());
     init(c);
     let p = measbot_sim::scenario::Scenario::MotorLockedRotor.parameters();
-    let (u, l, ts) = (p.get(ParamKey::InputVoltage), p.get(ParamKey::MotorInductance), p.get(ParamKey::InputStepTime));
+    let (u, l, ts) = (
+        p.get(ParamKey::InputVoltage),
+        p.get(ParamKey::MotorInductance),
+        p.get(ParamKey::InputStepTime),
+    );
     let n = imp.model.system().n();
     assert_eq!(n, 1, "the locked rotor has one state, the current");
     let mut info = EventInfo {
@@ -264,7 +285,11 @@ fn out_of_range_values_and_unsupported_functions_are_logged_errors() {
     // SAFETY: a live instance; arrays of the given lengths (or null where the FMU must refuse).
     unsafe {
         assert_eq!(fmi2SetReal(c, &mass, 1, &-1.0), ERROR);
-        assert!(imp.messages().contains("arm.mass") && imp.messages().contains("out of range"), "{}", imp.messages());
+        assert!(
+            imp.messages().contains("arm.mass") && imp.messages().contains("out of range"),
+            "{}",
+            imp.messages()
+        );
         assert_eq!(get(c, mass), before, "a refused value changes nothing");
         assert_eq!(fmi2SetReal(c, &mass, 1, &f64::NAN), ERROR);
         let pos = imp.vr("arm.position");
@@ -325,7 +350,10 @@ fn a_modelica_model_runs_through_the_same_functions() {
 
 #[test]
 fn resource_uris_decode_to_paths() {
-    assert_eq!(uri_to_path("file:///tmp/a%20b/resources").unwrap(), std::path::PathBuf::from("/tmp/a b/resources"));
+    assert_eq!(
+        uri_to_path("file:///tmp/a%20b/resources").unwrap(),
+        std::path::PathBuf::from("/tmp/a b/resources")
+    );
     assert_eq!(uri_to_path("file:/tmp/x").unwrap(), std::path::PathBuf::from("/tmp/x"));
     assert_eq!(uri_to_path("file://localhost/tmp/x").unwrap(), std::path::PathBuf::from("/tmp/x"));
     assert!(uri_to_path("http://example/x").unwrap_err().contains("not a file: URI"));

@@ -68,7 +68,9 @@ pub use ast::*;
 pub use error::ParseError;
 pub use eval::{builtin_constant, eval, eval_elements, EvalError};
 pub use export::{export_network, export_run, export_tree, identifier, is_identifier, model_name};
-pub use import::{import, import_file, import_with, resolve_type, ImportError, ImportedModel, Instrumented, Resolved, SimSettings, Simulation};
+pub use import::{
+    import, import_file, import_with, resolve_type, ImportError, ImportedModel, Instrumented, Resolved, SimSettings, Simulation,
+};
 pub use lookup::{Component, Connect, Experiment};
 pub use parser::{parse, parse_expression, MAX_DEPTH};
 pub use printer::{print, print_expr, print_modification};

@@ -392,14 +392,7 @@ impl Dynamics for Shifted<'_> {
 /// The state x(t0 + h) from x(t0) = `x`: one step of a co-simulation (FMI's `fmi2DoStep`),
 /// by [`integrate`] on [t0, t0 + h] with the same method choice (exact ZOH when linear), split
 /// at every input step inside the interval.
-pub fn advance(
-    system: &dyn Dynamics,
-    x: &[f64],
-    t0: f64,
-    h: f64,
-    method: Method,
-    tol: Tolerances,
-) -> Result<Vec<f64>, SimError> {
+pub fn advance(system: &dyn Dynamics, x: &[f64], t0: f64, h: f64, method: Method, tol: Tolerances) -> Result<Vec<f64>, SimError> {
     let shifted = Shifted {
         inner: system,
         t0,
