@@ -449,3 +449,51 @@ pub fn stiffness(system: &dyn Dynamics, x0: &[f64]) -> Stiffness {
         ratio: Some(fastest / slowest),
     }
 }
+
+#[cfg(test)]
+mod advance_tests {
+    use super::*;
+    use crate::params::ParamKey as K;
+    use crate::scenario::{Run, Scenario};
+
+    /// Locked rotor, exact ZOH: steps of 0.7 ms (the voltage step at 10 ms inside one) follow
+    /// i(t) = U/R·(1 − e^(−(t − t_s)·R/L)) after the step, 0 before it.
+    #[test]
+    fn advance_splits_at_the_step_and_follows_the_closed_form() {
+        let run = Run::new(Scenario::MotorLockedRotor);
+        let m = run.model().unwrap();
+        let p = &run.params;
+        let (u, r, l, ts) = (
+            p.get(K::InputVoltage),
+            p.get(K::MotorResistance),
+            p.get(K::MotorInductance),
+            p.get(K::InputStepTime),
+        );
+        let k = m.system.current_state().unwrap();
+        let mut x = m.x0.clone();
+        let mut t = 0.0;
+        for _ in 0..40 {
+            x = advance(&m.system, &x, t, 7e-4, Method::Auto, run.tolerances()).unwrap();
+            t += 7e-4;
+            let exact = if t < ts { 0.0 } else { u / r * (1.0 - (-(t - ts) * r / l).exp()) };
+            assert!((x[k] - exact).abs() <= 1e-12 * u / r, "t = {t}: {} vs {exact}", x[k]);
+        }
+    }
+
+    /// A nonlinear model (tan-law spring, adaptive solver): ten restarts of 0.5 s end where one
+    /// run over 5 s ends, to the tolerance; a failure time is on the caller's clock.
+    #[test]
+    fn advance_of_a_nonlinear_model_agrees_with_one_run() {
+        let run = Run::new(Scenario::RobotNonlinearSpring);
+        let m = run.model().unwrap();
+        let whole = integrate(&m.system, &m.x0, 5.0, 0.5, Method::Auto, run.tolerances()).unwrap();
+        let mut x = m.x0.clone();
+        for j in 0..10 {
+            x = advance(&m.system, &x, 0.5 * j as f64, 0.5, Method::Auto, run.tolerances()).unwrap();
+            let row = &whole.states[j + 1];
+            let scale = row.iter().map(|v| v.abs()).fold(1e-3, f64::max);
+            let diff = x.iter().zip(row).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            assert!(diff <= 1e-8 * scale, "after {} s: {diff} of {scale}", 0.5 * (j + 1) as f64);
+        }
+    }
+}
