@@ -9,9 +9,9 @@ pub trait Platform {
     /// Saves text as a file (`mime` its type: `text/csv`, `text/plain`); returns a message for
     /// the user. The web downloads it, the desktop writes it.
     fn save_text(&self, file_name: &str, mime: &str, text: &str) -> String;
-    /// Saves the configuration `run` as an FMI 2.0 FMU named `file_name`; returns a message
-    /// for the user. Only the desktop can: the FMU carries measbot's native binary.
-    fn export_fmu(&self, _file_name: &str, _run: &measbot_sim::scenario::Run) -> String {
+    /// Saves `what` as an FMI 2.0 FMU named `file_name`; returns a message for the user. Only
+    /// the desktop can: the FMU carries measbot's native binary.
+    fn export_fmu(&self, _file_name: &str, _what: FmuOf) -> String {
         FMU_NOT_ON_WEB.into()
     }
     /// Asks for a Modelica file (the web's file picker; the desktop reads `path`); `done` gets
@@ -26,6 +26,22 @@ pub trait Platform {
     /// Called with the new URL fragment once the state has rested for [`FRAGMENT_DELAY`] after
     /// a successful recompute.
     fn state_changed(&self, _fragment: &str) {}
+}
+
+/// What an FMU is exported of.
+#[derive(Clone, Copy, Debug)]
+pub enum FmuOf<'a> {
+    /// A scenario configuration (the scenario bar's run).
+    Run(&'a measbot_sim::scenario::Run),
+    /// The workbench's model: its file name, Modelica text and class.
+    Model {
+        /// File name (`motor.mo`).
+        file_name: &'a str,
+        /// The whole file's text.
+        text: &'a str,
+        /// The class simulated (`MotorStep`).
+        class: &'a str,
+    },
 }
 
 /// Why the web page offers no FMU export.
@@ -141,8 +157,21 @@ impl eframe::App for MeasbotApp {
                         st.notices.push(msg);
                     }
                     Request::ExportFmu => {
-                        let msg = self.platform.export_fmu(&st.fmu_file_name(), &st.run);
+                        let msg = self.platform.export_fmu(&st.fmu_file_name(), FmuOf::Run(&st.run));
                         st.notices.push(msg);
+                    }
+                    Request::ExportWorkbenchFmu => {
+                        let wb = &mut st.workbench;
+                        let text = wb.text();
+                        let class = wb.doc().class_path().to_string();
+                        let stem = wb.file_name.strip_suffix(".mo").unwrap_or(&wb.file_name).to_string();
+                        let what = FmuOf::Model {
+                            file_name: &wb.file_name,
+                            text: &text,
+                            class: &class,
+                        };
+                        let msg = self.platform.export_fmu(&format!("{stem}.fmu"), what);
+                        wb.messages.push(msg);
                     }
                     Request::ExportWorkbenchCsv => {
                         let wb = &mut st.workbench;

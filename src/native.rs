@@ -48,35 +48,35 @@ impl Platform for Desktop {
         std::fs::read_to_string(autosave_path()?).ok()
     }
 
-    fn export_fmu(&self, file_name: &str, run: &measbot_sim::scenario::Run) -> String {
-        match write_fmu(file_name, run, None) {
-            Ok(()) => {
-                let path = std::fs::canonicalize(file_name)
-                    .map(|p| p.display().to_string())
-                    .unwrap_or_else(|_| file_name.into());
-                format!("saved {path} (FMI 2.0, Model Exchange and Co-Simulation)")
-            }
+    fn export_fmu(&self, file_name: &str, what: crate::app::FmuOf) -> String {
+        match write_fmu(file_name, what, None) {
+            Ok(()) => format!("saved {} (FMI 2.0, Model Exchange and Co-Simulation)", full_path(file_name)),
             Err(e) => format!("could not export the FMU: {e}"),
         }
     }
 
     fn save_text(&self, file_name: &str, _mime: &str, csv: &str) -> String {
         match std::fs::write(file_name, csv) {
-            Ok(()) => {
-                let path = std::fs::canonicalize(file_name)
-                    .map(|p| p.display().to_string())
-                    .unwrap_or_else(|_| file_name.into());
-                format!("saved {path}")
-            }
+            Ok(()) => format!("saved {}", full_path(file_name)),
             Err(e) => format!("could not save {file_name}: {e}"),
         }
     }
 }
 
-/// Writes the FMU of `run` to `file_name`, its binary `binary` or the built
+/// The absolute path of a file just written (as given, if it cannot be resolved).
+fn full_path(file_name: &str) -> String {
+    std::fs::canonicalize(file_name)
+        .map(|p| p.display().to_string())
+        .unwrap_or_else(|_| file_name.into())
+}
+
+/// Writes the FMU of `what` to `file_name`, its binary `binary` or the built
 /// `libmeasbot_fmu.so` found next to the executable (see `measbot_fmu::package::find_binary`).
-pub fn write_fmu(file_name: &str, run: &measbot_sim::scenario::Run, binary: Option<&std::path::Path>) -> Result<(), String> {
-    let source = measbot_fmu::Source::of_run(run);
+pub fn write_fmu(file_name: &str, what: crate::app::FmuOf, binary: Option<&std::path::Path>) -> Result<(), String> {
+    let source = match what {
+        crate::app::FmuOf::Run(run) => measbot_fmu::Source::of_run(run),
+        crate::app::FmuOf::Model { file_name, text, class } => measbot_fmu::Source::model(file_name, text, Some(class), &[]),
+    };
     let bin = measbot_fmu::package::find_binary(binary)?;
     let bytes = std::fs::read(&bin).map_err(|e| format!("{}: cannot read: {e}", bin.display()))?;
     let fmu = measbot_fmu::fmu_archive(&source, &bytes)?;

@@ -50,6 +50,8 @@ pub enum Request {
     ExportBondGraphSvg,
     /// Save the current configuration as an FMI 2.0 FMU (desktop only).
     ExportFmu,
+    /// Save the workbench's model as an FMI 2.0 FMU (desktop only).
+    ExportWorkbenchFmu,
 }
 
 /// Whether a URL fragment carries a workbench model (`…&model=…`): then it wins over the

@@ -185,6 +185,16 @@ fn toolbar_ui(ui: &mut egui::Ui, state: &mut AppState) {
         if ui.button("Export CSV").clicked() {
             state.requests.push(Request::ExportWorkbenchCsv);
         }
+        let native = cfg!(not(target_arch = "wasm32"));
+        let fmu = ui.add_enabled(native, egui::Button::new("Export FMU"));
+        let fmu = if native {
+            fmu.on_hover_text("this model as an FMI 2.0 FMU (Model Exchange and Co-Simulation)")
+        } else {
+            fmu.on_disabled_hover_text(crate::app::FMU_NOT_ON_WEB)
+        };
+        if fmu.clicked() {
+            state.requests.push(Request::ExportWorkbenchFmu);
+        }
         #[cfg(not(target_arch = "wasm32"))]
         {
             let r = ui.add(egui::TextEdit::singleline(&mut wb.path_text).desired_width(160.0));
