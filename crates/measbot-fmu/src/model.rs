@@ -363,11 +363,12 @@ fn role_word(role: &measbot_sim::compose::StateRole) -> String {
     format!("{role:?}").to_lowercase()
 }
 
-/// The unit of a time derivative: `m` → `m/s`, `1` → `1/s`.
+/// The unit of a time derivative: `m` → `m/s`, `m/s` → `m/s²`, `A·s` → `A`, `1` → `1/s`.
 fn per_second(unit: &str) -> String {
     match unit {
         "" | "1" => "1/s".into(),
         u if u.ends_with("/s") => format!("{u}²"),
+        u if u.ends_with("·s") => u.trim_end_matches("·s").to_string(),
         u => format!("{u}/s"),
     }
 }
