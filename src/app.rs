@@ -12,6 +12,11 @@ pub trait Platform {
     /// Saves a figure's SVG rasterized as PNG; returns a message for the user. The web lets
     /// the browser rasterize it and downloads the PNG, the desktop rasterizes and writes it.
     fn save_png(&self, file_name: &str, svg: &str) -> String;
+    /// Saves `what` as an FMI 2.0 FMU named `file_name`; returns a message for the user. Only
+    /// the desktop can: the FMU carries measbot's native binary.
+    fn export_fmu(&self, _file_name: &str, _what: FmuOf) -> String {
+        FMU_NOT_ON_WEB.into()
+    }
     /// Asks for a Modelica file (the web's file picker; the desktop reads `path`); `done` gets
     /// its name and text, or why there is none — now or later.
     fn open_text(&self, path: &str, done: OpenDone);
@@ -25,6 +30,25 @@ pub trait Platform {
     /// a successful recompute.
     fn state_changed(&self, _fragment: &str) {}
 }
+
+/// What an FMU is exported of.
+#[derive(Clone, Copy, Debug)]
+pub enum FmuOf<'a> {
+    /// A scenario configuration (the scenario bar's run).
+    Run(&'a measbot_sim::scenario::Run),
+    /// The workbench's model: its file name, Modelica text and class.
+    Model {
+        /// File name (`motor.mo`).
+        file_name: &'a str,
+        /// The whole file's text.
+        text: &'a str,
+        /// The class simulated (`MotorStep`).
+        class: &'a str,
+    },
+}
+
+/// Why the web page offers no FMU export.
+pub const FMU_NOT_ON_WEB: &str = "FMU export needs the desktop app: an FMU carries measbot's native Linux binary, which a web page cannot provide (or run `measbot-cli export --format fmu`)";
 
 /// What [`Platform::open_text`] calls with the chosen file: (name, text) or why there is none.
 pub type OpenDone = Box<dyn FnOnce(Result<(String, String), String>)>;
@@ -134,6 +158,23 @@ impl eframe::App for MeasbotApp {
                             None => "nothing to export yet".into(),
                         };
                         st.notices.push(msg);
+                    }
+                    Request::ExportFmu => {
+                        let msg = self.platform.export_fmu(&st.fmu_file_name(), FmuOf::Run(&st.run));
+                        st.notices.push(msg);
+                    }
+                    Request::ExportWorkbenchFmu => {
+                        let wb = &mut st.workbench;
+                        let text = wb.text();
+                        let class = wb.doc().class_path().to_string();
+                        let stem = wb.file_name.strip_suffix(".mo").unwrap_or(&wb.file_name).to_string();
+                        let what = FmuOf::Model {
+                            file_name: &wb.file_name,
+                            text: &text,
+                            class: &class,
+                        };
+                        let msg = self.platform.export_fmu(&format!("{stem}.fmu"), what);
+                        wb.messages.push(msg);
                     }
                     Request::ExportWorkbenchCsv => {
                         let wb = &mut st.workbench;
