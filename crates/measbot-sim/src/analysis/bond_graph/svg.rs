@@ -15,13 +15,8 @@ const RED: &str = "#c62828";
 /// Colour of integral causality (states).
 const GREEN: &str = "#2e7d32";
 
-/// Escapes text for XML.
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
+/// Escapes text for XML (the one escaper of the core's SVGs and reports).
+use crate::report::figure::xml_escape as esc;
 
 impl BondGraph {
     /// The graph as an SVG document (UTF-8 text starting with `<svg`).
