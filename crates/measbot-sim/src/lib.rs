@@ -14,6 +14,7 @@
 //! * [`scenario`]: the lab scenarios, runnable by name.
 //! * [`signals`]: the names of the output channels, defined once.
 //! * [`modelica`]: Modelica source text ⇄ syntax tree (the workbench's file format), constant evaluation.
+//! * [`lab`]: the lab guide as data: every step of both lab texts, numeric checks, the why from the simulator's numbers.
 //! * [`workbench`]: a Modelica file edited as a diagram: components, connections, undo, check model.
 //!
 //! ```
@@ -32,6 +33,7 @@ pub mod compose;
 pub mod dual;
 pub mod elements;
 pub mod error;
+pub mod lab;
 pub mod modelica;
 pub mod params;
 pub mod robot;

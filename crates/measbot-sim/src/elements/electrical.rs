@@ -123,6 +123,15 @@ impl Inductor {
         }
     }
 
+    /// Flux linkage Φ(i) [Wb]: L·i for the linear coil, k₁·atan(k₂·i) for the saturating one
+    /// (seed 001, relation (1)); dΦ/di = k₃·L(i).
+    pub fn flux(&self, current: f64) -> f64 {
+        match self {
+            Inductor::Linear { inductance, .. } => inductance * current,
+            Inductor::Nonlinear { k1, k2, .. } => k1 * (k2 * current).atan(),
+        }
+    }
+
     /// Magnetic energy stored at current i [J]: the work ∫ i·u_L dt done on the coil from i = 0,
     /// ½·L·i² for the linear one, ∫ i dΦ/k₃ for the saturating one.
     pub fn energy(&self, current: f64) -> f64 {
