@@ -18,6 +18,12 @@ pub trait Platform {
     fn restore(&self) -> Option<String> {
         None
     }
+    /// Keeps the lab answers (JSON) so that a reload or a closed window loses nothing.
+    fn save_lab_answers(&self, _json: &str) {}
+    /// The kept lab answers, if any.
+    fn restore_lab_answers(&self) -> Option<String> {
+        None
+    }
     /// Called with the new URL fragment once the state has rested for [`FRAGMENT_DELAY`] after
     /// a successful recompute.
     fn state_changed(&self, _fragment: &str) {}
@@ -59,6 +65,8 @@ pub struct MeasbotApp {
     frames: u64,
     /// The workbench revision autosaved last, and when the newest revision was first seen.
     autosaved: (u64, Option<web_time::Instant>),
+    /// The same for the lab answers.
+    lab_saved: (u64, Option<web_time::Instant>),
     /// Called once per frame after drawing (the native screenshot mode uses it).
     pub after_frame: Option<FrameHook>,
 }
@@ -67,8 +75,10 @@ impl MeasbotApp {
     /// An app over a state.
     pub fn new(state: Rc<RefCell<AppState>>, platform: Box<dyn Platform>) -> Self {
         let revision = state.borrow().workbench.revision;
+        let lab_revision = state.borrow().lab.revision;
         MeasbotApp {
             autosaved: (revision, None),
+            lab_saved: (lab_revision, None),
             state,
             platform,
             seen_generation: 0,
@@ -97,6 +107,19 @@ impl MeasbotApp {
                 .push(format!("the autosaved workbench model did not open ({e}); a new one was started")),
         }
         self.autosaved = (st.workbench.revision, None);
+    }
+}
+
+impl MeasbotApp {
+    /// Brings back the kept lab answers, if the platform has them (answers that no longer read
+    /// are left alone and said so).
+    pub fn restore_lab_answers(&mut self) {
+        let Some(json) = self.platform.restore_lab_answers() else { return };
+        let mut st = self.state.borrow_mut();
+        if let Err(e) = st.lab.restore(&json) {
+            st.notices.push(format!("{e}; the guide starts without them"));
+        }
+        self.lab_saved = (st.lab.revision, None);
     }
 }
 
@@ -180,6 +203,18 @@ impl eframe::App for MeasbotApp {
                 if waited >= AUTOSAVE_DELAY {
                     self.platform.autosave(&st.workbench.text());
                     self.autosaved = (revision, None);
+                } else {
+                    ui.ctx().request_repaint_after(AUTOSAVE_DELAY - waited);
+                }
+            }
+            // the lab answers likewise, once the typing rests
+            let lab_revision = st.lab.revision;
+            if lab_revision != self.lab_saved.0 {
+                let first_seen = *self.lab_saved.1.get_or_insert_with(web_time::Instant::now);
+                let waited = first_seen.elapsed();
+                if waited >= AUTOSAVE_DELAY {
+                    self.platform.save_lab_answers(&st.lab.answers_json());
+                    self.lab_saved = (lab_revision, None);
                 } else {
                     ui.ctx().request_repaint_after(AUTOSAVE_DELAY - waited);
                 }

@@ -4,12 +4,14 @@
 //! live re-simulation, linked plots with baselines, an analysis panel and an animated
 //! schematic. The same code runs natively (`cargo run --release`) and in the browser (Trunk).
 //!
+//! * [`lab`]: the lab guide's state (answers, autosave, step setups), drawn by `ui::lab`;
 //! * [`state`]: everything the app does without drawing (testable headless);
 //! * [`ui`]: the panels, which read the state and edit it;
 //! * [`app`]: the `eframe::App` and the platform requests (clipboard, CSV, URL).
 #![warn(missing_docs)]
 
 pub mod app;
+pub mod lab;
 pub mod link;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod native;

@@ -21,6 +21,11 @@ fn autosave_path() -> Option<std::path::PathBuf> {
     Some(base.join("measbot").join("workbench-autosave.mo"))
 }
 
+/// Where the desktop keeps the lab answers: next to the workbench autosave.
+fn lab_answers_path() -> Option<std::path::PathBuf> {
+    Some(autosave_path()?.with_file_name("lab-answers.json"))
+}
+
 impl Platform for Desktop {
     fn open_text(&self, path: &str, done: crate::app::OpenDone) {
         let name = std::path::Path::new(path)
@@ -46,6 +51,21 @@ impl Platform for Desktop {
 
     fn restore(&self) -> Option<String> {
         std::fs::read_to_string(autosave_path()?).ok()
+    }
+
+    fn save_lab_answers(&self, json: &str) {
+        if let Some(p) = lab_answers_path() {
+            if let Some(dir) = p.parent() {
+                std::fs::create_dir_all(dir).ok();
+            }
+            if let Err(e) = std::fs::write(&p, json) {
+                eprintln!("measbot: could not keep the lab answers in {}: {e}", p.display());
+            }
+        }
+    }
+
+    fn restore_lab_answers(&self) -> Option<String> {
+        std::fs::read_to_string(lab_answers_path()?).ok()
     }
 
     fn save_text(&self, file_name: &str, _mime: &str, csv: &str) -> String {
@@ -119,11 +139,16 @@ pub fn run() -> std::process::ExitCode {
             }
         }
     }
+    let fresh = link.is_none() && open.is_none() && !args.iter().any(|a| a == "--scenario");
     let state = match &link {
         Some(l) => AppState::from_fragment(l),
         None => AppState::new(scenario),
     };
     let mut state = state;
+    if fresh {
+        // a plain start: a new student starts at the lab guide
+        state.mode = crate::state::Mode::Lab;
+    }
     if let Some(path) = &open {
         let text = match std::fs::read_to_string(path) {
             Ok(t) => t,
@@ -162,6 +187,7 @@ pub fn run() -> std::process::ExitCode {
             if !opened {
                 app.restore_autosave();
             }
+            app.restore_lab_answers();
             if let Some(path) = screenshot {
                 let mut frames = 0u32;
                 let captured: Arc<Mutex<Option<Arc<egui::ColorImage>>>> = Arc::new(Mutex::new(None));

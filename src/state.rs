@@ -62,9 +62,12 @@ pub fn fragment_has_model(fragment: &str) -> bool {
 /// The largest Modelica text a link carries [bytes, before percent-encoding].
 pub const MAX_LINK_MODEL_BYTES: usize = 24 * 1024;
 
-/// The app's two modes: the built-in scenarios with their sliders, or the model workbench.
+/// The app's modes: the lab guide, the built-in scenarios with their sliders, or the model
+/// workbench.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Mode {
+    /// The lab guide: every step of both lab texts with its setup, answers and checks.
+    Lab,
     /// The lab's scenarios (Task 12's live sliders, modes, limits).
     Scenarios,
     /// Building models from components (Modelica).
@@ -165,6 +168,8 @@ pub struct AppState {
     pub mode: Mode,
     /// The model workbench.
     pub workbench: crate::workbench::WorkbenchState,
+    /// The lab guide and the student's answers.
+    pub lab: crate::lab::LabState,
     /// The state space A, B, C, D of the current configuration (Preparation 1), computed with
     /// the simulation; the error says why there is none.
     pub state_space: Option<Result<StateSpace, String>>,
@@ -209,6 +214,7 @@ impl AppState {
             pins_made: 0,
             mode: Mode::Scenarios,
             workbench: Default::default(),
+            lab: Default::default(),
             state_space: None,
             show_bond_graph: false,
             bond_graph: None,
@@ -246,9 +252,10 @@ impl AppState {
         let mut run = Run::new(scenario);
         let mode = match pairs.iter().find(|(k, _)| k == "mode").map(|(_, v)| v.as_str()) {
             Some("workbench") => Mode::Workbench,
+            Some("lab") => Mode::Lab,
             Some("scenarios") | None => Mode::Scenarios,
             Some(other) => {
-                ignored.push(format!("mode: '{other}' is not a mode (workbench, scenarios)"));
+                ignored.push(format!("mode: '{other}' is not a mode (lab, workbench, scenarios)"));
                 Mode::Scenarios
             }
         };
@@ -459,8 +466,10 @@ impl AppState {
             s.push('=');
             s.push_str(&v);
         }
-        if self.mode == Mode::Workbench {
-            s.push_str("&mode=workbench");
+        match self.mode {
+            Mode::Workbench => s.push_str("&mode=workbench"),
+            Mode::Lab => s.push_str("&mode=lab"),
+            Mode::Scenarios => {}
         }
         s
     }

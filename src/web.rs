@@ -47,6 +47,9 @@ struct Web;
 /// The browser storage key of the workbench's autosave.
 pub const AUTOSAVE_KEY: &str = "measbot.workbench.mo";
 
+/// The browser storage key of the lab answers.
+pub const LAB_ANSWERS_KEY: &str = "measbot.lab.answers.json";
+
 fn local_storage() -> Option<web_sys::Storage> {
     web_sys::window()?.local_storage().ok().flatten()
 }
@@ -96,6 +99,18 @@ impl Platform for Web {
 
     fn restore(&self) -> Option<String> {
         local_storage()?.get_item(AUTOSAVE_KEY).ok().flatten()
+    }
+
+    fn save_lab_answers(&self, json: &str) {
+        if let Some(s) = local_storage() {
+            if s.set_item(LAB_ANSWERS_KEY, json).is_err() {
+                web_sys::console::warn_1(&JsValue::from_str("measbot: the browser refused to store the lab answers"));
+            }
+        }
+    }
+
+    fn restore_lab_answers(&self) -> Option<String> {
+        local_storage()?.get_item(LAB_ANSWERS_KEY).ok().flatten()
     }
 
     fn save_text(&self, file_name: &str, mime: &str, text: &str) -> String {
@@ -211,7 +226,7 @@ fn install_api(state: Rc<RefCell<AppState>>, ctx: Rc<RefCell<Option<egui::Contex
 
 /// The workbench's scripting API (for the e2e test and for scripts):
 ///
-/// * `measbot.setMode("workbench" | "scenarios")`;
+/// * `measbot.setMode("lab" | "workbench" | "scenarios")`;
 /// * `measbot.openModel(TEXT)` → JSON: the workbench's snapshot after opening the Modelica text
 ///   (`open_ms`: text → document; `update_ms`: check, compose and simulate), or `{error}`;
 /// * `measbot.setModelParam(COMPONENT, PARAMETER, VALUE)` → JSON snapshot or `{error}`: as the
@@ -242,7 +257,8 @@ fn install_workbench_api(api: &JsValue, state: Rc<RefCell<AppState>>, ctx: Rc<Re
             st.mode = match mode.as_str() {
                 "workbench" => crate::state::Mode::Workbench,
                 "scenarios" => crate::state::Mode::Scenarios,
-                other => return Err(format!("'{other}' is not a mode (workbench, scenarios)")),
+                "lab" => crate::state::Mode::Lab,
+                other => return Err(format!("'{other}' is not a mode (lab, workbench, scenarios)")),
             };
             st.generation += 1;
             Ok(())
@@ -293,7 +309,10 @@ pub fn start() {
         let href = window.location().href().unwrap_or_default();
         let base = href.split('#').next().unwrap_or_default().to_string();
         let mut st = if hash.trim_start_matches('#').is_empty() {
-            AppState::new(Scenario::RobotCurrentStep)
+            // a fresh page: a new student starts at the lab guide
+            let mut st = AppState::new(Scenario::RobotCurrentStep);
+            st.mode = crate::state::Mode::Lab;
+            st
         } else {
             AppState::from_fragment(&hash)
         };
@@ -335,6 +354,7 @@ pub fn start() {
                     if !link_has_model {
                         app.restore_autosave();
                     }
+                    app.restore_lab_answers();
                     let mut first = true;
                     app.after_frame = Some(Box::new(move |_ctx, report| {
                         set_prop(&api, "frames", &JsValue::from_f64(report.frames as f64));

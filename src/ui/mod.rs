@@ -6,6 +6,7 @@
 pub mod analysis_panel;
 pub mod animation;
 pub mod bond_graph;
+pub mod lab;
 pub mod params_panel;
 pub mod plots;
 pub mod scenario_bar;
@@ -75,6 +76,15 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     let width = ui.available_width();
     let side = panel_frame(ui.style());
     egui::Panel::top("mode_tabs").frame(side).show(ui, |ui| mode_tabs(ui, state));
+    if state.mode == Mode::Lab {
+        egui::Panel::bottom("status")
+            .frame(side)
+            .exact_size(STATUS_HEIGHT)
+            .show(ui, |ui| status_line(ui, state));
+        bond_graph::window(ui.ctx(), state);
+        lab::show(ui, state, width);
+        return;
+    }
     if state.mode == Mode::Workbench {
         egui::Panel::bottom("status")
             .frame(side)
@@ -135,11 +145,17 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     egui::CentralPanel::default().frame(centre_frame).show(ui, |ui| centre(ui, state));
 }
 
-/// The two modes as tabs: the lab's scenarios, or the model workbench.
+/// The modes as tabs: the lab guide (where a student starts), the lab's scenarios, or the
+/// model workbench.
 fn mode_tabs(ui: &mut egui::Ui, state: &mut AppState) {
     ui.horizontal(|ui| {
         ui.heading("measbot");
         for (mode, title, hint) in [
+            (
+                Mode::Lab,
+                "Lab",
+                "start here: every Preparation, Task and exercise of the lab, a button that sets each up, your answers and measbot's checks",
+            ),
             (
                 Mode::Scenarios,
                 "Scenarios",
@@ -174,7 +190,7 @@ pub fn clear_colour(visuals: &egui::Visuals) -> [f32; 4] {
 }
 
 /// The centre: what the run crossed first, the schematic and the plots.
-fn centre(ui: &mut egui::Ui, state: &mut AppState) {
+pub(crate) fn centre(ui: &mut egui::Ui, state: &mut AppState) {
     limit_banner(ui, state);
     animation::show(ui, state);
     ui.separator();

@@ -214,30 +214,34 @@ fn unit_factor(typed: &str, expected: &str) -> Option<f64> {
 /// `expected` units; the error names the quantity, the text and the unit expected.
 pub fn read_value(quantity: &str, text: &str, expected: &str) -> Result<f64, String> {
     let text = text.trim();
-    // the longest prefix that reads as a number; the rest is the unit
-    let mut split = None;
-    for (i, _) in text.char_indices().skip(1).chain(std::iter::once((text.len(), ' '))) {
-        if let Ok(v) = parse_number(quantity, &text[..i]) {
-            split = Some((v, text[i..].trim()));
-        }
-    }
-    let Some((v, unit)) = split else {
+    // every prefix that reads as a number, longest first; the rest is the unit. Digit groups may
+    // be separated by spaces (`75 000`), so `−339 1/s` also reads as −3391 with the unit `/s`:
+    // the longest reading whose unit is the expected one wins
+    let mut readings: Vec<(f64, &str)> = text
+        .char_indices()
+        .skip(1)
+        .map(|(i, _)| i)
+        .chain(std::iter::once(text.len()))
+        .filter_map(|i| parse_number(quantity, &text[..i]).ok().map(|v| (v, text[i..].trim())))
+        .collect();
+    readings.reverse();
+    let Some(&(_, first_unit)) = readings.first() else {
         return Err(format!(
             "{quantity}: '{text}' is not a number (type e.g. 1.5e-3, with or without the unit {})",
             unit_name(expected)
         ));
     };
-    if !v.is_finite() {
-        return Err(format!("{quantity}: '{text}' is not a finite number"));
+    for (v, unit) in &readings {
+        let factor = if unit.is_empty() { Some(1.0) } else { unit_factor(unit, expected) };
+        if let Some(f) = factor {
+            if !v.is_finite() {
+                return Err(format!("{quantity}: '{text}' is not a finite number"));
+            }
+            return Ok(v * f);
+        }
     }
-    if unit.is_empty() {
-        return Ok(v);
-    }
-    match unit_factor(unit, expected) {
-        Some(f) => Ok(v * f),
-        None => Err(format!(
-            "{quantity}: the unit '{unit}' is not {} (or it with an SI prefix such as m or k)",
-            unit_name(expected)
-        )),
-    }
+    Err(format!(
+        "{quantity}: the unit '{first_unit}' is not {} (or it with an SI prefix such as m or k)",
+        unit_name(expected)
+    ))
 }

@@ -59,7 +59,19 @@ pub fn all(f: &Facts) -> Vec<Step> {
             question: "Write the DC motor (Figure 1.5) as ẋ = A·x + B·u with the current i and the speed ω as states and the terminal voltage u_m and the load torque T_load as inputs. Torque and back-EMF are linear (M = k_τ·i, U = k_u·ω), friction is viscous.",
             in_measbot: "Open the free-shaft motor; the analysis panel's \"State space (Preparation 1)\" shows A, B, C, D with names and units to compare with your matrices.",
             setup: setup(Scenario::MotorFreeShaft, &[], Target::Scenarios),
-            checks: vec![],
+            checks: vec![NumericCheck {
+                id: "prep1.a11",
+                quantity: "A's first entry a₁₁ = −R/L",
+                unit: "1/s",
+                expected: -r / p.get(K::MotorInductance),
+                tolerance: Tolerance::Relative(0.02),
+                derivation: format!(
+                    "∂(di/dt)/∂i = −R/L = −{} Ω / {} H = {:.2} 1/s (terminal resistance, armature inductance)",
+                    fmt_num(r),
+                    fmt_num(p.get(K::MotorInductance)),
+                    -r / p.get(K::MotorInductance)
+                ),
+            }],
             why: why(vec![format!(
                 "di/dt = (u_m − R·i − k_τ·ω)/L and dω/dt = (k_τ·i − b·ω − T_load)/J, so A = [[−R/L, −k_τ/L], [k_τ/J, −b/J]] = [[{:.1}, {:.2}], [{:.0}, {:.3}]] 1/s (in SI units), B = [[1/L, 0], [0, −1/J]].",
                 -r / p.get(K::MotorInductance),

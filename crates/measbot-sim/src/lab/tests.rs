@@ -117,6 +117,8 @@ fn chain_modes(extra_motor_damping: f64) -> Vec<(f64, f64, f64)> {
 
 #[test]
 fn motor_constants_and_time_constants() {
+    assert_rel("prep1.a11", -R / L, 1e-12);
+    assert!(check("prep1.a11").check("-339 1/s").is_accepted() && !check("prep1.a11").check("339").is_accepted());
     assert_rel("prep4.resistance", R, 1e-12);
     assert_rel("prep4.inductance", L, 1e-12);
     assert_rel("prep4.torque_constant", K_TAU, 1e-12);

@@ -48,9 +48,10 @@ const OPTIONS: AnalysisOptions = AnalysisOptions {
     bode_points: 0,
 };
 
-fn analyse(run: &Run) -> Result<(Analysis, crate::scenario::SimResult), SimError> {
+fn analyse(run: &Run, sensitivity: bool) -> Result<(Analysis, crate::scenario::SimResult), SimError> {
     let res = run.simulate()?;
-    Ok((analysis::analyse_result(run, &res, OPTIONS)?, res))
+    let opts = AnalysisOptions { sensitivity, ..OPTIONS };
+    Ok((analysis::analyse_result(run, &res, opts)?, res))
 }
 
 /// The dominant mode of an analysis.
@@ -75,7 +76,7 @@ impl Facts {
         let motor = Run::new(Scenario::MotorFreeShaft);
         let time_constants = analysis::time_constants::compute(&motor.params, &motor.fidelity)?;
         let run = Run::new(Scenario::RobotCurrentStep);
-        let (robot, res) = analyse(&run)?;
+        let (robot, res) = analyse(&run, true)?;
         let last = |s: Signal| -> Result<f64, SimError> {
             res.require(s)?
                 .last()
@@ -87,7 +88,7 @@ impl Facts {
         let mut vrun = run.clone();
         vrun.set("fidelity.source", "voltage")?;
         vrun.set("fidelity.inductance", "linear")?;
-        let (voltage_drive, _) = analyse(&vrun)?;
+        let (voltage_drive, _) = analyse(&vrun, false)?;
         let model = run.model()?;
         let stiffness_ratio = crate::solve::stiffness(&model.system, &model.x0).ratio.unwrap_or(f64::NAN);
         let mut bad = run.clone();
@@ -325,22 +326,24 @@ pub fn task10(levels: &[Level], f: &Facts) -> Vec<Why> {
     if let (Some(two), Some(three)) = (levels.get(1), levels.get(2)) {
         let states = three.explicit.states as f64 / two.explicit.states as f64;
         let rhs = three.explicit.solver.rhs_evaluations as f64 / two.explicit.solver.rhs_evaluations.max(1) as f64;
-        let belt_share = dominant(&f.robot)
-            .map(|m| {
-                m.shape
-                    .iter()
-                    .filter(|e| e.body != "arm")
-                    .map(|e| e.energy_share)
-                    .sum::<f64>()
-            })
+        // the arm's part in the fastest (belt) mode
+        let arm_in_belt_mode = f
+            .robot
+            .modes
+            .iter()
+            .max_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz))
+            .map(arm_share)
             .unwrap_or(0.0);
         out.push(Why::text(format!(
             "Adding the belt multiplies the states by {states:.1} but the explicit solver's work by {rhs:.1}: the belt's mode is fast (|λ| = {:.0} 1/s against {:.0} 1/s without it), and an explicit method must resolve it for stability even where it hardly moves the arm. That is the other explanation: stiffness — fast dynamics set the step, not the size of the model.",
             three.explicit.fastest_eigenvalue_per_s, two.explicit.fastest_eigenvalue_per_s
         )));
         out.push(Why::text(format!(
-            "The rule of thumb (001 S2 Ex. 4): add the slow dynamics first. The arm on its spring (the 19.5 Hz mode) decides what the arm does; the belt adds a fast mode in which the arm takes little part (the motor and discs carry {:.0} % of the arm mode's kinetic energy) and costs the solver most. Include fast dynamics only when the question needs them, and then prefer an implicit method.",
-            belt_share * 100.0
+            "The rule of thumb (001 S2 Ex. 4, and the hint \"slow dynamics first\"): include the slow dynamics first, the fast ones only when the question needs them. The arm on its spring (the {:.1} Hz mode) decides what the arm does; the belt adds a mode in which the arm has {:.1} % of the kinetic energy, and it costs the solver most. With it, the implicit BDF needs {} right-hand-side evaluations against Tsit45's {}, but each of its steps also factorises a Jacobian.",
+            dominant(&f.robot).map(|m| m.frequency_hz).unwrap_or(f64::NAN),
+            arm_in_belt_mode * 100.0,
+            three.implicit.solver.rhs_evaluations,
+            three.explicit.solver.rhs_evaluations
         )));
     }
     out
@@ -433,10 +436,10 @@ pub fn task12(f: &Facts, changed: Option<(&Run, &Analysis)>) -> Vec<Why> {
             }),
         },
         Why::text(format!(
-            "Why not on the real robot: the mass, the spring, the screw and the discs are hardware — changing them means new parts ({}). More friction damps, but it costs accuracy and power: at the Task 8 speed v = {:.2} m/s the arm friction takes b_a·v² = {:.0} W and pulls the arm b_a·v/k_a = {:.2} mm behind the nut through the spring; doubling b_a doubles both. A damper across the spring adds parts and heat. And a changed robot may cross limits the model ignores (below).",
+            "Why not on the real robot: the mass, the spring, the screw and the discs are hardware — changing {} means new parts. More friction damps, but it costs accuracy and power: at the Task 8 speed v = {:.2} m/s the arm friction takes b_a·v² = {:.0} W and pulls the arm b_a·v/k_a = {:.2} mm behind the nut through the spring; doubling b_a doubles both. A damper across the spring adds parts and heat. And a changed robot may cross limits the model ignores (below).",
             [K::ArmMass, K::ArmSpringStiffness, K::ArmFriction, K::ScrewRatio]
                 .iter()
-                .map(|k| format!("{} is {}", k.as_str(), info_for(*k).group.title()))
+                .map(|k| k.as_str())
                 .collect::<Vec<_>>()
                 .join(", "),
             v,

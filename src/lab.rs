@@ -1,0 +1,148 @@
+//! The Lab guide's state without drawing: the guide (built from the core on first use), the
+//! student's answers (autosaved by the platform: browser storage, a desktop file), which
+//! derivations and answers are shown, the Task 10 levels, and the setup of a step.
+
+use crate::state::{AppState, Mode};
+use measbot_sim::lab::{why, Answers, Guide, Setup, Target};
+use std::collections::BTreeSet;
+
+/// The Lab's state.
+#[derive(Default)]
+pub struct LabState {
+    /// The guide, or why it could not be built (built on first use: it simulates the lab's
+    /// configurations once).
+    guide: Option<Result<Guide, String>>,
+    /// The student's answers.
+    pub answers: Answers,
+    /// Incremented on every edit of an answer (the autosave follows it).
+    pub revision: u64,
+    /// Check ids whose derivation is shown.
+    pub derivations_shown: BTreeSet<String>,
+    /// Step ids whose "why" is shown.
+    pub why_shown: BTreeSet<String>,
+    /// The Task 10 fidelity levels (computed on request), or why not.
+    pub task10: Option<Result<Vec<why::Level>, String>>,
+    /// The id of the step set up last.
+    pub current: Option<String>,
+}
+
+impl LabState {
+    /// The guide, built on first call; the error says why there is none.
+    pub fn guide(&mut self) -> Result<&Guide, &str> {
+        let g = self.guide.get_or_insert_with(|| Guide::new().map_err(|e| e.to_string()));
+        g.as_ref().map_err(|e| e.as_str())
+    }
+
+    /// Takes the guide out (building it first) so that the UI can read it while it edits the
+    /// rest of the state; [`LabState::put_guide`] puts it back.
+    pub fn take_guide(&mut self) -> Result<Guide, String> {
+        self.guide().ok();
+        self.guide.take().unwrap_or_else(|| Err("the guide was not built".into()))
+    }
+
+    /// Puts back what [`LabState::take_guide`] took.
+    pub fn put_guide(&mut self, guide: Result<Guide, String>) {
+        self.guide = Some(guide);
+    }
+
+    /// The guide if it has been built.
+    pub fn built_guide(&self) -> Option<&Guide> {
+        self.guide.as_ref().and_then(|g| g.as_ref().ok())
+    }
+
+    /// Sets the text answer of step `id`.
+    pub fn set_text(&mut self, id: &str, text: String) {
+        if self.answers.text.get(id) != Some(&text) {
+            self.answers.text.insert(id.to_string(), text);
+            self.revision += 1;
+        }
+    }
+
+    /// Sets the typed number of check `id`.
+    pub fn set_number(&mut self, id: &str, text: String) {
+        if self.answers.numbers.get(id) != Some(&text) {
+            self.answers.numbers.insert(id.to_string(), text);
+            self.revision += 1;
+        }
+    }
+
+    /// The answers as the platform stores them.
+    pub fn answers_json(&self) -> String {
+        self.answers.to_json()
+    }
+
+    /// Restores stored answers (what [`LabState::answers_json`] wrote); a text that does not
+    /// read is refused with the reason and changes nothing.
+    pub fn restore(&mut self, json: &str) -> Result<(), String> {
+        self.answers = Answers::from_json(json)?;
+        Ok(())
+    }
+
+    /// Toggles whether a derivation (check id) or a why (step id) is shown.
+    pub fn toggle(set: &mut BTreeSet<String>, id: &str) {
+        if !set.remove(id) {
+            set.insert(id.to_string());
+        }
+    }
+
+    /// Computes the Task 10 levels (twelve integrations of the robot).
+    pub fn compute_task10(&mut self) {
+        self.task10 = Some(why::task10_levels().map_err(|e| e.to_string()));
+    }
+}
+
+impl AppState {
+    /// Sets up a step: opens its scenario with its settings in the Lab, the Scenarios mode, the
+    /// workbench or the bond graph; a setting that is refused is said in the notices and
+    /// changes nothing.
+    pub fn lab_setup(&mut self, step_id: Option<&str>, setup: &Setup) {
+        if let Some(id) = step_id {
+            self.lab.current = Some(id.to_string());
+        }
+        if setup.target == Target::Workbench {
+            match setup.document() {
+                Ok(_) => match self.workbench.open_scenario(setup.scenario) {
+                    Ok(()) => self.mode = Mode::Workbench,
+                    Err(e) => self.notices.push(format!("{}: {e}", setup.label())),
+                },
+                Err(e) => self.notices.push(format!("{}: {e}", setup.label())),
+            }
+            self.generation += 1;
+            return;
+        }
+        let run = match setup.run() {
+            Ok(r) => r,
+            Err(e) => {
+                self.notices.push(format!("{}: {e}", setup.label()));
+                return;
+            }
+        };
+        let before = std::mem::replace(&mut self.run, run);
+        self.value_text.clear();
+        self.cursor_s = 0.0;
+        self.recompute();
+        if let Some(e) = &self.error {
+            self.notices.push(format!("{}: {e}", setup.label()));
+            self.run = before;
+            self.recompute();
+            return;
+        }
+        self.mode = match setup.target {
+            Target::Scenarios | Target::SolverComparison => Mode::Scenarios,
+            _ => Mode::Lab,
+        };
+        match setup.target {
+            Target::BondGraph => {
+                if !self.show_bond_graph {
+                    self.toggle_bond_graph();
+                }
+            }
+            Target::SolverComparison => {
+                self.compute_solver_comparison();
+                self.open_all_panels = true;
+            }
+            _ => {}
+        }
+        self.generation += 1;
+    }
+}

@@ -1,0 +1,329 @@
+//! The Lab mode: the guide on the left (every step of both lab texts in the lab's order, a
+//! button that sets each up, the student's answer, number fields checked against measbot's
+//! values, derivations and the "why" on request, the static laws where a step asks for them),
+//! the current run's schematic and plots on the right.
+
+use crate::state::AppState;
+use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, Span, VLine};
+use measbot_sim::lab::{laws, why, Figure, Guide, Setup, Step, Target, Verdict};
+use measbot_sim::params::fmt_num;
+use measbot_sim::signals::Signal;
+
+/// What the student asked for while the guide was drawn (applied after drawing).
+enum Action {
+    Setup(Option<String>, Setup),
+    Task10,
+}
+
+const ACCEPTED: egui::Color32 = egui::Color32::from_rgb(60, 170, 90);
+
+/// Draws the Lab mode into the window of width `width`.
+pub fn show(ui: &mut egui::Ui, state: &mut AppState, width: f32) {
+    let guide = state.lab.take_guide();
+    let mut actions = Vec::new();
+    let side = egui::Frame::side_top_panel(ui.style()).fill(egui::Color32::TRANSPARENT);
+    if width < super::NARROW_WIDTH {
+        egui::CentralPanel::default().frame(side).show(ui, |ui| {
+            egui::ScrollArea::vertical().show(ui, |ui| guide_ui(ui, state, &guide, &mut actions));
+        });
+    } else {
+        let w = (width * 0.48).clamp(420.0, 640.0);
+        egui::Panel::left("lab_guide").frame(side).exact_size(w).show(ui, |ui| {
+            let inner = ui.available_width();
+            egui::ScrollArea::vertical().show(ui, |ui| {
+                ui.set_max_width(inner);
+                guide_ui(ui, state, &guide, &mut actions)
+            });
+        });
+        let centre = egui::Frame::central_panel(ui.style()).fill(egui::Color32::TRANSPARENT);
+        egui::CentralPanel::default().frame(centre).show(ui, |ui| super::centre(ui, state));
+    }
+    state.lab.put_guide(guide);
+    for a in actions {
+        match a {
+            Action::Setup(id, setup) => state.lab_setup(id.as_deref(), &setup),
+            Action::Task10 => state.lab.compute_task10(),
+        }
+    }
+}
+
+fn guide_ui(ui: &mut egui::Ui, state: &mut AppState, guide: &Result<Guide, String>, actions: &mut Vec<Action>) {
+    ui.heading("Lab guide");
+    let guide = match guide {
+        Ok(g) => g,
+        Err(e) => {
+            ui.colored_label(ui.visuals().error_fg_color, format!("The guide could not be built: {e}"));
+            return;
+        }
+    };
+    ui.label(
+        "Start here. The steps follow both lab texts: seed 000 (the OpenModelica edition: Preparations 1–9, Tasks 1–12) and, marked 001, the earlier edition's preparations and exercises of Sessions 1 and 2. For each step: press its button to set it up, write your answer, type the numbers it asks for (with their unit, e.g. 2.95 ms) and measbot checks them. Your answers are kept on this device across reloads.",
+    );
+    let checks: Vec<_> = guide.checks().collect();
+    let accepted = checks
+        .iter()
+        .filter(|c| c.check(state.lab.answers.numbers.get(c.id).map_or("", |s| s.as_str())).is_accepted())
+        .count();
+    let answered = guide
+        .steps
+        .iter()
+        .filter(|s| state.lab.answers.text.get(s.id).is_some_and(|t| !t.trim().is_empty()))
+        .count();
+    ui.label(
+        egui::RichText::new(format!(
+            "{answered} of {} steps answered · {accepted} of {} numbers accepted",
+            guide.steps.len(),
+            checks.len()
+        ))
+        .strong(),
+    );
+    let mut part = "";
+    for (k, step) in guide.steps.iter().enumerate() {
+        if step.part != part {
+            part = step.part;
+            ui.add_space(6.0);
+            ui.heading(match part {
+                "Motor" => "Motor — 000 §2.1 · 001 Session 1",
+                _ => "Whole robot — 000 §2.2 · 001 Session 2",
+            });
+        }
+        let current = state.lab.current.as_deref() == Some(step.id);
+        egui::CollapsingHeader::new(format!("{} — {}", step.number, step.title))
+            .id_salt(("lab step", step.id))
+            .default_open(k == 0 || current)
+            .show(ui, |ui| step_ui(ui, state, guide, step, actions));
+    }
+}
+
+fn step_ui(ui: &mut egui::Ui, state: &mut AppState, guide: &Guide, step: &Step, actions: &mut Vec<Action>) {
+    ui.label(step.question);
+    ui.label(egui::RichText::new(format!("In measbot: {}", step.in_measbot)).weak());
+    let label = step.setup.label();
+    if ui
+        .button(&label)
+        .on_hover_text(match step.setup.target {
+            Target::Lab => "opens the run beside the guide",
+            Target::Scenarios => "opens the Scenarios mode (sliders and analysis); come back with the Lab tab",
+            Target::Workbench => "opens the diagram in the workbench; come back with the Lab tab",
+            Target::BondGraph => "opens the run and its bond graph beside the guide",
+            Target::SolverComparison => "opens the Scenarios mode with the solver comparison (analysis panel, Solver)",
+        })
+        .clicked()
+    {
+        actions.push(Action::Setup(Some(step.id.to_string()), step.setup));
+    }
+    match step.figure {
+        Some(Figure::SpringLaws) => spring_figure(ui, state),
+        Some(Figure::InductorLaws) => inductor_figure(ui, state),
+        None => {}
+    }
+    for c in &step.checks {
+        let mut text = state.lab.answers.numbers.get(c.id).cloned().unwrap_or_default();
+        let field_label = format!("{} [{}]", c.quantity, c.unit);
+        ui.horizontal_wrapped(|ui| {
+            ui.label(c.quantity);
+            let r = ui.add(egui::TextEdit::singleline(&mut text).desired_width(110.0).hint_text(if c.unit == "1" {
+                "number".to_string()
+            } else {
+                format!("value in {}", c.unit)
+            }));
+            r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::TextInput, true, &field_label));
+            if r.changed() {
+                state.lab.set_number(c.id, text.clone());
+            }
+            ui.label(if c.unit == "1" { "(no unit)".to_string() } else { c.unit.to_string() });
+            let shown = state.lab.derivations_shown.contains(c.id);
+            if ui
+                .small_button(if shown { "hide derivation" } else { "show derivation" })
+                .clicked()
+            {
+                crate::lab::LabState::toggle(&mut state.lab.derivations_shown, c.id);
+            }
+        });
+        let verdict = c.check(&text);
+        let colour = match verdict {
+            Verdict::Accepted { .. } => ACCEPTED,
+            Verdict::Rejected { .. } => ui.visuals().warn_fg_color,
+            Verdict::Unreadable(_) => ui.visuals().error_fg_color,
+            Verdict::Empty => ui.visuals().weak_text_color(),
+        };
+        ui.label(egui::RichText::new(c.verdict_text(&verdict)).color(colour).small());
+        if state.lab.derivations_shown.contains(c.id) {
+            ui.label(egui::RichText::new(format!("measbot: {} — {}", c.expected_text(), c.derivation)).small());
+        }
+    }
+    let mut answer = state.lab.answers.text.get(step.id).cloned().unwrap_or_default();
+    let answer_label = format!("answer: {}", step.number);
+    let r = ui.add(
+        egui::TextEdit::multiline(&mut answer)
+            .desired_rows(2)
+            .desired_width(f32::INFINITY)
+            .hint_text("your answer (kept on this device; it goes into the report)"),
+    );
+    r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::TextInput, true, &answer_label));
+    if r.changed() {
+        state.lab.set_text(step.id, answer);
+    }
+    let whys = step_whys(state, guide, step);
+    if whys.is_empty() && step.id != "task10" {
+        return;
+    }
+    let shown = state.lab.why_shown.contains(step.id);
+    if ui
+        .button(if shown { "Hide measbot's answer" } else { "Show measbot's answer (why)" })
+        .clicked()
+    {
+        crate::lab::LabState::toggle(&mut state.lab.why_shown, step.id);
+    }
+    if !shown {
+        return;
+    }
+    if step.id == "task10" {
+        let busy = matches!(state.lab.task10, None);
+        if ui
+            .button(if busy {
+                "Compare the four fidelity levels (12 runs)"
+            } else {
+                "Compare the levels again"
+            })
+            .clicked()
+        {
+            actions.push(Action::Task10);
+        }
+        if let Some(Err(e)) = &state.lab.task10 {
+            ui.colored_label(ui.visuals().error_fg_color, format!("the comparison failed: {e}"));
+        }
+    }
+    for w in &whys {
+        ui.horizontal_wrapped(|ui| {
+            ui.label(egui::RichText::new(format!("• {}", w.text)).small());
+            if let Some(s) = w.show {
+                if ui.small_button("show it").on_hover_text(s.label()).clicked() {
+                    actions.push(Action::Setup(None, s));
+                }
+            }
+        });
+    }
+}
+
+/// A step's why paragraphs: fixed ones, or computed from the current state (Task 10's levels,
+/// Task 12's changed run).
+fn step_whys(state: &AppState, guide: &Guide, step: &Step) -> Vec<measbot_sim::lab::Why> {
+    match step.id {
+        "task10" => match &state.lab.task10 {
+            Some(Ok(levels)) => why::task10(levels, &guide.facts),
+            _ => Vec::new(),
+        },
+        "task12" => {
+            let changed = state
+                .analysis
+                .as_ref()
+                .filter(|_| !state.run.scenario.is_motor())
+                .map(|a| (&state.run, a));
+            why::task12(&guide.facts, changed)
+        }
+        _ => step.why.clone(),
+    }
+}
+
+fn line(name: &str, points: Vec<[f64; 2]>, colour: egui::Color32) -> Line<'static> {
+    Line::new(name.to_string(), PlotPoints::from(points)).color(colour).width(1.5)
+}
+
+/// Spring force against deflection: the linear law and the tan law of eq. (2), with its
+/// singularities marked (the tan's period is 1.2 mm: singular at ±0.6 mm).
+fn spring_figure(ui: &mut egui::Ui, state: &AppState) {
+    let curves = laws::spring_curves(&state.run.params, 1.5, 901, 300.0);
+    let half = curves.period_mm / 2.0;
+    ui.label(
+        egui::RichText::new(format!(
+            "Spring force against deflection, K = {} N/m. The tan's period is {} mm, so the tan law is singular at δ = ±{} mm (and every {} mm beyond).",
+            fmt_num(curves.stiffness_n_per_m),
+            fmt_num(curves.period_mm),
+            fmt_num(half),
+            fmt_num(curves.period_mm)
+        ))
+        .small(),
+    );
+    let tan_colour = egui::Color32::from_rgb(230, 140, 40);
+    Plot::new("lab spring laws")
+        .height(220.0)
+        .legend(Legend::default())
+        .x_axis_label("deflection δ [mm]")
+        .y_axis_label("spring force F [N]")
+        .allow_scroll(false)
+        .show(ui, |p| {
+            p.line(line("linear F = K·δ", curves.linear.clone(), egui::Color32::from_rgb(90, 160, 230)));
+            for b in &curves.tangent {
+                p.line(line("tan law, eq. (2)", b.clone(), tan_colour));
+            }
+            for s in &curves.singularities_mm {
+                p.vline(
+                    VLine::new(format!("singular at δ = ±{} mm (tan period {} mm)", fmt_num(half), fmt_num(curves.period_mm)), *s)
+                        .color(egui::Color32::from_rgb(210, 60, 50))
+                        .style(LineStyle::dashed_dense()),
+                );
+            }
+        });
+}
+
+/// Φ(i) and L(i) of the saturating coil with the current run's current range marked.
+fn inductor_figure(ui: &mut egui::Ui, state: &AppState) {
+    let range = state
+        .result
+        .as_ref()
+        .and_then(|r| r.signal(Signal::MotorCurrent))
+        .and_then(laws::operating_range);
+    let span_a = range.map_or(5.0, |(lo, hi)| (1.2 * lo.abs().max(hi.abs())).max(5.0));
+    let curves = laws::inductor_curves(&state.run.params, span_a, 801);
+    let range_text = match range {
+        Some((lo, hi)) => format!(
+            "the current run ({}) spans i = {} … {} A (shaded)",
+            state.run.scenario.name(),
+            fmt_num(lo),
+            fmt_num(hi)
+        ),
+        None => "no run to mark".into(),
+    };
+    ui.label(
+        egui::RichText::new(format!(
+            "Φ(i) = k₁·atan(k₂·i) and L(i) = (1/k₃)·dΦ/di (small-signal {} mH); {range_text}.",
+            fmt_num(curves.small_signal_mh)
+        ))
+        .small(),
+    );
+    let shade = |p: &mut egui_plot::PlotUi| {
+        if let Some((lo, hi)) = range {
+            p.span(
+                Span::new(format!("current range of {}", state.run.scenario.name()), lo..=hi)
+                    .fill(egui::Color32::from_rgba_unmultiplied(120, 200, 120, 40))
+                    .border_width(1.0),
+            );
+        }
+    };
+    ui.columns(2, |cols| {
+        Plot::new("lab inductor flux")
+            .height(200.0)
+            .legend(Legend::default())
+            .x_axis_label("current i [A]")
+            .y_axis_label("flux Φ [mWb]")
+            .allow_scroll(false)
+            .show(&mut cols[0], |p| {
+                shade(p);
+                p.line(line("Φ = k₁·atan(k₂·i)", curves.flux.clone(), egui::Color32::from_rgb(230, 140, 40)));
+                p.line(
+                    line("linear l_I·i", curves.linear_flux.clone(), egui::Color32::from_rgb(90, 160, 230)).style(LineStyle::dashed_loose()),
+                );
+            });
+        Plot::new("lab inductor inductance")
+            .height(200.0)
+            .legend(Legend::default())
+            .x_axis_label("current i [A]")
+            .y_axis_label("inductance L [mH]")
+            .allow_scroll(false)
+            .show(&mut cols[1], |p| {
+                shade(p);
+                p.line(line("L(i)", curves.inductance.clone(), egui::Color32::from_rgb(230, 140, 40)));
+            });
+    });
+}
