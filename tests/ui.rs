@@ -360,6 +360,21 @@ fn every_text_the_app_shows_has_a_glyph_in_its_font() {
         }
     }
     texts.extend(AppState::from_fragment("#scenario=nope&arm.spring_stiffness=-1&x=1").notices);
+    // the lab guide: every step's texts, checks with their verdicts and derivations, the why
+    let guide = measbot_sim::lab::Guide::new().expect("the lab guide builds");
+    for step in &guide.steps {
+        texts.extend([step.number, step.title, step.question, step.in_measbot, step.part].map(String::from));
+        texts.push(step.setup.label());
+        texts.extend(step.why.iter().map(|w| w.text.clone()));
+        for c in &step.checks {
+            texts.extend([c.quantity.to_string(), c.derivation.clone(), c.tolerance.text(c.unit)]);
+            for typed in ["", "1", "1 kg", "x"] {
+                texts.push(c.verdict_text(&c.check(typed)));
+            }
+        }
+    }
+    let levels = measbot_sim::lab::why::task10_levels().expect("Task 10 levels");
+    texts.extend(measbot_sim::lab::why::task10(&levels, &guide.facts).into_iter().map(|w| w.text));
     assert!(texts.len() > 200, "collected {} texts", texts.len());
     let mut literals = Vec::new();
     let mut files = Vec::new();

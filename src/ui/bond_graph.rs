@@ -289,6 +289,17 @@ pub fn window(ctx: &egui::Context, state: &mut AppState) {
             ],
             pos2(screen.width() * 0.42, screen.height() * 0.5),
         )
+    } else if state.mode == crate::state::Mode::Lab {
+        // beside the lab guide, which stays usable
+        let guide = super::lab::guide_width(screen.width()) + 12.0;
+        (
+            egui::Id::unique("lab_bond_graph_window"),
+            [
+                (screen.width() - guide - 16.0).max(320.0),
+                (screen.height() * 0.6).clamp(240.0, 720.0),
+            ],
+            pos2(guide, 60.0),
+        )
     } else {
         (
             egui::Id::unique("bond_graph_window"),

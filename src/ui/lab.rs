@@ -27,7 +27,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState, width: f32) {
             egui::ScrollArea::vertical().show(ui, |ui| guide_ui(ui, state, &guide, &mut actions));
         });
     } else {
-        let w = (width * 0.48).clamp(420.0, 640.0);
+        let w = guide_width(width);
         egui::Panel::left("lab_guide").frame(side).exact_size(w).show(ui, |ui| {
             let inner = ui.available_width();
             egui::ScrollArea::vertical().show(ui, |ui| {
@@ -45,6 +45,11 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState, width: f32) {
             Action::Task10 => state.lab.compute_task10(),
         }
     }
+}
+
+/// Width of the guide panel in a window `width` wide [px].
+pub fn guide_width(width: f32) -> f32 {
+    (width * 0.48).clamp(420.0, 640.0)
 }
 
 fn guide_ui(ui: &mut egui::Ui, state: &mut AppState, guide: &Result<Guide, String>, actions: &mut Vec<Action>) {
@@ -133,10 +138,10 @@ fn step_ui(ui: &mut egui::Ui, state: &mut AppState, guide: &Guide, step: &Step, 
             }
             ui.label(if c.unit == "1" { "(no unit)".to_string() } else { c.unit.to_string() });
             let shown = state.lab.derivations_shown.contains(c.id);
-            if ui
-                .small_button(if shown { "hide derivation" } else { "show derivation" })
-                .clicked()
-            {
+            let r = ui.small_button(if shown { "hide derivation" } else { "show derivation" });
+            let name = format!("derivation: {}", c.quantity);
+            r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::Button, true, &name));
+            if r.clicked() {
                 crate::lab::LabState::toggle(&mut state.lab.derivations_shown, c.id);
             }
         });
@@ -169,10 +174,10 @@ fn step_ui(ui: &mut egui::Ui, state: &mut AppState, guide: &Guide, step: &Step, 
         return;
     }
     let shown = state.lab.why_shown.contains(step.id);
-    if ui
-        .button(if shown { "Hide measbot's answer" } else { "Show measbot's answer (why)" })
-        .clicked()
-    {
+    let r = ui.button(if shown { "Hide measbot's answer" } else { "Show measbot's answer (why)" });
+    let name = format!("measbot's answer: {}", step.number);
+    r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::Button, true, &name));
+    if r.clicked() {
         crate::lab::LabState::toggle(&mut state.lab.why_shown, step.id);
     }
     if !shown {
@@ -248,7 +253,7 @@ fn spring_figure(ui: &mut egui::Ui, state: &AppState) {
     let tan_colour = egui::Color32::from_rgb(230, 140, 40);
     Plot::new("lab spring laws")
         .height(220.0)
-        .legend(Legend::default())
+        .legend(Legend::default().position(egui_plot::Corner::RightBottom))
         .x_axis_label("deflection δ [mm]")
         .y_axis_label("spring force F [N]")
         .allow_scroll(false)
@@ -274,7 +279,7 @@ fn inductor_figure(ui: &mut egui::Ui, state: &AppState) {
         .as_ref()
         .and_then(|r| r.signal(Signal::MotorCurrent))
         .and_then(laws::operating_range);
-    let span_a = range.map_or(5.0, |(lo, hi)| (1.2 * lo.abs().max(hi.abs())).max(5.0));
+    let span_a = range.map_or(5.0_f64, |(lo, hi): (f64, f64)| (1.2 * lo.abs().max(hi.abs())).max(5.0));
     let curves = laws::inductor_curves(&state.run.params, span_a, 801);
     let range_text = match range {
         Some((lo, hi)) => format!(
@@ -304,7 +309,7 @@ fn inductor_figure(ui: &mut egui::Ui, state: &AppState) {
     ui.columns(2, |cols| {
         Plot::new("lab inductor flux")
             .height(200.0)
-            .legend(Legend::default())
+            .legend(Legend::default().position(egui_plot::Corner::RightBottom))
             .x_axis_label("current i [A]")
             .y_axis_label("flux Φ [mWb]")
             .allow_scroll(false)

@@ -63,14 +63,14 @@ pub enum Verdict {
     Accepted {
         /// The value in the expected unit.
         value: f64,
-        /// (value − measbot)/measbot.
+        /// (value − measbot)/|measbot|.
         relative_error: f64,
     },
     /// Outside the tolerance.
     Rejected {
         /// The value in the expected unit.
         value: f64,
-        /// (value − measbot)/measbot.
+        /// (value − measbot)/|measbot|.
         relative_error: f64,
     },
 }
@@ -101,7 +101,7 @@ impl NumericCheck {
             Err(e) => return Verdict::Unreadable(e),
         };
         let relative_error = if self.expected != 0.0 {
-            (value - self.expected) / self.expected
+            (value - self.expected) / self.expected.abs()
         } else {
             value
         };

@@ -1,0 +1,157 @@
+//! The Lab guide as a new student meets it (egui_kittest over AccessKit): from a fresh app the
+//! Lab tab, the first three steps — each step's button sets it up, an answer typed, a number
+//! checked with its verdict on screen — and the answers surviving a save and restore of the
+//! persisted state (what the browser's storage and the desktop file keep). A rendered frame of
+//! the guide with the spring-law figure is saved for a look.
+
+use egui_kittest::kittest::Queryable;
+use egui_kittest::Harness;
+use measbot::state::{AppState, Mode};
+use measbot_sim::scenario::Scenario;
+
+mod support;
+use support::pointer::type_into;
+
+fn harness(state: AppState) -> Harness<'static, AppState> {
+    Harness::builder()
+        .with_size(egui::vec2(1440.0, 900.0))
+        .with_max_steps(64)
+        .build_ui_state(|ui, state: &mut AppState| measbot::ui::show(ui, state), state)
+}
+
+/// Scrolls the widget labelled `label` into view and clicks it.
+fn press(h: &mut Harness<'static, AppState>, label: &str) {
+    h.get_by_label(label).scroll_to_me();
+    h.run();
+    h.get_by_label(label).click();
+    h.run();
+}
+
+/// Opens a step's section by its header.
+fn open_step(h: &mut Harness<'static, AppState>, header: &str) {
+    press(h, header);
+}
+
+/// Types into a field and lets the frame settle (no Enter: the answer field is multiline).
+fn type_answer(h: &mut Harness<'static, AppState>, label: &str, text: &str) {
+    h.get_by_label(label).focus();
+    h.run();
+    h.get_by_label(label).type_text(text);
+    h.run();
+}
+
+#[test]
+fn a_new_student_does_the_first_three_steps_and_keeps_the_answers() {
+    let mut h = harness(AppState::new(Scenario::RobotCurrentStep));
+    h.run();
+    // the Lab is the first tab
+    h.get_by_label("Lab").click();
+    h.run();
+    assert_eq!(h.state().mode, Mode::Lab);
+    h.get_by_label("Lab guide");
+
+    // step 1, Preparation 1 (open on arrival): its button sets up the free-shaft motor in the
+    // Scenarios mode (the state space is in the analysis panel); back to the Lab
+    h.get_by_label("Open motor-free-shaft").click();
+    h.run();
+    assert_eq!(h.state().mode, Mode::Scenarios);
+    assert_eq!(h.state().run.scenario, Scenario::MotorFreeShaft);
+    h.get_by_label("State space (Preparation 1)");
+    h.get_by_label("Lab").click();
+    h.run();
+    type_answer(&mut h, "answer: Preparation 1", "x = (i, w), u = (u_m, T_load)");
+    // a number with its unit, checked against −R/L = −1.15/3.39e-3 = −339.2 1/s (±2 %)
+    type_into(&mut h, "A's first entry a₁₁ = −R/L [1/s]", "-339 1/s");
+    h.get_by_label_contains("✔ -339 1/s agrees with measbot's -339.233");
+    // a wrong one says by how much, the tolerance, and is not accepted
+    type_into(&mut h, "A's first entry a₁₁ = −R/L [1/s]", "-295");
+    h.get_by_label_contains("✗ -295 1/s is +13.0 % from measbot's -339.233");
+    type_into(&mut h, "A's first entry a₁₁ = −R/L [1/s]", "-0.339 1/ms");
+    h.get_by_label_contains("✔ -339 1/s agrees");
+    // the derivation only when asked
+    assert!(h.query_by_label_contains("∂(di/dt)/∂i = −R/L").is_none());
+    press(&mut h, "derivation: A's first entry a₁₁ = −R/L");
+    h.get_by_label_contains("∂(di/dt)/∂i = −R/L = −1.15 Ω / 0.00339 H");
+
+    // step 2, 001 S1 Prep. 1: the bond graph opens beside the guide
+    open_step(&mut h, "001 S1 Prep. 1 — Bond graph, causality and states");
+    press(&mut h, "Open the bond graph of motor-free-shaft");
+    assert_eq!(h.state().mode, Mode::Lab);
+    assert!(h.state().show_bond_graph && matches!(h.state().bond_graph, Some(Ok(_))));
+    h.get_by_role_and_label(egui::accesskit::Role::Canvas, "bond graph");
+    type_answer(&mut h, "answer: 001 S1 Prep. 1", "no conflict; states i and w");
+    press(&mut h, "measbot's answer: 001 S1 Prep. 1");
+    h.get_by_label_contains("Both storages");
+
+    // step 3, Preparation 2 · 001 S1 Prep. 2: the block diagram in the workbench
+    open_step(&mut h, "Preparation 2 · 001 S1 Prep. 2 — The motor as a block diagram");
+    press(&mut h, "Open Preparation 1's block diagram in the workbench");
+    assert_eq!(h.state().mode, Mode::Workbench);
+    assert!(h.state().workbench.doc().components().iter().any(|c| c.name == "invL"), "the 1/L gain of the block diagram");
+    h.get_by_label("Lab").click();
+    h.run();
+    type_answer(&mut h, "answer: Preparation 2 · 001 S1 Prep. 2", "integrators i and w");
+
+    // what the platform keeps, restored into a fresh app (a reload)
+    let json = h.state().lab.answers_json();
+    let answers = h.state().lab.answers.clone();
+    assert_eq!(answers.text.len(), 3, "{answers:?}");
+    assert_eq!(answers.numbers.get("prep1.a11").map(String::as_str), Some("-0.339 1/ms"));
+    let mut fresh = AppState::new(Scenario::RobotCurrentStep);
+    fresh.mode = Mode::Lab;
+    fresh.lab.restore(&json).expect("the kept answers read back");
+    let mut h2 = harness(fresh);
+    h2.run();
+    assert_eq!(h2.state().lab.answers, answers);
+    // on screen again: the verdict of the restored number and the restored answers
+    h2.get_by_label_contains("✔ -339 1/s agrees");
+    open_step(&mut h2, "001 S1 Prep. 1 — Bond graph, causality and states");
+    let field = h2.get_by_label("answer: 001 S1 Prep. 1");
+    assert_eq!(field.value().as_deref(), Some("no conflict; states i and w"));
+    // answers that do not read are refused with a reason and change nothing
+    let mut other = AppState::new(Scenario::RobotCurrentStep);
+    let e = other.lab.restore("{not json").unwrap_err();
+    assert!(e.contains("lab answers"), "{e}");
+    assert!(other.lab.answers.is_empty());
+}
+
+/// The guide beside the run, the spring-law figure open: rendered by the real renderer and saved
+/// (`target/lab-guide.png`) for a look; the frame is not blank.
+#[test]
+fn the_guide_renders_with_its_figure() {
+    let mut state = AppState::new(Scenario::RobotCurrentStep);
+    state.mode = Mode::Lab;
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1440.0, 900.0))
+        .with_max_steps(64)
+        .wgpu()
+        .build_ui_state(|ui, state: &mut AppState| measbot::ui::show(ui, state), state);
+    h.run();
+    open_step(&mut h, "001 S2 Ex. 6a — Linear against nonlinear spring");
+    press(&mut h, "Open robot-nonlinear-spring");
+    h.get_by_label_contains("the tan law is singular at δ = ±0.6 mm");
+    // Preparation 1 closed, so that the figure is in view
+    assert_eq!(h.state().run.scenario, Scenario::RobotNonlinearSpring);
+    press(&mut h, "Preparation 1 — The motor in state-space form");
+    h.get_by_label("answer: 001 S2 Ex. 6a").scroll_to_me();
+    h.run();
+    h.run();
+    let img = h.render().expect("render with the software rasterizer");
+    let (w, hgt) = img.dimensions();
+    let mut colours: Vec<u32> = img.as_raw().chunks(4).map(|p| u32::from_le_bytes([p[0], p[1], p[2], p[3]])).collect();
+    colours.sort_unstable();
+    colours.dedup();
+    assert!(colours.len() > 50, "the frame looks blank: {} colours", colours.len());
+    let out = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target").join("lab-guide.png");
+    if let Some(dir) = out.parent() {
+        std::fs::create_dir_all(dir).ok();
+    }
+    if let Ok(file) = std::fs::File::create(&out) {
+        let mut enc = png::Encoder::new(std::io::BufWriter::new(file), w, hgt);
+        enc.set_color(png::ColorType::Rgba);
+        enc.set_depth(png::BitDepth::Eight);
+        if let Ok(mut wr) = enc.write_header() {
+            wr.write_image_data(img.as_raw()).ok();
+        }
+    }
+}
