@@ -132,11 +132,7 @@ impl AppState {
             _ => Mode::Lab,
         };
         match setup.target {
-            Target::BondGraph => {
-                if !self.show_bond_graph {
-                    self.toggle_bond_graph();
-                }
-            }
+            Target::BondGraph if !self.show_bond_graph => self.toggle_bond_graph(),
             Target::SolverComparison => {
                 self.compute_solver_comparison();
                 self.open_all_panels = true;

@@ -87,7 +87,10 @@ fn a_new_student_does_the_first_three_steps_and_keeps_the_answers() {
     open_step(&mut h, "Preparation 2 · 001 S1 Prep. 2 — The motor as a block diagram");
     press(&mut h, "Open Preparation 1's block diagram in the workbench");
     assert_eq!(h.state().mode, Mode::Workbench);
-    assert!(h.state().workbench.doc().components().iter().any(|c| c.name == "invL"), "the 1/L gain of the block diagram");
+    assert!(
+        h.state().workbench.doc().components().iter().any(|c| c.name == "invL"),
+        "the 1/L gain of the block diagram"
+    );
     h.get_by_label("Lab").click();
     h.run();
     type_answer(&mut h, "answer: Preparation 2 · 001 S1 Prep. 2", "integrators i and w");
@@ -138,11 +141,17 @@ fn the_guide_renders_with_its_figure() {
     h.run();
     let img = h.render().expect("render with the software rasterizer");
     let (w, hgt) = img.dimensions();
-    let mut colours: Vec<u32> = img.as_raw().chunks(4).map(|p| u32::from_le_bytes([p[0], p[1], p[2], p[3]])).collect();
+    let mut colours: Vec<u32> = img
+        .as_raw()
+        .chunks(4)
+        .map(|p| u32::from_le_bytes([p[0], p[1], p[2], p[3]]))
+        .collect();
     colours.sort_unstable();
     colours.dedup();
     assert!(colours.len() > 50, "the frame looks blank: {} colours", colours.len());
-    let out = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target").join("lab-guide.png");
+    let out = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("target")
+        .join("lab-guide.png");
     if let Some(dir) = out.parent() {
         std::fs::create_dir_all(dir).ok();
     }

@@ -67,7 +67,10 @@ fn guide_ui(ui: &mut egui::Ui, state: &mut AppState, guide: &Result<Guide, Strin
     let checks: Vec<_> = guide.checks().collect();
     let accepted = checks
         .iter()
-        .filter(|c| c.check(state.lab.answers.numbers.get(c.id).map_or("", |s| s.as_str())).is_accepted())
+        .filter(|c| {
+            c.check(state.lab.answers.numbers.get(c.id).map_or("", |s| s.as_str()))
+                .is_accepted()
+        })
         .count();
     let answered = guide
         .steps
@@ -127,16 +130,24 @@ fn step_ui(ui: &mut egui::Ui, state: &mut AppState, guide: &Guide, step: &Step, 
         let field_label = format!("{} [{}]", c.quantity, c.unit);
         ui.horizontal_wrapped(|ui| {
             ui.label(c.quantity);
-            let r = ui.add(egui::TextEdit::singleline(&mut text).desired_width(110.0).hint_text(if c.unit == "1" {
-                "number".to_string()
-            } else {
-                format!("value in {}", c.unit)
-            }));
+            let r = ui.add(
+                egui::TextEdit::singleline(&mut text)
+                    .desired_width(110.0)
+                    .hint_text(if c.unit == "1" {
+                        "number".to_string()
+                    } else {
+                        format!("value in {}", c.unit)
+                    }),
+            );
             r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::TextInput, true, &field_label));
             if r.changed() {
                 state.lab.set_number(c.id, text.clone());
             }
-            ui.label(if c.unit == "1" { "(no unit)".to_string() } else { c.unit.to_string() });
+            ui.label(if c.unit == "1" {
+                "(no unit)".to_string()
+            } else {
+                c.unit.to_string()
+            });
             let shown = state.lab.derivations_shown.contains(c.id);
             let r = ui.small_button(if shown { "hide derivation" } else { "show derivation" });
             let name = format!("derivation: {}", c.quantity);
@@ -174,7 +185,11 @@ fn step_ui(ui: &mut egui::Ui, state: &mut AppState, guide: &Guide, step: &Step, 
         return;
     }
     let shown = state.lab.why_shown.contains(step.id);
-    let r = ui.button(if shown { "Hide measbot's answer" } else { "Show measbot's answer (why)" });
+    let r = ui.button(if shown {
+        "Hide measbot's answer"
+    } else {
+        "Show measbot's answer (why)"
+    });
     let name = format!("measbot's answer: {}", step.number);
     r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::Button, true, &name));
     if r.clicked() {
@@ -184,7 +199,7 @@ fn step_ui(ui: &mut egui::Ui, state: &mut AppState, guide: &Guide, step: &Step, 
         return;
     }
     if step.id == "task10" {
-        let busy = matches!(state.lab.task10, None);
+        let busy = state.lab.task10.is_none();
         if ui
             .button(if busy {
                 "Compare the four fidelity levels (12 runs)"
@@ -264,9 +279,16 @@ fn spring_figure(ui: &mut egui::Ui, state: &AppState) {
             }
             for s in &curves.singularities_mm {
                 p.vline(
-                    VLine::new(format!("singular at δ = ±{} mm (tan period {} mm)", fmt_num(half), fmt_num(curves.period_mm)), *s)
-                        .color(egui::Color32::from_rgb(210, 60, 50))
-                        .style(LineStyle::dashed_dense()),
+                    VLine::new(
+                        format!(
+                            "singular at δ = ±{} mm (tan period {} mm)",
+                            fmt_num(half),
+                            fmt_num(curves.period_mm)
+                        ),
+                        *s,
+                    )
+                    .color(egui::Color32::from_rgb(210, 60, 50))
+                    .style(LineStyle::dashed_dense()),
                 );
             }
         });
@@ -315,9 +337,14 @@ fn inductor_figure(ui: &mut egui::Ui, state: &AppState) {
             .allow_scroll(false)
             .show(&mut cols[0], |p| {
                 shade(p);
-                p.line(line("Φ = k₁·atan(k₂·i)", curves.flux.clone(), egui::Color32::from_rgb(230, 140, 40)));
+                p.line(line(
+                    "Φ = k₁·atan(k₂·i)",
+                    curves.flux.clone(),
+                    egui::Color32::from_rgb(230, 140, 40),
+                ));
                 p.line(
-                    line("linear l_I·i", curves.linear_flux.clone(), egui::Color32::from_rgb(90, 160, 230)).style(LineStyle::dashed_loose()),
+                    line("linear l_I·i", curves.linear_flux.clone(), egui::Color32::from_rgb(90, 160, 230))
+                        .style(LineStyle::dashed_loose()),
                 );
             });
         Plot::new("lab inductor inductance")

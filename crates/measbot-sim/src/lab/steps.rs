@@ -26,7 +26,10 @@ fn constant(id: &'static str, quantity: &'static str, key: K, tolerance: f64) ->
         unit: info.unit,
         expected: info.value,
         tolerance: Tolerance::Relative(tolerance),
-        derivation: format!("{} — {} (source: {}; parameter {})", info.symbol, info.derivation, info.source, info.key),
+        derivation: format!(
+            "{} — {} (source: {}; parameter {})",
+            info.symbol, info.derivation, info.source, info.key
+        ),
     }
 }
 

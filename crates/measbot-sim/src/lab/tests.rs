@@ -19,7 +19,12 @@ fn check(id: &str) -> &'static NumericCheck {
 fn assert_rel(id: &str, independent: f64, rel: f64) {
     let c = check(id);
     let e = (c.expected - independent).abs() / independent.abs();
-    assert!(e <= rel, "{id}: measbot {} vs independent {independent} ({:.2e} > {rel:.0e})", c.expected, e);
+    assert!(
+        e <= rel,
+        "{id}: measbot {} vs independent {independent} ({:.2e} > {rel:.0e})",
+        c.expected,
+        e
+    );
     // and the independent value passes the check itself when inside its tolerance
     if let Tolerance::Relative(t) = c.tolerance {
         if e < t {
@@ -188,7 +193,10 @@ fn the_robots_numbers_against_a_hand_built_chain() {
     let zv = why::dominant(&f.voltage_drive).expect("mode").damping_ratio;
     assert!((zv - z_volt).abs() / z_volt < 0.05, "voltage drive ζ {zv} vs {z_volt}");
     let texts: String = why::task11(f).iter().map(|w| w.text.clone()).collect();
-    assert!(texts.contains(&format!("{:.4}", dom.damping_ratio)) && texts.contains(&format!("{zv:.4}")), "{texts}");
+    assert!(
+        texts.contains(&format!("{:.4}", dom.damping_ratio)) && texts.contains(&format!("{zv:.4}")),
+        "{texts}"
+    );
     // Task 10: fastest |λ| (the belt mode, lightly damped: |λ| ≈ ω) over the slowest (the whole
     // robot as one body: −B_total/M_total in arm coordinates)
     let (w_belt, _, _) = modes[1];
@@ -229,7 +237,10 @@ fn verdicts_inside_and_outside_the_tolerance_with_units() {
     // 3 % of 2.9478 ms is 0.0884 ms: 3.03 ms is inside, 3.04 ms outside
     assert!(c.check("3.03 ms").is_accepted());
     assert!(matches!(c.check("3.04 ms"), Verdict::Rejected { .. }));
-    assert!(matches!(c.check("2.95"), Verdict::Rejected { .. }), "2.95 s is a thousand times too long");
+    assert!(
+        matches!(c.check("2.95"), Verdict::Rejected { .. }),
+        "2.95 s is a thousand times too long"
+    );
     match c.check("2.95 kg") {
         Verdict::Unreadable(m) => assert!(m.contains("'kg'") && m.contains(" s "), "{m}"),
         v => panic!("{v:?}"),
@@ -288,9 +299,27 @@ fn both_editions_in_the_labs_order_with_unique_keys() {
         last = p;
     }
     for label in [
-        "001 S1 Prep. 1", "001 S1 Prep. 2", "001 S1 Prep. 3", "001 S1 Prep. 4", "001 S1 Prep. 5", "001 S1 Ex. 1", "001 S1 Ex. 2",
-        "001 S1 Ex. 3", "001 S1 Ex. 4", "001 S1 Ex. 5", "001 S1 Ex. 6", "001 S2 Prep. 1", "001 S2 Prep. 2", "001 S2 Prep. 3",
-        "001 S2 Ex. 1", "001 S2 Ex. 2", "001 S2 Ex. 3–4", "001 S2 Ex. 5a", "001 S2 Ex. 5b", "001 S2 Ex. 6a", "001 S2 Ex. 6b",
+        "001 S1 Prep. 1",
+        "001 S1 Prep. 2",
+        "001 S1 Prep. 3",
+        "001 S1 Prep. 4",
+        "001 S1 Prep. 5",
+        "001 S1 Ex. 1",
+        "001 S1 Ex. 2",
+        "001 S1 Ex. 3",
+        "001 S1 Ex. 4",
+        "001 S1 Ex. 5",
+        "001 S1 Ex. 6",
+        "001 S2 Prep. 1",
+        "001 S2 Prep. 2",
+        "001 S2 Prep. 3",
+        "001 S2 Ex. 1",
+        "001 S2 Ex. 2",
+        "001 S2 Ex. 3–4",
+        "001 S2 Ex. 5a",
+        "001 S2 Ex. 5b",
+        "001 S2 Ex. 6a",
+        "001 S2 Ex. 6b",
     ] {
         position(label);
     }
@@ -376,7 +405,11 @@ fn answers_round_trip_into_the_report() {
 fn the_static_laws_from_the_elements() {
     let p = crate::params::Parameters::default();
     let s = laws::spring_curves(&p, 1.5, 601, 400.0);
-    assert_eq!(s.singularities_mm, vec![-0.6, 0.6], "the tan's period is 1.2 mm: singular at ±0.6 mm");
+    assert_eq!(
+        s.singularities_mm,
+        vec![-0.6, 0.6],
+        "the tan's period is 1.2 mm: singular at ±0.6 mm"
+    );
     assert!((s.period_mm - 1.2).abs() < 1e-12);
     assert_eq!(s.tangent.len(), 3, "three branches between −1.5 and 1.5 mm");
     // linear: 75 N per mm; tan law: (0.0012·K/π)·tan(π/0.0012·δ) at δ = 0.3 mm = (90/π)·tan(π/4)

@@ -184,7 +184,10 @@ pub fn task9(f: &Facts) -> Vec<Why> {
     let k_emf = 5.8 / (1000.0 * crate::params::RAD_PER_S_PER_RPM);
     let r = p.get(K::MotorResistance);
     let backlash_mm = (0.003 * 25.4, 0.010 * 25.4);
-    let belt_mode = a.modes.iter().find(|m| m.shape.iter().any(|e| e.body == "belt.large_disc" && e.energy_share > 0.5));
+    let belt_mode = a
+        .modes
+        .iter()
+        .find(|m| m.shape.iter().any(|e| e.body == "belt.large_disc" && e.energy_share > 0.5));
     vec![
         Why {
             text: format!(
@@ -353,11 +356,7 @@ pub fn task10(levels: &[Level], f: &Facts) -> Vec<Why> {
 /// drive's.
 pub fn task11(f: &Facts) -> Vec<Why> {
     let p = &f.params;
-    let (k, r, b) = (
-        p.get(K::MotorTorqueConstant),
-        p.get(K::MotorResistance),
-        p.get(K::MotorFriction),
-    );
+    let (k, r, b) = (p.get(K::MotorTorqueConstant), p.get(K::MotorResistance), p.get(K::MotorFriction));
     let mut out = Vec::new();
     if let Some(m) = dominant(&f.robot) {
         out.push(Why {
@@ -449,19 +448,30 @@ pub fn task12(f: &Facts, changed: Option<(&Run, &Analysis)>) -> Vec<Why> {
     ];
     match changed {
         Some((run, a)) if !run.differences().is_empty() => {
-            let diff = run.differences().iter().map(|(k, v)| format!("{k}={v}")).collect::<Vec<_>>().join(", ");
+            let diff = run
+                .differences()
+                .iter()
+                .map(|(k, v)| format!("{k}={v}"))
+                .collect::<Vec<_>>()
+                .join(", ");
             let crossed: Vec<String> = a
                 .limits
                 .iter()
                 .filter(|l| l.exceeded)
                 .map(|l| format!("{} — {} ({})", l.key, l.description, l.outcome_text()))
                 .collect();
-            let z = dominant(a).map(|m| format!("ζ = {:.4} at {:.2} Hz", m.damping_ratio, m.frequency_hz)).unwrap_or_else(|| "no oscillatory mode".into());
+            let z = dominant(a)
+                .map(|m| format!("ζ = {:.4} at {:.2} Hz", m.damping_ratio, m.frequency_hz))
+                .unwrap_or_else(|| "no oscillatory mode".into());
             let z0 = dominant(&f.robot).map(|m| format!("{:.4}", m.damping_ratio)).unwrap_or_default();
             out.push(Why::text(format!(
                 "Your changed run ({} with {diff}): {z} (defaults: ζ = {z0}). Limits it crosses: {}.",
                 run.scenario.name(),
-                if crossed.is_empty() { "none".to_string() } else { crossed.join("; ") }
+                if crossed.is_empty() {
+                    "none".to_string()
+                } else {
+                    crossed.join("; ")
+                }
             )));
         }
         _ => out.push(Why::text(
