@@ -636,6 +636,21 @@ mod tests {
     }
 
     #[test]
+    fn the_lab_mode_is_in_the_link() {
+        let mut s = AppState::from_fragment("#scenario=motor-free-shaft&mode=lab");
+        assert_eq!(s.mode, Mode::Lab);
+        assert_eq!(s.fragment(), "scenario=motor-free-shaft&mode=lab");
+        s.mode = Mode::Scenarios;
+        assert_eq!(s.fragment(), "scenario=motor-free-shaft");
+        let bad = AppState::from_fragment("#mode=guide");
+        assert!(
+            bad.notices[0].contains("'guide' is not a mode (lab, workbench, scenarios)"),
+            "{:?}",
+            bad.notices
+        );
+    }
+
+    #[test]
     fn a_solver_failure_keeps_the_settings_and_says_so() {
         // 100 A drives the tan-law spring into its singularity: valid settings, failed solve
         let mut s = AppState::new(Scenario::RobotNonlinearSpring);

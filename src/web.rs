@@ -209,9 +209,12 @@ fn install_api(state: Rc<RefCell<AppState>>, ctx: Rc<RefCell<Option<egui::Contex
                     let pinned = std::mem::take(&mut s.pinned);
                     // the workbench stays, unless the new link carries a model of its own
                     let workbench = std::mem::take(&mut s.workbench);
+                    // and the lab guide with the student's answers
+                    let lab = std::mem::take(&mut s.lab);
                     *s = AppState::from_fragment(&hash);
                     s.base_url = base;
                     s.pinned = pinned;
+                    s.lab = lab;
                     if !crate::state::fragment_has_model(&hash) {
                         s.workbench = workbench;
                     }

@@ -139,6 +139,20 @@ fn the_guide_renders_with_its_figure() {
     h.get_by_label("answer: 001 S2 Ex. 6a").scroll_to_me();
     h.run();
     h.run();
+    save_render(&mut h, "lab-guide.png");
+    // the coil's laws with the nonlinear-inductor run's current range
+    open_step(&mut h, "001 S1 Ex. 5 — The nonlinear inductor");
+    press(&mut h, "Open motor-nonlinear-inductor");
+    assert_eq!(h.state().run.scenario, Scenario::MotorNonlinearInductor);
+    h.get_by_label_contains("the current run (motor-nonlinear-inductor) spans i = ");
+    h.get_by_label("answer: 001 S1 Ex. 5").scroll_to_me();
+    h.run();
+    h.run();
+    save_render(&mut h, "lab-inductor.png");
+}
+
+/// Renders the frame, checks it is not blank and saves it under `target/`.
+fn save_render(h: &mut Harness<'static, AppState>, name: &str) {
     let img = h.render().expect("render with the software rasterizer");
     let (w, hgt) = img.dimensions();
     let mut colours: Vec<u32> = img
@@ -148,10 +162,8 @@ fn the_guide_renders_with_its_figure() {
         .collect();
     colours.sort_unstable();
     colours.dedup();
-    assert!(colours.len() > 50, "the frame looks blank: {} colours", colours.len());
-    let out = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("target")
-        .join("lab-guide.png");
+    assert!(colours.len() > 50, "{name}: the frame looks blank: {} colours", colours.len());
+    let out = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target").join(name);
     if let Some(dir) = out.parent() {
         std::fs::create_dir_all(dir).ok();
     }

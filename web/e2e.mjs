@@ -162,6 +162,7 @@ try {
 
   let snap = await snapshot();
   check('default scenario is robot-current-step', snap.scenario === 'robot-current-step');
+  check('a fresh page opens the Lab guide (a new student starts there)', /(^|&)mode=lab(&|$)/.test(snap.fragment), snap.fragment);
   check('snapshot() carries the Task 12 sensitivities the panel shows, the arm spring damping first',
     snap.sensitivity.length > 10 && snap.sensitivity[0].key === 'arm.spring_damping', JSON.stringify(snap.sensitivity.slice(0, 2)));
   compareWithCli(snap, ['--scenario', 'robot-current-step'], 'defaults');

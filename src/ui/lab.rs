@@ -322,40 +322,41 @@ fn inductor_figure(ui: &mut egui::Ui, state: &AppState) {
     let shade = |p: &mut egui_plot::PlotUi| {
         if let Some((lo, hi)) = range {
             p.span(
-                Span::new(format!("current range of {}", state.run.scenario.name()), lo..=hi)
+                Span::new("the run's current range", lo..=hi)
                     .fill(egui::Color32::from_rgba_unmultiplied(120, 200, 120, 40))
                     .border_width(1.0),
             );
         }
     };
-    ui.columns(2, |cols| {
-        Plot::new("lab inductor flux")
-            .height(200.0)
-            .legend(Legend::default().position(egui_plot::Corner::RightBottom))
-            .x_axis_label("current i [A]")
-            .y_axis_label("flux Φ [mWb]")
-            .allow_scroll(false)
-            .show(&mut cols[0], |p| {
-                shade(p);
-                p.line(line(
-                    "Φ = k₁·atan(k₂·i)",
-                    curves.flux.clone(),
-                    egui::Color32::from_rgb(230, 140, 40),
-                ));
-                p.line(
-                    line("linear l_I·i", curves.linear_flux.clone(), egui::Color32::from_rgb(90, 160, 230))
-                        .style(LineStyle::dashed_loose()),
-                );
-            });
-        Plot::new("lab inductor inductance")
-            .height(200.0)
-            .legend(Legend::default())
-            .x_axis_label("current i [A]")
-            .y_axis_label("inductance L [mH]")
-            .allow_scroll(false)
-            .show(&mut cols[1], |p| {
-                shade(p);
-                p.line(line("L(i)", curves.inductance.clone(), egui::Color32::from_rgb(230, 140, 40)));
-            });
-    });
+    Plot::new("lab inductor flux")
+        .height(170.0)
+        .legend(Legend::default().position(egui_plot::Corner::RightBottom))
+        .x_axis_label("current i [A]")
+        .y_axis_label("flux Φ [mWb]")
+        .allow_scroll(false)
+        .show(ui, |p| {
+            shade(p);
+            p.line(line(
+                "Φ = k₁·atan(k₂·i)",
+                curves.flux.clone(),
+                egui::Color32::from_rgb(230, 140, 40),
+            ));
+            p.line(
+                line("linear l_I·i", curves.linear_flux.clone(), egui::Color32::from_rgb(90, 160, 230)).style(LineStyle::dashed_loose()),
+            );
+        });
+    Plot::new("lab inductor inductance")
+        .height(170.0)
+        .legend(Legend::default().position(egui_plot::Corner::RightTop))
+        .x_axis_label("current i [A]")
+        .y_axis_label("inductance L [mH]")
+        .allow_scroll(false)
+        .show(ui, |p| {
+            shade(p);
+            p.line(line(
+                "L(i) = k₁k₂/(k₃·(1 + (k₂i)²))",
+                curves.inductance.clone(),
+                egui::Color32::from_rgb(230, 140, 40),
+            ));
+        });
 }
