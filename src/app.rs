@@ -110,6 +110,22 @@ impl MeasbotApp {
     }
 }
 
+/// Whether something at `revision`, last saved at `saved.0`, has rested [`AUTOSAVE_DELAY`] since
+/// the change was first seen (then it counts as saved); otherwise asks for a frame when it will have.
+fn rested(saved: &mut (u64, Option<web_time::Instant>), revision: u64, ctx: &egui::Context) -> bool {
+    if revision == saved.0 {
+        return false;
+    }
+    let waited = saved.1.get_or_insert_with(web_time::Instant::now).elapsed();
+    if waited >= AUTOSAVE_DELAY {
+        *saved = (revision, None);
+        true
+    } else {
+        ctx.request_repaint_after(AUTOSAVE_DELAY - waited);
+        false
+    }
+}
+
 impl MeasbotApp {
     /// Brings back the kept lab answers, if the platform has them (answers that no longer read
     /// are left alone and said so).
@@ -195,29 +211,12 @@ impl eframe::App for MeasbotApp {
                     },
                 }
             }
-            // autosave once the workbench rests after an edit
-            let revision = st.workbench.revision;
-            if revision != self.autosaved.0 {
-                let first_seen = *self.autosaved.1.get_or_insert_with(web_time::Instant::now);
-                let waited = first_seen.elapsed();
-                if waited >= AUTOSAVE_DELAY {
-                    self.platform.autosave(&st.workbench.text());
-                    self.autosaved = (revision, None);
-                } else {
-                    ui.ctx().request_repaint_after(AUTOSAVE_DELAY - waited);
-                }
+            // autosave once the workbench rests after an edit, the lab answers once the typing rests
+            if rested(&mut self.autosaved, st.workbench.revision, ui.ctx()) {
+                self.platform.autosave(&st.workbench.text());
             }
-            // the lab answers likewise, once the typing rests
-            let lab_revision = st.lab.revision;
-            if lab_revision != self.lab_saved.0 {
-                let first_seen = *self.lab_saved.1.get_or_insert_with(web_time::Instant::now);
-                let waited = first_seen.elapsed();
-                if waited >= AUTOSAVE_DELAY {
-                    self.platform.save_lab_answers(&st.lab.answers_json());
-                    self.lab_saved = (lab_revision, None);
-                } else {
-                    ui.ctx().request_repaint_after(AUTOSAVE_DELAY - waited);
-                }
+            if rested(&mut self.lab_saved, st.lab.revision, ui.ctx()) {
+                self.platform.save_lab_answers(&st.lab.answers_json());
             }
             if st.generation != self.seen_generation {
                 self.seen_generation = st.generation;

@@ -26,6 +26,17 @@ fn lab_answers_path() -> Option<std::path::PathBuf> {
     Some(autosave_path()?.with_file_name("lab-answers.json"))
 }
 
+/// Writes `text` to `path` (creating its folder); a failure is said on stderr, naming `what`.
+fn keep(path: Option<std::path::PathBuf>, text: &str, what: &str) {
+    let Some(p) = path else { return };
+    if let Some(dir) = p.parent() {
+        std::fs::create_dir_all(dir).ok();
+    }
+    if let Err(e) = std::fs::write(&p, text) {
+        eprintln!("measbot: could not keep {what} in {}: {e}", p.display());
+    }
+}
+
 impl Platform for Desktop {
     fn open_text(&self, path: &str, done: crate::app::OpenDone) {
         let name = std::path::Path::new(path)
@@ -39,14 +50,7 @@ impl Platform for Desktop {
     }
 
     fn autosave(&self, text: &str) {
-        if let Some(p) = autosave_path() {
-            if let Some(dir) = p.parent() {
-                std::fs::create_dir_all(dir).ok();
-            }
-            if let Err(e) = std::fs::write(&p, text) {
-                eprintln!("measbot: could not autosave the workbench to {}: {e}", p.display());
-            }
-        }
+        keep(autosave_path(), text, "the workbench");
     }
 
     fn restore(&self) -> Option<String> {
@@ -54,14 +58,7 @@ impl Platform for Desktop {
     }
 
     fn save_lab_answers(&self, json: &str) {
-        if let Some(p) = lab_answers_path() {
-            if let Some(dir) = p.parent() {
-                std::fs::create_dir_all(dir).ok();
-            }
-            if let Err(e) = std::fs::write(&p, json) {
-                eprintln!("measbot: could not keep the lab answers in {}: {e}", p.display());
-            }
-        }
+        keep(lab_answers_path(), json, "the lab answers");
     }
 
     fn restore_lab_answers(&self) -> Option<String> {

@@ -54,6 +54,16 @@ fn local_storage() -> Option<web_sys::Storage> {
     web_sys::window()?.local_storage().ok().flatten()
 }
 
+/// Keeps `text` in the browser's storage under `key`; a refusal (full, private mode) is said on
+/// the console, naming `what`.
+fn store(key: &str, text: &str, what: &str) {
+    if let Some(s) = local_storage() {
+        if s.set_item(key, text).is_err() {
+            web_sys::console::warn_1(&JsValue::from_str(&format!("measbot: the browser refused to store {what}")));
+        }
+    }
+}
+
 impl Platform for Web {
     fn open_text(&self, _path: &str, done: crate::app::OpenDone) {
         let pick = || -> Result<(), JsValue> {
@@ -90,11 +100,7 @@ impl Platform for Web {
     }
 
     fn autosave(&self, text: &str) {
-        if let Some(s) = local_storage() {
-            if s.set_item(AUTOSAVE_KEY, text).is_err() {
-                web_sys::console::warn_1(&JsValue::from_str("measbot: the browser refused to store the workbench autosave"));
-            }
-        }
+        store(AUTOSAVE_KEY, text, "the workbench autosave");
     }
 
     fn restore(&self) -> Option<String> {
@@ -102,11 +108,7 @@ impl Platform for Web {
     }
 
     fn save_lab_answers(&self, json: &str) {
-        if let Some(s) = local_storage() {
-            if s.set_item(LAB_ANSWERS_KEY, json).is_err() {
-                web_sys::console::warn_1(&JsValue::from_str("measbot: the browser refused to store the lab answers"));
-            }
-        }
+        store(LAB_ANSWERS_KEY, json, "the lab answers");
     }
 
     fn restore_lab_answers(&self) -> Option<String> {
