@@ -26,6 +26,12 @@ pub trait Platform {
     fn restore(&self) -> Option<String> {
         None
     }
+    /// Keeps the lab answers (JSON) so that a reload or a closed window loses nothing.
+    fn save_lab_answers(&self, _json: &str) {}
+    /// The kept lab answers, if any.
+    fn restore_lab_answers(&self) -> Option<String> {
+        None
+    }
     /// Called with the new URL fragment once the state has rested for [`FRAGMENT_DELAY`] after
     /// a successful recompute.
     fn state_changed(&self, _fragment: &str) {}
@@ -86,6 +92,8 @@ pub struct MeasbotApp {
     frames: u64,
     /// The workbench revision autosaved last, and when the newest revision was first seen.
     autosaved: (u64, Option<web_time::Instant>),
+    /// The same for the lab answers.
+    lab_saved: (u64, Option<web_time::Instant>),
     /// Called once per frame after drawing (the native screenshot mode uses it).
     pub after_frame: Option<FrameHook>,
 }
@@ -94,8 +102,10 @@ impl MeasbotApp {
     /// An app over a state.
     pub fn new(state: Rc<RefCell<AppState>>, platform: Box<dyn Platform>) -> Self {
         let revision = state.borrow().workbench.revision;
+        let lab_revision = state.borrow().lab.revision;
         MeasbotApp {
             autosaved: (revision, None),
+            lab_saved: (lab_revision, None),
             state,
             platform,
             seen_generation: 0,
@@ -124,6 +134,35 @@ impl MeasbotApp {
                 .push(format!("the autosaved workbench model did not open ({e}); a new one was started")),
         }
         self.autosaved = (st.workbench.revision, None);
+    }
+}
+
+/// Whether something at `revision`, last saved at `saved.0`, has rested [`AUTOSAVE_DELAY`] since
+/// the change was first seen (then it counts as saved); otherwise asks for a frame when it will have.
+fn rested(saved: &mut (u64, Option<web_time::Instant>), revision: u64, ctx: &egui::Context) -> bool {
+    if revision == saved.0 {
+        return false;
+    }
+    let waited = saved.1.get_or_insert_with(web_time::Instant::now).elapsed();
+    if waited >= AUTOSAVE_DELAY {
+        *saved = (revision, None);
+        true
+    } else {
+        ctx.request_repaint_after(AUTOSAVE_DELAY - waited);
+        false
+    }
+}
+
+impl MeasbotApp {
+    /// Brings back the kept lab answers, if the platform has them (answers that no longer read
+    /// are left alone and said so).
+    pub fn restore_lab_answers(&mut self) {
+        let Some(json) = self.platform.restore_lab_answers() else { return };
+        let mut st = self.state.borrow_mut();
+        if let Err(e) = st.lab.restore(&json) {
+            st.notices.push(format!("{e}; the guide starts without them"));
+        }
+        self.lab_saved = (st.lab.revision, None);
     }
 }
 
@@ -223,6 +262,11 @@ impl eframe::App for MeasbotApp {
                         }
                     }
                     Request::SaveReport => {
+                        // the lab section needs the guide (built on first use)
+                        if let Err(e) = st.lab.guide() {
+                            let msg = format!("the report has no lab section: {e}");
+                            st.notices.push(msg);
+                        }
                         let html = st.report_html();
                         let msg = self.platform.save_text(&st.report_file_name(), "text/html", &html);
                         st.notices.push(msg);
@@ -239,17 +283,12 @@ impl eframe::App for MeasbotApp {
                     },
                 }
             }
-            // autosave once the workbench rests after an edit
-            let revision = st.workbench.revision;
-            if revision != self.autosaved.0 {
-                let first_seen = *self.autosaved.1.get_or_insert_with(web_time::Instant::now);
-                let waited = first_seen.elapsed();
-                if waited >= AUTOSAVE_DELAY {
-                    self.platform.autosave(&st.workbench.text());
-                    self.autosaved = (revision, None);
-                } else {
-                    ui.ctx().request_repaint_after(AUTOSAVE_DELAY - waited);
-                }
+            // autosave once the workbench rests after an edit, the lab answers once the typing rests
+            if rested(&mut self.autosaved, st.workbench.revision, ui.ctx()) {
+                self.platform.autosave(&st.workbench.text());
+            }
+            if rested(&mut self.lab_saved, st.lab.revision, ui.ctx()) {
+                self.platform.save_lab_answers(&st.lab.answers_json());
             }
             if st.generation != self.seen_generation {
                 self.seen_generation = st.generation;

@@ -258,10 +258,13 @@ impl AppState {
         doc
     }
 
-    /// The lab guide's steps and the student's answers as report sections (none yet: the Lab
-    /// panel's adapter fills this in).
+    /// The lab guide's steps with the student's answers, checked numbers and why-texts as the
+    /// report's lab section (none while the guide is not built: the Report button builds it).
     pub fn lab_sections(&self) -> Vec<ReportSection> {
-        Vec::new()
+        match self.lab.built_guide() {
+            Some(g) => vec![report::lab_section(&g.report(&self.lab.answers))],
+            None => Vec::new(),
+        }
     }
 
     /// The report as one self-contained HTML file.
@@ -279,6 +282,18 @@ impl AppState {
 mod tests {
     use super::*;
     use measbot_sim::scenario::Scenario;
+
+    #[test]
+    fn the_report_carries_the_lab_steps_with_the_student_s_answers_once_the_guide_is_built() {
+        let mut s = AppState::new(Scenario::RobotCurrentStep);
+        s.lab.set_text("prep1", "x' = A x + B u, with the states i, ω".into());
+        assert!(s.report_html().contains("No lab steps or answers"), "the guide is not built yet");
+        s.lab.guide().unwrap();
+        let html = s.report_html();
+        assert!(html.contains("<h2>Lab steps and answers</h2>") && !html.contains("No lab steps"));
+        assert!(html.contains("<pre>x&#39; = A x + B u, with the states i, ω</pre>"));
+        assert!(html.contains("Answer: (none)"), "the steps without an answer say so");
+    }
 
     #[test]
     fn the_report_s_default_figures_are_the_plots_shown_at_start() {

@@ -119,8 +119,21 @@ fn svg_to_png_download(file_name: &str, svg: &str) -> Result<(), JsValue> {
 /// The browser storage key of the workbench's autosave.
 pub const AUTOSAVE_KEY: &str = "measbot.workbench.mo";
 
+/// The browser storage key of the lab answers.
+pub const LAB_ANSWERS_KEY: &str = "measbot.lab.answers.json";
+
 fn local_storage() -> Option<web_sys::Storage> {
     web_sys::window()?.local_storage().ok().flatten()
+}
+
+/// Keeps `text` in the browser's storage under `key`; a refusal (full, private mode) is said on
+/// the console, naming `what`.
+fn store(key: &str, text: &str, what: &str) {
+    if let Some(s) = local_storage() {
+        if s.set_item(key, text).is_err() {
+            web_sys::console::warn_1(&JsValue::from_str(&format!("measbot: the browser refused to store {what}")));
+        }
+    }
 }
 
 impl Platform for Web {
@@ -159,15 +172,19 @@ impl Platform for Web {
     }
 
     fn autosave(&self, text: &str) {
-        if let Some(s) = local_storage() {
-            if s.set_item(AUTOSAVE_KEY, text).is_err() {
-                web_sys::console::warn_1(&JsValue::from_str("measbot: the browser refused to store the workbench autosave"));
-            }
-        }
+        store(AUTOSAVE_KEY, text, "the workbench autosave");
     }
 
     fn restore(&self) -> Option<String> {
         local_storage()?.get_item(AUTOSAVE_KEY).ok().flatten()
+    }
+
+    fn save_lab_answers(&self, json: &str) {
+        store(LAB_ANSWERS_KEY, json, "the lab answers");
+    }
+
+    fn restore_lab_answers(&self) -> Option<String> {
+        local_storage()?.get_item(LAB_ANSWERS_KEY).ok().flatten()
     }
 
     fn save_text(&self, file_name: &str, mime: &str, text: &str) -> String {
@@ -265,9 +282,12 @@ fn install_api(state: Rc<RefCell<AppState>>, ctx: Rc<RefCell<Option<egui::Contex
                     let pinned = std::mem::take(&mut s.pinned);
                     // the workbench stays, unless the new link carries a model of its own
                     let workbench = std::mem::take(&mut s.workbench);
+                    // and the lab guide with the student's answers
+                    let lab = std::mem::take(&mut s.lab);
                     *s = AppState::from_fragment(&hash);
                     s.base_url = base;
                     s.pinned = pinned;
+                    s.lab = lab;
                     if !crate::state::fragment_has_model(&hash) {
                         s.workbench = workbench;
                     }
@@ -347,7 +367,7 @@ fn install_report_api(api: &JsValue, state: Rc<RefCell<AppState>>, ctx: Rc<RefCe
 
 /// The workbench's scripting API (for the e2e test and for scripts):
 ///
-/// * `measbot.setMode("workbench" | "scenarios")`;
+/// * `measbot.setMode("lab" | "workbench" | "scenarios")`;
 /// * `measbot.openModel(TEXT)` → JSON: the workbench's snapshot after opening the Modelica text
 ///   (`open_ms`: text → document; `update_ms`: check, compose and simulate), or `{error}`;
 /// * `measbot.setModelParam(COMPONENT, PARAMETER, VALUE)` → JSON snapshot or `{error}`: as the
@@ -378,7 +398,8 @@ fn install_workbench_api(api: &JsValue, state: Rc<RefCell<AppState>>, ctx: Rc<Re
             st.mode = match mode.as_str() {
                 "workbench" => crate::state::Mode::Workbench,
                 "scenarios" => crate::state::Mode::Scenarios,
-                other => return Err(format!("'{other}' is not a mode (workbench, scenarios)")),
+                "lab" => crate::state::Mode::Lab,
+                other => return Err(format!("'{other}' is not a mode (lab, workbench, scenarios)")),
             };
             st.generation += 1;
             Ok(())
@@ -429,7 +450,10 @@ pub fn start() {
         let href = window.location().href().unwrap_or_default();
         let base = href.split('#').next().unwrap_or_default().to_string();
         let mut st = if hash.trim_start_matches('#').is_empty() {
-            AppState::new(Scenario::RobotCurrentStep)
+            // a fresh page: a new student starts at the lab guide
+            let mut st = AppState::new(Scenario::RobotCurrentStep);
+            st.mode = crate::state::Mode::Lab;
+            st
         } else {
             AppState::from_fragment(&hash)
         };
@@ -471,6 +495,7 @@ pub fn start() {
                     if !link_has_model {
                         app.restore_autosave();
                     }
+                    app.restore_lab_answers();
                     let mut first = true;
                     app.after_frame = Some(Box::new(move |_ctx, report| {
                         set_prop(&api, "frames", &JsValue::from_f64(report.frames as f64));

@@ -15,6 +15,7 @@
 //! * [`signals`]: the names of the output channels, defined once.
 //! * [`modelica`]: Modelica source text ⇄ syntax tree (the workbench's file format), constant evaluation.
 //! * [`report`]: figures (SVG) and reports (HTML) a student hands in.
+//! * [`lab`]: the lab guide as data: every step of both lab texts, numeric checks, the why from the simulator's numbers.
 //! * [`workbench`]: a Modelica file edited as a diagram: components, connections, undo, check model.
 //!
 //! ```
@@ -33,6 +34,7 @@ pub mod compose;
 pub mod dual;
 pub mod elements;
 pub mod error;
+pub mod lab;
 pub mod modelica;
 pub mod params;
 pub mod report;

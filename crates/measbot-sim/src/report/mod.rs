@@ -217,6 +217,51 @@ fn analysis_section(a: &Analysis) -> ReportSection {
     s
 }
 
+/// The lab guide's steps with the student's answers as the report's "Lab steps and answers"
+/// section: per step its number and title, the question, the answer as typed, the checked
+/// numbers (typed, measbot's value, unit, tolerance, verdict) and the why paragraphs.
+pub fn lab_section(steps: &[crate::lab::ReportStep]) -> ReportSection {
+    let mut section = ReportSection::new("Lab steps and answers");
+    for st in steps {
+        let mut sub = ReportSection::new(&format!("{}: {}", st.number, st.title)).paragraph(st.question.clone());
+        sub.blocks.push(if st.answer.trim().is_empty() {
+            Block::Paragraph("Answer: (none)".into())
+        } else {
+            Block::Preformatted(st.answer.clone())
+        });
+        if !st.checks.is_empty() {
+            let rows = st
+                .checks
+                .iter()
+                .map(|c| {
+                    vec![
+                        c.quantity.clone(),
+                        if c.student_text.trim().is_empty() {
+                            "—".into()
+                        } else {
+                            c.student_text.clone()
+                        },
+                        fmt_num(c.measbot_value),
+                        c.unit.clone(),
+                        c.tolerance.clone(),
+                        c.verdict.clone(),
+                    ]
+                })
+                .collect();
+            sub = sub.table(table(
+                "Checked numbers",
+                &["quantity", "your value", "measbot", "unit", "tolerance", "verdict"],
+                rows,
+            ));
+        }
+        for w in &st.why {
+            sub = sub.paragraph(format!("Why: {w}"));
+        }
+        section.subsections.push(sub);
+    }
+    section
+}
+
 /// The report of a configured run: configuration, changed parameters, `figures` (the ones the
 /// student marked, or [`main_figures`]), modes and time constants, then `lab` (the lab guide's
 /// steps and answers; when empty, a line says that none are part of this report).
@@ -296,6 +341,37 @@ mod tests {
         )));
         assert!(html.contains("electrical τe") && html.contains("mechanical τm"));
         assert!(html.contains("No lab steps or answers"));
+    }
+
+    #[test]
+    fn the_lab_section_carries_the_question_the_answer_as_typed_and_the_checked_numbers() {
+        let steps = vec![crate::lab::ReportStep {
+            number: "Task 1".into(),
+            title: "time constants".into(),
+            question: "What are τe and τm?".into(),
+            answer: "τe from L/R\nτm from J·R/k²".into(),
+            checks: vec![crate::lab::ReportCheck {
+                quantity: "τe".into(),
+                student_text: "3 ms".into(),
+                student_value: Some(0.003),
+                measbot_value: 0.0029478,
+                unit: "s".into(),
+                tolerance: "±5 %".into(),
+                verdict: "accepted".into(),
+                accepted: true,
+                derivation: "L/R".into(),
+            }],
+            why: vec!["L/R = 3.39 mH / 1.15 Ω".into()],
+        }];
+        let run = Run::new(Scenario::RobotCurrentStep);
+        let html = scenario_report(&run, None, vec![], vec![lab_section(&steps)], "test").to_html();
+        assert!(html.contains("<h2>Lab steps and answers</h2>") && html.contains("<h3>Task 1: time constants</h3>"));
+        assert!(html.contains("<pre>τe from L/R\nτm from J·R/k²</pre>"));
+        assert!(
+            html.contains("<td>τe</td><td>3 ms</td><td class=\"num\">0.002948</td><td>s</td><td>±5 %</td><td>accepted</td>"),
+            "{html}"
+        );
+        assert!(html.contains("Why: L/R = 3.39 mH / 1.15 Ω") && !html.contains("No lab steps"));
     }
 
     #[test]
