@@ -80,6 +80,8 @@ pub const PLOT_CHANNELS: &[(Signal, bool)] = &[
     (Signal::MotorCurrent, true),
     (Signal::MotorVoltage, false),
     (Signal::BeltForce, false),
+    (Signal::SpringDeflection, false),
+    (Signal::BeltElongation, false),
     (Signal::TachoVoltage, false),
     (Signal::BlockDiagramMotorCurrent, false),
     (Signal::BlockDiagramMotorSpeed, false),

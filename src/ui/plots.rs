@@ -10,6 +10,7 @@ use crate::state::AppState;
 use egui::Color32;
 use egui_plot::{AxisHints, GridInput, GridMark, HLine, Line, LineStyle, Plot, PlotPoints, Span, VLine};
 use measbot_sim::params::fmt_num;
+use measbot_sim::signals::Signal;
 
 /// Colour of the live trace.
 pub const LIVE_COLOUR: Color32 = Color32::from_rgb(60, 130, 220);
@@ -165,7 +166,10 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         ui.label("Plot:");
         for (signal, on) in state.shown.iter_mut() {
             if res.signal(*signal).is_some() {
-                ui.checkbox(on, signal.name());
+                let r = ui.checkbox(on, signal.name());
+                if let Some(sign) = signal.sign_convention() {
+                    r.on_hover_text(sign);
+                }
             }
         }
     });
@@ -197,6 +201,9 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             let name = ch.name.as_str();
             ui.horizontal_wrapped(|ui| {
                 ui.strong(format!("{name} [{unit}]"));
+                if let Some(sign) = Signal::from_name(name).and_then(Signal::sign_convention) {
+                    ui.label(egui::RichText::new(sign).small().weak());
+                }
                 legend_entry(ui, LIVE_COLOUR, false, "live");
                 for (i, p) in state.pinned.iter().enumerate() {
                     if p.channel(name).is_some() {

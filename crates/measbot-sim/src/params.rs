@@ -51,6 +51,10 @@ pub enum Group {
     Limits,
     /// Tachometer (Figure A.3, tachometer data).
     Tachometer,
+    /// PI speed controller on the tachometer (section 1.2.2).
+    SpeedLoop,
+    /// The two surfaces and the approach of the distance measurement (chapter 1).
+    Distance,
     /// Solver tolerances.
     Solver,
 }
@@ -64,6 +68,8 @@ impl Group {
         Group::Arm,
         Group::Input,
         Group::Tachometer,
+        Group::SpeedLoop,
+        Group::Distance,
         Group::Limits,
         Group::Solver,
     ];
@@ -77,6 +83,8 @@ impl Group {
             Group::Arm => "Arm and spring",
             Group::Input => "Input and controller",
             Group::Tachometer => "Tachometer",
+            Group::SpeedLoop => "Speed loop (tachometer)",
+            Group::Distance => "Distance measurement",
             Group::Limits => "Limits (Task 9)",
             Group::Solver => "Solver",
         }
@@ -132,6 +140,14 @@ param_keys! {
     TachoGradient => "tacho.gradient",
     TachoRipple => "tacho.ripple",
     TachoRippleCycles => "tacho.ripple_cycles",
+    SpeedLoopKp => "speed_loop.kp",
+    SpeedLoopKi => "speed_loop.ki",
+    SpeedLoopReference => "speed_loop.reference",
+    DistanceLowerSurface => "distance.lower_surface",
+    DistanceUpperSurface => "distance.upper_surface",
+    DistanceApproachSpeed => "distance.approach_speed",
+    DistanceContactStiffness => "distance.contact_stiffness",
+    DistanceContactDamping => "distance.contact_damping",
     LimitSpeed => "limit.speed",
     LimitPeakTorque => "limit.peak_torque",
     LimitContinuousTorque => "limit.continuous_torque",
@@ -351,6 +367,50 @@ mod derive {
         let g = 14.0 / (1000.0 * RAD_PER_S_PER_RPM);
         (g, format!("14 V/krpm = 14 V / (1000·2π/60 rad/s) = {g:.5} V·s/rad"))
     }
+
+    /// Natural frequency ω_n [rad/s] of the speed loop's pole placement: a quarter of the arm
+    /// mode's √(k_a/m) = √(75000/5.5) = 116.8 rad/s, so the loop does not drive the arm mode.
+    pub const SPEED_LOOP_NATURAL_FREQUENCY: f64 = 30.0;
+    /// Damping ratio ζ of the speed loop's pole placement.
+    pub const SPEED_LOOP_DAMPING_RATIO: f64 = 0.7;
+
+    /// The rigid robot seen from the motor shaft (belt and arm spring rigid): inertia J [kg·m²]
+    /// and viscous friction b [N·m·s/rad], J = J_m + J_1 + (r_1/r_2)²·(J_2 + J_s) + m·ρ²,
+    /// b = b_m + b_1 + (r_1/r_2)²·b_2 + b_a·ρ² with ρ = r_1/(r_2·n_s) the arm's travel per motor
+    /// radian, from the data-sheet defaults.
+    pub fn rigid_robot_at_motor() -> (f64, f64) {
+        let (j1, _) = small_disc_inertia();
+        let (j2, _) = large_disc_inertia();
+        let (js, _) = screw_inertia();
+        let (ns, _) = screw_ratio();
+        let g2 = (0.010_f64 / 0.040).powi(2);
+        let rho = 0.010 / (0.040 * ns);
+        (
+            3.88e-5 + j1 + g2 * (j2 + js) + 5.5 * rho * rho,
+            3.0e-5 + 2e-5 + g2 * 5e-5 + 25.0 * rho * rho,
+        )
+    }
+
+    /// PI speed gains (K_p [A/V], K_i [A/(V·s)]) by pole placement on the rigid robot with the
+    /// ideal current source: J·ω̇ = k_τ·i − b·ω, i = K_p·e + K_i·∫e, e = k_t·(ω_ref − ω), so
+    /// J·s² + (b + k_τ·k_t·K_p)·s + k_τ·k_t·K_i = 0; matched to s² + 2ζω_n·s + ω_n²:
+    /// K_p = (2ζω_n·J − b)/(k_τ·k_t), K_i = ω_n²·J/(k_τ·k_t).
+    pub fn speed_loop_gains() -> (f64, f64, String) {
+        let (j, b) = rigid_robot_at_motor();
+        let (kt, _) = tacho_gradient();
+        let ktau = 0.056;
+        let (wn, z) = (SPEED_LOOP_NATURAL_FREQUENCY, SPEED_LOOP_DAMPING_RATIO);
+        let kp = (2.0 * z * wn * j - b) / (ktau * kt);
+        let ki = wn * wn * j / (ktau * kt);
+        (
+            kp,
+            ki,
+            format!(
+                "pole placement on the rigid robot (belt and arm rigid, ideal current source): J = {j:.4e} kg·m², b = {b:.4e} N·m·s/rad at the motor, k_τ·k_t = {:.4e} N·m·s/(A·rad)·V; characteristic polynomial J·s² + (b + k_τ·k_t·K_p)·s + k_τ·k_t·K_i with ω_n = {wn} rad/s (a quarter of the arm mode's 116.8 rad/s) and ζ = {z}: K_p = (2ζω_n·J − b)/(k_τ·k_t) = {kp:.4} A/V, K_i = ω_n²·J/(k_τ·k_t) = {ki:.4} A/(V·s)",
+                ktau * kt
+            ),
+        )
+    }
 }
 
 #[allow(clippy::too_many_arguments)] // one row of the parameter table
@@ -411,6 +471,7 @@ fn build_catalogue() -> Vec<ParamInfo> {
     let (j_screw, d_screw) = derive::screw_inertia();
     let (ratio, d_ratio) = derive::screw_ratio();
     let (tacho, d_tacho) = derive::tacho_gradient();
+    let (speed_kp, speed_ki, d_speed) = derive::speed_loop_gains();
     let mut v = vec![
         info(K::MotorTorqueConstant, "k_τ", 0.056, "N·m/A",
             "torque constant M = k_τ·i, also used as the back-EMF constant U = k_τ·ω (one ideal EMF)",
@@ -504,6 +565,36 @@ fn build_catalogue() -> Vec<ParamInfo> {
             "Figure A.3: Ripple (maximum peak to peak) 5,0 %", "5 % = 0.05".into(), Tachometer, nonneg(1.0), Linear),
         info(K::TachoRippleCycles, "n_t", 11.0, "1/rev", "ripple cycles per motor revolution",
             "Figure A.3: Ripple frequency 11,0 cycles/rev", "11 cycles/rev".into(), Tachometer, nonneg(1e3), Linear),
+        info(K::SpeedLoopKp, "K_p,ω", speed_kp, "A/V", "proportional gain of the PI speed controller: current command per volt of tachometer error",
+            "section 1.2.2: \"design a controller which controls the motor angular velocity by feedback from the tachometer\"; gains chosen here (not in the lab)",
+            d_speed.clone(), SpeedLoop, nonneg(1e3), Log),
+        info(K::SpeedLoopKi, "K_i,ω", speed_ki, "A/(V·s)", "integral gain of the PI speed controller",
+            "section 1.2.2; gains chosen here (not in the lab)", d_speed, SpeedLoop, nonneg(1e6), Log),
+        info(K::SpeedLoopReference, "ω_ref", 1000.0 * RAD_PER_S_PER_RPM, "rad/s", "motor speed reference after the step (speed-control scenario)",
+            "chosen here: 1000 rpm, a sixth of the 6000 rpm maximum speed (Figure A.3); the arm then moves at ω·r_1/(r_2·n_s) = 0.106 m/s",
+            format!("1000 rpm · 2π/60 = {:.3} rad/s; the tachometer then reads 14 V", 1000.0 * RAD_PER_S_PER_RPM), SpeedLoop, (-1e4, false, 1e4), Linear),
+        info(K::DistanceLowerSurface, "x_1", -0.02, "m", "position of the lower surface (arm position, 0 = start, up positive); the arm approaches it first",
+            "chapter 1: \"By moving the robot between two surfaces, the distance between these can be computed\"; positions chosen here",
+            "−20 mm".into(), Distance, (-0.5, false, 0.0), Linear),
+        info(K::DistanceUpperSurface, "x_2", 0.03, "m", "position of the upper surface; the arm approaches it second",
+            "chapter 1; positions chosen here", "+30 mm: the true distance is x_2 − x_1 = 50 mm".into(), Distance, (0.0, false, 0.5), Linear),
+        info(K::DistanceApproachSpeed, "v_app", 0.02, "m/s", "arm speed of the approach (speed-loop reference ω_ref = v_app·r_2·n_s/r_1)",
+            "chosen here: 20 mm/s",
+            "0.02 m/s → ω_ref = 0.02 · 4 · 247.37 = 19.79 rad/s = 189 rpm at the motor".into(), Distance, pos(1.0), Log),
+        {
+            let mut p = info(K::DistanceContactStiffness, "c", 1e7, "N/m", "stiffness of the contact (MSL ElastoGap c, pushing only)",
+                "not in the lab text: ESTIMATE for a stiff surface and sensor tip",
+                "1e7 N/m: the contact mode √(c/m) = √(1e7/5.5) = 1348 rad/s lies well above the arm mode (117 rad/s)".into(), Distance, pos(1e12), Log);
+            p.estimate = true;
+            p
+        },
+        {
+            let mut p = info(K::DistanceContactDamping, "d", 1e4, "N·s/m", "damping of the contact (MSL ElastoGap d, limited so the contact never pulls)",
+                "not in the lab text: ESTIMATE",
+                "1e4 N·s/m ≈ 0.67 of the critical 2·√(c·m) = 2·√(1e7·5.5) = 14 832 N·s/m".into(), Distance, nonneg(1e9), Log);
+            p.estimate = true;
+            p
+        },
         info(K::LimitSpeed, "ω_max", 6000.0 * RAD_PER_S_PER_RPM, "rad/s", "maximum motor speed",
             "Figure A.3: Maximum speed 6000 RPM", format!("6000 rpm · 2π/60 = {:.2} rad/s", 6000.0 * RAD_PER_S_PER_RPM), Limits, pos(1e6), Linear),
         info(K::LimitPeakTorque, "M_peak", 1.05, "N·m", "peak stall torque", "Figure A.3: Peak stall torque 1,05 Nm", "1.05 N·m".into(), Limits, pos(1e3), Linear),

@@ -4,7 +4,7 @@
 use crate::compose::StateInfo;
 use crate::error::{InvalidConfig, SimError, SolveStage};
 use crate::params::{ParamKey as K, Parameters};
-use crate::robot::{self, Compliance, Electrical, Fidelity, InductanceModel, Load, Model, SpringLawChoice};
+use crate::robot::{self, Compliance, Electrical, Fidelity, InductanceModel, Load, Model, SpeedLoop, SpringLawChoice, Start};
 use crate::signals::Signal;
 use crate::solve::{self, Method, SolverStats, Tolerances};
 
@@ -27,6 +27,8 @@ pub enum Scenario {
     RobotNonlinearSpring,
     /// Section 1.2.1: the whole robot driven by a PI current controller, output limited to ±60 V.
     RobotCurrentController,
+    /// Section 1.2.2: a PI speed loop on the tachometer commanding the current; a speed step.
+    RobotSpeedControl,
 }
 
 impl Scenario {
@@ -40,6 +42,7 @@ impl Scenario {
         Scenario::RobotCurrentStep,
         Scenario::RobotNonlinearSpring,
         Scenario::RobotCurrentController,
+        Scenario::RobotSpeedControl,
     ];
 
     /// CLI name.
@@ -53,6 +56,7 @@ impl Scenario {
             Scenario::RobotCurrentStep => "robot-current-step",
             Scenario::RobotNonlinearSpring => "robot-nonlinear-spring",
             Scenario::RobotCurrentController => "robot-current-controller",
+            Scenario::RobotSpeedControl => "robot-speed-control",
         }
     }
 
@@ -84,6 +88,7 @@ impl Scenario {
             Scenario::RobotCurrentStep => "Tasks 7–8 and 11: the whole robot, a 3.9 A current step at t = 2 s from an ideal current source. Watch the arm oscillate on its spring; check the limits (Task 9).",
             Scenario::RobotNonlinearSpring => "Seed 001, exercise 6: the arm spring follows F = (0.0012·K/π)·tan(π/0.0012·(s − s0)), stiffening towards its 0.6 mm singularity. Compare with the linear spring.",
             Scenario::RobotCurrentController => "Section 1.2.1: a PI current controller (output saturated at ±60 V) drives the motor with its real R and L instead of an ideal current source.",
+            Scenario::RobotSpeedControl => "Section 1.2.2: a PI speed controller on the tachometer voltage (14 V/krpm) commands the motor current; the speed reference steps to 1000 rpm at t = 0.5 s from the held arm. Read overshoot and settling time of motor.speed, and compare the arm mode's damping with and without the loop (Analysis).",
         }
     }
 
@@ -120,6 +125,11 @@ impl Scenario {
                 belt: Compliance::Elastic,
                 ..Fidelity::default()
             },
+            Scenario::RobotSpeedControl => Fidelity {
+                speed_loop: SpeedLoop::Pi,
+                start: Start::Equilibrium,
+                ..Fidelity::default()
+            },
         }
     }
 
@@ -127,13 +137,18 @@ impl Scenario {
     pub fn is_motor(self) -> bool {
         !matches!(
             self,
-            Scenario::RobotCurrentStep | Scenario::RobotNonlinearSpring | Scenario::RobotCurrentController
+            Scenario::RobotCurrentStep
+                | Scenario::RobotNonlinearSpring
+                | Scenario::RobotCurrentController
+                | Scenario::RobotSpeedControl
         )
     }
 
     /// Default horizon [s].
     pub fn t_end(self) -> f64 {
-        if self.is_motor() {
+        if self == Scenario::RobotSpeedControl {
+            2.0
+        } else if self.is_motor() {
             0.1
         } else {
             10.0
@@ -142,7 +157,9 @@ impl Scenario {
 
     /// Default sample step [s].
     pub fn dt(self) -> f64 {
-        if self.is_motor() {
+        if self == Scenario::RobotSpeedControl {
+            2e-4
+        } else if self.is_motor() {
             1e-5
         } else {
             1e-3
@@ -154,6 +171,9 @@ impl Scenario {
         let mut p = Parameters::default();
         if self.is_motor() {
             p.set(K::InputStepTime, 0.01).expect("in range");
+        }
+        if self == Scenario::RobotSpeedControl {
+            p.set(K::InputStepTime, 0.5).expect("in range");
         }
         p
     }
@@ -348,6 +368,12 @@ impl Run {
             Scenario::RobotCurrentController => format!(
                 "Section 1.2.1: a PI current controller (output saturated at ±{} V) drives the motor with its real R and L instead of an ideal current source.",
                 crate::params::fmt_num(p.get(K::ControllerVoltageLimit))
+            ),
+            Scenario::RobotSpeedControl => format!(
+                "Section 1.2.2: a PI speed controller on the tachometer voltage (14 V/krpm) commands the motor current; the speed reference steps to {} rad/s ({} rpm) at t = {} s. Read overshoot and settling time of motor.speed, and compare the arm mode's damping with and without the loop (Analysis).",
+                crate::params::fmt_num(p.get(K::SpeedLoopReference)),
+                crate::params::fmt_num((p.get(K::SpeedLoopReference) / crate::params::RAD_PER_S_PER_RPM * 10.0).round() / 10.0),
+                crate::params::fmt_num(p.get(K::InputStepTime))
             ),
             s => s.description().to_string(),
         }

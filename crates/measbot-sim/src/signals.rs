@@ -26,6 +26,13 @@ pub enum Signal {
     MotorAngle,
     /// Force transmitted by the toothed belt [N].
     BeltForce,
+    /// Deflection of the arm spring δ = x_nut − x_arm [m]: the δ of its law F = k·δ (seed 001
+    /// eq. (2): tan law in δ), positive when the arm hangs below the nut (the spring then pushes
+    /// it up; 0.72 mm = m·g/k_a at rest under gravity).
+    SpringDeflection,
+    /// Belt elongation δ_b = r_1·φ_1 − r_2·φ_2 [m]: the δ of F_b = k_b·δ_b, positive when the
+    /// small (driving) disc leads the large one, i.e. the belt's pulling side is stretched.
+    BeltElongation,
     /// Angle of the large belt disc, i.e. of the lead screw, φ₂ [rad].
     LargeDiscAngle,
     /// Position of the nut on the lead screw [m] (the spring's lower end).
@@ -48,6 +55,8 @@ impl Signal {
         Signal::MotorVoltage,
         Signal::SpringForce,
         Signal::BeltForce,
+        Signal::SpringDeflection,
+        Signal::BeltElongation,
         Signal::LargeDiscAngle,
         Signal::NutPosition,
         Signal::MotorAngle,
@@ -67,6 +76,8 @@ impl Signal {
             Signal::MotorVoltage => "motor.voltage",
             Signal::MotorAngle => "motor.angle",
             Signal::BeltForce => "belt.force",
+            Signal::SpringDeflection => "spring.deflection",
+            Signal::BeltElongation => "belt.elongation",
             Signal::LargeDiscAngle => "belt.large_disc.angle",
             Signal::NutPosition => "screw.nut.position",
             Signal::TachoVoltage => "tacho.voltage",
@@ -78,13 +89,23 @@ impl Signal {
     /// SI unit.
     pub fn unit(self) -> &'static str {
         match self {
-            Signal::ArmPosition | Signal::NutPosition => "m",
+            Signal::ArmPosition | Signal::NutPosition | Signal::SpringDeflection | Signal::BeltElongation => "m",
             Signal::ArmVelocity => "m/s",
             Signal::SpringForce | Signal::BeltForce => "N",
             Signal::MotorSpeed | Signal::BlockDiagramMotorSpeed => "rad/s",
             Signal::MotorCurrent | Signal::BlockDiagramMotorCurrent => "A",
             Signal::MotorVoltage | Signal::TachoVoltage => "V",
             Signal::MotorAngle | Signal::LargeDiscAngle => "rad",
+        }
+    }
+
+    /// The sign convention of a channel whose sign is not obvious from its name (shown next to
+    /// its label in the app).
+    pub fn sign_convention(self) -> Option<&'static str> {
+        match self {
+            Signal::SpringDeflection => Some("δ = x_nut − x_arm, F = k·δ pushes the arm up when δ > 0"),
+            Signal::BeltElongation => Some("δ_b = r₁·φ₁ − r₂·φ₂, F_b = k_b·δ_b; > 0 when the small disc leads"),
+            _ => None,
         }
     }
 

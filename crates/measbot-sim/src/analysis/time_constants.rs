@@ -167,6 +167,8 @@ pub fn compute(p: &Parameters, f: &Fidelity) -> Result<TimeConstants, SimError> 
         electrical: Electrical::VoltageSource,
         inductance,
         start: crate::robot::Start::Rest,
+        // the motor's own time constants: no speed loop around it
+        speed_loop: crate::robot::SpeedLoop::Off,
         ..*f
     };
     let te = rise_time(

@@ -17,6 +17,11 @@ pub enum ProbeKind {
     /// gear of that name, from its first flange to its second, positive in the second flange's
     /// direction (for a gear: the force f on `flangeT`).
     Force(String),
+    /// Deflection δ [m] (or [rad]) of the spring of that name: the composer's deflection state,
+    /// δ = s_a − s_b (its first flange's position minus its second's), the δ of its law
+    /// F = f(δ) + d·(v_a − v_b), F acting on the second flange in its positive direction;
+    /// 0 for a rigid connection of that name.
+    Deflection(String),
     /// Loop current i [A] (leaving the source's pin `p`).
     Current,
     /// The value on a signal port's line (`gain1.y`, `scope1.u`): a block diagram's signal.
@@ -195,6 +200,22 @@ impl Network {
                                 "'{component}' is a {}, which transmits no force between two flanges (probe a spring, damper, rigid connection or gear)",
                                 c.type_name()
                             ),
+                        ))
+                    }
+                }
+            }
+            ProbeKind::Deflection(component) => {
+                let k = *self
+                    .by_name
+                    .get(component.as_str())
+                    .ok_or_else(|| SimError::invalid_model(element(), format!("there is no component named '{component}'")))?;
+                match &self.entries[k].component {
+                    Component::Spring(s) => s.domain.position_unit(),
+                    Component::Rigid(r) => r.domain.position_unit(),
+                    c => {
+                        return Err(SimError::invalid_model(
+                            element(),
+                            format!("'{component}' is a {}, which has no deflection (probe a spring or a rigid connection)", c.type_name()),
                         ))
                     }
                 }

@@ -19,6 +19,8 @@ pub(crate) enum ResolvedProbe {
     Velocity(FlangeLocation),
     /// Force of coupling k.
     CouplingForce(usize),
+    /// Deflection of coupling k (None: a rigid connection, δ ≡ 0).
+    Deflection(Option<usize>),
     /// Force through a rigid element: the nodes on its b side, its b flange's body and ratio ρ_b.
     RigidForce {
         side_b: Vec<bool>,
@@ -65,6 +67,7 @@ pub(crate) fn resolve(
                 ))
             }
             ProbeKind::Current => ResolvedProbe::Current,
+            ProbeKind::Deflection(name) => ResolvedProbe::Deflection(couplings.iter().position(|c| &c.name == name)),
             ProbeKind::Signal(port) => ResolvedProbe::Signal(list.node_of_port[net.port(port)?]),
             ProbeKind::TerminalVoltage => ResolvedProbe::TerminalVoltage,
             ProbeKind::Tachometer {

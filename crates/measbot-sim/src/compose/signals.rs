@@ -26,6 +26,8 @@ pub(crate) enum Op {
     Sum { terms: Vec<(f64, usize)> },
     /// y = u1·u2.
     Product { u1: usize, u2: usize },
+    /// y = sin(u).
+    Sin { u: usize },
     /// y = offset·u₁ + height·u₂ (u₁ ≡ 1, u₂ the unit step).
     Source { offset: f64, height: f64 },
     /// y = clamp(u, lo, hi).
@@ -186,6 +188,7 @@ pub(crate) fn compose(
                 vec![u(0), u(1)],
             ),
             Block::Product => (Op::Product { u1: u(0), u2: u(1) }, vec![u(0), u(1)]),
+            Block::Sin => (Op::Sin { u: u(0) }, vec![u(0)]),
             Block::Constant { k } => (Op::Source { offset: *k, height: 0.0 }, vec![]),
             Block::Step {
                 height,

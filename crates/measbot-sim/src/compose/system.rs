@@ -171,6 +171,7 @@ impl System {
                     acc
                 }
                 Op::Product { u1, u2 } => y[*u1] * y[*u2],
+                Op::Sin { u: i } => y[*i].sin(),
                 Op::Source { offset, height } => T::from(*offset) * u[1] + T::from(*height) * u[2],
                 Op::Limiter { lo, hi, u: i } => y[*i].clamp_to(*lo, *hi),
                 Op::State { state } => x[*state],
@@ -431,6 +432,7 @@ impl System {
                 ResolvedProbe::Position(l) => self.pos(*l, x),
                 ResolvedProbe::Velocity(l) => self.vel(*l, x),
                 ResolvedProbe::CouplingForce(c) => self.coupling_force(&self.couplings[*c], x),
+                ResolvedProbe::Deflection(c) => c.map_or(0.0, |c| self.deflection(&self.couplings[c], x)),
                 ResolvedProbe::RigidForce { side_b, body, ratio_b } => self.rigid_force(side_b, *body, *ratio_b, x, u, &dx, &y),
                 ResolvedProbe::Current => self.loop_current(x, u, &y),
                 ResolvedProbe::TerminalVoltage => self.terminal_voltage(x, u, &dx, &y),
@@ -498,6 +500,13 @@ impl System {
         }
         let acc = dx[self.bodies[body].v];
         (m_b * acc - q_ext) / ratio_b
+    }
+
+    /// For a spring's deflection state k: δ = s_a − s_b from its flanges' positions in x (what
+    /// the deflection is when the spring starts where its flanges are); None for other states.
+    pub fn deflection_from_positions(&self, k: usize, x: &[f64]) -> Option<f64> {
+        let c = self.couplings.iter().find(|c| c.deflection_state == Some(k))?;
+        Some(self.pos(c.a, x) - self.pos(c.b, x))
     }
 
     /// Checks a state for the singularity of nonlinear springs; returns the offending spring,

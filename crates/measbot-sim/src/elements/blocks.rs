@@ -9,7 +9,7 @@
 //!
 //! * `Continuous.Integrator`: der(y) = k·u, y(0) = y_start.
 //! * `Math.Gain`: y = k·u. `Math.Add`: y = k1·u1 + k2·u2. `Math.Add3`: y = k1·u1 + k2·u2 + k3·u3.
-//!   `Math.Feedback`: y = u1 − u2. `Math.Product`: y = u1·u2.
+//!   `Math.Feedback`: y = u1 − u2. `Math.Product`: y = u1·u2. `Math.Sin`: y = sin(u).
 //! * `Sources.Constant`: y = k. `Sources.Step`: y = offset + (if time < startTime then 0 else height).
 //! * `Nonlinear.Limiter`: y = uMax if u > uMax, uMin if u < uMin, else u.
 //! * `Continuous.TransferFunction` y/u = b(s)/a(s) in controller canonical form, scaled by
@@ -54,6 +54,8 @@ pub enum Block {
     Feedback,
     /// `Math.Product`: y = u1·u2.
     Product,
+    /// `Math.Sin`: y = sin(u) (u in rad; the tachometer's ripple sin(n·φ)).
+    Sin,
     /// `Sources.Constant`: y = k.
     Constant {
         /// k.
@@ -164,7 +166,7 @@ impl Block {
 
     /// Whether the block is linear in its inputs and states.
     pub fn is_linear(&self) -> bool {
-        !matches!(self, Block::Product | Block::Limiter { .. })
+        !matches!(self, Block::Product | Block::Limiter { .. } | Block::Sin)
     }
 
     /// Number of states (integrator 1, transfer function na − 1).
@@ -185,6 +187,7 @@ impl Block {
             Block::Add3 { .. } => "Add3",
             Block::Feedback => "Feedback",
             Block::Product => "Product",
+            Block::Sin => "Sin",
             Block::Constant { .. } => "Constant",
             Block::Step { .. } => "Step",
             Block::Limiter { .. } => "Limiter",

@@ -178,7 +178,7 @@ impl Component {
             Component::Emf(_) => EMF,
             Component::Ground(_) => GROUND,
             Component::Block(b) => match b {
-                Block::Integrator { .. } | Block::Gain { .. } | Block::Limiter { .. } | Block::TransferFunction { .. } => SISO,
+                Block::Integrator { .. } | Block::Gain { .. } | Block::Limiter { .. } | Block::TransferFunction { .. } | Block::Sin => SISO,
                 Block::Add { .. } | Block::Feedback | Block::Product => MISO2,
                 Block::Add3 { .. } => MISO3,
                 Block::Constant { .. } | Block::Step { .. } => SOURCE_ONLY,

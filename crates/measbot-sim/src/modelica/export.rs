@@ -192,6 +192,7 @@ fn class_of(c: &Component) -> Result<ClassAndModifiers, String> {
             Block::Add3 { k1, k2, k3 } => ("Modelica.Blocks.Math.Add3", vec![("k1", *k1), ("k2", *k2), ("k3", *k3)]),
             Block::Feedback => ("Modelica.Blocks.Math.Feedback", vec![]),
             Block::Product => ("Modelica.Blocks.Math.Product", vec![]),
+            Block::Sin => ("Modelica.Blocks.Math.Sin", vec![]),
             Block::Constant { k } => ("Modelica.Blocks.Sources.Constant", vec![("k", *k)]),
             Block::Step {
                 height,

@@ -10,6 +10,7 @@ pub mod belt;
 pub mod motor;
 pub mod screw;
 pub mod sources;
+pub mod speed_loop;
 
 use crate::choice::choice;
 use crate::compose::{CausalityConflict, FlangeId, Network, ProbeKind, System};
@@ -90,6 +91,17 @@ choice!(
     }
 );
 
+choice!(
+    /// Speed loop on the tachometer (section 1.2.2).
+    SpeedLoop, "fidelity.speed_loop" {
+        /// No speed loop: the source follows its own step (current, voltage or current reference).
+        Off => "off",
+        /// PI speed controller on the tachometer voltage commanding the motor current (through
+        /// the ideal current source or the PI current controller).
+        Pi => "pi",
+    }
+);
+
 /// The modelling choices (fidelity switches) of one model.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Fidelity {
@@ -109,6 +121,8 @@ pub struct Fidelity {
     pub start: Start,
     /// Tachometer ripple.
     pub tacho_ripple: Ripple,
+    /// Speed loop on the tachometer.
+    pub speed_loop: SpeedLoop,
 }
 
 impl Default for Fidelity {
@@ -123,6 +137,7 @@ impl Default for Fidelity {
             load: Load::Robot,
             start: Start::Rest,
             tacho_ripple: Ripple::Off,
+            speed_loop: SpeedLoop::Off,
         }
     }
 }
@@ -139,6 +154,7 @@ impl Fidelity {
             (Load::KEY, self.load.as_str()),
             (Start::KEY, self.start.as_str()),
             (Ripple::KEY, self.tacho_ripple.as_str()),
+            (SpeedLoop::KEY, self.speed_loop.as_str()),
         ]
     }
 
@@ -163,6 +179,7 @@ impl Fidelity {
             Load::KEY => self.load = Load::parse(value)?,
             Start::KEY => self.start = Start::parse(value)?,
             Ripple::KEY => self.tacho_ripple = Ripple::parse(value)?,
+            SpeedLoop::KEY => self.speed_loop = SpeedLoop::parse(value)?,
             _ => return Ok(false),
         }
         Ok(true)
@@ -216,6 +233,12 @@ pub(crate) fn friction(net: &mut Network, name: &str, port: &str, domain: Domain
 
 /// The robot's network for these parameters and modelling choices, not yet composed.
 pub fn network(p: &Parameters, f: &Fidelity) -> Result<Network, SimError> {
+    network_with_reference(p, f, speed_loop::reference_from(p))
+}
+
+/// [`network`] with the speed loop following `speed_reference` [rad/s] instead of the
+/// parameters' step (the distance measurement's phases); without the speed loop it is unused.
+pub fn network_with_reference(p: &Parameters, f: &Fidelity, speed_reference: StepSignal) -> Result<Network, SimError> {
     let mut net = Network::new();
     motor::add(&mut net, p)?;
     match f.load {
@@ -243,6 +266,8 @@ pub fn network(p: &Parameters, f: &Fidelity) -> Result<Network, SimError> {
     if f.load == Load::Robot {
         net.probe(Signal::SpringForce.name(), ProbeKind::Force(arm::SPRING.into()))?;
         net.probe(Signal::BeltForce.name(), ProbeKind::Force(belt::BELT.into()))?;
+        net.probe(Signal::SpringDeflection.name(), ProbeKind::Deflection(arm::SPRING.into()))?;
+        net.probe(Signal::BeltElongation.name(), ProbeKind::Deflection(belt::BELT.into()))?;
         // what the schematic draws: the screw's angle and the spring's lower end
         net.probe(Signal::LargeDiscAngle.name(), ProbeKind::Position(belt::OUTPUT.into()))?;
         net.probe(Signal::NutPosition.name(), ProbeKind::Position(screw::NUT.into()))?;
@@ -257,13 +282,18 @@ pub fn network(p: &Parameters, f: &Fidelity) -> Result<Network, SimError> {
             cycles_per_rev: p.get(K::TachoRippleCycles),
         },
     )?;
-    sources::add(&mut net, p, f, motor::SHAFT)?;
+    sources::add(&mut net, p, f, motor::SHAFT, speed_reference)?;
     Ok(net)
 }
 
 /// Builds and composes the model for these parameters and modelling choices.
 pub fn build(p: &Parameters, f: &Fidelity) -> Result<Model, SimError> {
-    let net = network(p, f)?;
+    compose_model(&network(p, f)?, p, f)
+}
+
+/// Composes a robot network built for `p` and `f` (by [`network`], possibly with more
+/// components added) and chooses its initial state.
+pub fn compose_model(net: &Network, p: &Parameters, f: &Fidelity) -> Result<Model, SimError> {
     // compose refuses a causality conflict itself; only then is it worded with the fidelity keys
     // (checking first would build the netlist twice on every slider step)
     let mut system = match net.compose() {
@@ -281,6 +311,9 @@ pub fn build(p: &Parameters, f: &Fidelity) -> Result<Model, SimError> {
     };
     let motor_flange = system.flange(motor::SHAFT)?;
     let mut x0 = vec![0.0; system.n()];
+    for &(k, v) in system.block_initial_values() {
+        x0[k] = v;
+    }
     let mut holding_input = None;
     if f.start == Start::Equilibrium {
         let anchor = arm_flange.ok_or_else(|| {
@@ -289,16 +322,22 @@ pub fn build(p: &Parameters, f: &Fidelity) -> Result<Model, SimError> {
                 "it needs the whole robot (fidelity.load=robot): the motor alone has no static load",
             )
         })?;
-        let equilibrium = system.static_equilibrium(anchor)?;
-        x0 = equilibrium.state;
-        let hold = equilibrium.holding_input;
-        let s = system.signal;
-        system.signal = StepSignal {
-            before: hold,
-            after: hold + (s.after - s.before),
-            time: s.time,
-        };
-        holding_input = Some(hold);
+        if f.speed_loop == SpeedLoop::Pi {
+            let (x, hold) = speed_loop_equilibrium(&system, p, f)?;
+            x0 = x;
+            holding_input = Some(hold);
+        } else {
+            let equilibrium = system.static_equilibrium(anchor)?;
+            x0 = equilibrium.state;
+            let hold = equilibrium.holding_input;
+            let s = system.signal;
+            system.signal = StepSignal {
+                before: hold,
+                after: hold + (s.after - s.before),
+                time: s.time,
+            };
+            holding_input = Some(hold);
+        }
     }
     Ok(Model {
         system,
@@ -307,4 +346,57 @@ pub fn build(p: &Parameters, f: &Fidelity) -> Result<Model, SimError> {
         motor_flange,
         holding_input,
     })
+}
+
+/// The holding state under the speed loop: the same robot's static equilibrium under the ideal
+/// current source (holding current i_h, arm at 0), its states carried over by name; the speed
+/// controller's integral part holds i_h (the speed error is 0 at rest), the current
+/// controller's integral part the holding voltage R·i_h; springs not in the open-loop model
+/// (contact gaps) take the deflection of their flanges' positions. Returns (x₀, i_h).
+fn speed_loop_equilibrium(system: &System, p: &Parameters, f: &Fidelity) -> Result<(Vec<f64>, f64), SimError> {
+    let open = Fidelity {
+        speed_loop: SpeedLoop::Off,
+        electrical: Electrical::CurrentSource,
+        inductance: InductanceModel::None,
+        ..*f
+    };
+    let open_model = build(p, &open)?;
+    let hold = open_model.holding_input.unwrap_or(0.0);
+    let mut x0 = vec![0.0; system.n()];
+    let mut unmatched = Vec::new();
+    for (k, s) in system.states.iter().enumerate() {
+        match open_model.system.state_index(&s.name) {
+            Some(j) => x0[k] = open_model.x0[j],
+            None => unmatched.push(k),
+        }
+    }
+    for k in unmatched {
+        let name = system.states[k].name.as_str();
+        x0[k] = if name == format!("{}.y", speed_loop::INTEGRATOR) {
+            hold
+        } else if name == "controller.integral.y" {
+            p.get(K::MotorResistance) * hold
+        } else if system.current_state() == Some(k) {
+            hold
+        } else {
+            0.0
+        };
+    }
+    for k in 0..system.n() {
+        if let Some(d) = system.deflection_from_positions(k, &x0) {
+            if open_model.system.state_index(&system.states[k].name).is_none() {
+                x0[k] = d;
+            }
+        }
+    }
+    if p.get(K::SpeedLoopKi) == 0.0 && hold != 0.0 {
+        return Err(SimError::invalid_model(
+            "fidelity.start=equilibrium",
+            format!(
+                "with speed_loop.ki = 0 the speed loop holds the arm only with a speed error (it needs {} A): use fidelity.start=rest or a nonzero speed_loop.ki",
+                crate::params::fmt_num(hold)
+            ),
+        ));
+    }
+    Ok((x0, hold))
 }
