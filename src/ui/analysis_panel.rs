@@ -63,6 +63,23 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                     opt(p.time_constant_s, "s")
                 ));
             }
+            if let Some(le) = &a.loop_effect {
+                ui.separator();
+                ui.strong("Arm mode with and without the speed loop (section 1.2.2)");
+                egui::Grid::new("loop effect").striped(true).show(ui, |ui| {
+                    ui.label("");
+                    ui.strong("f_n [Hz]");
+                    ui.strong("ζ");
+                    ui.end_row();
+                    for (label, m) in [("with the speed loop", &le.with_loop), ("without it", &le.without_loop)] {
+                        ui.label(label);
+                        ui.label(format!("{:.3}", m.frequency_hz));
+                        ui.label(format!("{:.5}", m.damping_ratio));
+                        ui.end_row();
+                    }
+                });
+                ui.label(egui::RichText::new(&le.explanation).small());
+            }
         });
 
     egui::CollapsingHeader::new("What reduces the oscillation? (Task 12)")
@@ -151,6 +168,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                     fmt_num(m.final_value),
                     m.unit
                 ));
+                ui.label(format!("overshoot: {:.2} % of the step's change", m.overshoot * 100.0));
                 ui.label(format!(
                     "settling (swings < 2 % of the step): {}",
                     opt(m.settling_time_s, "s after the step")

@@ -114,7 +114,7 @@ pub fn analysis_text(run: &Run, a: &Analysis) -> String {
     if let Some(m) = &a.step_metrics {
         let _ = writeln!(
             s,
-            "\nstep response of {} [{}]: oscillation {} , log decrement {}, ζ from decrement {}, peak {} at {} s, final {}, settling (2 %) {}",
+            "\nstep response of {} [{}]: oscillation {} , log decrement {}, ζ from decrement {}, peak {} at {} s, final {}, overshoot {:.2} %, settling (2 %) {}",
             m.signal,
             m.unit,
             opt(m.oscillation_frequency_hz, "Hz"),
@@ -123,6 +123,7 @@ pub fn analysis_text(run: &Run, a: &Analysis) -> String {
             fmt_num(m.peak_value),
             fmt_num(m.peak_time_s),
             fmt_num(m.final_value),
+            m.overshoot * 100.0,
             opt(m.settling_time_s, "s after the step")
         );
     }
@@ -182,6 +183,9 @@ pub fn analysis_text(run: &Run, a: &Analysis) -> String {
                 r.solver.wall_ms
             );
         }
+    }
+    if let Some(le) = &a.loop_effect {
+        let _ = writeln!(s, "\nspeed loop (section 1.2.2): {}", le.explanation);
     }
     if let Some(b) = &a.block_diagram {
         let _ = writeln!(

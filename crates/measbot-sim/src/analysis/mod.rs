@@ -108,6 +108,8 @@ pub struct Analysis {
     pub solver_comparison: Vec<SolverComparison>,
     /// Task 2 (motor-block-diagram).
     pub block_diagram: Option<BlockComparison>,
+    /// Section 1.2.2: the arm mode with the speed loop and without it (speed-loop runs only).
+    pub loop_effect: Option<LoopEffect>,
     /// Where the system was linearised.
     pub operating_point: String,
     /// Holding source value when starting at equilibrium.
@@ -118,6 +120,61 @@ pub struct Analysis {
     pub params: serde_json::Map<String, serde_json::Value>,
     /// The modelling choices.
     pub fidelity: serde_json::Map<String, serde_json::Value>,
+}
+
+/// What the speed loop does to the arm mode (section 1.2.2): the mode with the largest share of
+/// the arm's kinetic energy, in the closed loop and in the same robot without the loop (the
+/// source then follows its own step).
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct LoopEffect {
+    /// The arm mode of the closed loop.
+    pub with_loop: Mode,
+    /// The arm mode without the speed loop.
+    pub without_loop: Mode,
+    /// In words.
+    pub explanation: String,
+}
+
+/// The mode in which the arm carries the largest share of the kinetic energy.
+fn arm_mode(modes: &[Mode]) -> Option<&Mode> {
+    let share = |m: &Mode| m.shape.iter().filter(|e| e.body == "arm").map(|e| e.energy_share).sum::<f64>();
+    modes.iter().max_by(|a, b| share(a).total_cmp(&share(b)))
+}
+
+/// [`LoopEffect`] for a speed-loop run (None otherwise, or without an arm).
+fn loop_effect(run: &Run, closed: &[Mode]) -> Result<Option<LoopEffect>, SimError> {
+    if run.fidelity.speed_loop != crate::robot::SpeedLoop::Pi || run.fidelity.load != Load::Robot {
+        return Ok(None);
+    }
+    let Some(with_loop) = arm_mode(closed).cloned() else { return Ok(None) };
+    let open = crate::robot::Fidelity {
+        speed_loop: crate::robot::SpeedLoop::Off,
+        start: crate::robot::Start::Rest,
+        ..run.fidelity
+    };
+    let model = crate::robot::build(&run.params, &open)?;
+    let sys = &model.system;
+    let u = sys.input(sys.step_time());
+    let (a, b) = sys.jacobians(&model.x0, &u);
+    let c = linear::output_row(sys, &model.x0, &u, Signal::SpringForce.name()).unwrap_or_else(|| DVector::zeros(sys.n()));
+    let lin = linear::modes(sys, &a, &b, &c, None)?;
+    let Some(without_loop) = arm_mode(&lin.modes).cloned() else { return Ok(None) };
+    let explanation = format!(
+        "arm mode with the speed loop: f_n = {:.3} Hz, ζ = {:.4}; without it ({}): f_n = {:.3} Hz, ζ = {:.4}. The loop feeds the motor speed back into the current, i.e. it acts like a damper b_ω = k_τ·k_t·K_p,ω on the motor shaft — damping the ideal current source lacks — but the arm moves relative to the motor on its spring, so only the part of the arm's motion the motor shares is damped.",
+        with_loop.frequency_hz,
+        with_loop.damping_ratio,
+        match run.fidelity.electrical {
+            crate::robot::Electrical::CurrentController => "the PI current controller following its own step",
+            _ => "the ideal current source",
+        },
+        without_loop.frequency_hz,
+        without_loop.damping_ratio
+    );
+    Ok(Some(LoopEffect {
+        with_loop,
+        without_loop,
+        explanation,
+    }))
 }
 
 /// Velocity row of the Bode output with its name: the arm for the robot (the Bode plot then
@@ -173,7 +230,13 @@ pub fn analyse_result_cached(run: &Run, res: &SimResult, opts: AnalysisOptions, 
         Some(c) => (c, Signal::SpringForce.name().to_string()),
         None => (c_vel.clone(), out_name.clone()),
     };
-    let step_metrics = step_metrics::compute(res, run.params.get(crate::params::ParamKey::InputStepTime));
+    let step_time = run.params.get(crate::params::ParamKey::InputStepTime);
+    // a speed loop is judged by the speed it controls: overshoot and settling of motor.speed
+    let step_metrics = if run.fidelity.speed_loop == crate::robot::SpeedLoop::Pi {
+        step_metrics::compute_for(res, Signal::MotorSpeed, step_time)
+    } else {
+        step_metrics::compute(res, step_time)
+    };
     let observed_hz = step_metrics
         .as_ref()
         .filter(|m| m.signal == dominance_output)
@@ -205,7 +268,9 @@ pub fn analyse_result_cached(run: &Run, res: &SimResult, opts: AnalysisOptions, 
     } else {
         Vec::new()
     };
+    let loop_effect = loop_effect(run, &lin.modes)?;
     Ok(Analysis {
+        loop_effect,
         scenario: run.scenario.name().into(),
         modes: lin.modes,
         real_poles: lin.real_poles,

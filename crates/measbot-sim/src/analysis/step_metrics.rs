@@ -35,7 +35,8 @@ pub struct StepMetrics {
     pub cycles: usize,
 }
 
-/// Computes the metrics; None when the run has no samples after the step.
+/// Computes the metrics of the spring force (robot) or the motor speed (motor alone); None when
+/// the run has no samples after the step.
 pub fn compute(res: &SimResult, step_time: f64) -> Option<StepMetrics> {
     // the spring force of the robot, the motor speed of the motor models
     let signal = if res.signal(Signal::SpringForce).is_some() {
@@ -43,6 +44,11 @@ pub fn compute(res: &SimResult, step_time: f64) -> Option<StepMetrics> {
     } else {
         Signal::MotorSpeed
     };
+    compute_for(res, signal, step_time)
+}
+
+/// The metrics of one channel; None when the run lacks it or has no samples after the step.
+pub fn compute_for(res: &SimResult, signal: Signal, step_time: f64) -> Option<StepMetrics> {
     let (name, unit) = (signal.name(), signal.unit());
     let y = res.signal(signal)?;
     let t = &res.times;

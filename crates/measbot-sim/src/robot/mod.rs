@@ -400,3 +400,46 @@ fn speed_loop_equilibrium(system: &System, p: &Parameters, f: &Fidelity) -> Resu
     }
     Ok((x0, hold))
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::params::ParamKey as K;
+    use crate::scenario::{Run, Scenario};
+    use crate::signals::Signal;
+
+    /// The deflection channels against the positions they are defined by: δ = x_nut − x_arm
+    /// (every body starts at 0, relaxed) and δ_b = r_1·φ_motor − r_2·φ_2 (the small disc turns
+    /// with the motor), and against the force laws F = k_a·δ, F_b = k_b·δ_b (no dampers), over the
+    /// robot's current-step run; under gravity at rest δ → m·g/k_a > 0.
+    #[test]
+    fn spring_deflection_and_belt_elongation_channels() {
+        let run = Run::new(Scenario::RobotCurrentStep);
+        let res = run.simulate().unwrap();
+        let p = &run.params;
+        let ch = |s: Signal| res.require(s).unwrap();
+        let (d, e) = (ch(Signal::SpringDeflection), ch(Signal::BeltElongation));
+        let (nut, arm) = (ch(Signal::NutPosition), ch(Signal::ArmPosition));
+        let (phi_m, phi_2) = (ch(Signal::MotorAngle), ch(Signal::LargeDiscAngle));
+        let (f, fb) = (ch(Signal::SpringForce), ch(Signal::BeltForce));
+        let (r1, r2) = (p.get(K::BeltSmallDiscRadius), p.get(K::BeltLargeDiscRadius));
+        let mut peak = (0.0_f64, 0.0_f64);
+        for k in 0..res.times.len() {
+            peak = (peak.0.max(d[k].abs()), peak.1.max(e[k].abs()));
+            assert!((d[k] - (nut[k] - arm[k])).abs() <= 1e-9 * (1e-3 + nut[k].abs()), "t = {}", res.times[k]);
+            assert!((e[k] - (r1 * phi_m[k] - r2 * phi_2[k])).abs() <= 1e-9 * (1e-3 + (r1 * phi_m[k]).abs()));
+            assert!((f[k] - p.get(K::ArmSpringStiffness) * d[k]).abs() <= 1e-9 * f[k].abs().max(1.0));
+            assert!((fb[k] - p.get(K::BeltStiffness) * e[k]).abs() <= 1e-9 * fb[k].abs().max(1.0));
+        }
+        assert!(peak.0 > 1e-4 && peak.1 > 1e-6, "the channels move: {peak:?}");
+        let col = res.to_csv();
+        let header = col.lines().next().unwrap();
+        assert!(header.contains("spring.deflection [m]") && header.contains("belt.elongation [m]"), "{header}");
+        // held at equilibrium the arm hangs m·g/k_a below the nut (δ > 0)
+        let mut held = Run::new(Scenario::RobotCurrentStep);
+        held.fidelity.start = super::Start::Equilibrium;
+        let res = held.simulate().unwrap();
+        let d0 = res.require(Signal::SpringDeflection).unwrap()[0];
+        let sag = p.get(K::ArmMass) * p.get(K::ArmGravity) / p.get(K::ArmSpringStiffness);
+        assert!((d0 - sag).abs() < 1e-12 * sag, "δ(0) = {d0}, m·g/k = {sag}");
+    }
+}

@@ -158,3 +158,140 @@ pub fn add(net: &mut Network, p: &Parameters, ripple: bool, controller: bool, re
     net.connect("controller.windup.y", "controller.integral.u")?;
     Ok("controller")
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::compose::ProbeKind;
+    use crate::params::{ParamKey as K, Parameters};
+    use crate::robot::{self, Compliance, Electrical, Fidelity, InductanceModel, Ripple, SpeedLoop, Start};
+    use crate::scenario::{Run, Scenario};
+    use crate::signals::Signal;
+
+    /// The rigid robot (belt and arm spring rigid) under the speed loop with the ideal current
+    /// source. One body, the motor shaft, with everything reflected to it:
+    ///
+    /// J = J_m + J_1 + (r_1/r_2)²·(J_2 + J_s) + m·ρ²,  b = b_m + b_1 + (r_1/r_2)²·b_2 + b_a·ρ²,
+    /// ρ = r_1/(r_2·n_s) (arm travel per motor radian). With u_t = k_t·ω, e = k_t·(ω_ref − ω),
+    /// i = K_p·e + y, ẏ = K_i·e and the gravity torque T_g constant:
+    ///
+    /// J·ω̇ = k_τ·(K_p·k_t·(ω_ref − ω) + y) − b·ω − T_g,   ẏ = K_i·k_t·(ω_ref − ω).
+    ///
+    /// Laplace, eliminating y: (J·s² + (b + k_τ·k_t·K_p)·s + k_τ·k_t·K_i)·ω = (…)·ω_ref, so the
+    /// closed-loop poles are the roots of J·s² + (b + k_τ·k_t·K_p)·s + k_τ·k_t·K_i (the motor
+    /// angle adds the pole s = 0, an integrator of ω).
+    #[test]
+    fn rigid_robot_closed_loop_poles_match_the_hand_derivation() {
+        for (kp, ki) in [(0.5, 20.0), (0.05, 300.0), (2.0, 0.0)] {
+            let mut p = Parameters::default();
+            p.set(K::SpeedLoopKp, kp).unwrap();
+            p.set(K::SpeedLoopKi, ki).unwrap();
+            let f = Fidelity {
+                belt: Compliance::Rigid,
+                arm_coupling: Compliance::Rigid,
+                speed_loop: SpeedLoop::Pi,
+                ..Fidelity::default()
+            };
+            let model = robot::build(&p, &f).unwrap();
+            let sys = &model.system;
+            let (a, _) = sys.jacobians(&model.x0, &sys.input(1.0));
+            let mut eig: Vec<_> = a.complex_eigenvalues().iter().copied().collect();
+            eig.sort_by(|x, y| x.norm().total_cmp(&y.norm()));
+            assert_eq!(eig.len(), 3, "q, ω and the integrator");
+            assert!(eig[0].norm() < 1e-9, "the angle's integrator pole, got {}", eig[0]);
+            // the hand derivation, from the parameters
+            let g2 = (p.get(K::BeltSmallDiscRadius) / p.get(K::BeltLargeDiscRadius)).powi(2);
+            let rho = p.get(K::BeltSmallDiscRadius) / (p.get(K::BeltLargeDiscRadius) * p.get(K::ScrewRatio));
+            let j = p.get(K::MotorInertia)
+                + p.get(K::BeltSmallDiscInertia)
+                + g2 * (p.get(K::BeltLargeDiscInertia) + p.get(K::ScrewInertia))
+                + p.get(K::ArmMass) * rho * rho;
+            let b = p.get(K::MotorFriction)
+                + p.get(K::BeltSmallDiscFriction)
+                + g2 * p.get(K::BeltLargeDiscFriction)
+                + p.get(K::ArmFriction) * rho * rho;
+            let g = p.get(K::MotorTorqueConstant) * p.get(K::TachoGradient);
+            let (c1, c0) = ((b + g * kp) / j, g * ki / j);
+            let disc = nalgebra::Complex::new(c1 * c1 - 4.0 * c0, 0.0).sqrt();
+            let mut roots = [(-c1 + disc) / 2.0, (-c1 - disc) / 2.0];
+            roots.sort_by(|x, y| x.norm().total_cmp(&y.norm()));
+            for (got, want) in eig[1..].iter().zip(roots) {
+                assert!(
+                    (got - want).norm() <= 1e-9 * want.norm().max(1.0),
+                    "K_p = {kp}, K_i = {ki}: pole {got} vs hand derivation {want}"
+                );
+            }
+        }
+    }
+
+    /// The default gains are the stated pole placement: ω_n = 30 rad/s, ζ = 0.7 on the rigid robot.
+    #[test]
+    fn default_gains_place_the_rigid_poles_as_stated() {
+        let f = Fidelity {
+            belt: Compliance::Rigid,
+            arm_coupling: Compliance::Rigid,
+            speed_loop: SpeedLoop::Pi,
+            ..Fidelity::default()
+        };
+        let model = robot::build(&Parameters::default(), &f).unwrap();
+        let (a, _) = model.system.jacobians(&model.x0, &model.system.input(1.0));
+        let l = a.complex_eigenvalues().iter().copied().find(|l| l.im > 0.0).expect("a complex pair");
+        assert!((l.norm() - 30.0).abs() < 1e-9, "ω_n = {}", l.norm());
+        assert!((-l.re / l.norm() - 0.7).abs() < 1e-12, "ζ = {}", -l.re / l.norm());
+    }
+
+    /// The tachometer drawn from blocks (with ripple) reads what the tachometer probe reads,
+    /// u_t = k_t·ω·(1 + r/2·sin(n·φ)), at states away from zero.
+    #[test]
+    fn block_tachometer_with_ripple_equals_the_probe() {
+        let p = Parameters::default();
+        let f = Fidelity {
+            speed_loop: SpeedLoop::Pi,
+            tacho_ripple: Ripple::On,
+            ..Fidelity::default()
+        };
+        let mut net = robot::network(&p, &f).unwrap();
+        net.probe("feedback", ProbeKind::Signal(super::TACHO_OUTPUT_LINE.into())).unwrap();
+        let sys = net.compose().unwrap();
+        assert!(!sys.is_linear(), "the ripple's sin(n·φ) is nonlinear");
+        let tacho = sys.probes.iter().position(|q| q.name == Signal::TachoVoltage.name()).unwrap();
+        let feedback = sys.probes.iter().position(|q| q.name == "feedback").unwrap();
+        let mut out = vec![0.0; sys.probes.len()];
+        for seed in 1..6 {
+            let x: Vec<f64> = (0..sys.n()).map(|k| ((k * 7 + seed * 13) % 17) as f64 * 0.37 - 2.0).collect();
+            sys.outputs(&x, &sys.input(3.0), &mut out);
+            assert!(out[tacho].abs() > 1e-3);
+            assert!((out[tacho] - out[feedback]).abs() <= 1e-12 * out[tacho].abs(), "{} vs {}", out[tacho], out[feedback]);
+        }
+    }
+
+    /// Integral action: after the step the motor turns at the reference (the tachometer then
+    /// reads k_t·ω_ref = 14 V at 1000 rpm), from the held arm (start at equilibrium: the speed
+    /// and the arm stay put before the step).
+    #[test]
+    fn speed_step_settles_on_the_reference_through_either_current_drive() {
+        for (electrical, inductance) in [
+            (Electrical::CurrentSource, InductanceModel::None),
+            (Electrical::CurrentController, InductanceModel::Linear),
+        ] {
+            let mut run = Run::new(Scenario::RobotSpeedControl);
+            run.fidelity.electrical = electrical;
+            run.fidelity.inductance = inductance;
+            assert_eq!(run.fidelity.start, Start::Equilibrium);
+            let res = run.simulate().unwrap();
+            let w = res.require(Signal::MotorSpeed).unwrap();
+            let k_step = res.times.iter().position(|&t| t >= 0.5).unwrap();
+            let x = res.require(Signal::ArmPosition).unwrap();
+            assert!(w[..k_step].iter().all(|v| v.abs() < 1e-9), "{electrical:?}: held before the step");
+            assert!(x[..k_step].iter().all(|v| v.abs() < 1e-9), "{electrical:?}: the arm stays put");
+            let w_ref = run.params.get(K::SpeedLoopReference);
+            let last = *w.last().unwrap();
+            assert!((last - w_ref).abs() < 1e-3 * w_ref, "{electrical:?}: ω(2 s) = {last}, reference {w_ref}");
+            let ut = *res.require(Signal::TachoVoltage).unwrap().last().unwrap();
+            assert!((ut - 14.0).abs() < 0.02, "{electrical:?}: u_t = {ut} V at 1000 rpm");
+            if electrical == Electrical::CurrentController {
+                let u = res.require(Signal::MotorVoltage).unwrap();
+                assert!(u.iter().all(|v| v.abs() <= 60.0 + 1e-9), "the ±60 V limit");
+            }
+        }
+    }
+}
