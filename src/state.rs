@@ -83,6 +83,8 @@ pub const PLOT_CHANNELS: &[(Signal, bool)] = &[
     (Signal::SpringDeflection, false),
     (Signal::BeltElongation, false),
     (Signal::TachoVoltage, false),
+    (Signal::LowerContactForce, false),
+    (Signal::UpperContactForce, false),
     (Signal::BlockDiagramMotorCurrent, false),
     (Signal::BlockDiagramMotorSpeed, false),
 ];

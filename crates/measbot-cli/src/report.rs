@@ -184,6 +184,23 @@ pub fn analysis_text(run: &Run, a: &Analysis) -> String {
             );
         }
     }
+    if let Some(d) = &a.distance {
+        let _ = writeln!(s, "\ndistance measurement (chapter 1): surfaces at {} m and {} m, approach at {} m/s", fmt_num(d.lower_surface_m), fmt_num(d.upper_surface_m), fmt_num(d.approach_speed_m_per_s));
+        for t in &d.triggers {
+            let _ = writeln!(
+                s,
+                "  trigger at the {} surface: t = {:.9} s, screw φ₂ = {:.9} rad → {:.6} mm, arm {:.6} mm at {:+.3} mm/s, spring deflection {:+.3} µm",
+                t.surface,
+                t.time_s,
+                t.screw_angle_rad,
+                t.screw_position_m * 1e3,
+                t.arm_position_m * 1e3,
+                t.arm_velocity_m_per_s * 1e3,
+                t.spring_deflection_m * 1e6
+            );
+        }
+        let _ = writeln!(s, "  {}", d.explanation);
+    }
     if let Some(le) = &a.loop_effect {
         let _ = writeln!(s, "\nspeed loop (section 1.2.2): {}", le.explanation);
     }
@@ -210,6 +227,10 @@ fn sweep_row(a: &Analysis) -> Vec<(&'static str, Option<f64>)> {
         ("electrical_s", Some(a.time_constants.electrical_s)),
         ("mechanical_s", Some(a.time_constants.mechanical_s)),
         ("limits_exceeded", Some(a.limits.iter().filter(|l| l.exceeded).count() as f64)),
+        ("measured_distance_m", a.distance.as_ref().and_then(|d| d.measured_distance_m)),
+        ("distance_error_m", a.distance.as_ref().and_then(|d| d.error_m)),
+        ("deflection_difference_m", a.distance.as_ref().and_then(|d| d.deflection_difference_m)),
+        ("quasi_static_error_m", a.distance.as_ref().map(|d| d.quasi_static_error_m)),
     ]
 }
 

@@ -29,6 +29,9 @@ pub enum Scenario {
     RobotCurrentController,
     /// Section 1.2.2: a PI speed loop on the tachometer commanding the current; a speed step.
     RobotSpeedControl,
+    /// Chapter 1: the robot's job — the arm driven between two surfaces until its contact
+    /// sensor triggers; the distance from the screw angle at the two triggers.
+    RobotDistanceMeasurement,
 }
 
 impl Scenario {
@@ -43,6 +46,7 @@ impl Scenario {
         Scenario::RobotNonlinearSpring,
         Scenario::RobotCurrentController,
         Scenario::RobotSpeedControl,
+        Scenario::RobotDistanceMeasurement,
     ];
 
     /// CLI name.
@@ -57,6 +61,7 @@ impl Scenario {
             Scenario::RobotNonlinearSpring => "robot-nonlinear-spring",
             Scenario::RobotCurrentController => "robot-current-controller",
             Scenario::RobotSpeedControl => "robot-speed-control",
+            Scenario::RobotDistanceMeasurement => "robot-distance-measurement",
         }
     }
 
@@ -89,6 +94,7 @@ impl Scenario {
             Scenario::RobotNonlinearSpring => "Seed 001, exercise 6: the arm spring follows F = (0.0012·K/π)·tan(π/0.0012·(s − s0)), stiffening towards its 0.6 mm singularity. Compare with the linear spring.",
             Scenario::RobotCurrentController => "Section 1.2.1: a PI current controller (output saturated at ±60 V) drives the motor with its real R and L instead of an ideal current source.",
             Scenario::RobotSpeedControl => "Section 1.2.2: a PI speed controller on the tachometer voltage (14 V/krpm) commands the motor current; the speed reference steps to 1000 rpm at t = 0.5 s from the held arm. Read overshoot and settling time of motor.speed, and compare the arm mode's damping with and without the loop (Analysis).",
+            Scenario::RobotDistanceMeasurement => "Chapter 1, the robot's job: the speed loop drives the arm down at 20 mm/s until its contact sensor touches the lower surface (−20 mm), then up to the upper one (+30 mm). The distance comes from the screw angle at the two triggers; the error is the spring deflection the nut leads the arm by. Sweep distance.approach_speed to see it grow.",
         }
     }
 
@@ -125,7 +131,7 @@ impl Scenario {
                 belt: Compliance::Elastic,
                 ..Fidelity::default()
             },
-            Scenario::RobotSpeedControl => Fidelity {
+            Scenario::RobotSpeedControl | Scenario::RobotDistanceMeasurement => Fidelity {
                 speed_loop: SpeedLoop::Pi,
                 start: Start::Equilibrium,
                 ..Fidelity::default()
@@ -141,6 +147,7 @@ impl Scenario {
                 | Scenario::RobotNonlinearSpring
                 | Scenario::RobotCurrentController
                 | Scenario::RobotSpeedControl
+                | Scenario::RobotDistanceMeasurement
         )
     }
 
@@ -148,6 +155,8 @@ impl Scenario {
     pub fn t_end(self) -> f64 {
         if self == Scenario::RobotSpeedControl {
             2.0
+        } else if self == Scenario::RobotDistanceMeasurement {
+            5.0
         } else if self.is_motor() {
             0.1
         } else {
@@ -157,7 +166,7 @@ impl Scenario {
 
     /// Default sample step [s].
     pub fn dt(self) -> f64 {
-        if self == Scenario::RobotSpeedControl {
+        if self == Scenario::RobotSpeedControl || self == Scenario::RobotDistanceMeasurement {
             2e-4
         } else if self.is_motor() {
             1e-5
@@ -174,6 +183,9 @@ impl Scenario {
         }
         if self == Scenario::RobotSpeedControl {
             p.set(K::InputStepTime, 0.5).expect("in range");
+        }
+        if self == Scenario::RobotDistanceMeasurement {
+            p.set(K::InputStepTime, 0.1).expect("in range");
         }
         p
     }
@@ -239,6 +251,8 @@ pub struct SimResult {
     pub notes: Vec<String>,
     /// Block-diagram comparison (motor-block-diagram only).
     pub block_diagram: Option<BlockComparison>,
+    /// The distance measurement (robot-distance-measurement only).
+    pub distance: Option<robot::distance::DistanceMeasurement>,
     /// The composed model.
     pub model: Model,
 }
@@ -298,6 +312,43 @@ pub fn channels_csv(times: &[f64], channels: &[Channel]) -> String {
         s.push('\n');
     }
     s
+}
+
+/// The probes of a run at its samples. A switched run has one system per phase
+/// (`systems[k]` from `switch_times[k − 1]` on, right-continuous); a plain run one system.
+fn sample_channels(systems: &[&crate::compose::System], switch_times: &[f64], samples: &solve::StateSamples) -> Result<Vec<Channel>, SimError> {
+    let Some(first) = systems.first() else {
+        return Ok(Vec::new());
+    };
+    let mut channels: Vec<Channel> = first
+        .probes
+        .iter()
+        .map(|p| Channel {
+            name: p.name.clone(),
+            unit: p.unit,
+            values: Vec::with_capacity(samples.times.len()),
+        })
+        .collect();
+    let mut out = vec![0.0; channels.len()];
+    let affine: Vec<_> = systems.iter().map(|s| s.affine_outputs()).collect();
+    for (t, x) in samples.times.iter().zip(samples.states.iter()) {
+        let phase = switch_times.iter().filter(|&&ts| ts <= *t).count().min(systems.len() - 1);
+        let sys = systems[phase];
+        match &affine[phase] {
+            Some(map) => map.apply(x, &sys.input(*t), &mut out),
+            None => sys.outputs(x, &sys.input(*t), &mut out),
+        }
+        for (c, v) in channels.iter_mut().zip(&out) {
+            c.values.push(*v);
+        }
+    }
+    if let Some(c) = channels.iter().find(|c| c.values.iter().any(|v| !v.is_finite())) {
+        return Err(SimError::solve_failed(
+            SolveStage::Simulation,
+            format!("the output {} is not finite", c.name),
+        ));
+    }
+    Ok(channels)
 }
 
 impl Run {
@@ -375,6 +426,12 @@ impl Run {
                 crate::params::fmt_num((p.get(K::SpeedLoopReference) / crate::params::RAD_PER_S_PER_RPM * 10.0).round() / 10.0),
                 crate::params::fmt_num(p.get(K::InputStepTime))
             ),
+            Scenario::RobotDistanceMeasurement => format!(
+                "Chapter 1, the robot's job: the speed loop drives the arm down at {} mm/s until its contact sensor touches the lower surface ({} mm), then up to the upper one ({} mm). The distance comes from the screw angle at the two triggers; the error is the spring deflection the nut leads the arm by. Sweep distance.approach_speed to see it grow.",
+                crate::params::fmt_num(p.get(K::DistanceApproachSpeed) * 1e3),
+                crate::params::fmt_num(p.get(K::DistanceLowerSurface) * 1e3),
+                crate::params::fmt_num(p.get(K::DistanceUpperSurface) * 1e3)
+            ),
             s => s.description().to_string(),
         }
     }
@@ -439,36 +496,29 @@ impl Run {
 
     /// Simulates.
     pub fn simulate(&self) -> Result<SimResult, SimError> {
+        if self.scenario == Scenario::RobotDistanceMeasurement {
+            let (samples, hits, systems, model) = robot::distance::integrate(self)?;
+            let switch_times: Vec<f64> = hits.iter().map(|h| h.time).collect();
+            let channels = sample_channels(&systems.iter().collect::<Vec<_>>(), &switch_times, &samples)?;
+            let distance = robot::distance::measurement(self, &hits, &systems)?;
+            let sys = &model.system;
+            return Ok(SimResult {
+                times: samples.times,
+                states: samples.states,
+                channels,
+                stats: samples.stats,
+                state_info: sys.states.clone(),
+                notes: sys.notes.clone(),
+                block_diagram: None,
+                distance: Some(distance),
+                model,
+            });
+        }
         let model = self.model()?;
         solve::check_horizon(self.t_end, self.dt)?;
         let samples = solve::integrate(&model.system, &model.x0, self.t_end, self.dt, self.method, self.tolerances())?;
         let sys = &model.system;
-        let mut channels: Vec<Channel> = sys
-            .probes
-            .iter()
-            .map(|p| Channel {
-                name: p.name.clone(),
-                unit: p.unit,
-                values: Vec::with_capacity(samples.times.len()),
-            })
-            .collect();
-        let mut out = vec![0.0; channels.len()];
-        let affine = sys.affine_outputs();
-        for (t, x) in samples.times.iter().zip(samples.states.iter()) {
-            match &affine {
-                Some(map) => map.apply(x, &sys.input(*t), &mut out),
-                None => sys.outputs(x, &sys.input(*t), &mut out),
-            }
-            for (c, v) in channels.iter_mut().zip(&out) {
-                c.values.push(*v);
-            }
-        }
-        if let Some(c) = channels.iter().find(|c| c.values.iter().any(|v| !v.is_finite())) {
-            return Err(SimError::solve_failed(
-                SolveStage::Simulation,
-                format!("the output {} is not finite", c.name),
-            ));
-        }
+        let mut channels = sample_channels(&[sys], &[], &samples)?;
         let block_diagram = if self.scenario == Scenario::MotorBlockDiagram {
             Some(self.block_comparison(&mut channels)?)
         } else {
@@ -482,6 +532,7 @@ impl Run {
             state_info: sys.states.clone(),
             notes: sys.notes.clone(),
             block_diagram,
+            distance: None,
             model,
         })
     }

@@ -39,6 +39,10 @@ pub enum Signal {
     NutPosition,
     /// Tachometer voltage u_t [V].
     TachoVoltage,
+    /// Force of the lower surface's contact on the arm, pushing it up (≥ 0) [N].
+    LowerContactForce,
+    /// Force of the upper surface's contact, pushing the arm down (≥ 0) [N].
+    UpperContactForce,
     /// The block diagram's motor current (Task 2) [A].
     BlockDiagramMotorCurrent,
     /// The block diagram's motor speed (Task 2) [rad/s].
@@ -61,6 +65,8 @@ impl Signal {
         Signal::NutPosition,
         Signal::MotorAngle,
         Signal::TachoVoltage,
+        Signal::LowerContactForce,
+        Signal::UpperContactForce,
         Signal::BlockDiagramMotorCurrent,
         Signal::BlockDiagramMotorSpeed,
     ];
@@ -81,6 +87,8 @@ impl Signal {
             Signal::LargeDiscAngle => "belt.large_disc.angle",
             Signal::NutPosition => "screw.nut.position",
             Signal::TachoVoltage => "tacho.voltage",
+            Signal::LowerContactForce => "surface.lower.force",
+            Signal::UpperContactForce => "surface.upper.force",
             Signal::BlockDiagramMotorCurrent => "block_diagram.motor.current",
             Signal::BlockDiagramMotorSpeed => "block_diagram.motor.speed",
         }
@@ -91,7 +99,7 @@ impl Signal {
         match self {
             Signal::ArmPosition | Signal::NutPosition | Signal::SpringDeflection | Signal::BeltElongation => "m",
             Signal::ArmVelocity => "m/s",
-            Signal::SpringForce | Signal::BeltForce => "N",
+            Signal::SpringForce | Signal::BeltForce | Signal::LowerContactForce | Signal::UpperContactForce => "N",
             Signal::MotorSpeed | Signal::BlockDiagramMotorSpeed => "rad/s",
             Signal::MotorCurrent | Signal::BlockDiagramMotorCurrent => "A",
             Signal::MotorVoltage | Signal::TachoVoltage => "V",

@@ -110,6 +110,8 @@ pub struct Analysis {
     pub block_diagram: Option<BlockComparison>,
     /// Section 1.2.2: the arm mode with the speed loop and without it (speed-loop runs only).
     pub loop_effect: Option<LoopEffect>,
+    /// Chapter 1: the distance measurement (robot-distance-measurement only).
+    pub distance: Option<crate::robot::distance::DistanceMeasurement>,
     /// Where the system was linearised.
     pub operating_point: String,
     /// Holding source value when starting at equilibrium.
@@ -143,7 +145,12 @@ fn arm_mode(modes: &[Mode]) -> Option<&Mode> {
 
 /// [`LoopEffect`] for a speed-loop run (None otherwise, or without an arm).
 fn loop_effect(run: &Run, closed: &[Mode]) -> Result<Option<LoopEffect>, SimError> {
-    if run.fidelity.speed_loop != crate::robot::SpeedLoop::Pi || run.fidelity.load != Load::Robot {
+    // the distance measurement ends pressed against a surface: its linearisation has the
+    // contact's mode, not the free arm's
+    if run.fidelity.speed_loop != crate::robot::SpeedLoop::Pi
+        || run.fidelity.load != Load::Robot
+        || run.scenario == crate::scenario::Scenario::RobotDistanceMeasurement
+    {
         return Ok(None);
     }
     let Some(with_loop) = arm_mode(closed).cloned() else { return Ok(None) };
@@ -232,7 +239,10 @@ pub fn analyse_result_cached(run: &Run, res: &SimResult, opts: AnalysisOptions, 
     };
     let step_time = run.params.get(crate::params::ParamKey::InputStepTime);
     // a speed loop is judged by the speed it controls: overshoot and settling of motor.speed
-    let step_metrics = if run.fidelity.speed_loop == crate::robot::SpeedLoop::Pi {
+    let step_metrics = if res.distance.is_some() {
+        // no step to measure: the reference reverses at the triggers
+        None
+    } else if run.fidelity.speed_loop == crate::robot::SpeedLoop::Pi {
         step_metrics::compute_for(res, Signal::MotorSpeed, step_time)
     } else {
         step_metrics::compute(res, step_time)
@@ -271,6 +281,7 @@ pub fn analyse_result_cached(run: &Run, res: &SimResult, opts: AnalysisOptions, 
     let loop_effect = loop_effect(run, &lin.modes)?;
     Ok(Analysis {
         loop_effect,
+        distance: res.distance.clone(),
         scenario: run.scenario.name().into(),
         modes: lin.modes,
         real_poles: lin.real_poles,

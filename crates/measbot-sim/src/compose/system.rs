@@ -260,11 +260,10 @@ impl System {
     /// F = f(δ) + d·(v_a − v_b).
     pub(super) fn coupling_force<T: Real>(&self, c: &Coupling, x: &[T]) -> T {
         let rate = self.vel(c.a, x) - self.vel(c.b, x);
-        let mut f = T::from(c.damping) * rate;
-        if let Some(law) = &c.law {
-            f += law.force(self.deflection(c, x));
+        match &c.law {
+            Some(law) => law.force_with_rate(self.deflection(c, x), rate, c.damping),
+            None => T::from(c.damping) * rate,
         }
-        f
     }
 
     /// Loop current i (state, or the imposed source current).

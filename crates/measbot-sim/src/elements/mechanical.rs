@@ -101,12 +101,57 @@ pub enum SpringLaw {
         /// Period w of the tangent [m]; the singularity lies at |δ| = w/2.
         period_m: f64,
     },
+    /// MSL 4.0 `Translational.Components.ElastoGap` (n = 1): a contact that only pushes. In MSL's
+    /// variables s_rel = s_b − s_a = −δ, v_rel = −δ̇: contact = s_rel < s_rel0,
+    /// f_c = c·(s_rel − s_rel0), f_d2 = d·v_rel, f_d = f_d2 limited to [f_c, −f_c] (so the
+    /// contact never pulls), f = f_c + f_d in contact and 0 otherwise, flange_b.f = f; the force
+    /// on flange b's body is −f. Its damping is the law's `damping` (the `Spring`'s own is 0).
+    ElastoGap {
+        /// c [N/m].
+        stiffness: f64,
+        /// d [N·s/m].
+        damping: f64,
+        /// s_rel0 [m]: the gap at which contact begins (s_b − s_a at first touch).
+        s_rel0: f64,
+    },
 }
 
 impl SpringLaw {
-    /// Spring force F(δ).
+    /// Force F on flange b's body (positive in its direction, −F on flange a's) at deflection
+    /// δ = s_a − s_b and its rate δ̇: f(δ) + d·δ̇ for a spring with parallel damping d, the
+    /// ElastoGap's limited contact force for a gap.
+    pub fn force_with_rate<T: Real>(&self, deflection: T, rate: T, damping: f64) -> T {
+        match *self {
+            SpringLaw::ElastoGap { stiffness, damping, s_rel0 } => {
+                let s_rel = -deflection;
+                if s_rel.re() >= s_rel0 {
+                    return T::from(0.0);
+                }
+                let f_c = T::from(stiffness) * (s_rel - T::from(s_rel0));
+                let f_d2 = T::from(-damping) * rate;
+                let f_d = if f_d2.re() < f_c.re() {
+                    f_c
+                } else if f_d2.re() > -f_c.re() {
+                    -f_c
+                } else {
+                    f_d2
+                };
+                -(f_c + f_d)
+            }
+            _ => T::from(damping) * rate + self.force(deflection),
+        }
+    }
+
+    /// Spring force F(δ) (for a gap: its spring part alone, without the damping).
     pub fn force<T: Real>(&self, deflection: T) -> T {
         match *self {
+            SpringLaw::ElastoGap { stiffness, s_rel0, .. } => {
+                if (-deflection).re() < s_rel0 {
+                    T::from(stiffness) * (deflection + T::from(s_rel0))
+                } else {
+                    T::from(0.0)
+                }
+            }
             SpringLaw::Linear { stiffness } => T::from(stiffness) * deflection,
             SpringLaw::Tangent { stiffness, period_m } => {
                 T::from(period_m * stiffness / std::f64::consts::PI) * (T::from(std::f64::consts::PI / period_m) * deflection).tan()
@@ -123,6 +168,10 @@ impl SpringLaw {
                 // ∫ (K/a)·tan(a·δ) dδ = −(K/a²)·ln cos(a·δ)
                 -stiffness / (a * a) * (a * deflection).cos().ln()
             }
+            SpringLaw::ElastoGap { stiffness, s_rel0, .. } => {
+                let penetration = (s_rel0 + deflection).max(0.0);
+                0.5 * stiffness * penetration * penetration
+            }
         }
     }
 
@@ -131,6 +180,7 @@ impl SpringLaw {
         match *self {
             SpringLaw::Linear { .. } => None,
             SpringLaw::Tangent { period_m, .. } => Some(0.5 * period_m),
+            SpringLaw::ElastoGap { .. } => None,
         }
     }
 
@@ -142,6 +192,8 @@ impl SpringLaw {
                 let a = std::f64::consts::PI / period_m;
                 (force * a / stiffness).atan() / a
             }
+            // a pushing force F > 0 on b compresses the gap by F/c past its contact point
+            SpringLaw::ElastoGap { stiffness, s_rel0, .. } => force.max(0.0) / stiffness - s_rel0,
         }
     }
 

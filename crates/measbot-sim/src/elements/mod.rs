@@ -204,6 +204,7 @@ impl Component {
             Component::Inertia(_) => "Inertia",
             Component::Mass(_) => "Mass",
             Component::Damper(_) => "Damper",
+            Component::Spring(s) if matches!(s.law, SpringLaw::ElastoGap { .. }) => "ElastoGap",
             Component::Spring(_) => "SpringDamper",
             Component::Rigid(_) => "RigidConnection",
             Component::IdealGearR2T(_) => "IdealGearR2T",

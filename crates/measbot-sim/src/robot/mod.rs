@@ -7,6 +7,7 @@
 
 pub mod arm;
 pub mod belt;
+pub mod distance;
 pub mod motor;
 pub mod screw;
 pub mod sources;

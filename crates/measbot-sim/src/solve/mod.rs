@@ -6,6 +6,10 @@
 //!   exact to rounding.
 //! * [`adaptive`]: diffsol's error-controlled BDF, ESDIRK34, TR-BDF2 or Tsit45, restarted at the
 //!   input's discontinuity (the step), sampled by the solver's own interpolant.
+//! * State events ([`Switched`], [`integrate_switched`]): the adaptive methods watch an event
+//!   function g(x) on every accepted step, locate its crossing from g > 0 to g ≤ 0 on the step
+//!   by root finding on the solver's interpolant (not on the output grid), and restart there
+//!   with the next phase's dynamics.
 
 pub mod adaptive;
 pub mod zoh;
@@ -276,6 +280,79 @@ pub fn check_grid(t_end: f64, dt: f64) -> Result<(), SimError> {
         }));
     }
     Ok(())
+}
+
+/// A run whose dynamics switch at state events: phase k runs [`Self::dynamics`] until its
+/// [`Self::event`] function crosses from g > 0 to g ≤ 0; [`Self::switch`] then moves to phase
+/// k + 1 (the distance measurement: approach one surface until the contact sensor triggers,
+/// then the other).
+pub trait Switched {
+    /// The current phase's dynamics.
+    fn dynamics(&self) -> &dyn Dynamics;
+    /// The current phase's event function g(x); None when the phase ends with the run.
+    fn event(&self, x: &[f64]) -> Option<f64>;
+    /// Moves to the next phase at the located event time `t` with the state `x` there (it may
+    /// change the state, e.g. reset a controller).
+    fn switch(&mut self, t: f64, x: &mut [f64]) -> Result<(), SimError>;
+}
+
+/// One located state event.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EventHit {
+    /// Event time t_e [s]: the first time with g ≤ 0, located to a few ulp of t on the step.
+    pub time: f64,
+    /// The state at t_e (before [`Switched::switch`]).
+    pub state: Vec<f64>,
+}
+
+/// A run with no events: one phase, `system` throughout.
+struct Unswitched<'a>(&'a dyn Dynamics);
+
+impl Switched for Unswitched<'_> {
+    fn dynamics(&self) -> &dyn Dynamics {
+        self.0
+    }
+    fn event(&self, _x: &[f64]) -> Option<f64> {
+        None
+    }
+    fn switch(&mut self, _t: f64, _x: &mut [f64]) -> Result<(), SimError> {
+        Ok(())
+    }
+}
+
+/// Integrates a [`Switched`] run from `x0`, sampled at k·dt up to `t_end`, with its events.
+/// Events need an adaptive method (their location comes from its steps and interpolant):
+/// `auto` picks Tsit45 or BDF as for any nonlinear model, `exact` is refused.
+pub fn integrate_switched(
+    run: &mut dyn Switched,
+    x0: &[f64],
+    t_end: f64,
+    dt: f64,
+    method: Method,
+    tol: Tolerances,
+) -> Result<(StateSamples, Vec<EventHit>), SimError> {
+    check_grid(t_end, dt)?;
+    let method = match method {
+        Method::Auto => {
+            if stiffness(run.dynamics(), x0).ratio.is_some_and(|r| r > 1e5) {
+                Method::Bdf
+            } else {
+                Method::Tsit45
+            }
+        }
+        Method::ExactZoh => {
+            return Err(SimError::invalid_model(
+                "solver.method=exact",
+                "a run with state events (contact triggers) needs an adaptive method: the event is located on its steps; use auto, bdf, esdirk34, tr-bdf2 or tsit45",
+            ))
+        }
+        m => m,
+    };
+    let (out, hits) = adaptive::integrate_switched(run, x0, t_end, dt, method, tol)?;
+    if let Some(bad) = out.states.iter().position(|x| x.iter().any(|v| !v.is_finite())) {
+        return Err(SimError::simulation_failed_at(out.times[bad], "the solution is not finite"));
+    }
+    Ok((out, hits))
 }
 
 /// Integrates `system` from `x0` and samples at k·dt up to `t_end`.

@@ -510,6 +510,20 @@ pub(crate) fn build(net: &Network) -> Result<Structure, SimError> {
                             ),
                         )
                     }
+                    SpringLaw::ElastoGap { stiffness, damping, s_rel0 } => {
+                        let c = finite(name, "c", stiffness)?;
+                        finite(name, "d", damping)?;
+                        parameter(
+                            "c",
+                            c,
+                            unit,
+                            format!(
+                                "contact C (MSL ElastoGap): pushes with c·penetration (+ limited d = {} N·s/m) once s_b − s_a < s_rel0 = {} m, nothing before",
+                                fmt_num(damping),
+                                fmt_num(s_rel0)
+                            ),
+                        )
+                    }
                 };
                 let damping = finite(name, "d", s.damping)?;
                 let storage = if damping != 0.0 {
