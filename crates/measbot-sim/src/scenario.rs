@@ -93,7 +93,7 @@ impl Scenario {
             Scenario::RobotCurrentStep => "Tasks 7–8 and 11: the whole robot, a 3.9 A current step at t = 2 s from an ideal current source. Watch the arm oscillate on its spring; check the limits (Task 9).",
             Scenario::RobotNonlinearSpring => "Seed 001, exercise 6: the arm spring follows F = (0.0012·K/π)·tan(π/0.0012·(s − s0)), stiffening towards its 0.6 mm singularity. Compare with the linear spring.",
             Scenario::RobotCurrentController => "Section 1.2.1: a PI current controller (output saturated at ±60 V) drives the motor with its real R and L instead of an ideal current source.",
-            Scenario::RobotSpeedControl => "Section 1.2.2: a PI speed controller on the tachometer voltage (14 V/krpm) commands the motor current; the speed reference steps to 1000 rpm at t = 0.5 s from the held arm. Read overshoot and settling time of motor.speed, and compare the arm mode's damping with and without the loop (Analysis).",
+            Scenario::RobotSpeedControl => "Section 1.2.2: a PI speed controller on the tachometer voltage (14 V/krpm) commands the motor current; from rest it first catches the robot sagging under gravity, then the speed reference steps to 1000 rpm at t = 1 s. Read overshoot and settling time of motor.speed, and compare the arm mode's damping with and without the loop (Analysis).",
             Scenario::RobotDistanceMeasurement => "Chapter 1, the robot's job: the speed loop drives the arm down at 20 mm/s until its contact sensor touches the lower surface (−20 mm), then up to the upper one (+30 mm). The distance comes from the screw angle at the two triggers; the error is the spring deflection the nut leads the arm by. Sweep distance.approach_speed to see it grow.",
         }
     }
@@ -131,7 +131,14 @@ impl Scenario {
                 belt: Compliance::Elastic,
                 ..Fidelity::default()
             },
-            Scenario::RobotSpeedControl | Scenario::RobotDistanceMeasurement => Fidelity {
+            // from rest, like the lab's other robot scenarios (and exportable to Modelica): the loop
+            // first catches the robot sagging under gravity, the speed step comes after that
+            Scenario::RobotSpeedControl => Fidelity {
+                speed_loop: SpeedLoop::Pi,
+                ..Fidelity::default()
+            },
+            // held at equilibrium, so the triggers see the approach, not the start transient
+            Scenario::RobotDistanceMeasurement => Fidelity {
                 speed_loop: SpeedLoop::Pi,
                 start: Start::Equilibrium,
                 ..Fidelity::default()
@@ -154,7 +161,7 @@ impl Scenario {
     /// Default horizon [s].
     pub fn t_end(self) -> f64 {
         if self == Scenario::RobotSpeedControl {
-            2.0
+            2.5
         } else if self == Scenario::RobotDistanceMeasurement {
             5.0
         } else if self.is_motor() {
@@ -182,7 +189,7 @@ impl Scenario {
             p.set(K::InputStepTime, 0.01).expect("in range");
         }
         if self == Scenario::RobotSpeedControl {
-            p.set(K::InputStepTime, 0.5).expect("in range");
+            p.set(K::InputStepTime, 1.0).expect("in range");
         }
         if self == Scenario::RobotDistanceMeasurement {
             p.set(K::InputStepTime, 0.1).expect("in range");
@@ -421,7 +428,7 @@ impl Run {
                 crate::params::fmt_num(p.get(K::ControllerVoltageLimit))
             ),
             Scenario::RobotSpeedControl => format!(
-                "Section 1.2.2: a PI speed controller on the tachometer voltage (14 V/krpm) commands the motor current; the speed reference steps to {} rad/s ({} rpm) at t = {} s. Read overshoot and settling time of motor.speed, and compare the arm mode's damping with and without the loop (Analysis).",
+                "Section 1.2.2: a PI speed controller on the tachometer voltage (14 V/krpm) commands the motor current; from rest it first catches the robot sagging under gravity, then the speed reference steps to {} rad/s ({} rpm) at t = {} s. Read overshoot and settling time of motor.speed, and compare the arm mode's damping with and without the loop (Analysis).",
                 crate::params::fmt_num(p.get(K::SpeedLoopReference)),
                 crate::params::fmt_num((p.get(K::SpeedLoopReference) / crate::params::RAD_PER_S_PER_RPM * 10.0).round() / 10.0),
                 crate::params::fmt_num(p.get(K::InputStepTime))

@@ -613,6 +613,12 @@ impl ArrayFirst for Expr {
 /// `Measbot.<CamelCase scenario name>` with `experiment(StopTime = t_end, Interval = dt)`.
 /// Refused: a start at equilibrium (its nonzero start values are not exported yet).
 pub fn export_run(run: &Run) -> Result<String, SimError> {
+    if run.scenario == crate::scenario::Scenario::RobotDistanceMeasurement {
+        return Err(SimError::invalid_model(
+            "scenario robot-distance-measurement",
+            "its speed reference switches when the contact sensor triggers (state events measbot's solver locates), which the exported component model cannot express: export robot-speed-control for the robot with its speed loop",
+        ));
+    }
     if run.fidelity.start == crate::robot::Start::Equilibrium {
         return Err(SimError::invalid_model(
             "fidelity.start=equilibrium",

@@ -82,11 +82,19 @@ fn round_trip(run: &Run) -> (usize, f64) {
 
 #[test]
 fn every_scenario_round_trips_through_modelica_to_1e_9() {
-    for s in Scenario::ALL {
+    // the distance measurement switches its reference at state events: refused by export_run
+    // (`the_distance_measurement_is_not_exported`)
+    for s in Scenario::ALL.iter().filter(|s| **s != Scenario::RobotDistanceMeasurement) {
         let (n, worst) = round_trip(&Run::new(*s));
         assert!(n >= 4, "{}: {n} channels compared", s.name());
         eprintln!("{}: {n} channels, worst {worst:e}", s.name());
     }
+}
+
+#[test]
+fn the_distance_measurement_is_not_exported() {
+    let e = export_run(&Run::new(Scenario::RobotDistanceMeasurement)).unwrap_err().to_string();
+    assert!(e.contains("robot-distance-measurement") && e.contains("state events"), "{e}");
 }
 
 #[test]

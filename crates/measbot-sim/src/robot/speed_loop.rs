@@ -276,16 +276,17 @@ mod tests {
             let mut run = Run::new(Scenario::RobotSpeedControl);
             run.fidelity.electrical = electrical;
             run.fidelity.inductance = inductance;
-            assert_eq!(run.fidelity.start, Start::Equilibrium);
+            run.fidelity.start = Start::Equilibrium;
             let res = run.simulate().unwrap();
             let w = res.require(Signal::MotorSpeed).unwrap();
-            let k_step = res.times.iter().position(|&t| t >= 0.5).unwrap();
+            let t_step = run.params.get(K::InputStepTime);
+            let k_step = res.times.iter().position(|&t| t >= t_step).unwrap();
             let x = res.require(Signal::ArmPosition).unwrap();
             assert!(w[..k_step].iter().all(|v| v.abs() < 1e-9), "{electrical:?}: held before the step");
             assert!(x[..k_step].iter().all(|v| v.abs() < 1e-9), "{electrical:?}: the arm stays put");
             let w_ref = run.params.get(K::SpeedLoopReference);
             let last = *w.last().unwrap();
-            assert!((last - w_ref).abs() < 1e-3 * w_ref, "{electrical:?}: ω(2 s) = {last}, reference {w_ref}");
+            assert!((last - w_ref).abs() < 1e-3 * w_ref, "{electrical:?}: ω(t_end) = {last}, reference {w_ref}");
             let ut = *res.require(Signal::TachoVoltage).unwrap().last().unwrap();
             assert!((ut - 14.0).abs() < 0.02, "{electrical:?}: u_t = {ut} V at 1000 rpm");
             if electrical == Electrical::CurrentController {

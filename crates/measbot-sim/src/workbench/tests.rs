@@ -320,7 +320,8 @@ fn a_subsystem_takes_the_model_parameters_its_components_use() {
 
 #[test]
 fn every_scenario_opens_as_a_diagram_that_checks_and_is_laid_out() {
-    for s in Scenario::ALL {
+    // the distance measurement is event-driven and not exported (see modelica::import_tests)
+    for s in Scenario::ALL.iter().filter(|s| **s != Scenario::RobotDistanceMeasurement) {
         let run = Run::new(*s);
         let d = Document::from_run(&run).unwrap_or_else(|e| panic!("{}: {e}", s.name()));
         let c = d.check();
