@@ -172,6 +172,10 @@ fn run(argv: &[String]) -> Result<(), String> {
                 let v = if log { from * (to / from).powf(s) } else { from + (to - from) * s };
                 let mut run = base.clone();
                 run.params.set(key, v).map_err(|e| e.to_string())?;
+                if run.scenario == measbot_sim::scenario::Scenario::RobotDistanceMeasurement {
+                    // a slower approach needs longer to reach both surfaces
+                    run.t_end = run.t_end.max(measbot_sim::robot::distance::time_needed(&run.params));
+                }
                 let an = analyse(
                     &run,
                     AnalysisOptions {

@@ -392,3 +392,41 @@ fn any_set_value_is_simulated_or_refused_by_name() {
     // both sides were exercised
     assert!(exits[0] >= 5 && exits[1] >= 5, "accepted {}, refused {}", exits[0], exits[1]);
 }
+
+/// The robot's job and its speed loop are listed, and the sweep over the approach speed gives the
+/// distance error per speed: 2·b_a·v/k_a for a slow approach (derived from the data sheet's
+/// b_a = 25 N·s/m and k_a = 75 kN/m), growing with the speed.
+#[test]
+fn distance_measurement_sweeps_over_the_approach_speed() {
+    let (code, out, err) = cli(&["scenarios"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("robot-speed-control") && out.contains("robot-distance-measurement"), "{out}");
+    let (code, out, err) = cli(&[
+        "sweep",
+        "--scenario",
+        "robot-distance-measurement",
+        "--param",
+        "distance.approach_speed",
+        "--from",
+        "0.0025",
+        "--to",
+        "0.005",
+        "--steps",
+        "2",
+        "--set",
+        "distance.upper_surface=0.005",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 2);
+    for r in rows {
+        let speed = r["distance.approach_speed"].as_f64().unwrap();
+        let error = r["distance_error_m"].as_f64().unwrap_or_else(|| panic!("{r}"));
+        let expected = 2.0 * 25.0 * speed / 75e3;
+        assert!((error - expected).abs() < 2e-3 * expected, "v = {speed}: {error} vs {expected}");
+        assert!((r["measured_distance_m"].as_f64().unwrap() - 0.025 - error).abs() < 1e-12);
+    }
+}

@@ -224,7 +224,8 @@ impl ParamInfo {
     /// zero defaults (the dampings): 0…2000 N·s/m for the arm spring (critical damping of the arm
     /// mode, 2·√(k·m) = 2·√(75000·5.5) ≈ 1284 N·s/m, lies inside), 0…200 N·s/m for the belt; the
     /// source amplitudes: the
-    /// motor's ±18.7 A pulse current and ±60 V terminal voltage (Figure A.3); otherwise 0…4×.
+    /// motor's ±18.7 A pulse current and ±60 V terminal voltage (Figure A.3); the speed
+    /// reference ±6000 rpm; the surfaces 0…∓100 mm; otherwise 0…4× (4×…0 for a negative default).
     pub fn explore_range(&self, default: f64) -> (f64, f64) {
         let (lo, hi) = match (self.scale, default) {
             (Scale::Log, d) if d > 0.0 => (d / 10.0, d * 10.0),
@@ -241,6 +242,11 @@ impl ParamInfo {
                 "input.voltage" => (-60.0, 60.0),
                 "input.step_time" => (0.0, 10.0),
                 "motor.inductance_split" => (0.01, 0.99),
+                // ±6000 rpm, the maximum speed (Figure A.3)
+                "speed_loop.reference" => (-6000.0 * RAD_PER_S_PER_RPM, 6000.0 * RAD_PER_S_PER_RPM),
+                "distance.lower_surface" => (-0.1, 0.0),
+                "distance.upper_surface" => (0.0, 0.1),
+                _ if d < 0.0 => (4.0 * d, 0.0),
                 _ => (0.0, 4.0 * d),
             },
         };

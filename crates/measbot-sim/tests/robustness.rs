@@ -27,6 +27,7 @@ const FIDELITY: &[(&str, &[&str])] = &[
     ("fidelity.arm_coupling", &["elastic", "rigid"]),
     ("fidelity.spring_law", &["linear", "nonlinear"]),
     ("fidelity.start", &["rest", "equilibrium"]),
+    ("fidelity.speed_loop", &["off", "pi"]),
 ];
 
 fn model_keys() -> Vec<K> {
@@ -75,6 +76,20 @@ fn conflict(run: &Run) -> Option<Vec<String>> {
     let o = options(run);
     let (source, inductance) = (o["fidelity.source"], o["fidelity.inductance"]);
     let named = |keys: &[&str]| Some(keys.iter().map(|k| format!("{k}={}", o[k])).collect());
+    // in the order the builder refuses them: the distance measurement's surfaces and drive,
+    // then the network (the speed loop commands a current), then the composer
+    if run.scenario == Scenario::RobotDistanceMeasurement {
+        let p = &run.params;
+        if !(p.get(K::DistanceLowerSurface) < 0.0 && p.get(K::DistanceUpperSurface) > 0.0) {
+            return Some(vec!["distance.lower_surface".into(), "lower < 0 < upper".into()]);
+        }
+        if o["fidelity.speed_loop"] != "pi" || o["fidelity.load"] != "robot" {
+            return named(&["fidelity.load", "fidelity.speed_loop"]);
+        }
+    }
+    if o["fidelity.speed_loop"] == "pi" && source == "voltage" {
+        return named(&["fidelity.speed_loop", "fidelity.source"]);
+    }
     if source == "current" && inductance != "none" {
         return named(&["fidelity.source", "fidelity.inductance"]);
     }

@@ -158,7 +158,11 @@ fn phases(p: &Parameters, f: &Fidelity) -> Result<(Phases, Model), SimError> {
     if f.speed_loop != super::SpeedLoop::Pi || f.load != super::Load::Robot {
         return Err(SimError::invalid_model(
             "scenario robot-distance-measurement",
-            "the arm approaches the surfaces at a set speed: it needs the whole robot with the speed loop (fidelity.load=robot, fidelity.speed_loop=pi)",
+            format!(
+                "the arm approaches the surfaces at a set speed: it needs the whole robot with the speed loop, not fidelity.load={} with fidelity.speed_loop={} (set fidelity.load=robot, fidelity.speed_loop=pi)",
+                f.load.as_str(),
+                f.speed_loop.as_str()
+            ),
         ));
     }
     let w = motor_speed_for(p, p.get(K::DistanceApproachSpeed));
@@ -201,6 +205,34 @@ fn phases(p: &Parameters, f: &Fidelity) -> Result<(Phases, Model), SimError> {
         },
         model,
     ))
+}
+
+/// The horizon [s] a run needs to reach both triggers at a steady approach, with 1 s to spare:
+/// t_step + (|x_1| + (x_2 − x_1))/v_app + 1.
+pub fn time_needed(p: &Parameters) -> f64 {
+    let (lower, upper) = (p.get(K::DistanceLowerSurface), p.get(K::DistanceUpperSurface));
+    p.get(K::InputStepTime) + (lower.abs() + (upper - lower)) / p.get(K::DistanceApproachSpeed) + 1.0
+}
+
+/// The approach speeds of a sweep around `v` [m/s]: `n` log-spaced from v/4 to 4·v, within the
+/// parameter's range.
+pub fn sweep_speeds(v: f64, n: usize) -> Vec<f64> {
+    let info = crate::params::info_for(K::DistanceApproachSpeed);
+    let (lo, hi) = ((v / 4.0).max(info.min * 1.000_001), (4.0 * v).min(info.max));
+    (0..n)
+        .map(|k| if n == 1 { v } else { lo * (hi / lo).powf(k as f64 / (n - 1) as f64) })
+        .collect()
+}
+
+/// One point of a sweep over the approach speed: `run` at v_app = `v`, its horizon lengthened to
+/// [`time_needed`] when shorter (a slower approach takes longer to reach the surfaces).
+pub fn at_approach_speed(run: &crate::scenario::Run, v: f64) -> Result<(crate::scenario::Run, DistanceMeasurement), SimError> {
+    let mut r = run.clone();
+    r.params.set(K::DistanceApproachSpeed, v)?;
+    r.t_end = r.t_end.max(time_needed(&r.params));
+    let (_, hits, systems, _) = integrate(&r)?;
+    let m = measurement(&r, &hits, &systems)?;
+    Ok((r, m))
 }
 
 /// Runs the measurement: the samples, the event hits, the phases' systems (for the outputs) and

@@ -19,7 +19,7 @@ pub fn add(net: &mut Network, p: &Parameters, f: &Fidelity, shaft: &str, speed_r
     let name = if f.speed_loop == SpeedLoop::Pi {
         if f.electrical == Electrical::VoltageSource {
             return Err(SimError::invalid_model(
-                "fidelity.speed_loop=pi",
+                "fidelity.speed_loop=pi with fidelity.source=voltage",
                 "the speed controller commands a current: use fidelity.source=current (ideal current source) or controller (PI current controller, ±60 V)",
             ));
         }
