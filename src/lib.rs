@@ -10,6 +10,7 @@
 #![warn(missing_docs)]
 
 pub mod app;
+pub mod distance_sweep;
 pub mod link;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod native;

@@ -184,6 +184,9 @@ pub struct AppState {
     pub bond_graph_highlight: Option<String>,
     /// How many times the bond graph was built this session.
     pub bond_graph_builds: u64,
+    /// The distance measurement's sweep over the approach speed (started from the analysis
+    /// panel; cleared when the settings change).
+    pub distance_sweep: Option<crate::distance_sweep::DistanceSweep>,
 }
 
 impl AppState {
@@ -219,6 +222,7 @@ impl AppState {
             bond_graph_for: None,
             bond_graph_highlight: None,
             bond_graph_builds: 0,
+            distance_sweep: None,
         };
         s.recompute();
         s
@@ -371,6 +375,9 @@ impl AppState {
             Err(e) => self.error = Some(e),
         }
         self.cursor_s = self.cursor_s.clamp(0.0, self.run.t_end);
+        if self.distance_sweep.as_ref().is_some_and(|s| s.run != self.run) {
+            self.distance_sweep = None;
+        }
         self.refresh_bond_graph();
         self.solve_ms = start.elapsed().as_secs_f64() * 1e3;
     }

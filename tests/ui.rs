@@ -694,3 +694,47 @@ fn arrow_keys_step_a_slider_finely() {
     let ratio = after / before;
     assert!(ratio > 1.0 && ratio < 1.1, "one arrow step: ×{ratio}");
 }
+
+/// The robot's job through the UI: pick the distance measurement, read its error in the analysis
+/// panel, run the sweep over the approach speed (one run per frame) and find its points: the
+/// error grows with the speed at the slow end (2·b_a·v/k_a: 3.3 µm at 5 mm/s), and the speed
+/// loop is a fidelity switch of the bar.
+#[test]
+fn distance_measurement_and_its_approach_speed_sweep() {
+    // opened as from a link (the scenario list's last entry lies below the popup's fold)
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1440.0, 900.0))
+        .with_max_steps(64)
+        .build_ui_state(
+            |ui, state: &mut AppState| measbot::ui::show(ui, state),
+            AppState::from_fragment("scenario=robot-distance-measurement"),
+        );
+    h.run();
+    assert_eq!(h.state().run.scenario, Scenario::RobotDistanceMeasurement);
+    let d = h.state().analysis.as_ref().unwrap().distance.clone().unwrap();
+    let e = d.error_m.unwrap();
+    assert!(e > 1e-6 && e < 3e-5, "error {e} m");
+    h.get_by_label_contains("Sweep the approach speed").click();
+    for _ in 0..40 {
+        h.step();
+        if h.state().distance_sweep.as_ref().is_some_and(|s| !s.running()) {
+            break;
+        }
+    }
+    h.run();
+    let sweep = h.state().distance_sweep.clone().expect("a sweep");
+    assert!(sweep.failure.is_none(), "{:?}", sweep.failure);
+    assert_eq!(sweep.points.len(), measbot::distance_sweep::SWEEP_POINTS);
+    let (v0, m0) = &sweep.points[0];
+    assert!((v0 - 0.005).abs() < 1e-9);
+    let e0 = m0.error_m.unwrap();
+    assert!((e0 - 2.0 * 25.0 * v0 / 75e3).abs() < 0.05 * e0, "slowest: {e0} m");
+    assert!(sweep.points[1].1.error_m.unwrap() > e0, "the error grows with the speed");
+    assert!(h.query_by_label_contains("oscillation part").is_some());
+    h.get_by_label("Speed loop").click();
+    h.run();
+    h.get_by_label("off").click();
+    h.run();
+    // the distance measurement needs its speed loop: refused by name, the loop stays on
+    assert_eq!(h.state().run.fidelity.speed_loop, measbot_sim::robot::SpeedLoop::Pi);
+}

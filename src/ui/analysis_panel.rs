@@ -82,6 +82,11 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             }
         });
 
+    super::distance::show(ui, state);
+    let Some(a) = state.analysis.as_ref() else {
+        return;
+    };
+
     egui::CollapsingHeader::new("What reduces the oscillation? (Task 12)")
         .open(open)
         .default_open(true)

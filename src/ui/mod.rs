@@ -6,6 +6,7 @@
 pub mod analysis_panel;
 pub mod animation;
 pub mod bond_graph;
+pub mod distance;
 pub mod params_panel;
 pub mod plots;
 pub mod scenario_bar;

@@ -1,7 +1,7 @@
 //! Scenario presets with their lab task, fidelity switches, horizon and the global actions.
 
 use crate::state::{AppState, Request};
-use measbot_sim::robot::{Compliance, Electrical, InductanceModel, Load, Ripple, SpringLawChoice, Start};
+use measbot_sim::robot::{Compliance, Electrical, InductanceModel, Load, Ripple, SpeedLoop, SpringLawChoice, Start};
 use measbot_sim::scenario::Scenario;
 use measbot_sim::solve::Method;
 
@@ -149,6 +149,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         choice(ui, state, "Load", Load::KEY, f.load, Load::ALL, Load::as_str);
         choice(ui, state, "Start", Start::KEY, f.start, Start::ALL, Start::as_str);
         choice(ui, state, "Tacho ripple", Ripple::KEY, f.tacho_ripple, Ripple::ALL, Ripple::as_str);
+        choice(ui, state, "Speed loop", SpeedLoop::KEY, f.speed_loop, SpeedLoop::ALL, SpeedLoop::as_str);
         choice(ui, state, "Solver", Method::KEY, state.run.method, Method::ALL, Method::as_str);
         let mut t_end = state.run.t_end;
         let r = ui.add(
