@@ -162,7 +162,15 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         choice(ui, state, "Load", Load::KEY, f.load, Load::ALL, Load::as_str);
         choice(ui, state, "Start", Start::KEY, f.start, Start::ALL, Start::as_str);
         choice(ui, state, "Tacho ripple", Ripple::KEY, f.tacho_ripple, Ripple::ALL, Ripple::as_str);
-        choice(ui, state, "Speed loop", SpeedLoop::KEY, f.speed_loop, SpeedLoop::ALL, SpeedLoop::as_str);
+        choice(
+            ui,
+            state,
+            "Speed loop",
+            SpeedLoop::KEY,
+            f.speed_loop,
+            SpeedLoop::ALL,
+            SpeedLoop::as_str,
+        );
         choice(ui, state, "Solver", Method::KEY, state.run.method, Method::ALL, Method::as_str);
         let mut t_end = state.run.t_end;
         let r = ui.add(

@@ -185,7 +185,13 @@ pub fn analysis_text(run: &Run, a: &Analysis) -> String {
         }
     }
     if let Some(d) = &a.distance {
-        let _ = writeln!(s, "\ndistance measurement (chapter 1): surfaces at {} m and {} m, approach at {} m/s", fmt_num(d.lower_surface_m), fmt_num(d.upper_surface_m), fmt_num(d.approach_speed_m_per_s));
+        let _ = writeln!(
+            s,
+            "\ndistance measurement (chapter 1): surfaces at {} m and {} m, approach at {} m/s",
+            fmt_num(d.lower_surface_m),
+            fmt_num(d.upper_surface_m),
+            fmt_num(d.approach_speed_m_per_s)
+        );
         for t in &d.triggers {
             let _ = writeln!(
                 s,
@@ -229,7 +235,10 @@ fn sweep_row(a: &Analysis) -> Vec<(&'static str, Option<f64>)> {
         ("limits_exceeded", Some(a.limits.iter().filter(|l| l.exceeded).count() as f64)),
         ("measured_distance_m", a.distance.as_ref().and_then(|d| d.measured_distance_m)),
         ("distance_error_m", a.distance.as_ref().and_then(|d| d.error_m)),
-        ("deflection_difference_m", a.distance.as_ref().and_then(|d| d.deflection_difference_m)),
+        (
+            "deflection_difference_m",
+            a.distance.as_ref().and_then(|d| d.deflection_difference_m),
+        ),
         ("quasi_static_error_m", a.distance.as_ref().map(|d| d.quasi_static_error_m)),
     ]
 }

@@ -400,7 +400,10 @@ fn any_set_value_is_simulated_or_refused_by_name() {
 fn distance_measurement_sweeps_over_the_approach_speed() {
     let (code, out, err) = cli(&["scenarios"]);
     assert_eq!(code, 0, "{err}");
-    assert!(out.contains("robot-speed-control") && out.contains("robot-distance-measurement"), "{out}");
+    assert!(
+        out.contains("robot-speed-control") && out.contains("robot-distance-measurement"),
+        "{out}"
+    );
     let (code, out, err) = cli(&[
         "sweep",
         "--scenario",

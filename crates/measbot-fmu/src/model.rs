@@ -95,6 +95,11 @@ impl Model {
         match &source.config {
             Config::Scenario { scenario, sets } => {
                 let sc = Scenario::parse(scenario).map_err(|e| e.to_string())?;
+                if sc == Scenario::RobotDistanceMeasurement {
+                    // its speed reference switches at the contact triggers (state events located
+                    // by measbot's solver): the FMU's fixed model would be another run
+                    return Err("robot-distance-measurement switches its speed reference when the contact sensor triggers (state events), which an FMU of the composed model cannot reproduce: export robot-speed-control for the robot with its speed loop".into());
+                }
                 let mut run = Run::new(sc);
                 for (k, v) in sets {
                     run.set(k, v).map_err(|e| format!("--set {k}={v}: {e}"))?;

@@ -323,7 +323,11 @@ pub fn channels_csv(times: &[f64], channels: &[Channel]) -> String {
 
 /// The probes of a run at its samples. A switched run has one system per phase
 /// (`systems[k]` from `switch_times[k − 1]` on, right-continuous); a plain run one system.
-fn sample_channels(systems: &[&crate::compose::System], switch_times: &[f64], samples: &solve::StateSamples) -> Result<Vec<Channel>, SimError> {
+fn sample_channels(
+    systems: &[&crate::compose::System],
+    switch_times: &[f64],
+    samples: &solve::StateSamples,
+) -> Result<Vec<Channel>, SimError> {
     let Some(first) = systems.first() else {
         return Ok(Vec::new());
     };

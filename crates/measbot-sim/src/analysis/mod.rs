@@ -153,7 +153,9 @@ fn loop_effect(run: &Run, closed: &[Mode]) -> Result<Option<LoopEffect>, SimErro
     {
         return Ok(None);
     }
-    let Some(with_loop) = arm_mode(closed).cloned() else { return Ok(None) };
+    let Some(with_loop) = arm_mode(closed).cloned() else {
+        return Ok(None);
+    };
     let open = crate::robot::Fidelity {
         speed_loop: crate::robot::SpeedLoop::Off,
         start: crate::robot::Start::Rest,
@@ -165,7 +167,9 @@ fn loop_effect(run: &Run, closed: &[Mode]) -> Result<Option<LoopEffect>, SimErro
     let (a, b) = sys.jacobians(&model.x0, &u);
     let c = linear::output_row(sys, &model.x0, &u, Signal::SpringForce.name()).unwrap_or_else(|| DVector::zeros(sys.n()));
     let lin = linear::modes(sys, &a, &b, &c, None)?;
-    let Some(without_loop) = arm_mode(&lin.modes).cloned() else { return Ok(None) };
+    let Some(without_loop) = arm_mode(&lin.modes).cloned() else {
+        return Ok(None);
+    };
     let explanation = format!(
         "arm mode with the speed loop: f_n = {:.3} Hz, ζ = {:.4}; without it ({}): f_n = {:.3} Hz, ζ = {:.4}. The loop feeds the motor speed back into the current, i.e. it acts like a damper b_ω = k_τ·k_t·K_p,ω on the motor shaft — damping the ideal current source lacks — but the arm moves relative to the motor on its spring, so only the part of the arm's motion the motor shares is damped.",
         with_loop.frequency_hz,

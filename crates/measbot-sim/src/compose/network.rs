@@ -215,7 +215,10 @@ impl Network {
                     c => {
                         return Err(SimError::invalid_model(
                             element(),
-                            format!("'{component}' is a {}, which has no deflection (probe a spring or a rigid connection)", c.type_name()),
+                            format!(
+                                "'{component}' is a {}, which has no deflection (probe a spring or a rigid connection)",
+                                c.type_name()
+                            ),
                         ))
                     }
                 }

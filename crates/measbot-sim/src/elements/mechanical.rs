@@ -122,7 +122,11 @@ impl SpringLaw {
     /// ElastoGap's limited contact force for a gap.
     pub fn force_with_rate<T: Real>(&self, deflection: T, rate: T, damping: f64) -> T {
         match *self {
-            SpringLaw::ElastoGap { stiffness, damping, s_rel0 } => {
+            SpringLaw::ElastoGap {
+                stiffness,
+                damping,
+                s_rel0,
+            } => {
                 let s_rel = -deflection;
                 if s_rel.re() >= s_rel0 {
                     return T::from(0.0);

@@ -125,11 +125,20 @@ fn class_of(c: &Component) -> Result<ClassAndModifiers, String> {
                 ("Measbot.TanSpring", vec![("c", stiffness), ("w", period_m), ("d", s.damping)])
             }
             (SpringLaw::Tangent { .. }, Domain::Rotational) => return Err("a rotational tangent spring has no Modelica class".into()),
-            (SpringLaw::ElastoGap { stiffness, damping, s_rel0 }, Domain::Translational) => (
+            (
+                SpringLaw::ElastoGap {
+                    stiffness,
+                    damping,
+                    s_rel0,
+                },
+                Domain::Translational,
+            ) => (
                 "Modelica.Mechanics.Translational.Components.ElastoGap",
                 vec![("c", stiffness), ("d", damping), ("s_rel0", s_rel0)],
             ),
-            (SpringLaw::ElastoGap { .. }, Domain::Rotational) => return Err("a rotational gap has no Modelica class here (MSL's is ElastoBacklash)".into()),
+            (SpringLaw::ElastoGap { .. }, Domain::Rotational) => {
+                return Err("a rotational gap has no Modelica class here (MSL's is ElastoBacklash)".into())
+            }
         },
         Component::Rigid(r) => match r.domain {
             Domain::Translational => ("Modelica.Mechanics.Translational.Components.Rod", vec![]),

@@ -220,7 +220,13 @@ pub fn sweep_speeds(v: f64, n: usize) -> Vec<f64> {
     let info = crate::params::info_for(K::DistanceApproachSpeed);
     let (lo, hi) = ((v / 4.0).max(info.min * 1.000_001), (4.0 * v).min(info.max));
     (0..n)
-        .map(|k| if n == 1 { v } else { lo * (hi / lo).powf(k as f64 / (n - 1) as f64) })
+        .map(|k| {
+            if n == 1 {
+                v
+            } else {
+                lo * (hi / lo).powf(k as f64 / (n - 1) as f64)
+            }
+        })
         .collect()
 }
 
@@ -383,7 +389,10 @@ mod tests {
             let expected = 2.0 * p.get(K::ArmFriction) * v / p.get(K::ArmSpringStiffness);
             let d = run.simulate().unwrap().distance.unwrap();
             let e = d.error_m.unwrap_or_else(|| panic!("{}", d.explanation));
-            assert!((e - expected).abs() < 1e-3 * expected, "v = {v}: error {e} m vs 2·b_a·v/k_a = {expected} m");
+            assert!(
+                (e - expected).abs() < 1e-3 * expected,
+                "v = {v}: error {e} m vs 2·b_a·v/k_a = {expected} m"
+            );
             assert!((e - d.deflection_difference_m.unwrap()).abs() < 1e-12, "error = δ₂ − δ₁");
             assert!((d.quasi_static_error_m - expected).abs() < 1e-15);
             // each trigger's spring force is the steady m·g ∓ b_a·v

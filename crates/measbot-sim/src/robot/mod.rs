@@ -426,7 +426,11 @@ mod tests {
         let mut peak = (0.0_f64, 0.0_f64);
         for k in 0..res.times.len() {
             peak = (peak.0.max(d[k].abs()), peak.1.max(e[k].abs()));
-            assert!((d[k] - (nut[k] - arm[k])).abs() <= 1e-9 * (1e-3 + nut[k].abs()), "t = {}", res.times[k]);
+            assert!(
+                (d[k] - (nut[k] - arm[k])).abs() <= 1e-9 * (1e-3 + nut[k].abs()),
+                "t = {}",
+                res.times[k]
+            );
             assert!((e[k] - (r1 * phi_m[k] - r2 * phi_2[k])).abs() <= 1e-9 * (1e-3 + (r1 * phi_m[k]).abs()));
             assert!((f[k] - p.get(K::ArmSpringStiffness) * d[k]).abs() <= 1e-9 * f[k].abs().max(1.0));
             assert!((fb[k] - p.get(K::BeltStiffness) * e[k]).abs() <= 1e-9 * fb[k].abs().max(1.0));
@@ -434,7 +438,10 @@ mod tests {
         assert!(peak.0 > 1e-4 && peak.1 > 1e-6, "the channels move: {peak:?}");
         let col = res.to_csv();
         let header = col.lines().next().unwrap();
-        assert!(header.contains("spring.deflection [m]") && header.contains("belt.elongation [m]"), "{header}");
+        assert!(
+            header.contains("spring.deflection [m]") && header.contains("belt.elongation [m]"),
+            "{header}"
+        );
         // held at equilibrium the arm hangs m·g/k_a below the nut (δ > 0)
         let mut held = Run::new(Scenario::RobotCurrentStep);
         held.fidelity.start = super::Start::Equilibrium;

@@ -42,7 +42,12 @@ fn tachometer(net: &mut Network, p: &Parameters, ripple: bool, shaft: &str) -> R
     };
     net.add("tacho.speed", speed)?;
     net.connect(shaft, "tacho.speed.flange")?;
-    net.add("tacho.gain", Block::Gain { k: p.get(K::TachoGradient) })?;
+    net.add(
+        "tacho.gain",
+        Block::Gain {
+            k: p.get(K::TachoGradient),
+        },
+    )?;
     net.connect("tacho.speed.w", "tacho.gain.u")?;
     if !ripple {
         return Ok("tacho.gain.y".into());
@@ -54,7 +59,12 @@ fn tachometer(net: &mut Network, p: &Parameters, ripple: bool, shaft: &str) -> R
     };
     net.add("tacho.angle", angle)?;
     net.connect(shaft, "tacho.angle.flange")?;
-    net.add("tacho.cycles", Block::Gain { k: p.get(K::TachoRippleCycles) })?;
+    net.add(
+        "tacho.cycles",
+        Block::Gain {
+            k: p.get(K::TachoRippleCycles),
+        },
+    )?;
     net.connect("tacho.angle.phi", "tacho.cycles.u")?;
     net.add("tacho.sin", Block::Sin)?;
     net.connect("tacho.cycles.y", "tacho.sin.u")?;
@@ -111,7 +121,14 @@ fn speed_controller(net: &mut Network, p: &Parameters, reference: StepSignal, ta
 /// command into the motor current — an ideal `SignalCurrent` named `source` (`controller` =
 /// false) or the PI current controller into a `SignalVoltage` named `controller` with an
 /// ammeter. Returns the source's name: its pins `p` and `n` close the motor loop.
-pub fn add(net: &mut Network, p: &Parameters, ripple: bool, controller: bool, reference: StepSignal, shaft: &str) -> Result<&'static str, SimError> {
+pub fn add(
+    net: &mut Network,
+    p: &Parameters,
+    ripple: bool,
+    controller: bool,
+    reference: StepSignal,
+    shaft: &str,
+) -> Result<&'static str, SimError> {
     let tacho = tachometer(net, p, ripple, shaft)?;
     let command = speed_controller(net, p, reference, &tacho)?;
     if !controller {
@@ -234,7 +251,12 @@ mod tests {
         };
         let model = robot::build(&Parameters::default(), &f).unwrap();
         let (a, _) = model.system.jacobians(&model.x0, &model.system.input(1.0));
-        let l = a.complex_eigenvalues().iter().copied().find(|l| l.im > 0.0).expect("a complex pair");
+        let l = a
+            .complex_eigenvalues()
+            .iter()
+            .copied()
+            .find(|l| l.im > 0.0)
+            .expect("a complex pair");
         assert!((l.norm() - 30.0).abs() < 1e-9, "ω_n = {}", l.norm());
         assert!((-l.re / l.norm() - 0.7).abs() < 1e-12, "ζ = {}", -l.re / l.norm());
     }
@@ -260,7 +282,12 @@ mod tests {
             let x: Vec<f64> = (0..sys.n()).map(|k| ((k * 7 + seed * 13) % 17) as f64 * 0.37 - 2.0).collect();
             sys.outputs(&x, &sys.input(3.0), &mut out);
             assert!(out[tacho].abs() > 1e-3);
-            assert!((out[tacho] - out[feedback]).abs() <= 1e-12 * out[tacho].abs(), "{} vs {}", out[tacho], out[feedback]);
+            assert!(
+                (out[tacho] - out[feedback]).abs() <= 1e-12 * out[tacho].abs(),
+                "{} vs {}",
+                out[tacho],
+                out[feedback]
+            );
         }
     }
 
@@ -286,7 +313,10 @@ mod tests {
             assert!(x[..k_step].iter().all(|v| v.abs() < 1e-9), "{electrical:?}: the arm stays put");
             let w_ref = run.params.get(K::SpeedLoopReference);
             let last = *w.last().unwrap();
-            assert!((last - w_ref).abs() < 1e-3 * w_ref, "{electrical:?}: ω(t_end) = {last}, reference {w_ref}");
+            assert!(
+                (last - w_ref).abs() < 1e-3 * w_ref,
+                "{electrical:?}: ω(t_end) = {last}, reference {w_ref}"
+            );
             let ut = *res.require(Signal::TachoVoltage).unwrap().last().unwrap();
             assert!((ut - 14.0).abs() < 0.02, "{electrical:?}: u_t = {ut} V at 1000 rpm");
             if electrical == Electrical::CurrentController {

@@ -372,7 +372,11 @@ mod tests {
             let mut t = (2.0 * h / G).sqrt();
             let mut speed = G * t;
             for hit in &hits {
-                assert!((hit.time - t).abs() < 1e-12, "{method:?}: event at {} s, closed form {t} s", hit.time);
+                assert!(
+                    (hit.time - t).abs() < 1e-12,
+                    "{method:?}: event at {} s, closed form {t} s",
+                    hit.time
+                );
                 assert!(hit.state[0].abs() < 1e-12 && (hit.state[1] + speed).abs() < 1e-9);
                 speed *= e;
                 t += 2.0 * speed / G;
@@ -389,7 +393,11 @@ mod tests {
     /// The exact ZOH path cannot locate events: refused by name.
     #[test]
     fn exact_method_is_refused_for_events() {
-        let mut run = Bouncing { bounces: 1, left: 1, e: 0.5 };
+        let mut run = Bouncing {
+            bounces: 1,
+            left: 1,
+            e: 0.5,
+        };
         let tol = Tolerances { rtol: 1e-9, atol: 1e-12 };
         let err = integrate_switched(&mut run, &[1.0, 0.0], 1.0, 0.1, Method::ExactZoh, tol).unwrap_err();
         assert!(err.to_string().contains("adaptive"), "{err}");

@@ -510,7 +510,11 @@ pub(crate) fn build(net: &Network) -> Result<Structure, SimError> {
                             ),
                         )
                     }
-                    SpringLaw::ElastoGap { stiffness, damping, s_rel0 } => {
+                    SpringLaw::ElastoGap {
+                        stiffness,
+                        damping,
+                        s_rel0,
+                    } => {
                         let c = finite(name, "c", stiffness)?;
                         finite(name, "d", damping)?;
                         parameter(
