@@ -251,9 +251,16 @@ pub fn analyse_result_cached(run: &Run, res: &SimResult, opts: AnalysisOptions, 
     } else {
         step_metrics::compute(res, step_time)
     };
+    // dominance follows the oscillation seen in the dominance output (the spring force), also
+    // when the step metrics shown are the speed loop's motor speed
+    let dominance_metrics = match &step_metrics {
+        Some(m) if m.signal != dominance_output && res.distance.is_none() => step_metrics::compute(res, step_time),
+        _ => None,
+    };
     let observed_hz = step_metrics
         .as_ref()
         .filter(|m| m.signal == dominance_output)
+        .or(dominance_metrics.as_ref())
         .and_then(|m| m.oscillation_frequency_hz);
     let lin = linear::modes(sys, &a, &b, &c_dominance, observed_hz)?;
     let time_constants = cache.time_constants.compute(&run.params, &run.fidelity)?;

@@ -352,7 +352,7 @@ mod tests {
             (self.left > 0).then_some(x[0])
         }
         fn switch(&mut self, _t: f64, x: &mut [f64]) -> Result<(), SimError> {
-            x[1] = -self.e * x[1];
+            x[1] *= -self.e;
             self.left -= 1;
             Ok(())
         }
