@@ -21,6 +21,22 @@ fn autosave_path() -> Option<std::path::PathBuf> {
     Some(base.join("measbot").join("workbench-autosave.mo"))
 }
 
+/// Where the desktop keeps the lab answers: next to the workbench autosave.
+fn lab_answers_path() -> Option<std::path::PathBuf> {
+    Some(autosave_path()?.with_file_name("lab-answers.json"))
+}
+
+/// Writes `text` to `path` (creating its folder); a failure is said on stderr, naming `what`.
+fn keep(path: Option<std::path::PathBuf>, text: &str, what: &str) {
+    let Some(p) = path else { return };
+    if let Some(dir) = p.parent() {
+        std::fs::create_dir_all(dir).ok();
+    }
+    if let Err(e) = std::fs::write(&p, text) {
+        eprintln!("measbot: could not keep {what} in {}: {e}", p.display());
+    }
+}
+
 impl Platform for Desktop {
     fn open_text(&self, path: &str, done: crate::app::OpenDone) {
         let name = std::path::Path::new(path)
@@ -34,18 +50,19 @@ impl Platform for Desktop {
     }
 
     fn autosave(&self, text: &str) {
-        if let Some(p) = autosave_path() {
-            if let Some(dir) = p.parent() {
-                std::fs::create_dir_all(dir).ok();
-            }
-            if let Err(e) = std::fs::write(&p, text) {
-                eprintln!("measbot: could not autosave the workbench to {}: {e}", p.display());
-            }
-        }
+        keep(autosave_path(), text, "the workbench");
     }
 
     fn restore(&self) -> Option<String> {
         std::fs::read_to_string(autosave_path()?).ok()
+    }
+
+    fn save_lab_answers(&self, json: &str) {
+        keep(lab_answers_path(), json, "the lab answers");
+    }
+
+    fn restore_lab_answers(&self) -> Option<String> {
+        std::fs::read_to_string(lab_answers_path()?).ok()
     }
 
     fn export_fmu(&self, file_name: &str, what: crate::app::FmuOf) -> String {
@@ -141,11 +158,16 @@ pub fn run() -> std::process::ExitCode {
             }
         }
     }
+    let fresh = link.is_none() && open.is_none() && !args.iter().any(|a| a == "--scenario");
     let state = match &link {
         Some(l) => AppState::from_fragment(l),
         None => AppState::new(scenario),
     };
     let mut state = state;
+    if fresh {
+        // a plain start: a new student starts at the lab guide
+        state.mode = crate::state::Mode::Lab;
+    }
     if let Some(path) = &open {
         let text = match std::fs::read_to_string(path) {
             Ok(t) => t,
@@ -184,6 +206,7 @@ pub fn run() -> std::process::ExitCode {
             if !opened {
                 app.restore_autosave();
             }
+            app.restore_lab_answers();
             if let Some(path) = screenshot {
                 let mut frames = 0u32;
                 let captured: Arc<Mutex<Option<Arc<egui::ColorImage>>>> = Arc::new(Mutex::new(None));
