@@ -93,7 +93,7 @@ impl Scenario {
             Scenario::RobotCurrentStep => "Tasks 7–8 and 11: the whole robot, a 3.9 A current step at t = 2 s from an ideal current source. Watch the arm oscillate on its spring; check the limits (Task 9).",
             Scenario::RobotNonlinearSpring => "Seed 001, exercise 6: the arm spring follows F = (0.0012·K/π)·tan(π/0.0012·(s − s0)), stiffening towards its 0.6 mm singularity. Compare with the linear spring.",
             Scenario::RobotCurrentController => "Section 1.2.1: a PI current controller (output saturated at ±60 V) drives the motor with its real R and L instead of an ideal current source.",
-            Scenario::RobotSpeedControl => "Section 1.2.2: a PI speed controller on the tachometer voltage (14 V/krpm) commands the motor current; from rest it first catches the robot sagging under gravity, then the speed reference steps to 1000 rpm (104.7 rad/s) at t = 1 s. Read overshoot and settling time of motor.speed, and compare the arm mode's damping with and without the loop (Analysis).",
+            Scenario::RobotSpeedControl => "Section 1.2.2: a PI speed controller on the tachometer voltage (k_t: 14 V/krpm on the data sheet) commands the motor current; started from rest it first catches the robot sagging under gravity, then the speed reference steps to 1000 rpm (104.7 rad/s) at t = 1 s. Read overshoot and settling time of motor.speed, and compare the arm mode's damping with and without the loop (Analysis).",
             Scenario::RobotDistanceMeasurement => "Chapter 1, the robot's job: the speed loop drives the arm down at 20 mm/s until its contact sensor touches the lower surface (at -20 mm), then up to the upper one (at 30 mm). The distance comes from the screw angle at the two triggers; the error is the spring deflection the nut leads the arm by. Sweep distance.approach_speed to see it grow.",
         }
     }
@@ -432,7 +432,7 @@ impl Run {
                 crate::params::fmt_num(p.get(K::ControllerVoltageLimit))
             ),
             Scenario::RobotSpeedControl => format!(
-                "Section 1.2.2: a PI speed controller on the tachometer voltage (14 V/krpm) commands the motor current; from rest it first catches the robot sagging under gravity, then the speed reference steps to {} rpm ({:.1} rad/s) at t = {} s. Read overshoot and settling time of motor.speed, and compare the arm mode's damping with and without the loop (Analysis).",
+                "Section 1.2.2: a PI speed controller on the tachometer voltage (k_t: 14 V/krpm on the data sheet) commands the motor current; started from rest it first catches the robot sagging under gravity, then the speed reference steps to {} rpm ({:.1} rad/s) at t = {} s. Read overshoot and settling time of motor.speed, and compare the arm mode's damping with and without the loop (Analysis).",
                 crate::params::fmt_num((p.get(K::SpeedLoopReference) / crate::params::RAD_PER_S_PER_RPM * 10.0).round() / 10.0),
                 p.get(K::SpeedLoopReference),
                 crate::params::fmt_num(p.get(K::InputStepTime))

@@ -435,7 +435,7 @@ pub fn task12(f: &Facts, changed: Option<(&Run, &Analysis)>) -> Vec<Why> {
             }),
         },
         Why::text(format!(
-            "Why not on the real robot: the mass, the spring, the screw and the discs are hardware — changing {} means new parts. More friction damps, but it costs accuracy and power: at the Task 8 speed v = {:.2} m/s the arm friction takes b_a·v² = {:.0} W and pulls the arm b_a·v/k_a = {:.2} mm behind the nut through the spring; doubling b_a doubles both. A damper across the spring adds parts and heat. And a changed robot may cross limits the model ignores (below).",
+            "Why not on the real robot: the mass, the spring, the screw and the discs are hardware — changing {} means new parts. More friction damps, but it costs accuracy and power: at the Task 8 speed v = {:.2} m/s the arm friction takes b_a·v² = {:.0} W and pulls the arm b_a·v/k_a = {:.2} mm behind the nut through the spring; at a fixed speed doubling b_a doubles both (under the Task 8 current step the speed falls instead, so the power rises less and the lag more). A damper across the spring adds parts and heat. And a changed robot may cross limits the model ignores (below).",
             [K::ArmMass, K::ArmSpringStiffness, K::ArmFriction, K::ScrewRatio]
                 .iter()
                 .map(|k| k.as_str())

@@ -11,7 +11,8 @@
 //! network with its own speed reference; the solver restarts at each trigger
 //! ([`crate::solve::integrate_switched`]).
 //!
-//! What the real robot measures is the screw angle φ₂ (the large disc) at the two triggers:
+//! The lab does not say which angle the real robot reads; measbot takes the screw angle φ₂ (the
+//! large disc) at the two triggers (reading the motor angle would add the belt's elongation):
 //! d_meas = (φ₂,₂ − φ₂,₁)/n_s (lead 1 in/rev). The arm touches each surface exactly, but the
 //! screw positions the nut, which leads the arm by the spring deflection δ = x_nut − x_arm, so
 //! d_meas − d = δ₂ − δ₁. At a steady approach m·ẍ = 0 = F_s − b_a·ẋ − m·g gives
@@ -309,7 +310,7 @@ pub(crate) fn measurement(run: &crate::scenario::Run, hits: &[EventHit], systems
         }
         _ => (None, None, None),
     };
-    let explanation = match (measured, error, explained) {
+    let mut explanation = match (measured, error, explained) {
         (Some(m), Some(e), Some(d)) => format!(
             "measured (φ₂,₂ − φ₂,₁)/n_s = {:.6} mm, true {:.6} mm: error {:+.3} µm. The sensor triggers when the arm touches each surface, but the screw angle gives the nut, which leads the arm by the spring deflection δ = x_nut − x_arm: δ₂ − δ₁ = {:+.3} µm. At a steady approach at v = {} m/s the spring carries m·g ± b_a·v = {} ± {} N, so δ₂ − δ₁ = {:+.3} µm; the remaining {:+.3} µm is the arm oscillating on its spring at the triggers (its transient after the start and after the reversal at the lower surface).",
             m * 1e3,
@@ -328,6 +329,18 @@ pub(crate) fn measurement(run: &crate::scenario::Run, hits: &[EventHit], systems
             fmt_num(run.t_end)
         ),
     };
+    // a surface within the arm's initial sag is touched before the approach begins: the first
+    // trigger then measures the sag, not an approach (say so rather than call it steady)
+    let approach_starts_s = p.get(K::InputStepTime);
+    if let Some(first) = triggers.first().filter(|t| t.time_s < approach_starts_s) {
+        explanation = format!(
+            "warning: the {} surface was touched at t = {:.4} s, before the approach starts at input.step_time = {} s — the arm sagging under gravity from rest reached it; move distance.{}_surface further from the start. {explanation}",
+            first.surface,
+            first.time_s,
+            fmt_num(approach_starts_s),
+            first.surface
+        );
+    }
     Ok(DistanceMeasurement {
         lower_surface_m: lower,
         upper_surface_m: upper,
@@ -420,6 +433,31 @@ mod tests {
         }
         // the trigger does not fall on a grid point of the coarsest grid
         assert!((out[0].0 / 0.05 - (out[0].0 / 0.05).round()).abs() > 1e-3);
+    }
+
+    /// Started from rest (`fidelity.start=rest`, not the scenario's equilibrium), a lower surface
+    /// within the arm's drop under gravity (m·g/k_a ≈ 0.72 mm, plus the drop's overshoot) is
+    /// touched before the approach starts: the explanation warns and
+    /// names the parameter instead of calling it a steady approach.
+    #[test]
+    fn a_surface_within_the_initial_sag_is_flagged() {
+        let mut run = run_with(0.02, -0.0005, 0.03, 4.0);
+        run.fidelity.start = crate::robot::Start::Rest;
+        let d = run.simulate().unwrap().distance.unwrap();
+        let first = &d.triggers[0];
+        assert!(
+            first.time_s < run.params.get(K::InputStepTime),
+            "first trigger at {} s",
+            first.time_s
+        );
+        assert!(
+            d.explanation.starts_with("warning:") && d.explanation.contains("distance.lower_surface"),
+            "{}",
+            d.explanation
+        );
+        // the default surfaces are reached during the approach: no warning
+        let d = Run::new(Scenario::RobotDistanceMeasurement).simulate().unwrap().distance.unwrap();
+        assert!(!d.explanation.contains("warning"), "{}", d.explanation);
     }
 
     /// Surfaces that do not bracket the start are refused with a message naming them.

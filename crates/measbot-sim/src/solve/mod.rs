@@ -285,7 +285,8 @@ pub fn check_grid(t_end: f64, dt: f64) -> Result<(), SimError> {
 /// A run whose dynamics switch at state events: phase k runs [`Self::dynamics`] until its
 /// [`Self::event`] function crosses from g > 0 to g ≤ 0; [`Self::switch`] then moves to phase
 /// k + 1 (the distance measurement: approach one surface until the contact sensor triggers,
-/// then the other).
+/// then the other). g is evaluated at the end of every accepted solver step: a g that dips
+/// below 0 and returns within one step is not seen (the approach's g falls monotonically).
 pub trait Switched {
     /// The current phase's dynamics.
     fn dynamics(&self) -> &dyn Dynamics;
@@ -299,7 +300,8 @@ pub trait Switched {
 /// One located state event.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EventHit {
-    /// Event time t_e [s]: the first time with g ≤ 0, located to a few ulp of t on the step.
+    /// Event time t_e [s]: the first time with g ≤ 0, located to a few ulp on the solver's interpolant of the step
+    /// (the true event time to about the solver's tolerance).
     pub time: f64,
     /// The state at t_e (before [`Switched::switch`]).
     pub state: Vec<f64>,
