@@ -11,6 +11,7 @@
 #![warn(missing_docs)]
 
 pub mod app;
+pub mod distance_sweep;
 pub mod figures;
 pub mod lab;
 pub mod link;

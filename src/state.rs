@@ -96,7 +96,11 @@ pub const PLOT_CHANNELS: &[(Signal, bool)] = &[
     (Signal::MotorCurrent, true),
     (Signal::MotorVoltage, false),
     (Signal::BeltForce, false),
+    (Signal::SpringDeflection, false),
+    (Signal::BeltElongation, false),
     (Signal::TachoVoltage, false),
+    (Signal::LowerContactForce, false),
+    (Signal::UpperContactForce, false),
     (Signal::BlockDiagramMotorCurrent, false),
     (Signal::BlockDiagramMotorSpeed, false),
 ];
@@ -203,6 +207,9 @@ pub struct AppState {
     pub report_marks: Vec<String>,
     /// Each plot's visible x range, as last drawn (a plot drawn over its whole run has none).
     pub plot_ranges: BTreeMap<String, (f64, f64)>,
+    /// The distance measurement's sweep over the approach speed (started from the analysis
+    /// panel; cleared when the settings change).
+    pub distance_sweep: Option<crate::distance_sweep::DistanceSweep>,
 }
 
 impl AppState {
@@ -241,6 +248,7 @@ impl AppState {
             bond_graph_builds: 0,
             report_marks: Vec::new(),
             plot_ranges: BTreeMap::new(),
+            distance_sweep: None,
         };
         s.recompute();
         s
@@ -410,6 +418,9 @@ impl AppState {
             Err(e) => self.error = Some(e),
         }
         self.cursor_s = self.cursor_s.clamp(0.0, self.run.t_end);
+        if self.distance_sweep.as_ref().is_some_and(|s| s.run != self.run) {
+            self.distance_sweep = None;
+        }
         self.refresh_bond_graph();
         self.solve_ms = start.elapsed().as_secs_f64() * 1e3;
     }

@@ -17,6 +17,7 @@ use measbot_sim::report::figure;
 pub const fn colour(c: figure::Rgb) -> Color32 {
     Color32::from_rgb(c[0], c[1], c[2])
 }
+use measbot_sim::signals::Signal;
 
 /// Colour of the live trace.
 pub const LIVE_COLOUR: Color32 = colour(figure::LIVE_RGB);
@@ -127,7 +128,10 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         ui.label("Plot:");
         for (signal, on) in state.shown.iter_mut() {
             if res.signal(*signal).is_some() {
-                ui.checkbox(on, signal.name());
+                let r = ui.checkbox(on, signal.name());
+                if let Some(sign) = signal.sign_convention() {
+                    r.on_hover_text(sign);
+                }
             }
         }
     });
@@ -162,6 +166,9 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             let key = plot_key(name);
             ui.horizontal_wrapped(|ui| {
                 ui.strong(format!("{name} [{unit}]"));
+                if let Some(sign) = Signal::from_name(name).and_then(Signal::sign_convention) {
+                    ui.label(egui::RichText::new(sign).small().weak());
+                }
                 legend_entry(ui, LIVE_COLOUR, false, "live");
                 for (i, p) in state.pinned.iter().enumerate() {
                     if p.channel(name).is_some() {

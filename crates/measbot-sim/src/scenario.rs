@@ -4,7 +4,7 @@
 use crate::compose::StateInfo;
 use crate::error::{InvalidConfig, SimError, SolveStage};
 use crate::params::{ParamKey as K, Parameters};
-use crate::robot::{self, Compliance, Electrical, Fidelity, InductanceModel, Load, Model, SpringLawChoice};
+use crate::robot::{self, Compliance, Electrical, Fidelity, InductanceModel, Load, Model, SpeedLoop, SpringLawChoice, Start};
 use crate::signals::Signal;
 use crate::solve::{self, Method, SolverStats, Tolerances};
 
@@ -27,6 +27,11 @@ pub enum Scenario {
     RobotNonlinearSpring,
     /// Section 1.2.1: the whole robot driven by a PI current controller, output limited to ±60 V.
     RobotCurrentController,
+    /// Section 1.2.2: a PI speed loop on the tachometer commanding the current; a speed step.
+    RobotSpeedControl,
+    /// Chapter 1: the robot's job — the arm driven between two surfaces until its contact
+    /// sensor triggers; the distance from the screw angle at the two triggers.
+    RobotDistanceMeasurement,
 }
 
 impl Scenario {
@@ -40,6 +45,8 @@ impl Scenario {
         Scenario::RobotCurrentStep,
         Scenario::RobotNonlinearSpring,
         Scenario::RobotCurrentController,
+        Scenario::RobotSpeedControl,
+        Scenario::RobotDistanceMeasurement,
     ];
 
     /// CLI name.
@@ -53,6 +60,8 @@ impl Scenario {
             Scenario::RobotCurrentStep => "robot-current-step",
             Scenario::RobotNonlinearSpring => "robot-nonlinear-spring",
             Scenario::RobotCurrentController => "robot-current-controller",
+            Scenario::RobotSpeedControl => "robot-speed-control",
+            Scenario::RobotDistanceMeasurement => "robot-distance-measurement",
         }
     }
 
@@ -84,6 +93,8 @@ impl Scenario {
             Scenario::RobotCurrentStep => "Tasks 7–8 and 11: the whole robot, a 3.9 A current step at t = 2 s from an ideal current source. Watch the arm oscillate on its spring; check the limits (Task 9).",
             Scenario::RobotNonlinearSpring => "Seed 001, exercise 6: the arm spring follows F = (0.0012·K/π)·tan(π/0.0012·(s − s0)), stiffening towards its 0.6 mm singularity. Compare with the linear spring.",
             Scenario::RobotCurrentController => "Section 1.2.1: a PI current controller (output saturated at ±60 V) drives the motor with its real R and L instead of an ideal current source.",
+            Scenario::RobotSpeedControl => "Section 1.2.2: a PI speed controller on the tachometer voltage (k_t: 14 V/krpm on the data sheet) commands the motor current; started from rest it first catches the robot sagging under gravity, then the speed reference steps to 1000 rpm (104.7 rad/s) at t = 1 s. Read overshoot and settling time of motor.speed, and compare the arm mode's damping with and without the loop (Analysis).",
+            Scenario::RobotDistanceMeasurement => "Chapter 1, the robot's job: the speed loop drives the arm down at 20 mm/s until its contact sensor touches the lower surface (at -20 mm), then up to the upper one (at 30 mm). The distance comes from the screw angle at the two triggers; the error is the spring deflection the nut leads the arm by. Sweep distance.approach_speed to see it grow.",
         }
     }
 
@@ -120,6 +131,18 @@ impl Scenario {
                 belt: Compliance::Elastic,
                 ..Fidelity::default()
             },
+            // from rest, like the lab's other robot scenarios (and exportable to Modelica): the loop
+            // first catches the robot sagging under gravity, the speed step comes after that
+            Scenario::RobotSpeedControl => Fidelity {
+                speed_loop: SpeedLoop::Pi,
+                ..Fidelity::default()
+            },
+            // held at equilibrium, so the triggers see the approach, not the start transient
+            Scenario::RobotDistanceMeasurement => Fidelity {
+                speed_loop: SpeedLoop::Pi,
+                start: Start::Equilibrium,
+                ..Fidelity::default()
+            },
         }
     }
 
@@ -127,13 +150,21 @@ impl Scenario {
     pub fn is_motor(self) -> bool {
         !matches!(
             self,
-            Scenario::RobotCurrentStep | Scenario::RobotNonlinearSpring | Scenario::RobotCurrentController
+            Scenario::RobotCurrentStep
+                | Scenario::RobotNonlinearSpring
+                | Scenario::RobotCurrentController
+                | Scenario::RobotSpeedControl
+                | Scenario::RobotDistanceMeasurement
         )
     }
 
     /// Default horizon [s].
     pub fn t_end(self) -> f64 {
-        if self.is_motor() {
+        if self == Scenario::RobotSpeedControl {
+            2.5
+        } else if self == Scenario::RobotDistanceMeasurement {
+            5.0
+        } else if self.is_motor() {
             0.1
         } else {
             10.0
@@ -142,7 +173,9 @@ impl Scenario {
 
     /// Default sample step [s].
     pub fn dt(self) -> f64 {
-        if self.is_motor() {
+        if self == Scenario::RobotSpeedControl || self == Scenario::RobotDistanceMeasurement {
+            2e-4
+        } else if self.is_motor() {
             1e-5
         } else {
             1e-3
@@ -154,6 +187,12 @@ impl Scenario {
         let mut p = Parameters::default();
         if self.is_motor() {
             p.set(K::InputStepTime, 0.01).expect("in range");
+        }
+        if self == Scenario::RobotSpeedControl {
+            p.set(K::InputStepTime, 1.0).expect("in range");
+        }
+        if self == Scenario::RobotDistanceMeasurement {
+            p.set(K::InputStepTime, 0.1).expect("in range");
         }
         p
     }
@@ -219,6 +258,8 @@ pub struct SimResult {
     pub notes: Vec<String>,
     /// Block-diagram comparison (motor-block-diagram only).
     pub block_diagram: Option<BlockComparison>,
+    /// The distance measurement (robot-distance-measurement only).
+    pub distance: Option<robot::distance::DistanceMeasurement>,
     /// The composed model.
     pub model: Model,
 }
@@ -278,6 +319,47 @@ pub fn channels_csv(times: &[f64], channels: &[Channel]) -> String {
         s.push('\n');
     }
     s
+}
+
+/// The probes of a run at its samples. A switched run has one system per phase
+/// (`systems[k]` from `switch_times[k − 1]` on, right-continuous); a plain run one system.
+fn sample_channels(
+    systems: &[&crate::compose::System],
+    switch_times: &[f64],
+    samples: &solve::StateSamples,
+) -> Result<Vec<Channel>, SimError> {
+    let Some(first) = systems.first() else {
+        return Ok(Vec::new());
+    };
+    let mut channels: Vec<Channel> = first
+        .probes
+        .iter()
+        .map(|p| Channel {
+            name: p.name.clone(),
+            unit: p.unit,
+            values: Vec::with_capacity(samples.times.len()),
+        })
+        .collect();
+    let mut out = vec![0.0; channels.len()];
+    let affine: Vec<_> = systems.iter().map(|s| s.affine_outputs()).collect();
+    for (t, x) in samples.times.iter().zip(samples.states.iter()) {
+        let phase = switch_times.iter().filter(|&&ts| ts <= *t).count().min(systems.len() - 1);
+        let sys = systems[phase];
+        match &affine[phase] {
+            Some(map) => map.apply(x, &sys.input(*t), &mut out),
+            None => sys.outputs(x, &sys.input(*t), &mut out),
+        }
+        for (c, v) in channels.iter_mut().zip(&out) {
+            c.values.push(*v);
+        }
+    }
+    if let Some(c) = channels.iter().find(|c| c.values.iter().any(|v| !v.is_finite())) {
+        return Err(SimError::solve_failed(
+            SolveStage::Simulation,
+            format!("the output {} is not finite", c.name),
+        ));
+    }
+    Ok(channels)
 }
 
 impl Run {
@@ -349,6 +431,18 @@ impl Run {
                 "Section 1.2.1: a PI current controller (output saturated at ±{} V) drives the motor with its real R and L instead of an ideal current source.",
                 crate::params::fmt_num(p.get(K::ControllerVoltageLimit))
             ),
+            Scenario::RobotSpeedControl => format!(
+                "Section 1.2.2: a PI speed controller on the tachometer voltage (k_t: 14 V/krpm on the data sheet) commands the motor current; started from rest it first catches the robot sagging under gravity, then the speed reference steps to {} rpm ({:.1} rad/s) at t = {} s. Read overshoot and settling time of motor.speed, and compare the arm mode's damping with and without the loop (Analysis).",
+                crate::params::fmt_num((p.get(K::SpeedLoopReference) / crate::params::RAD_PER_S_PER_RPM * 10.0).round() / 10.0),
+                p.get(K::SpeedLoopReference),
+                crate::params::fmt_num(p.get(K::InputStepTime))
+            ),
+            Scenario::RobotDistanceMeasurement => format!(
+                "Chapter 1, the robot's job: the speed loop drives the arm down at {} mm/s until its contact sensor touches the lower surface (at {} mm), then up to the upper one (at {} mm). The distance comes from the screw angle at the two triggers; the error is the spring deflection the nut leads the arm by. Sweep distance.approach_speed to see it grow.",
+                crate::params::fmt_num((p.get(K::DistanceApproachSpeed) * 1e6).round() / 1e3),
+                crate::params::fmt_num((p.get(K::DistanceLowerSurface) * 1e6).round() / 1e3),
+                crate::params::fmt_num((p.get(K::DistanceUpperSurface) * 1e6).round() / 1e3)
+            ),
             s => s.description().to_string(),
         }
     }
@@ -413,36 +507,29 @@ impl Run {
 
     /// Simulates.
     pub fn simulate(&self) -> Result<SimResult, SimError> {
+        if self.scenario == Scenario::RobotDistanceMeasurement {
+            let (samples, hits, systems, model) = robot::distance::integrate(self)?;
+            let switch_times: Vec<f64> = hits.iter().map(|h| h.time).collect();
+            let channels = sample_channels(&systems.iter().collect::<Vec<_>>(), &switch_times, &samples)?;
+            let distance = robot::distance::measurement(self, &hits, &systems)?;
+            let sys = &model.system;
+            return Ok(SimResult {
+                times: samples.times,
+                states: samples.states,
+                channels,
+                stats: samples.stats,
+                state_info: sys.states.clone(),
+                notes: sys.notes.clone(),
+                block_diagram: None,
+                distance: Some(distance),
+                model,
+            });
+        }
         let model = self.model()?;
         solve::check_horizon(self.t_end, self.dt)?;
         let samples = solve::integrate(&model.system, &model.x0, self.t_end, self.dt, self.method, self.tolerances())?;
         let sys = &model.system;
-        let mut channels: Vec<Channel> = sys
-            .probes
-            .iter()
-            .map(|p| Channel {
-                name: p.name.clone(),
-                unit: p.unit,
-                values: Vec::with_capacity(samples.times.len()),
-            })
-            .collect();
-        let mut out = vec![0.0; channels.len()];
-        let affine = sys.affine_outputs();
-        for (t, x) in samples.times.iter().zip(samples.states.iter()) {
-            match &affine {
-                Some(map) => map.apply(x, &sys.input(*t), &mut out),
-                None => sys.outputs(x, &sys.input(*t), &mut out),
-            }
-            for (c, v) in channels.iter_mut().zip(&out) {
-                c.values.push(*v);
-            }
-        }
-        if let Some(c) = channels.iter().find(|c| c.values.iter().any(|v| !v.is_finite())) {
-            return Err(SimError::solve_failed(
-                SolveStage::Simulation,
-                format!("the output {} is not finite", c.name),
-            ));
-        }
+        let mut channels = sample_channels(&[sys], &[], &samples)?;
         let block_diagram = if self.scenario == Scenario::MotorBlockDiagram {
             Some(self.block_comparison(&mut channels)?)
         } else {
@@ -456,6 +543,7 @@ impl Run {
             state_info: sys.states.clone(),
             notes: sys.notes.clone(),
             block_diagram,
+            distance: None,
             model,
         })
     }

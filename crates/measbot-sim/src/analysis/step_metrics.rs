@@ -40,7 +40,7 @@ impl StepMetrics {
     pub fn summary(&self) -> String {
         let o = |v: Option<f64>, unit: &str| v.map_or("—".to_string(), |x| format!("{} {unit}", crate::params::fmt_num(x)));
         format!(
-            "step response of {} [{}]: oscillation {} , log decrement {}, ζ from decrement {}, peak {} at {} s, final {}, settling (2 %) {}",
+            "step response of {} [{}]: oscillation {} , log decrement {}, ζ from decrement {}, peak {} at {} s, final {}, overshoot {:.2} %, settling (2 %) {}",
             self.signal,
             self.unit,
             o(self.oscillation_frequency_hz, "Hz"),
@@ -49,12 +49,14 @@ impl StepMetrics {
             crate::params::fmt_num(self.peak_value),
             crate::params::fmt_num(self.peak_time_s),
             crate::params::fmt_num(self.final_value),
+            self.overshoot * 100.0,
             o(self.settling_time_s, "s after the step")
         )
     }
 }
 
-/// Computes the metrics; None when the run has no samples after the step.
+/// Computes the metrics of the spring force (robot) or the motor speed (motor alone); None when
+/// the run has no samples after the step.
 pub fn compute(res: &SimResult, step_time: f64) -> Option<StepMetrics> {
     // the spring force of the robot, the motor speed of the motor models
     let signal = if res.signal(Signal::SpringForce).is_some() {
@@ -62,6 +64,11 @@ pub fn compute(res: &SimResult, step_time: f64) -> Option<StepMetrics> {
     } else {
         Signal::MotorSpeed
     };
+    compute_for(res, signal, step_time)
+}
+
+/// The metrics of one channel; None when the run lacks it or has no samples after the step.
+pub fn compute_for(res: &SimResult, signal: Signal, step_time: f64) -> Option<StepMetrics> {
     let (name, unit) = (signal.name(), signal.unit());
     let y = res.signal(signal)?;
     let t = &res.times;

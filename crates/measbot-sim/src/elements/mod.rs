@@ -178,7 +178,7 @@ impl Component {
             Component::Emf(_) => EMF,
             Component::Ground(_) => GROUND,
             Component::Block(b) => match b {
-                Block::Integrator { .. } | Block::Gain { .. } | Block::Limiter { .. } | Block::TransferFunction { .. } => SISO,
+                Block::Integrator { .. } | Block::Gain { .. } | Block::Limiter { .. } | Block::TransferFunction { .. } | Block::Sin => SISO,
                 Block::Add { .. } | Block::Feedback | Block::Product => MISO2,
                 Block::Add3 { .. } => MISO3,
                 Block::Constant { .. } | Block::Step { .. } => SOURCE_ONLY,
@@ -204,6 +204,7 @@ impl Component {
             Component::Inertia(_) => "Inertia",
             Component::Mass(_) => "Mass",
             Component::Damper(_) => "Damper",
+            Component::Spring(s) if matches!(s.law, SpringLaw::ElastoGap { .. }) => "ElastoGap",
             Component::Spring(_) => "SpringDamper",
             Component::Rigid(_) => "RigidConnection",
             Component::IdealGearR2T(_) => "IdealGearR2T",

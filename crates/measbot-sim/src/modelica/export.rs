@@ -125,6 +125,20 @@ fn class_of(c: &Component) -> Result<ClassAndModifiers, String> {
                 ("Measbot.TanSpring", vec![("c", stiffness), ("w", period_m), ("d", s.damping)])
             }
             (SpringLaw::Tangent { .. }, Domain::Rotational) => return Err("a rotational tangent spring has no Modelica class".into()),
+            (
+                SpringLaw::ElastoGap {
+                    stiffness,
+                    damping,
+                    s_rel0,
+                },
+                Domain::Translational,
+            ) => (
+                "Modelica.Mechanics.Translational.Components.ElastoGap",
+                vec![("c", stiffness), ("d", damping), ("s_rel0", s_rel0)],
+            ),
+            (SpringLaw::ElastoGap { .. }, Domain::Rotational) => {
+                return Err("a rotational gap has no Modelica class here (MSL's is ElastoBacklash)".into())
+            }
         },
         Component::Rigid(r) => match r.domain {
             Domain::Translational => ("Modelica.Mechanics.Translational.Components.Rod", vec![]),
@@ -192,6 +206,7 @@ fn class_of(c: &Component) -> Result<ClassAndModifiers, String> {
             Block::Add3 { k1, k2, k3 } => ("Modelica.Blocks.Math.Add3", vec![("k1", *k1), ("k2", *k2), ("k3", *k3)]),
             Block::Feedback => ("Modelica.Blocks.Math.Feedback", vec![]),
             Block::Product => ("Modelica.Blocks.Math.Product", vec![]),
+            Block::Sin => ("Modelica.Blocks.Math.Sin", vec![]),
             Block::Constant { k } => ("Modelica.Blocks.Sources.Constant", vec![("k", *k)]),
             Block::Step {
                 height,
@@ -607,6 +622,12 @@ impl ArrayFirst for Expr {
 /// `Measbot.<CamelCase scenario name>` with `experiment(StopTime = t_end, Interval = dt)`.
 /// Refused: a start at equilibrium (its nonzero start values are not exported yet).
 pub fn export_run(run: &Run) -> Result<String, SimError> {
+    if run.scenario == crate::scenario::Scenario::RobotDistanceMeasurement {
+        return Err(SimError::invalid_model(
+            "scenario robot-distance-measurement",
+            "its speed reference switches when the contact sensor triggers (state events measbot's solver locates), which the exported component model cannot express: export robot-speed-control for the robot with its speed loop",
+        ));
+    }
     if run.fidelity.start == crate::robot::Start::Equilibrium {
         return Err(SimError::invalid_model(
             "fidelity.start=equilibrium",
