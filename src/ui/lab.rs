@@ -3,7 +3,7 @@
 //! values, derivations and the "why" on request, the static laws where a step asks for them),
 //! the current run's schematic and plots on the right.
 
-use crate::state::AppState;
+use crate::state::{AppState, Request};
 use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, Span, VLine};
 use measbot_sim::lab::{laws, why, Figure, Guide, Setup, Step, Target, Verdict};
 use measbot_sim::params::fmt_num;
@@ -85,6 +85,13 @@ fn guide_ui(ui: &mut egui::Ui, state: &mut AppState, guide: &Result<Guide, Strin
         ))
         .strong(),
     );
+    if ui
+        .button("Report")
+        .on_hover_text("one HTML file to hand in (prints cleanly): these steps with your answers and the checked numbers, the current run's parameters changed from the data sheet, the plots marked \"report\", modes and time constants")
+        .clicked()
+    {
+        state.requests.push(Request::SaveReport);
+    }
     let mut part = "";
     for (k, step) in guide.steps.iter().enumerate() {
         if step.part != part {
