@@ -53,12 +53,17 @@ pub fn workbench_key(variable: &str) -> String {
     format!("workbench:{variable}")
 }
 
-/// Whether `key` has the form of a figure key (`plot:…`, `bode:magnitude|phase`, `workbench:…`).
+/// Whether `key` has the form of a figure key (`plot:…`, `bode:magnitude|phase`, `workbench:…`,
+/// the Lab's `lab:spring`, `lab:inductor.flux`, `lab:inductor.inductance`).
 pub fn is_figure_key(key: &str) -> bool {
     key == BODE_MAGNITUDE
         || key == BODE_PHASE
         || key.strip_prefix("plot:").is_some_and(|c| !c.is_empty())
         || key.strip_prefix("workbench:").is_some_and(|c| !c.is_empty())
+        || matches!(
+            key,
+            measbot_sim::lab::figures::SPRING | measbot_sim::lab::figures::INDUCTOR_FLUX | measbot_sim::lab::figures::INDUCTOR_INDUCTANCE
+        )
 }
 
 /// A file-name-safe form of `s` (letters, digits, `.`, `-`, `_`; the rest becomes `_`).
@@ -89,6 +94,9 @@ impl AppState {
     /// range), or `None` when there is no such plot now (a channel this scenario lacks, nothing
     /// simulated yet).
     pub fn figure(&self, key: &str) -> Option<Figure> {
+        if key.starts_with("lab:") {
+            return measbot_sim::lab::figures::figure(key, &self.run.params, self.lab_current_range());
+        }
         if let Some(channel) = key.strip_prefix("plot:") {
             let res = self.result.as_ref()?;
             let ch = res.channels.iter().find(|c| c.name == channel)?;
@@ -199,11 +207,21 @@ impl AppState {
         let what = key.split_once(':').map_or(key, |(_, rest)| rest);
         let source = if key.starts_with("workbench:") {
             self.workbench.doc().class_path().rsplit('.').next().unwrap_or("model").to_string()
+        } else if key.starts_with("lab:") {
+            "lab".to_string()
         } else {
             self.run.scenario.name().to_string()
         };
         let bode = if key.starts_with("bode:") { "bode-" } else { "" };
         format!("measbot-{}-{bode}{}.{}", file_safe(&source), file_safe(what), format.extension())
+    }
+
+    /// The current run's range of the motor current [A] (the Lab's inductor figures shade it).
+    pub fn lab_current_range(&self) -> Option<(f64, f64)> {
+        self.result
+            .as_ref()
+            .and_then(|r| r.signal(measbot_sim::signals::Signal::MotorCurrent))
+            .and_then(measbot_sim::lab::laws::operating_range)
     }
 
     /// Whether the plot `key` is marked for the report.

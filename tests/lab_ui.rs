@@ -132,7 +132,22 @@ fn the_guide_renders_with_its_figure() {
     h.run();
     open_step(&mut h, "001 S2 Ex. 6a — Linear against nonlinear spring");
     press(&mut h, "Open robot-nonlinear-spring");
-    h.get_by_label_contains("the tan law is singular at δ = ±0.6 mm");
+    h.get_by_label_contains("tan law (seed 001 eq. (2)), singular at δ = ±0.6 mm (tan period 1.2 mm)");
+    // the law plot exports like every plot: the SVG asked for is the figure with its axes
+    press(&mut h, "export the spring laws as SVG");
+    let asked = h.state().requests.iter().rev().find_map(|r| match r {
+        measbot::state::Request::ExportFigure { key, .. } => Some(key.clone()),
+        _ => None,
+    });
+    assert_eq!(asked.as_deref(), Some(measbot_sim::lab::figures::SPRING));
+    let svg = h
+        .state()
+        .figure(measbot_sim::lab::figures::SPRING)
+        .map(|f| f.to_svg())
+        .unwrap_or_default();
+    assert!(svg.contains("deflection δ [mm]") && svg.contains("spring force F [N]"), "{svg}");
+    press(&mut h, "mark the spring laws for the report");
+    assert!(h.state().report_html().contains("Spring force against deflection"));
     // Preparation 1 closed, so that the figure is in view
     assert_eq!(h.state().run.scenario, Scenario::RobotNonlinearSpring);
     press(&mut h, "Preparation 1 — The motor in state-space form");

@@ -4,10 +4,10 @@
 //! the current run's schematic and plots on the right.
 
 use crate::state::{AppState, Request};
-use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, Span, VLine};
-use measbot_sim::lab::{laws, why, Figure, Guide, Setup, Step, Target, Verdict};
+use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, Span};
+use measbot_sim::lab::{figures as lab_figures, why, Figure as LabFigure, Guide, Setup, Step, Target, Verdict};
 use measbot_sim::params::fmt_num;
-use measbot_sim::signals::Signal;
+use measbot_sim::report::figure::{Dash, Figure};
 
 /// What the student asked for while the guide was drawn (applied after drawing).
 enum Action {
@@ -128,8 +128,8 @@ fn step_ui(ui: &mut egui::Ui, state: &mut AppState, guide: &Guide, step: &Step, 
         actions.push(Action::Setup(Some(step.id.to_string()), step.setup));
     }
     match step.figure {
-        Some(Figure::SpringLaws) => spring_figure(ui, state),
-        Some(Figure::InductorLaws) => inductor_figure(ui, state),
+        Some(LabFigure::SpringLaws) => spring_figure(ui, state),
+        Some(LabFigure::InductorLaws) => inductor_figure(ui, state),
         None => {}
     }
     for c in &step.checks {
@@ -253,63 +253,66 @@ fn step_whys(state: &AppState, guide: &Guide, step: &Step) -> Vec<measbot_sim::l
     }
 }
 
-fn line(name: &str, points: Vec<[f64; 2]>, colour: egui::Color32) -> Line<'static> {
-    Line::new(name.to_string(), PlotPoints::from(points)).color(colour).width(1.5)
+/// Draws a report [`Figure`] as an egui plot (one drawing of each law: the export is the same
+/// figure), with its export buttons and report mark above it.
+fn figure_ui(ui: &mut egui::Ui, state: &mut AppState, key: &str, what: &str, figure: &Figure, height: f32) {
+    ui.label(egui::RichText::new(&figure.title).small());
+    ui.horizontal(|ui| {
+        if let Some(action) = super::plots::figure_buttons(ui, what, state.is_marked(key)) {
+            state.figure_action(key, action);
+        }
+    });
+    let colour = |c: [u8; 3]| egui::Color32::from_rgb(c[0], c[1], c[2]);
+    let mut plot = Plot::new(key)
+        .height(height)
+        .legend(Legend::default().position(egui_plot::Corner::RightBottom))
+        .x_axis_label(figure.x.label())
+        .y_axis_label(figure.y.label())
+        .allow_scroll(false);
+    if let Some((lo, hi)) = figure.x.range {
+        plot = plot.include_x(lo).include_x(hi);
+    }
+    plot.show(ui, |p| {
+        for span in &figure.spans {
+            p.span(
+                Span::new(span.label.clone(), span.from..=span.to)
+                    .fill(egui::Color32::from_rgba_unmultiplied(120, 200, 120, 40))
+                    .border_width(1.0),
+            );
+        }
+        for series in &figure.series {
+            let style = match series.dash {
+                Dash::Solid => LineStyle::Solid,
+                Dash::Dashed => LineStyle::dashed_loose(),
+                Dash::DenseDashed => LineStyle::dashed_dense(),
+                Dash::Dotted => LineStyle::dotted_dense(),
+            };
+            // a NaN point breaks the line: one egui line per piece, under one legend name
+            for piece in series.points.split(|q| !(q[0].is_finite() && q[1].is_finite())) {
+                if piece.is_empty() {
+                    continue;
+                }
+                p.line(
+                    Line::new(series.name.clone(), PlotPoints::from(piece.to_vec()))
+                        .color(colour(series.colour))
+                        .width(series.width as f32)
+                        .style(style),
+                );
+            }
+        }
+    });
 }
 
 /// Spring force against deflection: the linear law and the tan law of eq. (2), with its
 /// singularities marked (the tan's period is 1.2 mm: singular at ±0.6 mm).
-fn spring_figure(ui: &mut egui::Ui, state: &AppState) {
-    let curves = laws::spring_curves(&state.run.params, 1.5, 901, 300.0);
-    let half = curves.period_mm / 2.0;
-    ui.label(
-        egui::RichText::new(format!(
-            "Spring force against deflection, K = {} N/m. The tan's period is {} mm, so the tan law is singular at δ = ±{} mm (and every {} mm beyond).",
-            fmt_num(curves.stiffness_n_per_m),
-            fmt_num(curves.period_mm),
-            fmt_num(half),
-            fmt_num(curves.period_mm)
-        ))
-        .small(),
-    );
-    let tan_colour = egui::Color32::from_rgb(230, 140, 40);
-    Plot::new("lab spring laws")
-        .height(220.0)
-        .legend(Legend::default().position(egui_plot::Corner::RightBottom))
-        .x_axis_label("deflection δ [mm]")
-        .y_axis_label("spring force F [N]")
-        .allow_scroll(false)
-        .show(ui, |p| {
-            p.line(line("linear F = K·δ", curves.linear.clone(), egui::Color32::from_rgb(90, 160, 230)));
-            for b in &curves.tangent {
-                p.line(line("tan law, eq. (2)", b.clone(), tan_colour));
-            }
-            for s in &curves.singularities_mm {
-                p.vline(
-                    VLine::new(
-                        format!(
-                            "singular at δ = ±{} mm (tan period {} mm)",
-                            fmt_num(half),
-                            fmt_num(curves.period_mm)
-                        ),
-                        *s,
-                    )
-                    .color(egui::Color32::from_rgb(210, 60, 50))
-                    .style(LineStyle::dashed_dense()),
-                );
-            }
-        });
+fn spring_figure(ui: &mut egui::Ui, state: &mut AppState) {
+    let figure = lab_figures::spring_figure(&state.run.params);
+    figure_ui(ui, state, lab_figures::SPRING, "the spring laws", &figure, 220.0);
 }
 
 /// Φ(i) and L(i) of the saturating coil with the current run's current range marked.
-fn inductor_figure(ui: &mut egui::Ui, state: &AppState) {
-    let range = state
-        .result
-        .as_ref()
-        .and_then(|r| r.signal(Signal::MotorCurrent))
-        .and_then(laws::operating_range);
-    let span_a = range.map_or(5.0_f64, |(lo, hi): (f64, f64)| (1.2 * lo.abs().max(hi.abs())).max(5.0));
-    let curves = laws::inductor_curves(&state.run.params, span_a, 801);
+fn inductor_figure(ui: &mut egui::Ui, state: &mut AppState) {
+    let range = state.lab_current_range();
     let range_text = match range {
         Some((lo, hi)) => format!(
             "the current run ({}) spans i = {} … {} A (shaded)",
@@ -319,51 +322,15 @@ fn inductor_figure(ui: &mut egui::Ui, state: &AppState) {
         ),
         None => "no run to mark".into(),
     };
-    ui.label(
-        egui::RichText::new(format!(
-            "Φ(i) = k₁·atan(k₂·i) and L(i) = (1/k₃)·dΦ/di (small-signal {} mH); {range_text}.",
-            fmt_num(curves.small_signal_mh)
-        ))
-        .small(),
+    ui.label(egui::RichText::new(format!("Φ(i), L(i) of seed 001 ex. 5; {range_text}.")).small());
+    let [flux, inductance] = lab_figures::inductor_figures(&state.run.params, range);
+    figure_ui(ui, state, lab_figures::INDUCTOR_FLUX, "the coil's flux Φ(i)", &flux, 170.0);
+    figure_ui(
+        ui,
+        state,
+        lab_figures::INDUCTOR_INDUCTANCE,
+        "the coil's inductance L(i)",
+        &inductance,
+        170.0,
     );
-    let shade = |p: &mut egui_plot::PlotUi| {
-        if let Some((lo, hi)) = range {
-            p.span(
-                Span::new("the run's current range", lo..=hi)
-                    .fill(egui::Color32::from_rgba_unmultiplied(120, 200, 120, 40))
-                    .border_width(1.0),
-            );
-        }
-    };
-    Plot::new("lab inductor flux")
-        .height(170.0)
-        .legend(Legend::default().position(egui_plot::Corner::RightBottom))
-        .x_axis_label("current i [A]")
-        .y_axis_label("flux Φ [mWb]")
-        .allow_scroll(false)
-        .show(ui, |p| {
-            shade(p);
-            p.line(line(
-                "Φ = k₁·atan(k₂·i)",
-                curves.flux.clone(),
-                egui::Color32::from_rgb(230, 140, 40),
-            ));
-            p.line(
-                line("linear l_I·i", curves.linear_flux.clone(), egui::Color32::from_rgb(90, 160, 230)).style(LineStyle::dashed_loose()),
-            );
-        });
-    Plot::new("lab inductor inductance")
-        .height(170.0)
-        .legend(Legend::default().position(egui_plot::Corner::RightTop))
-        .x_axis_label("current i [A]")
-        .y_axis_label("inductance L [mH]")
-        .allow_scroll(false)
-        .show(ui, |p| {
-            shade(p);
-            p.line(line(
-                "L(i) = k₁k₂/(k₃·(1 + (k₂i)²))",
-                curves.inductance.clone(),
-                egui::Color32::from_rgb(230, 140, 40),
-            ));
-        });
 }

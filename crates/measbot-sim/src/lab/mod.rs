@@ -10,6 +10,7 @@
 //! [`crate::params`], the time constants, modes and limits of [`crate::analysis`]).
 
 pub mod check;
+pub mod figures;
 pub mod laws;
 mod steps;
 pub mod why;
