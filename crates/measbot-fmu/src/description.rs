@@ -10,22 +10,9 @@ use std::fmt::Write;
 /// The tool named in `generationTool`.
 pub const GENERATION_TOOL: &str = concat!("measbot ", env!("CARGO_PKG_VERSION"));
 
-/// XML text with `& < > " '` escaped (attribute values).
+/// XML text with `& < > " '` escaped (attribute values): the core's one escaper.
 pub fn escape(text: &str) -> String {
-    let mut s = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => s.push_str("&amp;"),
-            '<' => s.push_str("&lt;"),
-            '>' => s.push_str("&gt;"),
-            '"' => s.push_str("&quot;"),
-            '\'' => s.push_str("&apos;"),
-            // FMPy refuses control characters in names and descriptions
-            c if (c as u32) < 0x20 => s.push(' '),
-            c => s.push(c),
-        }
-    }
-    s
+    measbot_sim::report::figure::xml_escape(text)
 }
 
 /// A number as xs:double, the shortest text that reads back to the same value.
