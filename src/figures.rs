@@ -48,6 +48,9 @@ pub const BODE_MAGNITUDE: &str = "bode:magnitude";
 /// The key of the Bode plot's phase.
 pub const BODE_PHASE: &str = "bode:phase";
 
+/// The key of the distance measurement's sweep over the approach speed (analysis panel).
+pub const DISTANCE_SWEEP: &str = "distance:sweep";
+
 /// The key of the workbench plot of `variable`.
 pub fn workbench_key(variable: &str) -> String {
     format!("workbench:{variable}")
@@ -58,6 +61,7 @@ pub fn workbench_key(variable: &str) -> String {
 pub fn is_figure_key(key: &str) -> bool {
     key == BODE_MAGNITUDE
         || key == BODE_PHASE
+        || key == DISTANCE_SWEEP
         || key.strip_prefix("plot:").is_some_and(|c| !c.is_empty())
         || key.strip_prefix("workbench:").is_some_and(|c| !c.is_empty())
         || matches!(
@@ -94,6 +98,9 @@ impl AppState {
     /// range), or `None` when there is no such plot now (a channel this scenario lacks, nothing
     /// simulated yet).
     pub fn figure(&self, key: &str) -> Option<Figure> {
+        if key == DISTANCE_SWEEP {
+            return self.distance_sweep_figure();
+        }
         if key.starts_with("lab:") {
             return measbot_sim::lab::figures::figure(key, &self.run.params, self.lab_current_range());
         }
@@ -214,6 +221,48 @@ impl AppState {
         };
         let bode = if key.starts_with("bode:") { "bode-" } else { "" };
         format!("measbot-{}-{bode}{}.{}", file_safe(&source), file_safe(what), format.extension())
+    }
+
+    /// The distance measurement's error against the approach speed, from the sweep's runs so
+    /// far (measured error = δ₂ − δ₁, the steady-approach 2·b_a·v/k_a dashed, the current v_app
+    /// as a dotted vertical line); `None` before a sweep.
+    pub fn distance_sweep_figure(&self) -> Option<Figure> {
+        let sweep = self.distance_sweep.as_ref()?;
+        let measured: Vec<[f64; 2]> = sweep
+            .points
+            .iter()
+            .filter_map(|(v, m)| m.error_m.map(|e| [v * 1e3, e * 1e6]))
+            .collect();
+        let steady: Vec<[f64; 2]> = sweep.points.iter().map(|(v, m)| [v * 1e3, m.quasi_static_error_m * 1e6]).collect();
+        let v_now_mm_per_s = self.run.params.get(measbot_sim::params::ParamKey::DistanceApproachSpeed) * 1e3;
+        let (lo, hi) = measured
+            .iter()
+            .chain(&steady)
+            .fold((0.0_f64, 0.0_f64), |(lo, hi), p| (lo.min(p[1]), hi.max(p[1])));
+        Some(Figure {
+            title: format!("Distance error against approach speed — {}", self.configuration_title()),
+            x: Axis::new("approach speed v_app", "mm/s"),
+            y: Axis::new("distance error", "µm"),
+            series: vec![
+                Series {
+                    dash: Dash::Dashed,
+                    ..Series::new("steady approach 2·b_a·v/k_a", "µm", steady, figure::REFERENCE_RGB)
+                },
+                Series {
+                    dash: Dash::Dotted,
+                    width: 1.0,
+                    ..Series::new(
+                        "current v_app",
+                        "µm",
+                        vec![[v_now_mm_per_s, lo], [v_now_mm_per_s, hi]],
+                        figure::baseline_rgb(1),
+                    )
+                },
+                Series::new("measured error (= δ₂ − δ₁)", "µm", measured, figure::LIVE_RGB),
+            ],
+            spans: Vec::new(),
+            size: (800.0, 360.0),
+        })
     }
 
     /// The current run's range of the motor current [A] (the Lab's inductor figures shade it).

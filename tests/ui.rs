@@ -746,6 +746,24 @@ fn distance_measurement_and_its_approach_speed_sweep() {
     assert!((e0 - 2.0 * 25.0 * v0 / 75e3).abs() < 0.05 * e0, "slowest: {e0} m");
     assert!(sweep.points[1].1.error_m.unwrap() > e0, "the error grows with the speed");
     assert!(h.query_by_label_contains("oscillation part").is_some());
+    // the sweep's plot exports like every plot: its SVG has the axes and one point per run
+    h.get_by_label("export the distance sweep as SVG").scroll_to_me();
+    h.run();
+    h.get_by_label("export the distance sweep as SVG").click();
+    h.run();
+    assert!(h.state().requests.iter().any(|r| matches!(
+        r,
+        measbot::state::Request::ExportFigure { key, .. } if key == measbot::figures::DISTANCE_SWEEP
+    )));
+    let fig = h.state().figure(measbot::figures::DISTANCE_SWEEP).expect("the sweep's figure");
+    let svg = fig.to_svg();
+    assert!(
+        svg.contains("approach speed v_app [mm/s]") && svg.contains("distance error [µm]"),
+        "{svg}"
+    );
+    let measured = fig.series.iter().find(|s| s.name.starts_with("measured")).expect("measured series");
+    assert_eq!(measured.points.len(), measbot::distance_sweep::SWEEP_POINTS);
+    assert!((measured.points[0][1] - e0 * 1e6).abs() < 1e-9);
     h.get_by_label("Speed loop").click();
     h.run();
     h.get_by_label("off").click();

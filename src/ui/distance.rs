@@ -4,7 +4,6 @@
 
 use crate::distance_sweep::{DistanceSweep, SWEEP_POINTS};
 use crate::state::AppState;
-use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, Points, VLine};
 use measbot_sim::params::{fmt_num, ParamKey};
 
 /// Draws the section when the run is a distance measurement.
@@ -76,23 +75,12 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             if let Some(f) = &sweep.failure {
                 ui.colored_label(ui.visuals().warn_fg_color, format!("the sweep stopped: {f}"));
             }
-            let measured: Vec<[f64; 2]> = sweep
-                .points
-                .iter()
-                .filter_map(|(v, m)| m.error_m.map(|e| [v * 1e3, e * 1e6]))
-                .collect();
-            let steady: Vec<[f64; 2]> = sweep.points.iter().map(|(v, m)| [v * 1e3, m.quasi_static_error_m * 1e6]).collect();
-            Plot::new("distance sweep")
-                .height(220.0)
-                .legend(Legend::default())
-                .x_axis_label("approach speed v_app [mm/s]")
-                .y_axis_label("distance error [µm]")
-                .show(ui, |p| {
-                    p.line(Line::new("measured error (= δ₂ − δ₁)", PlotPoints::from(measured.clone())));
-                    p.points(Points::new("runs", PlotPoints::from(measured)).radius(3.0));
-                    p.line(Line::new("steady approach 2·b_a·v/k_a", PlotPoints::from(steady)).style(LineStyle::dashed_loose()));
-                    p.vline(VLine::new("current v_app", v_now * 1e3));
-                });
+            if let Some(figure) = state.distance_sweep_figure() {
+                super::plots::figure_ui(ui, state, crate::figures::DISTANCE_SWEEP, "the distance sweep", &figure, 220.0);
+            }
+            let Some(sweep) = state.distance_sweep.as_ref() else {
+                return;
+            };
             egui::Grid::new("distance sweep table").striped(true).show(ui, |ui| {
                 for h in ["v_app [mm/s]", "error [µm]", "steady 2·b_a·v/k_a [µm]", "oscillation part [µm]"] {
                     ui.strong(h);

@@ -4,10 +4,8 @@
 //! the current run's schematic and plots on the right.
 
 use crate::state::{AppState, Request};
-use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints, Span};
 use measbot_sim::lab::{figures as lab_figures, why, Figure as LabFigure, Guide, Setup, Step, Target, Verdict};
 use measbot_sim::params::fmt_num;
-use measbot_sim::report::figure::{Dash, Figure};
 
 /// What the student asked for while the guide was drawn (applied after drawing).
 enum Action {
@@ -253,61 +251,11 @@ fn step_whys(state: &AppState, guide: &Guide, step: &Step) -> Vec<measbot_sim::l
     }
 }
 
-/// Draws a report [`Figure`] as an egui plot (one drawing of each law: the export is the same
-/// figure), with its export buttons and report mark above it.
-fn figure_ui(ui: &mut egui::Ui, state: &mut AppState, key: &str, what: &str, figure: &Figure, height: f32) {
-    ui.label(egui::RichText::new(&figure.title).small());
-    ui.horizontal(|ui| {
-        if let Some(action) = super::plots::figure_buttons(ui, what, state.is_marked(key)) {
-            state.figure_action(key, action);
-        }
-    });
-    let colour = |c: [u8; 3]| egui::Color32::from_rgb(c[0], c[1], c[2]);
-    let mut plot = Plot::new(key)
-        .height(height)
-        .legend(Legend::default().position(egui_plot::Corner::RightBottom))
-        .x_axis_label(figure.x.label())
-        .y_axis_label(figure.y.label())
-        .allow_scroll(false);
-    if let Some((lo, hi)) = figure.x.range {
-        plot = plot.include_x(lo).include_x(hi);
-    }
-    plot.show(ui, |p| {
-        for span in &figure.spans {
-            p.span(
-                Span::new(span.label.clone(), span.from..=span.to)
-                    .fill(egui::Color32::from_rgba_unmultiplied(120, 200, 120, 40))
-                    .border_width(1.0),
-            );
-        }
-        for series in &figure.series {
-            let style = match series.dash {
-                Dash::Solid => LineStyle::Solid,
-                Dash::Dashed => LineStyle::dashed_loose(),
-                Dash::DenseDashed => LineStyle::dashed_dense(),
-                Dash::Dotted => LineStyle::dotted_dense(),
-            };
-            // a NaN point breaks the line: one egui line per piece, under one legend name
-            for piece in series.points.split(|q| !(q[0].is_finite() && q[1].is_finite())) {
-                if piece.is_empty() {
-                    continue;
-                }
-                p.line(
-                    Line::new(series.name.clone(), PlotPoints::from(piece.to_vec()))
-                        .color(colour(series.colour))
-                        .width(series.width as f32)
-                        .style(style),
-                );
-            }
-        }
-    });
-}
-
 /// Spring force against deflection: the linear law and the tan law of eq. (2), with its
 /// singularities marked (the tan's period is 1.2 mm: singular at ±0.6 mm).
 fn spring_figure(ui: &mut egui::Ui, state: &mut AppState) {
     let figure = lab_figures::spring_figure(&state.run.params);
-    figure_ui(ui, state, lab_figures::SPRING, "the spring laws", &figure, 220.0);
+    super::plots::figure_ui(ui, state, lab_figures::SPRING, "the spring laws", &figure, 220.0);
 }
 
 /// Φ(i) and L(i) of the saturating coil with the current run's current range marked.
@@ -324,8 +272,8 @@ fn inductor_figure(ui: &mut egui::Ui, state: &mut AppState) {
     };
     ui.label(egui::RichText::new(format!("Φ(i), L(i) of seed 001 ex. 5; {range_text}.")).small());
     let [flux, inductance] = lab_figures::inductor_figures(&state.run.params, range);
-    figure_ui(ui, state, lab_figures::INDUCTOR_FLUX, "the coil's flux Φ(i)", &flux, 170.0);
-    figure_ui(
+    super::plots::figure_ui(ui, state, lab_figures::INDUCTOR_FLUX, "the coil's flux Φ(i)", &flux, 170.0);
+    super::plots::figure_ui(
         ui,
         state,
         lab_figures::INDUCTOR_INDUCTANCE,

@@ -118,6 +118,57 @@ pub fn figure_buttons(ui: &mut egui::Ui, what: &str, marked: bool) -> Option<Fig
     action
 }
 
+/// Draws a report [`Figure`] as an egui plot (what is drawn is what exports: the Lab's law plots,
+/// the distance sweep), its title, and its export buttons and report mark above it; `what` names
+/// it in the buttons' labels.
+pub fn figure_ui(ui: &mut egui::Ui, state: &mut AppState, key: &str, what: &str, figure: &figure::Figure, height: f32) {
+    ui.label(egui::RichText::new(&figure.title).small());
+    ui.horizontal(|ui| {
+        if let Some(action) = figure_buttons(ui, what, state.is_marked(key)) {
+            state.figure_action(key, action);
+        }
+    });
+    let colour = |c: [u8; 3]| egui::Color32::from_rgb(c[0], c[1], c[2]);
+    let mut plot = Plot::new(key)
+        .height(height)
+        .legend(egui_plot::Legend::default().position(egui_plot::Corner::RightBottom))
+        .x_axis_label(figure.x.label())
+        .y_axis_label(figure.y.label())
+        .allow_scroll(false);
+    if let Some((lo, hi)) = figure.x.range {
+        plot = plot.include_x(lo).include_x(hi);
+    }
+    plot.show(ui, |p| {
+        for span in &figure.spans {
+            p.span(
+                egui_plot::Span::new(span.label.clone(), span.from..=span.to)
+                    .fill(egui::Color32::from_rgba_unmultiplied(120, 200, 120, 40))
+                    .border_width(1.0),
+            );
+        }
+        for series in &figure.series {
+            let style = match series.dash {
+                figure::Dash::Solid => LineStyle::Solid,
+                figure::Dash::Dashed => LineStyle::dashed_loose(),
+                figure::Dash::DenseDashed => LineStyle::dashed_dense(),
+                figure::Dash::Dotted => LineStyle::dotted_dense(),
+            };
+            // a NaN point breaks the line: one egui line per piece, under one legend name
+            for piece in series.points.split(|q| !(q[0].is_finite() && q[1].is_finite())) {
+                if piece.is_empty() {
+                    continue;
+                }
+                p.line(
+                    Line::new(series.name.clone(), PlotPoints::from(piece.to_vec()))
+                        .color(colour(series.colour))
+                        .width(series.width as f32)
+                        .style(style),
+                );
+            }
+        }
+    });
+}
+
 /// Draws the channel picker and the plots.
 pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     let Some(res) = state.result.as_ref() else {
