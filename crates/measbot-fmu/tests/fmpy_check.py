@@ -92,8 +92,17 @@ def check_fmu(label, fmu, ref, channels, start_values=None):
 
 
 scenarios = [line.split()[0] for line in run(["scenarios"]).splitlines() if line.strip()]
+# the distance measurement switches its reference at state events (contact): its export is
+# refused by name (exit 2, the reason on stderr), not written wrong
+EVENT_DRIVEN = {"robot-distance-measurement"}
 for sc in scenarios:
     fmu = os.path.join(work, f"{sc}.fmu")
+    if sc in EVENT_DRIVEN:
+        p = subprocess.run([cli, "export", "--format", "fmu", "--scenario", sc, "--out", fmu],
+                           capture_output=True, text=True)
+        check(f"{sc} export refused", p.returncode == 2 and "state events" in p.stderr and not os.path.exists(fmu),
+              f"exit {p.returncode}: {p.stderr.strip()[:160]}")
+        continue
     run(["export", "--format", "fmu", "--scenario", sc, "--out", fmu])
     problems = validate_fmu(fmu)
     check(f"{sc} validate_fmu", problems == [], "; ".join(problems) or "no problems")
