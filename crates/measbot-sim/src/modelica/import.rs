@@ -126,6 +126,11 @@ pub struct ImportedModel {
     pub position_offsets: HashMap<String, f64>,
     /// Each linear spring's constant force part c·(s_rel0 + s_a0 − s_b0) (only the nonzero ones).
     pub rest_forces: HashMap<String, f64>,
+    /// A subsystem's own connectors (`controller.u`, `motor.flange`) → the component port
+    /// their connection set resolves to (`controller.pi.y`, `motor.emf.flange`): the port
+    /// whose potential variables (a signal's value, a flange's angle or position and speed)
+    /// are the connector's.
+    pub connector_ports: HashMap<String, String>,
 }
 
 /// A variable of the model as a linear combination Σ c_k·probe_k of composer probes.
@@ -832,6 +837,7 @@ impl<'a> Flattener<'a> {
                 }
             }
         }
+        let connector_ports: HashMap<String, String> = resolved_connector.iter().map(|(c, l)| (c.to_string(), l.to_string())).collect();
         let comp_of = |port: &str| -> Option<&ImportedComponent> {
             let (c, _) = port.rsplit_once('.')?;
             self.components.iter().find(|x| x.name == c)
@@ -1058,6 +1064,7 @@ impl<'a> Flattener<'a> {
             notes: self.notes,
             position_offsets: offsets,
             rest_forces,
+            connector_ports,
         })
     }
 }
@@ -1403,9 +1410,17 @@ impl ImportedModel {
 
     fn output_terms(&self, path: &str) -> Result<Output, ImportError> {
         let bad = |problem: String| ImportError::at(self.pos_of(path), path, problem);
+        // a subsystem's own connector: a signal connector is a value itself (`controller.u`),
+        // a flange connector has the variables of the port it is connected to (`motor.flange.w`)
+        if let Some(port) = self.connector_ports.get(path) {
+            return self.connector_output(path, port.clone());
+        }
         let (comp, var) = path
             .rsplit_once('.')
             .ok_or_else(|| bad("not a variable path: write component.variable, e.g. inertia.w".into()))?;
+        if let Some(port) = self.connector_ports.get(comp) {
+            return self.connector_output(path, format!("{port}.{var}"));
+        }
         // flange variables: component.flange_a.phi
         if let Some((c2, port)) = comp.rsplit_once('.') {
             if let Some(c) = self.component(c2) {
@@ -1548,6 +1563,22 @@ impl ImportedModel {
         } else {
             no(&format!("{rel}, {vrel}, {force}"))
         }
+    }
+
+    /// The variable `path` of a subsystem's connector, as the variable `leaf` of the component
+    /// port it resolves to (potentials are equal across a connection set). Flow variables are
+    /// not potentials and pins have none that is output: those are refused naming the
+    /// connector.
+    fn connector_output(&self, path: &str, leaf: String) -> Result<Output, ImportError> {
+        let mut o = self.output_terms(&leaf).map_err(|e| {
+            ImportError::at(
+                self.pos_of(path),
+                path,
+                format!("the subsystem connector resolves to {leaf}: {}", e.problem),
+            )
+        })?;
+        o.name = path.to_string();
+        Ok(o)
     }
 
     fn flange_var(&self, path: &str, c: &ImportedComponent, port: &str, var: &str) -> Result<Output, ImportError> {

@@ -607,3 +607,82 @@ fn a_fixed_frame_off_zero_follows_the_closed_form() {
     let e = import(&bad.replace("a(s0 = 1)", "a"), None).expect_err("0 and 2");
     assert!(e.to_string().contains("two positions"), "{e}");
 }
+
+/// A subsystem's own connectors are outputs (issue 18): a signal connector is its value, a
+/// flange connector has the variables of the port it is connected to.
+#[test]
+fn subsystem_connectors_are_outputs() {
+    let text = "package P
+  block Controller
+    Modelica.Blocks.Interfaces.RealInput e;
+    Modelica.Blocks.Interfaces.RealOutput u;
+    Modelica.Blocks.Math.Gain gain(k = 3);
+  equation
+    connect(e, gain.u);
+    connect(gain.y, u);
+  end Controller;
+  model Test
+    Modelica.Blocks.Sources.Step step(height = 2, startTime = 0.1);
+    Controller controller;
+    Modelica.Blocks.Continuous.Integrator integrator;
+  equation
+    connect(step.y, controller.e);
+    connect(controller.u, integrator.u);
+    annotation(experiment(StopTime = 1, Interval = 0.01));
+  end Test;
+end P;";
+    let model = import(text, Some("P.Test")).expect("imports");
+    let sim = model
+        .simulate(
+            &["controller.u".into(), "controller.e".into(), "integrator.y".into()],
+            SimSettings::new(1.0, 0.01),
+        )
+        .expect("simulates");
+    assert_eq!(sim.channels[0].name, "controller.u");
+    for (k, t) in sim.times.iter().enumerate() {
+        // u = 3·e, e = 2 after the step at 0.1 s; y = ∫u = 6·(t − 0.1)
+        let e = if *t < 0.1 - 1e-12 { 0.0 } else { 2.0 };
+        if (t - 0.1).abs() > 1e-9 {
+            assert!((sim.channels[1].values[k] - e).abs() < 1e-12, "e at t = {t}");
+            assert!((sim.channels[0].values[k] - 3.0 * e).abs() < 1e-12, "u at t = {t}");
+        }
+        let y = 6.0 * (t - 0.1).max(0.0);
+        assert!(
+            (sim.channels[2].values[k] - y).abs() < 1e-9,
+            "integrator.y at t = {t}: {}",
+            sim.channels[2].values[k]
+        );
+    }
+    // a flange connector of a subsystem: the motor's shaft turns with the load
+    let robot = import(include_str!("testdata/package_robot.mo"), Some("Robot.System")).expect("imports");
+    let sim = robot
+        .simulate(
+            &[
+                "motor.flange.w".into(),
+                "load.w".into(),
+                "motor.flange.phi".into(),
+                "load.phi".into(),
+            ],
+            SimSettings::new(2.0, 1e-3),
+        )
+        .expect("simulates");
+    assert!(sim.channels[1].values.last().copied().unwrap_or(0.0) > 1.0, "the load turns");
+    for (a, b) in [(0, 1), (2, 3)] {
+        assert_eq!(
+            sim.channels[a].values, sim.channels[b].values,
+            "{} = {}",
+            sim.channels[a].name, sim.channels[b].name
+        );
+    }
+    // a flow through a connector is refused, naming the connector and the port it resolves to
+    let e = robot
+        .simulate(&["motor.flange.tau".into()], SimSettings::new(2.0, 1e-3))
+        .unwrap_err();
+    assert!(
+        e.element == "motor.flange.tau" && e.problem.contains("resolves to") && e.problem.contains("not 'tau'"),
+        "{e}"
+    );
+    // a name that is neither a component nor a connector is still refused as before
+    let e = robot.simulate(&["controller.u".into()], SimSettings::new(2.0, 1e-3)).unwrap_err();
+    assert!(e.problem.contains("there is no component 'controller'"), "{e}");
+}

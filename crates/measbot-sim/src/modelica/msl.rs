@@ -154,6 +154,24 @@ impl MslClass {
         self.path.rsplit('.').next().unwrap_or(self.path)
     }
 
+    /// MSL's sign of the class's cut force or torque `var`, in words, for a variable whose
+    /// sign is not obvious from its name (shown beside it wherever it is plotted). A compliant
+    /// element's `f` (`tau`) is the force on it at `flange_b`: f = c·(s_rel − s_rel0) + d·v_rel
+    /// with s_rel = flange_b.s − flange_a.s, so f > 0 means tension only where flange_b lies
+    /// on the +s side of flange_a (the exported robot's arm spring has its flange_b, the arm,
+    /// below the nut: there f < 0 holds the arm up).
+    pub fn sign_note(&self, var: &str) -> Option<&'static str> {
+        match (self.role, var) {
+            (ClassRole::Spring(Domain::Translational) | ClassRole::SpringDamper(Domain::Translational) | ClassRole::Damper(Domain::Translational) | ClassRole::TanSpring, "f") => {
+                Some("MSL's sign: f = flange_b.f, > 0 when s_rel = flange_b.s − flange_a.s is above s_rel0 (or growing): tension if flange_b lies on the +s side of flange_a, compression if on the −s side")
+            }
+            (ClassRole::Spring(Domain::Rotational) | ClassRole::SpringDamper(Domain::Rotational) | ClassRole::Damper(Domain::Rotational), "tau") => {
+                Some("MSL's sign: tau = flange_b.tau, > 0 when phi_rel = flange_b.phi − flange_a.phi is above phi_rel0, or growing")
+            }
+            _ => None,
+        }
+    }
+
     /// Whether the class is one of measbot's own (`Measbot.…`).
     pub fn is_measbot(&self) -> bool {
         self.path.starts_with("Measbot.")
