@@ -20,18 +20,24 @@ fn write_file(file_name: &str, bytes: &[u8]) -> String {
     }
 }
 
-/// Where the desktop autosaves the workbench: `$XDG_DATA_HOME/measbot/workbench-autosave.mo`
-/// (or `~/.local/share/…`).
-fn autosave_path() -> Option<std::path::PathBuf> {
+/// Where the desktop keeps what the app keeps under `key` ([`Platform::keep`]):
+/// `$XDG_DATA_HOME/measbot/KEY` (or `~/.local/share/…`); the single autosave of earlier
+/// versions was `workbench-autosave.mo`.
+fn kept_path(key: &str) -> Option<std::path::PathBuf> {
     let base = std::env::var_os("XDG_DATA_HOME")
         .map(std::path::PathBuf::from)
         .or_else(|| std::env::var_os("HOME").map(|h| std::path::PathBuf::from(h).join(".local/share")))?;
-    Some(base.join("measbot").join("workbench-autosave.mo"))
+    let file = if key == crate::app::autosave::LEGACY_KEY {
+        "workbench-autosave.mo"
+    } else {
+        key
+    };
+    Some(base.join("measbot").join(file))
 }
 
 /// Where the desktop keeps the lab answers: next to the workbench autosave.
 fn lab_answers_path() -> Option<std::path::PathBuf> {
-    Some(autosave_path()?.with_file_name("lab-answers.json"))
+    kept_path("lab-answers.json")
 }
 
 /// Writes `text` to `path` (creating its folder); a failure is said on stderr, naming `what`.
@@ -40,7 +46,9 @@ fn keep(path: Option<std::path::PathBuf>, text: &str, what: &str) {
     if let Some(dir) = p.parent() {
         std::fs::create_dir_all(dir).ok();
     }
-    if let Err(e) = std::fs::write(&p, text) {
+    // written beside and renamed over: a crash while writing leaves the old one whole
+    let tmp = p.with_extension("part");
+    if let Err(e) = std::fs::write(&tmp, text).and_then(|()| std::fs::rename(&tmp, &p)) {
         eprintln!("measbot: could not keep {what} in {}: {e}", p.display());
     }
 }
@@ -57,12 +65,12 @@ impl Platform for Desktop {
         );
     }
 
-    fn autosave(&self, text: &str) {
-        keep(autosave_path(), text, "the workbench");
+    fn keep(&self, key: &str, text: &str) {
+        keep(kept_path(key), text, key);
     }
 
-    fn restore(&self) -> Option<String> {
-        std::fs::read_to_string(autosave_path()?).ok()
+    fn kept(&self, key: &str) -> Option<String> {
+        std::fs::read_to_string(kept_path(key)?).ok()
     }
 
     fn save_lab_answers(&self, json: &str) {
@@ -193,6 +201,7 @@ pub fn run() -> std::process::ExitCode {
                 state.workbench = crate::workbench::WorkbenchState::new(doc);
                 state.workbench.path_text = path.clone();
                 state.mode = crate::state::Mode::Workbench;
+                state.model_opened = true;
             }
             Err(e) => {
                 eprintln!("measbot: {path}: {e}");
@@ -200,7 +209,6 @@ pub fn run() -> std::process::ExitCode {
             }
         }
     }
-    let opened = open.is_some() || link.as_deref().is_some_and(crate::state::fragment_has_model);
     let state = Rc::new(RefCell::new(state));
     let outcome: Arc<Mutex<Option<Result<usize, String>>>> = Arc::new(Mutex::new(None));
     let options = eframe::NativeOptions {
@@ -215,9 +223,8 @@ pub fn run() -> std::process::ExitCode {
         options,
         Box::new(move |_cc| {
             let mut app = MeasbotApp::new(state, Box::new(Desktop));
-            if !opened {
-                app.restore_autosave();
-            }
+            // a model the start opened stays open; the autosave's versions are kept
+            app.restore_autosave();
             app.restore_lab_answers();
             if let Some(path) = screenshot {
                 let mut frames = 0u32;

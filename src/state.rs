@@ -210,6 +210,12 @@ pub struct AppState {
     /// The distance measurement's sweep over the approach speed (started from the analysis
     /// panel; cleared when the settings change).
     pub distance_sweep: Option<crate::distance_sweep::DistanceSweep>,
+    /// How many notices and workbench messages the status line has seen, and whether the
+    /// newest message is the workbench's (see [`AppState::newest_message_is_workbench`]).
+    messages_seen: ([usize; 2], bool),
+    /// Whether the start opened a model of its own (a link's or a file's that opened): then
+    /// the autosave does not replace it (it stays under Versions).
+    pub model_opened: bool,
 }
 
 impl AppState {
@@ -249,6 +255,8 @@ impl AppState {
             report_marks: Vec::new(),
             plot_ranges: BTreeMap::new(),
             distance_sweep: None,
+            messages_seen: ([0, 0], false),
+            model_opened: false,
         };
         s.recompute();
         s
@@ -322,7 +330,10 @@ impl AppState {
         s.report_marks = report_marks;
         if let Some((_, text)) = pairs.iter().find(|(k, _)| k == "model") {
             match s.workbench.open_text("the link's model", text) {
-                Ok(()) => s.mode = Mode::Workbench,
+                Ok(()) => {
+                    s.mode = Mode::Workbench;
+                    s.model_opened = true;
+                }
                 Err(e) => ignored.push(format!("model: {e}")),
             }
         }
@@ -336,6 +347,28 @@ impl AppState {
             ));
         }
         s
+    }
+
+    /// Whether the newest message is in the workbench's list rather than in `notices`: the list
+    /// that grew last since the previous call (the status line shows that one's newest);
+    /// without news, the workbench's in the workbench and the notices elsewhere.
+    pub fn newest_message_is_workbench(&mut self) -> bool {
+        let lens = [self.notices.len(), self.workbench.messages.len()];
+        let (seen, newest) = &mut self.messages_seen;
+        if lens[1] > seen[1] {
+            *newest = true;
+        } else if lens[0] > seen[0] {
+            *newest = false;
+        } else if lens != *seen {
+            // one was dismissed or cleared: the mode's own list
+            *newest = self.mode == Mode::Workbench;
+        }
+        *seen = lens;
+        match (lens[0], lens[1]) {
+            (0, _) => true,
+            (_, 0) => false,
+            _ => *newest,
+        }
     }
 
     /// Switches scenario: its defaults replace parameters and modelling choices; baselines stay.

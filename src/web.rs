@@ -116,8 +116,10 @@ fn svg_to_png_download(file_name: &str, svg: &str) -> Result<(), JsValue> {
     Ok(())
 }
 
-/// The browser storage key of the workbench's autosave.
-pub const AUTOSAVE_KEY: &str = "measbot.workbench.mo";
+/// The browser storage key of what the app keeps under `key` (see [`Platform::keep`]).
+fn storage_key(key: &str) -> String {
+    format!("measbot.{key}")
+}
 
 /// The browser storage key of the lab answers.
 pub const LAB_ANSWERS_KEY: &str = "measbot.lab.answers.json";
@@ -171,12 +173,12 @@ impl Platform for Web {
         }
     }
 
-    fn autosave(&self, text: &str) {
-        store(AUTOSAVE_KEY, text, "the workbench autosave");
+    fn keep(&self, key: &str, text: &str) {
+        store(&storage_key(key), text, key);
     }
 
-    fn restore(&self) -> Option<String> {
-        local_storage()?.get_item(AUTOSAVE_KEY).ok().flatten()
+    fn kept(&self, key: &str) -> Option<String> {
+        local_storage()?.get_item(&storage_key(key)).ok().flatten()
     }
 
     fn save_lab_answers(&self, json: &str) {
@@ -280,17 +282,20 @@ fn install_api(state: Rc<RefCell<AppState>>, ctx: Rc<RefCell<Option<egui::Contex
                 if hash.trim_start_matches('#') != s.fragment() {
                     let base = s.base_url.clone();
                     let pinned = std::mem::take(&mut s.pinned);
-                    // the workbench stays, unless the new link carries a model of its own
-                    let workbench = std::mem::take(&mut s.workbench);
+                    // the workbench stays (a model the new link carries opens in it, undoably)
+                    let mut workbench = std::mem::take(&mut s.workbench);
                     // and the lab guide with the student's answers
                     let lab = std::mem::take(&mut s.lab);
                     *s = AppState::from_fragment(&hash);
                     s.base_url = base;
                     s.pinned = pinned;
                     s.lab = lab;
-                    if !crate::state::fragment_has_model(&hash) {
-                        s.workbench = workbench;
+                    if s.model_opened {
+                        let text = s.workbench.text();
+                        // it opened once: the message says it
+                        workbench.open_text("the link's model", &text).ok();
                     }
+                    s.workbench = workbench;
                 }
             }
         });
@@ -446,7 +451,6 @@ pub fn start() {
             return;
         };
         let hash = window.location().hash().unwrap_or_default();
-        let link_has_model = crate::state::fragment_has_model(&hash);
         let href = window.location().href().unwrap_or_default();
         let base = href.split('#').next().unwrap_or_default().to_string();
         let mut st = if hash.trim_start_matches('#').is_empty() {
@@ -491,10 +495,8 @@ pub fn start() {
                     *ctx_cell.borrow_mut() = Some(cc.egui_ctx.clone());
                     crate::ui::install_fonts(&cc.egui_ctx);
                     let mut app = MeasbotApp::new(state, Box::new(Web));
-                    // a link that carries a model wins over the autosave
-                    if !link_has_model {
-                        app.restore_autosave();
-                    }
+                    // a link's model that opened stays open; the autosave's versions are kept
+                    app.restore_autosave();
                     app.restore_lab_answers();
                     let mut first = true;
                     app.after_frame = Some(Box::new(move |_ctx, report| {

@@ -94,6 +94,9 @@ pub struct WorkbenchState {
     pub selection: BTreeSet<String>,
     /// The selected connection (its index), if any.
     pub selected_wire: Option<usize>,
+    /// The connection under the pointer in the canvas (its index), drawn highlighted with
+    /// both ends marked.
+    pub hovered_wire: Option<usize>,
     /// The check of the current model.
     pub check: Check,
     /// The last good simulation (kept, marked stale, while the model has problems).
@@ -149,6 +152,11 @@ pub struct WorkbenchState {
     pub slider_ranges: std::collections::BTreeMap<String, (f64, f64, bool)>,
     /// The part a narrow window shows.
     pub narrow_tab: NarrowTab,
+    /// The autosaved versions of the file (oldest first), for "Versions".
+    pub versions: crate::app::autosave::Versions,
+    /// How many times the document was replaced as a whole (a file, a link, a scenario, New,
+    /// a restored version): an autosave after one begins a version of its own.
+    pub replacements: u64,
 }
 
 impl Default for WorkbenchState {
@@ -165,6 +173,7 @@ impl WorkbenchState {
             editor: Editor::new(doc),
             selection: BTreeSet::new(),
             selected_wire: None,
+            hovered_wire: None,
             check,
             run: None,
             stale: false,
@@ -191,6 +200,8 @@ impl WorkbenchState {
             fit_pending: true,
             slider_ranges: Default::default(),
             narrow_tab: NarrowTab::Diagram,
+            versions: Default::default(),
+            replacements: 0,
         };
         s.update();
         s.fit_view();
@@ -374,6 +385,7 @@ impl WorkbenchState {
         match opened {
             Ok(doc) => {
                 self.editor.replace(doc);
+                self.replacements += 1;
                 self.selection.clear();
                 self.selected_wire = None;
                 // a name to save under: the file's, or the model's when it came from a link
@@ -387,7 +399,8 @@ impl WorkbenchState {
                 }
                 self.changed(Change::Model);
                 self.fit_view();
-                self.messages.push(format!("opened {file_name}"));
+                self.messages
+                    .push(format!("opened {file_name} (Undo brings back the model before)"));
                 Ok(())
             }
             Err(e) => {
@@ -408,6 +421,7 @@ impl WorkbenchState {
             Document::from_run(&Run::new(s)).map_err(|e| e.to_string())?
         };
         self.editor.replace(doc);
+        self.replacements += 1;
         self.selection.clear();
         self.selected_wire = None;
         self.file_name = format!("{}.mo", doc_model_name(self.doc(), s));
@@ -418,9 +432,16 @@ impl WorkbenchState {
         Ok(())
     }
 
-    /// A new, empty model (undoable).
+    /// A new, empty model: undoable, and said so (the old one stays in Versions too).
     pub fn new_model(&mut self) {
+        let old = self.doc().class_path().to_string();
+        let had = self.doc().components().len();
         self.editor.replace(Document::new("Lab", "MyModel"));
+        self.replacements += 1;
+        self.messages.push(format!(
+            "a new, empty model — Undo (Ctrl+Z) brings back {old} ({had} component{})",
+            if had == 1 { "" } else { "s" }
+        ));
         self.selection.clear();
         self.selected_wire = None;
         self.compare_with = None;
@@ -428,6 +449,34 @@ impl WorkbenchState {
         self.path_text = self.file_name.clone();
         self.changed(Change::Model);
         self.view = CanvasView::default();
+    }
+
+    /// Brings back kept version `index` (of [`WorkbenchState::versions`]) as the document:
+    /// undoable, and said so; a version that no longer opens is named and changes nothing.
+    pub fn restore_version(&mut self, index: usize) -> Result<(), String> {
+        let Some(v) = self.versions.0.get(index) else {
+            return Err(format!("there is no kept version {}", index + 1));
+        };
+        let when = crate::app::autosave::format_time(v.saved_ms);
+        match Document::open(&v.text) {
+            Ok(doc) => {
+                self.editor.replace(doc);
+                self.replacements += 1;
+                self.selection.clear();
+                self.selected_wire = None;
+                self.changed(Change::Model);
+                self.fit_view();
+                self.messages.push(format!(
+                    "restored the version of {when} — Undo (Ctrl+Z) brings back the model before"
+                ));
+                Ok(())
+            }
+            Err(e) => {
+                let msg = format!("the version of {when} does not open: {e}; the diagram was kept");
+                self.messages.push(msg.clone());
+                Err(msg)
+            }
+        }
     }
 
     /// The Modelica text to save.

@@ -403,3 +403,260 @@ fn a_narrow_window_shows_the_workbench_one_part_at_a_time() {
     h.run();
     assert!(h.query_by_label("resistor").is_some());
 }
+
+// --- issue 18 §3.1, §3.2, §3.9: messages that move nothing, work that is never lost ---
+
+/// Every labelled widget above the status line with its rectangle (the status line's own
+/// widgets change with the message by design).
+fn widget_rects<S>(h: &Harness<'static, S>) -> Vec<(String, egui::Rect)> {
+    use egui_kittest::kittest::NodeT;
+    let bottom = 900.0 - measbot::ui::STATUS_HEIGHT;
+    let mut v: Vec<(String, egui::Rect)> = h
+        .query_all(egui_kittest::kittest::By::new().predicate(|n| n.label().is_some_and(|l| !l.is_empty())))
+        .map(|n| (n.accesskit_node().label().unwrap_or_default(), n.rect()))
+        .filter(|(_, r)| r.top() < bottom)
+        .collect();
+    v.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.top().total_cmp(&b.1.top())));
+    v
+}
+
+#[test]
+fn a_message_in_any_mode_moves_no_widget_and_shows_in_the_status_line() {
+    let mut h = harness();
+    h.state_mut().workbench.open_scenario(Scenario::MotorFreeShaft).expect("opens");
+    h.run();
+    let before = widget_rects(&h);
+    assert!(before.len() > 20, "{} widgets", before.len());
+    // a refused file: the message comes, the model stays
+    let refused = h.state_mut().workbench.open_text("bad.mo", "model M\n  Foo.Bar x;\nend M;");
+    assert!(refused.is_err());
+    h.run();
+    let status = h.get_by_label_contains("bad.mo").rect();
+    assert!(status.top() >= 900.0 - measbot::ui::STATUS_HEIGHT, "in the status line: {status:?}");
+    let after = widget_rects(&h);
+    for (b, a) in before.iter().zip(&after) {
+        assert_eq!(b, a, "moved when the message came");
+    }
+    assert_eq!(before.len(), after.len());
+    // the Scenarios and the Lab: a notice moves nothing either
+    for mode in ["Scenarios", "Lab"] {
+        h.get_by_label(mode).click();
+        h.run();
+        let before = widget_rects(&h);
+        h.state_mut().notices.push("downloaded measbot-robot-current-step.csv".into());
+        h.run();
+        assert!(h.query_by_label_contains("downloaded measbot-robot").is_some(), "{mode}: shown");
+        assert_eq!(before, widget_rects(&h), "{mode}: moved when the message came");
+    }
+}
+
+#[test]
+fn web_messages_do_not_point_to_the_cli() {
+    let mut run = measbot_sim::scenario::Run::new(Scenario::RobotCurrentStep);
+    let unknown = run.set("arm.nope", "1").unwrap_err().to_string();
+    assert!(unknown.contains("measbot-cli"), "the desktop wording: {unknown}");
+    let web = measbot::ui::web_wording(&unknown);
+    assert!(!web.contains("measbot-cli") && web.contains("arm.nope"), "{web}");
+    assert!(!measbot::app::FMU_NOT_ON_WEB.contains("measbot-cli"));
+}
+
+/// The platform's storage, shared between "page loads" (a reload is a new app on it).
+#[derive(Clone, Default)]
+struct Storage(std::rc::Rc<std::cell::RefCell<std::collections::BTreeMap<String, String>>>);
+
+impl measbot::app::Platform for Storage {
+    fn save_text(&self, file_name: &str, _mime: &str, _text: &str) -> String {
+        format!("downloaded {file_name}")
+    }
+    fn save_png(&self, file_name: &str, _svg: &str) -> String {
+        format!("downloaded {file_name}")
+    }
+    fn open_text(&self, _path: &str, done: measbot::app::OpenDone) {
+        done(Err("no file was chosen".into()));
+    }
+    fn keep(&self, key: &str, text: &str) {
+        self.0.borrow_mut().insert(key.to_string(), text.to_string());
+    }
+    fn kept(&self, key: &str) -> Option<String> {
+        self.0.borrow().get(key).cloned()
+    }
+}
+
+/// A page load on `storage` with link `fragment`: the app as the web starts it.
+fn load(storage: &Storage, fragment: &str) -> Harness<'static, measbot::MeasbotApp> {
+    let st = AppState::from_fragment(fragment);
+    let mut app = measbot::MeasbotApp::new(std::rc::Rc::new(std::cell::RefCell::new(st)), Box::new(storage.clone()));
+    app.restore_autosave();
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1440.0, 900.0))
+        .with_max_steps(64)
+        .build_ui_state(|ui, app: &mut measbot::MeasbotApp| app.frame(ui, None), app);
+    h.run();
+    h
+}
+
+/// The workbench of the app in `h`.
+fn bench<R>(h: &Harness<'static, measbot::MeasbotApp>, f: impl FnOnce(&measbot::workbench::WorkbenchState) -> R) -> R {
+    f(&h.state().state.borrow().workbench)
+}
+
+fn edit_bench(h: &mut Harness<'static, measbot::MeasbotApp>, f: impl FnOnce(&mut measbot::workbench::WorkbenchState)) {
+    f(&mut h.state_mut().state.borrow_mut().workbench);
+    h.run();
+}
+
+/// The student's model: the free-shaft motor with its electrical part made a subsystem.
+fn students_motor(h: &mut Harness<'static, measbot::MeasbotApp>) -> String {
+    edit_bench(h, |wb| {
+        wb.open_scenario(Scenario::MotorFreeShaft).expect("opens");
+        let parts: Vec<String> = wb
+            .doc()
+            .components()
+            .into_iter()
+            .filter(|c| ["Resistor", "Inductor"].contains(&c.class_name()))
+            .map(|c| c.name)
+            .collect();
+        wb.selection = parts.into_iter().collect();
+        wb.begin_subsystem();
+        wb.finish_subsystem().expect("a subsystem");
+    });
+    bench(h, |wb| {
+        assert!(wb.doc().models().len() >= 2, "{:?}", wb.doc().models());
+        wb.text()
+    })
+}
+
+#[test]
+fn a_link_whose_model_does_not_open_never_replaces_the_kept_model() {
+    let storage = Storage::default();
+    let mut h = load(&storage, "mode=workbench");
+    let mine = students_motor(&mut h);
+    h.state_mut().flush_autosave();
+    drop(h);
+    // the bad link of the issue: the kept model is on the canvas, the link's refusal said
+    let mut h = load(&storage, "mode=workbench&model=%ZZ%");
+    assert_eq!(bench(&h, |wb| wb.text()), mine, "the kept model after a link that does not open");
+    let notices = h.state().state.borrow().notices.clone();
+    assert!(notices.iter().any(|n| n.contains("model:") && n.contains("kept")), "{notices:?}");
+    assert!(h.query_by_label_contains("autosaved model of").is_some(), "the restore is said");
+    // the first edit after it, a reload: the motor and its subsystem are there, with the edit
+    edit_bench(&mut h, |wb| {
+        let first = wb.doc().components()[0].name.clone();
+        wb.edit(measbot::workbench::Change::Model, |d| d.rename(&first, "renamed_part"))
+            .expect("renames");
+    });
+    let edited = bench(&h, |wb| wb.text());
+    assert_ne!(edited, mine);
+    h.state_mut().flush_autosave();
+    drop(h);
+    let h = load(&storage, "mode=workbench");
+    assert_eq!(bench(&h, |wb| wb.text()), edited);
+    // a link whose model opens shows it, and the student's model stays a version of its own
+    let link = {
+        let mut st = AppState::new(Scenario::RobotCurrentStep);
+        st.workbench.open_scenario(Scenario::RobotCurrentStep).expect("opens");
+        st.workbench_link().unwrap_or_else(|e| panic!("{e}"))
+    };
+    drop(h);
+    let mut h = load(&storage, link.split_once('#').expect("fragment").1);
+    assert_ne!(bench(&h, |wb| wb.text()), edited, "the link's model is shown");
+    edit_bench(&mut h, |wb| wb.pin());
+    edit_bench(&mut h, |wb| {
+        wb.edit(measbot::workbench::Change::Model, |d| d.rename("arm", "link_arm"))
+            .expect("renames");
+    });
+    h.state_mut().flush_autosave();
+    let versions = bench(&h, |wb| wb.versions.0.iter().map(|v| v.text.clone()).collect::<Vec<_>>());
+    assert!(versions.contains(&edited), "the student's model is still kept");
+    assert_eq!(versions.last(), Some(&bench(&h, |wb| wb.text())));
+}
+
+#[test]
+fn restore_previous_brings_back_the_version_before_and_undo_and_baselines_survive_a_reload() {
+    let storage = Storage::default();
+    let mut h = load(&storage, "mode=workbench");
+    let first = students_motor(&mut h);
+    h.state_mut().flush_autosave();
+    // New: undoable, and said so
+    h.get_by_label("New").click();
+    h.run();
+    assert!(bench(&h, |wb| wb.doc().components().is_empty()));
+    assert!(
+        h.query_by_label_contains("Undo (Ctrl+Z) brings back").is_some(),
+        "New says how to go back"
+    );
+    h.get_by_label("↺ Undo").click();
+    h.run();
+    assert_eq!(bench(&h, |wb| wb.text()), first, "Undo brings the model back after New");
+    h.get_by_label("New").click();
+    h.run();
+    h.get_by_label("Modelica.Electrical.Analog.Basic.Resistor").click();
+    h.run();
+    // a baseline of the workbench (the motor's run, kept while the new model cannot run) and
+    // one of the scenarios
+    edit_bench(&mut h, |wb| wb.pin());
+    h.state_mut().state.borrow_mut().pin();
+    h.get_by_label("Modelica.Electrical.Analog.Basic.Ground").click();
+    h.run();
+    let second = bench(&h, |wb| wb.text());
+    h.state_mut().flush_autosave();
+    drop(h);
+    // a reload: the newest version with its undo history and its baseline
+    let mut h = load(&storage, "mode=workbench");
+    assert_eq!(bench(&h, |wb| wb.text()), second);
+    assert_eq!(bench(&h, |wb| wb.pinned.len()), 1, "the baseline is kept");
+    assert_eq!(h.state().state.borrow().pinned.len(), 1, "the scenarios' baseline is kept");
+    assert!(bench(&h, |wb| wb.editor.can_undo()), "the undo history is kept");
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run();
+    assert_eq!(bench(&h, |wb| wb.doc().components().len()), 1, "undo removes the ground again");
+    h.key_press_modifiers(egui::Modifiers::COMMAND | egui::Modifiers::SHIFT, egui::Key::Z);
+    h.run();
+    // restore previous: the list with times, version N−1 back
+    let n = bench(&h, |wb| wb.versions.0.len());
+    assert_eq!(n, 2, "two versions: the motor and the new model");
+    h.get_by_label("Versions").click();
+    h.run();
+    let listed = h.get_by_label(&format!("restore version {}", n - 1)).rect();
+    assert!(listed.width() > 0.0);
+    assert!(h.query_by_label_contains(" UTC — ").is_some(), "listed with its time and model");
+    h.get_by_label(&format!("restore version {}", n - 1)).click();
+    h.run();
+    assert_eq!(bench(&h, |wb| wb.text()), first, "version N−1 is back");
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run();
+    assert_eq!(bench(&h, |wb| wb.text()), second, "and Undo brings back the model before it");
+}
+
+#[test]
+fn tab_focus_is_scrolled_into_view_and_ringed() {
+    use egui_kittest::kittest::NodeT;
+    let storage = Storage::default();
+    let mut h = load(&storage, "scenario=robot-current-step");
+    // the first field of the parameter panel, then Tab through the panel's rows (44 of them:
+    // more than a 900 px window shows)
+    let (first_label, first) = h
+        .query_all(egui_kittest::kittest::By::new().role(egui::accesskit::Role::TextInput))
+        .next()
+        .map(|n| (n.accesskit_node().label().unwrap_or_default(), n.rect()))
+        .expect("a field");
+    h.click_at(first.center());
+    h.run();
+    let visible = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1440.0, 900.0 - measbot::ui::STATUS_HEIGHT));
+    for k in 0..60 {
+        h.key_press(egui::Key::Tab);
+        h.run();
+        let focused: Vec<(String, egui::Rect)> = h
+            .query_all(egui_kittest::kittest::By::new().predicate(|n| n.is_focused()))
+            .map(|n| (n.accesskit_node().label().or_else(|| n.value()).unwrap_or_default(), n.rect()))
+            .collect();
+        let Some((label, rect)) = focused.first().cloned() else { continue };
+        assert!(
+            visible.contains(rect.center()),
+            "Tab {k}: the focused widget '{label}' at {rect:?} is out of view"
+        );
+    }
+    // the panel scrolled to follow the focus (so the test met widgets out of view)
+    let now = h.get_by_label(&first_label).rect();
+    assert!(now.top() < first.top() - 100.0, "{first_label}: {first:?} → {now:?}");
+}

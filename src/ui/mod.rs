@@ -90,7 +90,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         egui::Panel::bottom("status")
             .frame(side)
             .exact_size(STATUS_HEIGHT)
-            .show(ui, |ui| workbench::status_ui(ui, &state.workbench));
+            .show(ui, |ui| status_line(ui, state));
         workbench::show(ui, state);
         bond_graph::window(ui.ctx(), state);
         return;
@@ -228,37 +228,105 @@ fn limit_banner(ui: &mut egui::Ui, state: &mut AppState) {
     }
 }
 
-/// The status line: why the settings cannot be simulated, or the newest message (with how many
-/// more there are, all of them on hover), and a dismiss button.
+/// The status line of every mode, the one place messages appear (a fixed-height line at the
+/// bottom, so that nothing of the work moves when one comes): in the workbench why the model is
+/// not simulated (or that it is), elsewhere why the settings cannot be simulated; and the newest
+/// message of either list (the app's notices, the workbench's messages) with how many more
+/// there are — every one of them on hover — and a dismiss button.
 fn status_line(ui: &mut egui::Ui, state: &mut AppState) {
+    let from_workbench = state.newest_message_is_workbench();
     ui.horizontal_centered(|ui| {
-        if let Some(e) = &state.error {
-            let text = if e.is_invalid() {
-                format!("Cannot simulate: {e} — showing the last valid run")
-            } else {
-                format!("The solver failed on these settings: {e} — showing the last valid run")
-            };
-            ui.add(egui::Label::new(egui::RichText::new(text.clone()).color(ui.visuals().error_fg_color)).truncate())
-                .on_hover_text(text);
-            return;
-        }
-        let Some(last) = state.notices.last() else {
-            ui.label(egui::RichText::new("ready").weak());
-            return;
-        };
-        let more = state.notices.len() - 1;
-        let text = if more > 0 {
-            format!("{last}   (+{more} earlier)")
+        let width = ui.available_width();
+        let status = if state.mode == Mode::Workbench {
+            Some(workbench::status_text(&state.workbench))
         } else {
-            last.clone()
+            state.error.as_ref().map(|e| {
+                let text = if e.is_invalid() {
+                    format!("Cannot simulate: {e} — showing the last valid run")
+                } else {
+                    format!("The solver failed on these settings: {e} — showing the last valid run")
+                };
+                (text, true)
+            })
         };
-        let all = state.notices.join("\n");
-        if ui.small_button("dismiss").clicked() {
-            state.notices.pop();
+        // the history on hover: both lists, the shown one last
+        let history = |list: &[String], title: &str| {
+            if list.is_empty() {
+                String::new()
+            } else {
+                let lines: Vec<_> = list.iter().map(|m| for_this_platform(m)).collect();
+                format!("{title}:\n{}\n", lines.join("\n"))
+            }
+        };
+        let (app, bench) = (history(&state.notices, "measbot"), history(&state.workbench.messages, "Workbench"));
+        let all = if from_workbench { app + &bench } else { bench + &app };
+        let messages = if from_workbench {
+            &mut state.workbench.messages
+        } else {
+            &mut state.notices
+        };
+        let message_width = if status.is_some() { width * 0.55 } else { width };
+        ui.allocate_ui(egui::vec2(message_width, ui.available_height()), |ui| {
+            ui.set_max_width(message_width);
+            message_ui(ui, messages, all.trim_end());
+        });
+        if let Some((text, bad)) = status {
+            ui.separator();
+            let colour = if bad {
+                ui.visuals().error_fg_color
+            } else {
+                ui.visuals().weak_text_color()
+            };
+            ui.add(egui::Label::new(egui::RichText::new(text.clone()).color(colour)).truncate())
+                .on_hover_text(text);
         }
-        ui.add(egui::Label::new(egui::RichText::new(text).color(ui.visuals().warn_fg_color)).truncate())
-            .on_hover_text(all);
     });
+}
+
+/// The newest of `messages` (with a dismiss button, how many earlier ones there are, `all`
+/// the messages on hover), or "ready"; one line that never wraps.
+fn message_ui(ui: &mut egui::Ui, messages: &mut Vec<String>, all: &str) {
+    let Some(last) = messages.last() else {
+        ui.label(egui::RichText::new("ready").weak());
+        return;
+    };
+    let last = for_this_platform(last);
+    let more = messages.len() - 1;
+    let text = if more > 0 {
+        format!("{last}   (+{more} earlier)")
+    } else {
+        last.into_owned()
+    };
+    if ui.small_button("dismiss").clicked() {
+        messages.pop();
+    }
+    ui.add(egui::Label::new(egui::RichText::new(text).color(ui.visuals().warn_fg_color)).truncate())
+        .on_hover_text(all);
+}
+
+/// A message as this platform's user can act on it: the web page's users have no
+/// `measbot-cli` at hand, so its pointers to the CLI are said in terms of the page.
+pub fn for_this_platform(message: &str) -> std::borrow::Cow<'_, str> {
+    if cfg!(target_arch = "wasm32") {
+        web_wording(message)
+    } else {
+        message.into()
+    }
+}
+
+/// The web page's wording of `message` (see [`for_this_platform`]).
+pub fn web_wording(message: &str) -> std::borrow::Cow<'_, str> {
+    const CLI_KEYS: &str = "(see `measbot-cli params` for the keys)";
+    if message.contains(CLI_KEYS) {
+        message
+            .replace(
+                CLI_KEYS,
+                "(the keys are the names in the Scenarios parameter panel, e.g. arm.spring_stiffness)",
+            )
+            .into()
+    } else {
+        message.into()
+    }
 }
 
 /// Formats a value with its unit for labels.

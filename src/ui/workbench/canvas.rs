@@ -145,6 +145,20 @@ pub fn show(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
     let line_px = (wb.view.zoom as f32 * 0.6).clamp(1.0, 2.5);
     let font_px = (wb.view.zoom as f32 * 4.0).clamp(9.0, 15.0);
     let selected_colour = ui.visuals().selection.stroke.color;
+    let hover_colour = ui.visuals().widgets.hovered.fg_stroke.color;
+    // the line under the pointer (not over a body or a port, which lie on top): drawn
+    // highlighted, with both its ends marked
+    let hover = ui.input(|i| i.pointer.hover_pos()).filter(|_| bg.hovered());
+    wb.hovered_wire = hover.and_then(|p| {
+        wires
+            .iter()
+            .find(|w| {
+                w.points
+                    .windows(2)
+                    .any(|s| distance_to_segment(p, t.to_screen(s[0]), t.to_screen(s[1])) <= 5.0)
+            })
+            .map(|w| w.index)
+    });
     // lines
     for w in &wires {
         let kind = comps
@@ -152,9 +166,16 @@ pub fn show(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
             .find_map(|c| c.ports.iter().find(|p| c.port_ref(&p.name) == w.a).map(|p| p.kind));
         let colour = kind.map_or(Color32::GRAY, icons::port_colour);
         let selected = wb.selected_wire == Some(w.index);
+        let hovered = wb.hovered_wire == Some(w.index);
         let stroke = Stroke::new(
-            if selected { line_px + 2.0 } else { line_px },
-            if selected { selected_colour } else { colour },
+            if selected || hovered { line_px + 2.0 } else { line_px },
+            if selected {
+                selected_colour
+            } else if hovered {
+                hover_colour
+            } else {
+                colour
+            },
         );
         painter.add(egui::Shape::line(w.points.iter().map(|p| t.to_screen(*p)).collect(), stroke));
         // a signal line points at its input: an arrowhead there
@@ -320,6 +341,26 @@ pub fn show(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
                 click_select(wb, &c.name, modifiers);
             }
         }
+    }
+    // a dot where each line meets its port (on top of the port's square), and rings round both
+    // ends of the line under the pointer
+    let dot = (line_px * 1.6).max(2.5);
+    for w in &wires {
+        let kind = comps
+            .iter()
+            .find_map(|c| c.ports.iter().find(|p| c.port_ref(&p.name) == w.a).map(|p| p.kind));
+        let colour = kind.map_or(Color32::GRAY, icons::port_colour);
+        for end in [w.points.first(), w.points.last()].into_iter().flatten() {
+            let at = t.to_screen(*end);
+            painter.circle(at, dot, colour, Stroke::new(1.0, ui.visuals().extreme_bg_color));
+            if wb.hovered_wire == Some(w.index) {
+                painter.circle_stroke(at, PORT_HALF_PX + 3.0, Stroke::new(2.0, hover_colour));
+            }
+        }
+    }
+    if let Some(w) = wb.hovered_wire.and_then(|i| wires.iter().find(|w| w.index == i)) {
+        bg.clone()
+            .on_hover_text(format!("connect({}, {}) — click to select the line", w.a, w.b));
     }
     // the background: deselect, select a line, box-select, edit a line's segment
     if bg.drag_started_by(egui::PointerButton::Primary) {

@@ -137,22 +137,20 @@ fn subsystem_dialog_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
     }
 }
 
-/// The status line: why the model is not simulated, or that it is.
-pub fn status_ui(ui: &mut egui::Ui, wb: &WorkbenchState) {
-    ui.horizontal_centered(|ui| match &wb.problem {
-        Some(p) => {
-            let text = if wb.stale {
-                format!("Cannot simulate: {p} — showing the last good model's results (stale)")
-            } else {
-                format!("Cannot simulate: {p}")
-            };
-            ui.add(egui::Label::new(egui::RichText::new(text.clone()).color(ui.visuals().error_fg_color)).truncate())
-                .on_hover_text(text);
-        }
-        None => {
-            ui.label(egui::RichText::new(format!("✔ {} checks and simulates ({:.1} ms)", wb.doc().class_path(), wb.update_ms)).weak());
-        }
-    });
+/// The workbench's part of the status line: why the model is not simulated, or that it is,
+/// and whether that is a problem.
+pub fn status_text(wb: &WorkbenchState) -> (String, bool) {
+    match &wb.problem {
+        Some(p) if wb.stale => (
+            format!("Cannot simulate: {p} — showing the last good model's results (stale)"),
+            true,
+        ),
+        Some(p) => (format!("Cannot simulate: {p}"), true),
+        None => (
+            format!("✔ {} checks and simulates ({:.1} ms)", wb.doc().class_path(), wb.update_ms),
+            false,
+        ),
+    }
 }
 
 fn toolbar_ui(ui: &mut egui::Ui, state: &mut AppState) {
@@ -160,11 +158,12 @@ fn toolbar_ui(ui: &mut egui::Ui, state: &mut AppState) {
     ui.horizontal_wrapped(|ui| {
         if ui
             .button("New")
-            .on_hover_text("an empty model (undo brings the old one back)")
+            .on_hover_text("an empty model (Undo brings the old one back; it stays under Versions too)")
             .clicked()
         {
             wb.new_model();
         }
+        versions_ui(ui, wb);
         if ui
             .button("Open…")
             .on_hover_text("a Modelica file (.mo): MSL 4.0 classes of the palette, the Measbot package, subsystems")
@@ -301,14 +300,37 @@ fn toolbar_ui(ui: &mut egui::Ui, state: &mut AppState) {
             ui.label(format!("Model: {current}"));
         }
     });
-    if let Some(m) = wb.messages.last() {
-        let text = m.clone();
-        ui.horizontal(|ui| {
-            if ui.small_button("dismiss").clicked() {
-                wb.messages.pop();
+    // its messages go to the status line (crate::ui), where they move nothing
+}
+
+/// "Versions": the autosaved versions of the file with their times, newest first; one picked
+/// becomes the document (undoably).
+fn versions_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
+    let mut picked = None;
+    let n = wb.versions.0.len();
+    let r = egui::ComboBox::from_id_salt("wb_versions")
+        .selected_text(format!("Versions ({n})"))
+        .height(400.0)
+        .show_ui(ui, |ui| {
+            if n == 0 {
+                ui.weak("nothing autosaved yet: a version is kept a moment after each change");
             }
-            ui.add(egui::Label::new(egui::RichText::new(text).color(ui.visuals().warn_fg_color)).truncate());
+            for (i, v) in wb.versions.0.iter().enumerate().rev() {
+                let label = format!("{} — {}", crate::app::autosave::format_time(v.saved_ms), v.summary);
+                let r = ui.selectable_label(false, &label);
+                r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::Button, true, format!("restore version {}", i + 1)));
+                if r.on_hover_text("restore this version (Undo brings back the current model)")
+                    .clicked()
+                {
+                    picked = Some(i);
+                }
+            }
         });
+    r.response
+        .on_hover_text("restore a previous version: the last autosaved versions of this file, with their times")
+        .widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::ComboBox, true, "Versions"));
+    if let Some(i) = picked {
+        wb.restore_version(i).ok();
     }
 }
 

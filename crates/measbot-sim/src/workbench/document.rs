@@ -3,6 +3,7 @@
 //! their lines.
 
 use super::placement::{Placement, ICON_HALF};
+use super::routing::{self, Body, End};
 use crate::elements::PortKind;
 use crate::modelica::ast::*;
 pub use crate::modelica::export::orthogonal_route;
@@ -456,15 +457,18 @@ impl Document {
             };
             c.port(p).map(|p| p.position)
         };
+        let bodies = bodies(&comps);
         self.def()
             .connections()
             .iter()
             .enumerate()
             .map(|(index, k)| {
                 let ends = [at(k.a), at(k.b)];
+                // the file's line as it is; without one, a line routed around the bodies for
+                // the drawing (nothing is written: OMEdit too writes a line only when one is drawn)
                 let points = match (k.line_points(), ends) {
                     (Some(p), _) if p.len() >= 2 => p,
-                    (_, [Some(a), Some(b)]) => orthogonal_route(a, b),
+                    (_, [Some(a), Some(b)]) => route_among(&bodies, a, b),
                     _ => Vec::new(),
                 };
                 Wire {
@@ -476,6 +480,43 @@ impl Document {
             })
             .collect()
     }
+}
+
+impl Document {
+    /// A line from port position `a` to port position `b` routed around the components' bodies
+    /// ([`routing`](super::routing)): what a newly drawn connection, or one of a moved
+    /// component, is given as its `Line(points = …)` (as OMEdit writes a line for each
+    /// connection it draws).
+    pub fn route_points(&self, a: [f64; 2], b: [f64; 2]) -> Vec<[f64; 2]> {
+        route_among(&bodies(&self.components()), a, b)
+    }
+}
+
+/// The bodies of `comps`, in order.
+fn bodies(comps: &[Placed]) -> Vec<Body> {
+    comps
+        .iter()
+        .map(|c| Body::around(c.placement.centre(), c.placement.half_size()))
+        .collect()
+}
+
+/// A line from `a` to `b` around `bodies`; each end on the body that holds it (the nearest
+/// centre, when bodies overlap), or on none (a connector of the model itself).
+fn route_among(bodies: &[Body], a: [f64; 2], b: [f64; 2]) -> Vec<[f64; 2]> {
+    let end = |p: [f64; 2]| End {
+        at: p,
+        body: bodies
+            .iter()
+            .enumerate()
+            .filter(|(_, q)| q.holds(p, 1e-6))
+            .min_by(|(_, q), (_, r)| centre_distance(q, p).total_cmp(&centre_distance(r, p)))
+            .map(|(k, _)| k),
+    };
+    routing::route(end(a), end(b), bodies)
+}
+
+fn centre_distance(b: &Body, p: [f64; 2]) -> f64 {
+    ((b.lo[0] + b.hi[0]) / 2.0 - p[0]).hypot((b.lo[1] + b.hi[1]) / 2.0 - p[1])
 }
 
 /// The `iconTransformation`'s origin of a connector's annotation.

@@ -391,7 +391,7 @@ impl Document {
             .iter()
             .map(|w| {
                 if touched(&w.a) || touched(&w.b) {
-                    Some(orthogonal_route(at(&w.a)?, at(&w.b)?))
+                    Some(self.route_points(at(&w.a)?, at(&w.b)?))
                 } else {
                     None
                 }
@@ -595,7 +595,7 @@ impl Document {
             description: None,
             annotation: None,
         };
-        set_line(&mut eq, &orthogonal_route(pa, pb));
+        set_line(&mut eq, &self.route_points(pa, pb));
         // OMEdit's blue for electrical lines, dark blue for signals
         let color = match ka {
             PortKind::Pin => Some(255),

@@ -23,6 +23,21 @@ impl Editor {
         }
     }
 
+    /// An editor over `doc` with a kept history (the versions before, oldest first, and the
+    /// undone ones, the next redo last), as [`history`](Self::history) gave it; at most
+    /// [`UNDO_DEPTH`] steps each way are kept.
+    pub fn with_history(doc: Document, mut undo: Vec<Document>, mut redo: Vec<Document>) -> Self {
+        undo.drain(..undo.len().saturating_sub(UNDO_DEPTH));
+        redo.drain(..redo.len().saturating_sub(UNDO_DEPTH));
+        Editor { doc, undo, redo }
+    }
+
+    /// The history: the versions undo restores (the next one last) and those redo restores
+    /// (the next one last).
+    pub fn history(&self) -> (&[Document], &[Document]) {
+        (&self.undo, &self.redo)
+    }
+
     /// The document.
     pub fn doc(&self) -> &Document {
         &self.doc

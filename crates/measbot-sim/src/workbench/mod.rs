@@ -8,6 +8,7 @@
 //!   the edits ([`Document::add`], [`Document::connect`], [`Document::make_subsystem`], …),
 //!   [`Document::text`].
 //! * [`Editor`]: undo and redo.
+//! * [`routing::route`]: connection lines around the components' bodies.
 //! * [`Check`]: equations and unknowns, states and why, problems naming the component — from
 //!   the one import ([`crate::modelica::import_file`]) and the one composer.
 //! * [`datasheet::suggestions`]: the catalogue values a parameter can take.
@@ -31,6 +32,7 @@ mod document;
 mod edit;
 mod history;
 mod placement;
+pub mod routing;
 mod run;
 pub mod starters;
 
