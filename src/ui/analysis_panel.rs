@@ -167,18 +167,13 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                     opt(m.damping_ratio_from_decrement, "")
                 ));
                 ui.label(format!(
-                    "first peak {} {} at {} s, final {} {}",
-                    fmt_num(m.peak_value),
-                    m.unit,
-                    fmt_num(m.peak_time_s),
+                    "from {} to {} {}",
+                    fmt_num(m.initial_value),
                     fmt_num(m.final_value),
                     m.unit
                 ));
-                ui.label(format!("overshoot: {:.2} % of the step's change", m.overshoot * 100.0));
-                ui.label(format!(
-                    "settling (swings < 2 % of the step): {}",
-                    opt(m.settling_time_s, "s after the step")
-                ));
+                ui.label(m.overshoot_text());
+                ui.label(m.settling_text());
             });
     }
 
