@@ -19,6 +19,40 @@ pub mod imperial {
 /// Revolutions per minute to rad/s: 60 RPM = 1 Hz = 2π rad/s (seed 001, tips).
 pub const RAD_PER_S_PER_RPM: f64 = 2.0 * PI / 60.0;
 
+/// Data-sheet numbers that are not model parameters but that the lab's answers quote (Task 9's
+/// simplifications), with their sources.
+pub mod datasheet {
+    /// Figure A.3, Winding specifications: voltage constant (back-EMF) 5,8 V/kRPM (±10 %).
+    pub const BACK_EMF_V_PER_KRPM: f64 = 5.8;
+    /// Figure A.1, B 8000: typical backlash .003''–.010'' [in].
+    pub const SCREW_BACKLASH_IN: (f64, f64) = (0.003, 0.010);
+    /// Figure A.3, note 4: the winding resistances hold at 25 °C [°C].
+    pub const WINDING_DATA_TEMPERATURE_C: f64 = 25.0;
+    /// Figure A.3, Thermal data: maximal armature temperature 155 °C [°C].
+    pub const MAX_ARMATURE_TEMPERATURE_C: f64 = 155.0;
+    /// Figure A.3, note 1: ambient temperature 40 °C [°C].
+    pub const AMBIENT_TEMPERATURE_C: f64 = 40.0;
+    /// measbot's assumed plausible range of the motor's viscous friction b_m [N·m·s/rad]: the
+    /// torque–speed diagram that would give it is not in the lab text.
+    pub const MOTOR_FRICTION_RANGE_N_M_S_PER_RAD: (f64, f64) = (1e-5, 6e-5);
+    /// Copper's linear temperature coefficient at 20 °C [1/K]: MSL 4.0
+    /// `Modelica.Electrical.Machines.Thermal.Constants.alpha20Copper`.
+    pub const ALPHA20_COPPER_PER_K: f64 = 3.920e-3;
+
+    /// The back-EMF constant in SI: k_u = 5.8 V / (1000·2π/60 rad/s) [V·s/rad].
+    pub fn back_emf_v_s_per_rad() -> f64 {
+        BACK_EMF_V_PER_KRPM / (1000.0 * super::RAD_PER_S_PER_RPM)
+    }
+
+    /// A copper winding's resistance at `t_c` [°C] from its value `r_ref` at `t_ref_c`, as MSL's
+    /// linearly temperature-dependent resistor: R = R_ref·(1 + α_ref·(T − T_ref)) with
+    /// α_ref = α20/(1 + α20·(T_ref − 20 °C)) (`Modelica.Electrical.Machines.Thermal.convertAlpha`).
+    pub fn copper_resistance_ohm(r_ref: f64, t_ref_c: f64, t_c: f64) -> f64 {
+        let alpha_ref = ALPHA20_COPPER_PER_K / (1.0 + ALPHA20_COPPER_PER_K * (t_ref_c - 20.0));
+        r_ref * (1.0 + alpha_ref * (t_c - t_ref_c))
+    }
+}
+
 /// Solid aluminium disc (belt pulley) inertia about its axis: J = ½·m·r² with m = ρ·π·r²·h.
 pub fn disc_inertia_kg_m2(density_kg_per_m3: f64, radius_m: f64, thickness_m: f64) -> f64 {
     0.5 * density_kg_per_m3 * PI * radius_m.powi(4) * thickness_m
@@ -330,7 +364,7 @@ mod derive {
     use super::*;
 
     pub fn back_emf_v_s_per_rad() -> f64 {
-        5.8 / (1000.0 * RAD_PER_S_PER_RPM)
+        datasheet::back_emf_v_s_per_rad()
     }
     pub fn small_disc_inertia() -> (f64, String) {
         let j = disc_inertia_kg_m2(2.7e3, 0.010, 0.010);
@@ -506,10 +540,23 @@ fn build_catalogue() -> Vec<ParamInfo> {
             p
         },
         {
-            let mut p = info(K::MotorFriction, "b_m", 3.0e-5, "N·m·s/rad",
+            // b_m is an assumption: the lab text holds Figure A.3's caption and table, not the
+            // torque–speed diagram whose constant-current line's slope would give it
+            let (b_m, (lo, hi)) = (3.0e-5, datasheet::MOTOR_FRICTION_RANGE_N_M_S_PER_RAD);
+            let w_max = 6000.0 * RAD_PER_S_PER_RPM;
+            let (t0, m_cont) = (0.056 * 3.9, 0.2);
+            let mut p = info(K::MotorFriction, "b_m", b_m, "N·m·s/rad",
                 "viscous friction of the motor axle (torque = b_m·ω)",
-                "Figure A.3, torque–speed diagram: slope of the constant-current (3.9 A) line. The diagram is not legible in the text: ESTIMATE",
-                "reading: the 3.9 A line falls from k_τ·3.9 A = 0.218 N·m at 0 rpm by about 0.019 N·m at 6000 rpm = 628.3 rad/s → b_m ≈ 0.019/628.3 ≈ 3.0e-5 N·m·s/rad (an estimate; plausible range 1e-5…6e-5)".into(),
+                "Figure A.3's torque–speed diagram would give it (the slope of a constant-current line), but the lab text holds only the figure's caption and table, not the diagram: an ASSUMPTION",
+                format!(
+                    "assumed, not read: b_m = {b_m:.1e} N·m·s/rad supposes that the constant-current line of the continuous stall current 3.9 A (T0 = k_τ·i = {t0:.3} N·m at 0 rpm) loses b_m·ω = {:.4} N·m by the maximum speed 6000 rpm = {w_max:.1} rad/s, i.e. {:.1} % of the 0.2 N·m continuous stall torque. The plausible range {lo:.0e}…{hi:.0e} N·m·s/rad (also an assumption) spans {:.1}…{:.1} mN·m of friction torque at 6000 rpm, {:.0}…{:.0} % of it. With the real data sheet: read T0 at 0 rpm and T1 at n rpm off one constant-current line and b_m = (T0 − T1)/ω(n) (the Lab's Preparation 4 computes it)",
+                    b_m * w_max,
+                    b_m * w_max / m_cont * 100.0,
+                    lo * w_max * 1e3,
+                    hi * w_max * 1e3,
+                    lo * w_max / m_cont * 100.0,
+                    hi * w_max / m_cont * 100.0
+                ),
                 Motor, nonneg(1.0), Log);
             p.estimate = true;
             p

@@ -2,7 +2,7 @@
 //! draws, so they export as SVG/PNG and go into the report like every other plot.
 //!
 //! Keys: [`SPRING`] (seed 001 S2 ex. 6a), [`INDUCTOR_FLUX`] and [`INDUCTOR_INDUCTANCE`]
-//! (seed 001 S1 ex. 5).
+//! (seed 001 S1 ex. 5), [`super::friction::SWEEP_KEY`] (Preparation 4's b_m).
 
 use super::laws::{self, Branch};
 use crate::params::{fmt_num, Parameters};
@@ -137,12 +137,19 @@ pub fn inductor_figures(p: &Parameters, operating_range: Option<(f64, f64)>) -> 
     [flux, inductance]
 }
 
-/// The figure of a Lab key, `None` for another key.
+/// The figure of a Lab key, `None` for another key (or a b_m sweep that does not simulate).
 pub fn figure(key: &str, p: &Parameters, operating_range: Option<(f64, f64)>) -> Option<Figure> {
     match key {
         SPRING => Some(spring_figure(p)),
         INDUCTOR_FLUX => Some(inductor_figures(p, operating_range)[0].clone()),
         INDUCTOR_INDUCTANCE => Some(inductor_figures(p, operating_range)[1].clone()),
+        super::friction::SWEEP_KEY => {
+            let points = super::friction::sweep(p, &super::friction::sweep_values()).ok()?;
+            Some(super::friction::sweep_figure(
+                &points,
+                p.get(crate::params::ParamKey::MotorFriction),
+            ))
+        }
         _ => None,
     }
 }

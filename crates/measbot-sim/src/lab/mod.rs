@@ -11,6 +11,7 @@
 
 pub mod check;
 pub mod figures;
+pub mod friction;
 pub mod laws;
 mod steps;
 pub mod why;
@@ -104,6 +105,9 @@ pub enum Figure {
     SpringLaws,
     /// Φ(i) and L(i) of the saturating coil with the run's current range (seed 001 S1 ex. 5).
     InductorLaws,
+    /// What the assumed motor friction b_m does across its plausible range, and b_m from two
+    /// points of the real data sheet's constant-current line (Preparation 4).
+    MotorFriction,
 }
 
 /// One paragraph of a step's "why", with a setup that shows it when there is one.
@@ -182,7 +186,8 @@ impl Guide {
 
 /// The student's answers, kept by the app (browser storage, desktop file) and written into the
 /// report: the text answer of each step by step id, the typed numbers by check id (as typed,
-/// with the unit).
+/// with the unit), and the steps whose answer from measbot the student showed (files saved
+/// before that was kept read as none shown).
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Answers {
     /// Text answers by step id.
@@ -191,7 +196,14 @@ pub struct Answers {
     /// Typed numbers by check id.
     #[serde(default)]
     pub numbers: BTreeMap<String, String>,
+    /// Step ids whose measbot answer ("why") the student showed at least once.
+    #[serde(default)]
+    pub measbot_shown: std::collections::BTreeSet<String>,
 }
+
+/// Ids of the numbers Preparation 4 takes from the real data sheet's torque–speed diagram: T0
+/// at 0 rpm, T1 at speed n, and n (see [`friction::from_line`]).
+pub const FRICTION_LINE_IDS: [&str; 3] = ["prep4.line.t0", "prep4.line.t1", "prep4.line.n"];
 
 impl Answers {
     /// The answers as JSON (what the app stores).
@@ -221,6 +233,9 @@ pub struct ReportCheck {
     pub student_value: Option<f64>,
     /// measbot's value in `unit`.
     pub measbot_value: f64,
+    /// Whether the report shows measbot's value and derivation: the number was accepted, or
+    /// the student showed measbot's answer of the step.
+    pub measbot_shown: bool,
     /// SI unit.
     pub unit: String,
     /// The tolerance in words.
@@ -233,7 +248,7 @@ pub struct ReportCheck {
     pub derivation: String,
 }
 
-/// One step of the guide as a report records it.
+/// One step the student worked on, as a report records it.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct ReportStep {
     /// Number(s) in the lab texts.
@@ -246,44 +261,82 @@ pub struct ReportStep {
     pub answer: String,
     /// The checked numbers.
     pub checks: Vec<ReportCheck>,
-    /// The why paragraphs from the simulator's numbers.
-    pub why: Vec<String>,
+    /// The student's own computations (Preparation 4's b_m from two points of the diagram).
+    pub notes: Vec<String>,
+    /// measbot's answer ("why" paragraphs), only when the student showed it.
+    pub measbot_answer: Option<Vec<String>>,
 }
 
 impl Guide {
-    /// Every step with the student's answers and verdicts, for a report.
+    /// The steps the student worked on (a text answer, a typed number, or measbot's answer
+    /// shown) with the answers, verdicts and the why paragraphs of [`Step::why`].
     pub fn report(&self, answers: &Answers) -> Vec<ReportStep> {
+        self.report_with(answers, &|s: &Step| s.why.iter().map(|w| w.text.clone()).collect())
+    }
+
+    /// [`Guide::report`] with the why paragraphs of each step from `whys` (Task 10's levels and
+    /// Task 12's changed run are computed by the app). Steps not worked on are left out;
+    /// measbot's answer is carried only where the student showed it.
+    pub fn report_with(&self, answers: &Answers, whys: &dyn Fn(&Step) -> Vec<String>) -> Vec<ReportStep> {
+        let typed = |id: &str| answers.numbers.get(id).map(|t| t.trim()).filter(|t| !t.is_empty());
         self.steps
             .iter()
-            .map(|s| ReportStep {
-                number: s.number.into(),
-                title: s.title.into(),
-                question: s.question.into(),
-                answer: answers.text.get(s.id).cloned().unwrap_or_default(),
-                checks: s
-                    .checks
-                    .iter()
-                    .map(|c| {
-                        let typed = answers.numbers.get(c.id).cloned().unwrap_or_default();
-                        let v = c.check(&typed);
-                        ReportCheck {
-                            quantity: c.quantity.into(),
-                            student_value: v.value(),
-                            measbot_value: c.expected,
-                            unit: c.unit.into(),
-                            tolerance: c.tolerance.text(c.unit),
-                            verdict: if v == Verdict::Empty {
-                                "not answered".into()
-                            } else {
-                                c.verdict_text(&v)
-                            },
-                            accepted: v.is_accepted(),
-                            derivation: c.derivation.clone(),
-                            student_text: typed,
-                        }
-                    })
-                    .collect(),
-                why: s.why.iter().map(|w| w.text.clone()).collect(),
+            .filter_map(|s| {
+                let answer = answers.text.get(s.id).cloned().unwrap_or_default();
+                let shown = answers.measbot_shown.contains(s.id);
+                let line: Vec<&str> = if s.figure == Some(Figure::MotorFriction) {
+                    FRICTION_LINE_IDS.iter().filter_map(|id| typed(id)).collect()
+                } else {
+                    Vec::new()
+                };
+                let worked = !answer.trim().is_empty() || shown || !line.is_empty() || s.checks.iter().any(|c| typed(c.id).is_some());
+                if !worked {
+                    return None;
+                }
+                let notes = if line.is_empty() {
+                    Vec::new()
+                } else {
+                    let [t0, t1, n] = FRICTION_LINE_IDS.map(|id| typed(id).unwrap_or(""));
+                    vec![match friction::from_line(t0, t1, n) {
+                        Ok(f) => format!(
+                            "Your b_m from two points of the constant-current line (T0 = {t0}, T1 = {t1}, n = {n}): {}",
+                            f.derivation
+                        ),
+                        Err(e) => format!("Your b_m from two points of the constant-current line: not computed — {e}"),
+                    }]
+                };
+                Some(ReportStep {
+                    number: s.number.into(),
+                    title: s.title.into(),
+                    question: s.question.into(),
+                    answer,
+                    checks: s
+                        .checks
+                        .iter()
+                        .map(|c| {
+                            let typed = answers.numbers.get(c.id).cloned().unwrap_or_default();
+                            let v = c.check(&typed);
+                            ReportCheck {
+                                quantity: c.quantity.into(),
+                                student_value: v.value(),
+                                measbot_value: c.expected,
+                                measbot_shown: shown || v.is_accepted(),
+                                unit: c.unit.into(),
+                                tolerance: c.tolerance.text(c.unit),
+                                verdict: if v == Verdict::Empty {
+                                    "not answered".into()
+                                } else {
+                                    c.verdict_text(&v)
+                                },
+                                accepted: v.is_accepted(),
+                                derivation: c.derivation.clone(),
+                                student_text: typed,
+                            }
+                        })
+                        .collect(),
+                    notes,
+                    measbot_answer: shown.then(|| whys(s)),
+                })
             })
             .collect()
     }

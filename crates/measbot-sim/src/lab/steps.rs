@@ -52,6 +52,7 @@ pub fn all(f: &Facts) -> Vec<Step> {
     let b_small = p.get(K::MotorFriction) + p.get(K::BeltSmallDiscFriction);
     let b_large = p.get(K::BeltLargeDiscFriction);
     let b_a = p.get(K::ArmFriction);
+    let w_tan = crate::robot::arm::TANGENT_PERIOD_M;
     vec![
         // ---------------- motor (000 §2.1, 001 Session 1) ----------------
         Step {
@@ -138,18 +139,28 @@ pub fn all(f: &Facts) -> Vec<Step> {
                 constant("prep4.inertia", "rotor inertia J_m", K::MotorInertia, 0.01),
                 {
                     let info = info_for(K::MotorFriction);
+                    let b_range = crate::params::datasheet::MOTOR_FRICTION_RANGE_N_M_S_PER_RAD;
                     NumericCheck {
                         id: "prep4.friction",
                         quantity: "viscous friction b_m",
                         unit: info.unit,
                         expected: info.value,
-                        tolerance: Tolerance::Range(1e-5, 6e-5),
-                        derivation: format!("{} — {} (the diagram is not legible in the lab text, so any reading in the plausible range is accepted)", info.symbol, info.derivation),
+                        tolerance: Tolerance::Range(b_range.0, b_range.1),
+                        derivation: format!("{} — {} (the diagram is not in the lab text, so any value in the assumed plausible range is accepted; a value computed from two points of the real diagram is shown below the figure)", info.symbol, info.derivation),
                     }
                 },
             ],
-            why: vec![],
-            figure: None,
+            why: why(vec![
+                format!(
+                    "From Figure A.3's table: R = {} Ω (terminal resistance), l_I = {} H, k_τ = {} N·m/A, J_m = {} kg·m².",
+                    fmt_num(r),
+                    fmt_num(p.get(K::MotorInductance)),
+                    fmt_num(p.get(K::MotorTorqueConstant)),
+                    fmt_num(p.get(K::MotorInertia))
+                ),
+                format!("b_m = {} N·m·s/rad is not from the lab text: {}.", fmt_num(p.get(K::MotorFriction)), info_for(K::MotorFriction).derivation),
+            ]),
+            figure: Some(Figure::MotorFriction),
         },
         Step {
             id: "s1prep5",
@@ -574,11 +585,20 @@ pub fn all(f: &Facts) -> Vec<Step> {
                 unit: "m",
                 expected: crate::robot::arm::TANGENT_PERIOD_M / 2.0,
                 tolerance: Tolerance::Relative(0.01),
-                derivation: "tan(π/0.0012·δ) is singular where π/0.0012·δ = ±π/2: δ = ±0.0006 m = ±0.6 mm; the tan's period is 1.2 mm, so it repeats at ±1.8 mm, …".into(),
+                derivation: format!(
+                    "tan(π/{w}·δ) is singular where π/{w}·δ = ±π/2: δ = ±{} m = ±{} mm; the tan's period is {} mm, so it repeats at ±{} mm, …",
+                    fmt_num(w_tan / 2.0),
+                    fmt_num(w_tan / 2.0 * 1e3),
+                    fmt_num(w_tan * 1e3),
+                    fmt_num(1.5 * w_tan * 1e3),
+                    w = fmt_num(w_tan)
+                ),
             }],
             why: why(vec![format!(
-                "Alike: both have the slope K = {} N/m at δ = 0 and are odd in δ. Different: the tan law stiffens without bound and is singular at δ = ±0.6 mm (the tan's period is 1.2 mm), so the deflection can never reach 0.6 mm whatever the force; the linear spring deflects in proportion.",
-                fmt_num(p.get(K::ArmSpringStiffness))
+                "Alike: both have the slope K = {} N/m at δ = 0 and are odd in δ. Different: the tan law stiffens without bound and is singular at δ = ±{half} mm (the tan's period is {} mm), so the deflection can never reach {half} mm whatever the force; the linear spring deflects in proportion.",
+                fmt_num(p.get(K::ArmSpringStiffness)),
+                fmt_num(w_tan * 1e3),
+                half = fmt_num(w_tan / 2.0 * 1e3)
             )]),
             figure: Some(Figure::SpringLaws),
         },

@@ -359,6 +359,31 @@ fn task10_levels_show_the_cost_of_the_fast_belt() {
     assert!(rhs(2) / rhs(1) > states[2] as f64 / states[1] as f64, "{} {}", rhs(2), rhs(1));
     let text: String = why::task10(&levels, &guide().facts).iter().map(|w| w.text.clone()).collect();
     assert!(text.contains("slow dynamics first") && text.contains("stiffness"), "{text}");
+    // the belt's cost is accuracy on its barely damped mode, not stability: the step counts of
+    // the Task 7 model as computed, and BDF (no stability limit) taking more steps than Tsit45
+    let (bdf, tsit) = (levels[2].implicit.solver.steps, levels[2].explicit.solver.steps);
+    assert!(bdf >= tsit, "BDF {bdf} steps, Tsit45 {tsit}");
+    assert!(text.contains(&format!("takes {bdf} steps against Tsit45's {tsit}")), "{text}");
+    assert!(text.contains("It is accuracy") && text.contains("It is not stability"), "{text}");
+    assert!(!text.contains("for stability"), "{text}");
+    // the belt mode's frequency as the text states it, against the hand-built chain's
+    let (w_belt, z_belt, _) = chain_modes(0.0)[1];
+    let after = text.split("the belt adds a mode at ").nth(1).expect("the belt mode named");
+    let hz: f64 = after.split(' ').next().unwrap().parse().unwrap();
+    assert!((hz - w_belt / (2.0 * PI)).abs() < 0.1, "{hz} Hz vs {}", w_belt / (2.0 * PI));
+    assert!(z_belt < 1e-3, "almost undamped: ζ = {z_belt}");
+    let periods = levels[2].t_end_s * w_belt / (2.0 * PI);
+    let per_period: f64 = text
+        .split("Tsit45 takes ")
+        .nth(1)
+        .and_then(|t| t.split(' ').next())
+        .and_then(|t| t.parse().ok())
+        .expect("steps per period");
+    assert!(
+        (per_period - tsit as f64 / periods).abs() < 0.1,
+        "{per_period} vs {}",
+        tsit as f64 / periods
+    );
 }
 
 #[test]
@@ -368,6 +393,16 @@ fn task9_and_task12_quote_the_runs_limits() {
     let voltage = why::limit(&f.robot, "motor.voltage").expect("voltage check");
     assert!(voltage.exceeded && t9[0].contains(&fmt(voltage.extreme_value)), "{}", t9[0]);
     assert!(t9.iter().any(|t| t.contains("0.076") && t.contains("0.254")), "backlash in mm");
+    // the data-sheet numbers through params: 5.8 V/krpm = 5.8/(1000·2π/60) V·s/rad; copper at
+    // 155 °C from 25 °C with MSL's alpha20Copper = 3.92e-3 1/K converted to 25 °C
+    let k_u = 5.8 / (1000.0 * 2.0 * PI / 60.0);
+    assert!(t9.iter().any(|t| t.contains(&format!("5.8 V/krpm = {k_u:.5} V·s/rad"))), "{t9:?}");
+    let alpha25 = 3.92e-3 / (1.0 + 3.92e-3 * 5.0);
+    let r_hot = R * (1.0 + alpha25 * 130.0);
+    assert!(
+        t9.iter().any(|t| t.contains(&format!("155 °C R would be about {r_hot:.2} Ω"))),
+        "{t9:?}"
+    );
     let mut run = Run::new(Scenario::RobotCurrentStep);
     run.set("arm.friction", "100").unwrap();
     let res = run.simulate().unwrap();
@@ -395,10 +430,29 @@ fn answers_round_trip_into_the_report() {
     let t1 = report.iter().find(|s| s.number.starts_with("Task 1 ")).unwrap();
     assert!(t1.checks[0].accepted && !t1.checks[1].accepted);
     assert!((t1.checks[0].student_value.unwrap() - 2.95e-3).abs() < 1e-15);
-    assert!(t1.why[0].contains("τe"));
+    // measbot's value only for the accepted number, its answer not asked for
+    assert!(t1.checks[0].measbot_shown && !t1.checks[1].measbot_shown);
+    assert_eq!(t1.measbot_answer, None);
     let t11 = report.iter().find(|s| s.number.starts_with("Task 11")).unwrap();
     assert_eq!(t11.answer, "the arm on its spring");
     assert_eq!(t11.checks[0].verdict, "not answered");
+    assert_eq!(report.len(), 2, "only the steps worked on");
+    // measbot's answer asked for on a step otherwise untouched: it is in, marked as shown
+    let mut asked = back.clone();
+    asked.measbot_shown.insert("prep1".into());
+    let asked = Answers::from_json(&asked.to_json()).unwrap();
+    let report = guide().report(&asked);
+    let p1 = report.iter().find(|s| s.number == "Preparation 1").unwrap();
+    assert!(p1.measbot_answer.as_ref().is_some_and(|w| w[0].contains("di/dt")), "{p1:?}");
+    assert!(p1.checks[0].measbot_shown);
+    // the b_m computed from two points of the diagram goes in as the student's own work
+    let mut line = Answers::default();
+    for (id, v) in FRICTION_LINE_IDS.iter().zip(["0.2184 N·m", "205.8 mN·m", "420 rad/s"]) {
+        line.numbers.insert(id.to_string(), v.into());
+    }
+    let report = guide().report(&line);
+    assert_eq!(report.len(), 1);
+    assert!(report[0].notes[0].contains("= 3e-5 N·m·s/rad (inside"), "{:?}", report[0].notes);
 }
 
 #[test]

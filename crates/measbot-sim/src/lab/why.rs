@@ -7,7 +7,7 @@ use super::{Setup, Target, Why};
 use crate::analysis::{self, Analysis, AnalysisOptions, LimitCheck, Mode, SolverComparison, TimeConstants};
 use crate::elements::{Inductor, SpringLaw};
 use crate::error::SimError;
-use crate::params::{fmt_num, info_for, ParamKey as K, Parameters};
+use crate::params::{datasheet, fmt_num, info_for, ParamKey as K, Parameters};
 use crate::robot::arm::TANGENT_PERIOD_M;
 use crate::scenario::{Run, Scenario};
 use crate::signals::Signal;
@@ -181,9 +181,14 @@ pub fn task9(f: &Facts) -> Vec<Why> {
     let p = &f.params;
     let a = &f.robot;
     let k_tau = p.get(K::MotorTorqueConstant);
-    let k_emf = 5.8 / (1000.0 * crate::params::RAD_PER_S_PER_RPM);
+    let k_emf = datasheet::back_emf_v_s_per_rad();
     let r = p.get(K::MotorResistance);
-    let backlash_mm = (0.003 * 25.4, 0.010 * 25.4);
+    let (backlash_lo_in, backlash_hi_in) = datasheet::SCREW_BACKLASH_IN;
+    let in_mm = crate::params::imperial::INCH_M * 1e3;
+    let backlash_mm = (backlash_lo_in * in_mm, backlash_hi_in * in_mm);
+    let (t_ref, t_max) = (datasheet::WINDING_DATA_TEMPERATURE_C, datasheet::MAX_ARMATURE_TEMPERATURE_C);
+    let r_hot = datasheet::copper_resistance_ohm(r, t_ref, t_max);
+    let alpha_ref = (datasheet::copper_resistance_ohm(1.0, t_ref, t_ref + 1.0) - 1.0) * 100.0;
     let belt_mode = a
         .modes
         .iter()
@@ -204,7 +209,9 @@ pub fn task9(f: &Facts) -> Vec<Why> {
             show: setup(Scenario::RobotCurrentController, &[], Target::Scenarios),
         },
         Why::text(format!(
-            "No backlash in the screw: Figure A.1 gives 0.003–0.010 in. = {:.3}–{:.3} mm for the B-8000, which is {:.0}–{:.0} % of the spring's static deflection at the Task 8 load ({:.3} mm). measbot has no backlash element: the arm's position is exact through the screw.",
+            "No backlash in the screw: Figure A.1 gives {}–{} in. = {:.3}–{:.3} mm for the B-8000, which is {:.0}–{:.0} % of the spring's static deflection at the Task 8 load ({:.3} mm). measbot has no backlash element: the arm's position is exact through the screw.",
+            fmt_num(backlash_lo_in),
+            fmt_num(backlash_hi_in),
             backlash_mm.0,
             backlash_mm.1,
             backlash_mm.0 / (f.linear_spring_deflection_m() * 1e3) * 100.0,
@@ -219,8 +226,14 @@ pub fn task9(f: &Facts) -> Vec<Why> {
             show: setup(Scenario::RobotCurrentStep, &[], Target::Scenarios),
         },
         Why::text(format!(
-            "The winding data hold at 25 °C (Figure A.3, note 4) and the ambient is up to 40 °C: copper's resistance rises about 0.39 %/K, so at the armature's 155 °C R would be about {:.2} Ω instead of {} Ω. Under the ideal current source R changes nothing mechanical (it only sets the voltage u = R·i + k_τ·ω); with a voltage drive or the controller it does: change motor.resistance there.",
-            r * (1.0 + 0.0039 * 130.0),
+            "The winding data hold at {} °C (Figure A.3, note 4) and the ambient is up to {} °C: copper's resistance rises {:.3} %/K there (MSL's alpha20Copper = {} 1/K at 20 °C, converted to {} °C), so at the armature's maximal {} °C R would be about {:.2} Ω instead of {} Ω. Under the ideal current source R changes nothing mechanical (it only sets the voltage u = R·i + k_τ·ω); with a voltage drive or the controller it does: change motor.resistance there.",
+            fmt_num(t_ref),
+            fmt_num(datasheet::AMBIENT_TEMPERATURE_C),
+            alpha_ref,
+            fmt_num(datasheet::ALPHA20_COPPER_PER_K),
+            fmt_num(t_ref),
+            fmt_num(t_max),
+            r_hot,
             fmt_num(r)
         )),
         Why {
@@ -235,8 +248,9 @@ pub fn task9(f: &Facts) -> Vec<Why> {
             show: setup(Scenario::RobotCurrentStep, &[("fidelity.belt", "rigid")], Target::Scenarios),
         },
         Why::text(format!(
-            "One constant for torque and back-EMF: the ideal EMF needs k_τ = k_u; the data sheet gives k_τ = {} N·m/A and 5.8 V/krpm = {:.5} V·s/rad, {:.1} % apart (both carry ±10 %).",
+            "One constant for torque and back-EMF: the ideal EMF needs k_τ = k_u; the data sheet gives k_τ = {} N·m/A and {} V/krpm = {:.5} V·s/rad, {:.1} % apart (both carry ±10 %).",
             fmt_num(k_tau),
+            fmt_num(datasheet::BACK_EMF_V_PER_KRPM),
             k_emf,
             (k_tau - k_emf) / k_tau * 100.0
         )),
@@ -270,6 +284,8 @@ pub struct Level {
     pub implicit: SolverComparison,
     /// The Tsit45 row.
     pub explicit: SolverComparison,
+    /// The simulated time both integrated [s].
+    pub t_end_s: f64,
 }
 
 /// Task 10: the robot at four fidelity levels — everything rigid, the arm spring added, the belt
@@ -287,21 +303,24 @@ pub fn task10_levels() -> Result<Vec<Level>, SimError> {
     };
     let mut rigid_arm = Run::new(Scenario::RobotCurrentStep);
     rigid_arm.set("fidelity.arm_coupling", "rigid")?;
+    let step = Run::new(Scenario::RobotCurrentStep);
+    let controller = Run::new(Scenario::RobotCurrentController);
     let a = analysis::solver_comparison(&rigid_arm)?;
-    let b = analysis::solver_comparison(&Run::new(Scenario::RobotCurrentStep))?;
-    let c = analysis::solver_comparison(&Run::new(Scenario::RobotCurrentController))?;
+    let b = analysis::solver_comparison(&step)?;
+    let c = analysis::solver_comparison(&controller)?;
     let mut levels = Vec::new();
-    for (name, rows, belt) in [
-        ("1. all rigid (motor, belt, screw and arm one body)", &a, "rigid"),
-        ("2. + the arm spring (belt rigid)", &b, "rigid"),
-        ("3. + the elastic belt (the Task 7 model)", &b, "elastic"),
-        ("4. + current controller with R and L", &c, "elastic"),
+    for (name, rows, belt, t_end_s) in [
+        ("1. all rigid (motor, belt, screw and arm one body)", &a, "rigid", rigid_arm.t_end),
+        ("2. + the arm spring (belt rigid)", &b, "rigid", step.t_end),
+        ("3. + the elastic belt (the Task 7 model)", &b, "elastic", step.t_end),
+        ("4. + current controller with R and L", &c, "elastic", controller.t_end),
     ] {
         let (implicit, explicit) = pick(rows, belt)?;
         levels.push(Level {
             name: name.into(),
             implicit,
             explicit,
+            t_end_s,
         });
     }
     Ok(levels)
@@ -329,18 +348,32 @@ pub fn task10(levels: &[Level], f: &Facts) -> Vec<Why> {
     if let (Some(two), Some(three)) = (levels.get(1), levels.get(2)) {
         let states = three.explicit.states as f64 / two.explicit.states as f64;
         let rhs = three.explicit.solver.rhs_evaluations as f64 / two.explicit.solver.rhs_evaluations.max(1) as f64;
-        // the arm's part in the fastest (belt) mode
-        let arm_in_belt_mode = f
-            .robot
-            .modes
-            .iter()
-            .max_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz))
-            .map(arm_share)
-            .unwrap_or(0.0);
+        // the belt mode: the fastest oscillatory mode of the Task 7–8 robot (level 3's model)
+        let belt_mode = f.robot.modes.iter().max_by(|a, b| a.frequency_hz.total_cmp(&b.frequency_hz));
+        let arm_in_belt_mode = belt_mode.map(arm_share).unwrap_or(0.0);
+        let (bdf, tsit) = (three.implicit.solver.steps, three.explicit.solver.steps);
         out.push(Why::text(format!(
-            "Adding the belt multiplies the states by {states:.1} but the explicit solver's work by {rhs:.1}: the belt's mode is fast (|λ| = {:.0} 1/s against {:.0} 1/s without it), and an explicit method must resolve it for stability even where it hardly moves the arm. That is the other explanation: stiffness — fast dynamics set the step, not the size of the model.",
-            three.explicit.fastest_eigenvalue_per_s, two.explicit.fastest_eigenvalue_per_s
+            "Adding the belt multiplies the states by {states:.1} but the explicit solver's work by {rhs:.1}. {} the stiffness ratio is {}, and the implicit BDF, which no stability limit holds back, takes {bdf} steps against Tsit45's {tsit}{}",
+            if bdf >= tsit { "It is not stability:" } else { "Stability may share in it:" },
+            three.explicit.stiffness_text(),
+            if bdf >= tsit {
+                " — if stability set the explicit step, BDF would need far fewer."
+            } else {
+                " — fewer, so part of Tsit45's cost is its stability limit."
+            }
         )));
+        if let Some(m) = belt_mode {
+            let periods = three.t_end_s * m.damped_frequency_hz;
+            let rtol = three.explicit.solver.rtol.map(fmt_num).unwrap_or_else(|| "—".into());
+            out.push(Why::text(format!(
+                "It is accuracy: the belt adds a mode at {:.1} Hz with ζ = {:.5}, almost undamped, so it rings through the whole {} s run ({periods:.0} periods). To follow that oscillation to the relative tolerance {rtol}, Tsit45 takes {:.1} steps per belt period and BDF {:.1}. The cost of the belt is resolving its fast, barely damped mode accurately, even where it hardly moves the arm.",
+                m.frequency_hz,
+                m.damping_ratio,
+                fmt_num(three.t_end_s),
+                tsit as f64 / periods,
+                bdf as f64 / periods
+            )));
+        }
         out.push(Why::text(format!(
             "The rule of thumb (001 S2 Ex. 4, and the hint \"slow dynamics first\"): include the slow dynamics first, the fast ones only when the question needs them. The arm on its spring (the {:.1} Hz mode) decides what the arm does; the belt adds a mode in which the arm has {:.1} % of the kinetic energy, and it costs the solver most. With it, the implicit BDF needs {} right-hand-side evaluations against Tsit45's {}, but each of its steps also factorises a Jacobian.",
             dominant(&f.robot).map(|m| m.frequency_hz).unwrap_or(f64::NAN),

@@ -30,6 +30,20 @@ pub enum Block {
     Table(Table),
     /// A figure (inlined as SVG).
     Figure(Figure),
+    /// A drawing that is already SVG (the workbench diagram), inlined with a caption.
+    Svg {
+        /// One `<svg>` element, self-contained, without ids.
+        svg: String,
+        /// Its caption.
+        caption: String,
+    },
+    /// Text that is not the student's (measbot's answer), set apart under a label.
+    Quoted {
+        /// The label above it.
+        label: String,
+        /// The paragraphs.
+        paragraphs: Vec<String>,
+    },
 }
 
 /// A section: heading, blocks, and subsections one heading level down.
@@ -107,9 +121,10 @@ th,td{border:1px solid #bbb;padding:2px 6px;text-align:left;vertical-align:top}t
 td.num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}
 figure{margin:1em 0}figure svg{max-width:100%;height:auto;display:block}figcaption{font-size:.85em;color:#333}
 pre{white-space:pre-wrap;background:#f7f7f7;border-left:3px solid #bbb;padding:.4em .6em;font-family:inherit}
+blockquote.measbot{margin:.6em 0;padding:.3em .8em;border:1px dashed #8a6d00;background:#fffbea}blockquote.measbot .label{font-weight:bold;color:#6b5400;margin:.2em 0}
 @page{size:A4;margin:16mm}
 @media print{body{max-width:none;margin:0;padding:0;font-size:10.5pt}h2{break-after:avoid;page-break-after:avoid}
-h3{break-after:avoid;page-break-after:avoid}figure,tr,pre{break-inside:avoid;page-break-inside:avoid}
+h3{break-after:avoid;page-break-after:avoid}figure,tr,pre,blockquote{break-inside:avoid;page-break-inside:avoid}
 section.figures{break-before:page;page-break-before:always}a{color:inherit;text-decoration:none}}";
 
 /// Whether a cell is a number (right-aligned): digits, sign, decimal point, exponent.
@@ -180,6 +195,22 @@ fn section_html(h: &mut String, s: &ReportSection, level: usize, figure_no: &mut
                     h.push_str("</tr>");
                 }
                 h.push_str("</tbody></table>\n");
+            }
+            Block::Svg { svg, caption } => {
+                *figure_no += 1;
+                let n = *figure_no;
+                let _ = writeln!(
+                    h,
+                    "<figure id=\"figure-{n}\" class=\"diagram\">{svg}<figcaption>Figure {n}: {}</figcaption></figure>",
+                    xml_escape(caption)
+                );
+            }
+            Block::Quoted { label, paragraphs } => {
+                let _ = write!(h, "<blockquote class=\"measbot\"><p class=\"label\">{}</p>", xml_escape(label));
+                for p in paragraphs {
+                    let _ = write!(h, "<p>{}</p>", xml_escape(p));
+                }
+                h.push_str("</blockquote>\n");
             }
             Block::Figure(f) => {
                 *figure_no += 1;

@@ -217,11 +217,20 @@ fn analysis_section(a: &Analysis) -> ReportSection {
     s
 }
 
-/// The lab guide's steps with the student's answers as the report's "Lab steps and answers"
-/// section: per step its number and title, the question, the answer as typed, the checked
-/// numbers (typed, measbot's value, unit, tolerance, verdict) and the why paragraphs.
+/// Heading of the report's lab section.
+pub const LAB_SECTION: &str = "Lab steps and answers";
+/// How the report marks measbot's answer of a step.
+pub const MEASBOT_ANSWER: &str = "measbot's answer (shown on the student's request, not the student's work)";
+
+/// The steps the student worked on as the report's "Lab steps and answers" section: per step
+/// its number and title, the question, the answer as typed, the checked numbers (typed,
+/// verdict; measbot's value only where accepted or asked for), the student's own computations,
+/// and measbot's answer only where the student showed it, marked as measbot's.
 pub fn lab_section(steps: &[crate::lab::ReportStep]) -> ReportSection {
-    let mut section = ReportSection::new("Lab steps and answers");
+    let mut section = ReportSection::new(LAB_SECTION);
+    if steps.is_empty() {
+        return section.paragraph("No lab step was worked on: no answer typed, no number checked.");
+    }
     for st in steps {
         let mut sub = ReportSection::new(&format!("{}: {}", st.number, st.title)).paragraph(st.question.clone());
         sub.blocks.push(if st.answer.trim().is_empty() {
@@ -241,25 +250,74 @@ pub fn lab_section(steps: &[crate::lab::ReportStep]) -> ReportSection {
                         } else {
                             c.student_text.clone()
                         },
-                        fmt_num(c.measbot_value),
-                        c.unit.clone(),
-                        c.tolerance.clone(),
                         c.verdict.clone(),
+                        if c.measbot_shown {
+                            format!("{} {}", fmt_num(c.measbot_value), c.unit)
+                        } else {
+                            "(not shown)".into()
+                        },
+                        c.tolerance.clone(),
                     ]
                 })
                 .collect();
             sub = sub.table(table(
                 "Checked numbers",
-                &["quantity", "your value", "measbot", "unit", "tolerance", "verdict"],
+                &["quantity", "your value", "verdict", "measbot's value", "tolerance"],
                 rows,
             ));
         }
-        for w in &st.why {
-            sub = sub.paragraph(format!("Why: {w}"));
+        for n in &st.notes {
+            sub = sub.paragraph(n.clone());
+        }
+        if let Some(answer) = &st.measbot_answer {
+            let mut text = if answer.is_empty() {
+                vec!["(no answer text for this step)".to_string()]
+            } else {
+                answer.clone()
+            };
+            text.extend(
+                st.checks
+                    .iter()
+                    .filter(|c| c.measbot_shown)
+                    .map(|c| format!("{}: {}", c.quantity, c.derivation)),
+            );
+            sub.blocks.push(Block::Quoted {
+                label: MEASBOT_ANSWER.into(),
+                paragraphs: text,
+            });
         }
         section.subsections.push(sub);
     }
     section
+}
+
+/// The student's workbench model as a report section: its diagram (SVG), its parameters
+/// (name, value, unit) and `plots` (the workbench run's plotted variables as figures).
+pub fn workbench_section(doc: &crate::workbench::Document, plots: Vec<Figure>) -> ReportSection {
+    let mut s = ReportSection::new("Your workbench model").paragraph(format!("Model {}.", doc.class_path()));
+    match crate::workbench::diagram_svg::diagram_svg(doc) {
+        Some(svg) => s.blocks.push(Block::Svg {
+            svg,
+            caption: format!("Diagram of {}", doc.class_path()),
+        }),
+        None => s = s.paragraph("The model has no component."),
+    }
+    let rows: Vec<Vec<String>> = crate::workbench::diagram_svg::parameter_rows(doc)
+        .into_iter()
+        .map(|r| r.to_vec())
+        .collect();
+    if rows.is_empty() {
+        s = s.paragraph("No parameters.");
+    } else {
+        s = s.table(table("Parameters", &["name", "value", "unit"], rows));
+    }
+    if plots.is_empty() {
+        s = s.paragraph("No plot: the model was not simulated (see the workbench's messages).");
+    }
+    for f in plots {
+        s = s.figure(f);
+    }
+    s
 }
 
 /// The report of a configured run: configuration, changed parameters, `figures` (the ones the
@@ -300,7 +358,7 @@ pub fn scenario_report(
         ),
     }
     if lab.is_empty() {
-        sections.push(ReportSection::new("Lab steps and answers").paragraph("No lab steps or answers are part of this report."));
+        sections.push(ReportSection::new(LAB_SECTION).paragraph("No lab steps or answers are part of this report."));
     } else {
         sections.extend(lab);
     }
@@ -345,33 +403,79 @@ mod tests {
 
     #[test]
     fn the_lab_section_carries_the_question_the_answer_as_typed_and_the_checked_numbers() {
-        let steps = vec![crate::lab::ReportStep {
-            number: "Task 1".into(),
+        let check = |measbot_shown: bool| crate::lab::ReportCheck {
+            quantity: "τe".into(),
+            student_text: "3 ms".into(),
+            student_value: Some(0.003),
+            measbot_value: 0.0029478,
+            measbot_shown,
+            unit: "s".into(),
+            tolerance: "±5 %".into(),
+            verdict: "accepted".into(),
+            accepted: true,
+            derivation: "L/R".into(),
+        };
+        let step = |number: &str, shown: bool| crate::lab::ReportStep {
+            number: number.into(),
             title: "time constants".into(),
             question: "What are τe and τm?".into(),
             answer: "τe from L/R\nτm from J·R/k²".into(),
-            checks: vec![crate::lab::ReportCheck {
-                quantity: "τe".into(),
-                student_text: "3 ms".into(),
-                student_value: Some(0.003),
-                measbot_value: 0.0029478,
-                unit: "s".into(),
-                tolerance: "±5 %".into(),
-                verdict: "accepted".into(),
-                accepted: true,
-                derivation: "L/R".into(),
-            }],
-            why: vec!["L/R = 3.39 mH / 1.15 Ω".into()],
-        }];
+            checks: vec![check(shown)],
+            notes: vec!["my own b_m".into()],
+            measbot_answer: shown.then(|| vec!["L/R = 3.39 mH / 1.15 Ω".into()]),
+        };
+        let steps = vec![step("Task 1", true), step("Task 2", false)];
         let run = Run::new(Scenario::RobotCurrentStep);
         let html = scenario_report(&run, None, vec![], vec![lab_section(&steps)], "test").to_html();
         assert!(html.contains("<h2>Lab steps and answers</h2>") && html.contains("<h3>Task 1: time constants</h3>"));
-        assert!(html.contains("<pre>τe from L/R\nτm from J·R/k²</pre>"));
+        assert!(html.contains("<pre>τe from L/R\nτm from J·R/k²</pre>") && html.contains("<p>my own b_m</p>"));
         assert!(
-            html.contains("<td>τe</td><td>3 ms</td><td class=\"num\">0.002948</td><td>s</td><td>±5 %</td><td>accepted</td>"),
+            html.contains("<td>τe</td><td>3 ms</td><td>accepted</td><td>0.002948 s</td><td>±5 %</td>"),
             "{html}"
         );
-        assert!(html.contains("Why: L/R = 3.39 mH / 1.15 Ω") && !html.contains("No lab steps"));
+        // measbot's answer only on the step that asked, set apart and labelled as measbot's
+        assert_eq!(html.matches("<blockquote class=\"measbot\">").count(), 1);
+        assert!(html.contains(&format!(
+            "<p class=\"label\">{}</p><p>L/R = 3.39 mH / 1.15 Ω</p><p>τe: L/R</p>",
+            super::figure::xml_escape(MEASBOT_ANSWER)
+        )));
+        assert!(html.contains("<td>τe</td><td>3 ms</td><td>accepted</td><td>(not shown)</td>"));
+        assert!(!html.contains("No lab steps") && !html.contains("Why:"));
+        let none = lab_section(&[]);
+        assert!(matches!(&none.blocks[0], Block::Paragraph(p) if p.starts_with("No lab step was worked on")));
+    }
+
+    #[test]
+    fn the_workbench_section_has_the_diagram_the_parameters_and_the_plots() {
+        let mut doc = crate::workbench::Document::new("Lab", "Motor");
+        let r = doc.add(
+            crate::modelica::msl::lookup("Modelica.Electrical.Analog.Basic.Resistor").unwrap(),
+            [0.0, 0.0],
+        );
+        let plot = Figure {
+            title: "resistor.i — Lab.Motor".into(),
+            x: figure::Axis::new("time", "s"),
+            y: figure::Axis::new("resistor.i", "A"),
+            series: vec![figure::Series::new(
+                "resistor.i (live)",
+                "A",
+                vec![[0.0, 0.0], [1.0, 1.0]],
+                figure::LIVE_RGB,
+            )],
+            spans: vec![],
+            size: (600.0, 300.0),
+        };
+        let doc_html = ReportDocument {
+            title: "t".into(),
+            subtitle: vec![],
+            sections: vec![workbench_section(&doc, vec![plot])],
+        }
+        .to_html();
+        assert!(doc_html.contains("<h2>Your workbench model</h2>") && doc_html.contains("Model Lab.Motor."));
+        assert!(doc_html.contains("<figure id=\"figure-1\" class=\"diagram\"><svg") && doc_html.contains(&format!(">{r}</text>")));
+        assert!(doc_html.contains("<figcaption>Figure 1: Diagram of Lab.Motor</figcaption>"));
+        assert!(doc_html.contains(&format!("<td>{r}.R</td>")) && doc_html.contains("<td>Ohm</td>"));
+        assert!(doc_html.contains("<figcaption>Figure 2: resistor.i — Lab.Motor</figcaption>"));
     }
 
     #[test]

@@ -27,6 +27,7 @@
 mod check;
 pub mod compare;
 pub mod datasheet;
+pub mod diagram_svg;
 mod document;
 mod edit;
 mod history;
