@@ -10,7 +10,11 @@
 // Prints (never asserts) the timings a student feels, in software WebGL (SwiftShader) at 1440×900
 // with every panel open: time to first frame; over a sweep of 50 slider changes, set()'s time plus
 // the CPU time of the next drawn frame (window.measbot.frameMs); and the wall time of set() plus
-// the next three frames minus three idle frames. Saves screenshots at 1440×900, 1280×720, 390×844.
+// the next three frames minus three idle frames. Against this machine's own limit (issue 18 §4): a
+// bare WebGL2 canvas of the same size (web/bare.html) clearing and presenting every frame, beside
+// measbot while the spring slider is dragged (one change per frame): the frame intervals, their
+// ratio, and change → screen against one bare frame + 8 ms. Saves screenshots at 1440×900,
+// 1280×720, 390×844.
 import { chromium } from 'playwright-core';
 import http from 'node:http';
 import fs from 'node:fs';
@@ -36,13 +40,15 @@ function check(name, ok, detail = '') {
 const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.png': 'image/png', '.css': 'text/css', '.svg': 'image/svg+xml' };
 const server = http.createServer((req, res) => {
   const p = decodeURIComponent(new URL(req.url, 'http://x').pathname);
-  const file = path.join(dist, p === '/' ? 'index.html' : p);
-  if (!file.startsWith(dist) || !fs.existsSync(file) || fs.statSync(file).isDirectory()) { res.writeHead(404); res.end(); return; }
+  // the bare WebGL2 canvas (the machine's own frame limit) is served from web/, the rest from dist/
+  const file = p === '/bare.html' ? path.join(here, 'bare.html') : path.join(dist, p === '/' ? 'index.html' : p);
+  if (!(file.startsWith(dist) || file === path.join(here, 'bare.html')) || !fs.existsSync(file) || fs.statSync(file).isDirectory()) { res.writeHead(404); res.end(); return; }
   res.writeHead(200, { 'Content-Type': types[path.extname(file)] || 'application/octet-stream' });
   fs.createReadStream(file).pipe(res);
 });
 await new Promise(r => server.listen(0, '127.0.0.1', r));
-const base = `http://127.0.0.1:${server.address().port}/index.html${process.env.MEASBOT_QUERY || ""}`;
+const origin = `http://127.0.0.1:${server.address().port}`;
+const base = `${origin}/index.html${process.env.MEASBOT_QUERY || ""}`;
 
 // --- minimal PNG decoder (8-bit RGB/RGBA, non-interlaced) to look at the pixels
 function decodePng(buf) {
@@ -242,6 +248,62 @@ try {
   console.log(`slider sweep, 50 changes, every panel open, 1440×900 software WebGL: change → end of next frame (set() + frameMs) median ${L.median.toFixed(1)} ms, max ${L.max.toFixed(1)} ms (target median ≤ 8, max ≤ 16); set() median ${S.median.toFixed(1)} ms (simulation ${M.median.toFixed(1)} ms, the rest analyses), frame CPU median ${F.median.toFixed(1)} ms, max ${F.max.toFixed(1)} ms (${F.n} of 50 frames timed)`);
   console.log(`wall time of set() + next 3 frames − 3 idle frames: median ${W.median.toFixed(1)} ms, max ${W.max.toFixed(1)} ms over ${W.n} changes (at 60 fps at most one frame, ≤ 17 ms)`);
   check('every change of the sweep was drawn and timed', F.n === 50, `${F.n} of 50`);
+
+  // Live speed against this machine's own limit (issue 18 §4), in this same Chromium run: a bare
+  // WebGL2 canvas of the same size that clears and presents every frame (web/bare.html), then
+  // measbot with every panel open while the spring slider is dragged, one change per frame.
+  const bare = await browser.newPage({ viewport: { width: 1440, height: 900 } });
+  await bare.goto(`${origin}/bare.html`);
+  await bare.waitForFunction(() => window.bare && window.bare.frames > 10, null, { timeout: 60_000 });
+  const bareOk = await bare.evaluate(() => window.bare.ok);
+  const bareIntervals = await bare.evaluate(() => window.bare.intervals(180));
+  await bare.close();
+  check('the bare WebGL2 canvas runs (software WebGL2 context created)', bareOk === true);
+  const drag = await page.evaluate(async () => {
+    const m = window.measbot;
+    const frame = () => new Promise(r => requestAnimationFrame(r));
+    for (let i = 0; i < 10; i++) await frame();
+    // every animation frame: one set() (what a slider drag does: one new value per frame); a
+    // change is on the screen once the app has drawn a frame after it: its latency runs from
+    // set() to the first animation frame that starts after that frame was painted
+    const stamps = [], latency = [], pending = [];
+    const changes = 150;
+    let k = 0;
+    await new Promise(done => {
+      const tick = (ts) => {
+        const now = performance.now();
+        while (pending.length && m.frames > pending[0].f0) latency.push(now - pending.shift().t);
+        stamps.push(ts);
+        if (k < changes) {
+          const f0 = m.frames, t = performance.now();
+          m.set('arm.spring_stiffness', 40000 + 250 * (k % 120));
+          pending.push({ f0, t });
+          k++;
+          requestAnimationFrame(tick);
+        } else if (pending.length && stamps.length < changes + 60) {
+          requestAnimationFrame(tick);
+        } else {
+          done();
+        }
+      };
+      requestAnimationFrame(tick);
+    });
+    const intervals = [];
+    // the intervals while changes were being made (the first few frames of the drag skipped)
+    for (let i = 5; i < Math.min(stamps.length, changes); i++) intervals.push(stamps[i] - stamps[i - 1]);
+    return { intervals, latency, undrawn: pending.length };
+  });
+  const B = stats(bareIntervals), D = stats(drag.intervals), C = stats(drag.latency);
+  const ratio = D.median / B.median;
+  const latencyBudget = B.median + 8;
+  const fps = (ms) => (1000 / ms).toFixed(0);
+  console.log('live speed against this machine (same Chromium run, 1440×900, software WebGL2):');
+  console.log(`  bare WebGL2 canvas, clear + present: frame interval median ${B.median.toFixed(1)} ms (${fps(B.median)} fps), max ${B.max.toFixed(1)} ms over ${B.n} frames`);
+  console.log(`  measbot dragging the spring slider (every panel open, one change per frame): frame interval median ${D.median.toFixed(1)} ms (${fps(D.median)} fps), max ${D.max.toFixed(1)} ms over ${D.n} frames: ${ratio.toFixed(2)}× the bare frame (target ≤ 1.25×)`);
+  console.log(`  change → screen (set() to the first frame after the one that drew it): median ${C.median.toFixed(1)} ms, max ${C.max.toFixed(1)} ms over ${C.n} changes; one bare frame + 8 ms = ${latencyBudget.toFixed(1)} ms (target: median ≤ that), ${(C.median - B.median).toFixed(1)} ms beyond one bare frame`);
+  check('every change of the drag reached the screen', drag.undrawn === 0 && C.n === 150, `${C.n} of 150 drawn`);
+  // a gross regression bound only (the targets above are printed, not asserted: the machine is shared)
+  check(`dragging stays within 6× the bare frame (${ratio.toFixed(2)}×)`, ratio < 6);
   // a moving mouse over the plots: the frames it causes
   const box = await page.evaluate(() => ({ w: innerWidth, h: innerHeight }));
   const f0 = await page.evaluate(() => window.measbot.frames);
