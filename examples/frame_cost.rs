@@ -1,14 +1,35 @@
 //! What one frame of the app costs on the CPU, headless: the egui pass (layout of every panel),
-//! the tessellation, and how much it hands the GPU (meshes, vertices, triangles) — while a slider
-//! moves (a parameter change every frame) and while nothing changes.
+//! the tessellation, and how much it hands the GPU — meshes (draw calls), vertices and triangles,
+//! split into text (glyphs, textured) and shapes (lines, rectangles: untextured), and the area the
+//! triangles cover as a multiple of the window (1.0: every pixel drawn once; what a software
+//! rasteriser fills) — while a slider moves (a parameter change every frame) and while nothing
+//! changes.
 //!
 //!   cargo run --release --example frame_cost [-- WIDTH HEIGHT]
 //!
 //! The browser's own numbers come from `web/e2e.mjs`; this separates the halves on the desktop.
 
+use egui::epaint::{Primitive, WHITE_UV};
 use measbot::state::AppState;
 use measbot_sim::scenario::Scenario;
 use std::time::Instant;
+
+/// One frame's cost.
+#[derive(Clone, Copy, Default)]
+struct Cost {
+    /// The egui pass [ms].
+    pass_ms: f64,
+    /// Tessellation [ms].
+    tessellate_ms: f64,
+    meshes: usize,
+    /// Vertices and triangles of glyphs (textured) and of shapes (the font atlas' white texel).
+    text_vertices: usize,
+    text_triangles: usize,
+    shape_vertices: usize,
+    shape_triangles: usize,
+    /// Area covered by the triangles (inside their clip rectangles) over the window's area.
+    coverage: f64,
+}
 
 fn main() {
     let args: Vec<f32> = std::env::args().skip(1).filter_map(|a| a.parse().ok()).collect();
@@ -28,30 +49,61 @@ fn main() {
         let t1 = Instant::now();
         let prims = ctx.tessellate(out.shapes, out.pixels_per_point);
         let t2 = Instant::now();
-        let (mut vertices, mut indices) = (0, 0);
+        let mut c = Cost {
+            pass_ms: (t1 - t0).as_secs_f64() * 1e3,
+            tessellate_ms: (t2 - t1).as_secs_f64() * 1e3,
+            ..Default::default()
+        };
+        let mut area = 0.0;
         for p in &prims {
-            if let egui::epaint::Primitive::Mesh(m) = &p.primitive {
-                vertices += m.vertices.len();
-                indices += m.indices.len();
+            let Primitive::Mesh(m) = &p.primitive else { continue };
+            c.meshes += 1;
+            for tri in m.indices.chunks_exact(3) {
+                let v = [0, 1, 2].map(|k| &m.vertices[tri[k] as usize]);
+                let text = v.iter().any(|v| v.uv != WHITE_UV);
+                // the triangle's area, clipped to its clip rectangle by its bounding box
+                let (a, b, cc) = (v[0].pos, v[1].pos, v[2].pos);
+                let full = ((b - a).x * (cc - a).y - (b - a).y * (cc - a).x).abs() as f64 / 2.0;
+                let bbox = egui::Rect::from_points(&[a, b, cc]);
+                let inside = bbox.intersect(p.clip_rect);
+                let share = if bbox.area() > 0.0 && inside.is_positive() {
+                    (inside.area() / bbox.area()) as f64
+                } else {
+                    0.0
+                };
+                area += full * share;
+                if text {
+                    c.text_triangles += 1;
+                } else {
+                    c.shape_triangles += 1;
+                }
             }
+            let text_vertices = m.vertices.iter().filter(|v| v.uv != WHITE_UV).count();
+            c.text_vertices += text_vertices;
+            c.shape_vertices += m.vertices.len() - text_vertices;
         }
-        (
-            (t1 - t0).as_secs_f64() * 1e3,
-            (t2 - t1).as_secs_f64() * 1e3,
-            prims.len(),
-            vertices,
-            indices / 3,
-        )
+        c.coverage = area / f64::from(w * h);
+        c
     };
     for k in 0..5 {
         frame(&mut state, k as f64 / 60.0);
     }
-    let report = |name: &str, rows: &mut Vec<(f64, f64, usize, usize, usize)>| {
-        rows.sort_by(|a, b| (a.0 + a.1).total_cmp(&(b.0 + b.1)));
+    let report = |name: &str, rows: &mut Vec<Cost>| {
+        rows.sort_by(|a, b| (a.pass_ms + a.tessellate_ms).total_cmp(&(b.pass_ms + b.tessellate_ms)));
         let m = rows[rows.len() / 2];
         println!(
-            "{name}: median pass {:.2} ms + tessellation {:.2} ms; {} meshes, {} vertices, {} triangles",
-            m.0, m.1, m.2, m.3, m.4
+            "{name}: median pass {:.2} ms + tessellation {:.2} ms; {} meshes, {} vertices, {} triangles \
+             (text {} vertices / {} triangles, shapes {} / {}); triangles cover {:.2}× the window",
+            m.pass_ms,
+            m.tessellate_ms,
+            m.meshes,
+            m.text_vertices + m.shape_vertices,
+            m.text_triangles + m.shape_triangles,
+            m.text_vertices,
+            m.text_triangles,
+            m.shape_vertices,
+            m.shape_triangles,
+            m.coverage
         );
     };
     let mut idle = Vec::new();

@@ -9,6 +9,7 @@ pub mod bond_graph;
 pub mod distance;
 pub mod lab;
 pub mod params_panel;
+pub mod plot_cache;
 pub mod plots;
 pub mod scenario_bar;
 pub mod state_space;

@@ -50,29 +50,6 @@ pub fn nice_grid(input: GridInput) -> Vec<GridMark> {
         .collect()
 }
 
-/// [`envelope`] of one trace, kept in the UI's memory under `id` and recomputed only when the
-/// trace (`generation`), the visible time range or the width changed: a hover or an animation
-/// frame reuses it.
-fn cached_envelope(
-    ctx: &egui::Context,
-    id: egui::Id,
-    generation: u64,
-    (t, y): (&[f64], &[f64]),
-    t_range: (f64, f64),
-    columns: usize,
-) -> Vec<[f64; 2]> {
-    type Key = (u64, u64, u64, usize);
-    let key: Key = (generation, t_range.0.to_bits(), t_range.1.to_bits(), columns);
-    if let Some((k, points)) = ctx.data(|d| d.get_temp::<(Key, std::sync::Arc<Vec<[f64; 2]>>)>(id)) {
-        if k == key {
-            return points.as_ref().clone();
-        }
-    }
-    let points = envelope(t, y, t_range, columns);
-    ctx.data_mut(|d| d.insert_temp(id, (key, std::sync::Arc::new(points.clone()))));
-    points
-}
-
 /// A small line sample in `colour` (dashed for baselines) followed by its label: the legend.
 /// One legend entry: a short line (dashed for a baseline) in the trace's colour and its label.
 pub fn legend_entry(ui: &mut egui::Ui, colour: Color32, dashed: bool, label: &str) {
@@ -257,7 +234,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                     let zoomed = !pui.auto_bounds().x && bounds.is_valid();
                     let range = if zoomed { (bounds.min()[0], bounds.max()[0]) } else { (0.0, t_end) };
                     ranges.push((key.clone(), zoomed.then_some(range)));
-                    let columns = pui.transform().frame().width().max(100.0) as usize;
+                    let screen = super::plot_cache::Screen::of(pui.transform());
                     if before_step.is_some() {
                         pui.span(
                             Span::new("arm drops", 0.0..=note_end(state))
@@ -278,13 +255,13 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                     pui.line(
                         Line::new(
                             format!("{name} (live)"),
-                            PlotPoints::from(cached_envelope(
+                            PlotPoints::from(super::plot_cache::trace(
                                 pui.ctx(),
                                 egui::Id::unique(("envelope live", name)),
                                 generation,
                                 (&res.times, &ch.values),
                                 range,
-                                columns,
+                                screen,
                             )),
                         )
                         .color(LIVE_COLOUR)
@@ -295,13 +272,13 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                             pui.line(
                                 Line::new(
                                     format!("baseline {}: {}", i + 1, p.label),
-                                    PlotPoints::from(cached_envelope(
+                                    PlotPoints::from(super::plot_cache::trace(
                                         pui.ctx(),
                                         egui::Id::unique(("envelope baseline", i, name)),
                                         p.id,
                                         (&p.times, v),
                                         range,
-                                        columns,
+                                        screen,
                                     )),
                                 )
                                 .color(baseline_colour(i))
