@@ -291,18 +291,18 @@ impl SimResult {
     }
 
     /// CSV text: the header `time [s],<channel> [<unit>],…` then one row per sample, every value
-    /// in the shortest form that reads back to the same f64 (Ryū).
+    /// in the shortest form that reads back to the same f64 ([`push_shortest`]).
     pub fn to_csv(&self) -> String {
         channels_csv(&self.times, &self.channels)
     }
 }
 
 /// CSV text of sampled channels: the header `time [s],<channel> [<unit>],…` then one row per
-/// sample, every value in the shortest form that reads back to the same f64 (Ryū). The one CSV
-/// writer of scenario runs and imported Modelica models.
+/// sample, every value in the shortest form that reads back to the same f64 ([`push_shortest`]).
+/// The one CSV writer of scenario runs and imported Modelica models.
 pub fn channels_csv(times: &[f64], channels: &[Channel]) -> String {
     use std::fmt::Write;
-    let mut number = ryu::Buffer::new();
+    let mut number = zmij::Buffer::new();
     let mut s = String::with_capacity(times.len() * 20 * (channels.len() + 1));
     s.push_str("time [s]");
     for c in channels {
@@ -311,14 +311,29 @@ pub fn channels_csv(times: &[f64], channels: &[Channel]) -> String {
     }
     s.push('\n');
     for (k, t) in times.iter().enumerate() {
-        s.push_str(number.format(*t));
+        push_shortest(&mut s, number.format(*t));
         for c in channels {
             s.push(',');
-            s.push_str(number.format(c.values[k]));
+            push_shortest(&mut s, number.format(c.values[k]));
         }
         s.push('\n');
     }
     s
+}
+
+/// Appends `text`, a number in the shortest form that reads back to the same f64 (zmij: Schubfach,
+/// the formatter serde_json uses, about twice as fast as Ryū), spelled as Ryū spells it — the
+/// CSV's form since it was first written: digits with a decimal point for exponents −5 to 15
+/// (`0.00012`, `106.56`), else `1.5e-7` and `6.02e23` (a positive exponent without zmij's `+`).
+pub fn push_shortest(s: &mut String, text: &str) {
+    match text.split_once("e+") {
+        Some((mantissa, exponent)) => {
+            s.push_str(mantissa);
+            s.push('e');
+            s.push_str(exponent);
+        }
+        None => s.push_str(text),
+    }
 }
 
 /// The probes of a run at its samples. A switched run has one system per phase
@@ -633,5 +648,55 @@ impl Run {
             ),
             solver: bs.stats,
         })
+    }
+}
+
+#[cfg(test)]
+mod csv_number_tests {
+    use super::push_shortest;
+
+    fn shortest(v: f64) -> String {
+        let mut s = String::new();
+        push_shortest(&mut s, zmij::Buffer::new().format(v));
+        s
+    }
+
+    #[test]
+    fn csv_numbers_read_back_exactly_in_the_csvs_spelling() {
+        // spellings typed from the CSV files measbot has written (Ryū's form)
+        for (v, text) in [
+            (0.0, "0.0"),
+            (-0.0, "-0.0"),
+            (1.0, "1.0"),
+            (106.56, "106.56"),
+            (0.001, "0.001"),
+            (1e-5, "0.00001"),
+            (1e-6, "1e-6"),
+            (0.0001, "0.0001"),
+            (1.5e-7, "1.5e-7"),
+            (1e15, "1000000000000000.0"),
+            (1e16, "1e16"),
+            (6.02e23, "6.02e23"),
+            (-8.75e123, "-8.75e123"),
+            (f64::MAX, "1.7976931348623157e308"),
+            (5e-324, "5e-324"),
+        ] {
+            assert_eq!(shortest(v), text, "{v:e}");
+        }
+        // every value reads back to the same f64, across magnitudes, spelled as Ryū (the
+        // CSV's formatter before) spells it
+        let mut ryu = ryu::Buffer::new();
+        let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+        for _ in 0..100_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let v = f64::from_bits(x);
+            if v.is_finite() {
+                let s = shortest(v);
+                assert_eq!(s.parse::<f64>().map(f64::to_bits), Ok(v.to_bits()), "{s}");
+                assert_eq!(s, ryu.format(v), "{v:e}");
+            }
+        }
     }
 }
