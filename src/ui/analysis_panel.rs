@@ -35,11 +35,12 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             if a.modes.is_empty() {
                 ui.label("no oscillatory mode");
             }
+            // the numbers in a grid; what moves, a text that wraps, under it
             egui::Grid::new("modes").striped(true).show(ui, |ui| {
+                ui.strong("mode");
                 ui.strong("f_n [Hz]");
                 ui.strong("ζ");
                 ui.strong("f_d [Hz]");
-                ui.strong("what moves (kinetic energy)");
                 ui.end_row();
                 for (k, m) in a.modes.iter().enumerate() {
                     let dom = a.dominant_mode == Some(k);
@@ -50,13 +51,16 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                             egui::RichText::new(s)
                         }
                     };
+                    ui.label(t(format!("{}{}", k + 1, if dom { " (dominant)" } else { "" })));
                     ui.label(t(format!("{:.3}", m.frequency_hz)));
                     ui.label(t(format!("{:.5}", m.damping_ratio)));
                     ui.label(t(format!("{:.3}", m.damped_frequency_hz)));
-                    ui.label(t(format!("{}{}", m.shape_text(), if dom { "  (dominant)" } else { "" })));
                     ui.end_row();
                 }
             });
+            for (k, m) in a.modes.iter().enumerate() {
+                ui.label(format!("mode {}: what moves (kinetic energy): {}", k + 1, m.shape_text()));
+            }
             for p in &a.real_poles {
                 ui.label(format!(
                     "real pole λ = {:.4e} 1/s, τ = {}",
@@ -121,7 +125,10 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         .show(ui, |ui| match &state.state_space {
             Some(Ok(ss)) => {
                 let shown: Vec<&str> = state.shown.iter().filter(|(_, on)| *on).map(|(s, _)| s.name()).collect();
-                super::state_space::show(ui, ss, &shown);
+                // matrices do not wrap: they scroll sideways in their own area
+                egui::ScrollArea::horizontal()
+                    .id_salt("state space")
+                    .show(ui, |ui| super::state_space::show(ui, ss, &shown));
             }
             Some(Err(e)) => {
                 ui.colored_label(ui.visuals().warn_fg_color, format!("no state space: {e}"));
@@ -205,9 +212,11 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             for n in &a.notes {
                 ui.label(egui::RichText::new(n).small().weak());
             }
-            compare = ui.button("Compare solvers: elastic vs rigid belt, BDF vs Tsit45").clicked();
+            compare = ui
+                .add(egui::Button::new("Compare solvers: elastic vs rigid belt, BDF vs Tsit45").wrap())
+                .clicked();
             if let Some(rows) = &state.solver_comparison {
-                egui::Grid::new("cmp").striped(true).show(ui, |ui| {
+                egui::ScrollArea::horizontal().id_salt("cmp").show(ui, |ui| egui::Grid::new("cmp").striped(true).show(ui, |ui| {
                     ui.strong("configuration");
                     ui.strong("fastest |λ| [1/s]");
                     ui.strong("steps");
@@ -228,7 +237,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                         ui.label(format!("{:.1}", r.solver.wall_ms));
                         ui.end_row();
                     }
-                });
+                }));
                 ui.label(
                 egui::RichText::new(
                     "The elastic belt adds a fast mode (its fastest |λ| above) that every method must resolve: more steps than the extra states explain.",
@@ -307,8 +316,9 @@ fn sensitivity_ui(ui: &mut egui::Ui, a: &measbot_sim::analysis::Analysis) {
         .map(|x| x.d_damping_ratio_for_change.abs())
         .fold(0.0, f64::max)
         .max(1e-300);
-    egui::Grid::new("sensitivity").num_columns(3).spacing([6.0, 2.0]).show(ui, |ui| {
-        for x in shown {
+    // one row per parameter; a row wider than the panel wraps (bar and number, then the change)
+    for x in shown {
+        ui.horizontal_wrapped(|ui| {
             let dz = x.d_damping_ratio_for_change;
             let (rect, _) = ui.allocate_exact_size(egui::vec2(90.0, 14.0), egui::Sense::hover());
             let mid = rect.center().x;
@@ -343,9 +353,8 @@ fn sensitivity_ui(ui: &mut egui::Ui, a: &measbot_sim::analysis::Analysis) {
                 dz,
                 x.d_frequency_hz_for_change
             ));
-            ui.end_row();
-        }
-    });
+        });
+    }
 }
 
 /// One half of the Bode plot: `values` over log₁₀ of `frequency_hz`, the axis labelled in Hz.

@@ -50,6 +50,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             state.playing = false;
         }
     });
+    caption(ui, state);
     let Some(res) = &state.result else { return };
     let Some(k) = state.cursor_index() else { return };
     let ch = |signal: Signal| res.signal(signal).map(|v| v[k]);
@@ -80,7 +81,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                 .map(|d| format!("{:+.4} mm (drawn ×{:.0})", d * 1e3, exaggeration))
                 .unwrap_or_else(|| "— (rigid)".into()),
             if x.abs() > travel {
-                format!("   — off the screw's ±{} m (no end stops in the model)", fmt_num(travel))
+                format!("   — {}", beyond_text(x, travel))
             } else {
                 String::new()
             }
@@ -218,14 +219,52 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         );
     }
     if !inside {
-        painter.text(
-            pos2(arm_x + 80.0 * sx - 6.0, nut_y - 14.0),
-            egui::Align2::LEFT_CENTER,
-            "off the screw",
-            egui::FontId::proportional(11.0),
-            ui.visuals().warn_fg_color,
+        // the drawing stops at the screw's end: a stop bar there and, as a widget (so that it
+        // is read out and can be found), the mark saying how far beyond the arm really is
+        let warn = ui.visuals().warn_fg_color;
+        let end_y = y_of(travel.copysign(x_arm));
+        painter.line_segment([pos2(screw_x - 14.0, end_y), pos2(screw_x + 14.0, end_y)], Stroke::new(3.0, warn));
+        let text = format!("⚠ {}", beyond_text(x_arm, travel));
+        // above the motor and the discs, left of the screw's scale: free in every drawing
+        let mark = egui::Rect::from_min_max(
+            pos2(rect.left() + 4.0, rect.top() + 2.0),
+            pos2(screw_x - 44.0, base_y - large_r - 14.0),
         );
+        ui.put(mark, egui::Label::new(egui::RichText::new(text).color(warn).small()).wrap());
     }
+}
+
+/// What the drawing shows when the arm has left the screw: the mark's text.
+fn beyond_text(x_arm: f64, travel: f64) -> String {
+    format!(
+        "beyond the screw's end: arm at x = {:+.3} m, the screw allows ±{} m (the model has no end stops; drawn at the end)",
+        x_arm,
+        fmt_num(travel)
+    )
+}
+
+/// One line above the drawing saying what the run is about: in the Lab, which step it was set
+/// up for (or that a step's button replaces it) and the scenario's description; the Scenarios
+/// mode shows the description in its bar.
+fn caption(ui: &mut egui::Ui, state: &mut AppState) {
+    if state.mode != crate::state::Mode::Lab {
+        return;
+    }
+    let step = state
+        .lab
+        .current
+        .as_deref()
+        .and_then(|id| state.lab.built_guide().and_then(|g| g.step(id)))
+        .map(|s| format!("{} — {}", s.number, s.title));
+    let text = match step {
+        Some(step) => format!("This run is {step}'s: {}", state.run.description()),
+        None => format!(
+            "This run ({}) is not a step's yet — each step's button sets up its own: {}",
+            state.run.scenario.name(),
+            state.run.description()
+        ),
+    };
+    ui.add(egui::Label::new(egui::RichText::new(text).small()).wrap());
 }
 
 /// Decimals that show a multiple of `dt` exactly (1e-3 → 3).

@@ -28,6 +28,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     }
 }
 
+/// The hover card of a parameter: symbol, meaning, default, source, derivation and range.
 fn hover_card(ui: &mut egui::Ui, info: &ParamInfo, default: f64) {
     ui.strong(format!("{}  ({})", info.symbol, info.key));
     ui.label(info.meaning);
@@ -42,9 +43,50 @@ fn hover_card(ui: &mut egui::Ui, info: &ParamInfo, default: f64) {
     ui.label(format!("allowed: {}", info.range_text()));
 }
 
+/// Shows the hover card of `response` beside the panel (`panel` spans its width), at the
+/// height of the row: next to the sliders, never over the neighbouring ones.
+fn hover_card_beside(response: &egui::Response, panel: egui::Rect, info: &ParamInfo, default: f64) {
+    let mut tooltip = egui::containers::Tooltip::for_enabled(response);
+    let row = egui::Rect::from_x_y_ranges(panel.x_range(), response.rect.y_range());
+    tooltip.popup = tooltip
+        .popup
+        .anchor(egui::PopupAnchor::ParentRect(row))
+        .align(egui::RectAlign::RIGHT_START)
+        .align_alternatives(&[egui::RectAlign::LEFT_START, egui::RectAlign::BOTTOM_START]);
+    tooltip.show(|ui| hover_card(ui, info, default));
+}
+
+/// Where `value` sits on a slider over `lo..=hi` (0 left end, 1 right end): logarithmic for
+/// the log-scaled constants (the data-sheet value `d` of a 0.1·d…10·d span sits at ½), linear
+/// otherwise. What egui's slider does for the same span (its logarithmic mapping is
+/// log₁₀ linear between the ends).
+pub fn slider_fraction(value: f64, lo: f64, hi: f64, log: bool) -> f64 {
+    if log && lo > 0.0 && value > 0.0 {
+        (value / lo).ln() / (hi / lo).ln()
+    } else {
+        (value - lo) / (hi - lo)
+    }
+}
+
+/// Draws the row of the parameter `key` (its title, value field, reset button and slider):
+/// what the panel shows for every parameter, and the phone layout for the one chosen under
+/// its plot.
+pub fn param_row(ui: &mut egui::Ui, state: &mut AppState, key: ParamKey) {
+    let cat = catalogue();
+    let Some(info) = cat.iter().zip(ParamKey::ALL).find(|(_, k)| **k == key).map(|(i, _)| i) else {
+        return;
+    };
+    let default = state.defaults().get(key);
+    row(ui, state, info, key, default);
+}
+
 fn row(ui: &mut egui::Ui, state: &mut AppState, info: &ParamInfo, key: ParamKey, default: f64) {
     let value = state.run.params.get(key);
     let changed = state.is_changed(key);
+    // the panel's extent: the hover cards go beside it
+    let panel = ui.clip_rect().intersect(ui.max_rect());
+    // first line: title, unit, the typed value and reset; second line: the slider over the
+    // panel's whole width (a wide rail: one pixel is a small step)
     ui.horizontal(|ui| {
         let title = egui::RichText::new(format!(
             "{}  {}",
@@ -52,62 +94,80 @@ fn row(ui: &mut egui::Ui, state: &mut AppState, info: &ParamInfo, key: ParamKey,
             info.key.split_once('.').map(|x| x.1).unwrap_or(info.key)
         ));
         let title = if changed { title.strong() } else { title };
-        ui.label(title).on_hover_ui(|ui| hover_card(ui, info, default));
+        let r = ui.label(title);
+        hover_card_beside(&r, panel, info, default);
         ui.label(egui::RichText::new(info.unit).weak());
         if info.estimate {
             ui.label(egui::RichText::new("estimate").small().color(ui.visuals().warn_fg_color))
                 .on_hover_text(info.derivation.clone());
         }
+        ui.with_layout(egui::Layout::right_to_left(egui::Align::Center), |ui| {
+            value_and_reset(ui, state, info, key, default, changed);
+        });
     });
-    ui.horizontal(|ui| {
-        let (lo, hi) = info.explore_range(default);
-        let mut v = value;
-        let slider = egui::Slider::new(&mut v, lo..=hi)
-            .logarithmic(info.scale == Scale::Log && lo > 0.0)
-            .show_value(false)
-            .clamping(egui::SliderClamping::Never);
-        let r = ui.add_sized([120.0, 18.0], slider);
-        r.widget_info(|| egui::WidgetInfo::slider(true, v, format!("{} slider", info.key)));
-        let r = r.on_hover_ui(|ui| hover_card(ui, info, default));
-        // mark at the data-sheet default
-        let rail = r.rect.shrink2(egui::vec2(r.rect.height() / 2.0, 0.0));
-        let frac = if info.scale == Scale::Log && lo > 0.0 && default > 0.0 {
-            (default / lo).ln() / (hi / lo).ln()
+    let (lo, hi) = info.explore_range(default);
+    let log = info.scale == Scale::Log && lo > 0.0;
+    let mut v = value;
+    let slider = egui::Slider::new(&mut v, lo..=hi)
+        .logarithmic(log)
+        .show_value(false)
+        .clamping(egui::SliderClamping::Never);
+    // egui draws the rail `slider_width` long, whatever the space allocated
+    ui.spacing_mut().slider_width = ui.available_width().max(120.0);
+    let r = ui.add(slider);
+    r.widget_info(|| egui::WidgetInfo::slider(true, v, format!("{} slider", info.key)));
+    hover_card_beside(&r, panel, info, default);
+    // mark at the data-sheet default
+    let rail = r.rect.shrink2(egui::vec2(r.rect.height() / 2.0, 0.0));
+    let frac = slider_fraction(default, lo, hi, log && default > 0.0);
+    if (0.0..=1.0).contains(&frac) {
+        let x = rail.left() + frac as f32 * rail.width();
+        let col = ui.visuals().widgets.noninteractive.fg_stroke.color;
+        ui.painter().line_segment(
+            [egui::pos2(x, r.rect.bottom() - 1.0), egui::pos2(x, r.rect.bottom() + 3.0)],
+            egui::Stroke::new(2.0, col),
+        );
+    }
+    // Shift while dragging: a tenth of the speed, from the value before this frame — from the
+    // press (no jump to the pointer) to the release (egui's slider would set the pointer's value)
+    let held = r.is_pointer_button_down_on() || r.dragged() || r.drag_stopped();
+    if held && ui.input(|i| i.modifiers.shift) && value.is_finite() {
+        let step = f64::from(r.drag_delta().x / rail.width().max(1.0)) / FINE_DRAG_FACTOR;
+        v = if log && value > 0.0 {
+            value * (hi / lo).powf(step)
         } else {
-            (default - lo) / (hi - lo)
-        };
-        if (0.0..=1.0).contains(&frac) {
-            let x = rail.left() + frac as f32 * rail.width();
-            let col = ui.visuals().widgets.noninteractive.fg_stroke.color;
-            ui.painter().line_segment(
-                [egui::pos2(x, r.rect.bottom() - 1.0), egui::pos2(x, r.rect.bottom() + 3.0)],
-                egui::Stroke::new(2.0, col),
-            );
+            value + step * (hi - lo)
         }
-        // Shift while dragging: a tenth of the speed, from the value before this frame
-        let log = info.scale == Scale::Log && lo > 0.0;
-        if r.dragged() && ui.input(|i| i.modifiers.shift) && value.is_finite() {
-            let step = f64::from(r.drag_delta().x / rail.width().max(1.0)) / FINE_DRAG_FACTOR;
-            v = if log && value > 0.0 {
-                value * (hi / lo).powf(step)
-            } else {
-                value + step * (hi - lo)
-            }
-            .clamp(lo, hi);
+        .clamp(lo, hi);
+    }
+    if r.changed() && v.is_finite() && v != value {
+        state.value_text.remove(&key);
+        // a refusal is reported in the status line by `set`
+        if state.set_param(key, v).is_err() {
+            // refused: the previous valid value stays; the message is in `notices`
         }
-        if r.changed() && v.is_finite() && v != value {
-            state.value_text.remove(&key);
-            // a refusal is reported in the status line by `set`
-            state.set_param(key, v).ok();
-        }
-        // typed value
+    }
+}
+
+/// The typed value field and the reset button (right to left).
+fn value_and_reset(ui: &mut egui::Ui, state: &mut AppState, info: &ParamInfo, key: ParamKey, default: f64, changed: bool) {
+    let reset = ui.add_enabled(changed, egui::Button::new("reset").small());
+    reset.widget_info(|| egui::WidgetInfo::labeled(Role::Button, changed, format!("reset {}", info.key)));
+    if reset
+        .on_hover_text(format!("reset to {} {}", fmt_num(default), info.unit))
+        .clicked()
+    {
+        state.reset_param(key);
+    }
+    // typed value
+    {
         let mut text = state
             .value_text
             .get(&key)
             .cloned()
             .unwrap_or_else(|| fmt_num(state.run.params.get(key)));
-        // the field takes what the slider and the reset button leave (full numbers at 330 px)
-        let field = (ui.available_width() - 56.0).clamp(70.0, 112.0);
+        // full numbers (9 digits) at the panel's width; less where the title leaves less
+        let field = (ui.available_width() - 4.0).clamp(64.0, 100.0);
         let te = ui.add(egui::TextEdit::singleline(&mut text).desired_width(field));
         te.widget_info(|| egui::WidgetInfo::labeled(Role::TextInput, true, format!("{} value", info.key)));
         if te.changed() {
@@ -123,13 +183,5 @@ fn row(ui: &mut egui::Ui, state: &mut AppState, info: &ParamInfo, key: ParamKey,
         } else if te.lost_focus() {
             state.value_text.remove(&key);
         }
-        let reset = ui.add_enabled(changed, egui::Button::new("reset").small());
-        reset.widget_info(|| egui::WidgetInfo::labeled(Role::Button, changed, format!("reset {}", info.key)));
-        if reset
-            .on_hover_text(format!("reset to {} {}", fmt_num(default), info.unit))
-            .clicked()
-        {
-            state.reset_param(key);
-        }
-    });
+    }
 }
