@@ -4,6 +4,7 @@
 
 use crate::state::{AppState, Mode};
 use measbot_sim::lab::{why, Answers, Guide, Setup, Target};
+use measbot_sim::workbench::{starters, Document};
 use std::collections::BTreeSet;
 
 /// The Lab's state.
@@ -24,6 +25,10 @@ pub struct LabState {
     pub task10: Option<Result<Vec<why::Level>, String>>,
     /// The id of the step set up last.
     pub current: Option<String>,
+    /// The student's build package (Preparation 9, Tasks 1–7), kept aside while the workbench
+    /// shows something else (measbot's finished model, a scenario); the next build step's
+    /// starter opens it again.
+    pub build: Option<Document>,
 }
 
 impl LabState {
@@ -99,7 +104,41 @@ impl AppState {
         if let Some(id) = step_id {
             self.lab.current = Some(id.to_string());
         }
+        if let Target::Build(step) | Target::Measbots(step) = setup.target {
+            let params = setup.run().map(|r| r.params).unwrap_or_default();
+            // the student's own work: the workbench's document when it is their build package,
+            // else what was kept aside when something else was opened over it
+            let current = self.workbench.doc().clone();
+            let student = if starters::is_build_package(&current) {
+                Some(current)
+            } else {
+                self.lab.build.take()
+            };
+            let opened = if matches!(setup.target, Target::Build(_)) {
+                starters::open_step(step, student.as_ref(), &params)
+            } else {
+                starters::measbots(step, &params)
+            };
+            match opened {
+                Ok(doc) => {
+                    // measbot's model goes over the student's: theirs is kept aside (and Undo
+                    // brings it back)
+                    self.lab.build = if matches!(setup.target, Target::Measbots(_)) { student } else { None };
+                    self.workbench.open_document(doc);
+                    self.mode = Mode::Workbench;
+                }
+                Err(e) => {
+                    self.lab.build = student;
+                    self.notices.push(format!("{}: {e}", setup.label()));
+                }
+            }
+            self.generation += 1;
+            return;
+        }
         if setup.target == Target::Workbench {
+            if self.workbench.is_build_package() {
+                self.lab.build = Some(self.workbench.doc().clone());
+            }
             match setup.document() {
                 Ok(_) => match self.workbench.open_scenario(setup.scenario) {
                     Ok(()) => self.mode = Mode::Workbench,

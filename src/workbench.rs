@@ -604,6 +604,57 @@ impl WorkbenchState {
             "revision": self.revision,
         })
     }
+
+    /// Opens `doc` (a build step's starter or measbot's finished model) as the document,
+    /// undoable, with no comparison; the file is offered as `<package>.mo`.
+    pub fn open_document(&mut self, doc: Document) {
+        let package = doc.class_path().split('.').next().unwrap_or("Model").to_string();
+        self.editor.replace(doc);
+        self.selection.clear();
+        self.selected_wire = None;
+        self.compare_with = None;
+        self.file_name = format!("{package}.mo");
+        self.path_text = self.file_name.clone();
+        self.changed(Change::Model);
+        self.fit_view();
+    }
+
+    /// Whether the document is the student's build package (Preparation 9, Tasks 1–7).
+    pub fn is_build_package(&self) -> bool {
+        measbot_sim::workbench::starters::is_build_package(self.doc())
+    }
+
+    /// Compares the edited subsystem of the student's build package (or, in a test model, the
+    /// one the step builds) with measbot's, both on one test bench ("Compare with measbot's",
+    /// part by part); the signals are shown as the comparison until the next change.
+    pub fn compare_part_with_measbots(&mut self) -> Result<measbot_sim::workbench::compare::PartComparison, String> {
+        use measbot_sim::workbench::{compare, decomposition, starters};
+        let p = measbot_sim::params::Parameters::default();
+        let step = starters::step_of(self.doc()).ok_or("compare part by part: open a model of your RobotLab package first")?;
+        let part = step.part().ok_or_else(|| {
+            format!(
+                "compare part by part: {} is the whole model — pick robot-current-step under \"Compare with\"",
+                self.doc().class_path()
+            )
+        })?;
+        let class = decomposition::find_part(self.doc(), part, &p)
+            .ok_or_else(|| format!("compare part by part: your package has no model of {} yet", part.name()))?;
+        let current_source = step == starters::BuildStep::Task4CurrentSource;
+        let r = compare::part(self.doc(), &class, part, current_source, &p);
+        match &r {
+            Ok(c) => {
+                self.comparison = c.signals.clone();
+                self.messages.push(format!(
+                    "{class} against measbot's {}: {}; largest difference {:.3e} of the signal's peak",
+                    part.name(),
+                    c.bench,
+                    c.largest_relative_difference()
+                ));
+            }
+            Err(e) => self.messages.push(e.clone()),
+        }
+        r
+    }
 }
 
 /// What the edited model is compared with: a built-in scenario's model, or another model of the

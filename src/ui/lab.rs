@@ -120,6 +120,8 @@ fn step_ui(ui: &mut egui::Ui, state: &mut AppState, guide: &Guide, step: &Step, 
             Target::Workbench => "opens the diagram in the workbench; come back with the Lab tab",
             Target::BondGraph => "opens the run and its bond graph beside the guide",
             Target::SolverComparison => "opens the Scenarios mode with the solver comparison (analysis panel, Solver)",
+            Target::Build(_) => "opens your own model in the workbench — your earlier steps are kept, only what this step needs is added; come back with the Lab tab",
+            Target::Measbots(_) => "opens measbot's finished model in the workbench; your own comes back with the step's button (or Undo)",
         })
         .clicked()
     {

@@ -22,6 +22,7 @@ pub use check::{NumericCheck, Tolerance, Verdict};
 
 use crate::error::SimError;
 use crate::scenario::{Run, Scenario};
+use crate::workbench::starters::BuildStep;
 use crate::workbench::Document;
 use std::collections::BTreeMap;
 
@@ -39,6 +40,13 @@ pub enum Target {
     BondGraph,
     /// The Scenarios mode with the Task 10 solver comparison computed.
     SolverComparison,
+    /// The student's own model of a build step in the workbench: the starter opens their
+    /// earlier steps' work (their build package) and adds only what the step needs and is
+    /// missing ([`crate::workbench::starters::open_step`]).
+    Build(BuildStep),
+    /// measbot's finished model of a build step in the workbench ("show measbot's",
+    /// [`crate::workbench::starters::measbots`]); the student's own is kept aside.
+    Measbots(BuildStep),
 }
 
 /// What a step's button sets up: a scenario with settings (`key=value` as the CLI's `--set`),
@@ -73,6 +81,8 @@ impl Setup {
             Target::Workbench => format!("Open {name} in the workbench{settings}"),
             Target::BondGraph => format!("Open the bond graph of {name}{settings}"),
             Target::SolverComparison => format!("Open {name}{settings} and compare the solvers"),
+            Target::Build(step) => step.label().into(),
+            Target::Measbots(step) => step.measbots_label().into(),
         }
     }
 

@@ -8,6 +8,7 @@ use super::why::{self, Facts};
 use super::{Figure, Setup, Step, Target, Why};
 use crate::params::{fmt_num, info_for, ParamKey as K};
 use crate::scenario::Scenario;
+use crate::workbench::starters::BuildStep;
 
 const fn setup(scenario: Scenario, settings: &'static [(&'static str, &'static str)], target: Target) -> Setup {
     Setup {
@@ -30,6 +31,14 @@ fn constant(id: &'static str, quantity: &'static str, key: K, tolerance: f64) ->
             "{} — {} (source: {}; parameter {})",
             info.symbol, info.derivation, info.source, info.key
         ),
+    }
+}
+
+/// measbot's finished model of a build step behind its answer: `text` and the button that opens it.
+fn measbots(text: &str, scenario: Scenario, settings: &'static [(&'static str, &'static str)], step: BuildStep) -> Why {
+    Why {
+        text: text.to_string(),
+        show: Some(setup(scenario, settings, Target::Measbots(step))),
     }
 }
 
@@ -105,10 +114,15 @@ pub fn all(f: &Facts) -> Vec<Step> {
             part: "Motor",
             title: "The motor as a block diagram",
             question: "Build the state-space model of Preparation 1 from integrators, gains and sums (Simulink style).",
-            in_measbot: "Open Preparation 1's block diagram in the workbench: the gains carry 1/L, R, k_τ, 1/J and b as model parameters; change or rebuild it from the palette.",
-            setup: setup(Scenario::MotorBlockDiagram, &[], Target::Workbench),
+            in_measbot: "Build it in the workbench: the starter has the inputs u_m (the voltage step) and T_load, scopes on i and ω and the model parameters R, L, k, J, b; place the integrators, gains and sums from the palette (Blocks) and wire them. measbot's finished diagram is behind \"Show measbot's answer\".",
+            setup: setup(Scenario::MotorBlockDiagram, &[], Target::Build(BuildStep::Prep2BlockDiagram)),
             checks: vec![],
-            why: vec![],
+            why: vec![measbots(
+                "measbot's diagram: u_m → Σ → 1/L → ∫ = i → k_τ → Σ → 1/J → ∫ = ω, with R·i and k_τ·ω fed back into the first sum and b·ω and T_load into the second — Preparation 1's two equations.",
+                Scenario::MotorBlockDiagram,
+                &[],
+                BuildStep::Prep2BlockDiagram,
+            )],
             figure: None,
         },
         Step {
@@ -177,8 +191,8 @@ pub fn all(f: &Facts) -> Vec<Step> {
             part: "Motor",
             title: "The time constants",
             question: "Simulate a voltage step with the shaft held (electrical time constant τe: the current's 63 % time) and with the shaft free and unloaded (mechanical τm: the speed's 63 % time). Compare with the data sheet's 2.95 ms and 10.2 ms. One agrees worse — why?",
-            in_measbot: "Open the locked-rotor motor (and then motor-free-shaft); read the 63 % times off the plots, or the analysis panel's \"Time constants\".",
-            setup: setup(Scenario::MotorLockedRotor, &[], Target::Lab),
+            in_measbot: "Build your motor in the workbench (RobotLab.Task1Motor: the voltage step and the ground are placed; add Resistor, Inductor, RotationalEMF, Inertia, Damper and Fixed with the data-sheet values) and read the 63 % times off its plots; measbot's locked-rotor and free-shaft runs are in the Scenarios mode, its motor behind \"Show measbot's answer\".",
+            setup: setup(Scenario::MotorLockedRotor, &[], Target::Build(BuildStep::Task1Motor)),
             checks: vec![
                 NumericCheck {
                     id: "task1.tau_e",
@@ -197,7 +211,11 @@ pub fn all(f: &Facts) -> Vec<Step> {
                     derivation: format!("simulated: the speed's 63.2 % time after a voltage step, no load = {:.4} ms; first order J·R/(k_τ² + R·b) = {:.4} ms; the data sheet's {} ms matches J·R_I/k_τ² = {:.3} ms", tc.mechanical_s * 1e3, tc.mechanical_first_order_s * 1e3, fmt_num(tc.datasheet_mechanical_s * 1e3), tc.mechanical_datasheet_formula_s * 1e3),
                 },
             ],
-            why: why(vec![tc.explanation.clone()]),
+            why: {
+                let mut w = why(vec![tc.explanation.clone()]);
+                w.push(measbots("measbot's motor: the voltage step, R, L, the RotationalEMF, the rotor inertia and a damper to a Fixed, with the data-sheet values.", Scenario::MotorFreeShaft, &[], BuildStep::Task1Motor));
+                w
+            },
             figure: None,
         },
         Step {
@@ -286,10 +304,15 @@ pub fn all(f: &Facts) -> Vec<Step> {
             part: "Motor",
             title: "A reusable motor",
             question: "Make the motor a subsystem with flanges (and pins) so that the whole robot can reuse it.",
-            in_measbot: "Open the free-shaft motor in the workbench, select its components and use \"Make subsystem\": the motor becomes a class with connectors.",
-            setup: setup(Scenario::MotorFreeShaft, &[], Target::Workbench),
+            in_measbot: "Open your Task 1 motor in the workbench, select R, L, the EMF, the rotor, the damper and the Fixed and use \"Make subsystem\" (name it Motor; tick the pins and the shaft flange): the Check panel says which data-sheet element is where. Your later steps (Tasks 4–7) reuse this Motor.",
+            setup: setup(Scenario::MotorFreeShaft, &[], Target::Build(BuildStep::Task3Subsystem)),
             checks: vec![],
-            why: vec![],
+            why: vec![measbots(
+                "measbot's Motor: pins p and n and the shaft flange_b as connectors; inside R, L, the RotationalEMF, the rotor J_m and its friction b_m to a Fixed; tested in Task1Motor on the voltage step.",
+                Scenario::MotorFreeShaft,
+                &[],
+                BuildStep::Task3Subsystem,
+            )],
             figure: None,
         },
         // ---------------- whole robot (000 §2.2, 001 Session 2) ----------------
@@ -385,10 +408,15 @@ pub fn all(f: &Facts) -> Vec<Step> {
             part: "Whole robot",
             title: "Plan the whole robot",
             question: "Plan the sub-models besides the motor and how they are assembled hierarchically into the whole robot, and in which order you extend the model (the hints: sub-models first, simple first, slow dynamics first).",
-            in_measbot: "Open the whole robot in the workbench: motor, belt, screw and arm as connected components.",
-            setup: setup(Scenario::RobotCurrentStep, &[], Target::Workbench),
+            in_measbot: "Open the plan in the workbench: your package RobotLab gets the subsystems Motor (your Task 3 motor, if you made it), Belt and ScrewArm with their flanges, and the top model Robot with the current source — connect them as figure 1.3 does; Tasks 4–7 fill them in.",
+            setup: setup(Scenario::RobotCurrentStep, &[], Target::Build(BuildStep::Prep9Plan)),
             checks: vec![],
-            why: vec![],
+            why: vec![measbots(
+                "measbot's plan: current source → Motor (pins p, n; flange_b) → Belt (flange_a from the motor, flange_b to the screw) → ScrewArm (flange_a); each a model of its own, tested alone first.",
+                Scenario::RobotCurrentStep,
+                &[],
+                BuildStep::Prep9Plan,
+            )],
             figure: None,
         },
         Step {
@@ -397,14 +425,19 @@ pub fn all(f: &Facts) -> Vec<Step> {
             part: "Whole robot",
             title: "The motor on a current source",
             question: "Change the motor model to be driven by an ideal current source (and no inductance).",
-            in_measbot: "Open the free-shaft motor with fidelity.source=current and fidelity.inductance=none: the current is imposed, the circuit has no state.",
+            in_measbot: "Open your motor in the workbench: Task4Motor is a copy of your Task 1 test with your Motor; replace the voltage step by a StepCurrent and remove the inductor from Motor (the Check panel says what is left). measbot's free-shaft motor on the current source is fidelity.source=current, fidelity.inductance=none.",
             setup: setup(
                 Scenario::MotorFreeShaft,
                 &[("fidelity.source", "current"), ("fidelity.inductance", "none")],
-                Target::Lab,
+                Target::Build(BuildStep::Task4CurrentSource),
             ),
             checks: vec![],
-            why: vec![],
+            why: vec![measbots(
+                "measbot's motor on the current source: R, the RotationalEMF, J_m and b_m — no inductor (Preparation 5) — driven by a StepCurrent; the current is imposed, the circuit has no state.",
+                Scenario::MotorFreeShaft,
+                &[("fidelity.source", "current"), ("fidelity.inductance", "none")],
+                BuildStep::Task4CurrentSource,
+            )],
             figure: None,
         },
         Step {
@@ -413,10 +446,15 @@ pub fn all(f: &Facts) -> Vec<Step> {
             part: "Whole robot",
             title: "The belt transmission",
             question: "Model the belt transmission (two discs with friction, the belt as a spring between two rotation-to-translation gears).",
-            in_measbot: "Open the robot in the workbench and look at (or rebuild) belt.small_disc, belt.large_disc, the two IdealGearR2T and the belt spring.",
-            setup: setup(Scenario::RobotCurrentStep, &[], Target::Workbench),
+            in_measbot: "Build your Belt in the workbench (flange_a from the motor, flange_b to the screw): Inertia, Damper and Fixed per disc, an IdealGearR2T per disc to the belt, the belt as a translational Spring. The Check panel names what is missing or connected otherwise than figure 1.3.",
+            setup: setup(Scenario::RobotCurrentStep, &[], Target::Build(BuildStep::Task5Belt)),
             checks: vec![],
-            why: vec![],
+            why: vec![measbots(
+                "measbot's belt: small disc J_1 (friction b_1) → IdealGearR2T 1/r_1 → belt spring k_b → IdealGearR2T 1/r_2 (flipped) → large disc J_2 (friction b_2).",
+                Scenario::RobotCurrentStep,
+                &[],
+                BuildStep::Task5Belt,
+            )],
             figure: None,
         },
         Step {
@@ -425,10 +463,15 @@ pub fn all(f: &Facts) -> Vec<Step> {
             part: "Whole robot",
             title: "The screw and the arm",
             question: "Model the screw and the arm (screw inertia, the screw as a rotation-to-translation gear, the spring, the arm's mass with friction and gravity).",
-            in_measbot: "The same workbench diagram: screw, arm.spring, arm, arm.friction, arm.gravity.",
-            setup: setup(Scenario::RobotCurrentStep, &[], Target::Workbench),
+            in_measbot: "Build your ScrewArm in the workbench (flange_a from the belt): the screw's Inertia and IdealGearR2T, the spring to the arm's Mass, its Damper to a Fixed and the ConstantForce of its weight.",
+            setup: setup(Scenario::RobotCurrentStep, &[], Target::Build(BuildStep::Task6ScrewArm)),
             checks: vec![],
-            why: vec![],
+            why: vec![measbots(
+                "measbot's screw and arm: screw J_s → IdealGearR2T n_s → spring k_a → arm m, with the arm's friction b_a to a Fixed and the ConstantForce −m·g on it.",
+                Scenario::RobotCurrentStep,
+                &[],
+                BuildStep::Task6ScrewArm,
+            )],
             figure: None,
         },
         Step {
@@ -437,10 +480,15 @@ pub fn all(f: &Facts) -> Vec<Step> {
             part: "Whole robot",
             title: "The whole robot",
             question: "Connect the sub-models into the whole robot.",
-            in_measbot: "Open the whole robot in the workbench; \"Compare with\" runs it against the built-in scenario.",
-            setup: setup(Scenario::RobotCurrentStep, &[], Target::Workbench),
+            in_measbot: "Open your Robot in the workbench: your Motor, Belt and ScrewArm with the current source; connect them as figure 1.3 does. The Check panel says which subsystem holds which data-sheet element; \"Compare with\" robot-current-step runs it against measbot's robot.",
+            setup: setup(Scenario::RobotCurrentStep, &[], Target::Build(BuildStep::Task7Robot)),
             checks: vec![],
-            why: vec![],
+            why: vec![measbots(
+                "measbot's robot: the StepCurrent (3.9 A at 2 s) on Motor's pins, Motor.flange_b → Belt.flange_a, Belt.flange_b → ScrewArm.flange_a — figure 1.3's chain.",
+                Scenario::RobotCurrentStep,
+                &[],
+                BuildStep::Task7Robot,
+            )],
             figure: None,
         },
         Step {

@@ -148,6 +148,17 @@ impl Document {
                 ),
             }
         }
+        // the student's build path: the decomposition of the step's model, as advice (it never
+        // stops a model that simulates)
+        if let (Some(_), Some(step)) = (&model, super::starters::step_of(self)) {
+            for f in super::decomposition::check(self, step, &crate::params::Parameters::default()).findings {
+                findings.push(Finding {
+                    severity: Severity::Warning,
+                    element: f.element,
+                    text: format!("{} (figure 1.3): {}", step.number(), f.text),
+                });
+            }
+        }
         findings.sort_by_key(|f| f.severity != Severity::Error);
         Check {
             findings,

@@ -1284,6 +1284,24 @@ impl Document {
         Ok(path)
     }
 
+    /// Copies model `from` of the file as a new model `name` of the edited model's package
+    /// (just before the edited model, as [`add_model`](Self::add_model) places it) and edits
+    /// the copy; returns its path. Task 4's starter: the student's Task 1 experiment, to be
+    /// changed to a current source while the original stays as it was.
+    pub fn copy_model(&mut self, from: &str, name: &str) -> Result<String, EditError> {
+        let Some(source) = self.file.find_class(from).filter(|c| c.kind == ClassKind::Model).cloned() else {
+            return Err(EditError::new(from, "no such model in the file"));
+        };
+        let path = self.add_model(name)?;
+        let short = path.rsplit('.').next().unwrap_or(&path).to_string();
+        let def = self.def_mut();
+        def.body = source.body;
+        def.annotation = source.annotation;
+        def.description = source.description;
+        def.name = short;
+        Ok(path)
+    }
+
     /// A test bench for subsystem `model` (Task 3: the motor block tested alone): a new model
     /// `<Name>Test` with an instance of it, a step voltage (its data-sheet height) across its
     /// first two pins with a ground at the second, and a load on each flange — an inertia of

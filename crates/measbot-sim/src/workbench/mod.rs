@@ -12,7 +12,10 @@
 //!   the one import ([`crate::modelica::import_file`]) and the one composer.
 //! * [`datasheet::suggestions`]: the catalogue values a parameter can take.
 //! * [`simulate`]: the model's variables over time, through the same solver layer.
-//! * [`compare::compare`]: a built model against a built-in scenario's, signal by signal.
+//! * [`compare::compare`]: a built model against a built-in scenario's, signal by signal;
+//!   [`compare::part`]: one subsystem of the student's against measbot's, on one test bench.
+//! * [`starters::open_step`]: the student's own build path (Preparation 9, Tasks 1–7), and
+//!   [`decomposition::check`]: which subsystem holds which data-sheet element.
 //!
 //! ```
 //! use measbot_sim::modelica::msl;
@@ -27,6 +30,7 @@
 mod check;
 pub mod compare;
 pub mod datasheet;
+pub mod decomposition;
 mod document;
 mod edit;
 mod history;

@@ -10,6 +10,7 @@
 //! forward path left to right (u_m → Σ → 1/L → ∫ = i → k_τ → Σ → 1/J → ∫ = ω), the feedback
 //! gains R, k_τ and b below it pointing back, T_load a constant, two scopes on i and ω.
 
+use super::decomposition::Part;
 use super::document::{Document, EditError};
 use crate::modelica::msl;
 use crate::params::{fmt_num, ParamKey as K, Parameters};
@@ -115,6 +116,529 @@ pub fn preparation1_motor(p: &Parameters, lock_shaft: bool) -> Result<Document, 
     }
     d.set_experiment(0.1, 1e-4)?;
     Ok(d)
+}
+
+// ---------------- the student's own build path (Preparation 9, Tasks 1–7) ----------------
+
+/// The package the student's own robot grows in, step by step: `Task1Motor` (Task 1), the
+/// subsystems `Motor` (Task 3), `Belt` (Task 5) and `ScrewArm` (Task 6), `Task4Motor` (Task 4)
+/// and `Robot` (Preparation 9, Task 7). Each step's starter opens it as the student left it and
+/// only adds what is missing.
+pub const BUILD_PACKAGE: &str = "RobotLab";
+
+/// A step of the lab that the student builds in the workbench.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum BuildStep {
+    /// Preparation 2: Preparation 1's motor from integrators, gains and sums (the sources, the
+    /// scopes and the parameters given; the blocks are the student's).
+    Prep2BlockDiagram,
+    /// Task 1: the motor from components on a voltage step (`Task1Motor`).
+    Task1Motor,
+    /// Task 3: the motor as a reusable subsystem with pins and a flange (`Motor`).
+    Task3Subsystem,
+    /// Preparation 9: the plan — the subsystems `Motor`, `Belt`, `ScrewArm` with their flanges
+    /// and the top model `Robot` they are assembled in.
+    Prep9Plan,
+    /// Task 4: the motor on an ideal current source (`Task4Motor`, a copy of the Task 1 test).
+    Task4CurrentSource,
+    /// Task 5: the belt transmission (`Belt`).
+    Task5Belt,
+    /// Task 6: the screw and the arm (`ScrewArm`).
+    Task6ScrewArm,
+    /// Task 7: the subsystems combined into the whole robot (`Robot`).
+    Task7Robot,
+}
+
+/// Name of the Preparation 2 model in the build package.
+pub const BLOCK_DIAGRAM_MODEL: &str = "BlockDiagram";
+
+impl BuildStep {
+    /// The button text of the step's starter.
+    pub fn label(self) -> &'static str {
+        match self {
+            BuildStep::Prep2BlockDiagram => "Build the block diagram in the workbench",
+            BuildStep::Task1Motor => "Build your motor in the workbench",
+            BuildStep::Task3Subsystem => "Open your motor to make it a subsystem",
+            BuildStep::Prep9Plan => "Open the plan of your robot in the workbench",
+            BuildStep::Task4CurrentSource => "Open your motor for the current source",
+            BuildStep::Task5Belt => "Build your belt transmission",
+            BuildStep::Task6ScrewArm => "Build your screw and arm",
+            BuildStep::Task7Robot => "Combine your subsystems into the robot",
+        }
+    }
+
+    /// The button text of measbot's finished model of the step.
+    pub fn measbots_label(self) -> &'static str {
+        match self {
+            BuildStep::Prep2BlockDiagram => "Show measbot's block diagram",
+            BuildStep::Task1Motor | BuildStep::Task3Subsystem => "Show measbot's motor",
+            BuildStep::Task4CurrentSource => "Show measbot's motor on the current source",
+            BuildStep::Task5Belt => "Show measbot's belt transmission",
+            BuildStep::Task6ScrewArm => "Show measbot's screw and arm",
+            BuildStep::Prep9Plan | BuildStep::Task7Robot => "Show measbot's robot",
+        }
+    }
+
+    /// The step's number in the lab text (`Task 5`).
+    pub fn number(self) -> &'static str {
+        match self {
+            BuildStep::Prep2BlockDiagram => "Preparation 2",
+            BuildStep::Task1Motor => "Task 1",
+            BuildStep::Task3Subsystem => "Task 3",
+            BuildStep::Prep9Plan => "Preparation 9",
+            BuildStep::Task4CurrentSource => "Task 4",
+            BuildStep::Task5Belt => "Task 5",
+            BuildStep::Task6ScrewArm => "Task 6",
+            BuildStep::Task7Robot => "Task 7",
+        }
+    }
+
+    /// The part of the robot the step builds (`None` for the block diagram and the whole robot).
+    pub fn part(self) -> Option<Part> {
+        match self {
+            BuildStep::Task1Motor | BuildStep::Task3Subsystem | BuildStep::Task4CurrentSource => Some(Part::Motor),
+            BuildStep::Task5Belt => Some(Part::Belt),
+            BuildStep::Task6ScrewArm => Some(Part::ScrewArm),
+            BuildStep::Prep2BlockDiagram | BuildStep::Prep9Plan | BuildStep::Task7Robot => None,
+        }
+    }
+}
+
+/// Whether `doc` is the student's build package (a file with the package [`BUILD_PACKAGE`]).
+pub fn is_build_package(doc: &Document) -> bool {
+    doc.file().find_class(BUILD_PACKAGE).is_some()
+}
+
+/// The build step whose model the document edits, in the student's build package: the
+/// starters' model names (`Task1Motor`, `Task4Motor`, `Robot`, `BlockDiagram`), else what the
+/// model's name says (`Belt`, `MyScrewArm`, `Motor`); `None` outside the build package.
+pub fn step_of(doc: &Document) -> Option<BuildStep> {
+    let (package, name) = doc.class_path().rsplit_once('.')?;
+    if package != BUILD_PACKAGE {
+        return None;
+    }
+    Some(match name {
+        BLOCK_DIAGRAM_MODEL => BuildStep::Prep2BlockDiagram,
+        "Task1Motor" => BuildStep::Task1Motor,
+        "Task4Motor" => BuildStep::Task4CurrentSource,
+        n if n.to_ascii_lowercase().contains("robot") => BuildStep::Task7Robot,
+        n => match Part::from_name(n)? {
+            Part::Motor => BuildStep::Task3Subsystem,
+            Part::Belt => BuildStep::Task5Belt,
+            _ => BuildStep::Task6ScrewArm,
+        },
+    })
+}
+
+fn class(path: &str) -> Result<&'static crate::modelica::msl::MslClass, EditError> {
+    msl::lookup(path).ok_or_else(|| EditError::new(path, "not in the class table"))
+}
+
+fn in_package(name: &str) -> String {
+    format!("{BUILD_PACKAGE}.{name}")
+}
+
+/// A component to place: (name, class path, centre, turns of 90°, mirrored, parameters).
+pub(super) type Piece<'a> = (&'a str, &'a str, [f64; 2], u8, bool, Vec<(&'a str, f64)>);
+
+/// Places `pieces` in the edited model and draws `wires`.
+pub(super) fn build(d: &mut Document, pieces: Vec<Piece>, wires: &[(&str, &str)]) -> Result<(), EditError> {
+    for (name, path, at, turns, mirrored, params) in pieces {
+        let placed = d.add(class(path)?, at);
+        d.rename(&placed, name)?;
+        for _ in 0..turns {
+            d.rotate(name)?;
+        }
+        if mirrored {
+            d.flip(name)?;
+        }
+        for (param, v) in params {
+            d.set_param(name, param, v)?;
+        }
+    }
+    for (a, b) in wires {
+        d.connect(a, b)?;
+    }
+    Ok(())
+}
+
+const PIN_P: &str = "Modelica.Electrical.Analog.Interfaces.PositivePin";
+const PIN_N: &str = "Modelica.Electrical.Analog.Interfaces.NegativePin";
+const ROT_A: &str = "Modelica.Mechanics.Rotational.Interfaces.Flange_a";
+const ROT_B: &str = "Modelica.Mechanics.Rotational.Interfaces.Flange_b";
+
+/// The connectors of `part` in the plan: the motor's pins `p`, `n` and shaft `flange_b`; the
+/// belt's `flange_a` (from the motor) and `flange_b` (to the screw); the screw's `flange_a`.
+fn plan_connectors(part: Part) -> Vec<Piece<'static>> {
+    match part {
+        Part::Motor => vec![
+            ("p", PIN_P, [-90.0, 20.0], 0, false, vec![]),
+            ("n", PIN_N, [-90.0, -20.0], 0, false, vec![]),
+            ("flange_b", ROT_B, [90.0, 0.0], 0, false, vec![]),
+        ],
+        Part::Belt => vec![("flange_a", ROT_A, [-90.0, 0.0], 0, false, vec![]), ("flange_b", ROT_B, [90.0, 0.0], 0, false, vec![])],
+        Part::ScrewArm => vec![("flange_a", ROT_A, [-90.0, 0.0], 0, false, vec![])],
+        Part::Source => vec![],
+    }
+}
+
+/// Adds model `part.plan_class()` to the build package with the plan's connectors only (the
+/// student fills it in); the edited model stays. Returns its path.
+fn add_blank_part(d: &mut Document, part: Part) -> Result<String, EditError> {
+    let back = d.class_path().to_string();
+    let path = d.add_model(part.plan_class())?;
+    build(d, plan_connectors(part), &[])?;
+    d.open_class(&back)?;
+    Ok(path)
+}
+
+/// The student's model of `part`, adding the plan's blank one when there is none.
+fn ensure_part(d: &mut Document, part: Part, p: &Parameters) -> Result<String, EditError> {
+    match super::decomposition::find_part(d, part, p) {
+        Some(path) => Ok(path),
+        None => add_blank_part(d, part),
+    }
+}
+
+/// The voltage step of Task 1 on the edited model: a StepVoltage of the motor scenarios' height
+/// (`input.voltage` at 0.01 s) with its `n` grounded.
+fn voltage_step(d: &mut Document, p: &Parameters) -> Result<(), EditError> {
+    build(
+        d,
+        vec![
+            ("voltageStep", "Modelica.Electrical.Analog.Sources.StepVoltage", [-80.0, 0.0], 3, false, vec![("V", p.get(K::InputVoltage)), ("startTime", 0.01)]),
+            ("ground", "Modelica.Electrical.Analog.Basic.Ground", [-80.0, -40.0], 0, false, vec![]),
+        ],
+        &[("voltageStep.n", "ground.p")],
+    )
+}
+
+/// The file's model `name` of the build package, added by `make` when missing; then edited.
+fn open_or_make(d: &mut Document, name: &str, make: impl FnOnce(&mut Document) -> Result<(), EditError>) -> Result<(), EditError> {
+    let path = in_package(name);
+    if d.file().find_class(&path).is_some() {
+        return d.open_class(&path);
+    }
+    d.add_model(name)?;
+    make(d)
+}
+
+/// The instance of model `model` in the edited model, placed at `at` when there is none.
+fn ensure_instance(d: &mut Document, model: &str, at: [f64; 2]) -> Result<String, EditError> {
+    if let Some(c) = d.components().into_iter().find(|c| c.kind == super::Kind::Subsystem(model.to_string())) {
+        return Ok(c.name);
+    }
+    d.add_instance(model, at)
+}
+
+/// The top model of the robot: the student's subsystems (or the plan's blank ones) placed left
+/// to right as in figure 1.3, with the ideal current source of Task 8 (3.9 A at 2 s) and its
+/// ground — unconnected: the connections are the student's (Preparation 9, Task 7).
+fn robot(d: &mut Document, p: &Parameters) -> Result<(), EditError> {
+    let parts: Vec<String> = Part::SUBSYSTEMS.iter().map(|part| ensure_part(d, *part, p)).collect::<Result<_, _>>()?;
+    open_or_make(d, "Robot", |d| {
+        build(
+            d,
+            vec![
+                ("currentStep", "Modelica.Electrical.Analog.Sources.StepCurrent", [-90.0, 0.0], 3, false, vec![("I", p.get(K::InputCurrent)), ("startTime", p.get(K::InputStepTime))]),
+                ("ground", "Modelica.Electrical.Analog.Basic.Ground", [-90.0, -40.0], 0, false, vec![]),
+            ],
+            &[("currentStep.n", "ground.p")],
+        )?;
+        let run = crate::scenario::Run::new(crate::scenario::Scenario::RobotCurrentStep);
+        d.set_experiment(run.t_end, run.dt)
+    })?;
+    for (k, part) in parts.iter().enumerate() {
+        ensure_instance(d, part, [-45.0 + 45.0 * k as f64, 0.0])?;
+    }
+    Ok(())
+}
+
+/// Preparation 2's starter: the model parameters R, L, k, J, b (the data sheet's), the inputs
+/// u_m (the voltage step) and T_load (0) and the scopes on i and ω — the integrators, gains and
+/// sums between them are the student's.
+fn block_diagram(d: &mut Document, p: &Parameters) -> Result<(), EditError> {
+    for (name, key) in [
+        ("R", K::MotorResistance),
+        ("L", K::MotorInductance),
+        ("k", K::MotorTorqueConstant),
+        ("J", K::MotorInertia),
+        ("b", K::MotorFriction),
+    ] {
+        d.add_model_parameter(name, p.get(key))?;
+    }
+    build(
+        d,
+        vec![
+            ("um", "Modelica.Blocks.Sources.Step", [-100.0, 0.0], 0, false, vec![("height", p.get(K::InputVoltage)), ("startTime", 0.01)]),
+            ("Tload", "Modelica.Blocks.Sources.Constant", [20.0, -90.0], 0, false, vec![("k", 0.0)]),
+            ("current", "Measbot.Scope", [10.0, 30.0], 0, false, vec![]),
+            ("speed", "Measbot.Scope", [140.0, 30.0], 0, false, vec![]),
+        ],
+        &[],
+    )?;
+    d.set_experiment(0.1, 1e-4)
+}
+
+/// Opens `step` on the student's own work: `student` when it is their build package (it is
+/// kept as it is — their classes, parameters and layout), else a new one; only what the step
+/// needs and is missing is added (the plan's blank subsystems, the Task 1 voltage step, the
+/// robot's top model), and the step's model is the one edited.
+pub fn open_step(step: BuildStep, student: Option<&Document>, p: &Parameters) -> Result<Document, EditError> {
+    let mut d = match student.filter(|d| is_build_package(d)) {
+        Some(d) => d.clone(),
+        None if step == BuildStep::Prep2BlockDiagram => {
+            let mut d = Document::new(BUILD_PACKAGE, BLOCK_DIAGRAM_MODEL);
+            block_diagram(&mut d, p)?;
+            d
+        }
+        None => fresh_package(p)?,
+    };
+    match step {
+        BuildStep::Prep2BlockDiagram => open_or_make(&mut d, BLOCK_DIAGRAM_MODEL, |d| block_diagram(d, p))?,
+        BuildStep::Task1Motor => open_or_make(&mut d, "Task1Motor", |d| {
+            voltage_step(d, p)?;
+            d.set_experiment(0.1, 1e-4)
+        })?,
+        BuildStep::Task3Subsystem => match super::decomposition::find_part(&d, Part::Motor, p) {
+            Some(m) => d.open_class(&m)?,
+            None if d.file().find_class(&in_package("Task1Motor")).is_some() => d.open_class(&in_package("Task1Motor"))?,
+            None => {
+                let m = add_blank_part(&mut d, Part::Motor)?;
+                d.open_class(&m)?
+            }
+        },
+        BuildStep::Task4CurrentSource => {
+            let bench = in_package("Task4Motor");
+            let task1 = in_package("Task1Motor");
+            if d.file().find_class(&bench).is_some() {
+                d.open_class(&bench)?;
+            } else if d.file().find_class(&task1).is_some() {
+                d.copy_model(&task1, "Task4Motor")?;
+            } else {
+                let motor = ensure_part(&mut d, Part::Motor, p)?;
+                d.add_model("Task4Motor")?;
+                voltage_step(&mut d, p)?;
+                d.set_experiment(0.1, 1e-4)?;
+                let inst = ensure_instance(&mut d, &motor, [0.0, 0.0])?;
+                d.connect("voltageStep.p", &format!("{inst}.p"))?;
+                d.connect("voltageStep.n", &format!("{inst}.n"))?;
+            }
+        }
+        BuildStep::Task5Belt | BuildStep::Task6ScrewArm => {
+            let part = if step == BuildStep::Task5Belt { Part::Belt } else { Part::ScrewArm };
+            let m = ensure_part(&mut d, part, p)?;
+            d.open_class(&m)?;
+        }
+        BuildStep::Prep9Plan | BuildStep::Task7Robot => robot(&mut d, p)?,
+    }
+    Ok(d)
+}
+
+/// A build package with nothing of the student's yet: the Task 1 test of the motor.
+fn fresh_package(p: &Parameters) -> Result<Document, EditError> {
+    let mut d = Document::new(BUILD_PACKAGE, "Task1Motor");
+    voltage_step(&mut d, p)?;
+    d.set_experiment(0.1, 1e-4)?;
+    Ok(d)
+}
+
+/// measbot's model of `part` as model `name` of the edited model's package, with the plan's
+/// connectors: the motor (R, L unless `current_source`, EMF, J_m, b_m), the belt (J_1, b_1,
+/// 1/r_1, k_b and d_b, 1/r_2, J_2, b_2) or the screw and arm (J_s, n_s, k_a and d_a, m, b_a,
+/// the weight m·g). The edited model stays; returns the new model's path.
+pub fn add_measbot_part(d: &mut Document, part: Part, name: &str, current_source: bool, p: &Parameters) -> Result<String, EditError> {
+    let back = d.class_path().to_string();
+    let path = d.add_model(name)?;
+    let rot_damper = "Modelica.Mechanics.Rotational.Components.Damper";
+    let rot_fixed = "Modelica.Mechanics.Rotational.Components.Fixed";
+    let inertia = "Modelica.Mechanics.Rotational.Components.Inertia";
+    let gear = "Modelica.Mechanics.Translational.Components.IdealGearR2T";
+    // a spring with damping is a SpringDamper (both lab springs have d = 0 by default)
+    let spring = |d_key: K| {
+        if p.get(d_key) > 0.0 {
+            "Modelica.Mechanics.Translational.Components.SpringDamper"
+        } else {
+            "Modelica.Mechanics.Translational.Components.Spring"
+        }
+    };
+    let spring_params = |c_key: K, d_key: K| {
+        let mut v = vec![("c", p.get(c_key))];
+        if p.get(d_key) > 0.0 {
+            v.push(("d", p.get(d_key)));
+        }
+        v
+    };
+    let mut pieces = plan_connectors(part);
+    let wires: Vec<(&str, &str)> = match part {
+        Part::Motor => {
+            pieces.extend([
+                ("resistor", "Modelica.Electrical.Analog.Basic.Resistor", [-60.0, 20.0], 0, false, vec![("R", p.get(K::MotorResistance))]),
+                ("emf", "Modelica.Electrical.Analog.Basic.RotationalEMF", [20.0, 0.0], 0, false, vec![("k", p.get(K::MotorTorqueConstant))]),
+                ("inertia", inertia, [55.0, 0.0], 0, false, vec![("J", p.get(K::MotorInertia))]),
+                ("damper", rot_damper, [55.0, -35.0], 3, false, vec![("d", p.get(K::MotorFriction))]),
+                ("fixed", rot_fixed, [55.0, -60.0], 0, false, vec![]),
+            ]);
+            if !current_source {
+                pieces.push(("inductor", "Modelica.Electrical.Analog.Basic.Inductor", [-25.0, 20.0], 0, false, vec![("L", p.get(K::MotorInductance))]));
+            }
+            let mut w = vec![
+                ("p", "resistor.p"),
+                ("emf.n", "n"),
+                ("emf.flange", "inertia.flange_a"),
+                ("inertia.flange_b", "flange_b"),
+                ("damper.flange_a", "inertia.flange_a"),
+                ("damper.flange_b", "fixed.flange"),
+            ];
+            if current_source {
+                w.push(("resistor.n", "emf.p"));
+            } else {
+                w.extend([("resistor.n", "inductor.p"), ("inductor.n", "emf.p")]);
+            }
+            w
+        }
+        Part::Belt => {
+            pieces.extend([
+                ("smallDisc", inertia, [-60.0, 0.0], 0, false, vec![("J", p.get(K::BeltSmallDiscInertia))]),
+                ("smallFriction", rot_damper, [-60.0, -35.0], 3, false, vec![("d", p.get(K::BeltSmallDiscFriction))]),
+                ("smallFixed", rot_fixed, [-60.0, -60.0], 0, false, vec![]),
+                ("smallGear", gear, [-30.0, 0.0], 0, false, vec![("ratio", 1.0 / p.get(K::BeltSmallDiscRadius))]),
+                ("belt", spring(K::BeltDamping), [0.0, 0.0], 0, false, spring_params(K::BeltStiffness, K::BeltDamping)),
+                ("largeGear", gear, [30.0, 0.0], 0, true, vec![("ratio", 1.0 / p.get(K::BeltLargeDiscRadius))]),
+                ("largeDisc", inertia, [60.0, 0.0], 0, false, vec![("J", p.get(K::BeltLargeDiscInertia))]),
+                ("largeFriction", rot_damper, [60.0, -35.0], 3, false, vec![("d", p.get(K::BeltLargeDiscFriction))]),
+                ("largeFixed", rot_fixed, [60.0, -60.0], 0, false, vec![]),
+            ]);
+            vec![
+                ("flange_a", "smallDisc.flange_b"),
+                ("smallDisc.flange_a", "smallGear.flangeR"),
+                ("smallFriction.flange_a", "smallDisc.flange_a"),
+                ("smallFriction.flange_b", "smallFixed.flange"),
+                ("smallGear.flangeT", "belt.flange_a"),
+                ("belt.flange_b", "largeGear.flangeT"),
+                ("largeGear.flangeR", "largeDisc.flange_a"),
+                ("largeFriction.flange_a", "largeDisc.flange_a"),
+                ("largeFriction.flange_b", "largeFixed.flange"),
+                ("largeDisc.flange_b", "flange_b"),
+            ]
+        }
+        Part::ScrewArm => {
+            pieces.extend([
+                ("screw", inertia, [-60.0, 0.0], 0, false, vec![("J", p.get(K::ScrewInertia))]),
+                ("screwGear", gear, [-30.0, 0.0], 0, false, vec![("ratio", p.get(K::ScrewRatio))]),
+                ("spring", spring(K::ArmSpringDamping), [0.0, 0.0], 0, false, spring_params(K::ArmSpringStiffness, K::ArmSpringDamping)),
+                ("arm", "Modelica.Mechanics.Translational.Components.Mass", [35.0, 0.0], 0, false, vec![("m", p.get(K::ArmMass))]),
+                ("armFriction", "Modelica.Mechanics.Translational.Components.Damper", [35.0, -35.0], 3, false, vec![("d", p.get(K::ArmFriction))]),
+                ("armFixed", "Modelica.Mechanics.Translational.Components.Fixed", [35.0, -60.0], 0, false, vec![]),
+                ("gravity", "Modelica.Mechanics.Translational.Sources.ConstantForce", [70.0, 0.0], 0, true, vec![("f_constant", -p.get(K::ArmMass) * p.get(K::ArmGravity))]),
+            ]);
+            vec![
+                ("flange_a", "screw.flange_a"),
+                ("screw.flange_b", "screwGear.flangeR"),
+                ("screwGear.flangeT", "spring.flange_a"),
+                ("spring.flange_b", "arm.flange_b"),
+                ("armFriction.flange_a", "arm.flange_a"),
+                ("armFriction.flange_b", "armFixed.flange"),
+                ("gravity.flange", "arm.flange_a"),
+            ]
+        }
+        Part::Source => return Err(EditError::new("current source", "not a subsystem of the plan")),
+    };
+    build(d, pieces, &wires)?;
+    d.open_class(&back)?;
+    Ok(path)
+}
+
+/// measbot's finished model of `step` (behind "show measbot's"): Preparation 1's block diagram,
+/// the motor flat (Task 1) or as the subsystem `Motor` with its Task 1 test, the motor on the
+/// current source, the belt or the screw and arm, or the robot assembled from the three
+/// subsystems as figure 1.3 connects them. A package of its own (`MeasbotLab`): the student's
+/// work is not in it.
+pub fn measbots(step: BuildStep, p: &Parameters) -> Result<Document, EditError> {
+    if step == BuildStep::Prep2BlockDiagram {
+        return preparation1_motor(p, false);
+    }
+    let mut d = Document::new(MEASBOT_PACKAGE, "Scratch");
+    let current = !matches!(step, BuildStep::Task1Motor | BuildStep::Task3Subsystem);
+    let top = |name: &str| format!("{MEASBOT_PACKAGE}.{name}");
+    match step {
+        BuildStep::Task5Belt | BuildStep::Task6ScrewArm => {
+            let part = if step == BuildStep::Task5Belt { Part::Belt } else { Part::ScrewArm };
+            let m = add_measbot_part(&mut d, part, part.plan_class(), current, p)?;
+            d.open_class(&m)?;
+        }
+        BuildStep::Prep9Plan | BuildStep::Task7Robot => {
+            let models: Vec<String> = Part::SUBSYSTEMS
+                .iter()
+                .map(|part| add_measbot_part(&mut d, *part, part.plan_class(), true, p))
+                .collect::<Result<_, _>>()?;
+            d.add_model("Robot")?;
+            build(
+                &mut d,
+                vec![
+                    ("currentStep", "Modelica.Electrical.Analog.Sources.StepCurrent", [-90.0, 0.0], 3, false, vec![("I", p.get(K::InputCurrent)), ("startTime", p.get(K::InputStepTime))]),
+                    ("ground", "Modelica.Electrical.Analog.Basic.Ground", [-90.0, -40.0], 0, false, vec![]),
+                ],
+                &[("currentStep.n", "ground.p")],
+            )?;
+            let mut names = Vec::new();
+            for (k, m) in models.iter().enumerate() {
+                names.push(d.add_instance(m, [-45.0 + 45.0 * k as f64, 0.0])?);
+            }
+            for (a, b) in [
+                ("currentStep.p", format!("{}.p", names[0])),
+                ("currentStep.n", format!("{}.n", names[0])),
+                (&*format!("{}.flange_b", names[0]), format!("{}.flange_a", names[1])),
+                (&*format!("{}.flange_b", names[1]), format!("{}.flange_a", names[2])),
+            ] {
+                d.connect(a, &b)?;
+            }
+            let run = crate::scenario::Run::new(crate::scenario::Scenario::RobotCurrentStep);
+            d.set_experiment(run.t_end, run.dt)?;
+        }
+        _ => {
+            let m = add_measbot_part(&mut d, Part::Motor, "Motor", current, p)?;
+            let name = if current { "Task4Motor" } else { "Task1Motor" };
+            d.add_model(name)?;
+            let source = if current {
+                ("currentStep", "Modelica.Electrical.Analog.Sources.StepCurrent", [-80.0, 0.0], 3, false, vec![("I", p.get(K::InputCurrent)), ("startTime", 0.01)])
+            } else {
+                ("voltageStep", "Modelica.Electrical.Analog.Sources.StepVoltage", [-80.0, 0.0], 3, false, vec![("V", p.get(K::InputVoltage)), ("startTime", 0.01)])
+            };
+            let src = source.0;
+            build(&mut d, vec![source, ("ground", "Modelica.Electrical.Analog.Basic.Ground", [-80.0, -40.0], 0, false, vec![])], &[])?;
+            let inst = d.add_instance(&m, [0.0, 0.0])?;
+            d.connect(&format!("{src}.n"), "ground.p")?;
+            d.connect(&format!("{src}.p"), &format!("{inst}.p"))?;
+            d.connect(&format!("{src}.n"), &format!("{inst}.n"))?;
+            d.set_experiment(0.1, 1e-4)?;
+            if step == BuildStep::Task3Subsystem {
+                d.open_class(&m)?;
+            }
+        }
+    }
+    remove_model(&mut d, &top("Scratch"));
+    Ok(d)
+}
+
+/// The package of measbot's finished models.
+pub const MEASBOT_PACKAGE: &str = "MeasbotLab";
+
+/// Removes model `path` from its package (the scratch model a new document starts with).
+fn remove_model(d: &mut Document, path: &str) {
+    let Some((pkg, name)) = path.rsplit_once('.') else { return };
+    if d.class_path() == path {
+        return;
+    }
+    if let Some(pkg) = d.file.find_class_mut(pkg) {
+        if let crate::modelica::ast::ClassBody::Long(sections) = &mut pkg.body {
+            for s in sections.iter_mut() {
+                if let crate::modelica::ast::Section::Public(els) = s {
+                    els.retain(|e| !matches!(e, crate::modelica::ast::Element::Class(c) if c.name == name));
+                }
+            }
+        }
+    }
 }
 
 #[cfg(test)]

@@ -1,0 +1,115 @@
+//! The student's own build path through the Lab's buttons (egui_kittest over AccessKit):
+//! Preparation 9 opens the plan (blank subsystems with their flanges), Task 3 opens the plan's
+//! Motor, the student changes it, Task 4 opens a model built on that same Motor — the edit is
+//! kept; measbot's finished model behind "show measbot's" does not replace the student's work
+//! (the next step's button brings it back).
+
+use egui_kittest::kittest::Queryable;
+use egui_kittest::Harness;
+use measbot::state::{AppState, Mode};
+use measbot::workbench::Change;
+use measbot_sim::modelica::msl;
+use measbot_sim::scenario::Scenario;
+use measbot_sim::workbench::Document;
+
+fn harness(state: AppState) -> Harness<'static, AppState> {
+    Harness::builder()
+        .with_size(egui::vec2(1440.0, 900.0))
+        .with_max_steps(64)
+        .build_ui_state(|ui, state: &mut AppState| measbot::ui::show(ui, state), state)
+}
+
+/// Scrolls the widget labelled `label` into view and clicks it.
+fn press(h: &mut Harness<'static, AppState>, label: &str) {
+    h.get_by_label(label).scroll_to_me();
+    h.run();
+    h.get_by_label(label).click();
+    h.run();
+}
+
+/// Back to the Lab tab.
+fn to_lab(h: &mut Harness<'static, AppState>) {
+    h.get_by_label("Lab").click();
+    h.run();
+    assert_eq!(h.state().mode, Mode::Lab);
+}
+
+/// The resistance of the resistor in model `class` of the workbench's file.
+fn resistance_in(doc: &Document, class: &str) -> Option<f64> {
+    let mut d = doc.clone();
+    d.open_class(class).ok()?;
+    let r = d.components().into_iter().find(|c| c.type_name.ends_with("Resistor"))?;
+    r.params.iter().find(|p| p.name == "R")?.value.clone().ok()
+}
+
+#[test]
+fn preparation9_task3_task4_keep_the_students_motor() {
+    let mut h = harness(AppState::new(Scenario::RobotCurrentStep));
+    h.run();
+    to_lab(&mut h);
+
+    // Preparation 9: the plan — the package with blank Motor, Belt and ScrewArm and the Robot
+    press(&mut h, "Preparation 9 · 001 S2 Prep. 3 — Plan the whole robot");
+    press(&mut h, "Open the plan of your robot in the workbench");
+    assert_eq!(h.state().mode, Mode::Workbench);
+    let models = h.state().workbench.doc().models();
+    for m in ["RobotLab.Motor", "RobotLab.Belt", "RobotLab.ScrewArm", "RobotLab.Robot"] {
+        assert!(models.iter().any(|x| x == m), "{m} in {models:?}");
+    }
+    assert_eq!(h.state().workbench.doc().class_path(), "RobotLab.Robot");
+    // the plan is blank: the subsystems' insides are the student's (Tasks 3–6)
+    assert_eq!(resistance_in(h.state().workbench.doc(), "RobotLab.Motor"), None);
+
+    // Task 3: the plan's Motor opens; the student puts a resistor of their own value in it
+    to_lab(&mut h);
+    press(&mut h, "Task 3 · 001 S1 Ex. 6 — A reusable motor");
+    press(&mut h, "Open your motor to make it a subsystem");
+    assert_eq!(h.state().mode, Mode::Workbench);
+    assert_eq!(h.state().workbench.doc().class_path(), "RobotLab.Motor");
+    let resistor = msl::lookup("Modelica.Electrical.Analog.Basic.Resistor").expect("in the table");
+    h.state_mut()
+        .workbench
+        .edit(Change::Model, |d| {
+            let r = d.add(resistor, [-50.0, 20.0]);
+            d.set_param(&r, "R", 2.5)?;
+            d.connect("p", &format!("{r}.p")).map(|_| ())
+        })
+        .expect("the edit is accepted");
+    h.run();
+    // the Check panel reads the decomposition: the motor's other elements are missing
+    let check_text: Vec<String> = h.state().workbench.check.findings.iter().map(|f| f.text.clone()).collect();
+    assert!(
+        check_text.iter().any(|t| t.contains("Task 3 (figure 1.3)") && t.contains("EMF, torque constant k_τ")),
+        "{check_text:?}"
+    );
+
+    // Task 4: a test of the same Motor, the student's R kept
+    to_lab(&mut h);
+    press(&mut h, "Task 4 — The motor on a current source");
+    press(&mut h, "Open your motor for the current source");
+    assert_eq!(h.state().mode, Mode::Workbench);
+    let doc = h.state().workbench.doc().clone();
+    assert_eq!(doc.class_path(), "RobotLab.Task4Motor");
+    assert_eq!(resistance_in(&doc, "RobotLab.Motor"), Some(2.5));
+    assert!(
+        doc.components().iter().any(|c| c.type_name.ends_with("Motor")),
+        "Task 4's test uses the student's Motor: {:?}",
+        doc.components().iter().map(|c| c.type_name.clone()).collect::<Vec<_>>()
+    );
+
+    // measbot's answer opens measbot's motor; the student's package is kept aside
+    to_lab(&mut h);
+    press(&mut h, "measbot's answer: Task 4");
+    press(&mut h, "show it");
+    assert_eq!(h.state().mode, Mode::Workbench);
+    assert!(h.state().workbench.doc().class_path().starts_with("MeasbotLab."));
+    assert!(!h.state().workbench.doc().text().contains("RobotLab"));
+    // … and the next step's button brings the student's back, with the edit
+    to_lab(&mut h);
+    press(&mut h, "Task 5 — The belt transmission");
+    press(&mut h, "Build your belt transmission");
+    let doc = h.state().workbench.doc().clone();
+    assert_eq!(doc.class_path(), "RobotLab.Belt");
+    assert_eq!(resistance_in(&doc, "RobotLab.Motor"), Some(2.5));
+    assert!(doc.models().iter().any(|m| m == "RobotLab.Task4Motor"));
+}
