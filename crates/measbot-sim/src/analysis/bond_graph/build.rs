@@ -15,6 +15,10 @@
 //!
 //! Bonds between mechanical nodes point away from the source (the power path); electrical
 //! branches follow Modelica's orientation p → n; sources give power, the other one-ports take it.
+//!
+//! A motor turning alone on a free shaft gets its load torque as the effort source
+//! `Se: T_load` = 0 N·m on the rotor's 1-junction (the power pointing into the load), the
+//! second Se of seed 001's Preparation 1.
 
 use super::{BondDomain, Element, ElementKind, Parameter, SignalPart};
 use crate::compose::netlist::Netlist;
@@ -747,6 +751,26 @@ pub(crate) fn build(net: &Network) -> Result<Structure, SimError> {
             }),
         }
     }
+    // the motor alone on a free shaft: its load torque T_load = 0 is the second effort source
+    // of J_m·dω/dt = k_τ·i − b_m·ω − T_load (seed 001 S1 tips: "2 effort sources Se")
+    if let Some(shaft) = free_shaft(net, &list) {
+        let d = BondDomain::Rotational;
+        let se = g.node(
+            ElementKind::Se,
+            d,
+            Some(LOAD_TORQUE),
+            parameter(
+                LOAD_TORQUE,
+                0.0,
+                "N·m",
+                "load torque on the free shaft (no load component: T_load = 0); the motor gives it the power T_load·ω",
+            ),
+        );
+        g.bond(mech[shaft], se, d);
+        g.notes.push(format!(
+            "{LOAD_TORQUE}: nothing loads the motor shaft, so its load torque is zero — drawn as the effort source T_load = 0 N·m of J_m·dω/dt = k_τ·i − b_m·ω − T_load (the lab's second Se), the power pointing into the load"
+        ));
+    }
     // the root: the loop's source, else the first constant force
     let root = sources.first().or(forces.first()).copied();
 
@@ -798,6 +822,33 @@ pub(crate) fn build(net: &Network) -> Result<Structure, SimError> {
         }
     }
     Ok(compact(g, signal_parts))
+}
+
+/// Name of the load-torque source added on a free motor shaft.
+pub(crate) const LOAD_TORQUE: &str = "T_load";
+
+/// The mechanical node of the EMF's flange when the motor turns alone on a free shaft: one EMF,
+/// no Fixed on its flange, and no mechanical component besides inertias, dampers, the frame and
+/// sensors (a spring, gear, mass, rigid connection or torque source is a load).
+fn free_shaft(net: &Network, list: &Netlist) -> Option<usize> {
+    let mut emfs = net.entries.iter().filter(|e| matches!(e.component, Component::Emf(_)));
+    let emf = emfs.next()?;
+    if emfs.next().is_some() {
+        return None;
+    }
+    let shaft = list.node_of_port[emf.first_port + 2];
+    let loaded = net.entries.iter().any(|e| match &e.component {
+        Component::Fixed(_) => list.node_of_port[e.first_port] == shaft,
+        Component::Spring(_)
+        | Component::Rigid(_)
+        | Component::IdealGearR2T(_)
+        | Component::IdealGear(_)
+        | Component::Mass(_)
+        | Component::ConstantForce(_)
+        | Component::SignalForce(_) => true,
+        _ => false,
+    });
+    (!loaded && list.nodes[shaft].domain == Domain::Rotational).then_some(shaft)
 }
 
 /// Adds the 1-junction of a two-pin component between the 0-junctions of its pins (p → n).

@@ -41,6 +41,7 @@ mod build;
 mod causality;
 mod compare;
 mod layout;
+pub mod student;
 mod svg;
 #[cfg(test)]
 mod tests;

@@ -59,14 +59,15 @@ fn state_names(g: &BondGraph) -> BTreeSet<&str> {
 /// every branch 1-junction merges into one 1-junction (the node 0-junctions are 2-port
 /// pass-throughs, the ground's is removed) with `Se: source`, `R: motor.R`, `I: motor.L` and the
 /// `GY: motor.emf`. The GY's other bond goes to the rotor's 1-junction ω with `I: motor` and
-/// `R: motor.friction` (its frame end removed: zero velocity). 2 junctions, 7 bonds.
+/// `R: motor.friction` (its frame end removed: zero velocity) and, the shaft being free, the load
+/// torque `Se: T_load` = 0 (the lab's second effort source). 2 junctions, 8 bonds.
 /// SCAP: Se gives u_m; I: motor first in the network's order gets integral causality and sets ω
 /// → R: motor.friction gets ω (τ = b·ω), the GY gets ω and gives k_τ·ω to the loop; I: motor.L
 /// is free → integral, sets i → R: motor.R gets i. Conflict free; states p of the rotor [N·m·s]
 /// and p of the inductor [V·s] ↔ the composer's ω and i, plus its angle φ as a pure integrator.
 ///
-/// With a load torque on the shaft (the lab's hint: "2 effort sources Se") the rotor junction
-/// gains `Se: load` and nothing else changes.
+/// With a load torque component on the shaft its `Se: load` takes the place of `Se: T_load`
+/// and nothing else changes.
 #[test]
 fn the_motor_is_conflict_free_with_the_current_and_speed_as_states() {
     let g = graph_of(Scenario::MotorFreeShaft);
@@ -76,9 +77,9 @@ fn the_motor_is_conflict_free_with_the_current_and_speed_as_states() {
         "{}",
         g.to_text()
     );
-    assert_eq!(g.bonds.len(), 7);
+    assert_eq!(g.bonds.len(), 8);
     junction(&g, ElementKind::One, &["source", "motor.R", "motor.L", "motor.emf"]);
-    junction(&g, ElementKind::One, &["motor", "motor.friction", "motor.emf"]);
+    junction(&g, ElementKind::One, &["motor", "motor.friction", "motor.emf", "T_load"]);
     assert_eq!(causality(&g, "source", ElementKind::Se), Causality::FlowIn);
     assert_eq!(causality(&g, "motor.L", ElementKind::I), Causality::Integral);
     assert_eq!(causality(&g, "motor", ElementKind::I), Causality::Integral);
@@ -194,7 +195,7 @@ fn two_inductor_motor(first: &str, second: &str) -> Network {
 fn two_inductors_in_series_leave_one_state_and_the_second_in_derivative_causality() {
     let g = BondGraph::from_network(&two_inductor_motor("inductor1", "inductor2")).unwrap();
     junction(&g, ElementKind::One, &["source", "resistor", "inductor1", "inductor2", "emf"]);
-    junction(&g, ElementKind::One, &["rotor", "bearing", "emf"]);
+    junction(&g, ElementKind::One, &["rotor", "bearing", "emf", "T_load"]);
     assert_eq!(causality(&g, "inductor1", ElementKind::I), Causality::Integral);
     assert_eq!(causality(&g, "inductor2", ElementKind::I), Causality::Derivative);
     assert_eq!(causality(&g, "rotor", ElementKind::I), Causality::Integral);
@@ -450,7 +451,7 @@ fn the_current_controller_is_a_modulated_source_with_a_signal_part() {
 /// A Modelica model (OMEdit's motor: step voltage, resistor, inductor, EMF, free inertia).
 ///
 /// By hand: Se, R, I: inductor and the GY on the loop's 1-junction; the inertia's 1-junction
-/// holds only the GY's bond and the I's: a 2-port, removed, so the GY drives the I directly.
+/// holds the GY's bond, the I's and the free shaft's load torque `Se: T_load` = 0.
 /// SCAP: the inductor integral → GY gets i → gives τ to the inertia, which integrates it.
 #[test]
 fn an_imported_model_gets_its_bond_graph() {
@@ -459,7 +460,8 @@ fn an_imported_model_gets_its_bond_graph() {
     junction(&g, ElementKind::One, &["stepVoltage", "resistor", "inductor", "emf"]);
     let gy = element(&g, "emf", ElementKind::GY).id;
     let inertia = element(&g, "inertia", ElementKind::I).id;
-    assert!(g.neighbours(gy).contains(&inertia));
+    let rotor = junction(&g, ElementKind::One, &["emf", "inertia", "T_load"]);
+    assert!(g.neighbours(gy).contains(&rotor) && g.neighbours(rotor).contains(&inertia));
     assert_eq!(state_names(&g), BTreeSet::from(["inductor.p", "inertia.p"]));
     assert!(g.conflicts.is_empty());
 }
