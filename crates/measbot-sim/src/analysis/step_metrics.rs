@@ -268,10 +268,10 @@ mod tests {
         let (t, y) = sampled(12.0 * tau, 24_000, |x| 3.0 * (1.0 - (-x / tau).exp()));
         let m = metrics_of("motor.speed", "rad/s", &t, &y, 0.0).unwrap();
         // the band is around the run's final value y(12τ) = 3·(1 − e^(−12)):
-        // e^(−t/τ) − e^(−12) = 0.02·(1 − e^(−12)), which is τ·ln 50 within 3e-4 τ
+        // e^(−t/τ) − e^(−12) = 0.02·(1 − e^(−12)), which is τ·ln 50 within 4e-4 τ
         let tail = (-12.0_f64).exp();
         let expected = -tau * (0.02 * (1.0 - tail) + tail).ln();
-        assert!((expected - tau * 50f64.ln()).abs() < 3e-4 * tau);
+        assert!((expected - tau * 50f64.ln()).abs() < 4e-4 * tau);
         let ts = m.settling_time_s.unwrap();
         assert!((ts - expected).abs() < 1e-6 * expected.max(1.0) + 1e-7, "{ts} vs {expected}");
         assert_eq!(m.overshoot, 0.0);
