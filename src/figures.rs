@@ -66,7 +66,10 @@ pub fn is_figure_key(key: &str) -> bool {
         || key.strip_prefix("workbench:").is_some_and(|c| !c.is_empty())
         || matches!(
             key,
-            measbot_sim::lab::figures::SPRING | measbot_sim::lab::figures::INDUCTOR_FLUX | measbot_sim::lab::figures::INDUCTOR_INDUCTANCE
+            measbot_sim::lab::figures::SPRING
+                | measbot_sim::lab::figures::INDUCTOR_FLUX
+                | measbot_sim::lab::figures::INDUCTOR_INDUCTANCE
+                | measbot_sim::lab::friction::SWEEP_KEY
         )
 }
 
@@ -325,13 +328,29 @@ impl AppState {
         doc
     }
 
-    /// The lab guide's steps with the student's answers, checked numbers and why-texts as the
-    /// report's lab section (none while the guide is not built: the Report button builds it).
+    /// The report's lab sections: the steps the student worked on with the answers, checked
+    /// numbers and (where the student showed it) measbot's answer — a line saying there are none
+    /// while the guide is not built (the Report button builds it) — then the student's
+    /// workbench model (diagram, parameters, plots) when it has components.
     pub fn lab_sections(&self) -> Vec<ReportSection> {
-        match self.lab.built_guide() {
-            Some(g) => vec![report::lab_section(&g.report(&self.lab.answers))],
-            None => Vec::new(),
+        let mut out = vec![match self.lab.built_guide() {
+            Some(g) => {
+                let whys = |s: &measbot_sim::lab::Step| -> Vec<String> { self.lab_whys(g, s).into_iter().map(|w| w.text).collect() };
+                report::lab_section(&g.report_with(&self.lab.answers, &whys))
+            }
+            None => ReportSection::new(report::LAB_SECTION).paragraph("No lab steps or answers are part of this report."),
+        }];
+        let doc = self.workbench.doc();
+        if !doc.components().is_empty() {
+            let plots = self
+                .workbench
+                .shown_variables()
+                .iter()
+                .filter_map(|v| self.figure(&workbench_key(v)))
+                .collect();
+            out.push(report::workbench_section(doc, plots));
         }
+        out
     }
 
     /// The report as one self-contained HTML file.
@@ -359,7 +378,8 @@ mod tests {
         let html = s.report_html();
         assert!(html.contains("<h2>Lab steps and answers</h2>") && !html.contains("No lab steps"));
         assert!(html.contains("<pre>x&#39; = A x + B u, with the states i, ω</pre>"));
-        assert!(html.contains("Answer: (none)"), "the steps without an answer say so");
+        assert!(html.contains("<h3>Preparation 1: "), "the step worked on");
+        assert!(!html.contains("<h3>Task 1"), "a step never worked on is left out");
     }
 
     #[test]

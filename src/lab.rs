@@ -3,7 +3,8 @@
 //! derivations and answers are shown, the Task 10 levels, and the setup of a step.
 
 use crate::state::{AppState, Mode};
-use measbot_sim::lab::{why, Answers, Guide, Setup, Target};
+use measbot_sim::lab::{friction, why, Answers, Guide, Setup, Step, Target, Why};
+use measbot_sim::params::Parameters;
 use std::collections::BTreeSet;
 
 /// The Lab's state.
@@ -24,6 +25,8 @@ pub struct LabState {
     pub task10: Option<Result<Vec<why::Level>, String>>,
     /// The id of the step set up last.
     pub current: Option<String>,
+    /// Preparation 4's b_m sweep for the parameters it was computed with, or why it failed.
+    pub friction_sweep: Option<(Parameters, Result<Vec<friction::FrictionPoint>, String>)>,
 }
 
 impl LabState {
@@ -85,6 +88,28 @@ impl LabState {
         }
     }
 
+    /// Shows or hides measbot's answer of step `id`; showing it is recorded in the answers (the
+    /// report marks that step's answer as measbot's) and autosaved.
+    pub fn toggle_why(&mut self, id: &str) {
+        Self::toggle(&mut self.why_shown, id);
+        if self.why_shown.contains(id) && self.answers.measbot_shown.insert(id.to_string()) {
+            self.revision += 1;
+        }
+    }
+
+    /// Preparation 4's b_m sweep with the parameters `p` (other than b_m), computed when `p`
+    /// differs from the last sweep's (six simulations of `robot-current-step`).
+    pub fn friction_sweep(&mut self, p: &Parameters) -> &Result<Vec<friction::FrictionPoint>, String> {
+        if self.friction_sweep.as_ref().is_some_and(|(q, _)| q != p) {
+            self.friction_sweep = None;
+        }
+        let (_, points) = self.friction_sweep.get_or_insert_with(|| {
+            let points = friction::sweep(p, &friction::sweep_values()).map_err(|e| e.to_string());
+            (p.clone(), points)
+        });
+        points
+    }
+
     /// Computes the Task 10 levels (twelve integrations of the robot).
     pub fn compute_task10(&mut self) {
         self.task10 = Some(why::task10_levels().map_err(|e| e.to_string()));
@@ -92,6 +117,26 @@ impl LabState {
 }
 
 impl AppState {
+    /// A step's why paragraphs: fixed ones, or computed from the current state (Task 10's
+    /// levels once compared, Task 12's changed run).
+    pub fn lab_whys(&self, guide: &Guide, step: &Step) -> Vec<Why> {
+        match step.id {
+            "task10" => match &self.lab.task10 {
+                Some(Ok(levels)) => why::task10(levels, &guide.facts),
+                _ => Vec::new(),
+            },
+            "task12" => {
+                let changed = self
+                    .analysis
+                    .as_ref()
+                    .filter(|_| !self.run.scenario.is_motor())
+                    .map(|a| (&self.run, a));
+                why::task12(&guide.facts, changed)
+            }
+            _ => step.why.clone(),
+        }
+    }
+
     /// Sets up a step: opens its scenario with its settings in the Lab, the Scenarios mode, the
     /// workbench or the bond graph; a setting that is refused is said in the notices and
     /// changes nothing.

@@ -191,3 +191,109 @@ fn save_render(h: &mut Harness<'static, AppState>, name: &str) {
         }
     }
 }
+
+/// The hand-in report carries what the student did: only the steps worked on, measbot's answer
+/// only where the student asked for it (marked as measbot's, and kept with the answers across a
+/// reload), and the student's workbench model — its diagram, parameters and plots.
+#[test]
+fn the_report_carries_the_student_s_work_and_measbot_s_answer_only_where_asked() {
+    let mut h = harness(AppState::new(Scenario::RobotCurrentStep));
+    h.run();
+    h.get_by_label("Lab").click();
+    h.run();
+    // Preparation 1: answered, measbot's answer not asked for
+    type_answer(&mut h, "answer: Preparation 1", "x = (i, w)");
+    // 001 S1 Prep. 1: measbot's answer asked for (and hidden again: it was still shown once)
+    open_step(&mut h, "001 S1 Prep. 1 — Bond graph, causality and states");
+    press(&mut h, "measbot's answer: 001 S1 Prep. 1");
+    h.get_by_label_contains("Both storages");
+    press(&mut h, "measbot's answer: 001 S1 Prep. 1");
+    assert!(h.query_by_label_contains("Both storages").is_none());
+    // Preparation 2: the block diagram built in the workbench
+    open_step(&mut h, "Preparation 2 · 001 S1 Prep. 2 — The motor as a block diagram");
+    press(&mut h, "Open Preparation 1's block diagram in the workbench");
+    assert_eq!(h.state().mode, Mode::Workbench);
+    h.run();
+    h.get_by_label("Lab").click();
+    h.run();
+    press(&mut h, "Report");
+    assert!(h.state().requests.iter().any(|r| matches!(r, measbot::state::Request::SaveReport)));
+    let html = h.state().report_html();
+    let guide = measbot_sim::lab::Guide::new().unwrap();
+    let why_of = |id: &str| guide.step(id).unwrap().why[0].text.clone();
+    let esc = |t: &str| {
+        t.replace('&', "&amp;")
+            .replace('<', "&lt;")
+            .replace('>', "&gt;")
+            .replace('\'', "&#39;")
+    };
+    // the steps worked on, with the student's answers
+    assert!(html.contains("<h3>Preparation 1: The motor in state-space form</h3>") && html.contains("<pre>x = (i, w)</pre>"));
+    assert!(html.contains("<h3>001 S1 Prep. 1: Bond graph, causality and states</h3>"));
+    // never opened: no heading, no measbot answer
+    assert!(!html.contains("<h3>Task 11"), "a step never opened is not in the report");
+    assert!(!html.contains(&esc(&why_of("task11"))), "Task 11's answer was never asked for");
+    assert!(!html.contains("Why:"));
+    // Preparation 1's answer was not asked for: absent; 001 S1 Prep. 1's was: present, marked
+    assert!(!html.contains(&esc(&why_of("prep1"))), "Preparation 1's answer was not asked for");
+    let marked = format!(
+        "<blockquote class=\"measbot\"><p class=\"label\">{}</p><p>{}",
+        esc(measbot_sim::report::MEASBOT_ANSWER),
+        esc(&why_of("s1prep1"))
+    );
+    assert!(html.contains(&marked), "the asked-for answer, marked as measbot's");
+    assert_eq!(html.matches("<blockquote class=\"measbot\">").count(), 1);
+    // the workbench model: the diagram with the 1/L gain, its parameters, its plots
+    assert!(html.contains("<h2>Your workbench model</h2>"));
+    assert!(html.contains("class=\"diagram\"><svg") && html.contains(">invL</text>"));
+    assert!(html.contains("<td>invL.k</td>"), "the parameter table");
+    let plotted = h.state().workbench.shown_variables();
+    assert!(!plotted.is_empty());
+    for v in &plotted {
+        assert!(html.contains(&format!(">{v} [")), "the plot of {v}");
+    }
+    // "shown" is kept with the answers, and an answers file saved before it existed still reads
+    let json = h.state().lab.answers_json();
+    let mut fresh = AppState::new(Scenario::RobotCurrentStep);
+    fresh.lab.restore(&json).unwrap();
+    assert!(fresh.lab.answers.measbot_shown.contains("s1prep1") && !fresh.lab.answers.measbot_shown.contains("prep1"));
+    fresh
+        .lab
+        .restore(r#"{"text":{"prep1":"old"},"numbers":{}}"#)
+        .expect("an old file loads");
+    assert!(fresh.lab.answers.measbot_shown.is_empty() && fresh.lab.answers.text["prep1"] == "old");
+}
+
+/// Preparation 4: the assumed b_m's effect as a figure, and b_m from two points of the real
+/// diagram typed with prefixed units: 250 mN·m at 0 rpm, 0.2 N·m at 3 krpm gives
+/// 0.05 N·m / 314.159 rad/s = 1.59155e-4 N·m·s/rad (by hand), which goes into the report.
+#[test]
+fn preparation_4_shows_what_b_m_does_and_computes_it_from_two_points() {
+    let mut state = AppState::new(Scenario::RobotCurrentStep);
+    state.mode = Mode::Lab;
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1440.0, 900.0))
+        .with_max_steps(64)
+        .wgpu()
+        .build_ui_state(|ui, state: &mut AppState| measbot::ui::show(ui, state), state);
+    h.run();
+    press(&mut h, "Preparation 1 — The motor in state-space form");
+    open_step(&mut h, "Preparation 4 · 001 S1 Prep. 4 — The motor's constants");
+    h.get_by_label_contains("b_m is an assumption");
+    h.get_by_label_contains("What the assumed b_m does");
+    h.get_by_label_contains("b_m = 1e-5 N·m·s/rad: τm = ");
+    type_into(&mut h, "torque T0 at 0 rpm [N·m]", "250 mN·m");
+    type_into(&mut h, "torque T1 at speed n [N·m]", "0,2 Nm");
+    type_into(&mut h, "speed n [rpm]", "3 krpm");
+    h.get_by_label_contains("your b_m: ω(n) = n·2π/60 = 314.159265 rad/s");
+    h.get_by_label_contains("= 1.591549e-4 N·m·s/rad (outside");
+    h.get_by_label("speed n [rpm]").scroll_to_me();
+    h.run();
+    h.run();
+    save_render(&mut h, "lab-prep4.png");
+    type_into(&mut h, "torque T1 at speed n [N·m]", "0.3");
+    h.get_by_label_contains("torque T1 at speed n: 0.3 N·m is above T0 = 0.25 N·m");
+    press(&mut h, "mark what the assumed b_m does for the report");
+    let html = h.state().report_html();
+    assert!(html.contains("Your b_m from two points of the constant-current line") && html.contains("What the assumed b_m does"));
+}

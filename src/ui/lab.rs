@@ -4,7 +4,7 @@
 //! the current run's schematic and plots on the right.
 
 use crate::state::{AppState, Request};
-use measbot_sim::lab::{figures as lab_figures, why, Figure as LabFigure, Guide, Setup, Step, Target, Verdict};
+use measbot_sim::lab::{figures as lab_figures, friction, Figure as LabFigure, Guide, Setup, Step, Target, Verdict};
 use measbot_sim::params::fmt_num;
 
 /// What the student asked for while the guide was drawn (applied after drawing).
@@ -128,6 +128,7 @@ fn step_ui(ui: &mut egui::Ui, state: &mut AppState, guide: &Guide, step: &Step, 
     match step.figure {
         Some(LabFigure::SpringLaws) => spring_figure(ui, state),
         Some(LabFigure::InductorLaws) => inductor_figure(ui, state),
+        Some(LabFigure::MotorFriction) => friction_figure(ui, state),
         None => {}
     }
     for c in &step.checks {
@@ -185,7 +186,7 @@ fn step_ui(ui: &mut egui::Ui, state: &mut AppState, guide: &Guide, step: &Step, 
     if r.changed() {
         state.lab.set_text(step.id, answer);
     }
-    let whys = step_whys(state, guide, step);
+    let whys = state.lab_whys(guide, step);
     if whys.is_empty() && step.id != "task10" {
         return;
     }
@@ -198,7 +199,7 @@ fn step_ui(ui: &mut egui::Ui, state: &mut AppState, guide: &Guide, step: &Step, 
     let name = format!("measbot's answer: {}", step.number);
     r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::Button, true, &name));
     if r.clicked() {
-        crate::lab::LabState::toggle(&mut state.lab.why_shown, step.id);
+        state.lab.toggle_why(step.id);
     }
     if !shown {
         return;
@@ -228,26 +229,6 @@ fn step_ui(ui: &mut egui::Ui, state: &mut AppState, guide: &Guide, step: &Step, 
                 }
             }
         });
-    }
-}
-
-/// A step's why paragraphs: fixed ones, or computed from the current state (Task 10's levels,
-/// Task 12's changed run).
-fn step_whys(state: &AppState, guide: &Guide, step: &Step) -> Vec<measbot_sim::lab::Why> {
-    match step.id {
-        "task10" => match &state.lab.task10 {
-            Some(Ok(levels)) => why::task10(levels, &guide.facts),
-            _ => Vec::new(),
-        },
-        "task12" => {
-            let changed = state
-                .analysis
-                .as_ref()
-                .filter(|_| !state.run.scenario.is_motor())
-                .map(|a| (&state.run, a));
-            why::task12(&guide.facts, changed)
-        }
-        _ => step.why.clone(),
     }
 }
 
@@ -281,4 +262,74 @@ fn inductor_figure(ui: &mut egui::Ui, state: &mut AppState) {
         &inductance,
         170.0,
     );
+}
+
+/// Preparation 4's b_m: what the assumption does across its plausible range (the sweep figure
+/// and its numbers), and b_m from two points the student reads off the real data sheet's
+/// constant-current line (T0 at 0 rpm, T1 at n), with the derivation.
+fn friction_figure(ui: &mut egui::Ui, state: &mut AppState) {
+    let assumed = state.run.params.get(measbot_sim::params::ParamKey::MotorFriction);
+    ui.label(
+        egui::RichText::new(
+            "b_m is an assumption: the lab text has Figure A.3's caption and table but not its torque–speed diagram. What the choice does across the plausible range (robot-current-step, the other parameters as set):",
+        )
+        .small(),
+    );
+    let params = state.run.params.clone();
+    match state.lab.friction_sweep(&params).clone() {
+        Ok(points) => {
+            let figure = friction::sweep_figure(&points, assumed);
+            super::plots::figure_ui(ui, state, friction::SWEEP_KEY, "what the assumed b_m does", &figure, 200.0);
+            for p in &points {
+                ui.label(
+                    egui::RichText::new(format!(
+                        "b_m = {} N·m·s/rad: τm = {:.3} ms, Task 8 final arm speed {:.4} m/s, ζ of the arm mode {}",
+                        fmt_num(p.b_m),
+                        p.tau_m_s * 1e3,
+                        p.arm_final_velocity_m_per_s,
+                        p.arm_mode_damping_ratio.map_or("—".to_string(), |z| format!("{z:.5}"))
+                    ))
+                    .small(),
+                );
+            }
+        }
+        Err(e) => {
+            ui.colored_label(ui.visuals().error_fg_color, format!("the b_m sweep failed: {e}"));
+        }
+    }
+    ui.label("With the real data sheet: read two points off one constant-current line.");
+    let fields = [
+        ("torque T0 at 0 rpm", "N·m", "e.g. 218 mN·m"),
+        ("torque T1 at speed n", "N·m", "e.g. 0.199 N·m"),
+        ("speed n", "rpm", "e.g. 6000 rpm"),
+    ];
+    let mut typed: [String; 3] = Default::default();
+    for (k, (quantity, unit, hint)) in fields.iter().enumerate() {
+        let id = measbot_sim::lab::FRICTION_LINE_IDS[k];
+        let mut text = state.lab.answers.numbers.get(id).cloned().unwrap_or_default();
+        let field_label = format!("{quantity} [{unit}]");
+        ui.horizontal(|ui| {
+            ui.label(*quantity);
+            let r = ui.add(egui::TextEdit::singleline(&mut text).desired_width(110.0).hint_text(*hint));
+            r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::TextInput, true, &field_label));
+            if r.changed() {
+                state.lab.set_number(id, text.clone());
+            }
+            ui.label(*unit);
+        });
+        typed[k] = text;
+    }
+    let [t0, t1, n] = &typed;
+    let (text, colour) = if typed.iter().all(|t| t.trim().is_empty()) {
+        (
+            "b_m = (T0 − T1)/ω(n): type the three values (with units such as mN·m, krpm or rad/s).".to_string(),
+            ui.visuals().weak_text_color(),
+        )
+    } else {
+        match friction::from_line(t0, t1, n) {
+            Ok(f) => (format!("your b_m: {}", f.derivation), ACCEPTED),
+            Err(e) => (e, ui.visuals().warn_fg_color),
+        }
+    };
+    ui.label(egui::RichText::new(text).color(colour).small());
 }
