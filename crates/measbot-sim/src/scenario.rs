@@ -326,11 +326,11 @@ pub fn channels_csv(times: &[f64], channels: &[Channel]) -> String {
 /// CSV's form since it was first written: digits with a decimal point for exponents −5 to 15
 /// (`0.00012`, `106.56`), else `1.5e-7` and `6.02e23` (a positive exponent without zmij's `+`).
 pub fn push_shortest(s: &mut String, text: &str) {
-    match text.split_once("e+") {
-        Some((mantissa, exponent)) => {
-            s.push_str(mantissa);
-            s.push('e');
-            s.push_str(exponent);
+    // zmij writes a '+' only after the 'e' (a char search: no substring searcher per number)
+    match text.find('+') {
+        Some(plus) => {
+            s.push_str(&text[..plus]);
+            s.push_str(&text[plus + 1..]);
         }
         None => s.push_str(text),
     }
