@@ -194,3 +194,102 @@ fn the_schematic_says_what_the_run_is_and_when_the_arm_is_beyond_the_screw() {
     let window = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1440.0, 900.0));
     assert!(window.contains_rect(mark), "the mark {mark:?} is on screen");
 }
+
+/// A phone (390×844 logical px), the Scenarios' Plots tab, laid out for Task 12: one plot takes
+/// at least 45 % of the height, and the chosen slider (the arm spring's) is on the screen with
+/// it — dragging it changes the plotted run. A rendered frame is saved to look at.
+#[test]
+fn a_phone_shows_one_plot_large_with_its_slider_under_it() {
+    let (w, hgt) = (390.0, 844.0);
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(w, hgt))
+        .with_max_steps(64)
+        .wgpu()
+        .build_ui_state(
+            |ui, state: &mut AppState| measbot::ui::show(ui, state),
+            AppState::new(Scenario::RobotCurrentStep),
+        );
+    h.run();
+    let window = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(w, hgt));
+    // the plot lies between its header (the export buttons) and the slider's picker
+    let header = h.get_by_label("export arm.position as SVG").rect();
+    let picker = h.get_by_label("Slider").rect();
+    let plot_height = picker.top() - header.bottom();
+    assert!(
+        plot_height >= 0.45 * hgt,
+        "the plot is {plot_height:.0} px high, less than 45 % of {hgt} px"
+    );
+    let slider = h.get_by_label("arm.spring_stiffness slider").rect();
+    assert!(
+        window.contains_rect(slider) && window.contains_rect(header),
+        "plot header {header:?} and slider {slider:?} are both on the screen"
+    );
+    // the animation is one line until opened
+    assert!(h.query_by_label("time cursor slider").is_none(), "the animation starts collapsed");
+    let before = h.state().generation;
+    let from = slider.center();
+    h.hover_at(from);
+    h.run();
+    h.drag_at(from);
+    h.run();
+    h.hover_at(from + egui::vec2(-40.0, 0.0));
+    h.run();
+    h.drop_at(from + egui::vec2(-40.0, 0.0));
+    h.run();
+    assert!(
+        h.state().run.params.get(ParamKey::ArmSpringStiffness) < 75_000.0 && h.state().generation > before,
+        "the slider under the plot re-simulates the run"
+    );
+    match h.render() {
+        Ok(image) => {
+            let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("phone-390x844.png");
+            image.save(&path).expect("saved");
+            println!("phone frame: {}", path.display());
+        }
+        Err(e) => println!("no renderer on this machine, screenshot skipped: {e}"),
+    }
+}
+
+/// Every setup button keeps its step's question on the screen, whatever it opens: Preparation
+/// 1's and Task 12's (the Scenarios), Task 1's (the Lab), Preparation 2's (the workbench) — the
+/// guide's step docked beside it; hidden on request and shown again.
+#[test]
+fn the_guide_stays_beside_what_a_setup_button_opens() {
+    let guide = measbot_sim::lab::Guide::new().expect("the guide builds");
+    let mut state = AppState::new(Scenario::RobotCurrentStep);
+    state.mode = Mode::Lab;
+    let mut h = harness_at(egui::vec2(1440.0, 900.0), state);
+    h.run();
+    let window = egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(1440.0, 900.0));
+    for id in ["prep1", "task1", "prep2", "task12"] {
+        let step = guide.step(id).expect("a step of the guide");
+        let label = step.setup.label();
+        h.get_by_label("Lab").click();
+        h.run();
+        let header = format!("{} — {}", step.number, step.title);
+        if h.query_by_label(&label).is_none() {
+            h.get_by_label(&header).scroll_to_me();
+            h.run();
+            h.get_by_label(&header).click();
+            h.run();
+        }
+        h.get_by_label(&label).scroll_to_me();
+        h.run();
+        h.get_by_label(&label).click();
+        h.run();
+        let question = h.get_by_label(step.question).rect();
+        assert!(
+            window.intersects(question),
+            "{id}: after \"{label}\" ({:?}) the question is at {question:?}",
+            h.state().mode
+        );
+    }
+    assert_eq!(h.state().mode, Mode::Scenarios, "Task 12 opens the Scenarios");
+    let task12 = guide.step("task12").expect("task 12").question;
+    h.get_by_label("hide the guide's step").click();
+    h.run();
+    assert!(h.query_by_label(task12).is_none() && !h.state().guide_docked);
+    h.get_by_label("Lab guide: show").click();
+    h.run();
+    h.get_by_label(task12);
+}

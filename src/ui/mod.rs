@@ -54,6 +54,13 @@ pub fn install_fonts(ctx: &egui::Context) {
 /// Below this window width [px] the panels are stacked: one at a time, chosen by tabs.
 pub const NARROW_WIDTH: f32 = 1000.0;
 
+/// Below this window width [px] (a phone) the Plots tab shows one plot large with the chosen
+/// slider under it and the animation collapsed ([`phone_centre`]).
+pub const PHONE_WIDTH: f32 = 640.0;
+
+/// The share of the window's height the phone's plot takes.
+pub const PHONE_PLOT_SHARE: f32 = 0.48;
+
 /// Height of the status line at the bottom [px]: messages appear there without moving anything.
 pub const STATUS_HEIGHT: f32 = 26.0;
 
@@ -91,6 +98,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             .frame(side)
             .exact_size(STATUS_HEIGHT)
             .show(ui, |ui| workbench::status_ui(ui, &state.workbench));
+        guide_dock(ui, state, width);
         workbench::show(ui, state);
         bond_graph::window(ui.ctx(), state);
         return;
@@ -103,6 +111,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         .exact_size(STATUS_HEIGHT)
         .show(ui, |ui| status_line(ui, state));
     bond_graph::window(ui.ctx(), state);
+    guide_dock(ui, state, width);
     let centre_frame = egui::Frame::central_panel(ui.style()).fill(egui::Color32::TRANSPARENT);
     if width < NARROW_WIDTH {
         egui::CentralPanel::default().frame(centre_frame).show(ui, |ui| {
@@ -114,6 +123,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             });
             ui.separator();
             match state.view {
+                View::Plots if width < PHONE_WIDTH => phone_centre(ui, state),
                 View::Plots => centre(ui, state),
                 View::Parameters => {
                     egui::ScrollArea::vertical().show(ui, |ui| params_panel::show(ui, state));
@@ -138,12 +148,75 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     });
     egui::Panel::right("analysis").frame(side).exact_size(right).show(ui, |ui| {
         let width = ui.available_width();
-        egui::ScrollArea::both().show(ui, |ui| {
+        // texts wrap at the panel's width; what cannot wrap (the state-space matrices) scrolls
+        // sideways in its own area, so it does not widen the panel's text
+        egui::ScrollArea::vertical().show(ui, |ui| {
             ui.set_max_width(width);
             analysis_panel::show(ui, state)
         });
     });
     egui::CentralPanel::default().frame(centre_frame).show(ui, |ui| centre(ui, state));
+}
+
+/// Width of the docked guide in a window `width` wide [px].
+pub fn guide_dock_width(width: f32) -> f32 {
+    (width * 0.22).clamp(280.0, 360.0)
+}
+
+/// The split view: the Lab guide's current step (the one whose setup button was pressed last)
+/// beside the Scenarios or the workbench it opened, so that the question stays in view; a
+/// button collapses it to a narrow strip and opens it again (`guide_docked`, kept while the
+/// app runs). In a narrow window it is a strip on top, its text scrolling in a fifth of the
+/// height.
+fn guide_dock(ui: &mut egui::Ui, state: &mut AppState, width: f32) {
+    if state.lab.current.is_none() {
+        return;
+    }
+    let side = panel_frame(ui.style());
+    let head = |ui: &mut egui::Ui, state: &mut AppState| {
+        ui.horizontal(|ui| {
+            ui.strong("Lab guide");
+            let r = ui
+                .small_button("hide")
+                .on_hover_text("more room for the run; \"Lab guide: show\" in the tab row brings the step back");
+            r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::Button, true, "hide the guide's step"));
+            if r.clicked() {
+                state.guide_docked = false;
+            }
+            if ui.small_button("all steps").on_hover_text("the Lab tab: the whole guide").clicked() {
+                state.mode = Mode::Lab;
+                state.generation += 1;
+            }
+        });
+    };
+    if width < NARROW_WIDTH {
+        if !state.guide_docked {
+            return;
+        }
+        let max = ui.ctx().content_rect().height() * 0.2;
+        egui::Panel::top("guide_dock").frame(side).show(ui, |ui| {
+            head(ui, state);
+            egui::ScrollArea::vertical().id_salt("guide dock").max_height(max).show(ui, |ui| {
+                lab::current_step(ui, state);
+            });
+        });
+        return;
+    }
+    if !state.guide_docked {
+        // collapsed: the tab row's "show" button brings it back (see `mode_tabs`)
+        return;
+    }
+    egui::Panel::left("guide_dock")
+        .frame(side)
+        .exact_size(guide_dock_width(width))
+        .show(ui, |ui| {
+            head(ui, state);
+            let inner = ui.available_width();
+            egui::ScrollArea::vertical().id_salt("guide dock").show(ui, |ui| {
+                ui.set_max_width(inner);
+                lab::current_step(ui, state);
+            });
+        });
 }
 
 /// The modes as tabs: the lab guide (where a student starts), the lab's scenarios, or the
@@ -175,6 +248,10 @@ fn mode_tabs(ui: &mut egui::Ui, state: &mut AppState) {
                 state.generation += 1;
             }
         }
+        let collapsed = !state.guide_docked && state.mode != Mode::Lab && state.lab.current.is_some();
+        if collapsed && ui.button("Lab guide: show").on_hover_text("the guide's step beside this tab").clicked() {
+            state.guide_docked = true;
+        }
     });
 }
 
@@ -196,6 +273,95 @@ pub(crate) fn centre(ui: &mut egui::Ui, state: &mut AppState) {
     animation::show(ui, state);
     ui.separator();
     plots::show(ui, state);
+}
+
+/// The phone's Plots tab, laid out for Task 12 (change a parameter, watch the response): the
+/// limit line, the animation (collapsed: it would take half the screen), one plot large
+/// ([`PHONE_PLOT_SHARE`] of the window's height; which one is picked above it) and, right under
+/// it, the slider picked there — so a plot and its slider are on the screen together. The
+/// picks live in egui's memory (they are view state, not the model's).
+fn phone_centre(ui: &mut egui::Ui, state: &mut AppState) {
+    use measbot_sim::params::{catalogue, ParamKey};
+    use measbot_sim::signals::Signal;
+    let screen = ui.ctx().content_rect().height();
+    let plot_id = egui::Id::unique("phone plot");
+    let slider_id = egui::Id::unique("phone slider");
+    let available: Vec<Signal> = match &state.result {
+        Some(res) => state.shown.iter().map(|(s, _)| *s).filter(|s| res.signal(*s).is_some()).collect(),
+        None => Vec::new(),
+    };
+    let first_shown = state
+        .shown
+        .iter()
+        .find(|(s, on)| *on && available.contains(s))
+        .map(|(s, _)| *s)
+        .or_else(|| available.first().copied());
+    let mut signal = ui.data(|d| d.get_temp::<Signal>(plot_id)).filter(|s| available.contains(s));
+    if signal.is_none() {
+        signal = first_shown;
+    }
+    let default_key = if state.run.scenario.is_motor() {
+        ParamKey::MotorInertia
+    } else {
+        ParamKey::ArmSpringStiffness
+    };
+    let mut key = ui.data(|d| d.get_temp::<ParamKey>(slider_id)).unwrap_or(default_key);
+    egui::ScrollArea::vertical().id_salt("phone").show(ui, |ui| {
+        limit_banner(ui, state);
+        egui::CollapsingHeader::new("Animation and time cursor")
+            .id_salt("phone animation")
+            .default_open(false)
+            .show(ui, |ui| animation::show(ui, state));
+        ui.horizontal(|ui| {
+            ui.label("Signal:");
+            let r = egui::ComboBox::from_id_salt("phone plot pick")
+                .selected_text(signal.map_or("—", Signal::name))
+                .show_ui(ui, |ui| {
+                    for s in &available {
+                        ui.selectable_value(&mut signal, Some(*s), s.name());
+                    }
+                });
+            r.response
+                .widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::ComboBox, true, "Plot"));
+        });
+        if let Some(s) = signal {
+            // the plots draw what `shown` switches on: for this tab, the one picked
+            let all = std::mem::replace(&mut state.shown, vec![(s, true)]);
+            let width = ui.available_width();
+            ui.allocate_ui(egui::vec2(width, screen * PHONE_PLOT_SHARE + 80.0), |ui| {
+                ui.set_min_height(screen * PHONE_PLOT_SHARE + 80.0);
+                plots::show(ui, state);
+            });
+            state.shown = all;
+        }
+        ui.horizontal(|ui| {
+            ui.label("Slider:");
+            let cat = catalogue();
+            let name = |k: ParamKey| {
+                cat.iter()
+                    .zip(ParamKey::ALL)
+                    .find(|(_, x)| **x == k)
+                    .map_or(k.as_str().to_string(), |(i, _)| format!("{}  {}", i.symbol, i.key))
+            };
+            let r = egui::ComboBox::from_id_salt("phone slider pick")
+                .selected_text(name(key))
+                .width(ui.available_width() - 8.0)
+                .show_ui(ui, |ui| {
+                    for k in ParamKey::ALL {
+                        ui.selectable_value(&mut key, *k, name(*k));
+                    }
+                });
+            r.response
+                .widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::ComboBox, true, "Slider"));
+        });
+        params_panel::param_row(ui, state, key);
+    });
+    ui.data_mut(|d| {
+        if let Some(s) = signal {
+            d.insert_temp(plot_id, s);
+        }
+        d.insert_temp(slider_id, key);
+    });
 }
 
 /// One line above the drawing (always the same height): the first data-sheet limit the run

@@ -31,15 +31,51 @@ fn choice<T: Copy + PartialEq>(
     }
 }
 
-/// Draws the bar.
+/// Draws the bar: in a wide window the scenario, the actions, the run's description and the
+/// modelling choices; on a phone ([`super::PHONE_WIDTH`]) one line — scenario and Play — with
+/// the rest in a section that opens on request, so that the plot keeps the screen.
 pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
-    ui.horizontal_wrapped(|ui| {
+    if ui.ctx().content_rect().width() >= super::PHONE_WIDTH {
+        ui.horizontal_wrapped(|ui| {
+            scenario_pick(ui, state, 230.0);
+            play_button(ui, state);
+            actions(ui, state);
+        });
+        ui.label(egui::RichText::new(state.run.description()).italics());
+        choices(ui, state);
+        return;
+    }
+    ui.horizontal(|ui| {
+        let width = (ui.available_width() - 150.0).clamp(120.0, 230.0);
+        scenario_pick(ui, state, width);
+        play_button(ui, state);
+    });
+    egui::CollapsingHeader::new("Run, actions and model choices")
+        .id_salt("phone scenario bar")
+        .default_open(false)
+        .show(ui, |ui| {
+            ui.label(egui::RichText::new(state.run.description()).italics());
+            ui.horizontal_wrapped(|ui| actions(ui, state));
+            choices(ui, state);
+        });
+}
+
+fn play_button(ui: &mut egui::Ui, state: &mut AppState) {
+    let play = if state.playing { "Pause" } else { "Play" };
+    if ui.button(play).on_hover_text("animate the time cursor (space)").clicked() {
+        state.playing = !state.playing;
+    }
+}
+
+/// The scenario's combo box, `width` px wide.
+fn scenario_pick(ui: &mut egui::Ui, state: &mut AppState, width: f32) {
+    {
         let current = state.run.scenario;
         let mut picked = None;
         ui.label("Scenario:");
         let r = egui::ComboBox::from_id_salt("scenario")
             .selected_text(current.name())
-            .width(230.0)
+            .width(width)
             .show_ui(ui, |ui| {
                 for &s in Scenario::ALL {
                     if ui.selectable_label(s == current, s.name()).on_hover_text(s.description()).clicked() {
@@ -52,16 +88,18 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         if let Some(s) = picked {
             state.select_scenario(s);
         }
+    }
+}
+
+/// Reset, speed, baselines, link, exports, report and the bond graph.
+fn actions(ui: &mut egui::Ui, state: &mut AppState) {
+    {
         if ui
             .button("Reset all")
             .on_hover_text("back to the scenario's data-sheet defaults")
             .clicked()
         {
             state.reset_all();
-        }
-        let play = if state.playing { "Pause" } else { "Play" };
-        if ui.button(play).on_hover_text("animate the time cursor (space)").clicked() {
-            state.playing = !state.playing;
         }
         ui.label("Speed:");
         let r = egui::ComboBox::from_id_salt("speed")
@@ -129,8 +167,11 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         {
             state.toggle_bond_graph();
         }
-    });
-    ui.label(egui::RichText::new(state.run.description()).italics());
+    }
+}
+
+/// The modelling choices, the solver and the horizon.
+fn choices(ui: &mut egui::Ui, state: &mut AppState) {
     ui.horizontal_wrapped(|ui| {
         let f = state.run.fidelity;
         choice(
