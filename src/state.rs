@@ -210,6 +210,9 @@ pub struct AppState {
     /// The distance measurement's sweep over the approach speed (started from the analysis
     /// panel; cleared when the settings change).
     pub distance_sweep: Option<crate::distance_sweep::DistanceSweep>,
+    /// Whether the Lab guide's current step is shown beside the Scenarios and the workbench
+    /// (the split view; the student collapses it, and it stays so until opened again).
+    pub guide_docked: bool,
 }
 
 impl AppState {
@@ -249,6 +252,7 @@ impl AppState {
             report_marks: Vec::new(),
             plot_ranges: BTreeMap::new(),
             distance_sweep: None,
+            guide_docked: true,
         };
         s.recompute();
         s

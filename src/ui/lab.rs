@@ -37,12 +37,37 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState, width: f32) {
         egui::CentralPanel::default().frame(centre).show(ui, |ui| super::centre(ui, state));
     }
     state.lab.put_guide(guide);
+    apply(state, actions);
+}
+
+fn apply(state: &mut AppState, actions: Vec<Action>) {
     for a in actions {
         match a {
             Action::Setup(id, setup) => state.lab_setup(id.as_deref(), &setup),
             Action::Task10 => state.lab.compute_task10(),
         }
     }
+}
+
+/// Draws the step set up last (its number and title, then everything the guide shows for it:
+/// question, setup button, checks, answer) into a narrow panel beside what the step opened;
+/// false when no step was set up (or the guide could not be built).
+pub fn current_step(ui: &mut egui::Ui, state: &mut AppState) -> bool {
+    let guide = state.lab.take_guide();
+    let mut actions = Vec::new();
+    let step = guide
+        .as_ref()
+        .ok()
+        .zip(state.lab.current.clone())
+        .and_then(|(g, id)| g.step(&id).map(|s| (g, s)));
+    let shown = step.is_some();
+    if let Some((g, step)) = step {
+        ui.strong(format!("{} — {}", step.number, step.title));
+        step_ui(ui, state, g, step, &mut actions);
+    }
+    state.lab.put_guide(guide);
+    apply(state, actions);
+    shown
 }
 
 /// Width of the guide panel in a window `width` wide [px].
