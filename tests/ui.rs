@@ -655,10 +655,9 @@ fn the_first_limit_crossed_is_said_where_the_student_looks() {
 fn a_narrow_window_stacks_the_panels() {
     let mut h = harness_of_size(390.0, 844.0);
     h.run();
-    assert!(
-        h.query_by_label("arm.spring_stiffness slider").is_none(),
-        "parameters behind their tab"
-    );
+    // the phone's Plots tab has the one slider picked under its plot (k_a); the others are
+    // behind the Parameters tab
+    assert!(h.query_by_label("arm.mass slider").is_none(), "parameters behind their tab");
     h.get_by_label("Parameters").click();
     h.run();
     let slider = h.get_by_label("arm.spring_stiffness slider");
@@ -729,6 +728,8 @@ fn distance_measurement_and_its_approach_speed_sweep() {
     let d = h.state().analysis.as_ref().unwrap().distance.clone().unwrap();
     let e = d.error_m.unwrap();
     assert!(e > 1e-6 && e < 3e-5, "error {e} m");
+    h.get_by_label_contains("Sweep the approach speed").scroll_to_me();
+    h.run();
     h.get_by_label_contains("Sweep the approach speed").click();
     for _ in 0..40 {
         h.step();
