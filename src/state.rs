@@ -216,6 +216,9 @@ pub struct AppState {
     /// Whether the start opened a model of its own (a link's or a file's that opened): then
     /// the autosave does not replace it (it stays under Versions).
     pub model_opened: bool,
+    /// Whether the Lab guide's current step is shown beside the Scenarios and the workbench
+    /// (the split view; the student collapses it, and it stays so until opened again).
+    pub guide_docked: bool,
 }
 
 impl AppState {
@@ -257,6 +260,7 @@ impl AppState {
             distance_sweep: None,
             messages_seen: ([0, 0], false),
             model_opened: false,
+            guide_docked: true,
         };
         s.recompute();
         s
