@@ -149,6 +149,11 @@ pub struct WorkbenchState {
     pub slider_ranges: std::collections::BTreeMap<String, (f64, f64, bool)>,
     /// The part a narrow window shows.
     pub narrow_tab: NarrowTab,
+    /// Task 1's experiment on the built motor: as built, locked rotor or free shaft.
+    pub shaft_test: workbench::ShaftTest,
+    /// The run of `shaft_test` on a transformed copy of the model (or why there is none), with
+    /// the revision of the document it is of.
+    pub shaft_run: Option<(u64, Result<WorkbenchRun, String>)>,
 }
 
 impl Default for WorkbenchState {
@@ -191,6 +196,8 @@ impl WorkbenchState {
             fit_pending: true,
             slider_ranges: Default::default(),
             narrow_tab: NarrowTab::Diagram,
+            shaft_test: workbench::ShaftTest::AsBuilt,
+            shaft_run: None,
         };
         s.update();
         s.fit_view();
@@ -603,6 +610,49 @@ impl WorkbenchState {
             "variables": self.shown_variables(),
             "revision": self.revision,
         })
+    }
+
+    /// Chooses Task 1's experiment (the student's diagram stays as it is) and runs it.
+    pub fn set_shaft_test(&mut self, test: workbench::ShaftTest) {
+        self.shaft_test = test;
+        self.shaft_run = None;
+        self.refresh_shaft_test();
+    }
+
+    /// Runs the chosen experiment on a transformed copy of the current model, unless it already
+    /// ran on this revision: the copy is checked and simulated with the plotted variables it
+    /// still has, over the model's experiment.
+    pub fn refresh_shaft_test(&mut self) {
+        if self.shaft_test == workbench::ShaftTest::AsBuilt {
+            self.shaft_run = None;
+            return;
+        }
+        if matches!(&self.shaft_run, Some((r, _)) if *r == self.revision) {
+            return;
+        }
+        let test = self.shaft_test;
+        let run = (|| -> Result<WorkbenchRun, String> {
+            let doc = self.doc().shaft_test(test).map_err(|e| e.to_string())?;
+            let check = doc.check();
+            if let Some(e) = check.errors().next() {
+                return Err(format!("{}: {} {}", test.label(), e.element, e.text));
+            }
+            let model = check.model.as_ref().ok_or_else(|| format!("{}: the copy could not be imported", test.label()))?;
+            let outputs: Vec<String> = self.outputs.iter().filter(|o| model.output(o).is_ok()).cloned().collect();
+            let (stop, interval) = doc.experiment();
+            workbench::simulate_composed(model, check.system.as_ref(), &outputs, stop, interval)
+                .map_err(|e| format!("{}: the solver failed: {e}", test.label()))
+        })();
+        self.shaft_run = Some((self.revision, run));
+    }
+
+    /// The run the plots show: the chosen experiment's when it ran, else the model's own.
+    pub fn shown_run(&self) -> Option<&WorkbenchRun> {
+        match (&self.shaft_test, &self.shaft_run) {
+            (workbench::ShaftTest::AsBuilt, _) => self.run.as_ref(),
+            (_, Some((_, Ok(run)))) => Some(run),
+            _ => None,
+        }
     }
 }
 

@@ -60,8 +60,10 @@ const GAIN: &str = "Modelica.Blocks.Math.Gain";
 const ADD3: &str = "Modelica.Blocks.Math.Add3";
 const INTEGRATOR: &str = "Modelica.Blocks.Continuous.Integrator";
 
-/// The component motor's time constants (the built-in free-shaft motor, same catalogue).
-fn component_time_constants() -> Vec<f64> {
+/// The component motor's poles as time constants −1/λ (the built-in free-shaft motor, same
+/// catalogue): the coupled model's eigenvalues, not the lab's τe (shaft held) and τm (the
+/// speed's 63.2 % time).
+fn component_pole_time_constants() -> Vec<f64> {
     let model = Document::from_run(&Run::new(Scenario::MotorFreeShaft))
         .expect("exports")
         .check()
@@ -79,7 +81,7 @@ fn component_time_constants() -> Vec<f64> {
 }
 
 #[test]
-fn the_motor_wired_from_blocks_has_the_component_models_time_constants() {
+fn the_motor_wired_from_blocks_has_the_component_models_poles() {
     let mut h = harness();
     let p = Parameters::default();
     let (r, l, k, j, b) = (
@@ -150,17 +152,18 @@ fn the_motor_wired_from_blocks_has_the_component_models_time_constants() {
     let run = wb.run.as_ref().expect("simulated");
     let mut ours: Vec<f64> = run.poles.iter().filter_map(|p| p.time_constant_s()).collect();
     ours.sort_by(f64::total_cmp);
-    let theirs = component_time_constants();
-    assert_eq!(ours.len(), 2, "τe and τm: {:?}", run.poles);
+    let theirs = component_pole_time_constants();
+    assert_eq!(ours.len(), 2, "two real poles of the coupled motor: {:?}", run.poles);
     assert_eq!(ours.len(), theirs.len(), "{ours:?} vs {theirs:?}");
     for (a, c) in ours.iter().zip(&theirs) {
         assert!((a - c).abs() < 1e-9 * c, "{a} s vs the component model's {c} s");
     }
-    // both time constants are on screen, in ms
+    // both poles are on screen as poles, in ms, with how they differ from the lab's τe and τm
     for tau in &ours {
-        let shown = format!("τ = {} ms", measbot_sim::params::fmt_num(tau * 1e3));
+        let shown = format!("pole λ = −1/τ, τ = {} ms", measbot_sim::params::fmt_num(tau * 1e3));
         assert!(h.query_by_label_contains(&shown).is_some(), "{shown} shown");
     }
+    assert!(h.query_by_label_contains("so neither pole is the lab's τe or τm").is_some());
 }
 
 #[test]

@@ -214,3 +214,39 @@ proptest! {
 /// Finds the non-finite numbers of a serializable value (serde_json would write them as null).
 #[path = "../crates/measbot-sim/tests/support/finite.rs"]
 mod finite;
+
+/// Issue 18 §3.4: one reader for every number field. What the Lab's check accepts, a Scenarios
+/// setting accepts with the same value (a unit with an SI prefix, the decimal comma), and an
+/// overflow is refused naming the key.
+#[test]
+fn every_tab_reads_a_typed_number_the_same_way() {
+    use measbot_sim::params::{info_for, ParamKey};
+    // (key, typed, SI value worked out by hand)
+    for (key, typed, si) in [
+        (ParamKey::MotorInductance, "3.39 mH", 3.39e-3),
+        (ParamKey::MotorResistance, "1,5", 1.5),
+        (ParamKey::MotorTorqueConstant, "0,056 Nm/A", 0.056),
+        (ParamKey::MotorTorqueConstant, "0,056 N·m/A", 0.056),
+        (ParamKey::InputStepTime, "100 ms", 0.1),
+        (ParamKey::ArmSpringStiffness, "75 kN/m", 75e3),
+        (ParamKey::ArmSpringStiffness, "75 000", 75e3),
+    ] {
+        let name = key.as_str();
+        let unit = info_for(key).unit;
+        let lab = measbot_sim::lab::check::read_value(name, typed, unit).unwrap_or_else(|e| panic!("Lab: {e}"));
+        let mut s = shortened(Scenario::RobotCurrentStep);
+        s.set(name, typed).unwrap_or_else(|e| panic!("Scenarios: {e}"));
+        let set = s.run.params.get(key);
+        assert!((lab - si).abs() <= 1e-15 * si, "{name} = {typed}: the Lab reads {lab}");
+        assert_eq!(set, lab, "{name} = {typed}: Scenarios {set}, the Lab {lab}");
+    }
+    let mut s = shortened(Scenario::RobotCurrentStep);
+    let before = s.run.clone();
+    for typed in ["-1e400", "1e400 mH", "3.39 kg"] {
+        let e = s.set("motor.inductance", typed).expect_err(typed);
+        assert!(e.contains("motor.inductance"), "{typed}: {e}");
+        assert!(s.run == before, "{typed}: nothing changed");
+    }
+    let e = s.set("motor.inductance", "3.39 kg").unwrap_err();
+    assert!(e.contains("kg") && e.contains('H'), "the unit is named: {e}");
+}

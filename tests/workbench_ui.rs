@@ -403,3 +403,40 @@ fn a_narrow_window_shows_the_workbench_one_part_at_a_time() {
     h.run();
     assert!(h.query_by_label("resistor").is_some());
 }
+
+/// Issue 18 §3.4: the workbench's number fields read numbers as the Lab does — an SI prefix on
+/// the field's unit, the decimal comma — and refuse an overflow naming the field.
+#[test]
+fn workbench_fields_read_units_prefixes_and_decimal_commas_and_refuse_overflow_by_name() {
+    let mut h = harness();
+    place(&mut h, "Modelica.Electrical.Analog.Basic.Resistor", (0.3, 0.3));
+    place(&mut h, "Modelica.Electrical.Analog.Basic.Inductor", (0.6, 0.3));
+    select(&mut h, "inductor");
+    type_into(&mut h, "inductor.L", "3.39 mH");
+    select(&mut h, "resistor");
+    type_into(&mut h, "resistor.R", "1,5");
+    type_into(&mut h, "Stop time", "100 ms");
+    let param = |h: &Harness<'static, AppState>, c: &str, p: &str| {
+        let comp = h.state().workbench.doc().component(c).expect("placed");
+        comp.params.iter().find(|q| q.name == p).expect("parameter").value.clone()
+    };
+    // typed in mH, kept in H: 3.39 mH = 3.39·10⁻³ H
+    assert_eq!(param(&h, "inductor", "L"), Ok(3.39e-3), "{:?}", h.state().workbench.messages);
+    assert_eq!(param(&h, "resistor", "R"), Ok(1.5), "{:?}", h.state().workbench.messages);
+    assert_eq!(h.state().workbench.doc().experiment().0, 0.1, "{:?}", h.state().workbench.messages);
+    // an overflow is refused by name and changes nothing
+    let before = h.state().workbench.doc().text();
+    type_into(&mut h, "Stop time", "-1e400");
+    let msg = h.state().workbench.messages.last().cloned().unwrap_or_default();
+    assert!(msg.starts_with("Stop time: '-1e400' is not a finite number"), "{msg}");
+    assert_eq!(h.state().workbench.doc().text(), before);
+    type_into(&mut h, "resistor.R", "-1e400");
+    let msg = h.state().workbench.messages.last().cloned().unwrap_or_default();
+    assert!(msg.starts_with("resistor.R: '-1e400' is not a finite number"), "{msg}");
+    assert_eq!(param(&h, "resistor", "R"), Ok(1.5));
+    // a wrong unit is named, with the unit the field takes
+    type_into(&mut h, "resistor.R", "2 H");
+    let msg = h.state().workbench.messages.last().cloned().unwrap_or_default();
+    assert!(msg.contains("resistor.R") && msg.contains("'H' is not"), "{msg}");
+    assert_eq!(param(&h, "resistor", "R"), Ok(1.5));
+}

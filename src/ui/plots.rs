@@ -29,7 +29,7 @@ pub fn baseline_colour(i: usize) -> Color32 {
 
 /// How to zoom and pan, shown above the plots.
 pub const PLOT_HINT: &str =
-    "drag: move the time cursor · Ctrl + scroll or pinch: zoom time · right-drag: box zoom · double-click: whole run";
+    "drag sideways: move the time cursor · drag up or down: scroll · Ctrl + scroll or pinch: zoom time · right-drag: box zoom · double-click: whole run";
 
 /// The plots' reduction of a trace to pixel columns (minimum and maximum per column): the
 /// report module's, shared with the exported figures.
@@ -206,7 +206,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     let t_end = state.run.t_end;
     let generation = state.generation;
     let limits = state.analysis.as_ref().map(|a| a.limits.as_slice()).unwrap_or(&[]);
-    let before_step = state.run.before_step_note();
+    let before_step = state.run.before_step_note().map(|_| ("arm drops".to_string(), note_end(state)));
     let mut actions: Vec<(String, FigureAction)> = Vec::new();
     let mut ranges: Vec<(String, Option<(f64, f64)>)> = Vec::new();
     egui::ScrollArea::vertical().id_salt("plots").show(ui, |ui| {
@@ -230,94 +230,44 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                     actions.push((key.clone(), a));
                 }
             });
-            let resp = Plot::new(("plot", name))
-                .height(h)
-                .link_axis(group, [true, false])
-                .link_cursor(group, [true, false])
-                .allow_drag(false)
-                .allow_scroll(false)
-                .allow_zoom([true, false])
-                .allow_boxed_zoom(true)
-                // on the panel colour: no extra layer of pixels (see `ui::panel_frame`)
-                .show_background(false)
-                .x_grid_spacer(nice_grid)
-                .y_grid_spacer(nice_grid)
-                .custom_x_axes(vec![AxisHints::new_x().label("time [s]").label_spacing(36.0..=48.0)])
-                .custom_y_axes(vec![AxisHints::new_y().label_spacing(16.0..=24.0).min_thickness(48.0)])
-                .label_formatter(move |hp| match hp {
-                    egui_plot::HoverPosition::NearDataPoint { plot_name, position, .. } => {
-                        Some(format!("{plot_name}\nt = {:.4} s\n{} {unit}", position.x, fmt_num(position.y)))
-                    }
-                    egui_plot::HoverPosition::Elsewhere { position } => {
-                        Some(format!("t = {:.4} s\n{} {unit}", position.x, fmt_num(position.y)))
-                    }
-                })
-                .show(ui, |pui| {
-                    let bounds = pui.plot_bounds();
-                    let zoomed = !pui.auto_bounds().x && bounds.is_valid();
-                    let range = if zoomed { (bounds.min()[0], bounds.max()[0]) } else { (0.0, t_end) };
-                    ranges.push((key.clone(), zoomed.then_some(range)));
-                    let columns = pui.transform().frame().width().max(100.0) as usize;
-                    if before_step.is_some() {
-                        pui.span(
-                            Span::new("arm drops", 0.0..=note_end(state))
-                                .fill(Color32::from_rgba_unmultiplied(128, 128, 128, 24))
-                                .border_width(0.0),
-                        );
-                    }
-                    for l in figure::limits_drawn(limits, name, &ch.values) {
-                        for sign in [1.0, -1.0] {
-                            pui.hline(
-                                HLine::new(format!("limit: {}", l.description), sign * l.channel_limit)
-                                    .color(colour(figure::LIMIT_RGB))
-                                    .style(LineStyle::dashed_dense())
-                                    .width(1.0),
-                            );
-                        }
-                    }
-                    pui.line(
-                        Line::new(
-                            format!("{name} (live)"),
-                            PlotPoints::from(cached_envelope(
-                                pui.ctx(),
-                                egui::Id::unique(("envelope live", name)),
-                                generation,
-                                (&res.times, &ch.values),
-                                range,
-                                columns,
-                            )),
-                        )
-                        .color(LIVE_COLOUR)
-                        .width(1.5),
-                    );
-                    for (i, p) in state.pinned.iter().enumerate() {
-                        if let Some(v) = p.channel(name) {
-                            pui.line(
-                                Line::new(
-                                    format!("baseline {}: {}", i + 1, p.label),
-                                    PlotPoints::from(cached_envelope(
-                                        pui.ctx(),
-                                        egui::Id::unique(("envelope baseline", i, name)),
-                                        p.id,
-                                        (&p.times, v),
-                                        range,
-                                        columns,
-                                    )),
-                                )
-                                .color(baseline_colour(i))
-                                .style(LineStyle::dashed_loose())
-                                .width(2.0),
-                            );
-                        }
-                    }
-                    pui.vline(VLine::new("time cursor", cursor).width(1.0));
-                    if pui.response().dragged_by(egui::PointerButton::Primary) || pui.response().clicked() {
-                        pui.pointer_coordinate().map(|p| p.x)
-                    } else {
-                        None
-                    }
-                });
-            if let Some(x) = resp.inner {
+            let mut traces = vec![Trace {
+                name: format!("{name} (live)"),
+                times: &res.times,
+                values: &ch.values,
+                style: TraceStyle::Live,
+                cache: Some((egui::Id::unique(("envelope live", name)), generation)),
+            }];
+            for (i, p) in state.pinned.iter().enumerate() {
+                if let Some(v) = p.channel(name) {
+                    traces.push(Trace {
+                        name: format!("baseline {}: {}", i + 1, p.label),
+                        times: &p.times,
+                        values: v,
+                        style: TraceStyle::Baseline(i),
+                        cache: Some((egui::Id::unique(("envelope baseline", i, name)), p.id)),
+                    });
+                }
+            }
+            let out = time_plot(
+                ui,
+                TimePlot {
+                    id: egui::Id::unique(("plot", name)),
+                    what: name,
+                    unit,
+                    height: h,
+                    group,
+                    t_end,
+                    traces,
+                    cursor: Some(cursor),
+                    limits: figure::limits_drawn(limits, name, &ch.values)
+                        .map(|l| (format!("limit: {}", l.description), l.channel_limit))
+                        .collect(),
+                    shaded: before_step.clone(),
+                    t63: None,
+                },
+            );
+            ranges.push((key.clone(), out.range));
+            if let Some(x) = out.scrub {
                 scrub = Some(x);
             }
         }
@@ -330,6 +280,225 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         state.cursor_s = x.clamp(0.0, state.run.t_end);
         state.playing = false;
     }
+}
+
+/// How a trace is drawn: the live run solid on top, a baseline dashed in its colour, a compared
+/// reference dotted.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TraceStyle {
+    /// The current run.
+    Live,
+    /// Pinned baseline `i`.
+    Baseline(usize),
+    /// A compared model's trace (the workbench's comparison).
+    Reference(Color32),
+}
+
+/// One trace of a [`time_plot`]: its legend name, samples, style and, to reuse its reduction to
+/// pixel columns between frames, a memory id with the generation of its data.
+pub struct Trace<'a> {
+    /// Legend name (`arm.position (live)`, `baseline 1: …`).
+    pub name: String,
+    /// Sample times [s].
+    pub times: &'a [f64],
+    /// Samples [unit of the plot].
+    pub values: &'a [f64],
+    /// How it is drawn.
+    pub style: TraceStyle,
+    /// (memory id, data generation) of its cached envelope; None: reduced every frame.
+    pub cache: Option<(egui::Id, u64)>,
+}
+
+/// Everything one time plot shows: the Scenarios' plots and the workbench's draw through it.
+pub struct TimePlot<'a> {
+    /// The plot's id (unique per plot).
+    pub id: egui::Id,
+    /// What it plots (its accessible label is `plot <what>`).
+    pub what: &'a str,
+    /// Unit of the values (the hover read-out's).
+    pub unit: &'a str,
+    /// Height [points].
+    pub height: f32,
+    /// The time-axis group the plot is linked in (zoom and cursor).
+    pub group: egui::Id,
+    /// End of the run [s]: the time range shown unzoomed is 0 … t_end.
+    pub t_end: f64,
+    /// The traces, drawn in order with the live one last (on top).
+    pub traces: Vec<Trace<'a>>,
+    /// The shared time cursor [s], if the plots have one (dragging sideways moves it).
+    pub cursor: Option<f64>,
+    /// Limit lines drawn at ± each value (label, value).
+    pub limits: Vec<(String, f64)>,
+    /// A shaded time span from 0 to the given time (label, end [s]).
+    pub shaded: Option<(String, f64)>,
+    /// The 63.2 % point of the step response (time [s], value), marked and labelled.
+    pub t63: Option<(f64, f64)>,
+}
+
+/// What one [`time_plot`] reports: a scrub of the time cursor and the visible time range.
+pub struct PlotOutcome {
+    /// The time [s] the pointer scrubbed the cursor to (a click or a sideways drag).
+    pub scrub: Option<f64>,
+    /// The visible time range when zoomed (None: the whole run).
+    pub range: Option<(f64, f64)>,
+}
+
+/// A tick label exact to its step (`0.05`, `0.10`, `0.15` with a step of 0.05, not `0.1` three
+/// times): as many decimals as the step needs, the exponent form for tiny or huge values.
+pub fn tick_label(value: f64, step: f64) -> String {
+    let step = if step.is_finite() && step > 0.0 { step } else { 1.0 };
+    let v = (value / step).round() * step;
+    if v == 0.0 {
+        return "0".into();
+    }
+    let decimals = (-step.log10() - 1e-9).ceil().max(0.0) as usize;
+    if decimals <= 5 && v.abs() < 1e6 {
+        format!("{v:.decimals$}")
+    } else {
+        fmt_num(v)
+    }
+}
+
+/// How a drag on a plot is read, decided once it has moved a few points: sideways scrubs the
+/// time cursor, up or down scrolls the page (a phone's swipe).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Gesture {
+    Scrub,
+    Scroll,
+}
+
+/// Points a drag moves before it is read as a scrub or a scroll.
+const GESTURE_SLOP: f32 = 6.0;
+
+/// Draws one time plot: nice ticks labelled exactly ([`nice_grid`], [`tick_label`]), the hover
+/// read-out with time and unit, the traces reduced to pixel columns, limit lines, the cursor,
+/// the 63.2 % mark; a click or a sideways drag scrubs the cursor, a vertical drag scrolls the
+/// page around the plot.
+pub fn time_plot(ui: &mut egui::Ui, p: TimePlot) -> PlotOutcome {
+    let unit = p.unit.to_string();
+    let hover_unit = unit.clone();
+    let axis_step = |mark: GridMark, _: &std::ops::RangeInclusive<f64>| tick_label(mark.value, mark.step_size);
+    let mut plot = Plot::new(p.id)
+        .height(p.height)
+        .link_axis(p.group, [true, false])
+        .allow_drag(false)
+        .allow_scroll(false)
+        .allow_zoom([true, false])
+        .allow_boxed_zoom(true)
+        // on the panel colour: no extra layer of pixels (see `ui::panel_frame`)
+        .show_background(false)
+        .x_grid_spacer(nice_grid)
+        .y_grid_spacer(nice_grid)
+        .custom_x_axes(vec![AxisHints::new_x()
+            .label("time [s]")
+            .label_spacing(36.0..=48.0)
+            .formatter(axis_step)])
+        .custom_y_axes(vec![AxisHints::new_y()
+            .label_spacing(16.0..=24.0)
+            .min_thickness(48.0)
+            .formatter(axis_step)])
+        .label_formatter(move |hp| match hp {
+            egui_plot::HoverPosition::NearDataPoint { plot_name, position, .. } => Some(format!(
+                "{plot_name}\nt = {:.4} s\n{} {hover_unit}",
+                position.x,
+                fmt_num(position.y)
+            )),
+            egui_plot::HoverPosition::Elsewhere { position } => {
+                Some(format!("t = {:.4} s\n{} {hover_unit}", position.x, fmt_num(position.y)))
+            }
+        });
+    if p.cursor.is_some() {
+        plot = plot.link_cursor(p.group, [true, false]);
+    }
+    let gesture_id = p.id.with("gesture");
+    let t_end = p.t_end;
+    let resp = plot.show(ui, |pui| {
+        let bounds = pui.plot_bounds();
+        let zoomed = !pui.auto_bounds().x && bounds.is_valid();
+        let range = if zoomed { (bounds.min()[0], bounds.max()[0]) } else { (0.0, t_end) };
+        let columns = pui.transform().frame().width().max(100.0) as usize;
+        if let Some((label, end)) = &p.shaded {
+            pui.span(
+                Span::new(label.clone(), 0.0..=*end)
+                    .fill(Color32::from_rgba_unmultiplied(128, 128, 128, 24))
+                    .border_width(0.0),
+            );
+        }
+        for (label, value) in &p.limits {
+            for sign in [1.0, -1.0] {
+                pui.hline(
+                    HLine::new(label.clone(), sign * value)
+                        .color(colour(figure::LIMIT_RGB))
+                        .style(LineStyle::dashed_dense())
+                        .width(1.0),
+                );
+            }
+        }
+        // baselines and references first, the live trace last, on top
+        let mut order: Vec<&Trace> = p.traces.iter().filter(|t| t.style != TraceStyle::Live).collect();
+        order.extend(p.traces.iter().filter(|t| t.style == TraceStyle::Live));
+        for t in order {
+            let points = match t.cache {
+                Some((id, generation)) => cached_envelope(pui.ctx(), id, generation, (t.times, t.values), range, columns),
+                None => envelope(t.times, t.values, range, columns),
+            };
+            let line = Line::new(t.name.clone(), PlotPoints::from(points));
+            pui.line(match t.style {
+                TraceStyle::Live => line.color(LIVE_COLOUR).width(1.5),
+                TraceStyle::Baseline(i) => line.color(baseline_colour(i)).style(LineStyle::dashed_loose()).width(2.0),
+                TraceStyle::Reference(c) => line.color(c).style(LineStyle::dotted_dense()).width(2.0),
+            });
+        }
+        if let Some((t63, y63)) = p.t63 {
+            pui.points(
+                egui_plot::Points::new(format!("63.2 % at t = {} s", fmt_num(t63)), vec![[t63, y63]])
+                    .radius(3.5)
+                    .color(LIVE_COLOUR),
+            );
+            pui.vline(VLine::new("63.2 % time", t63).style(LineStyle::dotted_dense()).width(1.0));
+        }
+        if let Some(cursor) = p.cursor {
+            pui.vline(VLine::new("time cursor", cursor).width(1.0));
+        }
+        let r = pui.response();
+        // a drag is a scrub or a scroll, decided by its first few points of travel
+        let gesture = if r.dragged_by(egui::PointerButton::Primary) {
+            let travel = pui.ctx().input(|i| match (i.pointer.press_origin(), i.pointer.latest_pos()) {
+                (Some(a), Some(b)) => b - a,
+                _ => egui::Vec2::ZERO,
+            });
+            let known = pui.ctx().data(|d| d.get_temp::<Gesture>(gesture_id));
+            let g = match known {
+                Some(g) if !r.drag_started() => Some(g),
+                _ if travel.length() < GESTURE_SLOP => None,
+                _ if travel.y.abs() > travel.x.abs() => Some(Gesture::Scroll),
+                _ => Some(Gesture::Scrub),
+            };
+            if let Some(g) = g {
+                pui.ctx().data_mut(|d| d.insert_temp(gesture_id, g));
+            }
+            g
+        } else {
+            pui.ctx().data_mut(|d| d.remove::<Gesture>(gesture_id));
+            None
+        };
+        let scrub = match gesture {
+            Some(Gesture::Scrub) => pui.pointer_coordinate().map(|q| q.x),
+            _ if r.clicked() => pui.pointer_coordinate().map(|q| q.x),
+            _ => None,
+        };
+        let scroll = (gesture == Some(Gesture::Scroll)).then(|| r.drag_delta());
+        (scrub.filter(|_| p.cursor.is_some()), scroll, zoomed.then_some(range))
+    });
+    let label = format!("plot {}", p.what);
+    resp.response
+        .widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::Image, true, &label));
+    let (scrub, scroll, range) = resp.inner;
+    if let Some(delta) = scroll {
+        // the page moves with the finger
+        ui.scroll_with_delta(egui::vec2(0.0, delta.y));
+    }
+    PlotOutcome { scrub, range }
 }
 
 /// Keeps each plot's visible x range for its export (`None`: the whole run).
@@ -356,7 +525,30 @@ fn note_end(state: &AppState) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::envelope;
+    use super::{envelope, tick_label};
+
+    #[test]
+    fn tick_labels_are_exact_to_their_step_and_never_repeat() {
+        // egui_plot's default rounds −log10(step) and wrote 0.05, 0.10, 0.15 as "0.1" three times
+        assert_eq!(tick_label(0.05, 0.05), "0.05");
+        assert_eq!(tick_label(0.1, 0.05), "0.10");
+        assert_eq!(tick_label(0.15000000000000002, 0.05), "0.15");
+        assert_eq!(tick_label(0.5, 0.5), "0.5");
+        assert_eq!(tick_label(-0.0, 0.5), "0");
+        assert_eq!(tick_label(2e-5, 1e-5), "0.00002");
+        assert_eq!(tick_label(2e-7, 1e-7), "2e-7");
+        assert_eq!(tick_label(75000.0, 5000.0), "75000");
+        for (lo, hi, base) in [(0.0, 0.3, 0.005), (-0.02, 0.41, 0.002), (0.0, 2.5e-4, 1e-6), (1.0, 1.0001, 1e-6), (-3e6, 4e6, 1e5)] {
+            let labels: Vec<String> = measbot_sim::report::ticks::ticks(lo, hi, base)
+                .into_iter()
+                .map(|t| tick_label(t.value, t.step))
+                .collect();
+            let mut unique = labels.clone();
+            unique.sort();
+            unique.dedup();
+            assert_eq!(unique.len(), labels.len(), "{lo}..{hi}: {labels:?}");
+        }
+    }
 
     fn sine(n: usize, dt: f64) -> (Vec<f64>, Vec<f64>) {
         let t: Vec<f64> = (0..n).map(|k| k as f64 * dt).collect();

@@ -5,6 +5,7 @@
 //! through a 75 kN/m spring.
 //!
 //! * [`params`]: every constant, derived from the data sheets, with its source and derivation.
+//! * [`quantity`]: the one reader of typed numbers (decimal comma, SI prefix, the field's unit).
 //! * [`elements`]: the component library (inertia, damper, spring, ideal gear R2T, mass,
 //!   constant force, resistor, inductor, EMF, sources; signal blocks and sensors).
 //! * [`robot`]: the robot's components (motor, belt, screw, arm, sources) built from elements.
@@ -37,6 +38,7 @@ pub mod error;
 pub mod lab;
 pub mod modelica;
 pub mod params;
+pub mod quantity;
 pub mod report;
 pub mod robot;
 pub mod scenario;

@@ -274,39 +274,41 @@ impl ParamInfo {
     }
 }
 
-/// Parses a number as people type it: `2.5e5`, the decimal comma `2,5e5`, digit groups separated
-/// by spaces, thin spaces, apostrophes or underscores (`300 000`, `1'000`), a leading `+`, and the
-/// minus sign `−`. A text with both a point and a comma is refused (which one is the decimal?),
-/// and so is a comma followed by exactly three digits after a nonzero whole part (`75,000`: 75 in
-/// Sweden, 75000 in England);
-/// and anything else that is not a number; the error names `key` and the text. `inf` and
-/// `NaN` parse, and the range checks refuse them with the allowed range.
+/// Parses a number as people type it ([`crate::quantity::plain_number`]: `2.5e5`, `2,5e5`,
+/// `300 000`, `−3`; `1.000,5` and `75,000` are refused as ambiguous). A parameter's value may
+/// carry its unit or the unit with an SI prefix (`motor.inductance` = `3.39 mH`, read by
+/// [`crate::quantity::read`]); another unit is refused naming the unit expected. Anything else is
+/// not a number; the error names `key` and the text. `inf`, `NaN` and overflow read as such, and
+/// the range checks refuse them with the allowed range.
 pub fn parse_number(key: &str, text: &str) -> Result<f64, SimError> {
-    let refuse = || -> SimError {
+    if let Some(v) = crate::quantity::plain_number(text) {
+        return Ok(v);
+    }
+    let not_a_number = || -> SimError {
         InvalidConfig::NotANumber {
             key: key.to_string(),
             value: text.to_string(),
         }
         .into()
     };
-    let cleaned: String = text
-        .trim()
-        .chars()
-        .filter(|c| !matches!(c, ' ' | '\u{2009}' | '\u{202f}' | '\u{a0}' | '\'' | '_'))
-        .map(|c| if c == '−' { '-' } else { c })
-        .collect();
-    if (cleaned.contains('.') && cleaned.contains(',')) || cleaned.matches(',').count() > 1 {
-        return Err(refuse());
+    let Ok(k) = key.parse::<ParamKey>() else {
+        return Err(not_a_number());
+    };
+    let unit = info_for(k).unit;
+    match crate::quantity::read(key, text, unit) {
+        Ok(v) => Ok(v),
+        Err(e) => match e.refusal {
+            crate::quantity::Refusal::WrongUnit(u) => Err(InvalidConfig::BadChoice {
+                key: key.to_string(),
+                value: u,
+                allowed: format!("the units {unit} or {unit} with an SI prefix (m, k, …)"),
+            }
+            .into()),
+            // a number with its unit that overflows: the range refuses it, as a plain one
+            crate::quantity::Refusal::NotFinite => Ok(f64::INFINITY),
+            crate::quantity::Refusal::NotANumber => Err(not_a_number()),
+        },
     }
-    if let Some((whole, frac)) = cleaned.split_once(',') {
-        let digits = |s: &str| !s.is_empty() && s.chars().all(|c| c.is_ascii_digit());
-        let whole = whole.trim_start_matches(['+', '-']);
-        // `0,125` is a decimal either way; `75,000` could be either
-        if frac.len() == 3 && digits(frac) && digits(whole) && !whole.starts_with('0') {
-            return Err(refuse());
-        }
-    }
-    cleaned.replace(',', ".").parse().map_err(|_| refuse())
 }
 
 /// Formats a number compactly for messages and fields (`75000`, `3.9`, `4.24115e-7`): at most

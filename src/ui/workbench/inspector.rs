@@ -102,6 +102,10 @@ fn model_parameters_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
             ui.label(egui::RichText::new(&name).strong());
             match value {
                 Ok(v) => {
+                    let n = name.clone();
+                    number_field(ui, wb, &format!("#model_parameter {name}"), &name, v, "", move |wb, x| {
+                        wb.edit(Change::Model, |d| d.set_model_parameter(&n, x)).ok();
+                    });
                     let label = format!("{name} slider");
                     let n = name.clone();
                     value_slider(ui, wb, &label, v, None, move |d, x| d.set_model_parameter(&n, x));
@@ -121,13 +125,16 @@ fn model_parameters_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
             wb.field_text.insert(key.into(), text.clone());
         }
         if ui.button("Declare").clicked() || (r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter))) {
-            match text.split_once('=').map(|(n, v)| (n.trim().to_string(), v.trim().parse::<f64>())) {
-                Some((n, Ok(v))) => {
-                    if wb.edit(Change::Model, |d| d.add_model_parameter(&n, v)).is_ok() {
-                        wb.field_text.remove(key);
+            match text.split_once('=').map(|(n, v)| (n.trim().to_string(), v)) {
+                Some((n, v)) => match measbot_sim::quantity::read(&n, v, "") {
+                    Ok(v) => {
+                        if wb.edit(Change::Model, |d| d.add_model_parameter(&n, v)).is_ok() {
+                            wb.field_text.remove(key);
+                        }
                     }
-                }
-                _ => wb.messages.push(format!("'{text}': write name = value, e.g. Rhalf = 0.8")),
+                    Err(e) => wb.messages.push(e.to_string()),
+                },
+                None => wb.messages.push(format!("'{text}': write name = value, e.g. Rhalf = 0.8")),
             }
         }
     });
@@ -226,8 +233,7 @@ fn param_row(ui: &mut egui::Ui, wb: &mut WorkbenchState, comp: &str, kind: &Kind
         }
         let enter = r.lost_focus() || ui.input(|i| i.key_pressed(egui::Key::Enter)) && r.has_focus();
         if enter && wb.field_text.contains_key(&key) {
-            let t = text.trim().to_string();
-            wb.edit(Change::Model, |d| d.set_param_text(comp, &p.name, &t)).ok();
+            apply_param_text(wb, comp, &p.name, &p.unit, text.trim());
             wb.field_text.remove(&key);
         }
         ui.label(measbot_sim::modelica::msl::pretty_unit(&p.unit));
@@ -283,6 +289,56 @@ fn param_row(ui: &mut egui::Ui, wb: &mut WorkbenchState, comp: &str, kind: &Kind
     ui.add_space(4.0);
 }
 
+/// Applies the text typed into parameter `param` of `comp` (unit `unit`): a number as every
+/// field reads it ([`measbot_sim::quantity::read`]: `3.39 mH`, `1,5`), or else a Modelica
+/// expression (`2*Rhalf`). A number that overflows, or a number with a wrong unit that is no
+/// expression either, is refused with the one message naming the field.
+fn apply_param_text(wb: &mut WorkbenchState, comp: &str, param: &str, unit: &str, text: &str) {
+    use measbot_sim::quantity::{read, Refusal};
+    let field = format!("{comp}.{param}");
+    match read(&field, text, unit) {
+        Ok(v) => {
+            wb.edit(Change::Model, |d| d.set_param(comp, param, v)).ok();
+        }
+        Err(e) if e.refusal == Refusal::NotFinite => wb.messages.push(e.to_string()),
+        Err(e) => {
+            if measbot_sim::modelica::parse_expression(text).is_ok() {
+                // the edit's own refusal (an unknown name, an array) goes to the messages
+                wb.edit(Change::Model, |d| d.set_param_text(comp, param, text)).ok();
+            } else {
+                wb.messages.push(e.to_string());
+            }
+        }
+    }
+}
+
+/// A number field over `value` [`unit`] under `key` in `wb.field_text` until Enter or focus
+/// leaves it, then read by the one reader and handed to `set`; `label` is its accessible name.
+/// A refusal goes to the messages.
+fn number_field(
+    ui: &mut egui::Ui,
+    wb: &mut WorkbenchState,
+    key: &str,
+    label: &str,
+    value: f64,
+    unit: &str,
+    set: impl FnOnce(&mut WorkbenchState, f64),
+) {
+    let mut text = wb.field_text.get(key).cloned().unwrap_or_else(|| fmt_num(value));
+    let r = ui.add(egui::TextEdit::singleline(&mut text).desired_width(90.0));
+    r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::TextInput, true, label));
+    if r.changed() {
+        wb.field_text.insert(key.to_string(), text.clone());
+    }
+    if r.lost_focus() && wb.field_text.contains_key(key) {
+        match measbot_sim::quantity::read(label, &text, unit) {
+            Ok(v) => set(wb, v),
+            Err(e) => wb.messages.push(e.to_string()),
+        }
+        wb.field_text.remove(key);
+    }
+}
+
 /// "Check model": the counts, the states and why, every problem naming its component.
 pub fn check_ui(ui: &mut egui::Ui, wb: &WorkbenchState) {
     ui.heading("Check model");
@@ -316,12 +372,13 @@ pub fn check_ui(ui: &mut egui::Ui, wb: &WorkbenchState) {
         ui.separator();
         ui.label(
             egui::RichText::new(if wb.stale {
-                "Time constants (stale: of the last good model)"
+                "Poles of the linearised model (stale: of the last good model)"
             } else {
-                "Time constants and modes"
+                "Poles of the linearised model"
             })
             .strong(),
         );
+        ui.add(egui::Label::new(egui::RichText::new(measbot_sim::workbench::POLES_VS_LAB).small().weak()).wrap());
         if run.poles.is_empty() {
             ui.weak("no dynamic state");
         }

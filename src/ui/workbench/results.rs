@@ -3,18 +3,19 @@
 //! difference per signal.
 
 use crate::figures::{workbench_key, FigureAction};
-use crate::ui::plots::{baseline_colour, envelope, figure_buttons, legend_entry, nice_grid, LIVE_COLOUR};
+use crate::ui::plots::{baseline_colour, figure_buttons, legend_entry, time_plot, TimePlot, Trace, TraceStyle, LIVE_COLOUR};
 use crate::workbench::{Change, CompareTarget, WorkbenchState};
 use egui::Color32;
-use egui_plot::{AxisHints, Line, LineStyle, Plot, PlotPoints};
 use measbot_sim::params::fmt_num;
 use measbot_sim::scenario::Scenario;
+use measbot_sim::workbench::{ShaftTest, WorkbenchRun, POLES_VS_LAB};
 
 /// The reference's colour in the plots.
 pub const REFERENCE_COLOUR: Color32 = crate::ui::plots::colour(measbot_sim::report::figure::REFERENCE_RGB);
 
 /// The experiment's fields and the comparison picker.
 pub fn controls_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
+    shaft_test_ui(ui, wb);
     ui.horizontal_wrapped(|ui| {
         let (stop, interval) = wb.doc().experiment();
         for (label, key, value) in [("Stop time", "#stop", stop), ("Interval", "#interval", interval)] {
@@ -26,12 +27,12 @@ pub fn controls_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
                 wb.field_text.insert(key.into(), text.clone());
             }
             if r.lost_focus() && wb.field_text.contains_key(key) {
-                match text.trim().parse::<f64>() {
+                match measbot_sim::quantity::read(label, &text, "s") {
                     Ok(v) => {
                         let (s, i) = if key == "#stop" { (v, interval) } else { (stop, v) };
                         wb.edit(Change::Model, |d| d.set_experiment(s, i)).ok();
                     }
-                    Err(_) => wb.messages.push(format!("{label}: '{text}' is not a number of seconds")),
+                    Err(e) => wb.messages.push(e.to_string()),
                 }
                 wb.field_text.remove(key);
             }
@@ -149,6 +150,57 @@ pub fn controls_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
     }
 }
 
+/// Task 1's experiment switch: the model as built, the shaft held, the shaft free; the chosen
+/// experiment's poles and why there is no run.
+fn shaft_test_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
+    wb.refresh_shaft_test();
+    ui.horizontal_wrapped(|ui| {
+        ui.label("Task 1 experiment:");
+        for t in ShaftTest::ALL {
+            let r = ui.selectable_label(wb.shaft_test == t, t.label()).on_hover_text(t.explanation());
+            r.widget_info(|| egui::WidgetInfo::selected(egui::accesskit::Role::Button, true, wb.shaft_test == t, t.label()));
+            if r.clicked() && wb.shaft_test != t {
+                wb.set_shaft_test(t);
+            }
+        }
+    });
+    if wb.shaft_test == ShaftTest::AsBuilt {
+        return;
+    }
+    ui.add(
+        egui::Label::new(
+            egui::RichText::new(format!("{} — your diagram stays as it is", wb.shaft_test.explanation()))
+                .small()
+                .weak(),
+        )
+        .wrap(),
+    );
+    match &wb.shaft_run {
+        Some((_, Ok(run))) => {
+            let poles: Vec<String> = run.poles.iter().map(|p| p.describe()).collect();
+            ui.add(
+                egui::Label::new(egui::RichText::new(format!("poles of this experiment: {}", poles.join("; "))).small())
+                    .wrap(),
+            )
+            .on_hover_text(POLES_VS_LAB);
+        }
+        Some((_, Err(e))) => {
+            ui.add(egui::Label::new(egui::RichText::new(e).color(ui.visuals().error_fg_color)).wrap());
+        }
+        None => {}
+    }
+}
+
+/// The step response of variable `name` of `run` in words: the 63.2 % and rise times, and the
+/// scenarios' step metrics (peak, overshoot, settling).
+fn step_readout_ui(ui: &mut egui::Ui, run: &WorkbenchRun, name: &str) {
+    let Some(s) = run.steps.iter().find(|s| s.variable == name) else { return };
+    ui.add(egui::Label::new(egui::RichText::new(s.describe()).small()).wrap());
+    if let (Some(m), Some(_)) = (&s.metrics, s.t63_s) {
+        ui.add(egui::Label::new(egui::RichText::new(m.summary()).small().weak()).wrap());
+    }
+}
+
 /// What the plots' buttons asked for in one frame and their visible ranges, carried out by
 /// [`PlotRequests::apply`] once the workbench is no longer borrowed.
 #[derive(Default)]
@@ -169,8 +221,12 @@ impl PlotRequests {
 
 /// The plots of the last good run; `marks` are the plots marked for the report.
 pub fn plots_ui(ui: &mut egui::Ui, wb: &WorkbenchState, marks: &[String], requests: &mut PlotRequests) {
-    let Some(run) = &wb.run else {
-        ui.weak("nothing simulated yet: build a model that checks");
+    let Some(run) = wb.shown_run() else {
+        if wb.shaft_test == ShaftTest::AsBuilt {
+            ui.weak("nothing simulated yet: build a model that checks");
+        } else {
+            ui.weak(format!("no {} run: see the message under the experiment switch", wb.shaft_test.label()));
+        }
         return;
     };
     if wb.stale {
@@ -187,7 +243,11 @@ pub fn plots_ui(ui: &mut egui::Ui, wb: &WorkbenchState, marks: &[String], reques
     egui::ScrollArea::vertical().id_salt("wb_plots").show(ui, |ui| {
         for ch in &sim.channels {
             let unit = ch.unit;
-            let reference = wb.comparison.iter().find(|c| c.ours == ch.name);
+            // the comparison is of the model as built, on its samples
+            let reference = wb
+                .comparison
+                .iter()
+                .find(|c| c.ours == ch.name && wb.shaft_test == ShaftTest::AsBuilt);
             ui.horizontal_wrapped(|ui| {
                 ui.strong(measbot_sim::signals::with_unit(&ch.name, unit));
                 legend_entry(ui, LIVE_COLOUR, false, "live");
@@ -204,58 +264,59 @@ pub fn plots_ui(ui: &mut egui::Ui, wb: &WorkbenchState, marks: &[String], reques
                     requests.actions.push((key, a));
                 }
             });
-            Plot::new(("wb_plot", &ch.name))
-                .height(h)
-                .link_axis(group, [true, false])
-                .allow_drag(false)
-                .allow_scroll(false)
-                .allow_zoom([true, false])
-                .show_background(false)
-                .x_grid_spacer(nice_grid)
-                .y_grid_spacer(nice_grid)
-                .custom_x_axes(vec![AxisHints::new_x().label("time [s]")])
-                .custom_y_axes(vec![AxisHints::new_y().min_thickness(48.0)])
-                .show(ui, |pui| {
-                    let columns = pui.transform().frame().width().max(100.0) as usize;
-                    let bounds = pui.plot_bounds();
-                    let zoomed = !pui.auto_bounds().x && bounds.is_valid();
-                    let range = if zoomed { (bounds.min()[0], bounds.max()[0]) } else { (0.0, t_end) };
-                    requests.ranges.push((workbench_key(&ch.name), zoomed.then_some(range)));
-                    for (i, (label, base)) in wb.pinned.iter().enumerate() {
-                        if let Some(b) = base.channels.iter().find(|c| c.name == ch.name) {
-                            pui.line(
-                                Line::new(
-                                    format!("baseline {}: {label}", i + 1),
-                                    PlotPoints::from(envelope(&base.times, &b.values, range, columns)),
-                                )
-                                .color(baseline_colour(i))
-                                .style(LineStyle::dashed_loose())
-                                .width(2.0),
-                            );
-                        }
-                    }
-                    if let Some(r) = reference {
-                        let name = wb.compare_with.as_ref().map_or("reference".to_string(), |s| s.name());
-                        pui.line(
-                            Line::new(
-                                format!("{name}: {}", r.theirs),
-                                PlotPoints::from(envelope(&sim.times, &r.reference, range, columns)),
-                            )
-                            .color(REFERENCE_COLOUR)
-                            .style(LineStyle::dotted_dense())
-                            .width(2.0),
-                        );
-                    }
-                    // the live trace last, on top of the reference it may coincide with
-                    pui.line(
-                        Line::new(
-                            format!("{} (live)", ch.name),
-                            PlotPoints::from(envelope(&sim.times, &ch.values, range, columns)),
-                        )
-                        .color(LIVE_COLOUR)
-                        .width(1.5),
-                    );
+            step_readout_ui(ui, run, &ch.name);
+            let mut traces = Vec::new();
+            for (i, (label, base)) in wb.pinned.iter().enumerate() {
+                if let Some(b) = base.channels.iter().find(|c| c.name == ch.name) {
+                    traces.push(Trace {
+                        name: format!("baseline {}: {label}", i + 1),
+                        times: &base.times,
+                        values: &b.values,
+                        style: TraceStyle::Baseline(i),
+                        cache: None,
+                    });
+                }
+            }
+            if let Some(r) = reference {
+                let name = wb.compare_with.as_ref().map_or("reference".to_string(), |s| s.name());
+                traces.push(Trace {
+                    name: format!("{name}: {}", r.theirs),
+                    times: &sim.times,
+                    values: &r.reference,
+                    style: TraceStyle::Reference(REFERENCE_COLOUR),
+                    cache: None,
                 });
+            }
+            traces.push(Trace {
+                name: format!("{} (live)", ch.name),
+                times: &sim.times,
+                values: &ch.values,
+                style: TraceStyle::Live,
+                cache: None,
+            });
+            // the 63.2 % point of the step response, on the trace
+            let t63 = run
+                .steps
+                .iter()
+                .find(|s| s.variable == ch.name)
+                .and_then(|s| s.t63_s.map(|t| (s.step_time_s + t, s.initial + (1.0 - (-1.0f64).exp()) * (s.final_value - s.initial))));
+            let out = time_plot(
+                ui,
+                TimePlot {
+                    id: egui::Id::unique(("wb_plot", &ch.name)),
+                    what: &ch.name,
+                    unit,
+                    height: h,
+                    group,
+                    t_end,
+                    traces,
+                    cursor: None,
+                    limits: Vec::new(),
+                    shaded: None,
+                    t63,
+                },
+            );
+            requests.ranges.push((workbench_key(&ch.name), out.range));
         }
     });
 }

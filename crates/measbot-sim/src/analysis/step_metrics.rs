@@ -69,9 +69,12 @@ pub fn compute(res: &SimResult, step_time: f64) -> Option<StepMetrics> {
 
 /// The metrics of one channel; None when the run lacks it or has no samples after the step.
 pub fn compute_for(res: &SimResult, signal: Signal, step_time: f64) -> Option<StepMetrics> {
-    let (name, unit) = (signal.name(), signal.unit());
-    let y = res.signal(signal)?;
-    let t = &res.times;
+    compute_series(signal.name(), signal.unit(), &res.times, res.signal(signal)?, step_time)
+}
+
+/// The metrics of samples `y` at times `t` of a variable `name` [`unit`] (a workbench
+/// model's variable); None without samples after the step.
+pub fn compute_series(name: &str, unit: &str, t: &[f64], y: &[f64], step_time: f64) -> Option<StepMetrics> {
     let k0 = t.iter().position(|&tt| tt >= step_time)?;
     if y.len() - k0 < 5 {
         return None;

@@ -6,7 +6,7 @@
 //! `75 kN/m` or `75 N/mm` for N/m, `3.39 mH` for H); anything else is refused with a message
 //! naming the unit expected.
 
-use crate::params::{fmt_num, parse_number};
+use crate::params::fmt_num;
 
 /// How far a student's value may be from measbot's.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -155,93 +155,6 @@ fn unit_text(v: f64, unit: &str) -> String {
     }
 }
 
-/// SI prefixes a typed unit may carry, with their factors.
-const PREFIXES: &[(&str, f64)] = &[
-    ("n", 1e-9),
-    ("µ", 1e-6),
-    ("μ", 1e-6),
-    ("u", 1e-6),
-    ("m", 1e-3),
-    ("c", 1e-2),
-    ("k", 1e3),
-    ("M", 1e6),
-    ("G", 1e9),
-];
-
-/// A unit as compared: no spaces or multiplication signs, `^2` as `²`, `ohm` as `Ω`.
-fn normalise(unit: &str) -> String {
-    unit.replace("ohm", "Ω")
-        .replace("Ohm", "Ω")
-        .replace("^2", "²")
-        .chars()
-        .filter(|c| !matches!(c, ' ' | '·' | '*' | '⋅' | '.'))
-        .collect()
-}
-
-/// The factor from `typed` to `expected` when `typed` is `expected` or `expected` with an SI
-/// prefix on its numerator and/or denominator.
-fn unit_factor(typed: &str, expected: &str) -> Option<f64> {
-    let (t, e) = (normalise(typed), normalise(expected));
-    if t == e {
-        return Some(1.0);
-    }
-    let split = |s: &str| -> (String, Option<String>) {
-        match s.split_once('/') {
-            Some((n, d)) => (n.to_string(), Some(d.to_string())),
-            None => (s.to_string(), None),
-        }
-    };
-    let ((tn, td), (en, ed)) = (split(&t), split(&e));
-    let part = |typed: &str, expected: &str| -> Option<f64> {
-        if typed == expected {
-            return Some(1.0);
-        }
-        PREFIXES
-            .iter()
-            .find(|(p, _)| typed.strip_prefix(p) == Some(expected))
-            .map(|(_, f)| *f)
-    };
-    let num = part(&tn, &en)?;
-    let den = match (td, ed) {
-        (None, None) => 1.0,
-        (Some(a), Some(b)) => part(&a, &b)?,
-        _ => return None,
-    };
-    Some(num / den)
-}
-
 /// Reads a number with an optional unit (`2.95 ms`, `2,95e-3 s`, `75 kN/m`) as a value in
-/// `expected` units; the error names the quantity, the text and the unit expected.
-pub fn read_value(quantity: &str, text: &str, expected: &str) -> Result<f64, String> {
-    let text = text.trim();
-    // every prefix that reads as a number, longest first; the rest is the unit. Digit groups may
-    // be separated by spaces (`75 000`), so `−339 1/s` also reads as −3391 with the unit `/s`:
-    // the longest reading whose unit is the expected one wins
-    let mut readings: Vec<(f64, &str)> = text
-        .char_indices()
-        .skip(1)
-        .map(|(i, _)| i)
-        .chain(std::iter::once(text.len()))
-        .filter_map(|i| parse_number(quantity, &text[..i]).ok().map(|v| (v, text[i..].trim())))
-        .collect();
-    readings.reverse();
-    let Some(&(_, first_unit)) = readings.first() else {
-        return Err(format!(
-            "{quantity}: '{text}' is not a number (type e.g. 1.5e-3, with or without the unit {})",
-            unit_name(expected)
-        ));
-    };
-    for (v, unit) in &readings {
-        let factor = if unit.is_empty() { Some(1.0) } else { unit_factor(unit, expected) };
-        if let Some(f) = factor {
-            if !v.is_finite() {
-                return Err(format!("{quantity}: '{text}' is not a finite number"));
-            }
-            return Ok(v * f);
-        }
-    }
-    Err(format!(
-        "{quantity}: the unit '{first_unit}' is not {} (or it with an SI prefix such as m or k)",
-        unit_name(expected)
-    ))
-}
+/// `expected` units: the one reader of every number field ([`crate::quantity`]).
+pub use crate::quantity::read_value;

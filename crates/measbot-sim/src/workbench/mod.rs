@@ -42,4 +42,6 @@ pub use document::{orthogonal_route, Document, EditError, Kind, ParamView, Place
 pub use edit::{check_experiment, PORT_PICK_RADIUS};
 pub use history::{Editor, UNDO_DEPTH};
 pub use placement::{Placement, ICON_HALF};
-pub use run::{limit_variables, simulate, simulate_composed, time_constants, Pole, WorkbenchRun};
+pub use run::{
+    limit_variables, simulate, simulate_composed, step_time, time_constants, Pole, ShaftTest, StepReadout, WorkbenchRun, POLES_VS_LAB,
+};

@@ -1,0 +1,128 @@
+//! The time plots of both tabs, drawn by one function (`ui::plots::time_plot`): tick labels
+//! exact to their step, the hover read-out with its unit, the 63.2 % mark in the workbench, and
+//! on a touch screen a vertical swipe that scrolls the page while a sideways drag scrubs.
+
+use egui_kittest::kittest::Queryable;
+use egui_kittest::Harness;
+use measbot::state::AppState;
+use measbot_sim::scenario::Scenario;
+
+mod support;
+use support::pointer::drag;
+
+fn harness(w: f32, h: f32) -> Harness<'static, AppState> {
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(w, h))
+        .with_max_steps(64)
+        .build_ui_state(
+            |ui, state: &mut AppState| measbot::ui::show(ui, state),
+            AppState::new(Scenario::RobotCurrentStep),
+        );
+    h.run();
+    h
+}
+
+/// Every text painted in the last frame, with its rectangle on screen.
+fn painted_texts(h: &Harness<'static, AppState>) -> Vec<(egui::Rect, String)> {
+    fn walk(shape: &egui::Shape, out: &mut Vec<(egui::Rect, String)>) {
+        match shape {
+            egui::Shape::Text(t) => out.push((t.galley.rect.translate(t.pos.to_vec2()), t.galley.text().to_string())),
+            egui::Shape::Vec(v) => v.iter().for_each(|s| walk(s, out)),
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    for s in &h.output().shapes {
+        walk(&s.shape, &mut out);
+    }
+    out
+}
+
+/// The tick labels around plot `rect`: (the y axis's, the x axis's), each a list of texts that
+/// read as numbers, left of the plot area and below it.
+fn tick_labels(h: &Harness<'static, AppState>, rect: egui::Rect) -> (Vec<String>, Vec<String>) {
+    let numeric = |s: &str| s.trim().replace('−', "-").parse::<f64>().is_ok();
+    let texts = painted_texts(h);
+    let y: Vec<String> = texts
+        .iter()
+        .filter(|(r, s)| numeric(s) && r.center().x < rect.left() + 50.0 && r.center().y > rect.top() && r.center().y < rect.bottom())
+        .map(|(_, s)| s.clone())
+        .collect();
+    let x: Vec<String> = texts
+        .iter()
+        .filter(|(r, s)| numeric(s) && r.center().y > rect.bottom() - 30.0 && r.center().y < rect.bottom() + 30.0 && r.center().x > rect.left() + 50.0 && r.center().x < rect.right())
+        .map(|(_, s)| s.clone())
+        .collect();
+    (y, x)
+}
+
+fn distinct(labels: &[String]) -> bool {
+    let mut s = labels.to_vec();
+    s.sort();
+    s.dedup();
+    s.len() == labels.len()
+}
+
+/// Issue 18 §3.8: the workbench's plots label their ticks once each, read the value under the
+/// pointer with its unit, and mark the 63.2 % point of the step response.
+#[test]
+fn a_workbench_plot_reads_out_values_with_units_and_labels_each_tick_once() {
+    let mut h = harness(1440.0, 900.0);
+    h.state_mut().workbench.open_scenario(Scenario::MotorLockedRotor).expect("opens");
+    h.get_by_label("Workbench").click();
+    h.run();
+    let run = h.state().workbench.run.clone().expect("simulated");
+    let ch = run.simulation.channels.iter().find(|c| c.name.ends_with(".i")).expect("a current plotted").clone();
+    let rect = h.get_by_label(&format!("plot {}", ch.name)).rect();
+    let (y, x) = tick_labels(&h, rect);
+    assert!(y.len() >= 3 && x.len() >= 3, "ticks on both axes: y {y:?}, x {x:?}");
+    assert!(distinct(&y), "y tick labels repeat: {y:?}");
+    assert!(distinct(&x), "x tick labels repeat: {x:?}");
+    // hovering shows time and value with the unit
+    h.hover_at(rect.center());
+    h.run();
+    let shown: Vec<String> = painted_texts(&h).into_iter().map(|(_, s)| s).collect();
+    assert!(
+        shown.iter().any(|s| s.contains("t = ") && s.contains(" s\n") && s.trim_end().ends_with(&format!(" {}", ch.unit))),
+        "a read-out with the unit {}: {shown:?}",
+        ch.unit
+    );
+    // the 63.2 % time is said under the plot's name and marked on the trace
+    let step = run.steps.iter().find(|s| s.variable == ch.name).expect("a readout");
+    let t63 = step.t63_s.expect("a step response");
+    let said = format!("63.2 % time {} ms", measbot_sim::params::fmt_num(t63 * 1e3));
+    assert!(h.query_by_label_contains(&said).is_some(), "{said}");
+}
+
+/// Issue 18 §3.6: on a plot a vertical swipe scrolls the page (it scrubbed the time before) and
+/// a sideways drag scrubs the time cursor.
+#[test]
+fn a_vertical_swipe_on_a_plot_scrolls_and_a_sideways_drag_scrubs() {
+    let mut h = harness(1440.0, 900.0);
+    // every channel shown: more plots than fit, so the page scrolls
+    for (_, on) in h.state_mut().shown.iter_mut() {
+        *on = true;
+    }
+    h.run();
+    let label = "plot motor.current";
+    let before = h.get_by_label(label).rect();
+    let t0 = h.state().cursor_s;
+    let from = before.center();
+    drag(&mut h, from, from - egui::vec2(0.0, 120.0));
+    h.run();
+    let after = h.get_by_label(label).rect();
+    assert_eq!(h.state().cursor_s, t0, "a vertical swipe does not move the time cursor");
+    assert!(
+        after.top() < before.top() - 60.0,
+        "the page scrolled with the finger: {} → {}",
+        before.top(),
+        after.top()
+    );
+    // sideways: the cursor follows to the time under the pointer
+    let r = after;
+    let (a, b) = (egui::pos2(r.left() + 0.3 * r.width(), r.center().y), egui::pos2(r.left() + 0.7 * r.width(), r.center().y));
+    drag(&mut h, a, b);
+    h.run();
+    assert!(h.state().cursor_s > t0 + 0.1, "scrubbed: {} → {}", t0, h.state().cursor_s);
+    assert_eq!(h.get_by_label(label).rect().top(), after.top(), "a sideways drag does not scroll");
+}
