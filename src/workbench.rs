@@ -637,7 +637,10 @@ impl WorkbenchState {
             if let Some(e) = check.errors().next() {
                 return Err(format!("{}: {} {}", test.label(), e.element, e.text));
             }
-            let model = check.model.as_ref().ok_or_else(|| format!("{}: the copy could not be imported", test.label()))?;
+            let model = check
+                .model
+                .as_ref()
+                .ok_or_else(|| format!("{}: the copy could not be imported", test.label()))?;
             let outputs: Vec<String> = self.outputs.iter().filter(|o| model.output(o).is_ok()).cloned().collect();
             let (stop, interval) = doc.experiment();
             workbench::simulate_composed(model, check.system.as_ref(), &outputs, stop, interval)

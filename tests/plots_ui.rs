@@ -11,13 +11,10 @@ mod support;
 use support::pointer::drag;
 
 fn harness(w: f32, h: f32) -> Harness<'static, AppState> {
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(w, h))
-        .with_max_steps(64)
-        .build_ui_state(
-            |ui, state: &mut AppState| measbot::ui::show(ui, state),
-            AppState::new(Scenario::RobotCurrentStep),
-        );
+    let mut h = Harness::builder().with_size(egui::vec2(w, h)).with_max_steps(64).build_ui_state(
+        |ui, state: &mut AppState| measbot::ui::show(ui, state),
+        AppState::new(Scenario::RobotCurrentStep),
+    );
     h.run();
     h
 }
@@ -50,7 +47,13 @@ fn tick_labels(h: &Harness<'static, AppState>, rect: egui::Rect) -> (Vec<String>
         .collect();
     let x: Vec<String> = texts
         .iter()
-        .filter(|(r, s)| numeric(s) && r.center().y > rect.bottom() - 30.0 && r.center().y < rect.bottom() + 30.0 && r.center().x > rect.left() + 50.0 && r.center().x < rect.right())
+        .filter(|(r, s)| {
+            numeric(s)
+                && r.center().y > rect.bottom() - 30.0
+                && r.center().y < rect.bottom() + 30.0
+                && r.center().x > rect.left() + 50.0
+                && r.center().x < rect.right()
+        })
         .map(|(_, s)| s.clone())
         .collect();
     (y, x)
@@ -67,14 +70,30 @@ fn distinct(labels: &[String]) -> bool {
 /// pointer with its unit, and mark the 63.2 % point of the step response.
 #[test]
 fn a_workbench_plot_reads_out_values_with_units_and_labels_each_tick_once() {
-    let mut h = harness(1440.0, 900.0);
+    // tall enough for the current's plot to be wholly in view
+    let mut h = harness(1440.0, 1400.0);
     h.state_mut().workbench.open_scenario(Scenario::MotorLockedRotor).expect("opens");
     h.get_by_label("Workbench").click();
     h.run();
     let run = h.state().workbench.run.clone().expect("simulated");
-    let ch = run.simulation.channels.iter().find(|c| c.name.ends_with(".i")).expect("a current plotted").clone();
+    let ch = run
+        .simulation
+        .channels
+        .iter()
+        .find(|c| c.name.ends_with(".i"))
+        .expect("a current plotted")
+        .clone();
     let rect = h.get_by_label(&format!("plot {}", ch.name)).rect();
     let (y, x) = tick_labels(&h, rect);
+    let all = painted_texts(&h);
+    eprintln!(
+        "rect {rect:?}; {} texts: {:?}",
+        all.len(),
+        all.iter()
+            .filter(|(r, _)| r.intersects(rect.expand(80.0)))
+            .take(40)
+            .collect::<Vec<_>>()
+    );
     assert!(y.len() >= 3 && x.len() >= 3, "ticks on both axes: y {y:?}, x {x:?}");
     assert!(distinct(&y), "y tick labels repeat: {y:?}");
     assert!(distinct(&x), "x tick labels repeat: {x:?}");
@@ -83,7 +102,9 @@ fn a_workbench_plot_reads_out_values_with_units_and_labels_each_tick_once() {
     h.run();
     let shown: Vec<String> = painted_texts(&h).into_iter().map(|(_, s)| s).collect();
     assert!(
-        shown.iter().any(|s| s.contains("t = ") && s.contains(" s\n") && s.trim_end().ends_with(&format!(" {}", ch.unit))),
+        shown
+            .iter()
+            .any(|s| s.contains("t = ") && s.contains(" s\n") && s.trim_end().ends_with(&format!(" {}", ch.unit))),
         "a read-out with the unit {}: {shown:?}",
         ch.unit
     );
@@ -104,25 +125,40 @@ fn a_vertical_swipe_on_a_plot_scrolls_and_a_sideways_drag_scrubs() {
         *on = true;
     }
     h.run();
-    let label = "plot motor.current";
+    // the first plot wholly in view
+    let label = ["arm.position", "motor.speed", "spring.force", "motor.current", "belt.force"]
+        .iter()
+        .map(|n| format!("plot {n}"))
+        .find(|l| {
+            h.query_by_label(l)
+                .is_some_and(|n| n.rect().bottom() < 880.0 && n.rect().top() > 0.0)
+        })
+        .expect("a plot in view");
+    let label = label.as_str();
+    let r = h.get_by_label(label).rect();
+    let t_end = h.state().run.t_end;
+    // sideways: the cursor follows to the time under the pointer, and the page stays
+    let (a, b) = (
+        egui::pos2(r.left() + 0.3 * r.width(), r.center().y),
+        egui::pos2(r.left() + 0.7 * r.width(), r.center().y),
+    );
+    drag(&mut h, a, b);
+    h.run();
+    // the pointer ends at 70 % of the plot's width: about 70 % of the run (the axis has margins)
+    let t1 = h.state().cursor_s;
+    assert!((t1 - 0.7 * t_end).abs() < 0.15 * t_end, "scrubbed to {t1} s of {t_end} s");
     let before = h.get_by_label(label).rect();
-    let t0 = h.state().cursor_s;
+    assert_eq!(before.top(), r.top(), "a sideways drag does not scroll");
+    // up: the page scrolls with the finger, the cursor stays
     let from = before.center();
     drag(&mut h, from, from - egui::vec2(0.0, 120.0));
     h.run();
     let after = h.get_by_label(label).rect();
-    assert_eq!(h.state().cursor_s, t0, "a vertical swipe does not move the time cursor");
+    assert_eq!(h.state().cursor_s, t1, "a vertical swipe does not move the time cursor");
     assert!(
         after.top() < before.top() - 60.0,
         "the page scrolled with the finger: {} → {}",
         before.top(),
         after.top()
     );
-    // sideways: the cursor follows to the time under the pointer
-    let r = after;
-    let (a, b) = (egui::pos2(r.left() + 0.3 * r.width(), r.center().y), egui::pos2(r.left() + 0.7 * r.width(), r.center().y));
-    drag(&mut h, a, b);
-    h.run();
-    assert!(h.state().cursor_s > t0 + 0.1, "scrubbed: {} → {}", t0, h.state().cursor_s);
-    assert_eq!(h.get_by_label(label).rect().top(), after.top(), "a sideways drag does not scroll");
 }

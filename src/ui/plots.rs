@@ -260,6 +260,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                     traces,
                     cursor: Some(cursor),
                     limits: figure::limits_drawn(limits, name, &ch.values)
+                        .into_iter()
                         .map(|l| (format!("limit: {}", l.description), l.channel_limit))
                         .collect(),
                     shaded: before_step.clone(),
@@ -496,7 +497,7 @@ pub fn time_plot(ui: &mut egui::Ui, p: TimePlot) -> PlotOutcome {
     let (scrub, scroll, range) = resp.inner;
     if let Some(delta) = scroll {
         // the page moves with the finger
-        ui.scroll_with_delta(egui::vec2(0.0, delta.y));
+        ui.scroll_with_delta_animation(egui::vec2(0.0, delta.y), egui::style::ScrollAnimation::none());
     }
     PlotOutcome { scrub, range }
 }
@@ -538,7 +539,13 @@ mod tests {
         assert_eq!(tick_label(2e-5, 1e-5), "0.00002");
         assert_eq!(tick_label(2e-7, 1e-7), "2e-7");
         assert_eq!(tick_label(75000.0, 5000.0), "75000");
-        for (lo, hi, base) in [(0.0, 0.3, 0.005), (-0.02, 0.41, 0.002), (0.0, 2.5e-4, 1e-6), (1.0, 1.0001, 1e-6), (-3e6, 4e6, 1e5)] {
+        for (lo, hi, base) in [
+            (0.0, 0.3, 0.005),
+            (-0.02, 0.41, 0.002),
+            (0.0, 2.5e-4, 1e-6),
+            (1.0, 1.0001, 1e-6),
+            (-3e6, 4e6, 1e5),
+        ] {
             let labels: Vec<String> = measbot_sim::report::ticks::ticks(lo, hi, base)
                 .into_iter()
                 .map(|t| tick_label(t.value, t.step))

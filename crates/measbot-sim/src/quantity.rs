@@ -229,7 +229,10 @@ mod tests {
         }
         let e = read("inductor.L", "3.39 kg", "H").unwrap_err();
         assert_eq!(e.refusal, Refusal::WrongUnit("kg".into()));
-        assert!(e.to_string().contains("inductor.L") && e.to_string().contains("'kg' is not H"), "{e}");
+        assert!(
+            e.to_string().contains("inductor.L") && e.to_string().contains("'kg' is not H"),
+            "{e}"
+        );
         let e = read("resistor.R", "abc", "Ohm").unwrap_err();
         assert_eq!(e.refusal, Refusal::NotANumber);
         assert!(e.to_string().contains("resistor.R: 'abc' is not a number"), "{e}");

@@ -178,11 +178,8 @@ fn shaft_test_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
     match &wb.shaft_run {
         Some((_, Ok(run))) => {
             let poles: Vec<String> = run.poles.iter().map(|p| p.describe()).collect();
-            ui.add(
-                egui::Label::new(egui::RichText::new(format!("poles of this experiment: {}", poles.join("; "))).small())
-                    .wrap(),
-            )
-            .on_hover_text(POLES_VS_LAB);
+            ui.add(egui::Label::new(egui::RichText::new(format!("poles of this experiment: {}", poles.join("; "))).small()).wrap())
+                .on_hover_text(POLES_VS_LAB);
         }
         Some((_, Err(e))) => {
             ui.add(egui::Label::new(egui::RichText::new(e).color(ui.visuals().error_fg_color)).wrap());
@@ -194,7 +191,9 @@ fn shaft_test_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
 /// The step response of variable `name` of `run` in words: the 63.2 % and rise times, and the
 /// scenarios' step metrics (peak, overshoot, settling).
 fn step_readout_ui(ui: &mut egui::Ui, run: &WorkbenchRun, name: &str) {
-    let Some(s) = run.steps.iter().find(|s| s.variable == name) else { return };
+    let Some(s) = run.steps.iter().find(|s| s.variable == name) else {
+        return;
+    };
     ui.add(egui::Label::new(egui::RichText::new(s.describe()).small()).wrap());
     if let (Some(m), Some(_)) = (&s.metrics, s.t63_s) {
         ui.add(egui::Label::new(egui::RichText::new(m.summary()).small().weak()).wrap());
@@ -225,7 +224,10 @@ pub fn plots_ui(ui: &mut egui::Ui, wb: &WorkbenchState, marks: &[String], reques
         if wb.shaft_test == ShaftTest::AsBuilt {
             ui.weak("nothing simulated yet: build a model that checks");
         } else {
-            ui.weak(format!("no {} run: see the message under the experiment switch", wb.shaft_test.label()));
+            ui.weak(format!(
+                "no {} run: see the message under the experiment switch",
+                wb.shaft_test.label()
+            ));
         }
         return;
     };
@@ -295,11 +297,10 @@ pub fn plots_ui(ui: &mut egui::Ui, wb: &WorkbenchState, marks: &[String], reques
                 cache: None,
             });
             // the 63.2 % point of the step response, on the trace
-            let t63 = run
-                .steps
-                .iter()
-                .find(|s| s.variable == ch.name)
-                .and_then(|s| s.t63_s.map(|t| (s.step_time_s + t, s.initial + (1.0 - (-1.0f64).exp()) * (s.final_value - s.initial))));
+            let t63 = run.steps.iter().find(|s| s.variable == ch.name).and_then(|s| {
+                s.t63_s
+                    .map(|t| (s.step_time_s + t, s.initial + (1.0 - (-1.0f64).exp()) * (s.final_value - s.initial)))
+            });
             let out = time_plot(
                 ui,
                 TimePlot {

@@ -2,8 +2,8 @@
 //! the one import, composer and solver layer (`measbot-cli simulate --model` runs the same).
 
 use super::document::{Document, EditError};
-use crate::analysis::StepMetrics;
 use crate::analysis::limits::{check_signals, LimitCheck};
+use crate::analysis::StepMetrics;
 use crate::compose::System;
 use crate::error::SimError;
 use crate::modelica::msl::ClassRole;
@@ -138,6 +138,19 @@ impl StepReadout {
     /// Measures the step response of `values` at `times` after a step at `step_time_s`.
     pub fn measure(variable: &str, unit: &str, times: &[f64], values: &[f64], step_time_s: f64) -> StepReadout {
         let n = times.len().min(values.len());
+        if n == 0 {
+            return StepReadout {
+                variable: variable.to_string(),
+                unit: unit.to_string(),
+                step_time_s,
+                initial: 0.0,
+                final_value: 0.0,
+                t63_s: None,
+                rise_s: None,
+                settled: false,
+                metrics: None,
+            };
+        }
         let (t, y) = (&times[..n], &values[..n]);
         let k0 = t.iter().position(|&x| x >= step_time_s).unwrap_or(n);
         let initial = if k0 > 0 && t[k0.min(n - 1)] > step_time_s {
@@ -166,7 +179,7 @@ impl StepReadout {
         };
         let t63_s = crossing(1.0 - (-1.0f64).exp());
         let rise_s = crossing(0.9).zip(crossing(0.1)).map(|(hi, lo)| hi - lo);
-        let tail = t.iter().position(|&x| x >= t[n.saturating_sub(1)] - 0.1 * (t[n.saturating_sub(1)] - step_time_s));
+        let tail = t.iter().position(|&x| x >= t[n - 1] - 0.1 * (t[n - 1] - step_time_s));
         let settled = moved && tail.is_some_and(|k| (final_value - y[k]).abs() <= 0.02 * change.abs());
         StepReadout {
             variable: variable.to_string(),
@@ -186,7 +199,11 @@ impl StepReadout {
         let n = crate::params::fmt_num;
         let ms = |v: Option<f64>| v.map_or("—".to_string(), |s| format!("{} ms", n(s * 1e3)));
         let Some(t63) = self.t63_s else {
-            return format!("{}: no step response (it does not change after the step at {} s)", self.variable, n(self.step_time_s));
+            return format!(
+                "{}: no step response (it does not change after the step at {} s)",
+                self.variable,
+                n(self.step_time_s)
+            );
         };
         let mut text = format!(
             "{}: 63.2 % time {} after the step at {} s, rise (10–90 %) {}, from {} to {} {}",
@@ -666,7 +683,10 @@ mod shaft_tests {
         let mut d = Document::new("Lab", "Circuit");
         add(&mut d, "Modelica.Electrical.Analog.Basic.Resistor", [0.0, 0.0]);
         let e = d.shaft_test(ShaftTest::LockedRotor).expect_err("no EMF");
-        assert!(e.to_string().contains("RotationalEMF") && e.to_string().contains("Lab.Circuit"), "{e}");
+        assert!(
+            e.to_string().contains("RotationalEMF") && e.to_string().contains("Lab.Circuit"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -674,7 +694,10 @@ mod shaft_tests {
         // y = 2·(1 − e^(−(t − 0.1)/τ)) after a step at 0.1 s, τ = 0.02 s
         let tau = 0.02;
         let t: Vec<f64> = (0..=20_000).map(|k| k as f64 * 1e-5).collect();
-        let y: Vec<f64> = t.iter().map(|&t| if t < 0.1 { 0.0 } else { 2.0 * (1.0 - (-(t - 0.1) / tau).exp()) }).collect();
+        let y: Vec<f64> = t
+            .iter()
+            .map(|&t| if t < 0.1 { 0.0 } else { 2.0 * (1.0 - (-(t - 0.1) / tau).exp()) })
+            .collect();
         let s = StepReadout::measure("x", "m", &t, &y, 0.1);
         assert!((s.t63_s.expect("t63") - tau).abs() < 1e-8, "{:?}", s.t63_s);
         // 10 → 90 %: τ·ln(0.9/0.1) = τ·ln 9
