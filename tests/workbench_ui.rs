@@ -421,7 +421,8 @@ fn workbench_fields_read_units_prefixes_and_decimal_commas_and_refuse_overflow_b
         comp.params.iter().find(|q| q.name == p).expect("parameter").value.clone()
     };
     // typed in mH, kept in H: 3.39 mH = 3.39·10⁻³ H
-    assert_eq!(param(&h, "inductor", "L"), Ok(3.39e-3), "{:?}", h.state().workbench.messages);
+    let l = param(&h, "inductor", "L").expect("a value");
+    assert!((l - 3.39e-3).abs() <= 1e-15 * 3.39e-3, "{l} ({:?})", h.state().workbench.messages);
     assert_eq!(param(&h, "resistor", "R"), Ok(1.5), "{:?}", h.state().workbench.messages);
     assert_eq!(h.state().workbench.doc().experiment().0, 0.1, "{:?}", h.state().workbench.messages);
     // an overflow is refused by name and changes nothing

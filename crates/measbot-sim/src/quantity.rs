@@ -179,7 +179,8 @@ pub fn read(field: &str, text: &str, unit: &str) -> Result<f64, QuantityError> {
     for (v, typed) in &readings {
         let factor = if typed.is_empty() { Some(1.0) } else { unit_factor(typed, unit) };
         if let Some(f) = factor {
-            let value = v * f;
+            // dividing by an exact power of ten keeps `3.39 mH` the double nearest 3.39e-3
+            let value = if f < 1.0 { v / (1.0 / f).round() } else { v * f };
             if !value.is_finite() {
                 return Err(refuse(Refusal::NotFinite));
             }
