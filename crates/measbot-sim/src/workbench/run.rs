@@ -691,9 +691,10 @@ mod shaft_tests {
 
     #[test]
     fn the_step_readout_of_a_first_order_response_has_its_closed_forms() {
-        // y = 2·(1 − e^(−(t − 0.1)/τ)) after a step at 0.1 s, τ = 0.02 s
+        // y = 2·(1 − e^(−(t − 0.1)/τ)) after a step at 0.1 s, τ = 0.02 s, run to 1 s: 45 τ after
+        // the step, so the last sample is the final value (e^−45 ≈ 3e-20)
         let tau = 0.02;
-        let t: Vec<f64> = (0..=20_000).map(|k| k as f64 * 1e-5).collect();
+        let t: Vec<f64> = (0..=100_000).map(|k| k as f64 * 1e-5).collect();
         let y: Vec<f64> = t
             .iter()
             .map(|&t| if t < 0.1 { 0.0 } else { 2.0 * (1.0 - (-(t - 0.1) / tau).exp()) })
