@@ -190,7 +190,7 @@ impl StepReadout {
             t63_s,
             rise_s,
             settled,
-            metrics: crate::analysis::step_metrics::compute_series(variable, unit, t, y, step_time_s),
+            metrics: crate::analysis::step_metrics::metrics_of(variable, unit, t, y, step_time_s),
         }
     }
 
