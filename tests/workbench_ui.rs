@@ -659,6 +659,7 @@ fn tab_focus_is_scrolled_into_view_and_ringed() {
     // the panel scrolled to follow the focus (so the test met widgets out of view)
     let now = h.get_by_label(&first_label).rect();
     assert!(now.top() < first.top() - 100.0, "{first_label}: {first:?} → {now:?}");
+}
 
 /// Issue 18 §3.4: the workbench's number fields read numbers as the Lab does — an SI prefix on
 /// the field's unit, the decimal comma — and refuse an overflow naming the field.
