@@ -123,7 +123,11 @@ impl AppState {
                 Ok(doc) => {
                     // measbot's model goes over the student's: theirs is kept aside (and Undo
                     // brings it back)
-                    self.lab.build = if matches!(setup.target, Target::Measbots(_)) { student } else { None };
+                    self.lab.build = if matches!(setup.target, Target::Measbots(_)) {
+                        student
+                    } else {
+                        None
+                    };
                     self.workbench.open_document(doc);
                     self.mode = Mode::Workbench;
                 }

@@ -627,7 +627,24 @@ impl WorkbenchState {
     /// Compares the edited subsystem of the student's build package (or, in a test model, the
     /// one the step builds) with measbot's, both on one test bench ("Compare with measbot's",
     /// part by part); the signals are shown as the comparison until the next change.
-    pub fn compare_part_with_measbots(&mut self) -> Result<measbot_sim::workbench::compare::PartComparison, String> {
+    pub fn compare_part_with_measbots(&mut self) {
+        match self.part_comparison() {
+            Ok(c) => {
+                self.messages.push(format!(
+                    "{} against measbot's {}: {}; largest difference {:.3e} of the signal's peak",
+                    c.student,
+                    c.part.name(),
+                    c.bench,
+                    c.largest_relative_difference()
+                ));
+                self.comparison = c.signals;
+            }
+            Err(e) => self.messages.push(e),
+        }
+    }
+
+    /// The comparison [`WorkbenchState::compare_part_with_measbots`] shows, or why there is none.
+    pub fn part_comparison(&self) -> Result<measbot_sim::workbench::compare::PartComparison, String> {
         use measbot_sim::workbench::{compare, decomposition, starters};
         let p = measbot_sim::params::Parameters::default();
         let step = starters::step_of(self.doc()).ok_or("compare part by part: open a model of your RobotLab package first")?;
@@ -639,21 +656,7 @@ impl WorkbenchState {
         })?;
         let class = decomposition::find_part(self.doc(), part, &p)
             .ok_or_else(|| format!("compare part by part: your package has no model of {} yet", part.name()))?;
-        let current_source = step == starters::BuildStep::Task4CurrentSource;
-        let r = compare::part(self.doc(), &class, part, current_source, &p);
-        match &r {
-            Ok(c) => {
-                self.comparison = c.signals.clone();
-                self.messages.push(format!(
-                    "{class} against measbot's {}: {}; largest difference {:.3e} of the signal's peak",
-                    part.name(),
-                    c.bench,
-                    c.largest_relative_difference()
-                ));
-            }
-            Err(e) => self.messages.push(e.clone()),
-        }
-        r
+        compare::part(self.doc(), &class, part, step == starters::BuildStep::Task4CurrentSource, &p)
     }
 }
 

@@ -79,7 +79,9 @@ fn preparation9_task3_task4_keep_the_students_motor() {
     // the Check panel reads the decomposition: the motor's other elements are missing
     let check_text: Vec<String> = h.state().workbench.check.findings.iter().map(|f| f.text.clone()).collect();
     assert!(
-        check_text.iter().any(|t| t.contains("Task 3 (figure 1.3)") && t.contains("EMF, torque constant k_τ")),
+        check_text
+            .iter()
+            .any(|t| t.contains("Task 3 (figure 1.3)") && t.contains("EMF, torque constant k_τ")),
         "{check_text:?}"
     );
 

@@ -83,14 +83,13 @@ fn a_new_student_does_the_first_three_steps_and_keeps_the_answers() {
     press(&mut h, "measbot's answer: 001 S1 Prep. 1");
     h.get_by_label_contains("Both storages");
 
-    // step 3, Preparation 2 · 001 S1 Prep. 2: the block diagram in the workbench
+    // step 3, Preparation 2 · 001 S1 Prep. 2: the block diagram is the student's to build — the
+    // starter has its inputs and scopes, not the gains
     open_step(&mut h, "Preparation 2 · 001 S1 Prep. 2 — The motor as a block diagram");
-    press(&mut h, "Open Preparation 1's block diagram in the workbench");
+    press(&mut h, "Build the block diagram in the workbench");
     assert_eq!(h.state().mode, Mode::Workbench);
-    assert!(
-        h.state().workbench.doc().components().iter().any(|c| c.name == "invL"),
-        "the 1/L gain of the block diagram"
-    );
+    let names: Vec<String> = h.state().workbench.doc().components().into_iter().map(|c| c.name).collect();
+    assert!(names.iter().any(|n| n == "um") && !names.iter().any(|n| n == "invL"), "{names:?}");
     h.get_by_label("Lab").click();
     h.run();
     type_answer(&mut h, "answer: Preparation 2 · 001 S1 Prep. 2", "integrators i and w");

@@ -73,6 +73,17 @@ pub fn controls_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
         if let Some(p) = picked {
             wb.set_compare(p);
         }
+        // the student's build path: their subsystem against measbot's, on one test bench
+        if wb.is_build_package()
+            && ui
+                .button("Compare part with measbot's")
+                .on_hover_text(
+                    "your motor, belt or screw and arm alone on a test bench, against measbot's on the same bench (until the next change)",
+                )
+                .clicked()
+        {
+            wb.compare_part_with_measbots();
+        }
         if ui
             .button("Pin baseline")
             .on_hover_text("keep this run to compare later ones with (dashed)")

@@ -150,7 +150,7 @@ impl Document {
         }
         // the student's build path: the decomposition of the step's model, as advice (it never
         // stops a model that simulates)
-        if let (Some(_), Some(step)) = (&model, super::starters::step_of(self)) {
+        if let Some(step) = super::starters::step_of(self) {
             for f in super::decomposition::check(self, step, &crate::params::Parameters::default()).findings {
                 findings.push(Finding {
                     severity: Severity::Warning,

@@ -150,7 +150,13 @@ impl PartComparison {
     pub fn largest_relative_difference(&self) -> f64 {
         self.signals
             .iter()
-            .map(|c| if c.reference_peak > 0.0 { c.largest_difference / c.reference_peak } else { c.largest_difference })
+            .map(|c| {
+                if c.reference_peak > 0.0 {
+                    c.largest_difference / c.reference_peak
+                } else {
+                    c.largest_difference
+                }
+            })
             .fold(0.0, f64::max)
     }
 }
@@ -161,7 +167,14 @@ impl PartComparison {
 /// input flange by the motor's stall torque k_τ·3.9 A (times the belt's r_2/r_1 at the screw),
 /// stepped at 0.01 s, the belt's output carrying the screw's inertia J_s. Returns the bench's
 /// path, its stop time [s] and what it does.
-fn bench(d: &mut Document, class: &str, name: &str, part: Part, current_source: bool, p: &Parameters) -> Result<(String, f64, String), EditError> {
+fn bench(
+    d: &mut Document,
+    class: &str,
+    name: &str,
+    part: Part,
+    current_source: bool,
+    p: &Parameters,
+) -> Result<(String, f64, String), EditError> {
     // the part's connectors by kind: its pins (p before n), its rotational flanges (input first)
     let (ports, _) = d.subsystem_interface(class);
     let named = |kind: fn(&PortKind) -> bool, first: &str| -> Vec<String> {
@@ -171,7 +184,16 @@ fn bench(d: &mut Document, class: &str, name: &str, part: Part, current_source: 
     };
     let pins = named(|k| *k == PortKind::Pin, "p");
     let flanges = named(|k| *k == PortKind::Flange(Domain::Rotational), "flange_a");
-    let needs = |what: &str, ok: bool| if ok { Ok(()) } else { Err(EditError::new(class, format!("the test bench needs {what} as connectors of the subsystem"))) };
+    let needs = |what: &str, ok: bool| {
+        if ok {
+            Ok(())
+        } else {
+            Err(EditError::new(
+                class,
+                format!("the test bench needs {what} as connectors of the subsystem"),
+            ))
+        }
+    };
     match part {
         Part::Motor => needs("two pins and a rotational flange", pins.len() >= 2 && !flanges.is_empty())?,
         Part::Belt => needs("two rotational flanges", flanges.len() >= 2)?,
@@ -186,21 +208,40 @@ fn bench(d: &mut Document, class: &str, name: &str, part: Part, current_source: 
     let (stop, text) = match part {
         Part::Motor => {
             let (src, path_s, param, value) = if current_source {
-                ("currentStep", "Modelica.Electrical.Analog.Sources.StepCurrent", "I", p.get(K::InputCurrent))
+                (
+                    "currentStep",
+                    "Modelica.Electrical.Analog.Sources.StepCurrent",
+                    "I",
+                    p.get(K::InputCurrent),
+                )
             } else {
-                ("voltageStep", "Modelica.Electrical.Analog.Sources.StepVoltage", "V", p.get(K::InputVoltage))
+                (
+                    "voltageStep",
+                    "Modelica.Electrical.Analog.Sources.StepVoltage",
+                    "V",
+                    p.get(K::InputVoltage),
+                )
             };
             build(
                 d,
                 vec![
                     (src, path_s, [-60.0, 0.0], 3, false, vec![(param, value), ("startTime", 0.01)]),
-                    ("ground", "Modelica.Electrical.Analog.Basic.Ground", [-60.0, -40.0], 0, false, vec![]),
+                    (
+                        "ground",
+                        "Modelica.Electrical.Analog.Basic.Ground",
+                        [-60.0, -40.0],
+                        0,
+                        false,
+                        vec![],
+                    ),
                 ],
                 &[],
             )?;
-            d.connect(&format!("{src}.p"), &pin(0))?;
-            d.connect(&format!("{src}.n"), &pin(1))?;
-            d.connect(&format!("{src}.n"), "ground.p")?;
+            // a StepVoltage drives its current out of p, MSL's StepCurrent out of n
+            let (out, back) = if current_source { ("n", "p") } else { ("p", "n") };
+            d.connect(&format!("{src}.{out}"), &pin(0))?;
+            d.connect(&format!("{src}.{back}"), &pin(1))?;
+            d.connect(&format!("{src}.{back}"), "ground.p")?;
             (
                 0.1,
                 format!(
@@ -219,8 +260,22 @@ fn bench(d: &mut Document, class: &str, name: &str, part: Part, current_source: 
             build(
                 d,
                 vec![
-                    ("torqueStep", "Modelica.Blocks.Sources.Step", [-90.0, 0.0], 0, false, vec![("height", torque), ("startTime", 0.01)]),
-                    ("torque", "Modelica.Mechanics.Rotational.Sources.Torque", [-50.0, 0.0], 0, false, vec![]),
+                    (
+                        "torqueStep",
+                        "Modelica.Blocks.Sources.Step",
+                        [-90.0, 0.0],
+                        0,
+                        false,
+                        vec![("height", torque), ("startTime", 0.01)],
+                    ),
+                    (
+                        "torque",
+                        "Modelica.Mechanics.Rotational.Sources.Torque",
+                        [-50.0, 0.0],
+                        0,
+                        false,
+                        vec![],
+                    ),
                 ],
                 &[("torqueStep.y", "torque.tau")],
             )?;
@@ -228,7 +283,14 @@ fn bench(d: &mut Document, class: &str, name: &str, part: Part, current_source: 
             if part == Part::Belt {
                 build(
                     d,
-                    vec![("load", "Modelica.Mechanics.Rotational.Components.Inertia", [50.0, 0.0], 0, false, vec![("J", p.get(K::ScrewInertia))])],
+                    vec![(
+                        "load",
+                        "Modelica.Mechanics.Rotational.Components.Inertia",
+                        [50.0, 0.0],
+                        0,
+                        false,
+                        vec![("J", p.get(K::ScrewInertia))],
+                    )],
                     &[],
                 )?;
                 d.connect(&flange(1), "load.flange_a")?;
@@ -241,7 +303,11 @@ fn bench(d: &mut Document, class: &str, name: &str, part: Part, current_source: 
                     crate::params::fmt_num(torque),
                     crate::params::fmt_num(p.get(K::InputCurrent)),
                     if part == Part::Belt { "" } else { " through the belt's r_2/r_1" },
-                    if part == Part::Belt { ", the screw's inertia J_s on flange_b" } else { "" }
+                    if part == Part::Belt {
+                        ", the screw's inertia J_s on flange_b"
+                    } else {
+                        ""
+                    }
                 ),
             )
         }

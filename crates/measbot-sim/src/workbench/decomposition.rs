@@ -185,7 +185,7 @@ impl Element {
             E::ArmSpring => (K::ArmSpringStiffness, "arm spring"),
             E::ArmMass => (K::ArmMass, "arm mass"),
             E::ArmFriction => (K::ArmFriction, "arm friction"),
-            E::Gravity => (K::ArmMass, "the arm's weight"),
+            E::Gravity => (K::ArmMass, "arm's weight"),
             E::CurrentSource => (K::InputCurrent, "current source"),
         }
     }
@@ -350,19 +350,19 @@ pub fn check(doc: &Document, step: BuildStep, p: &Parameters) -> Decomposition {
         class: class.clone(),
         ..Default::default()
     };
-    let model = match import_file(doc.file(), Some(&class), &[]) {
-        Ok(m) => m,
-        Err(e) => {
-            out.findings.push(Finding {
-                severity: Severity::Error,
-                element: e.element.clone(),
-                text: format!("the decomposition cannot be read until the model imports: {}", e.problem),
-            });
-            return out;
-        }
-    };
     let mut tree = Vec::new();
     instances(doc.file(), &class, "", &mut tree, 0);
+    // the components from the import (flattened as simulated), else read off the diagrams (a
+    // plan's blank subsystems do not import: their connectors are open)
+    let imported = import_file(doc.file(), Some(&class), &[]);
+    let comps: Vec<Comp> = match &imported {
+        Ok(m) => m
+            .components
+            .iter()
+            .map(|c| (c.name.clone(), c.class.role, c.params.clone()))
+            .collect(),
+        Err(_) => from_diagrams(doc, &class, &tree),
+    };
     // the model declaring each flattened component: its longest instance prefix's
     let holder = |name: &str| -> String {
         tree.iter()
@@ -376,7 +376,7 @@ pub fn check(doc: &Document, step: BuildStep, p: &Parameters) -> Decomposition {
             classes.push(c.clone());
         }
     }
-    out.holdings = identify(&model, &holder, &classes, &class, p);
+    out.holdings = identify(&comps, &holder, &classes, &class, p);
     // the part of each model: most of its elements', else its name's
     for c in &classes {
         let part = if *c == class && !tree.is_empty() {
@@ -386,8 +386,45 @@ pub fn check(doc: &Document, step: BuildStep, p: &Parameters) -> Decomposition {
         };
         out.parts.push((c.clone(), part));
     }
-    findings(&mut out, &model, doc.file(), step);
+    findings(&mut out, &comps, imported.as_ref().map_err(|e| e.to_string()), doc.file(), step);
     out.findings.sort_by_key(|f| f.severity != Severity::Error);
+    out
+}
+
+/// A component of the flattened model: its name, class role and parameter values.
+type Comp = (String, ClassRole, Vec<(&'static str, f64)>);
+
+/// The table components of `class` and of the models under it (`tree`), by flattened name,
+/// as their diagrams show them (parameters that evaluate).
+fn from_diagrams(doc: &Document, class: &str, tree: &[(String, String)]) -> Vec<Comp> {
+    let mut out = Vec::new();
+    let top = (String::new(), class.to_string());
+    for (prefix, model) in std::iter::once(&top).chain(tree) {
+        let mut d = doc.clone();
+        if d.open_class(model).is_err() {
+            continue;
+        }
+        for c in d.components() {
+            let super::document::Kind::Table(t) = c.kind else { continue };
+            if matches!(t.role, ClassRole::Connector(_)) {
+                continue;
+            }
+            let params = t
+                .params
+                .iter()
+                .filter_map(|spec| {
+                    let v = c.params.iter().find(|v| v.name == spec.name)?.value.clone().ok()?;
+                    Some((spec.name, v))
+                })
+                .collect();
+            let name = if prefix.is_empty() {
+                c.name.clone()
+            } else {
+                format!("{prefix}.{}", c.name)
+            };
+            out.push((name, t.role, params));
+        }
+    }
     out
 }
 
@@ -407,14 +444,14 @@ fn majority(parts: impl Iterator<Item = Part>) -> Option<Part> {
 
 /// Takes each component for a data-sheet element: by class and value first, then by class and
 /// the part of the model it sits in.
-fn identify(model: &ImportedModel, holder: &dyn Fn(&str) -> String, classes: &[String], top: &str, p: &Parameters) -> Vec<Holding> {
+fn identify(comps: &[Comp], holder: &dyn Fn(&str) -> String, classes: &[String], top: &str, p: &Parameters) -> Vec<Holding> {
     let mut out: Vec<Holding> = Vec::new();
     let mut pending = Vec::new();
-    for c in &model.components {
-        let value_of = |param: &str| c.params.iter().find(|(n, _)| *n == param).map(|(_, v)| *v);
+    for (name, role, params) in comps {
+        let value_of = |param: &str| params.iter().find(|(n, _)| *n == param).map(|(_, v)| *v);
         let fits: Vec<(Element, f64)> = Element::ALL
             .iter()
-            .filter_map(|e| e.parameter(c.class.role).map(|param| (*e, value_of(param).unwrap_or(f64::NAN))))
+            .filter_map(|e| e.parameter(*role).map(|param| (*e, value_of(param).unwrap_or(f64::NAN))))
             .collect();
         if fits.is_empty() {
             continue;
@@ -423,17 +460,17 @@ fn identify(model: &ImportedModel, holder: &dyn Fn(&str) -> String, classes: &[S
             let d = e.datasheet_value(p);
             v.is_finite() && d != 0.0 && (v.abs() / d - 1.0).abs() <= 0.02
         });
-        let class = holder(&c.name);
+        let class = holder(name);
         match by_value {
             Some((e, v)) => out.push(Holding {
                 element: *e,
-                component: c.name.clone(),
+                component: name.clone(),
                 class,
                 value: *v,
                 datasheet: e.datasheet_value(p),
                 by_value: true,
             }),
-            None => pending.push((c.name.clone(), class, fits)),
+            None => pending.push((name.clone(), class, fits)),
         }
     }
     // the rest by the part of their model (by what was recognised there, else by its name)
@@ -530,19 +567,87 @@ enum Rule {
 }
 
 const RULES: &[Rule] = &[
-    Rule::Same(E::TorqueConstant, "flange", E::RotorInertia, "flange_a", "the EMF drives the rotor: its flange and the rotor inertia J_m are one shaft"),
-    Rule::Grounded(E::MotorFriction, E::RotorInertia, "the motor's friction is a damper between the rotor's shaft and a Fixed"),
-    Rule::Same(E::SmallDiscInertia, "flange_a", E::RotorInertia, "flange_a", "the motor drives the belt: the motor's shaft is the small disc's"),
-    Rule::Grounded(E::SmallDiscFriction, E::SmallDiscInertia, "the small disc's friction is a damper between its shaft and a Fixed"),
-    Rule::Same(E::SmallDiscGear, "flangeR", E::SmallDiscInertia, "flange_a", "the small disc turns its IdealGearR2T (flangeR)"),
-    Rule::Between(E::BeltStiffness, (E::SmallDiscGear, "flangeT"), (E::LargeDiscGear, "flangeT"), "the belt is a spring between the two discs' IdealGearR2T (flangeT of each)"),
-    Rule::Same(E::LargeDiscGear, "flangeR", E::LargeDiscInertia, "flange_a", "the belt turns the large disc through its IdealGearR2T (flangeR)"),
-    Rule::Grounded(E::LargeDiscFriction, E::LargeDiscInertia, "the large disc's friction is a damper between its shaft and a Fixed"),
-    Rule::Same(E::ScrewInertia, "flange_a", E::LargeDiscInertia, "flange_a", "the belt drives the screw: the large disc's shaft is the screw's"),
-    Rule::Same(E::ScrewGear, "flangeR", E::ScrewInertia, "flange_a", "the screw turns its IdealGearR2T (flangeR)"),
-    Rule::Between(E::ArmSpring, (E::ScrewGear, "flangeT"), (E::ArmMass, "flange_a"), "the screw is connected to the arm through the spring: one end on the screw's IdealGearR2T (flangeT), the other on the arm's mass"),
-    Rule::Grounded(E::ArmFriction, E::ArmMass, "the arm's friction is a damper between the arm and a Fixed"),
-    Rule::Same(E::Gravity, "flange", E::ArmMass, "flange_a", "the weight m·g acts on the arm's mass"),
+    Rule::Same(
+        E::TorqueConstant,
+        "flange",
+        E::RotorInertia,
+        "flange_a",
+        "the EMF drives the rotor: its flange and the rotor inertia J_m are one shaft",
+    ),
+    Rule::Grounded(
+        E::MotorFriction,
+        E::RotorInertia,
+        "the motor's friction is a damper between the rotor's shaft and a Fixed",
+    ),
+    Rule::Same(
+        E::SmallDiscInertia,
+        "flange_a",
+        E::RotorInertia,
+        "flange_a",
+        "the motor drives the belt: the motor's shaft is the small disc's",
+    ),
+    Rule::Grounded(
+        E::SmallDiscFriction,
+        E::SmallDiscInertia,
+        "the small disc's friction is a damper between its shaft and a Fixed",
+    ),
+    Rule::Same(
+        E::SmallDiscGear,
+        "flangeR",
+        E::SmallDiscInertia,
+        "flange_a",
+        "the small disc turns its IdealGearR2T (flangeR)",
+    ),
+    Rule::Between(
+        E::BeltStiffness,
+        (E::SmallDiscGear, "flangeT"),
+        (E::LargeDiscGear, "flangeT"),
+        "the belt is a spring between the two discs' IdealGearR2T (flangeT of each)",
+    ),
+    Rule::Same(
+        E::LargeDiscGear,
+        "flangeR",
+        E::LargeDiscInertia,
+        "flange_a",
+        "the belt turns the large disc through its IdealGearR2T (flangeR)",
+    ),
+    Rule::Grounded(
+        E::LargeDiscFriction,
+        E::LargeDiscInertia,
+        "the large disc's friction is a damper between its shaft and a Fixed",
+    ),
+    Rule::Same(
+        E::ScrewInertia,
+        "flange_a",
+        E::LargeDiscInertia,
+        "flange_a",
+        "the belt drives the screw: the large disc's shaft is the screw's",
+    ),
+    Rule::Same(
+        E::ScrewGear,
+        "flangeR",
+        E::ScrewInertia,
+        "flange_a",
+        "the screw turns its IdealGearR2T (flangeR)",
+    ),
+    Rule::Between(
+        E::ArmSpring,
+        (E::ScrewGear, "flangeT"),
+        (E::ArmMass, "flange_a"),
+        "the screw is connected to the arm through the spring: one end on the screw's IdealGearR2T (flangeT), the other on the arm's mass",
+    ),
+    Rule::Grounded(
+        E::ArmFriction,
+        E::ArmMass,
+        "the arm's friction is a damper between the arm and a Fixed",
+    ),
+    Rule::Same(
+        E::Gravity,
+        "flange",
+        E::ArmMass,
+        "flange_a",
+        "the weight m·g acts on the arm's mass",
+    ),
 ];
 
 /// What is on a body, in words: the data-sheet elements and other components there.
@@ -569,7 +674,7 @@ fn describe(bodies: &Bodies, id: Option<usize>, holdings: &[Holding], own: &str)
     }
 }
 
-fn findings(out: &mut Decomposition, model: &ImportedModel, file: &StoredDefinition, step: BuildStep) {
+fn findings(out: &mut Decomposition, comps: &[Comp], model: Result<&ImportedModel, String>, file: &StoredDefinition, step: BuildStep) {
     let (parts, subsystems, current_source) = expectation(step);
     let add = |severity: Severity, element: &str, text: String, out: &mut Decomposition| {
         out.findings.push(Finding {
@@ -588,14 +693,13 @@ fn findings(out: &mut Decomposition, model: &ImportedModel, file: &StoredDefinit
         let found: Vec<Element> = elements.iter().copied().filter(|e| out.holder(*e).is_some()).collect();
         if part == Part::Source {
             if found.is_empty() {
-                let voltage = model
-                    .components
+                let voltage = comps
                     .iter()
-                    .find(|c| matches!(c.class.role, ClassRole::StepVoltage | ClassRole::ConstantVoltage | ClassRole::SignalVoltage));
+                    .find(|c| matches!(c.1, ClassRole::StepVoltage | ClassRole::ConstantVoltage | ClassRole::SignalVoltage));
                 let text = match voltage {
                     Some(v) => format!(
                         "{} drives the motor with a voltage: Tasks 4–8 use an ideal current source (a StepCurrent of the continuous stall current {} A) in place of the current controller",
-                        v.name,
+                        v.0,
                         crate::params::fmt_num(E::CurrentSource.datasheet_value(&Parameters::default()))
                     ),
                     None => "there is no current source: figure 1.3's current controller is an ideal current source here (a StepCurrent)".into(),
@@ -641,7 +745,12 @@ fn findings(out: &mut Decomposition, model: &ImportedModel, file: &StoredDefinit
                 add(
                     Severity::Warning,
                     &holder_name,
-                    format!("missing from {} ({holder_name}): the {} (a {})", part.name(), e.name(), e.class_hint()),
+                    format!(
+                        "missing from {} ({holder_name}): the {} (a {})",
+                        part.name(),
+                        e.name(),
+                        e.class_hint()
+                    ),
                     out,
                 );
             }
@@ -692,7 +801,19 @@ fn findings(out: &mut Decomposition, model: &ImportedModel, file: &StoredDefinit
             add(Severity::Error, &h.component, text, out);
         }
     }
-    // connections
+    // connections, as simulated
+    let model = match model {
+        Ok(m) => m,
+        Err(e) => {
+            add(
+                Severity::Warning,
+                "",
+                format!("the connections are checked against figure 1.3 once the model imports ({e})"),
+                out,
+            );
+            return;
+        }
+    };
     let bodies = Bodies::new(model);
     let fixed: Vec<&str> = model
         .components
@@ -700,7 +821,13 @@ fn findings(out: &mut Decomposition, model: &ImportedModel, file: &StoredDefinit
         .filter(|c| matches!(c.class.role, ClassRole::Fixed(_)))
         .map(|c| c.name.as_str())
         .collect();
-    let on_fixed = |id: Option<usize>| id.is_some_and(|id| bodies.members(id).any(|p| fixed.iter().any(|f| p.strip_prefix(f).is_some_and(|r| r.starts_with('.')))));
+    let on_fixed = |id: Option<usize>| {
+        id.is_some_and(|id| {
+            bodies
+                .members(id)
+                .any(|p| fixed.iter().any(|f| p.strip_prefix(f).is_some_and(|r| r.starts_with('.'))))
+        })
+    };
     let comp = |e: Element| out.holder(e).map(|h| h.component.clone());
     let mut broken = Vec::new();
     for rule in RULES {
@@ -771,7 +898,9 @@ fn findings(out: &mut Decomposition, model: &ImportedModel, file: &StoredDefinit
 /// holds it or is empty, else a model with connectors whose elements are mostly `part`'s.
 pub fn find_part(doc: &Document, part: Part, p: &Parameters) -> Option<String> {
     let package = doc.class_path().rsplit_once('.').map(|(p, _)| p.to_string());
-    let plan = package.as_ref().map_or(part.plan_class().to_string(), |pk| format!("{pk}.{}", part.plan_class()));
+    let plan = package
+        .as_ref()
+        .map_or(part.plan_class().to_string(), |pk| format!("{pk}.{}", part.plan_class()));
     if doc.file().find_class(&plan).is_some() {
         return Some(plan);
     }
@@ -784,9 +913,9 @@ pub fn find_part(doc: &Document, part: Part, p: &Parameters) -> Option<String> {
         if d.open_class(&m).is_err() {
             continue;
         }
-        let Ok(model) = import_file(d.file(), Some(&m), &[]) else { continue };
+        let comps = from_diagrams(&d, &m, &[]);
         let holder = |_: &str| m.clone();
-        let held = identify(&model, &holder, std::slice::from_ref(&m), "", p);
+        let held = identify(&comps, &holder, std::slice::from_ref(&m), "", p);
         if majority(held.iter().map(|h| h.element.part())) == Some(part) {
             let n = held.len();
             if best.as_ref().is_none_or(|(k, _)| n > *k) {
@@ -822,12 +951,54 @@ mod tests {
         build(
             &mut d,
             vec![
-                ("R1", "Modelica.Electrical.Analog.Basic.Resistor", [-40.0, 30.0], 0, false, vec![("R", r)]),
-                ("L1", "Modelica.Electrical.Analog.Basic.Inductor", [-10.0, 30.0], 0, false, vec![("L", p.get(K::MotorInductance))]),
-                ("motorEmf", "Modelica.Electrical.Analog.Basic.RotationalEMF", [20.0, 10.0], 0, false, vec![("k", p.get(K::MotorTorqueConstant))]),
-                ("rotor", "Modelica.Mechanics.Rotational.Components.Inertia", [50.0, 10.0], 0, false, vec![("J", p.get(K::MotorInertia))]),
-                ("bm", "Modelica.Mechanics.Rotational.Components.Damper", [50.0, -20.0], 1, false, vec![("d", p.get(K::MotorFriction))]),
-                ("frame", "Modelica.Mechanics.Rotational.Components.Fixed", [50.0, -45.0], 0, false, vec![]),
+                (
+                    "R1",
+                    "Modelica.Electrical.Analog.Basic.Resistor",
+                    [-40.0, 30.0],
+                    0,
+                    false,
+                    vec![("R", r)],
+                ),
+                (
+                    "L1",
+                    "Modelica.Electrical.Analog.Basic.Inductor",
+                    [-10.0, 30.0],
+                    0,
+                    false,
+                    vec![("L", p.get(K::MotorInductance))],
+                ),
+                (
+                    "motorEmf",
+                    "Modelica.Electrical.Analog.Basic.RotationalEMF",
+                    [20.0, 10.0],
+                    0,
+                    false,
+                    vec![("k", p.get(K::MotorTorqueConstant))],
+                ),
+                (
+                    "rotor",
+                    "Modelica.Mechanics.Rotational.Components.Inertia",
+                    [50.0, 10.0],
+                    0,
+                    false,
+                    vec![("J", p.get(K::MotorInertia))],
+                ),
+                (
+                    "bm",
+                    "Modelica.Mechanics.Rotational.Components.Damper",
+                    [50.0, -20.0],
+                    1,
+                    false,
+                    vec![("d", p.get(K::MotorFriction))],
+                ),
+                (
+                    "frame",
+                    "Modelica.Mechanics.Rotational.Components.Fixed",
+                    [50.0, -45.0],
+                    0,
+                    false,
+                    vec![],
+                ),
             ],
             &[
                 ("voltageStep.p", "R1.p"),
@@ -873,9 +1044,17 @@ mod tests {
             .model
             .expect("imports");
         let c = compare::compare(&ours, &theirs, SimSettings::new(3.0, 1e-3)).expect("compares");
-        let arm = c.iter().find(|c| c.ours.ends_with(".s") && c.ours.contains("arm")).expect("the arm's position is compared");
+        let arm = c
+            .iter()
+            .find(|c| c.ours.ends_with(".s") && c.ours.contains("arm"))
+            .expect("the arm's position is compared");
         assert!(arm.reference_peak > 0.1, "{}", arm.reference_peak);
-        assert!(arm.largest_difference <= 1e-4 * arm.reference_peak, "{} of {}", arm.largest_difference, arm.reference_peak);
+        assert!(
+            arm.largest_difference <= 1e-4 * arm.reference_peak,
+            "{} of {}",
+            arm.largest_difference,
+            arm.reference_peak
+        );
     }
 
     #[test]
@@ -886,19 +1065,47 @@ mod tests {
         let screw = add_measbot_part(&mut d, Part::ScrewArm, "ScrewArm", true, &p).expect("screw");
         build(
             &mut d,
-            vec![("currentStep", "Modelica.Electrical.Analog.Sources.StepCurrent", [-90.0, 0.0], 0, false, vec![("I", 3.9)]), ("ground", "Modelica.Electrical.Analog.Basic.Ground", [-90.0, -40.0], 0, false, vec![])],
+            vec![
+                (
+                    "currentStep",
+                    "Modelica.Electrical.Analog.Sources.StepCurrent",
+                    [-90.0, 0.0],
+                    0,
+                    false,
+                    vec![("I", 3.9)],
+                ),
+                (
+                    "ground",
+                    "Modelica.Electrical.Analog.Basic.Ground",
+                    [-90.0, -40.0],
+                    0,
+                    false,
+                    vec![],
+                ),
+            ],
             &[("currentStep.n", "ground.p")],
         )
         .expect("source");
         let m = d.add_instance(&motor, [0.0, 0.0]).expect("motor instance");
         let s = d.add_instance(&screw, [40.0, 0.0]).expect("screw instance");
-        for (a, b) in [("currentStep.p".to_string(), format!("{m}.p")), ("currentStep.n".into(), format!("{m}.n")), (format!("{m}.flange_b"), format!("{s}.flange_a"))] {
+        for (a, b) in [
+            ("currentStep.p".to_string(), format!("{m}.p")),
+            ("currentStep.n".into(), format!("{m}.n")),
+            (format!("{m}.flange_b"), format!("{s}.flange_a")),
+        ] {
             d.connect(&a, &b).expect("connects");
         }
         let dec = check(&d, BuildStep::Task7Robot, &p);
         let t = texts(&dec);
-        let missing = t.iter().find(|t| t.contains("the belt transmission is missing")).unwrap_or_else(|| panic!("{t:#?}"));
-        for name in ["small disc inertia J_1", "belt stiffness k_b", "large disc's gear to the belt, ratio 1/r_2"] {
+        let missing = t
+            .iter()
+            .find(|t| t.contains("the belt transmission is missing"))
+            .unwrap_or_else(|| panic!("{t:#?}"));
+        for name in [
+            "small disc inertia J_1",
+            "belt stiffness k_b",
+            "large disc's gear to the belt, ratio 1/r_2",
+        ] {
             assert!(missing.contains(name), "{missing}");
         }
         // the motor now drives the screw directly: the screw's shaft is not the large disc's, but
@@ -906,7 +1113,11 @@ mod tests {
         assert!(!t.iter().any(|t| t.contains("is outside") || t.contains("is in ")), "{t:#?}");
         // and the same through the workbench's Check panel, as advice
         let findings = d.check().findings;
-        assert!(findings.iter().any(|f| f.severity == crate::workbench::Severity::Warning && f.text.starts_with("Task 7 (figure 1.3): the belt transmission is missing")), "{findings:#?}");
+        assert!(
+            findings.iter().any(|f| f.severity == crate::workbench::Severity::Warning
+                && f.text.starts_with("Task 7 (figure 1.3): the belt transmission is missing")),
+            "{findings:#?}"
+        );
     }
 
     #[test]
@@ -922,12 +1133,21 @@ mod tests {
         let d = student_task3_motor(p().get(K::MotorResistance), true);
         let dec = check(&d, BuildStep::Task3Subsystem, &p());
         assert!(dec.findings.is_empty(), "{:#?}", texts(&dec));
-        assert_eq!(dec.holder(Element::TorqueConstant).map(|h| h.class.as_str()), Some("RobotLab.Motor"));
+        assert_eq!(
+            dec.holder(Element::TorqueConstant).map(|h| h.class.as_str()),
+            Some("RobotLab.Motor")
+        );
         // Task 4 asks for the current source and no inductance
         let dec = check(&d, BuildStep::Task4CurrentSource, &p());
         let t = texts(&dec);
-        assert!(t.iter().any(|t| t.contains("the armature inductance l_I is still in the motor")), "{t:#?}");
-        assert!(t.iter().any(|t| t.contains("voltageStep drives the motor with a voltage")), "{t:#?}");
+        assert!(
+            t.iter().any(|t| t.contains("the armature inductance l_I is still in the motor")),
+            "{t:#?}"
+        );
+        assert!(
+            t.iter().any(|t| t.contains("voltageStep drives the motor with a voltage")),
+            "{t:#?}"
+        );
     }
 
     #[test]
@@ -935,12 +1155,19 @@ mod tests {
         let mut d = measbots(BuildStep::Task6ScrewArm, &p()).expect("builds");
         assert!(check(&d, BuildStep::Task6ScrewArm, &p()).findings.is_empty());
         // the arm spring's lower end on the frame instead of the arm
-        let w = d.wires().into_iter().find(|w| w.a == "spring.flange_b" && w.b == "arm.flange_b").expect("the spring's wire");
+        let w = d
+            .wires()
+            .into_iter()
+            .find(|w| w.a == "spring.flange_b" && w.b == "arm.flange_b")
+            .expect("the spring's wire");
         d.disconnect(w.index).expect("disconnects");
         d.connect("spring.flange_b", "armFixed.flange").expect("connects");
         let dec = check(&d, BuildStep::Task6ScrewArm, &p());
         let t = texts(&dec);
-        let spring = t.iter().find(|t| t.starts_with("spring: the arm spring k_a (spring)")).unwrap_or_else(|| panic!("{t:#?}"));
+        let spring = t
+            .iter()
+            .find(|t| t.starts_with("spring: the arm spring k_a (spring)"))
+            .unwrap_or_else(|| panic!("{t:#?}"));
         assert!(spring.contains("flange_b to armFixed.flange"), "{spring}");
         assert!(spring.contains("the other on the arm's mass"), "{spring}");
         // the belt spring between a gear and the frame, likewise
@@ -955,7 +1182,8 @@ mod tests {
     #[test]
     fn the_students_task3_motor_is_carried_into_task4_and_task7_unchanged() {
         let mut d = student_task3_motor(1.3, true);
-        d.set_placement("motor", crate::workbench::Placement::at([12.5, -7.0])).expect("moves");
+        d.set_placement("motor", crate::workbench::Placement::at([12.5, -7.0]))
+            .expect("moves");
         let motor_before = d.file().find_class("RobotLab.Motor").cloned().expect("the Motor");
         let task1_before = d.file().find_class("RobotLab.Task1Motor").cloned().expect("the Task 1 test");
         let task4 = open_step(BuildStep::Task4CurrentSource, Some(&d), &p()).expect("Task 4");
@@ -977,7 +1205,14 @@ mod tests {
         let r = {
             let mut m = task7.clone();
             m.open_class("RobotLab.Motor").expect("opens");
-            m.component("R1").expect("the student's resistor").params.iter().find(|p| p.name == "R").expect("R").value.clone()
+            m.component("R1")
+                .expect("the student's resistor")
+                .params
+                .iter()
+                .find(|p| p.name == "R")
+                .expect("R")
+                .value
+                .clone()
         };
         assert_eq!(r, Ok(1.3));
         // opening Task 7 again changes nothing
@@ -1014,14 +1249,26 @@ mod tests {
         let p = p();
         // Preparation 2: sources, scopes and parameters; the blocks are the student's
         let start = open_step(BuildStep::Prep2BlockDiagram, None, &p).expect("Prep 2");
-        let roles: Vec<ClassRole> = start.components().iter().filter_map(|c| match c.kind {
-            crate::workbench::Kind::Table(t) => Some(t.role),
-            _ => None,
-        }).collect();
-        assert!(!roles.iter().any(|r| matches!(r, ClassRole::Integrator | ClassRole::Gain | ClassRole::Add3)), "{roles:?}");
+        let roles: Vec<ClassRole> = start
+            .components()
+            .iter()
+            .filter_map(|c| match c.kind {
+                crate::workbench::Kind::Table(t) => Some(t.role),
+                _ => None,
+            })
+            .collect();
+        assert!(
+            !roles
+                .iter()
+                .any(|r| matches!(r, ClassRole::Integrator | ClassRole::Gain | ClassRole::Add3)),
+            "{roles:?}"
+        );
         assert_eq!(start.model_parameters().len(), 5);
         let finished = measbots(BuildStep::Prep2BlockDiagram, &p).expect("measbot's");
-        assert_eq!(finished.components().iter().filter(|c| c.type_name.ends_with("Integrator")).count(), 2);
+        assert_eq!(
+            finished.components().iter().filter(|c| c.type_name.ends_with("Integrator")).count(),
+            2
+        );
         // the plan: blank subsystems with their flanges, each importable
         let plan = open_step(BuildStep::Prep9Plan, None, &p).expect("plan");
         for (m, n) in [("RobotLab.Motor", 3), ("RobotLab.Belt", 2), ("RobotLab.ScrewArm", 1)] {
@@ -1029,19 +1276,42 @@ mod tests {
             d.open_class(m).expect("opens");
             let comps = d.components();
             assert_eq!(comps.len(), n, "{m}");
-            assert!(comps.iter().all(|c| matches!(c.kind, crate::workbench::Kind::Table(t) if matches!(t.role, ClassRole::Connector(_)))));
+            assert!(comps
+                .iter()
+                .all(|c| matches!(c.kind, crate::workbench::Kind::Table(t) if matches!(t.role, ClassRole::Connector(_)))));
         }
         let dec = check(&plan, BuildStep::Prep9Plan, &p);
-        assert!(texts(&dec).iter().any(|t| t.contains("missing from the belt transmission (RobotLab.Belt): the belt stiffness k_b")), "{:#?}", texts(&dec));
+        assert!(
+            texts(&dec)
+                .iter()
+                .any(|t| t.contains("missing from the belt transmission (RobotLab.Belt): the belt stiffness k_b")),
+            "{:#?}",
+            texts(&dec)
+        );
         // every finished model of a build step checks clean and simulates
-        for step in [BuildStep::Task1Motor, BuildStep::Task3Subsystem, BuildStep::Task4CurrentSource, BuildStep::Task5Belt, BuildStep::Task6ScrewArm, BuildStep::Task7Robot] {
+        for step in [
+            BuildStep::Task1Motor,
+            BuildStep::Task3Subsystem,
+            BuildStep::Task4CurrentSource,
+            BuildStep::Task5Belt,
+            BuildStep::Task6ScrewArm,
+            BuildStep::Task7Robot,
+        ] {
             let d = measbots(step, &p).expect("builds");
             let c = d.check();
             if matches!(step, BuildStep::Task5Belt | BuildStep::Task6ScrewArm | BuildStep::Task3Subsystem) {
                 assert!(c.model.is_some(), "{step:?}: {:?}", c.findings);
             } else {
-                assert!(c.is_ok() && c.findings.iter().all(|f| f.severity != crate::workbench::Severity::Error), "{step:?}: {:?}", c.findings);
-                assert!(!c.findings.iter().any(|f| f.text.contains("figure 1.3")), "{step:?}: {:?}", c.findings);
+                assert!(
+                    c.is_ok() && c.findings.iter().all(|f| f.severity != crate::workbench::Severity::Error),
+                    "{step:?}: {:?}",
+                    c.findings
+                );
+                assert!(
+                    !c.findings.iter().any(|f| f.text.contains("figure 1.3")),
+                    "{step:?}: {:?}",
+                    c.findings
+                );
             }
         }
     }

@@ -276,7 +276,10 @@ fn plan_connectors(part: Part) -> Vec<Piece<'static>> {
             ("n", PIN_N, [-90.0, -20.0], 0, false, vec![]),
             ("flange_b", ROT_B, [90.0, 0.0], 0, false, vec![]),
         ],
-        Part::Belt => vec![("flange_a", ROT_A, [-90.0, 0.0], 0, false, vec![]), ("flange_b", ROT_B, [90.0, 0.0], 0, false, vec![])],
+        Part::Belt => vec![
+            ("flange_a", ROT_A, [-90.0, 0.0], 0, false, vec![]),
+            ("flange_b", ROT_B, [90.0, 0.0], 0, false, vec![]),
+        ],
         Part::ScrewArm => vec![("flange_a", ROT_A, [-90.0, 0.0], 0, false, vec![])],
         Part::Source => vec![],
     }
@@ -306,8 +309,22 @@ fn voltage_step(d: &mut Document, p: &Parameters) -> Result<(), EditError> {
     build(
         d,
         vec![
-            ("voltageStep", "Modelica.Electrical.Analog.Sources.StepVoltage", [-80.0, 0.0], 3, false, vec![("V", p.get(K::InputVoltage)), ("startTime", 0.01)]),
-            ("ground", "Modelica.Electrical.Analog.Basic.Ground", [-80.0, -40.0], 0, false, vec![]),
+            (
+                "voltageStep",
+                "Modelica.Electrical.Analog.Sources.StepVoltage",
+                [-80.0, 0.0],
+                3,
+                false,
+                vec![("V", p.get(K::InputVoltage)), ("startTime", 0.01)],
+            ),
+            (
+                "ground",
+                "Modelica.Electrical.Analog.Basic.Ground",
+                [-80.0, -40.0],
+                0,
+                false,
+                vec![],
+            ),
         ],
         &[("voltageStep.n", "ground.p")],
     )
@@ -325,7 +342,11 @@ fn open_or_make(d: &mut Document, name: &str, make: impl FnOnce(&mut Document) -
 
 /// The instance of model `model` in the edited model, placed at `at` when there is none.
 fn ensure_instance(d: &mut Document, model: &str, at: [f64; 2]) -> Result<String, EditError> {
-    if let Some(c) = d.components().into_iter().find(|c| c.kind == super::Kind::Subsystem(model.to_string())) {
+    if let Some(c) = d
+        .components()
+        .into_iter()
+        .find(|c| c.kind == super::Kind::Subsystem(model.to_string()))
+    {
         return Ok(c.name);
     }
     d.add_instance(model, at)
@@ -335,15 +356,32 @@ fn ensure_instance(d: &mut Document, model: &str, at: [f64; 2]) -> Result<String
 /// to right as in figure 1.3, with the ideal current source of Task 8 (3.9 A at 2 s) and its
 /// ground — unconnected: the connections are the student's (Preparation 9, Task 7).
 fn robot(d: &mut Document, p: &Parameters) -> Result<(), EditError> {
-    let parts: Vec<String> = Part::SUBSYSTEMS.iter().map(|part| ensure_part(d, *part, p)).collect::<Result<_, _>>()?;
+    let parts: Vec<String> = Part::SUBSYSTEMS
+        .iter()
+        .map(|part| ensure_part(d, *part, p))
+        .collect::<Result<_, _>>()?;
     open_or_make(d, "Robot", |d| {
         build(
             d,
             vec![
-                ("currentStep", "Modelica.Electrical.Analog.Sources.StepCurrent", [-90.0, 0.0], 3, false, vec![("I", p.get(K::InputCurrent)), ("startTime", p.get(K::InputStepTime))]),
-                ("ground", "Modelica.Electrical.Analog.Basic.Ground", [-90.0, -40.0], 0, false, vec![]),
+                (
+                    "currentStep",
+                    "Modelica.Electrical.Analog.Sources.StepCurrent",
+                    [-90.0, 0.0],
+                    3,
+                    false,
+                    vec![("I", p.get(K::InputCurrent)), ("startTime", p.get(K::InputStepTime))],
+                ),
+                (
+                    "ground",
+                    "Modelica.Electrical.Analog.Basic.Ground",
+                    [-90.0, -40.0],
+                    0,
+                    false,
+                    vec![],
+                ),
             ],
-            &[("currentStep.n", "ground.p")],
+            &[("currentStep.p", "ground.p")],
         )?;
         let run = crate::scenario::Run::new(crate::scenario::Scenario::RobotCurrentStep);
         d.set_experiment(run.t_end, run.dt)
@@ -370,8 +408,22 @@ fn block_diagram(d: &mut Document, p: &Parameters) -> Result<(), EditError> {
     build(
         d,
         vec![
-            ("um", "Modelica.Blocks.Sources.Step", [-100.0, 0.0], 0, false, vec![("height", p.get(K::InputVoltage)), ("startTime", 0.01)]),
-            ("Tload", "Modelica.Blocks.Sources.Constant", [20.0, -90.0], 0, false, vec![("k", 0.0)]),
+            (
+                "um",
+                "Modelica.Blocks.Sources.Step",
+                [-100.0, 0.0],
+                0,
+                false,
+                vec![("height", p.get(K::InputVoltage)), ("startTime", 0.01)],
+            ),
+            (
+                "Tload",
+                "Modelica.Blocks.Sources.Constant",
+                [20.0, -90.0],
+                0,
+                false,
+                vec![("k", 0.0)],
+            ),
             ("current", "Measbot.Scope", [10.0, 30.0], 0, false, vec![]),
             ("speed", "Measbot.Scope", [140.0, 30.0], 0, false, vec![]),
         ],
@@ -413,16 +465,34 @@ pub fn open_step(step: BuildStep, student: Option<&Document>, p: &Parameters) ->
             let task1 = in_package("Task1Motor");
             if d.file().find_class(&bench).is_some() {
                 d.open_class(&bench)?;
-            } else if d.file().find_class(&task1).is_some() {
-                d.copy_model(&task1, "Task4Motor")?;
             } else {
-                let motor = ensure_part(&mut d, Part::Motor, p)?;
-                d.add_model("Task4Motor")?;
-                voltage_step(&mut d, p)?;
-                d.set_experiment(0.1, 1e-4)?;
-                let inst = ensure_instance(&mut d, &motor, [0.0, 0.0])?;
-                d.connect("voltageStep.p", &format!("{inst}.p"))?;
-                d.connect("voltageStep.n", &format!("{inst}.n"))?;
+                if d.file().find_class(&task1).is_some() {
+                    d.copy_model(&task1, "Task4Motor")?;
+                } else {
+                    d.add_model("Task4Motor")?;
+                    voltage_step(&mut d, p)?;
+                    d.set_experiment(0.1, 1e-4)?;
+                }
+                // a test without a motor (the Task 1 test before the motor went into it) gets
+                // the student's Motor on its voltage step
+                let holds_motor = d.components().iter().any(|c| {
+                    matches!(c.kind, super::Kind::Subsystem(_))
+                        || matches!(c.kind, super::Kind::Table(t) if t.role == crate::modelica::msl::ClassRole::Emf)
+                });
+                if !holds_motor {
+                    let motor = ensure_part(&mut d, Part::Motor, p)?;
+                    let inst = ensure_instance(&mut d, &motor, [0.0, 0.0])?;
+                    let (ports, _) = d.subsystem_interface(&motor);
+                    let pins: Vec<&String> = ports
+                        .iter()
+                        .filter(|x| x.1 == crate::elements::PortKind::Pin)
+                        .map(|x| &x.0)
+                        .collect();
+                    if pins.len() >= 2 && d.component("voltageStep").is_some() {
+                        d.connect("voltageStep.p", &format!("{inst}.{}", pins[0]))?;
+                        d.connect("voltageStep.n", &format!("{inst}.{}", pins[1]))?;
+                    }
+                }
             }
         }
         BuildStep::Task5Belt | BuildStep::Task6ScrewArm => {
@@ -473,14 +543,35 @@ pub fn add_measbot_part(d: &mut Document, part: Part, name: &str, current_source
     let wires: Vec<(&str, &str)> = match part {
         Part::Motor => {
             pieces.extend([
-                ("resistor", "Modelica.Electrical.Analog.Basic.Resistor", [-60.0, 20.0], 0, false, vec![("R", p.get(K::MotorResistance))]),
-                ("emf", "Modelica.Electrical.Analog.Basic.RotationalEMF", [20.0, 0.0], 0, false, vec![("k", p.get(K::MotorTorqueConstant))]),
+                (
+                    "resistor",
+                    "Modelica.Electrical.Analog.Basic.Resistor",
+                    [-60.0, 20.0],
+                    0,
+                    false,
+                    vec![("R", p.get(K::MotorResistance))],
+                ),
+                (
+                    "emf",
+                    "Modelica.Electrical.Analog.Basic.RotationalEMF",
+                    [20.0, 0.0],
+                    0,
+                    false,
+                    vec![("k", p.get(K::MotorTorqueConstant))],
+                ),
                 ("inertia", inertia, [55.0, 0.0], 0, false, vec![("J", p.get(K::MotorInertia))]),
                 ("damper", rot_damper, [55.0, -35.0], 3, false, vec![("d", p.get(K::MotorFriction))]),
                 ("fixed", rot_fixed, [55.0, -60.0], 0, false, vec![]),
             ]);
             if !current_source {
-                pieces.push(("inductor", "Modelica.Electrical.Analog.Basic.Inductor", [-25.0, 20.0], 0, false, vec![("L", p.get(K::MotorInductance))]));
+                pieces.push((
+                    "inductor",
+                    "Modelica.Electrical.Analog.Basic.Inductor",
+                    [-25.0, 20.0],
+                    0,
+                    false,
+                    vec![("L", p.get(K::MotorInductance))],
+                ));
             }
             let mut w = vec![
                 ("p", "resistor.p"),
@@ -499,14 +590,63 @@ pub fn add_measbot_part(d: &mut Document, part: Part, name: &str, current_source
         }
         Part::Belt => {
             pieces.extend([
-                ("smallDisc", inertia, [-60.0, 0.0], 0, false, vec![("J", p.get(K::BeltSmallDiscInertia))]),
-                ("smallFriction", rot_damper, [-60.0, -35.0], 3, false, vec![("d", p.get(K::BeltSmallDiscFriction))]),
+                (
+                    "smallDisc",
+                    inertia,
+                    [-60.0, 0.0],
+                    0,
+                    false,
+                    vec![("J", p.get(K::BeltSmallDiscInertia))],
+                ),
+                (
+                    "smallFriction",
+                    rot_damper,
+                    [-60.0, -35.0],
+                    3,
+                    false,
+                    vec![("d", p.get(K::BeltSmallDiscFriction))],
+                ),
                 ("smallFixed", rot_fixed, [-60.0, -60.0], 0, false, vec![]),
-                ("smallGear", gear, [-30.0, 0.0], 0, false, vec![("ratio", 1.0 / p.get(K::BeltSmallDiscRadius))]),
-                ("belt", spring(K::BeltDamping), [0.0, 0.0], 0, false, spring_params(K::BeltStiffness, K::BeltDamping)),
-                ("largeGear", gear, [30.0, 0.0], 0, true, vec![("ratio", 1.0 / p.get(K::BeltLargeDiscRadius))]),
-                ("largeDisc", inertia, [60.0, 0.0], 0, false, vec![("J", p.get(K::BeltLargeDiscInertia))]),
-                ("largeFriction", rot_damper, [60.0, -35.0], 3, false, vec![("d", p.get(K::BeltLargeDiscFriction))]),
+                (
+                    "smallGear",
+                    gear,
+                    [-30.0, 0.0],
+                    0,
+                    false,
+                    vec![("ratio", 1.0 / p.get(K::BeltSmallDiscRadius))],
+                ),
+                (
+                    "belt",
+                    spring(K::BeltDamping),
+                    [0.0, 0.0],
+                    0,
+                    false,
+                    spring_params(K::BeltStiffness, K::BeltDamping),
+                ),
+                (
+                    "largeGear",
+                    gear,
+                    [30.0, 0.0],
+                    0,
+                    true,
+                    vec![("ratio", 1.0 / p.get(K::BeltLargeDiscRadius))],
+                ),
+                (
+                    "largeDisc",
+                    inertia,
+                    [60.0, 0.0],
+                    0,
+                    false,
+                    vec![("J", p.get(K::BeltLargeDiscInertia))],
+                ),
+                (
+                    "largeFriction",
+                    rot_damper,
+                    [60.0, -35.0],
+                    3,
+                    false,
+                    vec![("d", p.get(K::BeltLargeDiscFriction))],
+                ),
                 ("largeFixed", rot_fixed, [60.0, -60.0], 0, false, vec![]),
             ]);
             vec![
@@ -526,11 +666,46 @@ pub fn add_measbot_part(d: &mut Document, part: Part, name: &str, current_source
             pieces.extend([
                 ("screw", inertia, [-60.0, 0.0], 0, false, vec![("J", p.get(K::ScrewInertia))]),
                 ("screwGear", gear, [-30.0, 0.0], 0, false, vec![("ratio", p.get(K::ScrewRatio))]),
-                ("spring", spring(K::ArmSpringDamping), [0.0, 0.0], 0, false, spring_params(K::ArmSpringStiffness, K::ArmSpringDamping)),
-                ("arm", "Modelica.Mechanics.Translational.Components.Mass", [35.0, 0.0], 0, false, vec![("m", p.get(K::ArmMass))]),
-                ("armFriction", "Modelica.Mechanics.Translational.Components.Damper", [35.0, -35.0], 3, false, vec![("d", p.get(K::ArmFriction))]),
-                ("armFixed", "Modelica.Mechanics.Translational.Components.Fixed", [35.0, -60.0], 0, false, vec![]),
-                ("gravity", "Modelica.Mechanics.Translational.Sources.ConstantForce", [70.0, 0.0], 0, true, vec![("f_constant", -p.get(K::ArmMass) * p.get(K::ArmGravity))]),
+                (
+                    "spring",
+                    spring(K::ArmSpringDamping),
+                    [0.0, 0.0],
+                    0,
+                    false,
+                    spring_params(K::ArmSpringStiffness, K::ArmSpringDamping),
+                ),
+                (
+                    "arm",
+                    "Modelica.Mechanics.Translational.Components.Mass",
+                    [35.0, 0.0],
+                    0,
+                    false,
+                    vec![("m", p.get(K::ArmMass))],
+                ),
+                (
+                    "armFriction",
+                    "Modelica.Mechanics.Translational.Components.Damper",
+                    [35.0, -35.0],
+                    3,
+                    false,
+                    vec![("d", p.get(K::ArmFriction))],
+                ),
+                (
+                    "armFixed",
+                    "Modelica.Mechanics.Translational.Components.Fixed",
+                    [35.0, -60.0],
+                    0,
+                    false,
+                    vec![],
+                ),
+                (
+                    "gravity",
+                    "Modelica.Mechanics.Translational.Sources.ConstantForce",
+                    [70.0, 0.0],
+                    0,
+                    true,
+                    vec![("f_constant", -p.get(K::ArmMass) * p.get(K::ArmGravity))],
+                ),
             ]);
             vec![
                 ("flange_a", "screw.flange_a"),
@@ -576,18 +751,33 @@ pub fn measbots(step: BuildStep, p: &Parameters) -> Result<Document, EditError> 
             build(
                 &mut d,
                 vec![
-                    ("currentStep", "Modelica.Electrical.Analog.Sources.StepCurrent", [-90.0, 0.0], 3, false, vec![("I", p.get(K::InputCurrent)), ("startTime", p.get(K::InputStepTime))]),
-                    ("ground", "Modelica.Electrical.Analog.Basic.Ground", [-90.0, -40.0], 0, false, vec![]),
+                    (
+                        "currentStep",
+                        "Modelica.Electrical.Analog.Sources.StepCurrent",
+                        [-90.0, 0.0],
+                        3,
+                        false,
+                        vec![("I", p.get(K::InputCurrent)), ("startTime", p.get(K::InputStepTime))],
+                    ),
+                    (
+                        "ground",
+                        "Modelica.Electrical.Analog.Basic.Ground",
+                        [-90.0, -40.0],
+                        0,
+                        false,
+                        vec![],
+                    ),
                 ],
-                &[("currentStep.n", "ground.p")],
+                &[("currentStep.p", "ground.p")],
             )?;
             let mut names = Vec::new();
             for (k, m) in models.iter().enumerate() {
                 names.push(d.add_instance(m, [-45.0 + 45.0 * k as f64, 0.0])?);
             }
+            // MSL's StepCurrent drives i from p through itself to n: out of n into the motor
             for (a, b) in [
-                ("currentStep.p", format!("{}.p", names[0])),
-                ("currentStep.n", format!("{}.n", names[0])),
+                ("currentStep.n", format!("{}.p", names[0])),
+                ("currentStep.p", format!("{}.n", names[0])),
                 (&*format!("{}.flange_b", names[0]), format!("{}.flange_a", names[1])),
                 (&*format!("{}.flange_b", names[1]), format!("{}.flange_a", names[2])),
             ] {
@@ -601,16 +791,46 @@ pub fn measbots(step: BuildStep, p: &Parameters) -> Result<Document, EditError> 
             let name = if current { "Task4Motor" } else { "Task1Motor" };
             d.add_model(name)?;
             let source = if current {
-                ("currentStep", "Modelica.Electrical.Analog.Sources.StepCurrent", [-80.0, 0.0], 3, false, vec![("I", p.get(K::InputCurrent)), ("startTime", 0.01)])
+                (
+                    "currentStep",
+                    "Modelica.Electrical.Analog.Sources.StepCurrent",
+                    [-80.0, 0.0],
+                    3,
+                    false,
+                    vec![("I", p.get(K::InputCurrent)), ("startTime", 0.01)],
+                )
             } else {
-                ("voltageStep", "Modelica.Electrical.Analog.Sources.StepVoltage", [-80.0, 0.0], 3, false, vec![("V", p.get(K::InputVoltage)), ("startTime", 0.01)])
+                (
+                    "voltageStep",
+                    "Modelica.Electrical.Analog.Sources.StepVoltage",
+                    [-80.0, 0.0],
+                    3,
+                    false,
+                    vec![("V", p.get(K::InputVoltage)), ("startTime", 0.01)],
+                )
             };
             let src = source.0;
-            build(&mut d, vec![source, ("ground", "Modelica.Electrical.Analog.Basic.Ground", [-80.0, -40.0], 0, false, vec![])], &[])?;
+            build(
+                &mut d,
+                vec![
+                    source,
+                    (
+                        "ground",
+                        "Modelica.Electrical.Analog.Basic.Ground",
+                        [-80.0, -40.0],
+                        0,
+                        false,
+                        vec![],
+                    ),
+                ],
+                &[],
+            )?;
             let inst = d.add_instance(&m, [0.0, 0.0])?;
-            d.connect(&format!("{src}.n"), "ground.p")?;
-            d.connect(&format!("{src}.p"), &format!("{inst}.p"))?;
-            d.connect(&format!("{src}.n"), &format!("{inst}.n"))?;
+            // a StepVoltage drives its current out of p, MSL's StepCurrent out of n
+            let (out, back) = if current { ("n", "p") } else { ("p", "n") };
+            d.connect(&format!("{src}.{back}"), "ground.p")?;
+            d.connect(&format!("{src}.{out}"), &format!("{inst}.p"))?;
+            d.connect(&format!("{src}.{back}"), &format!("{inst}.n"))?;
             d.set_experiment(0.1, 1e-4)?;
             if step == BuildStep::Task3Subsystem {
                 d.open_class(&m)?;
