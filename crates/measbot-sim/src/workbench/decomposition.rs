@@ -1299,8 +1299,20 @@ mod tests {
         ] {
             let d = measbots(step, &p).expect("builds");
             let c = d.check();
-            if matches!(step, BuildStep::Task5Belt | BuildStep::Task6ScrewArm | BuildStep::Task3Subsystem) {
-                assert!(c.model.is_some(), "{step:?}: {:?}", c.findings);
+            if let Some(n) = match step {
+                BuildStep::Task3Subsystem => Some(5),
+                BuildStep::Task5Belt => Some(7),
+                BuildStep::Task6ScrewArm => Some(6),
+                _ => None,
+            } {
+                // a subsystem alone does not simulate (its connectors are open); it holds its part
+                let dec = check(&d, step, &p);
+                assert_eq!(dec.holdings.len(), n, "{step:?}: {:?}", dec.holdings);
+                assert!(
+                    dec.findings.iter().all(|f| f.severity != Severity::Error),
+                    "{step:?}: {:#?}",
+                    texts(&dec)
+                );
             } else {
                 assert!(
                     c.is_ok() && c.findings.iter().all(|f| f.severity != crate::workbench::Severity::Error),
