@@ -785,7 +785,7 @@ fn findings(out: &mut Decomposition, comps: &[Comp], model: Result<&ImportedMode
                     "the {} ({}) is outside {} subsystem ({target}): it sits in {}; figure 1.3 puts it in {}",
                     h.element.name(),
                     h.component,
-                    part.name().replacen("the ", "the ", 1),
+                    part.name(),
                     h.class,
                     part.name()
                 ),
