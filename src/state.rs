@@ -210,6 +210,9 @@ pub struct AppState {
     /// The distance measurement's sweep over the approach speed (started from the analysis
     /// panel; cleared when the settings change).
     pub distance_sweep: Option<crate::distance_sweep::DistanceSweep>,
+    /// The student's own bond graph (seed 001 S1 Prep. 1, ex. 4) with its editor; its drawing
+    /// is kept as JSON by [`crate::ui::bond_graph_editor::BondGraphEditor::json`].
+    pub bond_graph_editor: crate::ui::bond_graph_editor::BondGraphEditor,
 }
 
 impl AppState {
@@ -249,6 +252,7 @@ impl AppState {
             report_marks: Vec::new(),
             plot_ranges: BTreeMap::new(),
             distance_sweep: None,
+            bond_graph_editor: Default::default(),
         };
         s.recompute();
         s

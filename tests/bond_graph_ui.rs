@@ -226,3 +226,159 @@ fn the_workbench_shows_the_edited_models_bond_graph_linked_to_the_canvas() {
     }
     assert!(h.state().bond_graph_svg().is_some_and(|s| s.starts_with("<svg")));
 }
+
+/// The measbot graph the bond-graph window shows.
+fn shown_graph(h: &Harness<'static, AppState>) -> measbot_sim::analysis::bond_graph::BondGraph {
+    match &h.state().bond_graph {
+        Some(Ok(g)) => g.clone(),
+        other => panic!("no graph: {other:?}"),
+    }
+}
+
+/// Preparation 1 done by the student: the editor opened from the bond-graph window, started from
+/// measbot's graph of the free-shaft motor with the strokes hidden (both effort sources there:
+/// the voltage and T_load), every stroke set by a click on a bond end — SCAP's, except the
+/// armature resistance's put at the R. Check names the 1-junction with the two bonds that both
+/// impose the current, and the comparison names the bond; a click on the bond's other end
+/// fixes it and Check passes with SCAP's states. The drawing survives its JSON, and the frame
+/// is rendered to `$CARGO_TARGET_TMPDIR/student-bond-graph.png`.
+#[test]
+fn the_student_draws_the_motor_graph_checks_it_and_fixes_a_stroke() {
+    use measbot_sim::analysis::bond_graph::student::StudentGraph;
+    use measbot_sim::analysis::bond_graph::{ElementKind, StrokeEnd};
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1440.0, 900.0))
+        .with_max_steps(64)
+        .wgpu()
+        .build_ui_state(
+            |ui, state: &mut AppState| measbot::ui::show(ui, state),
+            AppState::new(Scenario::MotorFreeShaft),
+        );
+    open(&mut h);
+    let measbot = shown_graph(&h);
+    assert!(h.query_by_label("Se: T_load").is_some() && h.query_by_label("Se: source").is_some());
+    h.get_by_label("Draw your own bond graph").click();
+    h.run();
+    assert!(h.state().bond_graph_editor.open);
+    h.get_by_label("Start from measbot's graph (strokes hidden)").click();
+    h.run();
+    let g = h.state().bond_graph_editor.graph.clone();
+    assert_eq!((g.nodes.len(), g.bonds.len()), (measbot.elements.len(), measbot.bonds.len()));
+    assert!(g.bonds.iter().all(|b| b.stroke.is_none()));
+    for n in ["Se 'source'", "Se 'T_load'", "I 'motor.L'", "GY 'motor.emf'"] {
+        assert!(h.query_by_label(n).is_some(), "{n} is not drawn");
+    }
+    let node = |name: &str| g.nodes.iter().find(|n| n.name == name).unwrap().id;
+    let (r, l) = (node("motor.R"), node("motor.L"));
+    let r_bond = g.bonds_at(r).next().unwrap().clone();
+    let l_bond = g.bonds_at(l).next().unwrap().clone();
+    let loop_junction = r_bond.other(r);
+    let flip = |e: StrokeEnd| if e == StrokeEnd::From { StrokeEnd::To } else { StrokeEnd::From };
+    for b in &g.bonds {
+        let scap = measbot.bonds[b.origin.unwrap()].stroke;
+        let end = if b.id == r_bond.id { flip(scap) } else { scap };
+        h.get_by_label(&g.end_label(b, end)).click();
+        h.run();
+        assert_eq!(
+            h.state().bond_graph_editor.graph.bond(b.id).unwrap().stroke,
+            Some(end),
+            "{}",
+            b.name()
+        );
+    }
+    // the R's stroke at the R: it gives the current as well as the inductor
+    assert_eq!(r_bond.end(flip(measbot.bonds[r_bond.origin.unwrap()].stroke)), r);
+    h.get_by_label("Check").click();
+    h.run();
+    let (first, second) = (r_bond.id.min(l_bond.id), r_bond.id.max(l_bond.id));
+    let junction_name = &g.node(loop_junction).unwrap().name;
+    assert_eq!(g.node(loop_junction).unwrap().kind, ElementKind::One);
+    let violation = format!("1-junction '{junction_name}': 2 bonds impose flow (b{first}, b{second}); exactly one may");
+    assert!(h.query_by_label_contains(&violation).is_some(), "{violation}");
+    assert!(h.query_by_label_contains("1 problem to fix").is_some());
+    let differs = format!(
+        "b{} ({} → R 'motor.R'): your stroke is at R 'motor.R', SCAP's at {junction_name}",
+        r_bond.id, junction_name
+    );
+    assert!(h.query_by_label_contains(&differs).is_some(), "{differs}");
+    if let Ok(image) = h.render() {
+        let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("student-bond-graph-violation.png");
+        image.save(&path).expect("saved");
+    }
+    // fixed by a click on the bond's other end
+    h.get_by_label(&g.end_label(&r_bond, measbot.bonds[r_bond.origin.unwrap()].stroke))
+        .click();
+    h.run();
+    h.get_by_label("Check").click();
+    h.run();
+    assert!(h.query_by_label_contains(&violation).is_none());
+    assert!(h
+        .query_by_label_contains("Causality consistent and conflict free: every storage in integral causality, 2 states")
+        .is_some());
+    assert!(h.query_by_label_contains("States: yours are SCAP's").is_some());
+    assert!(h
+        .query_by_label_contains("Strokes: all 8 compared bonds have SCAP's causality")
+        .is_some());
+    let json = h.state().bond_graph_editor.json();
+    assert_eq!(StudentGraph::from_json(&json).unwrap(), h.state().bond_graph_editor.graph);
+    let image = h.render().expect("render with Mesa's software rasterizer");
+    let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("student-bond-graph.png");
+    image.save(&path).expect("saved");
+}
+
+/// From an empty drawing: an Se and an I from the palette, the I dragged aside, a bond drawn by
+/// dragging from the Se to the I, its stroke put at the I by a click: Check passes with the
+/// I's momentum as the one state; with the stroke at the Se it names the source rule.
+#[test]
+fn the_palette_and_a_dragged_bond_make_a_graph_the_check_reads() {
+    let mut h = harness(Scenario::MotorFreeShaft);
+    open(&mut h);
+    h.get_by_label("Draw your own bond graph").click();
+    h.run();
+    h.get_by_label("+Se").click();
+    h.run();
+    h.get_by_label("+I").click();
+    h.run();
+    let ids: Vec<u32> = h.state().bond_graph_editor.graph.nodes.iter().map(|n| n.id).collect();
+    assert_eq!(ids.len(), 2);
+    // move the I 120 px down
+    let i_rect = h.get_by_label("I 'I₁'").rect();
+    let y_before = h.state().bond_graph_editor.graph.nodes[1].y;
+    h.drag_at(i_rect.center());
+    h.run();
+    h.hover_at(i_rect.center() + egui::vec2(0.0, 60.0));
+    h.run();
+    h.hover_at(i_rect.center() + egui::vec2(0.0, 120.0));
+    h.run();
+    h.drop_at(i_rect.center() + egui::vec2(0.0, 120.0));
+    h.run();
+    assert!(h.state().bond_graph_editor.graph.nodes[1].y > y_before + 50.0);
+    // a bond by dragging from the Se to the I
+    h.get_by_label("Draw bonds").click();
+    h.run();
+    let (se, i) = (h.get_by_label("Se 'Se₁'").rect().center(), h.get_by_label("I 'I₁'").rect().center());
+    h.drag_at(se);
+    h.run();
+    h.hover_at(se + (i - se) * 0.5);
+    h.run();
+    h.hover_at(i);
+    h.run();
+    h.drop_at(i);
+    h.run();
+    let g = h.state().bond_graph_editor.graph.clone();
+    assert_eq!(g.bonds.len(), 1, "{:?}", h.state().bond_graph_editor.message);
+    assert_eq!((g.bonds[0].from, g.bonds[0].to), (ids[0], ids[1]));
+    h.get_by_label("b1 end at I 'I₁'").click();
+    h.run();
+    h.get_by_label("Check").click();
+    h.run();
+    assert!(h.query_by_label_contains("every storage in integral causality, 1 state").is_some());
+    assert!(h.query_by_label_contains("States: p of I 'I₁'").is_some());
+    h.get_by_label("b1 end at Se 'Se₁'").click();
+    h.run();
+    h.get_by_label("Check").click();
+    h.run();
+    assert!(h
+        .query_by_label_contains("Se 'Se₁': the stroke of b1 is at the source, so it would receive the effort")
+        .is_some());
+}

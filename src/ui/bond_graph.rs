@@ -4,7 +4,8 @@
 //! linking to the components, then the states next to the composer's and the conflicts in words.
 //!
 //! [`bond_graph_ui`] only draws a [`BondGraph`] it is given (the state builds it when the
-//! configuration changes); [`window`] is the Scenarios mode's window around it.
+//! configuration changes); [`window`] is the Scenarios mode's window around it, with the button
+//! that opens the student's own drawing ([`super::bond_graph_editor`]).
 
 use crate::state::{AppState, Request};
 use egui::{pos2, vec2, Align2, Color32, FontId, Pos2, Rect, Sense, Stroke};
@@ -254,6 +255,7 @@ fn conflicts_list(ui: &mut egui::Ui, graph: &BondGraph, colours: &Palette) {
 /// configuration (opened from the scenario bar), in the Workbench of the edited model (opened
 /// from its toolbar; hovering a component in either highlights it in both).
 pub fn window(ctx: &egui::Context, state: &mut AppState) {
+    super::bond_graph_editor::window(ctx, state);
     let workbench = state.mode == crate::state::Mode::Workbench;
     let shown = if workbench {
         state.workbench.show_bond_graph
@@ -323,6 +325,7 @@ pub fn window(ctx: &egui::Context, state: &mut AppState) {
                     .button("Export SVG")
                     .on_hover_text("the drawing with the states and conflicts, as an SVG file")
                     .clicked();
+                super::bond_graph_editor::open_button(ui, state);
                 ui.label(
                     egui::RichText::new("hover an element: its component, parameter and causality")
                         .weak()

@@ -6,6 +6,7 @@
 pub mod analysis_panel;
 pub mod animation;
 pub mod bond_graph;
+pub mod bond_graph_editor;
 pub mod distance;
 pub mod lab;
 pub mod params_panel;
