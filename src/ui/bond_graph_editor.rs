@@ -145,7 +145,7 @@ pub fn window(ctx: &egui::Context, state: &mut AppState) {
         30.0
     };
     let mut open = true;
-    let id = egui::Id::new("student_bond_graph_window");
+    let id = egui::Id::unique("student_bond_graph_window");
     if std::mem::take(&mut state.bond_graph_editor.raise) {
         ctx.move_to_top(egui::LayerId::new(egui::Order::Middle, id));
     }
@@ -368,7 +368,7 @@ fn canvas(ui: &mut egui::Ui, ed: &mut BondGraphEditor, width: f32) {
         for (end, p) in [(StrokeEnd::From, p1), (StrokeEnd::To, p2)] {
             let towards = if end == StrokeEnd::From { u } else { -u };
             let target = Rect::from_center_size(p + towards * 7.0, vec2(16.0, 16.0));
-            let r = ui.interact(target, ui.id().with(("bond_end", b.id, end == StrokeEnd::To)), Sense::click());
+            let r = ui.interact(target, ui.scope_id().with(("bond_end", b.id, end == StrokeEnd::To)), Sense::click());
             let label = g.end_label(b, end);
             r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::Button, true, &label));
             if r.hovered() {
@@ -379,7 +379,7 @@ fn canvas(ui: &mut egui::Ui, ed: &mut BondGraphEditor, width: f32) {
             }
         }
         let middle = Rect::from_center_size(p1 + (p2 - p1) * 0.5, vec2(18.0, 18.0));
-        let r = ui.interact(middle, ui.id().with(("bond", b.id)), Sense::click());
+        let r = ui.interact(middle, ui.scope_id().with(("bond", b.id)), Sense::click());
         let label = g.describe_bond(b);
         r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::Button, true, &label));
         if r.clicked() {
@@ -389,7 +389,7 @@ fn canvas(ui: &mut egui::Ui, ed: &mut BondGraphEditor, width: f32) {
     // nodes
     let pointer = ui.input(|i| i.pointer.interact_pos());
     for (id, r, text) in &boxes {
-        let resp = ui.interact(*r, ui.id().with(("student_node", *id)), Sense::click_and_drag());
+        let resp = ui.interact(*r, ui.scope_id().with(("student_node", *id)), Sense::click_and_drag());
         let label = g.title(*id);
         resp.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::Button, true, &label));
         let colour = if bad_nodes.contains(id) {
