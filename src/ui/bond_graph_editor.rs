@@ -508,8 +508,10 @@ fn selection_ui(ui: &mut egui::Ui, ed: &mut BondGraphEditor) {
         Some(Selected::Node(id)) => {
             ui.strong(ed.graph.title(id));
             ui.horizontal(|ui| {
-                ui.label("name");
-                let r = ui.add(egui::TextEdit::singleline(&mut ed.name_text).desired_width(140.0));
+                let label = ui.label("name");
+                let r = ui
+                    .add(egui::TextEdit::singleline(&mut ed.name_text).desired_width(140.0))
+                    .labelled_by(label.id);
                 if r.changed() {
                     let text = ed.name_text.clone();
                     match ed.graph.rename(id, &text) {
