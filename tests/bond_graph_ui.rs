@@ -342,7 +342,7 @@ fn the_palette_and_a_dragged_bond_make_a_graph_the_check_reads() {
     let ids: Vec<u32> = h.state().bond_graph_editor.graph.nodes.iter().map(|n| n.id).collect();
     assert_eq!(ids.len(), 2);
     // move the I 120 px down
-    let i_rect = h.get_by_label("I 'I₁'").rect();
+    let i_rect = h.get_by_role_and_label(egui::accesskit::Role::Button, "I 'I₁'").rect();
     let y_before = h.state().bond_graph_editor.graph.nodes[1].y;
     h.drag_at(i_rect.center());
     h.run();
@@ -356,7 +356,10 @@ fn the_palette_and_a_dragged_bond_make_a_graph_the_check_reads() {
     // a bond by dragging from the Se to the I
     h.get_by_label("Draw bonds").click();
     h.run();
-    let (se, i) = (h.get_by_label("Se 'Se₁'").rect().center(), h.get_by_label("I 'I₁'").rect().center());
+    let (se, i) = (
+        h.get_by_role_and_label(egui::accesskit::Role::Button, "Se 'Se₁'").rect().center(),
+        h.get_by_role_and_label(egui::accesskit::Role::Button, "I 'I₁'").rect().center(),
+    );
     h.drag_at(se);
     h.run();
     h.hover_at(se + (i - se) * 0.5);
