@@ -219,6 +219,9 @@ pub struct AppState {
     /// Whether the Lab guide's current step is shown beside the Scenarios and the workbench
     /// (the split view; the student collapses it, and it stays so until opened again).
     pub guide_docked: bool,
+    /// The student's own bond graph (seed 001 S1 Prep. 1, ex. 4) with its editor; its drawing
+    /// is kept as JSON by [`crate::ui::bond_graph_editor::BondGraphEditor::json`].
+    pub bond_graph_editor: crate::ui::bond_graph_editor::BondGraphEditor,
 }
 
 impl AppState {
@@ -261,6 +264,7 @@ impl AppState {
             messages_seen: ([0, 0], false),
             model_opened: false,
             guide_docked: true,
+            bond_graph_editor: Default::default(),
         };
         s.recompute();
         s
