@@ -660,3 +660,48 @@ fn tab_focus_is_scrolled_into_view_and_ringed() {
     let now = h.get_by_label(&first_label).rect();
     assert!(now.top() < first.top() - 100.0, "{first_label}: {first:?} → {now:?}");
 }
+
+#[test]
+fn a_line_drawn_past_a_component_goes_round_it_and_highlights_when_hovered() {
+    let mut h = harness();
+    let resistor = measbot_sim::modelica::msl::lookup("Modelica.Electrical.Analog.Basic.Resistor").expect("in the palette");
+    let names: Vec<String> = [-40.0, 0.0, 40.0]
+        .into_iter()
+        .map(|x| {
+            h.state_mut()
+                .workbench
+                .edit(measbot::workbench::Change::Model, |d| Ok(d.add(resistor, [x, 0.0])))
+                .expect("placed")
+        })
+        .collect();
+    h.state_mut().workbench.fit_view();
+    h.run();
+    // from the left resistor's n to the right one's p: straight, the line would run through
+    // the middle resistor's body
+    connect(&mut h, &format!("{}.n", names[0]), &format!("{}.p", names[2]));
+    let wires = h.state().workbench.doc().wires();
+    assert_eq!(wires.len(), 1, "{:?}", h.state().workbench.messages);
+    let middle = h.state().workbench.doc().component(&names[1]).expect("middle");
+    let body = measbot_sim::workbench::routing::Body::around(middle.placement.centre(), middle.placement.half_size())
+        .inflated(measbot_sim::workbench::routing::MARGIN - 1e-6);
+    let points = &wires[0].points;
+    for s in points.windows(2) {
+        assert!(!body.crossed_by(s[0], s[1]), "{s:?} runs through {}: {points:?}", names[1]);
+    }
+    // the routed points are the connection's Line annotation (what OMEdit writes for a line it draws)
+    assert!(h.state().workbench.text().contains("Line(points"), "{}", h.state().workbench.text());
+    // hovering the line's middle segment highlights it
+    let canvas = h.get_by_label("diagram canvas").rect();
+    let t_mid = {
+        let k = points.len() / 2;
+        [(points[k - 1][0] + points[k][0]) / 2.0, (points[k - 1][1] + points[k][1]) / 2.0]
+    };
+    let view = h.state().workbench.view;
+    let at = egui::pos2(
+        canvas.center().x + ((t_mid[0] - view.centre[0]) * view.zoom) as f32,
+        canvas.center().y - ((t_mid[1] - view.centre[1]) * view.zoom) as f32,
+    );
+    h.hover_at(at);
+    h.run();
+    assert_eq!(h.state().workbench.hovered_wire, Some(0), "hovered at {at:?}");
+}
