@@ -573,7 +573,7 @@ impl MeasbotApp {
         if let Some(r) = self.focus.ring.and_then(|id| ctx.read_response(id)) {
             if r.interact_rect.is_positive() {
                 let colour = ctx.global_style().visuals.selection.stroke.color;
-                ctx.layer_painter(egui::LayerId::new(egui::Order::Foreground, egui::Id::new("focus ring")))
+                ctx.layer_painter(egui::LayerId::new(egui::Order::Foreground, egui::Id::unique("focus ring")))
                     .rect_stroke(
                         r.interact_rect.expand(2.0),
                         0.0,

@@ -640,7 +640,7 @@ fn tab_focus_is_scrolled_into_view_and_ringed() {
         .next()
         .map(|n| (n.accesskit_node().label().unwrap_or_default(), n.rect()))
         .expect("a field");
-    h.click_at(first.center());
+    h.get_by_label(&first_label).click();
     h.run();
     let visible = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1440.0, 900.0 - measbot::ui::STATUS_HEIGHT));
     for k in 0..60 {
