@@ -208,9 +208,10 @@ fn the_report_carries_the_student_s_work_and_measbot_s_answer_only_where_asked()
     h.get_by_label_contains("Both storages");
     press(&mut h, "measbot's answer: 001 S1 Prep. 1");
     assert!(h.query_by_label_contains("Both storages").is_none());
-    // Preparation 2: the block diagram built in the workbench
+    // Preparation 2: the block diagram in the workbench (the finished one, as a student who
+    // completed the starter has it)
     open_step(&mut h, "Preparation 2 · 001 S1 Prep. 2 — The motor as a block diagram");
-    press(&mut h, "Open Preparation 1's block diagram in the workbench");
+    h.state_mut().open_block_diagram();
     assert_eq!(h.state().mode, Mode::Workbench);
     h.run();
     h.get_by_label("Lab").click();
@@ -249,7 +250,11 @@ fn the_report_carries_the_student_s_work_and_measbot_s_answer_only_where_asked()
     let plotted = h.state().workbench.shown_variables();
     assert!(!plotted.is_empty());
     for v in &plotted {
-        assert!(html.contains(&format!(">{v} [")), "the plot of {v}");
+        // a signal without a unit (a block's output) is labelled by its name alone
+        assert!(
+            html.contains(&format!(">{v} [")) || html.contains(&format!(">{v}</text>")),
+            "the plot of {v}"
+        );
     }
     // "shown" is kept with the answers, and an answers file saved before it existed still reads
     let json = h.state().lab.answers_json();

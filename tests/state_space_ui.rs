@@ -122,6 +122,8 @@ fn robot_section_shows_the_linearisation_and_renders() {
     enc.set_depth(png::BitDepth::Eight);
     enc.write_header().unwrap().write_image_data(&crop).unwrap();
     println!("the section rendered to {}", path.display());
+    h.get_by_label("Copy as text").scroll_to_me();
+    h.run();
     h.get_by_label("Copy as text").click();
     h.step();
     let text = copied(&h).expect("Copy as text");

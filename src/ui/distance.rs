@@ -49,7 +49,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             ui.separator();
             let running = state.distance_sweep.as_ref().is_some_and(|s| s.running());
             let v_now = state.run.params.get(ParamKey::DistanceApproachSpeed);
-            ui.horizontal(|ui| {
+            ui.horizontal_wrapped(|ui| {
                 let label = format!(
                     "Sweep the approach speed ({SWEEP_POINTS} runs, {}…{} mm/s)",
                     fmt_num(v_now / 4.0 * 1e3),

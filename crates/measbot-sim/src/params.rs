@@ -549,7 +549,7 @@ fn build_catalogue() -> Vec<ParamInfo> {
             let (t0, m_cont) = (0.056 * 3.9, 0.2);
             let mut p = info(K::MotorFriction, "b_m", b_m, "N·m·s/rad",
                 "viscous friction of the motor axle (torque = b_m·ω)",
-                "Figure A.3's torque–speed diagram would give it (the slope of a constant-current line), but the lab text holds only the figure's caption and table, not the diagram: an ASSUMPTION",
+                "Figure A.3's torque–speed diagram would give it (the slope of a constant-current line), but the lab text holds only the figure's caption and table, not the diagram: an ESTIMATE (an assumption, not a reading)",
                 format!(
                     "assumed, not read: b_m = {b_m:.1e} N·m·s/rad supposes that the constant-current line of the continuous stall current 3.9 A (T0 = k_τ·i = {t0:.3} N·m at 0 rpm) loses b_m·ω = {:.4} N·m by the maximum speed 6000 rpm = {w_max:.1} rad/s, i.e. {:.1} % of the 0.2 N·m continuous stall torque. The plausible range {lo:.0e}…{hi:.0e} N·m·s/rad (also an assumption) spans {:.1}…{:.1} mN·m of friction torque at 6000 rpm, {:.0}…{:.0} % of it. With the real data sheet: read T0 at 0 rpm and T1 at n rpm off one constant-current line and b_m = (T0 − T1)/ω(n) (the Lab's Preparation 4 computes it)",
                     b_m * w_max,

@@ -187,6 +187,11 @@ pub fn read(field: &str, text: &str, unit: &str) -> Result<f64, QuantityError> {
             return Ok(value);
         }
     }
+    // a rest that no unit starts with (`1.000,5` read as 1.000 and ',5') is no unit: the text
+    // is not a number
+    if first_unit.starts_with(|c: char| c.is_ascii_digit() || ",.'_+-−".contains(c)) || first_unit.eq_ignore_ascii_case("e") {
+        return Err(refuse(Refusal::NotANumber));
+    }
     Err(refuse(Refusal::WrongUnit(first_unit.to_string())))
 }
 

@@ -236,9 +236,9 @@ fn grid_search(a: End, sa: [f64; 2], sb: [f64; 2], b: End, walls: &[Body]) -> Op
     let mut best = vec![[f64::INFINITY; 2]; nx * ny];
     let mut from: Vec<[Option<(usize, usize)>; 2]> = vec![[None; 2]; nx * ny];
     let mut heap = BinaryHeap::new();
-    for dir in 0..2 {
+    for (dir, start_best) in best[start].iter_mut().enumerate() {
         let c = if start_dir.is_some_and(|d| d != dir) { BEND_COST } else { 0.0 };
-        best[start][dir] = c;
+        *start_best = c;
         heap.push(Visit { cost: c, node: start, dir });
     }
     while let Some(Visit { cost, node, dir }) = heap.pop() {
