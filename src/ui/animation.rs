@@ -264,7 +264,9 @@ fn caption(ui: &mut egui::Ui, state: &mut AppState) {
             state.run.description()
         ),
     };
-    ui.add(egui::Label::new(egui::RichText::new(text).small()).wrap());
+    // one line, so the plots under it keep their place; the whole text on hover
+    ui.add(egui::Label::new(egui::RichText::new(&text).small()).truncate())
+        .on_hover_text(text);
 }
 
 /// Decimals that show a multiple of `dt` exactly (1e-3 → 3).
