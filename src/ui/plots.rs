@@ -195,7 +195,9 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             ui.horizontal_wrapped(|ui| {
                 ui.strong(format!("{name} [{unit}]"));
                 if let Some(sign) = Signal::from_name(name).and_then(Signal::sign_convention) {
-                    ui.label(egui::RichText::new(sign).small().weak());
+                    // the convention's name beside the title (one line), its definition on hover
+                    let short = sign.split_once(':').map_or(sign, |(s, _)| s);
+                    ui.label(egui::RichText::new(short).small().weak()).on_hover_text(sign);
                 }
                 legend_entry(ui, LIVE_COLOUR, false, "live");
                 for (i, p) in state.pinned.iter().enumerate() {

@@ -115,7 +115,7 @@ impl Signal {
             // variable of the exported model keeps MSL's sign (f = c·(flange_b.s − flange_a.s)
             // with flange_a at the nut, the small disc): it is −F there
             Signal::SpringForce => Some("tension positive: F = k·δ, δ = x_nut − x_arm; the exported arm_spring.f = −F (MSL's sign)"),
-            Signal::BeltForce => Some("F_b > 0 drives the large disc; the exported belt.f = −F_b (MSL's sign)"),
+            Signal::BeltForce => Some("> 0 drives the large disc: F_b = k_b·δ_b + d_b·dδ_b/dt; the exported belt.f = −F_b (MSL's sign)"),
             Signal::SpringDeflection => Some("δ = x_nut − x_arm, F = k·δ pushes the arm up when δ > 0"),
             Signal::BeltElongation => Some("δ_b = r₁·φ₁ − r₂·φ₂, F_b = k_b·δ_b; > 0 when the small disc leads"),
             _ => None,
