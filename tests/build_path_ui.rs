@@ -12,20 +12,8 @@ use measbot_sim::modelica::msl;
 use measbot_sim::scenario::Scenario;
 use measbot_sim::workbench::Document;
 
-fn harness(state: AppState) -> Harness<'static, AppState> {
-    Harness::builder()
-        .with_size(egui::vec2(1440.0, 900.0))
-        .with_max_steps(64)
-        .build_ui_state(|ui, state: &mut AppState| measbot::ui::show(ui, state), state)
-}
-
-/// Scrolls the widget labelled `label` into view and clicks it.
-fn press(h: &mut Harness<'static, AppState>, label: &str) {
-    h.get_by_label(label).scroll_to_me();
-    h.run();
-    h.get_by_label(label).click();
-    h.run();
-}
+mod support;
+use support::lab::{harness, press};
 
 /// Back to the Lab tab.
 fn to_lab(h: &mut Harness<'static, AppState>) {

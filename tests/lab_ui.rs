@@ -10,22 +10,8 @@ use measbot::state::{AppState, Mode};
 use measbot_sim::scenario::Scenario;
 
 mod support;
+use support::lab::{harness, press};
 use support::pointer::type_into;
-
-fn harness(state: AppState) -> Harness<'static, AppState> {
-    Harness::builder()
-        .with_size(egui::vec2(1440.0, 900.0))
-        .with_max_steps(64)
-        .build_ui_state(|ui, state: &mut AppState| measbot::ui::show(ui, state), state)
-}
-
-/// Scrolls the widget labelled `label` into view and clicks it.
-fn press(h: &mut Harness<'static, AppState>, label: &str) {
-    h.get_by_label(label).scroll_to_me();
-    h.run();
-    h.get_by_label(label).click();
-    h.run();
-}
 
 /// Opens a step's section by its header.
 fn open_step(h: &mut Harness<'static, AppState>, header: &str) {

@@ -1,3 +1,4 @@
 //! Shared helpers of the app's UI tests.
 
+pub mod lab;
 pub mod pointer;
