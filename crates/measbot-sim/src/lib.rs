@@ -9,6 +9,7 @@
 //! * [`elements`]: the component library (inertia, damper, spring, ideal gear R2T, mass,
 //!   constant force, resistor, inductor, EMF, sources; signal blocks and sensors).
 //! * [`robot`]: the robot's components (motor, belt, screw, arm, sources) built from elements.
+//! * [`compile`]: the equation compiler: Modelica equations, `extends`, connection sets, index reduction → a simulation.
 //! * [`compose`]: the composer, which connects components through flanges and chooses states.
 //! * [`solve`]: exact zero-order-hold and adaptive (diffsol) solvers.
 //! * [`analysis`]: time constants, modes, step metrics, sensitivities, Bode, limit checks.
@@ -31,6 +32,7 @@
 
 pub mod analysis;
 mod choice;
+pub mod compile;
 pub mod compose;
 pub mod dual;
 pub mod elements;

@@ -337,6 +337,9 @@ pub struct ComponentDecl {
     pub modification: Option<Modification>,
     /// Its binding `= expr`.
     pub binding: Option<Expr>,
+    /// The condition of a conditional component `… if useSupport` (MLS §4.4.5): the
+    /// component exists only when it is true.
+    pub condition: Option<Expr>,
     /// Its description string.
     pub description: Option<StringLit>,
     /// Its annotation (e.g. `Placement(…)`).

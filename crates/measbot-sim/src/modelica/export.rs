@@ -369,6 +369,7 @@ pub fn export_tree(net: &Network, model: &str, experiment: Option<Experiment>) -
                         .collect(),
                 }),
                 binding: None,
+                condition: None,
                 description: None,
                 annotation: Some(placement),
             }],

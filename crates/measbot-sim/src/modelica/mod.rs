@@ -19,7 +19,7 @@
 //! enumerations; `import` in its four forms; `extends` with modifications; `public`,
 //! `protected`, `equation`, `initial equation`, `algorithm`, `initial algorithm` sections;
 //! component clauses with all type prefixes, array dimensions, modifications (`each`, `final`,
-//! nested, dotted names), bindings, description strings and annotations; equations (`=`,
+//! nested, dotted names), bindings, conditions (`… if useSupport`), description strings and annotations; equations (`=`,
 //! `connect`, `if`, `for`, `when`, calls such as `assert(…)`); statements (`:=`, calls, `if`,
 //! `for`, `while`, `when`, `return`, `break`); expressions with Modelica's precedence
 //! (`-2^2` is `-(2^2)`, `^` is not associative, comparisons do not chain), `if` expressions,
@@ -30,7 +30,7 @@
 //! written.
 //!
 //! Refused with a [`ParseError`] saying so: `redeclare` and `replaceable` inside modifications,
-//! `constrainedby`, conditional components (`… if cond`), `:=` bindings and modifications,
+//! `constrainedby`, `:=` bindings and modifications,
 //! `external` functions, `class extends`, `der` class definitions, `operator`/`pure`/`impure`
 //! classes, `enumeration(:)`, names starting with `.`, element-wise operators (`.+` …),
 //! reductions and array comprehensions (`sum(x for …)`), tuple expressions and assignments,

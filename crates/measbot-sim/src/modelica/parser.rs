@@ -680,11 +680,7 @@ impl<'a> Parser<'a> {
             } else {
                 None
             };
-            if self.is_kw("if") {
-                return Err(self.err(format!(
-                    "';' after the declaration of '{name}' (conditional components 'if …' are not supported)"
-                )));
-            }
+            let condition = if self.eat_kw("if") { Some(self.expression()?) } else { None };
             let description = self.string_comment()?;
             let annotation = self.annotation_opt()?;
             components.push(ComponentDecl {
@@ -693,6 +689,7 @@ impl<'a> Parser<'a> {
                 dims: decl_dims,
                 modification,
                 binding,
+                condition,
                 description,
                 annotation,
             });

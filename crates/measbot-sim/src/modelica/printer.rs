@@ -237,6 +237,10 @@ fn write_element(out: &mut String, e: &Element, ind: usize) {
                     out.push_str(" = ");
                     write_expr(out, b, 0);
                 }
+                if let Some(c) = &d.condition {
+                    out.push_str(" if ");
+                    write_expr(out, c, 0);
+                }
                 write_comment(out, &d.description, &d.annotation, ind, multiline);
             }
             out.push_str(";\n");

@@ -518,7 +518,6 @@ fn refusals_say_what_is_not_supported() {
             "model M\n  replaceable A a constrainedby B;\nend M;",
             "'constrainedby' is not supported",
         ),
-        ("model M\n  Real x if b;\nend M;", "conditional components 'if …' are not supported"),
         ("model M\n  Real x := 1;\nend M;", "':=' bindings are not supported"),
         ("function f\nexternal \"C\";\nend f;", "external functions are not supported"),
         ("model extends M\nend M;", "'class extends' definitions are not supported"),

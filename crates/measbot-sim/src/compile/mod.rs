@@ -1,0 +1,76 @@
+//! The equation compiler: a Modelica model written as equations — `extends`, `der()`,
+//! `connect`, `if`, parameters — compiled to a simulation, in the core (so in the browser too).
+//!
+//! Text → [`crate::modelica::parse`] → [`flatten`] (instances, inheritance, modifiers,
+//! conditional components, connection sets; classes from the file and from measbot's part of
+//! MSL 4.0, [`LIBRARY_SOURCE`]) → [`structure`] (alias elimination, Pantelides index reduction
+//! with dummy derivatives, matching, BLT) → [`model::CompiledModel`], a
+//! [`crate::solve::Dynamics`] for the one solver layer.
+//!
+//! ```
+//! use measbot_sim::compile::compile_source;
+//! let src = "model RL
+//!   parameter Real R = 1.15, L = 3.39e-3;
+//!   Real i(start = 0, fixed = true) \"current [A]\";
+//! equation
+//!   L*der(i) + R*i = 1;
+//! end RL;";
+//! let m = compile_source(src, None, &[]).unwrap();
+//! assert_eq!(m.state_names(), vec!["i"]);
+//! ```
+//!
+//! Not compiled yet, and refused by name with the line: arrays, `for`-equations, `when`,
+//! `pre`/`edge`/`sample`/`reinit`, algorithm sections and functions, discrete Integer/Boolean
+//! variables, stream connectors, inner/outer.
+
+pub mod error;
+pub mod expr;
+pub mod flatten;
+pub mod model;
+pub mod structure;
+
+pub use error::{CompileError, Problem};
+pub use model::{CompiledModel, CompiledRun};
+
+use crate::modelica::{parse, StoredDefinition};
+use std::sync::OnceLock;
+
+/// measbot's part of the Modelica Standard Library 4.0.0 (units, constants, the interfaces and
+/// partial classes students extend, the lab's components), as Modelica text.
+pub const LIBRARY_SOURCE: &str = include_str!("msl_subset.mo");
+
+/// The library, parsed once (an error names the line of [`LIBRARY_SOURCE`]; its test parses it).
+pub fn library() -> Result<&'static StoredDefinition, CompileError> {
+    static LIB: OnceLock<Result<StoredDefinition, CompileError>> = OnceLock::new();
+    LIB.get_or_init(|| parse(LIBRARY_SOURCE).map_err(|e| syntax_error(&e, "measbot's MSL subset")))
+        .as_ref()
+        .map_err(Clone::clone)
+}
+
+fn syntax_error(e: &crate::modelica::ParseError, element: &str) -> CompileError {
+    CompileError {
+        line: e.line,
+        column: e.column,
+        element: element.to_string(),
+        problem: Problem::Syntax {
+            expected: e.expected.clone(),
+            found: e.found.clone(),
+        },
+    }
+}
+
+/// Compiles class `class` (None: the file's last model) of a parsed file with parameter
+/// overrides `sets` (flattened names: `inductor.L`).
+pub fn compile_file(file: &StoredDefinition, class: Option<&str>, sets: &[(String, f64)]) -> Result<CompiledModel, CompileError> {
+    let flat = flatten::flatten(file, library()?, class, sets)?;
+    CompiledModel::new(flat)
+}
+
+/// Parses and compiles Modelica text, see [`compile_file`].
+pub fn compile_source(source: &str, class: Option<&str>, sets: &[(String, f64)]) -> Result<CompiledModel, CompileError> {
+    let file = parse(source).map_err(|e| syntax_error(&e, ""))?;
+    compile_file(&file, class, sets)
+}
+
+#[cfg(test)]
+mod tests;

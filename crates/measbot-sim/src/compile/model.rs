@@ -1,0 +1,682 @@
+//! A compiled model: the blocks of the BLT solved in order on every evaluation (one exact
+//! Newton step for a block that is affine in its unknowns, Newton iterations with exact
+//! dual-number Jacobians otherwise), seen by the solver layer as ẋ = f(x, u) ([`Dynamics`]).
+//!
+//! * States: the variables the structural analysis chose, plus a clock (der(time) = 1) when
+//!   `time` appears other than in comparisons with a constant.
+//! * Input u₀ is the start time of the integration segment: comparisons `time < c` (the
+//!   MSL sources' steps) are decided by the segment, and every such c is an input step the
+//!   solvers restart at.
+//! * Derivatives: the implicit function theorem through every block (dz = −J⁻¹·∂r/∂known·dknown),
+//!   so that J·v and the linearisation are exact.
+//! * Initialisation: start values; `fixed = true` and `initial equation`s (steady state
+//!   `der(x) = 0` too) are solved by Newton for the states they determine (chosen by pivoting on
+//!   their Jacobian); every other state starts at its start value (said in the notes).
+
+use super::error::{CompileError, Problem};
+use super::expr::{EvalContext, FExpr};
+use super::flatten::{Flat, FlatAssert};
+use super::structure::{analyse, Alias, Structure};
+use crate::dual::Dual;
+use crate::modelica::Experiment;
+use crate::scenario::Channel;
+use crate::solve::{self, Dynamics, Method, Tolerances, N_INPUTS};
+use nalgebra::{DMatrix, DVector};
+use std::cell::RefCell;
+use std::collections::{BTreeSet, HashMap};
+
+/// Newton iterations per block before giving up.
+const MAX_NEWTON: usize = 60;
+
+/// One block of the BLT.
+#[derive(Clone, Debug)]
+struct Block {
+    equations: Vec<usize>,
+    unknowns: Vec<usize>,
+    affine: bool,
+}
+
+/// A model compiled from Modelica text, ready for the solver layer.
+#[derive(Debug)]
+pub struct CompiledModel {
+    /// The class's full name.
+    pub class: String,
+    /// Its structure (variables, aliases, states, blocks).
+    pub structure: Structure,
+    /// Every parameter and constant: (name, value, unit).
+    pub parameters: Vec<(String, f64, String)>,
+    /// `experiment(…)` of the class.
+    pub experiment: Option<Experiment>,
+    /// What the compiler assumed or did (index reduction, start values used).
+    pub notes: Vec<String>,
+    asserts: Vec<FlatAssert>,
+    blocks: Vec<Block>,
+    time_slot: usize,
+    clock: bool,
+    events: Vec<f64>,
+    /// The initial state (states in order, then the clock).
+    pub x0: Vec<f64>,
+    scratch: RefCell<Vec<f64>>,
+    failure: RefCell<Option<String>>,
+    names: HashMap<String, usize>,
+}
+
+/// The samples of a simulated compiled model.
+#[derive(Clone, Debug)]
+pub struct CompiledRun {
+    /// Sample times [s].
+    pub times: Vec<f64>,
+    /// The requested outputs, in order.
+    pub channels: Vec<Channel>,
+    /// The method the solver layer used.
+    pub method: String,
+}
+
+/// Whether `time` appears other than compared with a constant.
+fn uses_clock(e: &FExpr) -> bool {
+    match e {
+        FExpr::Time => true,
+        FExpr::Bin(op, a, b) => {
+            let cmp = |x: &FExpr, y: &FExpr| matches!(x, FExpr::Time) && y.constant_value().is_some();
+            if op.is_comparison() && (cmp(a, b) || cmp(b, a)) {
+                return false;
+            }
+            uses_clock(a) || uses_clock(b)
+        }
+        FExpr::Neg(a) | FExpr::Not(a) => uses_clock(a),
+        FExpr::Call(_, args) => args.iter().any(uses_clock),
+        FExpr::If(branches, o) => branches.iter().any(|(c, v)| uses_clock(c) || uses_clock(v)) || uses_clock(o),
+        _ => false,
+    }
+}
+
+/// Interned unit strings (a channel's unit is `&'static str`): each distinct unit once.
+fn static_unit(u: &str) -> &'static str {
+    use std::sync::{Mutex, OnceLock};
+    static UNITS: OnceLock<Mutex<BTreeSet<&'static str>>> = OnceLock::new();
+    let set = UNITS.get_or_init(|| Mutex::new(BTreeSet::new()));
+    let mut guard = match set.lock() {
+        Ok(g) => g,
+        Err(poisoned) => poisoned.into_inner(),
+    };
+    if let Some(s) = guard.get(u) {
+        return s;
+    }
+    let s: &'static str = Box::leak(u.to_string().into_boxed_str());
+    guard.insert(s);
+    s
+}
+
+impl CompiledModel {
+    /// Structural analysis and initialisation of a flat model.
+    pub fn new(flat: Flat) -> Result<CompiledModel, CompileError> {
+        let structure = analyse(&flat)?;
+        let nv = structure.vars.len();
+        let time_slot = nv;
+        let mut notes = flat.notes.clone();
+        notes.extend(structure.index_reduction.iter().map(|s| format!("index reduction: {s}")));
+        let blocks: Vec<Block> = structure
+            .blocks
+            .iter()
+            .map(|(eqs, unknowns)| {
+                let is_unknown = |e: &FExpr| matches!(e, FExpr::Var(k) if unknowns.contains(k));
+                let affine = eqs.iter().all(|&e| structure.equations[e].residual.is_affine_in(&is_unknown));
+                Block {
+                    equations: eqs.clone(),
+                    unknowns: unknowns.clone(),
+                    affine,
+                }
+            })
+            .collect();
+        let clock = structure.equations.iter().any(|e| uses_clock(&e.residual)) || structure.initial.iter().any(|e| uses_clock(&e.residual));
+        let mut events = Vec::new();
+        for e in &structure.equations {
+            e.residual.time_events(&mut events);
+        }
+        events.retain(|t| t.is_finite() && *t > 0.0);
+        events.sort_by(f64::total_cmp);
+        events.dedup();
+        // asserts in terms of the kept variables
+        let der_map = structure.derivative.clone();
+        let aliases = structure.aliases.clone();
+        let asserts = flat
+            .asserts
+            .iter()
+            .map(|a| FlatAssert {
+                condition: resolve_leaves(&a.condition, &aliases, &der_map),
+                ..a.clone()
+            })
+            .collect();
+        let mut scratch = vec![0.0; nv + 1];
+        for (k, v) in structure.vars.iter().enumerate() {
+            scratch[k] = match structure.aliases[k] {
+                Alias::Constant(c) => c,
+                _ => v.start.unwrap_or(0.0),
+            };
+        }
+        let names = structure.vars.iter().enumerate().map(|(k, v)| (v.name.clone(), k)).collect();
+        let mut model = CompiledModel {
+            class: flat.class.clone(),
+            parameters: flat.parameters.clone(),
+            experiment: flat.experiment.clone(),
+            notes,
+            asserts,
+            blocks,
+            time_slot,
+            clock,
+            events,
+            x0: Vec::new(),
+            scratch: RefCell::new(scratch),
+            failure: RefCell::new(None),
+            names,
+            structure,
+        };
+        model.x0 = model.initialise()?;
+        Ok(model)
+    }
+
+    /// The state names, in order (the clock is `time`).
+    pub fn state_names(&self) -> Vec<String> {
+        let mut out: Vec<String> = self.structure.states.iter().map(|&s| self.structure.vars[s].name.clone()).collect();
+        if self.clock {
+            out.push("time".into());
+        }
+        out
+    }
+
+    /// Every variable's name (flattened, aliases included; derivatives as `der(x)`).
+    pub fn variable_names(&self) -> Vec<String> {
+        self.structure.vars.iter().map(|v| v.name.clone()).collect()
+    }
+
+    fn states_into(&self, x: &[f64], z: &mut [f64]) {
+        for (k, &s) in self.structure.states.iter().enumerate() {
+            z[s] = x[k];
+        }
+        if self.clock {
+            z[self.time_slot] = x[x.len() - 1];
+        }
+    }
+
+    /// Solves every block at state `x` (segment start `t_seg`) into `z`.
+    fn solve_blocks(&self, x: &[f64], t_seg: f64, initial: bool, z: &mut [f64]) -> Result<(), String> {
+        self.states_into(x, z);
+        if !self.clock {
+            z[self.time_slot] = t_seg;
+        }
+        let cx = EvalContext {
+            initial,
+            segment_start: t_seg,
+        };
+        let ts = Some(self.time_slot);
+        for b in &self.blocks {
+            self.solve_block(b, z, ts, cx)?;
+        }
+        Ok(())
+    }
+
+    fn solve_block(&self, b: &Block, z: &mut [f64], ts: Option<usize>, cx: EvalContext) -> Result<(), String> {
+        let eqs = &self.structure.equations;
+        if b.unknowns.len() == 1 {
+            let (e, u) = (b.equations[0], b.unknowns[0]);
+            let mut zd: Vec<Dual> = z.iter().map(|&v| Dual::new(v, 0.0)).collect();
+            for it in 0..MAX_NEWTON {
+                zd[u] = Dual::new(z[u], 1.0);
+                let r = eqs[e].residual.eval(&zd, ts, cx);
+                if !r.v.is_finite() {
+                    return Err(format!("{} is not finite when solved for {}", eqs[e].text, self.structure.vars[u].name));
+                }
+                if r.d == 0.0 || !r.d.is_finite() {
+                    if r.v == 0.0 {
+                        return Ok(());
+                    }
+                    return Err(format!(
+                        "{} cannot be solved for {} here (its derivative with respect to it is zero)",
+                        eqs[e].text, self.structure.vars[u].name
+                    ));
+                }
+                let step = r.v / r.d;
+                z[u] -= step;
+                if b.affine || step.abs() <= 1e-13 * (1.0 + z[u].abs()) {
+                    return Ok(());
+                }
+                if it + 1 == MAX_NEWTON {
+                    break;
+                }
+            }
+            return Err(format!("Newton's method did not converge for {} in {}", self.structure.vars[u].name, eqs[e].text));
+        }
+        let m = b.unknowns.len();
+        for _ in 0..MAX_NEWTON {
+            let (r, jac) = self.block_jacobian(b, z, ts, cx);
+            let lu = jac.lu();
+            let Some(step) = lu.solve(&r) else {
+                let names: Vec<&str> = b.unknowns.iter().map(|&u| self.structure.vars[u].name.as_str()).collect();
+                return Err(format!("the equations for {} are singular here", names.join(", ")));
+            };
+            let mut size: f64 = 0.0;
+            for (k, &u) in b.unknowns.iter().enumerate() {
+                z[u] -= step[k];
+                size = size.max(step[k].abs() / (1.0 + z[u].abs()));
+            }
+            if !size.is_finite() {
+                return Err("a block of equations has no finite solution here".into());
+            }
+            if b.affine || size <= 1e-13 {
+                return Ok(());
+            }
+        }
+        let names: Vec<&str> = b.unknowns.iter().take(m).map(|&u| self.structure.vars[u].name.as_str()).collect();
+        Err(format!("Newton's method did not converge for {}", names.join(", ")))
+    }
+
+    /// The residuals of block `b` at `z` and their Jacobian with respect to its unknowns.
+    fn block_jacobian(&self, b: &Block, z: &[f64], ts: Option<usize>, cx: EvalContext) -> (DVector<f64>, DMatrix<f64>) {
+        let m = b.unknowns.len();
+        let eqs = &self.structure.equations;
+        let mut zd: Vec<Dual> = z.iter().map(|&v| Dual::new(v, 0.0)).collect();
+        let mut jac = DMatrix::zeros(m, m);
+        let mut r = DVector::zeros(m);
+        for (j, &u) in b.unknowns.iter().enumerate() {
+            zd[u].d = 1.0;
+            for (i, &e) in b.equations.iter().enumerate() {
+                let v = eqs[e].residual.eval(&zd, ts, cx);
+                jac[(i, j)] = v.d;
+                r[i] = v.v;
+            }
+            zd[u].d = 0.0;
+        }
+        (r, jac)
+    }
+
+    /// Every slot as a dual number: values at x, ε-parts the derivative along `dx` (states)
+    /// through every block.
+    fn propagate(&self, x: &[f64], dx: &[f64], t_seg: f64, initial: bool, z: &mut [f64]) -> Result<Vec<Dual>, String> {
+        self.solve_blocks(x, t_seg, initial, z)?;
+        let ts = Some(self.time_slot);
+        let cx = EvalContext {
+            initial,
+            segment_start: t_seg,
+        };
+        let mut zd: Vec<Dual> = z.iter().map(|&v| Dual::new(v, 0.0)).collect();
+        for (k, &s) in self.structure.states.iter().enumerate() {
+            zd[s].d = dx[k];
+        }
+        if self.clock {
+            zd[self.time_slot].d = dx[dx.len() - 1];
+        }
+        let eqs = &self.structure.equations;
+        for b in &self.blocks {
+            if b.unknowns.len() == 1 {
+                let (e, u) = (b.equations[0], b.unknowns[0]);
+                let r0 = eqs[e].residual.eval(&zd, ts, cx).d;
+                zd[u].d = 1.0;
+                let r1 = eqs[e].residual.eval(&zd, ts, cx).d;
+                let jac = r1 - r0;
+                zd[u].d = if jac != 0.0 { -r0 / jac } else { 0.0 };
+            } else {
+                let m = b.unknowns.len();
+                let mut rhs = DVector::zeros(m);
+                for (i, &e) in b.equations.iter().enumerate() {
+                    rhs[i] = -eqs[e].residual.eval(&zd, ts, cx).d;
+                }
+                let (_, jac) = self.block_jacobian(b, z, ts, cx);
+                let sol = jac.lu().solve(&rhs).unwrap_or_else(|| DVector::zeros(m));
+                for (k, &u) in b.unknowns.iter().enumerate() {
+                    zd[u].d = sol[k];
+                }
+            }
+        }
+        Ok(zd)
+    }
+
+    /// Number of states including the clock.
+    fn n_states(&self) -> usize {
+        self.structure.states.len() + usize::from(self.clock)
+    }
+
+    fn initialise(&mut self) -> Result<Vec<f64>, CompileError> {
+        let n = self.n_states();
+        let mut x: Vec<f64> = self
+            .structure
+            .states
+            .iter()
+            .map(|&s| self.structure.vars[s].start.unwrap_or(0.0))
+            .collect();
+        if self.clock {
+            x.push(0.0);
+        }
+        let init = self.structure.initial.clone();
+        let fail = |reason: String| CompileError::whole(self.class.clone(), Problem::Simulation { time: 0.0, reason });
+        if init.is_empty() {
+            let mut z = self.scratch.borrow().clone();
+            self.solve_blocks(&x, 0.0, true, &mut z).map_err(fail)?;
+            *self.scratch.borrow_mut() = z;
+            self.note_free_states(&[]);
+            return Ok(x);
+        }
+        let m = init.len();
+        let cx = EvalContext {
+            initial: true,
+            segment_start: 0.0,
+        };
+        let ts = Some(self.time_slot);
+        let residual_and_jacobian = |x: &[f64], z: &mut Vec<f64>| -> Result<(DVector<f64>, DMatrix<f64>), String> {
+            let mut r = DVector::zeros(m);
+            let mut jac = DMatrix::zeros(m, n);
+            let mut dir = vec![0.0; n];
+            for j in 0..n {
+                dir[j] = 1.0;
+                let zd = self.propagate(x, &dir, 0.0, true, z)?;
+                for (i, eq) in init.iter().enumerate() {
+                    let v = eq.residual.eval(&zd, ts, cx);
+                    r[i] = v.v;
+                    jac[(i, j)] = v.d;
+                }
+                dir[j] = 0.0;
+            }
+            if n == 0 {
+                self.solve_blocks(x, 0.0, true, z)?;
+                let zd: Vec<Dual> = z.iter().map(|&v| Dual::new(v, 0.0)).collect();
+                for (i, eq) in init.iter().enumerate() {
+                    r[i] = eq.residual.eval(&zd, ts, cx).v;
+                }
+            }
+            Ok((r, jac))
+        };
+        let mut z = self.scratch.borrow().clone();
+        let (_, jac) = residual_and_jacobian(&x, &mut z).map_err(fail)?;
+        // the states the initial equations determine: pivot columns of their Jacobian
+        let pivots = pivot_columns(&jac);
+        if pivots.len() < m {
+            let texts: Vec<String> = init.iter().map(|e| e.text.clone()).collect();
+            return Err(CompileError::whole(
+                self.class.clone(),
+                Problem::Unbalanced {
+                    equations: m,
+                    unknowns: pivots.len(),
+                    detail: texts,
+                },
+            ));
+        }
+        for it in 0..MAX_NEWTON {
+            let (r, jac) = residual_and_jacobian(&x, &mut z).map_err(fail)?;
+            let sub = DMatrix::from_fn(m, m, |i, j| jac[(i, pivots[j])]);
+            let step = sub
+                .lu()
+                .solve(&r)
+                .ok_or_else(|| fail("the initial equations are singular at the start values".into()))?;
+            let mut size: f64 = 0.0;
+            for (k, &p) in pivots.iter().enumerate() {
+                x[p] -= step[k];
+                size = size.max(step[k].abs() / (1.0 + x[p].abs()));
+            }
+            if size <= 1e-12 {
+                break;
+            }
+            if it + 1 == MAX_NEWTON || !size.is_finite() {
+                return Err(fail("Newton's method did not converge for the initial equations".into()));
+            }
+        }
+        self.solve_blocks(&x, 0.0, true, &mut z).map_err(fail)?;
+        *self.scratch.borrow_mut() = z;
+        self.note_free_states(&pivots);
+        Ok(x)
+    }
+
+    fn note_free_states(&mut self, determined: &[usize]) {
+        let free: Vec<String> = self
+            .structure
+            .states
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| !determined.contains(k))
+            .map(|(_, &s)| {
+                let v = &self.structure.vars[s];
+                format!("{} = {}", v.name, v.start.unwrap_or(0.0))
+            })
+            .collect();
+        if !free.is_empty() {
+            self.notes.push(format!(
+                "states that start at their start value (no initial equation or fixed = true determines them): {}",
+                free.join(", ")
+            ));
+        }
+    }
+
+    /// The value of every variable at state `x` and time `t` (aliases resolved).
+    fn values_at(&self, x: &[f64], t: f64, z: &mut [f64]) -> Result<(), String> {
+        self.solve_blocks(x, t, false, z)?;
+        if self.clock {
+            z[self.time_slot] = t;
+        }
+        Ok(())
+    }
+
+    fn value_of(&self, k: usize, z: &[f64]) -> f64 {
+        match self.structure.aliases[k] {
+            Alias::Own => z[k],
+            Alias::Constant(c) => c,
+            Alias::Of { .. } => match resolve_alias(&self.structure.aliases, k) {
+                (Some(v), s, o) => s * z[v] + o,
+                (None, _, o) => o,
+            },
+        }
+    }
+
+    /// Simulates and samples `outputs` (flattened names; empty: the states).
+    pub fn simulate(&self, outputs: &[String], t_end: f64, dt: f64, method: Method, tol: Tolerances) -> Result<CompiledRun, CompileError> {
+        enum Source {
+            Var(usize),
+            Param(f64),
+        }
+        let names: Vec<String> = if outputs.is_empty() {
+            self.structure.states.iter().map(|&s| self.structure.vars[s].name.clone()).collect()
+        } else {
+            outputs.to_vec()
+        };
+        let mut sources = Vec::new();
+        let mut units = Vec::new();
+        for n in &names {
+            if let Some(&k) = self.names.get(n) {
+                sources.push(Source::Var(k));
+                units.push(self.structure.vars[k].unit.clone());
+            } else if let Some((_, v, u)) = self.parameters.iter().find(|(p, _, _)| p == n) {
+                sources.push(Source::Param(*v));
+                units.push(u.clone());
+            } else {
+                let mut known: Vec<String> = self.state_names();
+                known.truncate(6);
+                return Err(CompileError::whole(n.clone(), Problem::UnknownOutput { path: n.clone(), known }));
+            }
+        }
+        *self.failure.borrow_mut() = None;
+        let sim_err = |time: f64, reason: String| CompileError::whole(self.class.clone(), Problem::Simulation { time, reason });
+        let samples = solve::integrate(self, &self.x0, t_end, dt, method, tol).map_err(|e| sim_err(f64::NAN, e.to_string()))?;
+        let mut channels: Vec<Channel> = names
+            .iter()
+            .zip(&units)
+            .map(|(n, u)| Channel {
+                name: n.clone(),
+                unit: static_unit(u),
+                values: Vec::with_capacity(samples.times.len()),
+            })
+            .collect();
+        let mut z = self.scratch.borrow().clone();
+        let ts = Some(self.time_slot);
+        for (t, x) in samples.times.iter().zip(samples.states.iter()) {
+            self.values_at(x, *t, &mut z).map_err(|r| sim_err(*t, r))?;
+            let cx = EvalContext {
+                initial: false,
+                segment_start: *t,
+            };
+            for a in &self.asserts {
+                if a.condition.eval(&z, ts, cx) == 0.0 {
+                    return Err(sim_err(*t, format!("assert in {} fails: {}", a.instance, a.message)));
+                }
+            }
+            for (k, v) in self.structure.vars.iter().enumerate() {
+                if v.min.is_none() && v.max.is_none() {
+                    continue;
+                }
+                let val = self.value_of(k, &z);
+                let scale = 1e-9 * (1.0 + val.abs());
+                if v.min.is_some_and(|m| val < m - scale) || v.max.is_some_and(|m| val > m + scale) {
+                    return Err(sim_err(
+                        *t,
+                        format!(
+                            "{} = {val} {} is outside its range [{}, {}]",
+                            v.name,
+                            v.unit,
+                            v.min.map_or("-inf".into(), |m| m.to_string()),
+                            v.max.map_or("inf".into(), |m| m.to_string())
+                        ),
+                    ));
+                }
+            }
+            for (c, s) in channels.iter_mut().zip(&sources) {
+                c.values.push(match s {
+                    Source::Var(k) => self.value_of(*k, &z) + 0.0,
+                    Source::Param(v) => *v,
+                });
+            }
+        }
+        if let Some(c) = channels.iter().find(|c| c.values.iter().any(|v| !v.is_finite())) {
+            return Err(sim_err(f64::NAN, format!("{} is not finite (the simulation diverged)", c.name)));
+        }
+        Ok(CompiledRun {
+            times: samples.times,
+            channels,
+            method: samples.stats.method,
+        })
+    }
+}
+
+/// v = scale·root + offset (root None: a constant).
+fn resolve_alias(aliases: &[Alias], v: usize) -> (Option<usize>, f64, f64) {
+    let (mut s, mut o, mut at) = (1.0, 0.0, v);
+    loop {
+        match aliases[at] {
+            Alias::Own => return (Some(at), s, o),
+            Alias::Constant(c) => return (None, 0.0, s * c + o),
+            Alias::Of { var, scale, offset } => {
+                o += s * offset;
+                s *= scale;
+                at = var;
+            }
+        }
+    }
+}
+
+fn resolve_leaves(e: &FExpr, aliases: &[Alias], der: &[Option<usize>]) -> FExpr {
+    e.map_leaves(&|leaf| {
+        let (k, is_der) = match leaf {
+            FExpr::Var(k) => (*k, false),
+            FExpr::Der(k) => (*k, true),
+            _ => return leaf.clone(),
+        };
+        match resolve_alias(aliases, k) {
+            (None, _, c) => FExpr::Const(if is_der { 0.0 } else { c }),
+            (Some(root), s, o) => {
+                let base = if is_der { der[root].map_or(FExpr::Const(f64::NAN), FExpr::Var) } else { FExpr::Var(root) };
+                let scaled = FExpr::Bin(super::expr::Op::Mul, Box::new(FExpr::Const(s)), Box::new(base));
+                if is_der || o == 0.0 {
+                    scaled
+                } else {
+                    FExpr::Bin(super::expr::Op::Add, Box::new(scaled), Box::new(FExpr::Const(o)))
+                }
+            }
+        }
+    })
+}
+
+/// The pivot columns of Gaussian elimination with full pivoting (the independent columns).
+fn pivot_columns(jac: &DMatrix<f64>) -> Vec<usize> {
+    let (m, n) = jac.shape();
+    let mut a = jac.clone();
+    let mut used_r = vec![false; m];
+    let mut used_c = vec![false; n];
+    let mut pivots = Vec::new();
+    let scale = a.iter().fold(0.0f64, |s, v| s.max(v.abs())).max(1e-300);
+    for _ in 0..m.min(n) {
+        let mut best = (0.0, 0, 0);
+        for r in (0..m).filter(|&r| !used_r[r]) {
+            for c in (0..n).filter(|&c| !used_c[c]) {
+                if a[(r, c)].abs() > best.0 {
+                    best = (a[(r, c)].abs(), r, c);
+                }
+            }
+        }
+        if best.0 <= 1e-12 * scale {
+            break;
+        }
+        let (_, pr, pc) = best;
+        used_r[pr] = true;
+        used_c[pc] = true;
+        pivots.push(pc);
+        for r in (0..m).filter(|&r| !used_r[r]) {
+            let f = a[(r, pc)] / a[(pr, pc)];
+            for c in 0..n {
+                a[(r, c)] -= f * a[(pr, c)];
+            }
+        }
+    }
+    pivots
+}
+
+impl Dynamics for CompiledModel {
+    fn n(&self) -> usize {
+        self.n_states()
+    }
+    fn input(&self, t: f64) -> [f64; N_INPUTS] {
+        [t, 1.0, 0.0]
+    }
+    fn step_time(&self) -> f64 {
+        self.events.first().copied().unwrap_or(0.0)
+    }
+    fn step_times(&self) -> Vec<f64> {
+        self.events.clone()
+    }
+    fn rhs(&self, x: &[f64], u: &[f64], dx: &mut [f64]) {
+        let mut z = self.scratch.borrow_mut();
+        match self.solve_blocks(x, u[0], false, &mut z) {
+            Ok(()) => {
+                for (k, &s) in self.structure.states.iter().enumerate() {
+                    dx[k] = self.structure.derivative[s].map_or(f64::NAN, |d| z[d]);
+                }
+                if self.clock {
+                    dx[dx.len() - 1] = 1.0;
+                }
+            }
+            Err(reason) => {
+                *self.failure.borrow_mut() = Some(reason);
+                dx.iter_mut().for_each(|v| *v = f64::NAN);
+            }
+        }
+    }
+    fn rhs_dual(&self, x: &[Dual], u: &[Dual], dx: &mut [Dual]) {
+        let xv: Vec<f64> = x.iter().map(|d| d.v).collect();
+        let xd: Vec<f64> = x.iter().map(|d| d.d).collect();
+        let mut z = self.scratch.borrow_mut();
+        match self.propagate(&xv, &xd, u[0].v, false, &mut z) {
+            Ok(zd) => {
+                for (k, &s) in self.structure.states.iter().enumerate() {
+                    dx[k] = self.structure.derivative[s].map_or(Dual::new(f64::NAN, 0.0), |d| zd[d]);
+                }
+                if self.clock {
+                    dx[dx.len() - 1] = Dual::new(1.0, 0.0);
+                }
+            }
+            Err(reason) => {
+                *self.failure.borrow_mut() = Some(reason);
+                dx.iter_mut().for_each(|v| *v = Dual::new(f64::NAN, 0.0));
+            }
+        }
+    }
+    fn is_linear(&self) -> bool {
+        false
+    }
+    fn domain_error(&self, _x: &[f64]) -> Option<String> {
+        self.failure.borrow().clone()
+    }
+}

@@ -1,0 +1,344 @@
+//! The equation compiler against closed forms, against measbot's component importer on the
+//! same MSL models, and its refusals.
+
+use super::*;
+use crate::modelica::{import, SimSettings};
+use crate::solve::{Method, Tolerances};
+
+const TIGHT: Tolerances = Tolerances { rtol: 1e-10, atol: 1e-12 };
+
+fn run(src: &str, outputs: &[&str], t_end: f64, dt: f64) -> CompiledRun {
+    let m = compile_source(src, None, &[]).unwrap_or_else(|e| panic!("{e}"));
+    let outs: Vec<String> = outputs.iter().map(|s| s.to_string()).collect();
+    m.simulate(&outs, t_end, dt, Method::Auto, TIGHT).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn channel<'a>(r: &'a CompiledRun, name: &str) -> &'a [f64] {
+    &r.channels.iter().find(|c| c.name == name).unwrap_or_else(|| panic!("no {name}")).values
+}
+
+#[test]
+fn the_library_parses_and_every_model_in_it_is_found() {
+    let lib = library().unwrap();
+    for path in [
+        "Modelica.Electrical.Analog.Basic.Resistor",
+        "Modelica.Electrical.Analog.Interfaces.OnePort",
+        "Modelica.Mechanics.Rotational.Interfaces.PartialElementaryOneFlangeAndSupport2",
+        "Modelica.Mechanics.Translational.Components.Mass",
+        "Modelica.Blocks.Interfaces.SISO",
+    ] {
+        assert!(lib.find_class(path).is_some(), "{path}");
+    }
+}
+
+/// Preparation 5 / exercise 5's way of writing a component: extends OnePort, one equation.
+const STUDENT_RL: &str = "package Lab
+  model RL \"a student's RL branch: extends OnePort, writes its own equation\"
+    extends Modelica.Electrical.Analog.Interfaces.OnePort;
+    parameter Modelica.Units.SI.Resistance R = 1.15;
+    parameter Modelica.Units.SI.Inductance L = 3.39e-3;
+  equation
+    L*der(i) + R*i = v;
+  end RL;
+  model Circuit
+    RL rl;
+    Modelica.Electrical.Analog.Sources.ConstantVoltage source(V = 2);
+    Modelica.Electrical.Analog.Basic.Ground ground;
+  equation
+    connect(source.p, rl.p);
+    connect(rl.n, source.n);
+    connect(source.n, ground.p);
+  end Circuit;
+end Lab;";
+
+#[test]
+fn an_equation_written_component_gives_the_first_order_closed_form() {
+    let r = run(STUDENT_RL, &["rl.i", "rl.v", "rl.p.i", "rl.n.i"], 0.02, 1e-4);
+    let (res, l, u) = (1.15, 3.39e-3, 2.0);
+    for (k, t) in r.times.iter().enumerate() {
+        let exact = u / res * (1.0 - (-t * res / l).exp());
+        assert!((channel(&r, "rl.i")[k] - exact).abs() <= 1e-8, "t = {t}: {} vs {exact}", channel(&r, "rl.i")[k]);
+        // OnePort's equations: p.i = i, n.i = −i
+        assert_eq!(channel(&r, "rl.p.i")[k], channel(&r, "rl.i")[k]);
+        assert_eq!(channel(&r, "rl.n.i")[k], -channel(&r, "rl.i")[k]);
+        assert_eq!(channel(&r, "rl.v")[k], 2.0);
+    }
+    assert_eq!(r.channels.iter().find(|c| c.name == "rl.i").unwrap().unit, "A");
+}
+
+const MOTOR: &str = r#"model Motor "a voltage step into a DC motor"
+  Modelica.Electrical.Analog.Sources.StepVoltage step(V = 10, startTime = 0.01);
+  Modelica.Electrical.Analog.Basic.Resistor resistor(R = 1.63);
+  Modelica.Electrical.Analog.Basic.Inductor inductor(L = 4.6e-3);
+  Modelica.Electrical.Analog.Basic.RotationalEMF emf(k = 0.0533);
+  Modelica.Electrical.Analog.Basic.Ground ground;
+  Modelica.Mechanics.Rotational.Components.Inertia rotor(J = 2.5e-5);
+  Modelica.Mechanics.Rotational.Components.Damper friction(d = 1e-5);
+  Modelica.Mechanics.Rotational.Components.Fixed fixed;
+equation
+  connect(step.p, resistor.p);
+  connect(resistor.n, inductor.p);
+  connect(inductor.n, emf.p);
+  connect(emf.n, step.n);
+  connect(step.n, ground.p);
+  connect(emf.flange, rotor.flange_a);
+  connect(rotor.flange_b, friction.flange_a);
+  connect(friction.flange_b, fixed.flange);
+  annotation(experiment(StopTime = 0.2, Interval = 1e-4));
+end Motor;
+"#;
+
+#[test]
+fn the_msl_motor_compiled_from_equations_equals_measbots_component_model() {
+    let outs = ["inductor.i", "rotor.w", "resistor.v", "emf.v", "friction.tau", "rotor.phi"];
+    let compiled = run(MOTOR, &outs, 0.2, 1e-4);
+    let imported = import(MOTOR, None).unwrap();
+    let mut settings = SimSettings::new(0.2, 1e-4);
+    settings.method = Method::Bdf;
+    settings.tolerances = TIGHT;
+    let reference = imported.simulate(&outs.iter().map(|s| s.to_string()).collect::<Vec<_>>(), settings).unwrap();
+    assert_eq!(compiled.times.len(), reference.times.len());
+    for name in outs {
+        let a = channel(&compiled, name);
+        let b = &reference.channels.iter().find(|c| c.name == name).unwrap().values;
+        let scale = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let worst = a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+        assert!(worst <= 1e-6 * scale, "{name}: worst {worst:e} of {scale:e}");
+    }
+    // before the step nothing moves; the states are the current and the damper's relative
+    // angle and speed: MSL's Damper asks for them (stateSelect = prefer), and with its flange_b
+    // fixed they are the rotor's angle and speed
+    let m = compile_source(MOTOR, None, &[]).unwrap();
+    let mut states = m.state_names();
+    states.sort();
+    assert_eq!(states, vec!["friction.phi_rel", "friction.w_rel", "inductor.i"]);
+    assert_eq!(channel(&compiled, "inductor.i")[50], 0.0);
+}
+
+#[test]
+fn two_inertias_on_one_flange_need_index_reduction_and_keep_one_angle_and_one_speed() {
+    // a torque step on J1, rigidly coupled to J2: w = T·t/(J1 + J2), phi = T·t²/(2(J1 + J2))
+    let src = "model TwoInertias
+  Modelica.Mechanics.Rotational.Sources.Torque torque;
+  Modelica.Blocks.Sources.Constant T(k = 0.2);
+  Modelica.Mechanics.Rotational.Components.Inertia j1(J = 1e-3);
+  Modelica.Mechanics.Rotational.Components.Inertia j2(J = 3e-3);
+equation
+  connect(T.y, torque.tau);
+  connect(torque.flange, j1.flange_a);
+  connect(j1.flange_b, j2.flange_a);
+end TwoInertias;";
+    let m = compile_source(src, None, &[]).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(m.state_names().len(), 2, "{:?}", m.state_names());
+    let r = m
+        .simulate(&["j1.w".into(), "j2.w".into(), "j2.phi".into(), "j1.a".into()], 1.0, 0.01, Method::Auto, TIGHT)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let a = 0.2 / 4e-3;
+    for (k, t) in r.times.iter().enumerate() {
+        assert!((channel(&r, "j1.w")[k] - a * t).abs() <= 1e-8 * (1.0 + a * t));
+        assert!((channel(&r, "j2.w")[k] - a * t).abs() <= 1e-8 * (1.0 + a * t));
+        assert!((channel(&r, "j2.phi")[k] - 0.5 * a * t * t).abs() <= 1e-7 * (1.0 + a * t * t));
+        assert!((channel(&r, "j1.a")[k] - a).abs() <= 1e-9 * a);
+    }
+}
+
+#[test]
+fn an_ideal_gear_between_two_inertias_reflects_the_load_through_the_ratio_squared() {
+    // T on J1, gear ratio n to J2: (J1 + J2/n²)·dw1/dt = T
+    let src = "model Geared
+  Modelica.Mechanics.Rotational.Sources.Torque torque;
+  Modelica.Blocks.Sources.Constant T(k = 0.1);
+  Modelica.Mechanics.Rotational.Components.Inertia j1(J = 2e-4);
+  Modelica.Mechanics.Rotational.Components.IdealGear gear(ratio = 4);
+  Modelica.Mechanics.Rotational.Components.Inertia j2(J = 8e-3);
+equation
+  connect(T.y, torque.tau);
+  connect(torque.flange, j1.flange_a);
+  connect(j1.flange_b, gear.flange_a);
+  connect(gear.flange_b, j2.flange_a);
+end Geared;";
+    let r = run(src, &["j1.w", "j2.w"], 0.5, 0.01);
+    let a1 = 0.1 / (2e-4 + 8e-3 / 16.0);
+    for (k, t) in r.times.iter().enumerate() {
+        assert!((channel(&r, "j1.w")[k] - a1 * t).abs() <= 1e-8 * (1.0 + a1 * t), "t = {t}");
+        assert!((channel(&r, "j2.w")[k] - a1 * t / 4.0).abs() <= 1e-8 * (1.0 + a1 * t));
+    }
+}
+
+#[test]
+fn a_current_source_forcing_an_inductor_is_index_two_and_says_what_it_did() {
+    // Preparation 5: i is fixed by the source, so der(i) is fixed by its derivative; the
+    // inductor voltage is L·di/dt = 0 between the steps (the impulse at the step is lost)
+    let src = "model CurrentIntoInductor
+  Modelica.Electrical.Analog.Sources.StepCurrent source(I = 3.9, startTime = 0.1);
+  Modelica.Electrical.Analog.Basic.Inductor inductor(L = 3.39e-3);
+  Modelica.Electrical.Analog.Basic.Ground ground;
+equation
+  connect(source.p, ground.p);
+  connect(source.n, inductor.p);
+  connect(inductor.n, ground.p);
+end CurrentIntoInductor;";
+    let m = compile_source(src, None, &[]).unwrap_or_else(|e| panic!("{e}"));
+    assert!(m.state_names().is_empty(), "{:?}", m.state_names());
+    assert!(m.notes.iter().any(|n| n.contains("index reduction")), "{:?}", m.notes);
+    let r = m
+        .simulate(&["inductor.i".into(), "inductor.v".into()], 0.2, 0.01, Method::Auto, TIGHT)
+        .unwrap_or_else(|e| panic!("{e}"));
+    for (k, t) in r.times.iter().enumerate() {
+        let i = if *t < 0.1 { 0.0 } else { 3.9 };
+        assert!((channel(&r, "inductor.i")[k] - i).abs() < 1e-12, "t = {t}");
+        assert_eq!(channel(&r, "inductor.v")[k], 0.0);
+    }
+}
+
+#[test]
+fn the_students_nonlinear_inductor_is_solved_by_newton_inside_each_step() {
+    // Preparation 5: Φ = k1·atan(k2·i), dΦ/dt = k3·v, in series with R from a 2 V source.
+    let src = "model Saturating
+  model NonlinearInductor
+    extends Modelica.Electrical.Analog.Interfaces.OnePort;
+    parameter Real k1 = 0.004, k2 = 0.8, k3 = 1;
+    Modelica.Units.SI.MagneticFlux Phi(start = 0, fixed = true);
+  equation
+    Phi = k1*atan(k2*i);
+    der(Phi) = k3*v;
+  end NonlinearInductor;
+  Modelica.Electrical.Analog.Sources.ConstantVoltage source(V = 2);
+  Modelica.Electrical.Analog.Basic.Resistor resistor(R = 1.15);
+  NonlinearInductor coil;
+  Modelica.Electrical.Analog.Basic.Ground ground;
+equation
+  connect(source.p, resistor.p);
+  connect(resistor.n, coil.p);
+  connect(coil.n, source.n);
+  connect(source.n, ground.p);
+end Saturating;";
+    let r = run(src, &["coil.i", "coil.Phi"], 0.02, 1e-3);
+    // reference: dΦ/dt = 2 − R·i(Φ) with i = tan(Φ/k1)/k2, classical RK4 with a fine step
+    let (k1, k2, res) = (0.004, 0.8, 1.15);
+    let f = |phi: f64| 2.0 - res * (phi / k1).tan() / k2;
+    let mut phi = 0.0;
+    let h = 1e-6;
+    let mut t = 0.0;
+    for (k, ts) in r.times.iter().enumerate() {
+        while t < *ts - 1e-12 {
+            let a = f(phi);
+            let b = f(phi + 0.5 * h * a);
+            let c = f(phi + 0.5 * h * b);
+            let d = f(phi + h * c);
+            phi += h / 6.0 * (a + 2.0 * b + 2.0 * c + d);
+            t += h;
+        }
+        assert!((channel(&r, "coil.Phi")[k] - phi).abs() <= 1e-9, "t = {ts}: {} vs {phi}", channel(&r, "coil.Phi")[k]);
+        let i = (phi / k1).tan() / k2;
+        assert!((channel(&r, "coil.i")[k] - i).abs() <= 1e-6 * (1.0 + i.abs()));
+    }
+}
+
+#[test]
+fn a_steady_state_initial_equation_starts_at_rest_under_load() {
+    // der(w) = 0 at t = 0 with a constant voltage: w0 = k·u/(k² + R·d)
+    let src = "model Steady
+  Modelica.Electrical.Analog.Sources.ConstantVoltage source(V = 10);
+  Modelica.Electrical.Analog.Basic.Resistor resistor(R = 1.63);
+  Modelica.Electrical.Analog.Basic.Inductor inductor(L = 4.6e-3);
+  Modelica.Electrical.Analog.Basic.RotationalEMF emf(k = 0.0533);
+  Modelica.Electrical.Analog.Basic.Ground ground;
+  Modelica.Mechanics.Rotational.Components.Inertia rotor(J = 2.5e-5);
+  Modelica.Mechanics.Rotational.Components.Damper friction(d = 1e-5);
+  Modelica.Mechanics.Rotational.Components.Fixed fixed;
+initial equation
+  der(rotor.w) = 0;
+  der(inductor.i) = 0;
+equation
+  connect(source.p, resistor.p);
+  connect(resistor.n, inductor.p);
+  connect(inductor.n, emf.p);
+  connect(emf.n, source.n);
+  connect(source.n, ground.p);
+  connect(emf.flange, rotor.flange_a);
+  connect(rotor.flange_b, friction.flange_a);
+  connect(friction.flange_b, fixed.flange);
+end Steady;";
+    let r = run(src, &["rotor.w", "inductor.i"], 0.05, 0.01);
+    let (res, k, d, u) = (1.63, 0.0533, 1e-5, 10.0);
+    let w0 = k * u / (k * k + res * d);
+    for w in channel(&r, "rotor.w") {
+        assert!((w - w0).abs() <= 1e-8 * w0, "{w} vs {w0}");
+    }
+}
+
+#[test]
+fn a_sine_source_drives_a_first_order_block_as_the_closed_form_says() {
+    // FirstOrder(k, T) fed by sin(2π f t): the forced response plus the transient
+    let src = "model Filtered
+  Modelica.Blocks.Sources.Sine sine(f = 5);
+  Modelica.Blocks.Continuous.FirstOrder lag(k = 2, T = 0.05);
+equation
+  connect(sine.y, lag.u);
+end Filtered;";
+    let r = run(src, &["lag.y"], 0.5, 0.005);
+    let (k, tc, w) = (2.0, 0.05, 2.0 * std::f64::consts::PI * 5.0);
+    for (j, t) in r.times.iter().enumerate() {
+        // y' = (k sin wt − y)/T, y(0) = 0
+        let den = 1.0 + (w * tc).powi(2);
+        let exact = k / den * ((w * t).sin() - w * tc * (w * t).cos() + w * tc * (-t / tc).exp());
+        assert!((channel(&r, "lag.y")[j] - exact).abs() <= 1e-7, "t = {t}: {} vs {exact}", channel(&r, "lag.y")[j]);
+    }
+}
+
+#[test]
+fn conditional_support_when_enabled_carries_the_reaction_torque() {
+    // a Torque source with its support on a second inertia: the housing turns the other way
+    let src = "model Housing
+  Modelica.Mechanics.Rotational.Sources.Torque torque(useSupport = true);
+  Modelica.Blocks.Sources.Constant T(k = 1);
+  Modelica.Mechanics.Rotational.Components.Inertia shaft(J = 1);
+  Modelica.Mechanics.Rotational.Components.Inertia housing(J = 2);
+equation
+  connect(T.y, torque.tau);
+  connect(torque.flange, shaft.flange_a);
+  connect(torque.support, housing.flange_a);
+end Housing;";
+    let r = run(src, &["shaft.w", "housing.w"], 1.0, 0.1);
+    let last = r.times.len() - 1;
+    assert!((channel(&r, "shaft.w")[last] - 1.0).abs() < 1e-9);
+    assert!((channel(&r, "housing.w")[last] + 0.5).abs() < 1e-9);
+}
+
+#[test]
+fn problems_are_named_with_their_line_and_construct() {
+    let cases: &[(&str, &str)] = &[
+        ("model M\n  Real x;\nequation\n  when x > 1 then\n  end when;\nend M;", "line 4, column 3: when-equations are not compiled by measbot yet"),
+        ("model M\n  Modelica.Electrical.Analog.Basic.Resistr r;\nend M;", "unknown class 'Modelica.Electrical.Analog.Basic.Resistr'"),
+        ("model M\n  Modelica.Electrical.Analog.Basic.Resistor r(Rx = 1);\nend M;", "'Rx' is not an element of Modelica.Electrical.Analog.Basic.Resistor"),
+        ("model M\n  Real x;\n  Real y;\nequation\n  der(x) = -x;\nend M;", "nothing determines y"),
+        ("model M\n  Real x;\nequation\n  der(x) = -x;\n  x = 1;\nend M;", "these equations are one too many"),
+        ("model M\n  parameter Real a = b;\n  parameter Real b = a;\n  Real x;\nequation\n  der(x) = a;\nend M;", "cycle"),
+        ("model M\n  Real x[3];\nend M;", "arrays are not compiled"),
+        ("model M\n  extends Modelica.Electrical.Analog.Interfaces.OnePort;\nend M;", "nothing determines"),
+    ];
+    for (src, want) in cases {
+        let e = match compile_source(src, None, &[]) {
+            Ok(_) => panic!("{src} compiled"),
+            Err(e) => e.to_string(),
+        };
+        assert!(e.contains(want), "{src}\n→ {e}\nwanted: {want}");
+    }
+}
+
+#[test]
+fn a_set_override_replaces_a_parameter_and_an_unknown_one_is_refused() {
+    let m = compile_source(STUDENT_RL, None, &[("rl.R".into(), 2.3)]).unwrap();
+    let r = m.simulate(&["rl.i".into()], 1.0, 0.5, Method::Auto, TIGHT).unwrap();
+    assert!((r.channels[0].values[2] - 2.0 / 2.3).abs() < 1e-9);
+    let e = compile_source(STUDENT_RL, None, &[("rl.Rx".into(), 2.3)]).unwrap_err();
+    assert!(matches!(e.problem, Problem::UnknownOverride { .. }), "{e}");
+}
+
+#[test]
+fn a_conditional_component_reads_and_prints_back() {
+    let src = "model M\n  parameter Boolean b = false;\n  Real x if b;\nend M;\n";
+    let file = crate::modelica::parse(src).unwrap();
+    assert_eq!(crate::modelica::print(&file), src);
+}
