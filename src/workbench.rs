@@ -152,6 +152,8 @@ pub struct WorkbenchState {
     pub slider_ranges: std::collections::BTreeMap<String, (f64, f64, bool)>,
     /// The part a narrow window shows.
     pub narrow_tab: NarrowTab,
+    /// The Modelica text view instead of the diagram.
+    pub show_text: bool,
     /// The autosaved versions of the file (oldest first), for "Versions".
     pub versions: crate::app::autosave::Versions,
     /// How many times the document was replaced as a whole (a file, a link, a scenario, New,
@@ -186,6 +188,7 @@ impl WorkbenchState {
             outputs: Vec::new(),
             variables: Vec::new(),
             variables_of: Vec::new(),
+            show_text: false,
             compare_with: None,
             comparison: Vec::new(),
             state_space: None,
@@ -290,8 +293,14 @@ impl WorkbenchState {
             return;
         }
         let Some(model) = self.check.model.clone() else {
-            self.problem = Some("the model could not be imported".into());
-            self.stale = self.run.is_some();
+            match self.check.compiled.clone() {
+                Some(compiled) => self.update_compiled(&compiled),
+                None => {
+                    self.problem = Some("the model could not be imported".into());
+                    self.stale = self.run.is_some();
+                }
+            }
+            self.update_ms = start.elapsed().as_secs_f64() * 1e3;
             return;
         };
         self.refresh_bond_graph(&model);
@@ -328,6 +337,41 @@ impl WorkbenchState {
         );
         self.update_comparison(&model);
         self.update_ms = start.elapsed().as_secs_f64() * 1e3;
+    }
+
+    /// [`update`](Self::update) of a model compiled from its equations (the student's own
+    /// components, `extends`): its variables, the run, its poles; no state space, bond graph
+    /// or comparison yet (they read the composer's network).
+    fn update_compiled(&mut self, compiled: &measbot_sim::compile::CompiledModel) {
+        let names = compiled.variable_names();
+        if names != self.variables {
+            self.variables = names;
+            self.variables_of.clear();
+        }
+        self.outputs.retain(|o| self.variables.contains(o));
+        if self.outputs.is_empty() {
+            self.outputs = compiled.state_names().into_iter().filter(|s| s != "time").take(4).collect();
+        }
+        let (stop, interval) = self.doc().experiment();
+        if let Err(e) = measbot_sim::workbench::check_experiment(stop, interval) {
+            self.problem = Some(format!("{e} (set it under the plots)"));
+            self.stale = self.run.is_some();
+            return;
+        }
+        match workbench::simulate_compiled(compiled, &self.outputs, stop, interval) {
+            Ok(run) => {
+                self.run = Some(run);
+                self.stale = false;
+                self.problem = None;
+            }
+            Err(e) => {
+                self.problem = Some(format!("the solver failed: {e}"));
+                self.stale = self.run.is_some();
+            }
+        }
+        self.state_space = None;
+        self.bond_graph = None;
+        self.comparison.clear();
     }
 
     /// Opens or closes the bond-graph window of the edited model.

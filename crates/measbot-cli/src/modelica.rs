@@ -2,11 +2,16 @@
 
 use crate::args::{Args, Format};
 use crate::write_out;
-use measbot_sim::modelica::{export_run, import_with, SimSettings};
+use measbot_sim::compile::{compile_source, Problem};
+use measbot_sim::modelica::{export_run, import_with, Experiment, SimSettings};
+use measbot_sim::scenario::Channel;
 
 /// `simulate --model FILE.mo [--class …] [--output …] [--t-end S] [--dt S] [--set C.P=V]… [--format csv|json]`:
-/// the file's model imported, simulated and sampled; the CSV header names each variable with its
-/// unit (`time [s],arm.s [m],…`). Every problem is one line naming the file, line and column.
+/// the file's model simulated and sampled; the CSV header names each variable with its unit
+/// (`time [s],arm.s [m],…`). A model made of the library classes measbot maps onto its own
+/// elements is composed by the one composer (exact ZOH where linear); any other model —
+/// equations, `extends`, the student's own components — goes through the equation compiler
+/// (`measbot_sim::compile`). Every problem is one line naming the file, line and column.
 pub fn simulate(a: &Args) -> Result<(), String> {
     let path = a.model.as_deref().ok_or("missing --model FILE.mo")?;
     if a.scenario.is_some() {
@@ -18,8 +23,72 @@ pub fn simulate(a: &Args) -> Result<(), String> {
         let x = number(k, v)?;
         sets.push((k.clone(), x));
     }
-    let model = import_with(&text, a.class.as_deref(), &sets).map_err(|e| format!("{path}: {e}"))?;
-    let exp = model.experiment.unwrap_or_default();
+    let outputs: Vec<String> = a
+        .outputs
+        .as_deref()
+        .map(|o| o.split(',').map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).collect())
+        .unwrap_or_default();
+    // the equation compiler: for what the importer does not map, and for what the composer
+    // refuses that equations express (an algebraic loop)
+    let compiled = |why: &str| -> Result<Sampled, String> {
+        let model = match compile_source(&text, a.class.as_deref(), &sets) {
+            Ok(m) => m,
+            // a class only the importer knows (measbot's own elements): its message
+            Err(e) if matches!(e.problem, Problem::UnknownClass { .. }) => return Err(format!("{path}: {why}")),
+            Err(e) => return Err(format!("{path}: {e}")),
+        };
+        let (t_end, dt) = horizon(a, model.experiment.unwrap_or_default(), path)?;
+        let defaults = SimSettings::new(t_end, dt);
+        let run = model
+            .simulate(&outputs, t_end, dt, defaults.method, defaults.tolerances)
+            .map_err(|e| format!("{path}: {e}"))?;
+        let mut notes = model.notes.clone();
+        notes.push(format!(
+            "compiled from its equations ({} states); solver: {}",
+            model.state_names().len(),
+            run.method
+        ));
+        Ok((model.class.clone(), run.times, run.channels, notes))
+    };
+    let (class, times, channels, notes) = match import_with(&text, a.class.as_deref(), &sets) {
+        Ok(model) => {
+            let (t_end, dt) = horizon(a, model.experiment.unwrap_or_default(), path)?;
+            match model.simulate(&outputs, SimSettings::new(t_end, dt)) {
+                Ok(sim) => (model.class.clone(), sim.times, sim.channels, model.notes.clone()),
+                Err(e) if e.is_outside_the_importer() => compiled(&e.to_string())?,
+                Err(e) => return Err(format!("{path}: {e}")),
+            }
+        }
+        Err(e) if e.is_outside_the_importer() => compiled(&e.to_string())?,
+        Err(e) => return Err(format!("{path}: {e}")),
+    };
+    let text = match a.format.unwrap_or(Format::Csv) {
+        Format::Csv => measbot_sim::scenario::channels_csv(&times, &channels),
+        Format::Json => {
+            let channels: Vec<serde_json::Value> = channels
+                .iter()
+                .map(|c| serde_json::json!({"name": c.name, "unit": c.unit, "values": c.values}))
+                .collect();
+            serde_json::json!({
+                "model": path,
+                "class": class,
+                "times": times,
+                "channels": channels,
+                "notes": notes,
+            })
+            .to_string()
+                + "\n"
+        }
+        _ => return Err("simulate: --format must be csv or json".into()),
+    };
+    write_out(&text, a.out.as_deref())
+}
+
+/// A simulated model: its class, the sample times, the channels and the notes.
+type Sampled = (String, Vec<f64>, Vec<Channel>, Vec<String>);
+
+/// The horizon and sample step: --t-end/--dt, else the experiment annotation.
+fn horizon(a: &Args, exp: Experiment, path: &str) -> Result<(f64, f64), String> {
     let t_end = match &a.t_end {
         Some(t) => number("t-end", t)?,
         None => exp
@@ -32,35 +101,7 @@ pub fn simulate(a: &Args) -> Result<(), String> {
         None => exp.interval.unwrap_or(t_end / 500.0),
     };
     measbot_sim::solve::check_horizon(t_end, dt).map_err(|e| e.to_string())?;
-    let outputs: Vec<String> = a
-        .outputs
-        .as_deref()
-        .map(|o| o.split(',').map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).collect())
-        .unwrap_or_default();
-    let sim = model
-        .simulate(&outputs, SimSettings::new(t_end, dt))
-        .map_err(|e| format!("{path}: {e}"))?;
-    let text = match a.format.unwrap_or(Format::Csv) {
-        Format::Csv => measbot_sim::scenario::channels_csv(&sim.times, &sim.channels),
-        Format::Json => {
-            let channels: Vec<serde_json::Value> = sim
-                .channels
-                .iter()
-                .map(|c| serde_json::json!({"name": c.name, "unit": c.unit, "values": c.values}))
-                .collect();
-            serde_json::json!({
-                "model": path,
-                "class": model.class,
-                "times": sim.times,
-                "channels": channels,
-                "notes": model.notes,
-            })
-            .to_string()
-                + "\n"
-        }
-        _ => return Err("simulate: --format must be csv or json".into()),
-    };
-    write_out(&text, a.out.as_deref())
+    Ok((t_end, dt))
 }
 
 /// `export --scenario NAME --format modelica [--set KEY=VALUE]… [--out FILE]`: the scenario's

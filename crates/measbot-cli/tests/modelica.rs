@@ -139,7 +139,75 @@ end Lag;
             .replace("Modelica.Blocks.Continuous.Integrator y", "Modelica.Blocks.Math.Gain y"),
     )
     .unwrap();
+    // an algebraic loop (y = (u − y)/τ) is not for the composer; the equation compiler solves
+    // it, as OpenModelica does: y = (1/τ)/(1 + 1/τ)·u after the step
+    let (code, out, err) = cli(&["simulate", "--model", &file, "--output", "y.y", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let ys = v["channels"][0]["values"].as_array().unwrap();
+    let last = ys.last().unwrap().as_f64().unwrap();
+    assert!((last - 5.0 / 6.0 * 2.0).abs() < 1e-12, "{last}");
+    assert_eq!(ys[0].as_f64(), Some(0.0));
+    assert!(v["notes"].to_string().contains("compiled from its equations"), "{}", v["notes"]);
+}
+
+/// Preparation 5 and exercise 5: the student writes a component as equations — `extends
+/// OnePort`, the nonlinear inductor Φ = k₁·atan(k₂·i), dΦ/dt = k₃·v — and simulates it.
+#[test]
+fn an_equation_based_component_of_the_students_simulates_and_its_problems_are_one_line() {
+    let file = tmp("saturating.mo");
+    let src = r#"package Lab
+  model NonlinearInductor "Φ = k1·atan(k2·i), dΦ/dt = k3·v"
+    extends Modelica.Electrical.Analog.Interfaces.OnePort;
+    parameter Real k1 = 0.004, k2 = 0.8, k3 = 1;
+    Modelica.Units.SI.MagneticFlux Phi(start = 0, fixed = true);
+  equation
+    Phi = k1*atan(k2*i);
+    der(Phi) = k3*v;
+  end NonlinearInductor;
+  model Circuit
+    Modelica.Electrical.Analog.Sources.StepVoltage source(V = 2, startTime = 0.001);
+    Modelica.Electrical.Analog.Basic.Resistor resistor(R = 1.15);
+    NonlinearInductor coil;
+    Modelica.Electrical.Analog.Basic.Ground ground;
+  equation
+    connect(source.p, resistor.p);
+    connect(resistor.n, coil.p);
+    connect(coil.n, source.n);
+    connect(source.n, ground.p);
+    annotation(experiment(StopTime = 0.05, Interval = 0.001));
+  end Circuit;
+end Lab;
+"#;
+    std::fs::write(&file, src).unwrap();
+    let (code, out, err) = cli(&["simulate", "--model", &file, "--output", "coil.i,coil.Phi,resistor.v"]);
+    assert_eq!(code, 0, "{err}");
+    let mut lines = out.lines();
+    assert_eq!(lines.next(), Some("time [s],coil.i [A],coil.Phi [Wb],resistor.v [V]"));
+    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
+    assert_eq!(rows.len(), 51);
+    // settles at i = V/R with Φ = k1·atan(k2·V/R); the resistor takes the whole voltage
+    let last = rows.last().unwrap();
+    let i_end = 2.0 / 1.15;
+    assert!((last[1] - i_end).abs() < 1e-6 * i_end, "{last:?}");
+    assert!((last[2] - 0.004 * (0.8 * i_end).atan()).abs() < 1e-9, "{last:?}");
+    assert!(rows[1][1] == 0.0 && rows[2][1] > 0.0, "nothing before the step at 1 ms");
+    // a parameter override reaches the student's own component
+    let (code, out, err) = cli(&["simulate", "--model", &file, "--output", "coil.Phi", "--set", "coil.k1=0.008"]);
+    assert_eq!(code, 0, "{err}");
+    let phi_end: f64 = out.lines().last().unwrap().split(',').nth(1).unwrap().parse().unwrap();
+    assert!((phi_end - 0.008 * (0.8 * i_end).atan()).abs() < 1e-9, "{phi_end}");
+    // what is not compiled is one line with its line and construct
+    std::fs::write(
+        &file,
+        src.replace(
+            "    der(Phi) = k3*v;\n",
+            "    der(Phi) = k3*v;\n    when Phi > 1 then\n    end when;\n",
+        ),
+    )
+    .unwrap();
     let (code, _, err) = cli(&["simulate", "--model", &file]);
     assert_eq!(code, 2);
-    assert!(err.contains("algebraic loop") && err.contains("gain"), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("line 9, column 5") && err.contains("when-equations"), "{err}");
 }

@@ -339,6 +339,20 @@ fn number_field(
     }
 }
 
+/// What the equation compiler made of a model the importer does not map: its states, the
+/// index reduction and what it assumed.
+fn compiled_ui(ui: &mut egui::Ui, compiled: &measbot_sim::compile::CompiledModel) {
+    let states = compiled.state_names();
+    ui.label(egui::RichText::new(format!("compiled from its equations: {} states", states.len())).strong())
+        .on_hover_text("flattened (extends, modifiers, connection sets), aliases removed, index reduced (Pantelides, dummy derivatives), sorted into blocks (BLT) — the states are what that chose");
+    for s in &states {
+        ui.label(s);
+    }
+    for n in &compiled.notes {
+        ui.add(egui::Label::new(egui::RichText::new(n).small().weak()).wrap());
+    }
+}
+
 /// "Check model": the counts, the states and why, every problem naming its component.
 pub fn check_ui(ui: &mut egui::Ui, wb: &WorkbenchState) {
     ui.heading("Check model");
@@ -360,6 +374,9 @@ pub fn check_ui(ui: &mut egui::Ui, wb: &WorkbenchState) {
             format!("{}: {}", f.element, f.text)
         };
         ui.add(egui::Label::new(egui::RichText::new(text).color(colour)).wrap());
+    }
+    if let Some(compiled) = &c.compiled {
+        compiled_ui(ui, compiled);
     }
     if !c.states.is_empty() {
         ui.label(egui::RichText::new(format!("{} states", c.states.len())).strong());

@@ -1,4 +1,4 @@
-//! The model workbench (OMEdit style): a toolbar (new, open, save, undo, redo, the built-in
+//! The model workbench (OMEdit style): a toolbar (new, the diagram or its Modelica text, open, save, undo, redo, the built-in
 //! scenarios as diagrams, the path of the model being edited), the palette grouped by domain
 //! on the left, the canvas above the plots in the centre, the selected component's parameters
 //! and "Check model" on the right. Keyboard: Delete, Ctrl+Z, Ctrl+Shift+Z (Ctrl+Y), Ctrl+D,
@@ -8,6 +8,7 @@ pub mod canvas;
 pub mod icons;
 pub mod inspector;
 pub mod results;
+pub mod text;
 
 use crate::state::{AppState, Request};
 use crate::workbench::{Change, WorkbenchState};
@@ -63,9 +64,13 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                 results::controls_ui(ui, wb);
                 results::plots_ui(ui, wb, &marks, &mut plot_requests);
             });
-        egui::CentralPanel::default()
-            .frame(egui::Frame::NONE)
-            .show(ui, |ui| canvas::show(ui, wb));
+        egui::CentralPanel::default().frame(egui::Frame::NONE).show(ui, |ui| {
+            if wb.show_text {
+                text::show(ui, wb)
+            } else {
+                canvas::show(ui, wb)
+            }
+        });
     });
     subsystem_dialog_ui(ui, wb);
     plot_requests.apply(state);
@@ -84,6 +89,7 @@ fn narrow_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState, (marks, plot_requests):
         ui.separator();
         let width = ui.available_width();
         match wb.narrow_tab {
+            crate::workbench::NarrowTab::Diagram if wb.show_text => text::show(ui, wb),
             crate::workbench::NarrowTab::Diagram => canvas::show(ui, wb),
             crate::workbench::NarrowTab::Library => {
                 egui::ScrollArea::vertical().show(ui, |ui| palette_ui(ui, wb));
@@ -164,6 +170,11 @@ fn toolbar_ui(ui: &mut egui::Ui, state: &mut AppState) {
             wb.new_model();
         }
         versions_ui(ui, wb);
+        // the two views of one model: the diagram and its Modelica text
+        ui.selectable_value(&mut wb.show_text, false, "Diagram")
+            .on_hover_text("the model as a diagram of components");
+        ui.selectable_value(&mut wb.show_text, true, "Text")
+            .on_hover_text("the model as Modelica text: equations, extends, your own components; every edit re-simulates");
         if ui
             .button("Open…")
             .on_hover_text("a Modelica file (.mo): MSL 4.0 classes of the palette, the Measbot package, subsystems")

@@ -126,12 +126,6 @@ impl CompileError {
     pub fn whole(element: impl Into<String>, problem: Problem) -> Self {
         Self::at(Pos::default(), element, problem)
     }
-
-    /// Whether the problem is a construct or class outside what the compiler translates (as
-    /// opposed to an error in the model itself).
-    pub fn is_outside_the_compiler(&self) -> bool {
-        matches!(self.problem, Problem::Unsupported { .. } | Problem::UnknownClass { .. })
-    }
 }
 
 impl fmt::Display for Problem {

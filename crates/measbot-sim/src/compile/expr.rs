@@ -206,7 +206,14 @@ pub enum FExpr {
 
 /// A number the evaluator computes with: f64, or a dual number a + b·ε whose ε-part is a
 /// directional derivative.
-pub trait Num: Copy + std::ops::Add<Output = Self> + std::ops::Sub<Output = Self> + std::ops::Mul<Output = Self> + std::ops::Div<Output = Self> + std::ops::Neg<Output = Self> {
+pub trait Num:
+    Copy
+    + std::ops::Add<Output = Self>
+    + std::ops::Sub<Output = Self>
+    + std::ops::Mul<Output = Self>
+    + std::ops::Div<Output = Self>
+    + std::ops::Neg<Output = Self>
+{
     /// A constant.
     fn lift(v: f64) -> Self;
     /// Its value.
@@ -261,7 +268,7 @@ impl FExpr {
     }
 
     /// a − b, folding constants.
-    pub fn sub(a: FExpr, b: FExpr) -> FExpr {
+    pub fn minus(a: FExpr, b: FExpr) -> FExpr {
         match (&a, &b) {
             (FExpr::Const(x), FExpr::Const(y)) => FExpr::Const(x - y),
             (_, FExpr::Const(y)) if *y == 0.0 => a,
@@ -291,8 +298,16 @@ impl FExpr {
                 let y = b.eval(z, time_slot, cx);
                 if op.is_comparison() {
                     // time compared: the segment decides at the boundary (see EvalContext)
-                    let xv = if matches!(**a, FExpr::Time) { x.val().max(cx.segment_start) } else { x.val() };
-                    let yv = if matches!(**b, FExpr::Time) { y.val().max(cx.segment_start) } else { y.val() };
+                    let xv = if matches!(**a, FExpr::Time) {
+                        x.val().max(cx.segment_start)
+                    } else {
+                        x.val()
+                    };
+                    let yv = if matches!(**b, FExpr::Time) {
+                        y.val().max(cx.segment_start)
+                    } else {
+                        y.val()
+                    };
                     return truth(match op {
                         Op::Lt => xv < yv,
                         Op::Le => xv <= yv,
@@ -584,7 +599,11 @@ mod tests {
             FExpr::Bin(Op::Pow, Box::new(FExpr::Const(2.0)), x()),
             FExpr::Call(Builtin::Atan2, vec![FExpr::Var(0), FExpr::Const(0.7)]),
             FExpr::Call(Builtin::Log10, vec![FExpr::Var(0)]),
-            FExpr::Bin(Op::Div, Box::new(FExpr::Const(1.0)), Box::new(FExpr::Call(Builtin::Cosh, vec![FExpr::Var(0)]))),
+            FExpr::Bin(
+                Op::Div,
+                Box::new(FExpr::Const(1.0)),
+                Box::new(FExpr::Call(Builtin::Cosh, vec![FExpr::Var(0)])),
+            ),
         ];
         for f in &cases {
             for &x0 in &[0.3, 1.1, 2.5] {
@@ -600,7 +619,10 @@ mod tests {
     fn a_time_comparison_takes_the_branch_of_the_segment() {
         // if time < 0.5 then 0 else 1, with the clock a hair below 0.5 in the segment that starts there
         let f = FExpr::If(
-            vec![(FExpr::Bin(Op::Lt, Box::new(FExpr::Time), Box::new(FExpr::Const(0.5))), FExpr::Const(0.0))],
+            vec![(
+                FExpr::Bin(Op::Lt, Box::new(FExpr::Time), Box::new(FExpr::Const(0.5))),
+                FExpr::Const(0.0),
+            )],
             Box::new(FExpr::Const(1.0)),
         );
         let before = EvalContext {

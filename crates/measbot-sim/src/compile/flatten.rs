@@ -300,12 +300,21 @@ struct Flattener<'a> {
 
 /// Flattens class `class` (full path; `None`: the file's last model) of `file`, with
 /// measbot's MSL subset `library`, and the parameter overrides `sets` (flattened paths).
-pub fn flatten(file: &StoredDefinition, library: &StoredDefinition, class: Option<&str>, sets: &[(String, f64)]) -> Result<Flat, CompileError> {
+pub fn flatten(
+    file: &StoredDefinition,
+    library: &StoredDefinition,
+    class: Option<&str>,
+    sets: &[(String, f64)],
+) -> Result<Flat, CompileError> {
     let index = ClassIndex::new(&[file, library]);
     let within = file.within.as_ref().map(|p| p.to_string()).unwrap_or_default();
     let path = match class {
         Some(c) => {
-            let full = if index.classes.contains_key(c) { c.to_string() } else { join(&within, c) };
+            let full = if index.classes.contains_key(c) {
+                c.to_string()
+            } else {
+                join(&within, c)
+            };
             if !index.classes.contains_key(&full) {
                 return Err(CompileError::whole(c, Problem::UnknownClass { name: c.to_string() }));
             }
@@ -321,7 +330,14 @@ pub fn flatten(file: &StoredDefinition, library: &StoredDefinition, class: Optio
                         .iter()
                         .rev()
                         .find(|c| matches!(c.kind, ClassKind::Block | ClassKind::Class))
-                        .ok_or_else(|| CompileError::whole("", Problem::UnknownClass { name: "(a model in the file)".into() }))?;
+                        .ok_or_else(|| {
+                            CompileError::whole(
+                                "",
+                                Problem::UnknownClass {
+                                    name: "(a model in the file)".into(),
+                                },
+                            )
+                        })?;
                     join(&within, &last.name)
                 }
             }
@@ -360,7 +376,12 @@ impl<'a> Flattener<'a> {
     /// The elements and equations of class `path` with its bases (MLS §7.1), each element with
     /// the modification its extends clauses put on it.
     #[allow(clippy::type_complexity)]
-    fn collect(&self, path: &str, def: &'a ClassDef, depth: usize) -> Result<(Vec<Collected<'a>>, Vec<(&'a Equation, String, bool)>), CompileError> {
+    fn collect(
+        &self,
+        path: &str,
+        def: &'a ClassDef,
+        depth: usize,
+    ) -> Result<(Vec<Collected<'a>>, Vec<(&'a Equation, String, bool)>), CompileError> {
         if depth > 32 {
             return Err(CompileError::at(
                 def.pos,
@@ -400,7 +421,11 @@ impl<'a> Flattener<'a> {
                                     .resolve(&ext.base.0, path)
                                     .filter(|b| self.index.classes.contains_key(b))
                                     .ok_or_else(|| {
-                                        CompileError::at(ext.pos, format!("extends {base_name}"), Problem::UnknownClass { name: base_name.clone() })
+                                        CompileError::at(
+                                            ext.pos,
+                                            format!("extends {base_name}"),
+                                            Problem::UnknownClass { name: base_name.clone() },
+                                        )
                                     })?;
                                 let base_def = self.index.classes[&base];
                                 let scope = Scope {
@@ -495,7 +520,13 @@ impl<'a> Flattener<'a> {
             match &def.body {
                 ClassBody::Short(short) => {
                     if !short.dims.is_empty() {
-                        return Err(CompileError::at(pos, element, Problem::Unsupported { construct: "array types are".into() }));
+                        return Err(CompileError::at(
+                            pos,
+                            element,
+                            Problem::Unsupported {
+                                construct: "array types are".into(),
+                            },
+                        ));
                     }
                     if short.causality != Causality::None {
                         causality = short.causality;
@@ -521,7 +552,13 @@ impl<'a> Flattener<'a> {
                 }
                 ClassBody::Long(_) => {
                     if def.kind == ClassKind::Function {
-                        return Err(CompileError::at(pos, element, Problem::Unsupported { construct: "components of a function type are".into() }));
+                        return Err(CompileError::at(
+                            pos,
+                            element,
+                            Problem::Unsupported {
+                                construct: "components of a function type are".into(),
+                            },
+                        ));
                     }
                     return Ok(TypeOf::Class { path, def, mods: attrs });
                 }
@@ -591,7 +628,13 @@ impl<'a> Flattener<'a> {
         for (c, m) in elements.iter().zip(&effective) {
             let name = join(prefix, &c.decl.name);
             if !c.decl.dims.is_empty() || !c.clause.dims.is_empty() {
-                return Err(CompileError::at(c.decl.pos, name, Problem::Unsupported { construct: "arrays are".into() }));
+                return Err(CompileError::at(
+                    c.decl.pos,
+                    name,
+                    Problem::Unsupported {
+                        construct: "arrays are".into(),
+                    },
+                ));
             }
             let ty = self.type_of(&c.clause.type_path, &c.class, c.decl.pos, &name)?;
             if matches!(c.clause.variability, Variability::Parameter | Variability::Constant) {
@@ -642,7 +685,11 @@ impl<'a> Flattener<'a> {
                         self.connectors.insert(name.clone());
                     }
                 }
-                TypeOf::Class { path: sub, def: sub_def, mods } => {
+                TypeOf::Class {
+                    path: sub,
+                    def: sub_def,
+                    mods,
+                } => {
                     if c.clause.flow == FlowPrefix::Stream || c.clause.element_prefixes.inner || c.clause.element_prefixes.outer {
                         return Err(CompileError::at(
                             c.decl.pos,
@@ -684,7 +731,17 @@ impl<'a> Flattener<'a> {
     }
 
     fn declare_param(&mut self, name: &str, m: &Mod, pos: Pos, enum_type: Option<String>) -> Result<(), CompileError> {
-        const ATTRS: [&str; 9] = ["start", "fixed", "min", "max", "unit", "displayUnit", "quantity", "nominal", "stateSelect"];
+        const ATTRS: [&str; 9] = [
+            "start",
+            "fixed",
+            "min",
+            "max",
+            "unit",
+            "displayUnit",
+            "quantity",
+            "nominal",
+            "stateSelect",
+        ];
         for k in m.subs.keys() {
             if !ATTRS.contains(&k.as_str()) {
                 return Err(CompileError::at(
@@ -713,7 +770,17 @@ impl<'a> Flattener<'a> {
     }
 
     fn declare_var(&mut self, name: &str, flow: bool, m: &Mod, pos: Pos) -> Result<(), CompileError> {
-        const ATTRS: [&str; 9] = ["start", "fixed", "min", "max", "unit", "displayUnit", "quantity", "nominal", "stateSelect"];
+        const ATTRS: [&str; 9] = [
+            "start",
+            "fixed",
+            "min",
+            "max",
+            "unit",
+            "displayUnit",
+            "quantity",
+            "nominal",
+            "stateSelect",
+        ];
         for k in m.subs.keys() {
             if !ATTRS.contains(&k.as_str()) {
                 return Err(CompileError::at(
@@ -791,7 +858,9 @@ impl<'a> Flattener<'a> {
         };
         self.evaluating.push(name.to_string());
         let lowered = if let (Some(ty), Expr::Ref(r)) = (&decl.enum_type, &expr) {
-            enum_literal(ty, r).map(FExpr::Const).map_or_else(|| self.lower(&expr, &scope, p), Ok)
+            enum_literal(ty, r)
+                .map(FExpr::Const)
+                .map_or_else(|| self.lower(&expr, &scope, p), Ok)
         } else {
             self.lower(&expr, &scope, p)
         };
@@ -802,7 +871,10 @@ impl<'a> Flattener<'a> {
                 p,
                 name,
                 Problem::NotEvaluable {
-                    reason: format!("the value '{}' of parameter '{name}' depends on variables or time", print_expr(&expr)),
+                    reason: format!(
+                        "the value '{}' of parameter '{name}' depends on variables or time",
+                        print_expr(&expr)
+                    ),
                 },
             )
         })?;
@@ -1106,7 +1178,7 @@ impl<'a> Flattener<'a> {
         }
         for (id, m) in std::mem::take(&mut self.attributes) {
             let name = self.vars[id].name.clone();
-            let mut num = |this: &mut Self, key: &str| -> Result<Option<f64>, CompileError> {
+            let num = |this: &mut Self, key: &str| -> Result<Option<f64>, CompileError> {
                 let Some((e, scope, p)) = m.subs.get(key).and_then(|s| s.value.clone()) else {
                     return Ok(None);
                 };
@@ -1148,7 +1220,7 @@ impl<'a> Flattener<'a> {
             let rhs = self.lower(&e, &scope, pos)?;
             let name = self.vars[id].name.clone();
             flat.equations.push(FlatEq {
-                residual: FExpr::sub(FExpr::Var(id), rhs),
+                residual: FExpr::minus(FExpr::Var(id), rhs),
                 text: format!("{name} = {}", print_expr(&e)),
                 pos,
                 instance: scope.instance,
@@ -1170,7 +1242,7 @@ impl<'a> Flattener<'a> {
                 if let Some(s) = v.start {
                     let id = self.var_ids[&v.name];
                     flat.initial.push(FlatEq {
-                        residual: FExpr::sub(FExpr::Var(id), FExpr::Const(s)),
+                        residual: FExpr::minus(FExpr::Var(id), FExpr::Const(s)),
                         text: format!("{} = {s} (start, fixed = true)", v.name),
                         pos: v.pos,
                         instance: parent(&v.name).to_string(),
@@ -1206,7 +1278,7 @@ impl<'a> Flattener<'a> {
                 let l = self.lower(lhs, scope, eq.pos)?;
                 let r = self.lower(rhs, scope, eq.pos)?;
                 out.push(FlatEq {
-                    residual: FExpr::sub(l, r),
+                    residual: FExpr::minus(l, r),
                     text: format!("{} = {}", print_expr(lhs), print_expr(rhs)),
                     pos: eq.pos,
                     instance: scope.instance.clone(),
@@ -1357,7 +1429,15 @@ impl<'a> Flattener<'a> {
             }
             x
         }
-        let node = |id: usize, flow: bool, inside: bool| if !flow { id } else if inside { n + id } else { 2 * n + id };
+        let node = |id: usize, flow: bool, inside: bool| {
+            if !flow {
+                id
+            } else if inside {
+                n + id
+            } else {
+                2 * n + id
+            }
+        };
         let mut touched = HashSet::new();
         let mut first_pos = HashMap::new();
         for (a, a_in, b, b_in, pos) in connects {
@@ -1415,7 +1495,7 @@ impl<'a> Flattener<'a> {
             if members[0] < n {
                 for &x in &members[1..] {
                     out.push(FlatEq {
-                        residual: FExpr::sub(FExpr::Var(members[0]), FExpr::Var(x)),
+                        residual: FExpr::minus(FExpr::Var(members[0]), FExpr::Var(x)),
                         text: format!("{} = {} (connection set)", names[0], self.vars[x].name),
                         pos,
                         instance: String::new(),

@@ -128,7 +128,8 @@ impl CompiledModel {
                 }
             })
             .collect();
-        let clock = structure.equations.iter().any(|e| uses_clock(&e.residual)) || structure.initial.iter().any(|e| uses_clock(&e.residual));
+        let clock =
+            structure.equations.iter().any(|e| uses_clock(&e.residual)) || structure.initial.iter().any(|e| uses_clock(&e.residual));
         let mut events = Vec::new();
         for e in &structure.equations {
             e.residual.time_events(&mut events);
@@ -158,7 +159,7 @@ impl CompiledModel {
         let mut model = CompiledModel {
             class: flat.class.clone(),
             parameters: flat.parameters.clone(),
-            experiment: flat.experiment.clone(),
+            experiment: flat.experiment,
             notes,
             asserts,
             blocks,
@@ -182,6 +183,16 @@ impl CompiledModel {
             out.push("time".into());
         }
         out
+    }
+
+    /// The indices of the states other than the clock (the model's dynamics, for linearisation).
+    pub fn dynamic_states(&self) -> Vec<usize> {
+        (0..self.structure.states.len()).collect()
+    }
+
+    /// The first time the model's inputs step (the sources' `startTime`), 0 without one [s].
+    pub fn first_event_s(&self) -> f64 {
+        self.events.first().copied().unwrap_or(0.0)
     }
 
     /// Every variable's name (flattened, aliases included; derivatives as `der(x)`).
@@ -224,7 +235,10 @@ impl CompiledModel {
                 zd[u] = Dual::new(z[u], 1.0);
                 let r = eqs[e].residual.eval(&zd, ts, cx);
                 if !r.v.is_finite() {
-                    return Err(format!("{} is not finite when solved for {}", eqs[e].text, self.structure.vars[u].name));
+                    return Err(format!(
+                        "{} is not finite when solved for {}",
+                        eqs[e].text, self.structure.vars[u].name
+                    ));
                 }
                 if r.d == 0.0 || !r.d.is_finite() {
                     if r.v == 0.0 {
@@ -244,7 +258,10 @@ impl CompiledModel {
                     break;
                 }
             }
-            return Err(format!("Newton's method did not converge for {} in {}", self.structure.vars[u].name, eqs[e].text));
+            return Err(format!(
+                "Newton's method did not converge for {} in {}",
+                self.structure.vars[u].name, eqs[e].text
+            ));
         }
         let m = b.unknowns.len();
         for _ in 0..MAX_NEWTON {
@@ -578,7 +595,11 @@ fn resolve_leaves(e: &FExpr, aliases: &[Alias], der: &[Option<usize>]) -> FExpr 
         match resolve_alias(aliases, k) {
             (None, _, c) => FExpr::Const(if is_der { 0.0 } else { c }),
             (Some(root), s, o) => {
-                let base = if is_der { der[root].map_or(FExpr::Const(f64::NAN), FExpr::Var) } else { FExpr::Var(root) };
+                let base = if is_der {
+                    der[root].map_or(FExpr::Const(f64::NAN), FExpr::Var)
+                } else {
+                    FExpr::Var(root)
+                };
                 let scaled = FExpr::Bin(super::expr::Op::Mul, Box::new(FExpr::Const(s)), Box::new(base));
                 if is_der || o == 0.0 {
                     scaled

@@ -106,13 +106,7 @@ fn resolve(aliases: &[Alias], v: usize) -> Alias {
     let mut at = v;
     loop {
         match aliases[at] {
-            Alias::Own => {
-                return Alias::Of {
-                    var: at,
-                    scale,
-                    offset,
-                }
-            }
+            Alias::Own => return Alias::Of { var: at, scale, offset },
             Alias::Constant(c) => return Alias::Constant(scale * c + offset),
             Alias::Of { var, scale: s, offset: o } => {
                 offset += scale * o;
@@ -195,8 +189,19 @@ fn alias_pass(vars: &mut [FlatVar], equations: &mut Vec<FlatEq>, differentiated:
             }
             [(x, a), (y, b)] => {
                 // keep the one that should rather be a state; eliminate the other
-                let priority = |v: usize| (differentiated[v], vars[v].state_select, vars[v].start.is_some(), std::cmp::Reverse(vars[v].name.matches('.').count()));
-                let (keep, ka, gone, kb) = if priority(*x) >= priority(*y) { (*x, *a, *y, *b) } else { (*y, *b, *x, *a) };
+                let priority = |v: usize| {
+                    (
+                        differentiated[v],
+                        vars[v].state_select,
+                        vars[v].start.is_some(),
+                        std::cmp::Reverse(vars[v].name.matches('.').count()),
+                    )
+                };
+                let (keep, ka, gone, kb) = if priority(*x) >= priority(*y) {
+                    (*x, *a, *y, *b)
+                } else {
+                    (*y, *b, *x, *a)
+                };
                 // ka·keep + kb·gone + k = 0 → gone = −(ka/kb)·keep − k/kb
                 let scale = -ka / kb;
                 let offset = -k / kb;
@@ -257,18 +262,14 @@ fn time_derivative(e: &FExpr, der_of: &mut dyn FnMut(usize) -> usize) -> FExpr {
             match op {
                 Op::Add => add(dx, dy),
                 Op::Sub => match dy {
-                    Const(z) if z == 0.0 => dx,
+                    Const(0.0) => dx,
                     dy => Bin(Op::Sub, b(dx), b(dy)),
                 },
                 Op::Mul => add(mul(dx, (**y).clone()), mul((**x).clone(), dy)),
                 // (x/y)' = x'/y − x·y'/y²
                 Op::Div => {
                     let first = Bin(Op::Div, b(dx), y.clone());
-                    let second = Bin(
-                        Op::Div,
-                        b(mul((**x).clone(), dy)),
-                        b(Bin(Op::Mul, y.clone(), y.clone())),
-                    );
+                    let second = Bin(Op::Div, b(mul((**x).clone(), dy)), b(Bin(Op::Mul, y.clone(), y.clone())));
                     Bin(Op::Sub, b(first), b(second))
                 }
                 // (x^y)' = y·x^(y−1)·x' + ln(x)·x^y·y'
@@ -278,7 +279,7 @@ fn time_derivative(e: &FExpr, der_of: &mut dyn FnMut(usize) -> usize) -> FExpr {
                         dx,
                     );
                     let second = match dy {
-                        Const(z) if z == 0.0 => Const(0.0),
+                        Const(0.0) => Const(0.0),
                         dy => mul(mul(Call(Builtin::Log, vec![(**x).clone()]), e.clone()), dy),
                     };
                     add(first, second)
@@ -296,7 +297,11 @@ fn time_derivative(e: &FExpr, der_of: &mut dyn FnMut(usize) -> usize) -> FExpr {
                 Builtin::Cos => Neg(b(mul(Call(Builtin::Sin, vec![a]), da))),
                 Builtin::Tan => mul(add(one(), sq(e.clone())), da),
                 Builtin::Asin => Bin(Op::Div, b(da), b(Call(Builtin::Sqrt, vec![Bin(Op::Sub, b(one()), b(sq(a)))]))),
-                Builtin::Acos => Neg(b(Bin(Op::Div, b(da), b(Call(Builtin::Sqrt, vec![Bin(Op::Sub, b(one()), b(sq(a)))]))))),
+                Builtin::Acos => Neg(b(Bin(
+                    Op::Div,
+                    b(da),
+                    b(Call(Builtin::Sqrt, vec![Bin(Op::Sub, b(one()), b(sq(a)))])),
+                ))),
                 Builtin::Atan => Bin(Op::Div, b(da), b(add(one(), sq(a)))),
                 Builtin::Atan2 => {
                     // atan2(y, x)' = (x·y' − y·x')/(x² + y²)
@@ -401,13 +406,17 @@ pub fn analyse(flat: &Flat) -> Result<Structure, CompileError> {
         .collect();
     // der(x) → a variable x′
     let mut derivative: Vec<Option<usize>> = vec![None; n0];
-    let mut new_der = |k: usize, vars: &mut Vec<FlatVar>, derivative: &mut Vec<Option<usize>>, aliases: &mut Vec<Alias>| -> usize {
+    let new_der = |k: usize, vars: &mut Vec<FlatVar>, derivative: &mut Vec<Option<usize>>, aliases: &mut Vec<Alias>| -> usize {
         if let Some(d) = derivative[k] {
             return d;
         }
         let d = vars.len();
         let base = &vars[k];
-        let unit = if base.unit.is_empty() { String::new() } else { format!("{}/s", base.unit) };
+        let unit = if base.unit.is_empty() {
+            String::new()
+        } else {
+            format!("{}/s", base.unit)
+        };
         vars.push(FlatVar {
             name: format!("der({})", base.name),
             unit,
@@ -444,7 +453,11 @@ pub fn analyse(flat: &Flat) -> Result<Structure, CompileError> {
         }
     }
     let is_own = |aliases: &[Alias], v: usize| aliases[v] == Alias::Own;
-    let unknown_count = |aliases: &[Alias], derivative: &[Option<usize>]| (0..aliases.len()).filter(|&v| is_own(aliases, v) && derivative[v].is_none()).count();
+    let unknown_count = |aliases: &[Alias], derivative: &[Option<usize>]| {
+        (0..aliases.len())
+            .filter(|&v| is_own(aliases, v) && derivative[v].is_none())
+            .count()
+    };
     // balance: equations vs unknowns (highest derivatives and algebraic variables)
     let n_unknowns = unknown_count(&aliases, &derivative);
     if equations.len() != n_unknowns {
@@ -662,7 +675,14 @@ fn start_values(vars: &[FlatVar], aliases: &[Alias]) -> Vec<f64> {
 /// Chooses |eqs| of `candidates` whose columns of ∂eqs/∂candidates are independent at
 /// `point` (Gaussian elimination with column pivoting, preferring variables whose
 /// `stateSelect` is low: their integrals stay algebraic first).
-fn choose_dummies(equations: &[FlatEq], eqs: &[usize], candidates: &[usize], vars: &[FlatVar], point: &[f64], derivative: &[Option<usize>]) -> Option<Vec<usize>> {
+fn choose_dummies(
+    equations: &[FlatEq],
+    eqs: &[usize],
+    candidates: &[usize],
+    vars: &[FlatVar],
+    point: &[f64],
+    derivative: &[Option<usize>],
+) -> Option<Vec<usize>> {
     if candidates.len() < eqs.len() {
         return None;
     }
@@ -673,7 +693,11 @@ fn choose_dummies(equations: &[FlatEq], eqs: &[usize], candidates: &[usize], var
     // Jacobian rows × candidate columns, by dual numbers
     let mut jac = vec![vec![0.0; candidates.len()]; eqs.len()];
     for (c, &v) in candidates.iter().enumerate() {
-        let z: Vec<Dual> = point.iter().enumerate().map(|(k, &x)| Dual::new(x, if k == v { 1.0 } else { 0.0 })).collect();
+        let z: Vec<Dual> = point
+            .iter()
+            .enumerate()
+            .map(|(k, &x)| Dual::new(x, if k == v { 1.0 } else { 0.0 }))
+            .collect();
         for (r, &e) in eqs.iter().enumerate() {
             jac[r][c] = equations[e].residual.eval(&z, None, cx).d;
         }

@@ -14,7 +14,11 @@ fn run(src: &str, outputs: &[&str], t_end: f64, dt: f64) -> CompiledRun {
 }
 
 fn channel<'a>(r: &'a CompiledRun, name: &str) -> &'a [f64] {
-    &r.channels.iter().find(|c| c.name == name).unwrap_or_else(|| panic!("no {name}")).values
+    &r.channels
+        .iter()
+        .find(|c| c.name == name)
+        .unwrap_or_else(|| panic!("no {name}"))
+        .values
 }
 
 #[test]
@@ -57,7 +61,11 @@ fn an_equation_written_component_gives_the_first_order_closed_form() {
     let (res, l, u) = (1.15, 3.39e-3, 2.0);
     for (k, t) in r.times.iter().enumerate() {
         let exact = u / res * (1.0 - (-t * res / l).exp());
-        assert!((channel(&r, "rl.i")[k] - exact).abs() <= 1e-8, "t = {t}: {} vs {exact}", channel(&r, "rl.i")[k]);
+        assert!(
+            (channel(&r, "rl.i")[k] - exact).abs() <= 1e-8,
+            "t = {t}: {} vs {exact}",
+            channel(&r, "rl.i")[k]
+        );
         // OnePort's equations: p.i = i, n.i = −i
         assert_eq!(channel(&r, "rl.p.i")[k], channel(&r, "rl.i")[k]);
         assert_eq!(channel(&r, "rl.n.i")[k], -channel(&r, "rl.i")[k]);
@@ -96,7 +104,9 @@ fn the_msl_motor_compiled_from_equations_equals_measbots_component_model() {
     let mut settings = SimSettings::new(0.2, 1e-4);
     settings.method = Method::Bdf;
     settings.tolerances = TIGHT;
-    let reference = imported.simulate(&outs.iter().map(|s| s.to_string()).collect::<Vec<_>>(), settings).unwrap();
+    let reference = imported
+        .simulate(&outs.iter().map(|s| s.to_string()).collect::<Vec<_>>(), settings)
+        .unwrap();
     assert_eq!(compiled.times.len(), reference.times.len());
     for name in outs {
         let a = channel(&compiled, name);
@@ -131,7 +141,13 @@ end TwoInertias;";
     let m = compile_source(src, None, &[]).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(m.state_names().len(), 2, "{:?}", m.state_names());
     let r = m
-        .simulate(&["j1.w".into(), "j2.w".into(), "j2.phi".into(), "j1.a".into()], 1.0, 0.01, Method::Auto, TIGHT)
+        .simulate(
+            &["j1.w".into(), "j2.w".into(), "j2.phi".into(), "j1.a".into()],
+            1.0,
+            0.01,
+            Method::Auto,
+            TIGHT,
+        )
         .unwrap_or_else(|e| panic!("{e}"));
     let a = 0.2 / 4e-3;
     for (k, t) in r.times.iter().enumerate() {
@@ -229,7 +245,11 @@ end Saturating;";
             phi += h / 6.0 * (a + 2.0 * b + 2.0 * c + d);
             t += h;
         }
-        assert!((channel(&r, "coil.Phi")[k] - phi).abs() <= 1e-9, "t = {ts}: {} vs {phi}", channel(&r, "coil.Phi")[k]);
+        assert!(
+            (channel(&r, "coil.Phi")[k] - phi).abs() <= 1e-9,
+            "t = {ts}: {} vs {phi}",
+            channel(&r, "coil.Phi")[k]
+        );
         let i = (phi / k1).tan() / k2;
         assert!((channel(&r, "coil.i")[k] - i).abs() <= 1e-6 * (1.0 + i.abs()));
     }
@@ -283,7 +303,11 @@ end Filtered;";
         // y' = (k sin wt − y)/T, y(0) = 0
         let den = 1.0 + (w * tc).powi(2);
         let exact = k / den * ((w * t).sin() - w * tc * (w * t).cos() + w * tc * (-t / tc).exp());
-        assert!((channel(&r, "lag.y")[j] - exact).abs() <= 1e-7, "t = {t}: {} vs {exact}", channel(&r, "lag.y")[j]);
+        assert!(
+            (channel(&r, "lag.y")[j] - exact).abs() <= 1e-7,
+            "t = {t}: {} vs {exact}",
+            channel(&r, "lag.y")[j]
+        );
     }
 }
 
@@ -309,14 +333,35 @@ end Housing;";
 #[test]
 fn problems_are_named_with_their_line_and_construct() {
     let cases: &[(&str, &str)] = &[
-        ("model M\n  Real x;\nequation\n  when x > 1 then\n  end when;\nend M;", "line 4, column 3: when-equations are not compiled by measbot yet"),
-        ("model M\n  Modelica.Electrical.Analog.Basic.Resistr r;\nend M;", "unknown class 'Modelica.Electrical.Analog.Basic.Resistr'"),
-        ("model M\n  Modelica.Electrical.Analog.Basic.Resistor r(Rx = 1);\nend M;", "'Rx' is not an element of Modelica.Electrical.Analog.Basic.Resistor"),
-        ("model M\n  Real x;\n  Real y;\nequation\n  der(x) = -x;\nend M;", "nothing determines y"),
-        ("model M\n  Real x;\nequation\n  der(x) = -x;\n  x = 1;\nend M;", "these equations are one too many"),
-        ("model M\n  parameter Real a = b;\n  parameter Real b = a;\n  Real x;\nequation\n  der(x) = a;\nend M;", "cycle"),
+        (
+            "model M\n  Real x;\nequation\n  when x > 1 then\n  end when;\nend M;",
+            "line 4, column 3: when-equations are not compiled by measbot yet",
+        ),
+        (
+            "model M\n  Modelica.Electrical.Analog.Basic.Resistr r;\nend M;",
+            "unknown class 'Modelica.Electrical.Analog.Basic.Resistr'",
+        ),
+        (
+            "model M\n  Modelica.Electrical.Analog.Basic.Resistor r(Rx = 1);\nend M;",
+            "'Rx' is not an element of Modelica.Electrical.Analog.Basic.Resistor",
+        ),
+        (
+            "model M\n  Real x;\n  Real y;\nequation\n  der(x) = -x;\nend M;",
+            "nothing determines y",
+        ),
+        (
+            "model M\n  Real x;\nequation\n  der(x) = -x;\n  x = 1;\nend M;",
+            "these equations are one too many",
+        ),
+        (
+            "model M\n  parameter Real a = b;\n  parameter Real b = a;\n  Real x;\nequation\n  der(x) = a;\nend M;",
+            "cycle",
+        ),
         ("model M\n  Real x[3];\nend M;", "arrays are not compiled"),
-        ("model M\n  extends Modelica.Electrical.Analog.Interfaces.OnePort;\nend M;", "nothing determines"),
+        (
+            "model M\n  extends Modelica.Electrical.Analog.Interfaces.OnePort;\nend M;",
+            "nothing determines",
+        ),
     ];
     for (src, want) in cases {
         let e = match compile_source(src, None, &[]) {

@@ -56,6 +56,25 @@ impl ImportError {
     }
 }
 
+impl ImportError {
+    /// Whether the importer refused the model for what it does not map onto measbot's
+    /// elements — equations other than `connect`, `extends`, a class outside its table, a
+    /// conditional component, an algebraic loop — rather than for an error in the model: the
+    /// equation compiler ([`crate::compile`]) takes such a model.
+    pub fn is_outside_the_importer(&self) -> bool {
+        [
+            "only connect equations",
+            "extends is not simulated",
+            "unknown class",
+            "conditional component",
+            "algebraic loop",
+            "is not simulated",
+        ]
+        .iter()
+        .any(|p| self.problem.contains(p))
+    }
+}
+
 impl fmt::Display for ImportError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         if self.line > 0 {
@@ -412,6 +431,13 @@ impl<'a> Flattener<'a> {
         };
         let comps = def.components();
         for c in &comps {
+            if c.decl.condition.is_some() {
+                return Err(ImportError::at(
+                    c.decl.pos,
+                    format!("{prefix}{}", c.name()),
+                    "a conditional component ('… if condition') is not mapped onto measbot's elements (the equation compiler takes it)",
+                ));
+            }
             let scalar = matches!(self.resolve(path, &c.type_path().to_string()), Some(Resolved::Scalar));
             if !scalar {
                 continue;

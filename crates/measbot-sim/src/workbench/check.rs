@@ -3,10 +3,12 @@
 //! component. The same import and composer as `measbot-cli simulate --model`.
 
 use super::document::{Document, Kind};
+use crate::compile::{compile_file, CompiledModel, Problem};
 use crate::compose::{StateInfo, System};
 use crate::elements::PortKind;
 use crate::modelica::msl::ClassRole;
 use crate::modelica::{import_file, ImportedModel};
+use std::rc::Rc;
 
 /// How serious a [`Finding`] is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -46,6 +48,9 @@ pub struct Check {
     pub model: Option<ImportedModel>,
     /// The composed system, when it composes.
     pub system: Option<System>,
+    /// The model compiled from its equations ([`crate::compile`]), when the importer does not
+    /// map it (equations, `extends`, the student's own components) and the compiler takes it.
+    pub compiled: Option<Rc<CompiledModel>>,
 }
 
 impl Check {
@@ -100,8 +105,36 @@ impl Document {
         let mut equations = 0;
         let mut states = Vec::new();
         let mut system = None;
+        let mut compiled = None;
         let model = match import_file(&self.file, Some(&self.class), &[]) {
             Ok(m) => Some(m),
+            Err(e) if e.is_outside_the_importer() => {
+                match compile_file(&self.file, Some(&self.class), &[]) {
+                    Ok(c) => {
+                        unknowns = c.structure.vars.len();
+                        equations = unknowns;
+                        compiled = Some(Rc::new(c));
+                    }
+                    // a class only the importer knows: its message
+                    Err(ce) => findings.insert(
+                        0,
+                        Finding {
+                            severity: Severity::Error,
+                            element: if matches!(ce.problem, Problem::UnknownClass { .. }) {
+                                e.element.clone()
+                            } else {
+                                ce.element.clone()
+                            },
+                            text: match (&ce.problem, ce.line) {
+                                (Problem::UnknownClass { .. }, _) => e.problem.clone(),
+                                (p, 0) => p.to_string(),
+                                (p, line) => format!("{p} (line {line}, column {})", ce.column),
+                            },
+                        },
+                    ),
+                }
+                None
+            }
             Err(e) => {
                 findings.insert(
                     0,
@@ -167,6 +200,7 @@ impl Document {
             states,
             model,
             system,
+            compiled,
         }
     }
 

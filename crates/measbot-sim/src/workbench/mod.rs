@@ -50,5 +50,6 @@ pub use edit::{check_experiment, PORT_PICK_RADIUS};
 pub use history::{Editor, UNDO_DEPTH};
 pub use placement::{Placement, ICON_HALF};
 pub use run::{
-    limit_variables, simulate, simulate_composed, step_time, time_constants, Pole, ShaftTest, StepReadout, WorkbenchRun, POLES_VS_LAB,
+    limit_variables, poles_of, simulate, simulate_compiled, simulate_composed, step_time, time_constants, Pole, ShaftTest, StepReadout,
+    WorkbenchRun, POLES_VS_LAB,
 };

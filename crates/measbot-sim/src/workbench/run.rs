@@ -4,6 +4,7 @@
 use super::document::{Document, EditError};
 use crate::analysis::limits::{check_signals, LimitCheck};
 use crate::analysis::StepMetrics;
+use crate::compile::{CompileError, CompiledModel, Problem};
 use crate::compose::System;
 use crate::error::SimError;
 use crate::modelica::msl::ClassRole;
@@ -61,9 +62,14 @@ impl Pole {
 /// saturating element is linearised where the run begins), body positions left out (each a
 /// pure integrator), sorted slowest first.
 pub fn time_constants(sys: &System, x0: &[f64]) -> Result<Vec<Pole>, SimError> {
-    let u = sys.input(f64::MAX);
-    let (a, _) = sys.jacobians(x0, &u);
-    let idx = sys.dynamic_states();
+    poles_of(sys, x0, &sys.dynamic_states())
+}
+
+/// The eigenvalues of ∂f/∂x at `x0` (after every input step) restricted to the states `idx`,
+/// sorted slowest first: the one computation of poles for composed and compiled models.
+pub fn poles_of(system: &dyn crate::solve::Dynamics, x0: &[f64], idx: &[usize]) -> Result<Vec<Pole>, SimError> {
+    let u = system.input(f64::MAX);
+    let (a, _) = system.jacobians(x0, &u);
     if idx.is_empty() {
         // nalgebra's eigenvalue routine does not take a 0 × 0 matrix
         return Ok(Vec::new());
@@ -87,6 +93,39 @@ pub fn time_constants(sys: &System, x0: &[f64]) -> Result<Vec<Pole>, SimError> {
         .collect();
     poles.sort_by(|p, q| p.re.hypot(p.im).total_cmp(&q.re.hypot(q.im)));
     Ok(poles)
+}
+
+/// Simulates a model compiled from its equations over `stop_s` with samples every
+/// `interval_s`, sampling `outputs` (empty: its states); poles from its linearisation at the
+/// start; the step readout of each plotted variable after its sources' first step. The lab's
+/// data-sheet limits are not checked (they are tied to the robot's elements).
+pub fn simulate_compiled(model: &CompiledModel, outputs: &[String], stop_s: f64, interval_s: f64) -> Result<WorkbenchRun, CompileError> {
+    let settings = SimSettings::new(stop_s, interval_s);
+    let run = model.simulate(outputs, stop_s, interval_s, settings.method, settings.tolerances)?;
+    let poles = poles_of(model, &model.x0, &model.dynamic_states()).map_err(|e| {
+        CompileError::whole(
+            model.class.clone(),
+            Problem::Simulation {
+                time: 0.0,
+                reason: e.to_string(),
+            },
+        )
+    })?;
+    let t_step = model.first_event_s();
+    let steps = run
+        .channels
+        .iter()
+        .map(|c| StepReadout::measure(&c.name, c.unit, &run.times, &c.values, t_step))
+        .collect();
+    Ok(WorkbenchRun {
+        simulation: Simulation {
+            times: run.times,
+            channels: run.channels,
+        },
+        poles,
+        limits: Vec::new(),
+        steps,
+    })
 }
 
 /// A simulated workbench model: the samples, the time constants and the data-sheet limits

@@ -625,3 +625,47 @@ fn placing_one_unplaced_component_does_not_move_the_others() {
     d.move_by(&["a".into()], [0.0, -50.0]).expect("moves");
     assert_eq!(d.component("c").expect("c").placement, before);
 }
+
+/// Preparation 5 / exercise 5 in the workbench: a file with the student's own component
+/// written as equations opens, checks (the equation compiler takes what the importer does not
+/// map) and simulates; its pole is the RL branch's −R/L.
+#[test]
+fn a_students_equation_component_opens_checks_and_simulates_through_the_compiler() {
+    let text = "package Lab
+  model RL \"R and L in series, written as equations\"
+    extends Modelica.Electrical.Analog.Interfaces.OnePort;
+    parameter Modelica.Units.SI.Resistance R = 1.15;
+    parameter Modelica.Units.SI.Inductance L = 3.39e-3;
+  equation
+    v = R*i + L*der(i);
+  end RL;
+  model Circuit
+    Modelica.Electrical.Analog.Sources.StepVoltage source(V = 2, startTime = 0.001);
+    RL branch;
+    Modelica.Electrical.Analog.Basic.Ground ground;
+  equation
+    connect(source.p, branch.p);
+    connect(branch.n, source.n);
+    connect(source.n, ground.p);
+    annotation(experiment(StopTime = 0.03, Interval = 1e-4));
+  end Circuit;
+end Lab;
+";
+    let doc = Document::open(text).unwrap_or_else(|e| panic!("{e}"));
+    let check = doc.check();
+    assert!(check.is_ok(), "{:?}", check.findings);
+    let compiled = check.compiled.expect("compiled from its equations");
+    assert_eq!(compiled.state_names(), vec!["branch.i"]);
+    let run = super::simulate_compiled(&compiled, &["branch.i".into()], 0.03, 1e-4).unwrap();
+    assert_eq!(run.poles.len(), 1);
+    let tau = run.poles[0].time_constant_s().unwrap();
+    assert!((tau - 3.39e-3 / 1.15).abs() < 1e-12 * tau, "{tau}");
+    // the step readout measures the 63.2 % time after the source's step at 1 ms
+    let t63 = run.steps[0].t63_s.unwrap();
+    assert!((t63 - tau).abs() < 2e-4, "{t63} vs {tau}");
+    // a mistake in an equation is named with its line
+    let bad = text.replace("v = R*i + L*der(i);", "v = R*i + L*der(i) + Rx;");
+    let check = Document::open(&bad).unwrap().check();
+    let e = check.findings.iter().find(|f| f.severity == Severity::Error).expect("an error");
+    assert!(e.text.contains("'Rx'") && e.text.contains("line 7"), "{e:?}");
+}
