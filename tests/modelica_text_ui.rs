@@ -1,4 +1,4 @@
-//! The workbench's Modelica text view driven as a student uses it: switch to Text, write a
+//! The workbench's Modelica text view driven as a student uses it: switch to "Text view", write a
 //! component as equations (Preparation 5: `extends OnePort`, `v = R*i + L*der(i)`), see it
 //! simulate; a typo is named with its line on the message line, which never moves the editor;
 //! the diagram and the text are one model (Undo takes the whole editing session back).
@@ -39,7 +39,7 @@ fn harness() -> Harness<'static, AppState> {
         );
     h.get_by_label("Workbench").click();
     h.run();
-    h.get_by_label("Text").click();
+    h.get_by_label("Text view").click();
     h.run();
     h
 }
@@ -117,13 +117,13 @@ fn the_diagram_and_the_text_are_one_model_and_undo_takes_the_editing_session_bac
     replace_text(&mut h, &STUDENT_FILE.replace("V = 2", "V = 3"));
     assert!(h.state().workbench.text().contains("V = 3"));
     // leave the editor, then undo: the model before the session
-    h.get_by_label("Diagram").click();
+    h.get_by_label("Diagram view").click();
     h.run();
     h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
     h.run();
     assert_eq!(h.state().workbench.text(), before);
     // back in Text, the editor shows the restored model
-    h.get_by_label("Text").click();
+    h.get_by_label("Text view").click();
     h.run();
     let shown = h.state().workbench.text();
     assert_eq!(shown, before);

@@ -171,9 +171,9 @@ fn toolbar_ui(ui: &mut egui::Ui, state: &mut AppState) {
         }
         versions_ui(ui, wb);
         // the two views of one model: the diagram and its Modelica text
-        ui.selectable_value(&mut wb.show_text, false, "Diagram")
+        ui.selectable_value(&mut wb.show_text, false, "Diagram view")
             .on_hover_text("the model as a diagram of components");
-        ui.selectable_value(&mut wb.show_text, true, "Text")
+        ui.selectable_value(&mut wb.show_text, true, "Text view")
             .on_hover_text("the model as Modelica text: equations, extends, your own components; every edit re-simulates");
         if ui
             .button("Open…")

@@ -128,6 +128,12 @@ impl<'a> ClassIndex<'a> {
     /// itself and its imports, then the enclosing classes outwards). The path need not be a
     /// class (`Modelica.Constants.pi`).
     fn resolve(&self, name: &[String], ctx: &str) -> Option<String> {
+        // MSL 3.2's unit package, renamed in 4.0
+        if name.len() > 2 && name[0] == "Modelica" && name[1] == "SIunits" {
+            let mut renamed = vec!["Modelica".to_string(), "Units".to_string(), "SI".to_string()];
+            renamed.extend(name[2..].iter().cloned());
+            return self.resolve(&renamed, "");
+        }
         let (first, rest) = name.split_first()?;
         let with_rest = |base: String| {
             let mut p = base;
@@ -637,6 +643,12 @@ impl<'a> Flattener<'a> {
                 ));
             }
             let ty = self.type_of(&c.clause.type_path, &c.class, c.decl.pos, &name)?;
+            if c.clause.type_path.0.get(1).is_some_and(|s| s == "SIunits") && c.clause.type_path.0[0] == "Modelica" {
+                let note = "Modelica.SIunits (MSL 3.2) is read as Modelica.Units.SI (its name in MSL 4.0)".to_string();
+                if !self.notes.contains(&note) {
+                    self.notes.push(note);
+                }
+            }
             if matches!(c.clause.variability, Variability::Parameter | Variability::Constant) {
                 let TypeOf::Scalar { attrs, enum_type, .. } = &ty else {
                     return Err(CompileError::at(

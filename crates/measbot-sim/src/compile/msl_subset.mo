@@ -254,6 +254,35 @@ package Modelica "Modelica Standard Library 4.0.0 (the subset measbot compiles)"
         equation
           i = offset + (if time < startTime then 0 else I);
         end StepCurrent;
+        model SineVoltage "Sine voltage source (MSL's VoltageSource with a Sine signal, written out)"
+          parameter Modelica.Units.SI.Voltage V(start = 1) "Amplitude of sine wave";
+          parameter Modelica.Units.SI.Angle phase = 0 "Phase of sine wave";
+          parameter Modelica.Units.SI.Frequency f(start = 1) "Frequency of sine wave";
+          parameter Modelica.Units.SI.Voltage offset = 0 "Voltage offset";
+          parameter Modelica.Units.SI.Time startTime = 0 "Time offset";
+          extends Interfaces.OnePort;
+        equation
+          v = offset + (if time < startTime then 0 else V*Modelica.Math.sin(2*Modelica.Constants.pi*f*(time - startTime) + phase));
+        end SineVoltage;
+        model SineCurrent "Sine current source (MSL's CurrentSource with a Sine signal, written out)"
+          parameter Modelica.Units.SI.Current I(start = 1) "Amplitude of sine wave";
+          parameter Modelica.Units.SI.Angle phase = 0 "Phase of sine wave";
+          parameter Modelica.Units.SI.Frequency f(start = 1) "Frequency of sine wave";
+          parameter Modelica.Units.SI.Current offset = 0 "Current offset";
+          parameter Modelica.Units.SI.Time startTime = 0 "Time offset";
+          extends Interfaces.OnePort;
+        equation
+          i = offset + (if time < startTime then 0 else I*Modelica.Math.sin(2*Modelica.Constants.pi*f*(time - startTime) + phase));
+        end SineCurrent;
+        model RampVoltage "Ramp voltage source (MSL's VoltageSource with a Ramp signal, written out)"
+          parameter Modelica.Units.SI.Voltage V(start = 1) "Height of ramp";
+          parameter Modelica.Units.SI.Time duration(min = 0.0, start = 2) "Duration of ramp";
+          parameter Modelica.Units.SI.Voltage offset = 0 "Voltage offset";
+          parameter Modelica.Units.SI.Time startTime = 0 "Time offset";
+          extends Interfaces.OnePort;
+        equation
+          v = offset + (if time < startTime then 0 else if time < (startTime + duration) then (time - startTime)*V/duration else V);
+        end RampVoltage;
       end Sources;
       package Sensors
         model CurrentSensor "Sensor to measure the current in a branch"
@@ -459,6 +488,33 @@ package Modelica "Modelica Standard Library 4.0.0 (the subset measbot compiles)"
           (flangeR.phi - internalSupportR.phi) = ratio*(flangeT.s - internalSupportT.s);
           0 = ratio*flangeR.tau + flangeT.f;
         end IdealGearR2T;
+        model ElastoBacklash "Backlash connected in series to linear spring and damper (backlash is modeled with elasticity)"
+          parameter Modelica.Units.SI.RotationalSpringConstant c(final min = Modelica.Constants.small, start = 1.0e5) "Spring constant (c > 0 required)";
+          parameter Modelica.Units.SI.RotationalDampingConstant d(final min = 0, start = 0) "Damping constant";
+          parameter Modelica.Units.SI.Angle b(final min = 0) = 0 "Total backlash";
+          parameter Modelica.Units.SI.Angle phi_rel0 = 0 "Unstretched spring angle";
+          extends Modelica.Mechanics.Rotational.Interfaces.PartialCompliantWithRelativeStates;
+          extends Modelica.Thermal.HeatTransfer.Interfaces.PartialElementaryConditionalHeatPortWithoutT;
+        protected
+          final parameter Modelica.Units.SI.Angle bMax = b/2 "Backlash in range bMin <= phi_rel - phi_rel0 <= bMax";
+          final parameter Modelica.Units.SI.Angle bMin = -bMax "Backlash in range bMin <= phi_rel - phi_rel0 <= bMax";
+          Modelica.Units.SI.Torque tau_c;
+          Modelica.Units.SI.Torque tau_d;
+          Modelica.Units.SI.Angle phi_diff = phi_rel - phi_rel0;
+          constant Modelica.Units.SI.Angle bEps = 1e-10 "Minimum backlash";
+        equation
+          if initial() then
+            tau_c = if phi_diff > 1.5*bMax then c*(phi_diff - bMax) else if phi_diff < 1.5*bMin then c*(phi_diff - bMin) else (c/3)*phi_diff;
+            tau_d = d*w_rel;
+            tau = tau_c + tau_d;
+            lossPower = tau_d*w_rel;
+          else
+            tau_c = if abs(b) <= bEps then c*phi_diff else if phi_diff > bMax then c*(phi_diff - bMax) else if phi_diff < bMin then c*(phi_diff - bMin) else 0;
+            tau_d = d*w_rel;
+            tau = if abs(b) <= bEps then tau_c + tau_d else if phi_diff > bMax then smooth(0, noEvent(if tau_c + tau_d <= 0 then 0 else tau_c + min(tau_c, tau_d))) else if phi_diff < bMin then smooth(0, noEvent(if tau_c + tau_d >= 0 then 0 else tau_c + max(tau_c, tau_d))) else 0;
+            lossPower = if abs(b) <= bEps then tau_d*w_rel else if phi_diff > bMax then smooth(0, noEvent(if tau_c + tau_d <= 0 then 0 else min(tau_c, tau_d)*w_rel)) else if phi_diff < bMin then smooth(0, noEvent(if tau_c + tau_d >= 0 then 0 else max(tau_c, tau_d)*w_rel)) else 0;
+          end if;
+        end ElastoBacklash;
       end Components;
       package Sources
         model Torque "Input signal acting as external torque on a flange"
@@ -599,6 +655,11 @@ package Modelica "Modelica Standard Library 4.0.0 (the subset measbot compiles)"
           a = der(v);
           m*a = flange_a.f + flange_b.f;
         end Mass;
+        model Rod "Rod without inertia"
+          extends Translational.Interfaces.PartialRigid;
+        equation
+          0 = flange_a.f + flange_b.f;
+        end Rod;
         model Spring "Linear 1D translational spring"
           extends Translational.Interfaces.PartialCompliant;
           parameter Modelica.Units.SI.TranslationalSpringConstant c(final min = 0, start = 1) "Spring constant";
@@ -750,6 +811,22 @@ package Modelica "Modelica Standard Library 4.0.0 (the subset measbot compiles)"
       equation
         y = u1*u2;
       end Product;
+      block Add3 "Output the sum of the three inputs"
+        parameter Real k1 = +1 "Gain of input signal 1";
+        parameter Real k2 = +1 "Gain of input signal 2";
+        parameter Real k3 = +1 "Gain of input signal 3";
+        Interfaces.RealInput u1 "Connector 1 of Real input signals";
+        Interfaces.RealInput u2 "Connector 2 of Real input signals";
+        Interfaces.RealInput u3 "Connector 3 of Real input signals";
+        Interfaces.RealOutput y "Connector of Real output signals";
+      equation
+        y = k1*u1 + k2*u2 + k3*u3;
+      end Add3;
+      block Division "Output first input divided by second input"
+        extends Interfaces.SI2SO;
+      equation
+        y = u1/u2;
+      end Division;
     end Math;
     package Continuous
       block Integrator "Output the integral of the input signal with optional reset (MSL 4.0's initType = InitialState: y starts at y_start)"
@@ -771,6 +848,34 @@ package Modelica "Modelica Standard Library 4.0.0 (the subset measbot compiles)"
       equation
         der(y) = (k*u - y)/T;
       end FirstOrder;
+      block PI "Proportional-Integral controller (MSL 4.0's initType = InitialState: x starts at x_start)"
+        parameter Real k(unit = "1") = 1 "Gain";
+        parameter Modelica.Units.SI.Time T(start = 1, min = Modelica.Constants.small) "Time Constant (T>0 required)";
+        parameter Real x_start = 0 "Initial or guess value of state";
+        parameter Real y_start = 0 "Initial value of output";
+        extends Interfaces.SISO;
+        output Real x(start = x_start) "State of block";
+      initial equation
+        x = x_start;
+      equation
+        der(x) = u/T;
+        y = k*(x + u);
+      end PI;
     end Continuous;
+    package Nonlinear
+      block Limiter "Limit the range of a signal"
+        parameter Real uMax(start = 1) "Upper limits of input signals";
+        parameter Real uMin = -uMax "Lower limits of input signals";
+        parameter Boolean strict = false "= true, if strict limits with noEvent(..)";
+        extends Interfaces.SISO;
+      equation
+        assert(uMax >= uMin, "Limiter: Limits must be consistent (uMax >= uMin)");
+        if strict then
+          y = homotopy(actual = smooth(0, noEvent(if u > uMax then uMax else if u < uMin then uMin else u)), simplified = u);
+        else
+          y = homotopy(actual = smooth(0, if u > uMax then uMax else if u < uMin then uMin else u), simplified = u);
+        end if;
+      end Limiter;
+    end Nonlinear;
   end Blocks;
 end Modelica;

@@ -387,3 +387,52 @@ fn a_conditional_component_reads_and_prints_back() {
     let file = crate::modelica::parse(src).unwrap();
     assert_eq!(crate::modelica::print(&file), src);
 }
+
+#[test]
+fn msl_3_2_units_are_read_as_msl_4_0s_with_a_note() {
+    let src = "model M
+  parameter Modelica.SIunits.Inductance L = 2;
+  Modelica.SIunits.Current i(start = 0, fixed = true);
+equation
+  L*der(i) = 1;
+end M;";
+    let m = compile_source(src, None, &[]).unwrap_or_else(|e| panic!("{e}"));
+    assert!(m.notes.iter().any(|n| n.contains("Modelica.SIunits")), "{:?}", m.notes);
+    let r = m.simulate(&["i".into()], 1.0, 0.5, Method::Auto, TIGHT).unwrap();
+    assert_eq!(r.channels[0].unit, "A");
+    assert!((r.channels[0].values[2] - 0.5).abs() < 1e-12);
+}
+
+#[test]
+fn a_limiter_clips_and_an_elasto_backlash_transmits_nothing_inside_its_gap() {
+    let src = "model Clip
+  Modelica.Blocks.Sources.Ramp ramp(height = 4, duration = 1);
+  Modelica.Blocks.Nonlinear.Limiter limiter(uMax = 1);
+equation
+  connect(ramp.y, limiter.u);
+end Clip;";
+    let r = run(src, &["limiter.y", "ramp.y"], 1.0, 0.125);
+    for (k, t) in r.times.iter().enumerate() {
+        let u = 4.0 * t;
+        assert!((channel(&r, "limiter.y")[k] - u.clamp(-1.0, 1.0)).abs() < 1e-12, "t = {t}");
+    }
+    // a torque on J1 through a backlash of b: J2 stays at rest until J1 has turned b/2
+    let src = "model Gap
+  Modelica.Mechanics.Rotational.Sources.Torque torque;
+  Modelica.Blocks.Sources.Constant T(k = 1);
+  Modelica.Mechanics.Rotational.Components.Inertia j1(J = 1, phi(start = 0, fixed = true), w(start = 0, fixed = true));
+  Modelica.Mechanics.Rotational.Components.ElastoBacklash backlash(c = 1e4, d = 10, b = 0.02);
+  Modelica.Mechanics.Rotational.Components.Inertia j2(J = 1);
+equation
+  connect(T.y, torque.tau);
+  connect(torque.flange, j1.flange_a);
+  connect(j1.flange_b, backlash.flange_a);
+  connect(backlash.flange_b, j2.flange_a);
+end Gap;";
+    let r = run(src, &["j1.phi", "j2.w"], 0.1, 0.01);
+    // free flight of J1 over the half gap 0.01 rad: t = sqrt(2·0.01/1) = 0.141 s > 0.1 s
+    for (k, t) in r.times.iter().enumerate() {
+        assert!((channel(&r, "j1.phi")[k] - 0.5 * t * t).abs() < 1e-9, "t = {t}");
+        assert_eq!(channel(&r, "j2.w")[k], 0.0);
+    }
+}

@@ -56,7 +56,7 @@ pub struct Check {
 impl Check {
     /// Whether the model can be simulated (no error).
     pub fn is_ok(&self) -> bool {
-        self.system.is_some() && !self.findings.iter().any(|f| f.severity == Severity::Error)
+        (self.system.is_some() || self.compiled.is_some()) && !self.findings.iter().any(|f| f.severity == Severity::Error)
     }
 
     /// The errors.
