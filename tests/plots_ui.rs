@@ -118,7 +118,6 @@ fn a_workbench_plot_reads_out_values_with_units_and_labels_each_tick_once() {
 /// Issue 18 §3.6: on a plot a vertical swipe scrolls the page (it scrubbed the time before) and
 /// a sideways drag scrubs the time cursor.
 #[test]
-#[ignore = "the sideways drag scrubs only to its start point in the merged tree (passes on its own branch): to fix with issue 18 §3.6"]
 fn a_vertical_swipe_on_a_plot_scrolls_and_a_sideways_drag_scrubs() {
     let mut h = harness(1440.0, 900.0);
     // every channel shown: more plots than fit, so the page scrolls

@@ -230,7 +230,9 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
             pos2(rect.left() + 4.0, rect.top() + 2.0),
             pos2(screw_x - 44.0, base_y - large_r - 14.0),
         );
-        ui.put(mark, egui::Label::new(egui::RichText::new(text).color(warn).small()).wrap());
+        // placed without moving the cursor: `put` would move it back up to the mark's bottom,
+        // and the plots under the drawing would jump up over it while the arm is beyond
+        ui.place(mark, egui::Label::new(egui::RichText::new(text).color(warn).small()).wrap());
     }
 }
 

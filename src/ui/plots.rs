@@ -392,84 +392,96 @@ pub fn time_plot(ui: &mut egui::Ui, p: TimePlot) -> PlotOutcome {
     }
     let gesture_id = p.id.with("gesture");
     let t_end = p.t_end;
-    let resp = plot.show(ui, |pui| {
-        let bounds = pui.plot_bounds();
-        let zoomed = !pui.auto_bounds().x && bounds.is_valid();
-        let range = if zoomed { (bounds.min()[0], bounds.max()[0]) } else { (0.0, t_end) };
-        let screen = super::plot_cache::Screen::of(pui.transform());
-        if let Some((label, end)) = &p.shaded {
-            pui.span(
-                Span::new(label.clone(), 0.0..=*end)
-                    .fill(Color32::from_rgba_unmultiplied(128, 128, 128, 24))
-                    .border_width(0.0),
-            );
-        }
-        for (label, value) in &p.limits {
-            for sign in [1.0, -1.0] {
-                pui.hline(
-                    HLine::new(label.clone(), sign * value)
-                        .color(colour(figure::LIMIT_RGB))
-                        .style(LineStyle::dashed_dense())
-                        .width(1.0),
-                );
-            }
-        }
-        // baselines and references first, the live trace last, on top
-        let mut order: Vec<&Trace> = p.traces.iter().filter(|t| t.style != TraceStyle::Live).collect();
-        order.extend(p.traces.iter().filter(|t| t.style == TraceStyle::Live));
-        for t in order {
-            let points = match t.cache {
-                Some((id, generation)) => super::plot_cache::trace(pui.ctx(), id, generation, (t.times, t.values), range, screen),
-                None => envelope(t.times, t.values, range, screen.columns),
-            };
-            let line = Line::new(t.name.clone(), PlotPoints::from(points));
-            pui.line(match t.style {
-                TraceStyle::Live => line.color(LIVE_COLOUR).width(1.5),
-                TraceStyle::Baseline(i) => line.color(baseline_colour(i)).style(LineStyle::dashed_loose()).width(2.0),
-                TraceStyle::Reference(c) => line.color(c).style(LineStyle::dotted_dense()).width(2.0),
-            });
-        }
-        if let Some((t63, y63)) = p.t63 {
-            pui.points(
-                egui_plot::Points::new(format!("63.2 % at t = {} s", fmt_num(t63)), vec![[t63, y63]])
-                    .radius(3.5)
-                    .color(LIVE_COLOUR),
-            );
-            pui.vline(VLine::new("63.2 % time", t63).style(LineStyle::dotted_dense()).width(1.0));
-        }
-        if let Some(cursor) = p.cursor {
-            pui.vline(VLine::new("time cursor", cursor).width(1.0));
-        }
-        let r = pui.response();
-        // a drag is a scrub or a scroll, decided by its first few points of travel
-        let gesture = if r.dragged_by(egui::PointerButton::Primary) {
-            let travel = pui.ctx().input(|i| match (i.pointer.press_origin(), i.pointer.latest_pos()) {
-                (Some(a), Some(b)) => b - a,
-                _ => egui::Vec2::ZERO,
-            });
-            let known = pui.ctx().data(|d| d.get_temp::<Gesture>(gesture_id));
-            let g = match known {
-                Some(g) if !r.drag_started() => Some(g),
-                _ if travel.length() < GESTURE_SLOP => None,
-                _ if travel.y.abs() > travel.x.abs() => Some(Gesture::Scroll),
-                _ => Some(Gesture::Scrub),
-            };
-            if let Some(g) = g {
-                pui.ctx().data_mut(|d| d.insert_temp(gesture_id, g));
-            }
-            g
-        } else {
-            pui.ctx().data_mut(|d| d.remove::<Gesture>(gesture_id));
-            None
-        };
-        let scrub = match gesture {
-            Some(Gesture::Scrub) => pui.pointer_coordinate().map(|q| q.x),
-            _ if r.clicked() => pui.pointer_coordinate().map(|q| q.x),
-            _ => None,
-        };
-        let scroll = (gesture == Some(Gesture::Scroll)).then(|| r.drag_delta());
-        (scrub.filter(|_| p.cursor.is_some()), scroll, zoomed.then_some(range))
-    });
+    // egui_plot senses the pointer with an automatic id, numbered after the widgets laid out
+    // before it: a scrub that changes the text above the plot (the limit line, the animation's
+    // read-out) would renumber it mid-drag and end the drag. A scope with the plot's own id
+    // keeps it the same.
+    let scope = egui::UiBuilder::new().scope_id(p.id.with("scope"));
+    let resp = ui
+        .scope_builder(scope, |ui| {
+            plot.show(ui, |pui| {
+                let bounds = pui.plot_bounds();
+                let zoomed = !pui.auto_bounds().x && bounds.is_valid();
+                let range = if zoomed { (bounds.min()[0], bounds.max()[0]) } else { (0.0, t_end) };
+                let screen = super::plot_cache::Screen::of(pui.transform());
+                if let Some((label, end)) = &p.shaded {
+                    pui.span(
+                        Span::new(label.clone(), 0.0..=*end)
+                            .fill(Color32::from_rgba_unmultiplied(128, 128, 128, 24))
+                            .border_width(0.0),
+                    );
+                }
+                for (label, value) in &p.limits {
+                    for sign in [1.0, -1.0] {
+                        pui.hline(
+                            HLine::new(label.clone(), sign * value)
+                                .color(colour(figure::LIMIT_RGB))
+                                .style(LineStyle::dashed_dense())
+                                .width(1.0),
+                        );
+                    }
+                }
+                // baselines and references first, the live trace last, on top
+                let mut order: Vec<&Trace> = p.traces.iter().filter(|t| t.style != TraceStyle::Live).collect();
+                order.extend(p.traces.iter().filter(|t| t.style == TraceStyle::Live));
+                for t in order {
+                    let points = match t.cache {
+                        Some((id, generation)) => super::plot_cache::trace(pui.ctx(), id, generation, (t.times, t.values), range, screen),
+                        None => envelope(t.times, t.values, range, screen.columns),
+                    };
+                    let line = Line::new(t.name.clone(), PlotPoints::from(points));
+                    pui.line(match t.style {
+                        TraceStyle::Live => line.color(LIVE_COLOUR).width(1.5),
+                        TraceStyle::Baseline(i) => line.color(baseline_colour(i)).style(LineStyle::dashed_loose()).width(2.0),
+                        TraceStyle::Reference(c) => line.color(c).style(LineStyle::dotted_dense()).width(2.0),
+                    });
+                }
+                if let Some((t63, y63)) = p.t63 {
+                    pui.points(
+                        egui_plot::Points::new(format!("63.2 % at t = {} s", fmt_num(t63)), vec![[t63, y63]])
+                            .radius(3.5)
+                            .color(LIVE_COLOUR),
+                    );
+                    pui.vline(VLine::new("63.2 % time", t63).style(LineStyle::dotted_dense()).width(1.0));
+                }
+                if let Some(cursor) = p.cursor {
+                    pui.vline(VLine::new("time cursor", cursor).width(1.0));
+                }
+                let r = pui.response();
+                // a drag is a scrub or a scroll, decided by its first few points of travel
+                let gesture = if r.dragged_by(egui::PointerButton::Primary) {
+                    let travel = pui.ctx().input(|i| match (i.pointer.press_origin(), i.pointer.latest_pos()) {
+                        (Some(a), Some(b)) => b - a,
+                        _ => egui::Vec2::ZERO,
+                    });
+                    let known = pui.ctx().data(|d| d.get_temp::<Gesture>(gesture_id));
+                    let g = match known {
+                        Some(g) if !r.drag_started() => Some(g),
+                        _ if travel.length() < GESTURE_SLOP => None,
+                        _ if travel.y.abs() > travel.x.abs() => Some(Gesture::Scroll),
+                        _ => Some(Gesture::Scrub),
+                    };
+                    if let Some(g) = g {
+                        pui.ctx().data_mut(|d| d.insert_temp(gesture_id, g));
+                    }
+                    g
+                } else {
+                    pui.ctx().data_mut(|d| d.remove::<Gesture>(gesture_id));
+                    None
+                };
+                // the time under the pointer now (`pointer_coordinate` lags a frame behind a drag: it
+                // expects the plot to pan with it, which these plots do not)
+                let under = || pui.ctx().input(|i| i.pointer.latest_pos()).map(|q| pui.plot_from_screen(q).x);
+                let scrub = match gesture {
+                    Some(Gesture::Scrub) => under(),
+                    _ if r.clicked() => under(),
+                    _ => None,
+                };
+                let scroll = (gesture == Some(Gesture::Scroll)).then(|| r.drag_delta());
+                (scrub.filter(|_| p.cursor.is_some()), scroll, zoomed.then_some(range))
+            })
+        })
+        .inner;
     let label = format!("plot {}", p.what);
     resp.response
         .widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::Image, true, &label));
