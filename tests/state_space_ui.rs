@@ -77,7 +77,6 @@ fn section_shows_t_load_and_a_and_copies_matlab() {
 }
 
 #[test]
-#[ignore = "the click on \"Copy as text\" does not register in kittest since the analysis panel's layout change (issue 18 §3.9): to fix"]
 fn robot_section_shows_the_linearisation_and_renders() {
     let mut h = harness(Scenario::RobotNonlinearSpring, egui::vec2(1440.0, 1800.0), true);
     h.run();

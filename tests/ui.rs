@@ -714,7 +714,6 @@ fn arrow_keys_step_a_slider_finely() {
 /// error grows with the speed at the slow end (2·b_a·v/k_a: 3.3 µm at 5 mm/s), and the speed
 /// loop is a fidelity switch of the bar.
 #[test]
-#[ignore = "the click on the sweep button does not register in kittest since the analysis panel's layout change (issue 18 §3.9): to fix"]
 fn distance_measurement_and_its_approach_speed_sweep() {
     // opened as from a link (the scenario list's last entry lies below the popup's fold)
     let mut h = Harness::builder()

@@ -125,10 +125,9 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         .show(ui, |ui| match &state.state_space {
             Some(Ok(ss)) => {
                 let shown: Vec<&str> = state.shown.iter().filter(|(_, on)| *on).map(|(s, _)| s.name()).collect();
-                // matrices do not wrap: they scroll sideways in their own area
-                egui::ScrollArea::horizontal()
-                    .id_salt("state space")
-                    .show(ui, |ui| super::state_space::show(ui, ss, &shown));
+                // what does not wrap (the matrices, the legend) scrolls sideways in areas of its
+                // own; the texts and buttons are outside them (see `state_space::show`)
+                super::state_space::show(ui, ss, &shown);
             }
             Some(Err(e)) => {
                 ui.colored_label(ui.visuals().warn_fg_color, format!("no state space: {e}"));

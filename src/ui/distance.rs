@@ -16,7 +16,8 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         .open(open)
         .default_open(true)
         .show(ui, |ui| {
-            egui::Grid::new("distance triggers").striped(true).show(ui, |ui| {
+            // seven columns of numbers: wider than the panel, they scroll sideways
+            super::sideways(ui, "distance triggers", |ui| egui::Grid::new("distance triggers").striped(true).show(ui, |ui| {
                 for h in ["trigger", "t [s]", "screw φ₂ [rad]", "φ₂/n_s [mm]", "arm [mm]", "arm speed [mm/s]", "δ = x_nut − x_arm [µm]"] {
                     ui.strong(h);
                 }
@@ -31,7 +32,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                     ui.label(format!("{:+.3}", t.spring_deflection_m * 1e6));
                     ui.end_row();
                 }
-            });
+            }));
             match (d.measured_distance_m, d.error_m) {
                 (Some(m), Some(e)) => {
                     ui.strong(format!(

@@ -150,14 +150,25 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     });
     egui::Panel::right("analysis").frame(side).exact_size(right).show(ui, |ui| {
         let width = ui.available_width();
-        // texts wrap at the panel's width; what cannot wrap (the state-space matrices) scrolls
-        // sideways in its own area, so it does not widen the panel's text
-        egui::ScrollArea::vertical().show(ui, |ui| {
+        // texts wrap at the panel's width; what cannot wrap (the state-space matrices, the
+        // distance triggers) scrolls sideways in its own area ([`sideways`]), so it does not
+        // widen the panel's text. Both directions: should anything still be wider, it scrolls
+        // in the panel — a wider panel would reach under the centre, whose plots then take
+        // the clicks meant for the panel's buttons.
+        egui::ScrollArea::both().show(ui, |ui| {
             ui.set_max_width(width);
             analysis_panel::show(ui, state)
         });
     });
     egui::CentralPanel::default().frame(centre_frame).show(ui, |ui| centre(ui, state));
+}
+
+/// `add` in an area of its own (`id_salt`) that scrolls sideways when it is wider than the
+/// panel: for what does not wrap (grids of numbers). Only what is read, not used, goes in one:
+/// egui's horizontal area takes the vertical "scroll into view" of what it holds too, so a
+/// button or field in it could not be scrolled to nor its keyboard focus revealed.
+pub(crate) fn sideways<R>(ui: &mut egui::Ui, id_salt: &str, add: impl FnOnce(&mut egui::Ui) -> R) {
+    egui::ScrollArea::horizontal().id_salt(id_salt).show(ui, add);
 }
 
 /// Width of the docked guide in a window `width` wide [px].

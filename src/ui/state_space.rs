@@ -34,7 +34,7 @@ fn matrix_ui(
         ui.label(egui::RichText::new("(empty)").weak());
         return;
     }
-    egui::ScrollArea::horizontal().id_salt(format!("ss_scroll_{name}")).show(ui, |ui| {
+    super::sideways(ui, &format!("ss_scroll_{name}"), |ui| {
         egui::Grid::new(format!("ss_{name}"))
             .striped(true)
             .spacing([6.0, 1.0])
@@ -85,24 +85,26 @@ pub fn show(ui: &mut egui::Ui, ss: &StateSpace, shown: &[&str]) {
         ui.add(egui::Label::new(egui::RichText::new(format!("Operating point: {}", op.why)).small()).wrap());
     }
     let op = ss.operating_point.as_ref();
-    egui::Grid::new("ss_legend").spacing([6.0, 1.0]).show(ui, |ui| {
-        let rows = |ui: &mut egui::Ui, symbol: &str, vars: &[Variable], values: Option<&[f64]>, notes: Option<&[String]>| {
-            for (k, v) in vars.iter().enumerate() {
-                ui.label(egui::RichText::new(sub(symbol, k)).strong());
-                let r = ui.label(&v.name);
-                if let Some(n) = notes.and_then(|n| n.get(k)) {
-                    r.on_hover_text(n);
+    super::sideways(ui, "ss_scroll_legend", |ui| {
+        egui::Grid::new("ss_legend").spacing([6.0, 1.0]).show(ui, |ui| {
+            let rows = |ui: &mut egui::Ui, symbol: &str, vars: &[Variable], values: Option<&[f64]>, notes: Option<&[String]>| {
+                for (k, v) in vars.iter().enumerate() {
+                    ui.label(egui::RichText::new(sub(symbol, k)).strong());
+                    let r = ui.label(&v.name);
+                    if let Some(n) = notes.and_then(|n| n.get(k)) {
+                        r.on_hover_text(n);
+                    }
+                    ui.label(format!("[{}]", v.unit));
+                    match values {
+                        Some(x) => ui.label(egui::RichText::new(format!("{}₀ = {}", symbol, entry_text(x[k]))).small()),
+                        None => ui.label(""),
+                    };
+                    ui.end_row();
                 }
-                ui.label(format!("[{}]", v.unit));
-                match values {
-                    Some(x) => ui.label(egui::RichText::new(format!("{}₀ = {}", symbol, entry_text(x[k]))).small()),
-                    None => ui.label(""),
-                };
-                ui.end_row();
-            }
-        };
-        rows(ui, "x", &ss.states, op.map(|o| o.states.as_slice()), None);
-        rows(ui, "u", &ss.inputs, op.map(|o| o.inputs.as_slice()), Some(&ss.input_descriptions));
+            };
+            rows(ui, "x", &ss.states, op.map(|o| o.states.as_slice()), None);
+            rows(ui, "u", &ss.inputs, op.map(|o| o.inputs.as_slice()), Some(&ss.input_descriptions));
+        })
     });
     let id = ui.make_persistent_id("state_space_all_outputs");
     let mut all = ui.data(|d| d.get_temp::<bool>(id)).unwrap_or(false);
@@ -111,13 +113,15 @@ pub fn show(ui: &mut egui::Ui, ss: &StateSpace, shown: &[&str]) {
     let keep_y: Vec<usize> = (0..ss.outputs.len())
         .filter(|&k| all || shown.contains(&ss.outputs[k].name.as_str()))
         .collect();
-    egui::Grid::new("ss_outputs").spacing([6.0, 1.0]).show(ui, |ui| {
-        for &k in &keep_y {
-            ui.label(egui::RichText::new(sub("y", k)).strong());
-            ui.label(&ss.outputs[k].name);
-            ui.label(format!("[{}]", ss.outputs[k].unit));
-            ui.end_row();
-        }
+    super::sideways(ui, "ss_scroll_outputs", |ui| {
+        egui::Grid::new("ss_outputs").spacing([6.0, 1.0]).show(ui, |ui| {
+            for &k in &keep_y {
+                ui.label(egui::RichText::new(sub("y", k)).strong());
+                ui.label(&ss.outputs[k].name);
+                ui.label(format!("[{}]", ss.outputs[k].unit));
+                ui.end_row();
+            }
+        })
     });
     let all_x: Vec<usize> = (0..ss.states.len()).collect();
     matrix_ui(ui, "A", |r, j| ss.a[(r, j)], ("ẋ", &ss.states), ("x", &ss.states), &all_x);
