@@ -537,15 +537,14 @@ impl MeasbotApp {
 impl MeasbotApp {
     /// Before drawing: the widget that Tab moved the focus to, if it lies (partly) outside its
     /// scroll area's view, is scrolled into view (an AccessKit "scroll into view" request,
-    /// which egui carries out where the widget is laid out; the web build has no AccessKit,
-    /// so there this does nothing).
+    /// which egui carries out where the widget is laid out — on the web too, where eframe has
+    /// no AccessKit adapter: egui reads the request from its input either way).
     fn reveal_focus(&mut self, ctx: &egui::Context) {
-        let Some(_id) = self.focus.reveal.take() else { return };
-        #[cfg(not(target_arch = "wasm32"))]
+        let Some(id) = self.focus.reveal.take() else { return };
         ctx.input_mut(|i| {
             i.events.push(egui::Event::AccessKitActionRequest(egui::accesskit::ActionRequest {
                 action: egui::accesskit::Action::ScrollIntoView,
-                target_node: _id.accesskit_id(),
+                target_node: id.accesskit_id(),
                 target_tree: egui::accesskit::TreeId::ROOT,
                 data: None,
             }));
@@ -558,9 +557,13 @@ impl MeasbotApp {
     /// everything and clipped to what is visible of it.
     fn track_focus(&mut self, ctx: &egui::Context) {
         let focused = ctx.memory(|m| m.focused());
+        // egui moves the focus in the pass that reads the Tab (from the previous pass's
+        // widgets), so the Tab of this frame counts, and the last frame's in case a platform
+        // delivers the key a frame before the move
+        let tab = ctx.input(|i| i.key_pressed(egui::Key::Tab));
         if focused != self.focus.last {
             self.focus.last = focused;
-            self.focus.ring = focused.filter(|_| self.focus.tab);
+            self.focus.ring = focused.filter(|_| tab || self.focus.tab);
             if let Some(r) = self.focus.ring.and_then(|id| ctx.read_response(id)) {
                 // what of it is visible (its interact rectangle is clipped to the view)
                 if r.interact_rect.height() + 0.5 < r.rect.height() || r.interact_rect.width() + 0.5 < r.rect.width() {
@@ -569,7 +572,7 @@ impl MeasbotApp {
                 }
             }
         }
-        self.focus.tab = ctx.input(|i| i.key_pressed(egui::Key::Tab));
+        self.focus.tab = tab;
         if let Some(r) = self.focus.ring.and_then(|id| ctx.read_response(id)) {
             if r.interact_rect.is_positive() {
                 let colour = ctx.global_style().visuals.selection.stroke.color;

@@ -632,7 +632,6 @@ fn restore_previous_brings_back_the_version_before_and_undo_and_baselines_surviv
 }
 
 #[test]
-#[ignore = "fails: Tab reaches a slider under the status line that is not scrolled into view (issue 18 §3.9, open)"]
 fn tab_focus_is_scrolled_into_view_and_ringed() {
     use egui_kittest::kittest::NodeT;
     let storage = Storage::default();
@@ -659,6 +658,16 @@ fn tab_focus_is_scrolled_into_view_and_ringed() {
             visible.contains(rect.center()),
             "Tab {k}: the focused widget '{label}' at {rect:?} is out of view"
         );
+        // the ring: a 2 px line round the widget, on top
+        let ringed = h.output().shapes.iter().any(|c| match &c.shape {
+            egui::Shape::Rect(r) => {
+                r.stroke.width == 2.0
+                    && (r.rect.min - (rect.min - egui::vec2(2.0, 2.0))).length() < 1.0
+                    && (r.rect.max - (rect.max + egui::vec2(2.0, 2.0))).length() < 1.0
+            }
+            _ => false,
+        });
+        assert!(ringed, "Tab {k}: no focus ring round '{label}' at {rect:?}");
     }
     // the panel scrolled to follow the focus (so the test met widgets out of view)
     let now = h.get_by_label(&first_label).rect();
