@@ -3,7 +3,7 @@
 pub mod autosave;
 
 use crate::state::{AppState, Request};
-use autosave::{Versions, SESSION_KEY, VERSIONS_KEY};
+use autosave::{Versions, SESSION_KEY, VERSIONS_KEY, VIEW_KEY};
 use std::cell::RefCell;
 use std::rc::Rc;
 
@@ -103,6 +103,8 @@ pub struct MeasbotApp {
     sitting: Option<u64>,
     /// The same for the lab answers.
     lab_saved: (u64, Option<web_time::Instant>),
+    /// The same for the view ([`autosave::view_json`]).
+    view_saved: (autosave::ViewKey, Option<web_time::Instant>),
     /// Called once per frame after drawing (the native screenshot mode uses it).
     pub after_frame: Option<FrameHook>,
     /// Keyboard focus: the widget focused at the end of the last frame, whether Tab was
@@ -125,8 +127,10 @@ impl MeasbotApp {
     pub fn new(state: Rc<RefCell<AppState>>, platform: Box<dyn Platform>) -> Self {
         let key = autosave_key(&state.borrow());
         let lab_revision = state.borrow().lab.revision;
+        let view = autosave::view_key(&state.borrow());
         MeasbotApp {
             autosaved: (key, None),
+            view_saved: (view, None),
             sitting: None,
             lab_saved: (lab_revision, None),
             state,
@@ -149,7 +153,8 @@ fn autosave_key(st: &AppState) -> AutosaveKey {
 }
 
 impl MeasbotApp {
-    /// Brings back the autosaved workbench: the kept versions (listed under "Versions"), and —
+    /// Brings back the autosaved workbench and the view ([`autosave::restore_view`]): the kept
+    /// versions (listed under "Versions"), and —
     /// unless the start opened a model of its own ([`AppState::model_opened`]: a link's or a
     /// file's, which then never replaces the autosave) — the newest version that opens, with its
     /// undo history and baselines; the scenarios' baselines in any case. What does not open is
@@ -216,7 +221,13 @@ impl MeasbotApp {
             st.workbench.messages.extend(failed);
         }
         st.workbench.versions = versions;
+        if let Some(json) = self.platform.kept(VIEW_KEY) {
+            if let Err(e) = autosave::restore_view(st, &json) {
+                st.notices.push(e);
+            }
+        }
         self.autosaved = (autosave_key(st), None);
+        self.view_saved = (autosave::view_key(st), None);
         self.sitting = None;
     }
 
@@ -226,6 +237,8 @@ impl MeasbotApp {
         let mut st = self.state.borrow_mut();
         keep_workbench(self.platform.as_ref(), &mut self.sitting, &mut st);
         self.autosaved = (autosave_key(&st), None);
+        self.platform.keep(VIEW_KEY, &autosave::view_json(&st));
+        self.view_saved = (autosave::view_key(&st), None);
     }
 }
 
@@ -345,7 +358,7 @@ impl eframe::App for MeasbotApp {
     #[cfg(not(target_arch = "wasm32"))]
     fn on_exit(&mut self) {
         // an edit of the last moments, not yet rested
-        if self.autosaved.1.is_some() {
+        if self.autosaved.1.is_some() || self.view_saved.1.is_some() {
             self.flush_autosave();
         }
     }
@@ -487,6 +500,9 @@ impl MeasbotApp {
             }
             if rested(&mut self.lab_saved, st.lab.revision, ui.ctx()) {
                 self.platform.save_lab_answers(&st.lab.answers_json());
+            }
+            if rested(&mut self.view_saved, autosave::view_key(&st), ui.ctx()) {
+                self.platform.keep(VIEW_KEY, &autosave::view_json(&st));
             }
             if st.generation != self.seen_generation {
                 self.seen_generation = st.generation;

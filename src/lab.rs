@@ -30,6 +30,8 @@ pub struct LabState {
     /// shows something else (measbot's finished model, a scenario); the next build step's
     /// starter opens it again.
     pub build: Option<Document>,
+    /// Counts the changes of `build` (the autosave of the view follows it).
+    pub build_revision: u64,
     /// Preparation 4's b_m sweep for the parameters it was computed with, or why it failed.
     pub friction_sweep: Option<(Parameters, Result<Vec<friction::FrictionPoint>, String>)>,
 }
@@ -181,12 +183,14 @@ impl AppState {
                     self.notices.push(format!("{}: {e}", setup.label()));
                 }
             }
+            self.lab.build_revision += 1;
             self.generation += 1;
             return;
         }
         if setup.target == Target::Workbench {
             if self.workbench.is_build_package() {
                 self.lab.build = Some(self.workbench.doc().clone());
+                self.lab.build_revision += 1;
             }
             match setup.document() {
                 Ok(_) => match self.workbench.open_scenario(setup.scenario) {

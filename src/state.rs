@@ -176,6 +176,9 @@ pub struct AppState {
     pub generation: u64,
     /// The panel shown in a narrow window.
     pub view: View,
+    /// The phone's Plots tab: the plot picked to show large (none: the first one plotted) and
+    /// the slider picked under it (none: the scenario's default); kept across a reload.
+    pub phone_picks: (Option<Signal>, Option<ParamKey>),
     /// Baselines pinned so far (their ids).
     pub pins_made: u64,
     /// Set to open every collapsible section of the analysis panel on the next frame
@@ -247,6 +250,7 @@ impl AppState {
             requests: Vec::new(),
             generation: 0,
             view: View::Plots,
+            phone_picks: (None, None),
             open_all_panels: false,
             pins_made: 0,
             mode: Mode::Scenarios,

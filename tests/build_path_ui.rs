@@ -10,24 +10,15 @@ use measbot::state::{AppState, Mode};
 use measbot::workbench::Change;
 use measbot_sim::modelica::msl;
 use measbot_sim::scenario::Scenario;
-use measbot_sim::workbench::Document;
 
 mod support;
-use support::lab::{harness, press};
+use support::lab::{harness, press, resistance_in};
 
 /// Back to the Lab tab.
 fn to_lab(h: &mut Harness<'static, AppState>) {
     h.get_by_label("Lab").click();
     h.run();
     assert_eq!(h.state().mode, Mode::Lab);
-}
-
-/// The resistance of the resistor in model `class` of the workbench's file.
-fn resistance_in(doc: &Document, class: &str) -> Option<f64> {
-    let mut d = doc.clone();
-    d.open_class(class).ok()?;
-    let r = d.components().into_iter().find(|c| c.type_name.ends_with("Resistor"))?;
-    r.params.iter().find(|p| p.name == "R")?.value.clone().ok()
 }
 
 #[test]

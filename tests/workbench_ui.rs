@@ -10,6 +10,7 @@ use measbot::state::AppState;
 mod support;
 use measbot_sim::scenario::Scenario;
 use support::pointer::{centre_of, drag, type_into};
+use support::storage::{load, Storage};
 
 fn harness() -> Harness<'static, AppState> {
     let mut h = Harness::builder()
@@ -462,41 +463,6 @@ fn web_messages_do_not_point_to_the_cli() {
     let web = measbot::ui::web_wording(&unknown);
     assert!(!web.contains("measbot-cli") && web.contains("arm.nope"), "{web}");
     assert!(!measbot::app::FMU_NOT_ON_WEB.contains("measbot-cli"));
-}
-
-/// The platform's storage, shared between "page loads" (a reload is a new app on it).
-#[derive(Clone, Default)]
-struct Storage(std::rc::Rc<std::cell::RefCell<std::collections::BTreeMap<String, String>>>);
-
-impl measbot::app::Platform for Storage {
-    fn save_text(&self, file_name: &str, _mime: &str, _text: &str) -> String {
-        format!("downloaded {file_name}")
-    }
-    fn save_png(&self, file_name: &str, _svg: &str) -> String {
-        format!("downloaded {file_name}")
-    }
-    fn open_text(&self, _path: &str, done: measbot::app::OpenDone) {
-        done(Err("no file was chosen".into()));
-    }
-    fn keep(&self, key: &str, text: &str) {
-        self.0.borrow_mut().insert(key.to_string(), text.to_string());
-    }
-    fn kept(&self, key: &str) -> Option<String> {
-        self.0.borrow().get(key).cloned()
-    }
-}
-
-/// A page load on `storage` with link `fragment`: the app as the web starts it.
-fn load(storage: &Storage, fragment: &str) -> Harness<'static, measbot::MeasbotApp> {
-    let st = AppState::from_fragment(fragment);
-    let mut app = measbot::MeasbotApp::new(std::rc::Rc::new(std::cell::RefCell::new(st)), Box::new(storage.clone()));
-    app.restore_autosave();
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1440.0, 900.0))
-        .with_max_steps(64)
-        .build_ui_state(|ui, app: &mut measbot::MeasbotApp| app.frame(ui, None), app);
-    h.run();
-    h
 }
 
 /// The workbench of the app in `h`.

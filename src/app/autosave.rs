@@ -3,12 +3,19 @@
 //! the scenarios' baselines), as JSON for the platform's storage (the browser's localStorage,
 //! files under `$XDG_DATA_HOME/measbot/` on the desktop).
 //!
+//! The view is kept beside it ([`VIEW_KEY`]): the student's bond-graph drawing, the phone
+//! layout's picks, the guide's step and whether it is docked, and the student's build package
+//! while measbot's model is shown over it.
+//!
 //! A version is never overwritten by another model: an edit extends the newest version only
 //! while the same model is being edited in one sitting ([`VERSION_SPAN_MS`]); a model opened
 //! from a file or a link, a new one, a restored version or a new start begin a version of their
 //! own, so the student's earlier work stays in the list.
 
+use crate::state::AppState;
+use measbot_sim::params::ParamKey;
 use measbot_sim::scenario::Channel;
+use measbot_sim::signals::Signal;
 use measbot_sim::workbench::{Document, Editor};
 use serde_json::{json, Value};
 
@@ -27,6 +34,9 @@ pub const VERSIONS_KEY: &str = "workbench.versions.json";
 
 /// Storage key of the session (undo history, baselines) of the newest version.
 pub const SESSION_KEY: &str = "workbench.session.json";
+
+/// Storage key of the view ([`view_json`]).
+pub const VIEW_KEY: &str = "view.json";
 
 /// Storage key of the single autosaved file of earlier measbot versions (read once, as the
 /// oldest version).
@@ -199,9 +209,105 @@ pub fn history_from_json(v: &Value, text: &str) -> Result<Option<Editor>, String
     Ok(Some(Editor::with_history(doc, list("undo")?, list("redo")?)))
 }
 
+/// What the view's autosave follows: the bond-graph drawing's edits, the phone's picks, the
+/// guide's step and whether it is docked, and the build package kept aside (its revision).
+pub type ViewKey = (u64, (Option<Signal>, Option<ParamKey>), Option<String>, bool, u64);
+
+/// The view's [`ViewKey`] now.
+pub fn view_key(st: &AppState) -> ViewKey {
+    (
+        st.bond_graph_editor.edits,
+        st.phone_picks,
+        st.lab.current.clone(),
+        st.guide_docked,
+        st.lab.build_revision,
+    )
+}
+
+/// The view as the platform stores it under [`VIEW_KEY`].
+pub fn view_json(st: &AppState) -> String {
+    json!({
+        "bond_graph": st.bond_graph_editor.json(),
+        "phone": {
+            "plot": st.phone_picks.0.map(Signal::name),
+            "slider": st.phone_picks.1.map(ParamKey::as_str),
+        },
+        "guide": {"step": st.lab.current, "docked": st.guide_docked},
+        "build_aside": st.lab.build.as_ref().map(doc_json),
+    })
+    .to_string()
+}
+
+/// Brings back the view that [`view_json`] wrote; what does not read is said (each part in
+/// one message) and left as it is, the rest is restored.
+pub fn restore_view(st: &mut AppState, json: &str) -> Result<(), String> {
+    let v: Value = serde_json::from_str(json).map_err(|e| format!("the kept view does not read ({e}); it starts afresh"))?;
+    let mut refused = Vec::new();
+    if let Some(graph) = v["bond_graph"].as_str() {
+        if let Err(e) = st.bond_graph_editor.load_json(graph) {
+            refused.push(format!("{e}; the drawing starts empty"));
+        }
+    }
+    st.phone_picks.0 = match v["phone"]["plot"].as_str() {
+        Some(name) => {
+            let signal = Signal::from_name(name);
+            if signal.is_none() {
+                refused.push(format!("the phone's picked plot '{name}' is not one of measbot's signals"));
+            }
+            signal
+        }
+        None => None,
+    };
+    st.phone_picks.1 = match v["phone"]["slider"].as_str().map(str::parse::<ParamKey>) {
+        Some(Ok(key)) => Some(key),
+        Some(Err(e)) => {
+            refused.push(format!("the phone's picked slider: {e}"));
+            None
+        }
+        None => None,
+    };
+    st.lab.current = v["guide"]["step"].as_str().map(str::to_string);
+    st.guide_docked = v["guide"]["docked"].as_bool().unwrap_or(true);
+    if !v["build_aside"].is_null() {
+        match doc_from_json(&v["build_aside"]) {
+            Ok(doc) => st.lab.build = Some(doc),
+            Err(e) => refused.push(format!(
+                "your build package kept aside does not open ({e}); look for it under Versions"
+            )),
+        }
+    }
+    if refused.is_empty() {
+        Ok(())
+    } else {
+        Err(refused.join("; "))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_view_comes_back_and_what_does_not_read_is_said_the_rest_kept() {
+        let mut st = AppState::new(measbot_sim::scenario::Scenario::RobotCurrentStep);
+        st.phone_picks = (Some(Signal::MotorCurrent), Some(ParamKey::BeltStiffness));
+        st.guide_docked = false;
+        st.lab.current = Some("task12".into());
+        let json = view_json(&st);
+        let mut back = AppState::new(measbot_sim::scenario::Scenario::RobotCurrentStep);
+        restore_view(&mut back, &json).expect("reads");
+        assert_eq!(back.phone_picks, st.phone_picks);
+        assert_eq!((back.lab.current.as_deref(), back.guide_docked), (Some("task12"), false));
+        // an unknown plot and a drawing that does not read are said; the slider still comes back
+        let bad = json
+            .replace("motor.current", "motor.nope")
+            .replace(r#""bond_graph":""#, r#""bond_graph":"{"#);
+        let mut back = AppState::new(measbot_sim::scenario::Scenario::RobotCurrentStep);
+        let e = restore_view(&mut back, &bad).expect_err("refused parts");
+        assert!(e.contains("'motor.nope'") && e.contains("the drawing starts empty"), "{e}");
+        assert_eq!(back.phone_picks, (None, Some(ParamKey::BeltStiffness)));
+        assert!(restore_view(&mut back, "{").unwrap_err().contains("does not read"));
+    }
 
     #[test]
     fn times_read_as_calendar_dates() {

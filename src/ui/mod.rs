@@ -292,13 +292,11 @@ pub(crate) fn centre(ui: &mut egui::Ui, state: &mut AppState) {
 /// limit line, the animation (collapsed: it would take half the screen), one plot large
 /// ([`PHONE_PLOT_SHARE`] of the window's height; which one is picked above it) and, right under
 /// it, the slider picked there — so a plot and its slider are on the screen together. The
-/// picks live in egui's memory (they are view state, not the model's).
+/// picks are the state's [`AppState::phone_picks`] (kept with the autosave).
 fn phone_centre(ui: &mut egui::Ui, state: &mut AppState) {
     use measbot_sim::params::{catalogue, ParamKey};
     use measbot_sim::signals::Signal;
     let screen = ui.ctx().content_rect().height();
-    let plot_id = egui::Id::unique("phone plot");
-    let slider_id = egui::Id::unique("phone slider");
     let available: Vec<Signal> = match &state.result {
         Some(res) => state.shown.iter().map(|(s, _)| *s).filter(|s| res.signal(*s).is_some()).collect(),
         None => Vec::new(),
@@ -309,16 +307,15 @@ fn phone_centre(ui: &mut egui::Ui, state: &mut AppState) {
         .find(|(s, on)| *on && available.contains(s))
         .map(|(s, _)| *s)
         .or_else(|| available.first().copied());
-    let mut signal = ui.data(|d| d.get_temp::<Signal>(plot_id)).filter(|s| available.contains(s));
-    if signal.is_none() {
-        signal = first_shown;
-    }
+    let mut signal = state.phone_picks.0.filter(|s| available.contains(s)).or(first_shown);
+    let shown_signal = signal;
     let default_key = if state.run.scenario.is_motor() {
         ParamKey::MotorInertia
     } else {
         ParamKey::ArmSpringStiffness
     };
-    let mut key = ui.data(|d| d.get_temp::<ParamKey>(slider_id)).unwrap_or(default_key);
+    let mut key = state.phone_picks.1.unwrap_or(default_key);
+    let shown_key = key;
     egui::ScrollArea::vertical().id_salt("phone").show(ui, |ui| {
         limit_banner(ui, state);
         egui::CollapsingHeader::new("Animation and time cursor")
@@ -337,6 +334,10 @@ fn phone_centre(ui: &mut egui::Ui, state: &mut AppState) {
             r.response
                 .widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::ComboBox, true, "Plot"));
         });
+        if signal != shown_signal {
+            // picked (until then the default follows the plotted channels)
+            state.phone_picks.0 = signal;
+        }
         if let Some(s) = signal {
             // the plots draw what `shown` switches on: for this tab, the one picked
             let all = std::mem::replace(&mut state.shown, vec![(s, true)]);
@@ -367,13 +368,10 @@ fn phone_centre(ui: &mut egui::Ui, state: &mut AppState) {
             r.response
                 .widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::ComboBox, true, "Slider"));
         });
-        params_panel::param_row(ui, state, key);
-    });
-    ui.data_mut(|d| {
-        if let Some(s) = signal {
-            d.insert_temp(plot_id, s);
+        if key != shown_key {
+            state.phone_picks.1 = Some(key);
         }
-        d.insert_temp(slider_id, key);
+        params_panel::param_row(ui, state, key);
     });
 }
 

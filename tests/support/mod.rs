@@ -2,3 +2,4 @@
 
 pub mod lab;
 pub mod pointer;
+pub mod storage;
