@@ -7,12 +7,10 @@
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
 use measbot::state::{AppState, Mode};
-use measbot::workbench::Change;
-use measbot_sim::modelica::msl;
 use measbot_sim::scenario::Scenario;
 
 mod support;
-use support::lab::{harness, press, resistance_in};
+use support::lab::{add_students_resistor, harness, press, resistance_in};
 
 /// Back to the Lab tab.
 fn to_lab(h: &mut Harness<'static, AppState>) {
@@ -45,15 +43,7 @@ fn preparation9_task3_task4_keep_the_students_motor() {
     press(&mut h, "Open your motor to make it a subsystem");
     assert_eq!(h.state().mode, Mode::Workbench);
     assert_eq!(h.state().workbench.doc().class_path(), "RobotLab.Motor");
-    let resistor = msl::lookup("Modelica.Electrical.Analog.Basic.Resistor").expect("in the table");
-    h.state_mut()
-        .workbench
-        .edit(Change::Model, |d| {
-            let r = d.add(resistor, [-50.0, 20.0]);
-            d.set_param(&r, "R", 2.5)?;
-            d.connect("p", &format!("{r}.p")).map(|_| ())
-        })
-        .expect("the edit is accepted");
+    add_students_resistor(&mut h.state_mut().workbench);
     h.run();
     // the Check panel reads the decomposition: the motor's other elements are missing
     let check_text: Vec<String> = h.state().workbench.check.findings.iter().map(|f| f.text.clone()).collect();

@@ -5,13 +5,11 @@
 
 use egui_kittest::kittest::Queryable;
 use egui_kittest::Harness;
-use measbot::workbench::Change;
 use measbot::MeasbotApp;
-use measbot_sim::modelica::msl;
 use measbot_sim::params::{catalogue, ParamKey};
 
 mod support;
-use support::lab::{press, resistance_in};
+use support::lab::{add_students_resistor, click, press, resistance_in};
 use support::storage::{load, load_at, Storage};
 
 /// Keeps everything now (as the app does once the edits rest) and drops the app: the page is
@@ -25,14 +23,9 @@ fn a_reload_brings_back_the_students_bond_graph() {
     let storage = Storage::default();
     let mut h = load(&storage, "scenario=motor-free-shaft");
     // the student's drawing: a source and an inertia from the palette
-    h.get_by_label("Bond graph").click();
-    h.run();
-    h.get_by_label("Draw your own bond graph").click();
-    h.run();
-    h.get_by_label("+Se").click();
-    h.run();
-    h.get_by_label("+I").click();
-    h.run();
+    for label in ["Bond graph", "Draw your own bond graph", "+Se", "+I"] {
+        click(&mut h, label);
+    }
     assert_eq!(h.state().state.borrow().bond_graph_editor.graph.nodes.len(), 2);
     close(h);
 
@@ -40,10 +33,9 @@ fn a_reload_brings_back_the_students_bond_graph() {
     let notices = h.state().state.borrow().notices.clone();
     assert!(notices.is_empty(), "{notices:?}");
     // the drawing is there when the editor opens
-    h.get_by_label("Bond graph").click();
-    h.run();
-    h.get_by_label("Draw your own bond graph").click();
-    h.run();
+    for label in ["Bond graph", "Draw your own bond graph"] {
+        click(&mut h, label);
+    }
     for node in ["Se 'Se₁'", "I 'I₁'"] {
         assert!(
             h.query_by_role_and_label(egui::accesskit::Role::Button, node).is_some(),
@@ -59,24 +51,21 @@ fn a_reload_keeps_the_guides_step_hidden_as_it_was_left() {
     // Task 12's step set up from the Lab, then its docked guide hidden
     let guide = measbot_sim::lab::Guide::new().expect("the guide builds");
     let task12 = guide.step("task12").expect("task 12");
-    h.get_by_label("Lab").click();
-    h.run();
+    click(&mut h, "Lab");
     press(&mut h, &format!("{} — {}", task12.number, task12.title));
     press(&mut h, &task12.setup.label());
     assert!(
         h.query_by_label(task12.question).is_some(),
         "the guide shows Task 12 beside the Scenarios"
     );
-    h.get_by_label("hide the guide's step").click();
-    h.run();
+    click(&mut h, "hide the guide's step");
     assert!(h.query_by_label(task12.question).is_none());
     close(h);
 
     let mut h = load(&storage, "scenario=motor-free-shaft");
     // the guide is still hidden, and "show" brings Task 12's step back
     assert!(h.query_by_label(task12.question).is_none(), "the guide stays hidden");
-    h.get_by_label("Lab guide: show").click();
-    h.run();
+    click(&mut h, "Lab guide: show");
     assert!(h.query_by_label(task12.question).is_some(), "Task 12's step is the guide's");
 }
 
@@ -86,8 +75,7 @@ fn a_reload_keeps_the_phones_plot_and_slider_picks() {
     let phone = egui::vec2(390.0, 844.0);
     let mut h = load_at(&storage, "scenario=robot-current-step", phone);
     assert!(h.query_by_label("plot arm.position").is_some(), "the first plot by default");
-    h.get_by_label("Plot").click();
-    h.run();
+    click(&mut h, "Plot");
     press(&mut h, "motor.current");
     let info = catalogue()
         .iter()
@@ -95,8 +83,7 @@ fn a_reload_keeps_the_phones_plot_and_slider_picks() {
         .find(|(_, k)| **k == ParamKey::BeltStiffness)
         .map(|(i, _)| i)
         .expect("in the catalogue");
-    h.get_by_label("Slider").click();
-    h.run();
+    click(&mut h, "Slider");
     press(&mut h, &format!("{}  {}", info.symbol, info.key));
     let picked = |h: &Harness<'static, MeasbotApp>| {
         (
@@ -118,25 +105,13 @@ fn a_reload_while_measbots_model_is_shown_keeps_the_students_package_for_the_nex
     // the plan (Preparation 9), then Task 3: the student's motor gets a resistor of their own
     press(&mut h, "Preparation 9 · 001 S2 Prep. 3 — Plan the whole robot");
     press(&mut h, "Open the plan of your robot in the workbench");
-    h.get_by_label("Lab").click();
-    h.run();
+    click(&mut h, "Lab");
     press(&mut h, "Task 3 · 001 S1 Ex. 6 — A reusable motor");
     press(&mut h, "Open your motor to make it a subsystem");
-    let resistor = msl::lookup("Modelica.Electrical.Analog.Basic.Resistor").expect("in the table");
-    h.state_mut()
-        .state
-        .borrow_mut()
-        .workbench
-        .edit(Change::Model, |d| {
-            let r = d.add(resistor, [-50.0, 20.0]);
-            d.set_param(&r, "R", 2.5)?;
-            d.connect("p", &format!("{r}.p")).map(|_| ())
-        })
-        .expect("the edit is accepted");
+    add_students_resistor(&mut h.state_mut().state.borrow_mut().workbench);
     h.run();
     // measbot's answer goes over it: the student's package is kept aside
-    h.get_by_label("Lab").click();
-    h.run();
+    click(&mut h, "Lab");
     press(&mut h, "Task 4 — The motor on a current source");
     press(&mut h, "measbot's answer: Task 4");
     press(&mut h, "show it");

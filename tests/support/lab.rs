@@ -14,6 +14,24 @@ pub fn harness(state: AppState) -> Harness<'static, AppState> {
         .build_ui_state(|ui, state: &mut AppState| measbot::ui::show(ui, state), state)
 }
 
+/// Clicks the widget labelled `label` and lets the frames settle.
+pub fn click<S>(h: &mut Harness<'static, S>, label: &str) {
+    h.get_by_label(label).click();
+    h.run();
+}
+
+/// The student's own value in their motor (Task 3): a resistor of 2.5 Ω from the model's pin
+/// `p`, added to the edited model.
+pub fn add_students_resistor(wb: &mut measbot::workbench::WorkbenchState) {
+    let resistor = measbot_sim::modelica::msl::lookup("Modelica.Electrical.Analog.Basic.Resistor").expect("in the table");
+    wb.edit(measbot::workbench::Change::Model, |d| {
+        let r = d.add(resistor, [-50.0, 20.0]);
+        d.set_param(&r, "R", 2.5)?;
+        d.connect("p", &format!("{r}.p")).map(|_| ())
+    })
+    .expect("the edit is accepted");
+}
+
 /// Scrolls the widget labelled `label` into view and clicks it (in a harness of the state or
 /// of the whole app).
 pub fn press<S>(h: &mut Harness<'static, S>, label: &str) {
