@@ -149,16 +149,7 @@ pub fn show(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
     // the line under the pointer (not over a body or a port, which lie on top): drawn
     // highlighted, with both its ends marked
     let hover = ui.input(|i| i.pointer.hover_pos()).filter(|_| bg.hovered());
-    wb.hovered_wire = hover.and_then(|p| {
-        wires
-            .iter()
-            .find(|w| {
-                w.points
-                    .windows(2)
-                    .any(|s| distance_to_segment(p, t.to_screen(s[0]), t.to_screen(s[1])) <= 5.0)
-            })
-            .map(|w| w.index)
-    });
+    wb.hovered_wire = hover.and_then(|p| wire_at(&wires, &t, p));
     // lines
     for w in &wires {
         let kind = comps
@@ -386,16 +377,7 @@ pub fn show(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
     }
     if bg.clicked() && !clicked_component {
         wb.selection.clear();
-        wb.selected_wire = pointer.and_then(|p| {
-            wires
-                .iter()
-                .find(|w| {
-                    w.points
-                        .windows(2)
-                        .any(|s| distance_to_segment(p, t.to_screen(s[0]), t.to_screen(s[1])) <= 5.0)
-                })
-                .map(|w| w.index)
-        });
+        wb.selected_wire = pointer.and_then(|p| wire_at(&wires, &t, p));
     }
     // the drag in progress
     let released = ui.input(|i| i.pointer.primary_released());
@@ -533,6 +515,18 @@ fn click_select(wb: &mut WorkbenchState, name: &str, modifiers: egui::Modifiers)
         wb.selection = [name.to_string()].into();
     }
     wb.selected_wire = None;
+}
+
+/// The line (its index) under screen point `p`: within 5 px of one of its segments.
+fn wire_at(wires: &[measbot_sim::workbench::Wire], t: &Transform, p: Pos2) -> Option<usize> {
+    wires
+        .iter()
+        .find(|w| {
+            w.points
+                .windows(2)
+                .any(|s| distance_to_segment(p, t.to_screen(s[0]), t.to_screen(s[1])) <= 5.0)
+        })
+        .map(|w| w.index)
 }
 
 /// The inner segment (not touching a port) of the selected line under `p`, if any.

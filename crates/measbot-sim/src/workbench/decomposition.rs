@@ -931,7 +931,9 @@ mod tests {
     use super::*;
     use crate::modelica::SimSettings;
     use crate::workbench::compare;
-    use crate::workbench::starters::{add_measbot_part, build, measbots, open_step, BUILD_PACKAGE};
+    use crate::workbench::starters::{
+        add_measbot_part, build, measbots, open_step, step_source, BUILD_PACKAGE, EMF, INDUCTOR, INERTIA, RESISTOR, ROT_DAMPER, ROT_FIXED,
+    };
 
     fn p() -> Parameters {
         Parameters::default()
@@ -951,54 +953,12 @@ mod tests {
         build(
             &mut d,
             vec![
-                (
-                    "R1",
-                    "Modelica.Electrical.Analog.Basic.Resistor",
-                    [-40.0, 30.0],
-                    0,
-                    false,
-                    vec![("R", r)],
-                ),
-                (
-                    "L1",
-                    "Modelica.Electrical.Analog.Basic.Inductor",
-                    [-10.0, 30.0],
-                    0,
-                    false,
-                    vec![("L", p.get(K::MotorInductance))],
-                ),
-                (
-                    "motorEmf",
-                    "Modelica.Electrical.Analog.Basic.RotationalEMF",
-                    [20.0, 10.0],
-                    0,
-                    false,
-                    vec![("k", p.get(K::MotorTorqueConstant))],
-                ),
-                (
-                    "rotor",
-                    "Modelica.Mechanics.Rotational.Components.Inertia",
-                    [50.0, 10.0],
-                    0,
-                    false,
-                    vec![("J", p.get(K::MotorInertia))],
-                ),
-                (
-                    "bm",
-                    "Modelica.Mechanics.Rotational.Components.Damper",
-                    [50.0, -20.0],
-                    1,
-                    false,
-                    vec![("d", p.get(K::MotorFriction))],
-                ),
-                (
-                    "frame",
-                    "Modelica.Mechanics.Rotational.Components.Fixed",
-                    [50.0, -45.0],
-                    0,
-                    false,
-                    vec![],
-                ),
+                ("R1", RESISTOR, [-40.0, 30.0], 0, false, vec![("R", r)]),
+                ("L1", INDUCTOR, [-10.0, 30.0], 0, false, vec![("L", p.get(K::MotorInductance))]),
+                ("motorEmf", EMF, [20.0, 10.0], 0, false, vec![("k", p.get(K::MotorTorqueConstant))]),
+                ("rotor", INERTIA, [50.0, 10.0], 0, false, vec![("J", p.get(K::MotorInertia))]),
+                ("bm", ROT_DAMPER, [50.0, -20.0], 1, false, vec![("d", p.get(K::MotorFriction))]),
+                ("frame", ROT_FIXED, [50.0, -45.0], 0, false, vec![]),
             ],
             &[
                 ("voltageStep.p", "R1.p"),
@@ -1063,29 +1023,7 @@ mod tests {
         let mut d = Document::new(BUILD_PACKAGE, "Robot");
         let motor = add_measbot_part(&mut d, Part::Motor, "Motor", true, &p).expect("motor");
         let screw = add_measbot_part(&mut d, Part::ScrewArm, "ScrewArm", true, &p).expect("screw");
-        build(
-            &mut d,
-            vec![
-                (
-                    "currentStep",
-                    "Modelica.Electrical.Analog.Sources.StepCurrent",
-                    [-90.0, 0.0],
-                    0,
-                    false,
-                    vec![("I", 3.9)],
-                ),
-                (
-                    "ground",
-                    "Modelica.Electrical.Analog.Basic.Ground",
-                    [-90.0, -40.0],
-                    0,
-                    false,
-                    vec![],
-                ),
-            ],
-            &[("currentStep.n", "ground.p")],
-        )
-        .expect("source");
+        build(&mut d, step_source(true, -90.0, 0.01, &p), &[("currentStep.n", "ground.p")]).expect("source");
         let m = d.add_instance(&motor, [0.0, 0.0]).expect("motor instance");
         let s = d.add_instance(&screw, [40.0, 0.0]).expect("screw instance");
         for (a, b) in [

@@ -18,6 +18,21 @@ use crate::params::{fmt_num, ParamKey as K, Parameters};
 /// A block of a starting point: (name, class path, centre, mirrored, modifiers as text).
 type Placed<'a> = (&'a str, &'a str, [f64; 2], bool, &'a [(&'a str, String)]);
 
+/// The motor's data-sheet values as the edited model's parameters R, L, k, J and b (the block
+/// diagrams' gains refer to them by name).
+fn motor_parameters(d: &mut Document, p: &Parameters) -> Result<(), EditError> {
+    for (name, key) in [
+        ("R", K::MotorResistance),
+        ("L", K::MotorInductance),
+        ("k", K::MotorTorqueConstant),
+        ("J", K::MotorInertia),
+        ("b", K::MotorFriction),
+    ] {
+        d.add_model_parameter(name, p.get(key))?;
+    }
+    Ok(())
+}
+
 /// Name of the Preparation 1 block model.
 pub const PREPARATION1_MODEL: &str = "Preparation1Motor";
 
@@ -29,15 +44,7 @@ pub const PREPARATION1_MODEL: &str = "Preparation1Motor";
 pub fn preparation1_motor(p: &Parameters, lock_shaft: bool) -> Result<Document, EditError> {
     let class = |path: &str| msl::lookup(path).ok_or_else(|| EditError::new(path, "not in the class table"));
     let mut d = Document::new("Lab", PREPARATION1_MODEL);
-    for (name, key) in [
-        ("R", K::MotorResistance),
-        ("L", K::MotorInductance),
-        ("k", K::MotorTorqueConstant),
-        ("J", K::MotorInertia),
-        ("b", K::MotorFriction),
-    ] {
-        d.add_model_parameter(name, p.get(key))?;
-    }
+    motor_parameters(&mut d, p)?;
     let blocks: [Placed; 14] = [
         (
             "um",
@@ -241,6 +248,64 @@ fn in_package(name: &str) -> String {
 /// A component to place: (name, class path, centre, turns of 90°, mirrored, parameters).
 pub(super) type Piece<'a> = (&'a str, &'a str, [f64; 2], u8, bool, Vec<(&'a str, f64)>);
 
+/// MSL's resistor.
+pub(super) const RESISTOR: &str = "Modelica.Electrical.Analog.Basic.Resistor";
+/// MSL's inductor.
+pub(super) const INDUCTOR: &str = "Modelica.Electrical.Analog.Basic.Inductor";
+/// MSL's electromotoric force (the motor's k_τ).
+pub(super) const EMF: &str = "Modelica.Electrical.Analog.Basic.RotationalEMF";
+/// MSL's electrical ground.
+pub(super) const GROUND: &str = "Modelica.Electrical.Analog.Basic.Ground";
+/// MSL's voltage step.
+pub(super) const STEP_VOLTAGE: &str = "Modelica.Electrical.Analog.Sources.StepVoltage";
+/// MSL's current step.
+pub(super) const STEP_CURRENT: &str = "Modelica.Electrical.Analog.Sources.StepCurrent";
+/// MSL's rotational inertia.
+pub(super) const INERTIA: &str = "Modelica.Mechanics.Rotational.Components.Inertia";
+/// MSL's rotational damper.
+pub(super) const ROT_DAMPER: &str = "Modelica.Mechanics.Rotational.Components.Damper";
+/// MSL's rotational frame.
+pub(super) const ROT_FIXED: &str = "Modelica.Mechanics.Rotational.Components.Fixed";
+
+/// The step that drives a motor — a StepVoltage of `input.voltage`, or with `current` a
+/// StepCurrent of `input.current` (`voltageStep`, `currentStep`) — upright at (`x`, 0) and
+/// stepping at `start_s`, with a `ground` under it at (`x`, −40); unconnected.
+pub(super) fn step_source(current: bool, x: f64, start_s: f64, p: &Parameters) -> Vec<Piece<'static>> {
+    let source = if current {
+        (
+            "currentStep",
+            STEP_CURRENT,
+            [x, 0.0],
+            3,
+            false,
+            vec![("I", p.get(K::InputCurrent)), ("startTime", start_s)],
+        )
+    } else {
+        (
+            "voltageStep",
+            STEP_VOLTAGE,
+            [x, 0.0],
+            3,
+            false,
+            vec![("V", p.get(K::InputVoltage)), ("startTime", start_s)],
+        )
+    };
+    vec![source, ("ground", GROUND, [x, -40.0], 0, false, vec![])]
+}
+
+/// The robot's top model's source, in the edited model: Task 8's current step (3.9 A at 2 s,
+/// `input.current` at `input.step_time`) with its `p` grounded, and the experiment of
+/// robot-current-step.
+fn robot_source(d: &mut Document, p: &Parameters) -> Result<(), EditError> {
+    build(
+        d,
+        step_source(true, -90.0, p.get(K::InputStepTime), p),
+        &[("currentStep.p", "ground.p")],
+    )?;
+    let run = crate::scenario::Run::new(crate::scenario::Scenario::RobotCurrentStep);
+    d.set_experiment(run.t_end, run.dt)
+}
+
 /// Places `pieces` in the edited model and draws `wires`.
 pub(super) fn build(d: &mut Document, pieces: Vec<Piece>, wires: &[(&str, &str)]) -> Result<(), EditError> {
     for (name, path, at, turns, mirrored, params) in pieces {
@@ -306,28 +371,7 @@ fn ensure_part(d: &mut Document, part: Part, p: &Parameters) -> Result<String, E
 /// The voltage step of Task 1 on the edited model: a StepVoltage of the motor scenarios' height
 /// (`input.voltage` at 0.01 s) with its `n` grounded.
 fn voltage_step(d: &mut Document, p: &Parameters) -> Result<(), EditError> {
-    build(
-        d,
-        vec![
-            (
-                "voltageStep",
-                "Modelica.Electrical.Analog.Sources.StepVoltage",
-                [-80.0, 0.0],
-                3,
-                false,
-                vec![("V", p.get(K::InputVoltage)), ("startTime", 0.01)],
-            ),
-            (
-                "ground",
-                "Modelica.Electrical.Analog.Basic.Ground",
-                [-80.0, -40.0],
-                0,
-                false,
-                vec![],
-            ),
-        ],
-        &[("voltageStep.n", "ground.p")],
-    )
+    build(d, step_source(false, -80.0, 0.01, p), &[("voltageStep.n", "ground.p")])
 }
 
 /// The file's model `name` of the build package, added by `make` when missing; then edited.
@@ -360,32 +404,7 @@ fn robot(d: &mut Document, p: &Parameters) -> Result<(), EditError> {
         .iter()
         .map(|part| ensure_part(d, *part, p))
         .collect::<Result<_, _>>()?;
-    open_or_make(d, "Robot", |d| {
-        build(
-            d,
-            vec![
-                (
-                    "currentStep",
-                    "Modelica.Electrical.Analog.Sources.StepCurrent",
-                    [-90.0, 0.0],
-                    3,
-                    false,
-                    vec![("I", p.get(K::InputCurrent)), ("startTime", p.get(K::InputStepTime))],
-                ),
-                (
-                    "ground",
-                    "Modelica.Electrical.Analog.Basic.Ground",
-                    [-90.0, -40.0],
-                    0,
-                    false,
-                    vec![],
-                ),
-            ],
-            &[("currentStep.p", "ground.p")],
-        )?;
-        let run = crate::scenario::Run::new(crate::scenario::Scenario::RobotCurrentStep);
-        d.set_experiment(run.t_end, run.dt)
-    })?;
+    open_or_make(d, "Robot", |d| robot_source(d, p))?;
     for (k, part) in parts.iter().enumerate() {
         ensure_instance(d, part, [-45.0 + 45.0 * k as f64, 0.0])?;
     }
@@ -396,15 +415,7 @@ fn robot(d: &mut Document, p: &Parameters) -> Result<(), EditError> {
 /// u_m (the voltage step) and T_load (0) and the scopes on i and ω — the integrators, gains and
 /// sums between them are the student's.
 fn block_diagram(d: &mut Document, p: &Parameters) -> Result<(), EditError> {
-    for (name, key) in [
-        ("R", K::MotorResistance),
-        ("L", K::MotorInductance),
-        ("k", K::MotorTorqueConstant),
-        ("J", K::MotorInertia),
-        ("b", K::MotorFriction),
-    ] {
-        d.add_model_parameter(name, p.get(key))?;
-    }
+    motor_parameters(d, p)?;
     build(
         d,
         vec![
@@ -520,24 +531,18 @@ fn fresh_package(p: &Parameters) -> Result<Document, EditError> {
 pub fn add_measbot_part(d: &mut Document, part: Part, name: &str, current_source: bool, p: &Parameters) -> Result<String, EditError> {
     let back = d.class_path().to_string();
     let path = d.add_model(name)?;
-    let rot_damper = "Modelica.Mechanics.Rotational.Components.Damper";
-    let rot_fixed = "Modelica.Mechanics.Rotational.Components.Fixed";
-    let inertia = "Modelica.Mechanics.Rotational.Components.Inertia";
     let gear = "Modelica.Mechanics.Translational.Components.IdealGearR2T";
-    // a spring with damping is a SpringDamper (both lab springs have d = 0 by default)
-    let spring = |d_key: K| {
-        if p.get(d_key) > 0.0 {
+    // a spring `name` of stiffness `c_key` in the middle of the part, a SpringDamper when its
+    // damping `d_key` is not 0 (both lab springs have d = 0 by default)
+    let spring = |name: &'static str, c_key: K, d_key: K| -> Piece<'static> {
+        let mut params = vec![("c", p.get(c_key))];
+        let class = if p.get(d_key) > 0.0 {
+            params.push(("d", p.get(d_key)));
             "Modelica.Mechanics.Translational.Components.SpringDamper"
         } else {
             "Modelica.Mechanics.Translational.Components.Spring"
-        }
-    };
-    let spring_params = |c_key: K, d_key: K| {
-        let mut v = vec![("c", p.get(c_key))];
-        if p.get(d_key) > 0.0 {
-            v.push(("d", p.get(d_key)));
-        }
-        v
+        };
+        (name, class, [0.0, 0.0], 0, false, params)
     };
     let mut pieces = plan_connectors(part);
     let wires: Vec<(&str, &str)> = match part {
@@ -545,28 +550,21 @@ pub fn add_measbot_part(d: &mut Document, part: Part, name: &str, current_source
             pieces.extend([
                 (
                     "resistor",
-                    "Modelica.Electrical.Analog.Basic.Resistor",
+                    RESISTOR,
                     [-60.0, 20.0],
                     0,
                     false,
                     vec![("R", p.get(K::MotorResistance))],
                 ),
-                (
-                    "emf",
-                    "Modelica.Electrical.Analog.Basic.RotationalEMF",
-                    [20.0, 0.0],
-                    0,
-                    false,
-                    vec![("k", p.get(K::MotorTorqueConstant))],
-                ),
-                ("inertia", inertia, [55.0, 0.0], 0, false, vec![("J", p.get(K::MotorInertia))]),
-                ("damper", rot_damper, [55.0, -35.0], 3, false, vec![("d", p.get(K::MotorFriction))]),
-                ("fixed", rot_fixed, [55.0, -60.0], 0, false, vec![]),
+                ("emf", EMF, [20.0, 0.0], 0, false, vec![("k", p.get(K::MotorTorqueConstant))]),
+                ("inertia", INERTIA, [55.0, 0.0], 0, false, vec![("J", p.get(K::MotorInertia))]),
+                ("damper", ROT_DAMPER, [55.0, -35.0], 3, false, vec![("d", p.get(K::MotorFriction))]),
+                ("fixed", ROT_FIXED, [55.0, -60.0], 0, false, vec![]),
             ]);
             if !current_source {
                 pieces.push((
                     "inductor",
-                    "Modelica.Electrical.Analog.Basic.Inductor",
+                    INDUCTOR,
                     [-25.0, 20.0],
                     0,
                     false,
@@ -592,7 +590,7 @@ pub fn add_measbot_part(d: &mut Document, part: Part, name: &str, current_source
             pieces.extend([
                 (
                     "smallDisc",
-                    inertia,
+                    INERTIA,
                     [-60.0, 0.0],
                     0,
                     false,
@@ -600,13 +598,13 @@ pub fn add_measbot_part(d: &mut Document, part: Part, name: &str, current_source
                 ),
                 (
                     "smallFriction",
-                    rot_damper,
+                    ROT_DAMPER,
                     [-60.0, -35.0],
                     3,
                     false,
                     vec![("d", p.get(K::BeltSmallDiscFriction))],
                 ),
-                ("smallFixed", rot_fixed, [-60.0, -60.0], 0, false, vec![]),
+                ("smallFixed", ROT_FIXED, [-60.0, -60.0], 0, false, vec![]),
                 (
                     "smallGear",
                     gear,
@@ -615,14 +613,7 @@ pub fn add_measbot_part(d: &mut Document, part: Part, name: &str, current_source
                     false,
                     vec![("ratio", 1.0 / p.get(K::BeltSmallDiscRadius))],
                 ),
-                (
-                    "belt",
-                    spring(K::BeltDamping),
-                    [0.0, 0.0],
-                    0,
-                    false,
-                    spring_params(K::BeltStiffness, K::BeltDamping),
-                ),
+                spring("belt", K::BeltStiffness, K::BeltDamping),
                 (
                     "largeGear",
                     gear,
@@ -633,7 +624,7 @@ pub fn add_measbot_part(d: &mut Document, part: Part, name: &str, current_source
                 ),
                 (
                     "largeDisc",
-                    inertia,
+                    INERTIA,
                     [60.0, 0.0],
                     0,
                     false,
@@ -641,13 +632,13 @@ pub fn add_measbot_part(d: &mut Document, part: Part, name: &str, current_source
                 ),
                 (
                     "largeFriction",
-                    rot_damper,
+                    ROT_DAMPER,
                     [60.0, -35.0],
                     3,
                     false,
                     vec![("d", p.get(K::BeltLargeDiscFriction))],
                 ),
-                ("largeFixed", rot_fixed, [60.0, -60.0], 0, false, vec![]),
+                ("largeFixed", ROT_FIXED, [60.0, -60.0], 0, false, vec![]),
             ]);
             vec![
                 ("flange_a", "smallDisc.flange_b"),
@@ -664,16 +655,9 @@ pub fn add_measbot_part(d: &mut Document, part: Part, name: &str, current_source
         }
         Part::ScrewArm => {
             pieces.extend([
-                ("screw", inertia, [-60.0, 0.0], 0, false, vec![("J", p.get(K::ScrewInertia))]),
+                ("screw", INERTIA, [-60.0, 0.0], 0, false, vec![("J", p.get(K::ScrewInertia))]),
                 ("screwGear", gear, [-30.0, 0.0], 0, false, vec![("ratio", p.get(K::ScrewRatio))]),
-                (
-                    "spring",
-                    spring(K::ArmSpringDamping),
-                    [0.0, 0.0],
-                    0,
-                    false,
-                    spring_params(K::ArmSpringStiffness, K::ArmSpringDamping),
-                ),
+                spring("spring", K::ArmSpringStiffness, K::ArmSpringDamping),
                 (
                     "arm",
                     "Modelica.Mechanics.Translational.Components.Mass",
@@ -748,28 +732,7 @@ pub fn measbots(step: BuildStep, p: &Parameters) -> Result<Document, EditError> 
                 .map(|part| add_measbot_part(&mut d, *part, part.plan_class(), true, p))
                 .collect::<Result<_, _>>()?;
             d.add_model("Robot")?;
-            build(
-                &mut d,
-                vec![
-                    (
-                        "currentStep",
-                        "Modelica.Electrical.Analog.Sources.StepCurrent",
-                        [-90.0, 0.0],
-                        3,
-                        false,
-                        vec![("I", p.get(K::InputCurrent)), ("startTime", p.get(K::InputStepTime))],
-                    ),
-                    (
-                        "ground",
-                        "Modelica.Electrical.Analog.Basic.Ground",
-                        [-90.0, -40.0],
-                        0,
-                        false,
-                        vec![],
-                    ),
-                ],
-                &[("currentStep.p", "ground.p")],
-            )?;
+            robot_source(&mut d, p)?;
             let mut names = Vec::new();
             for (k, m) in models.iter().enumerate() {
                 names.push(d.add_instance(m, [-45.0 + 45.0 * k as f64, 0.0])?);
@@ -783,48 +746,14 @@ pub fn measbots(step: BuildStep, p: &Parameters) -> Result<Document, EditError> 
             ] {
                 d.connect(a, &b)?;
             }
-            let run = crate::scenario::Run::new(crate::scenario::Scenario::RobotCurrentStep);
-            d.set_experiment(run.t_end, run.dt)?;
         }
         _ => {
             let m = add_measbot_part(&mut d, Part::Motor, "Motor", current, p)?;
             let name = if current { "Task4Motor" } else { "Task1Motor" };
             d.add_model(name)?;
-            let source = if current {
-                (
-                    "currentStep",
-                    "Modelica.Electrical.Analog.Sources.StepCurrent",
-                    [-80.0, 0.0],
-                    3,
-                    false,
-                    vec![("I", p.get(K::InputCurrent)), ("startTime", 0.01)],
-                )
-            } else {
-                (
-                    "voltageStep",
-                    "Modelica.Electrical.Analog.Sources.StepVoltage",
-                    [-80.0, 0.0],
-                    3,
-                    false,
-                    vec![("V", p.get(K::InputVoltage)), ("startTime", 0.01)],
-                )
-            };
-            let src = source.0;
-            build(
-                &mut d,
-                vec![
-                    source,
-                    (
-                        "ground",
-                        "Modelica.Electrical.Analog.Basic.Ground",
-                        [-80.0, -40.0],
-                        0,
-                        false,
-                        vec![],
-                    ),
-                ],
-                &[],
-            )?;
+            let pieces = step_source(current, -80.0, 0.01, p);
+            let src = pieces[0].0;
+            build(&mut d, pieces, &[])?;
             let inst = d.add_instance(&m, [0.0, 0.0])?;
             // a StepVoltage drives its current out of p, MSL's StepCurrent out of n
             let (out, back) = if current { ("n", "p") } else { ("p", "n") };
