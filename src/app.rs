@@ -3,7 +3,7 @@
 pub mod autosave;
 
 use crate::state::{AppState, Request};
-use autosave::{Versions, SESSION_KEY, VERSIONS_KEY};
+use autosave::{Versions, SESSION_KEY, VERSIONS_KEY, VIEW_KEY};
 use std::cell::RefCell;
 use std::rc::Rc;
 
@@ -103,6 +103,8 @@ pub struct MeasbotApp {
     sitting: Option<u64>,
     /// The same for the lab answers.
     lab_saved: (u64, Option<web_time::Instant>),
+    /// The same for the view ([`autosave::view_json`]).
+    view_saved: (autosave::ViewKey, Option<web_time::Instant>),
     /// Called once per frame after drawing (the native screenshot mode uses it).
     pub after_frame: Option<FrameHook>,
     /// Keyboard focus: the widget focused at the end of the last frame, whether Tab was
@@ -125,8 +127,10 @@ impl MeasbotApp {
     pub fn new(state: Rc<RefCell<AppState>>, platform: Box<dyn Platform>) -> Self {
         let key = autosave_key(&state.borrow());
         let lab_revision = state.borrow().lab.revision;
+        let view = autosave::view_key(&state.borrow());
         MeasbotApp {
             autosaved: (key, None),
+            view_saved: (view, None),
             sitting: None,
             lab_saved: (lab_revision, None),
             state,
@@ -149,7 +153,8 @@ fn autosave_key(st: &AppState) -> AutosaveKey {
 }
 
 impl MeasbotApp {
-    /// Brings back the autosaved workbench: the kept versions (listed under "Versions"), and —
+    /// Brings back the autosaved workbench and the view ([`autosave::restore_view`]): the kept
+    /// versions (listed under "Versions"), and —
     /// unless the start opened a model of its own ([`AppState::model_opened`]: a link's or a
     /// file's, which then never replaces the autosave) — the newest version that opens, with its
     /// undo history and baselines; the scenarios' baselines in any case. What does not open is
@@ -216,7 +221,13 @@ impl MeasbotApp {
             st.workbench.messages.extend(failed);
         }
         st.workbench.versions = versions;
+        if let Some(json) = self.platform.kept(VIEW_KEY) {
+            if let Err(e) = autosave::restore_view(st, &json) {
+                st.notices.push(e);
+            }
+        }
         self.autosaved = (autosave_key(st), None);
+        self.view_saved = (autosave::view_key(st), None);
         self.sitting = None;
     }
 
@@ -226,6 +237,8 @@ impl MeasbotApp {
         let mut st = self.state.borrow_mut();
         keep_workbench(self.platform.as_ref(), &mut self.sitting, &mut st);
         self.autosaved = (autosave_key(&st), None);
+        self.platform.keep(VIEW_KEY, &autosave::view_json(&st));
+        self.view_saved = (autosave::view_key(&st), None);
     }
 }
 
@@ -345,7 +358,7 @@ impl eframe::App for MeasbotApp {
     #[cfg(not(target_arch = "wasm32"))]
     fn on_exit(&mut self) {
         // an edit of the last moments, not yet rested
-        if self.autosaved.1.is_some() {
+        if self.autosaved.1.is_some() || self.view_saved.1.is_some() {
             self.flush_autosave();
         }
     }
@@ -488,6 +501,9 @@ impl MeasbotApp {
             if rested(&mut self.lab_saved, st.lab.revision, ui.ctx()) {
                 self.platform.save_lab_answers(&st.lab.answers_json());
             }
+            if rested(&mut self.view_saved, autosave::view_key(&st), ui.ctx()) {
+                self.platform.keep(VIEW_KEY, &autosave::view_json(&st));
+            }
             if st.generation != self.seen_generation {
                 self.seen_generation = st.generation;
                 self.pending_fragment = Some((st.fragment(), web_time::Instant::now()));
@@ -537,15 +553,14 @@ impl MeasbotApp {
 impl MeasbotApp {
     /// Before drawing: the widget that Tab moved the focus to, if it lies (partly) outside its
     /// scroll area's view, is scrolled into view (an AccessKit "scroll into view" request,
-    /// which egui carries out where the widget is laid out; the web build has no AccessKit,
-    /// so there this does nothing).
+    /// which egui carries out where the widget is laid out — on the web too, where eframe has
+    /// no AccessKit adapter: egui reads the request from its input either way).
     fn reveal_focus(&mut self, ctx: &egui::Context) {
-        let Some(_id) = self.focus.reveal.take() else { return };
-        #[cfg(not(target_arch = "wasm32"))]
+        let Some(id) = self.focus.reveal.take() else { return };
         ctx.input_mut(|i| {
             i.events.push(egui::Event::AccessKitActionRequest(egui::accesskit::ActionRequest {
                 action: egui::accesskit::Action::ScrollIntoView,
-                target_node: _id.accesskit_id(),
+                target_node: id.accesskit_id(),
                 target_tree: egui::accesskit::TreeId::ROOT,
                 data: None,
             }));
@@ -558,9 +573,13 @@ impl MeasbotApp {
     /// everything and clipped to what is visible of it.
     fn track_focus(&mut self, ctx: &egui::Context) {
         let focused = ctx.memory(|m| m.focused());
+        // egui moves the focus in the pass that reads the Tab (from the previous pass's
+        // widgets), so the Tab of this frame counts, and the last frame's in case a platform
+        // delivers the key a frame before the move
+        let tab = ctx.input(|i| i.key_pressed(egui::Key::Tab));
         if focused != self.focus.last {
             self.focus.last = focused;
-            self.focus.ring = focused.filter(|_| self.focus.tab);
+            self.focus.ring = focused.filter(|_| tab || self.focus.tab);
             if let Some(r) = self.focus.ring.and_then(|id| ctx.read_response(id)) {
                 // what of it is visible (its interact rectangle is clipped to the view)
                 if r.interact_rect.height() + 0.5 < r.rect.height() || r.interact_rect.width() + 0.5 < r.rect.width() {
@@ -569,7 +588,7 @@ impl MeasbotApp {
                 }
             }
         }
-        self.focus.tab = ctx.input(|i| i.key_pressed(egui::Key::Tab));
+        self.focus.tab = tab;
         if let Some(r) = self.focus.ring.and_then(|id| ctx.read_response(id)) {
             if r.interact_rect.is_positive() {
                 let colour = ctx.global_style().visuals.selection.stroke.color;

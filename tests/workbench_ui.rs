@@ -10,6 +10,7 @@ use measbot::state::AppState;
 mod support;
 use measbot_sim::scenario::Scenario;
 use support::pointer::{centre_of, drag, type_into};
+use support::storage::{load, Storage};
 
 fn harness() -> Harness<'static, AppState> {
     let mut h = Harness::builder()
@@ -464,41 +465,6 @@ fn web_messages_do_not_point_to_the_cli() {
     assert!(!measbot::app::FMU_NOT_ON_WEB.contains("measbot-cli"));
 }
 
-/// The platform's storage, shared between "page loads" (a reload is a new app on it).
-#[derive(Clone, Default)]
-struct Storage(std::rc::Rc<std::cell::RefCell<std::collections::BTreeMap<String, String>>>);
-
-impl measbot::app::Platform for Storage {
-    fn save_text(&self, file_name: &str, _mime: &str, _text: &str) -> String {
-        format!("downloaded {file_name}")
-    }
-    fn save_png(&self, file_name: &str, _svg: &str) -> String {
-        format!("downloaded {file_name}")
-    }
-    fn open_text(&self, _path: &str, done: measbot::app::OpenDone) {
-        done(Err("no file was chosen".into()));
-    }
-    fn keep(&self, key: &str, text: &str) {
-        self.0.borrow_mut().insert(key.to_string(), text.to_string());
-    }
-    fn kept(&self, key: &str) -> Option<String> {
-        self.0.borrow().get(key).cloned()
-    }
-}
-
-/// A page load on `storage` with link `fragment`: the app as the web starts it.
-fn load(storage: &Storage, fragment: &str) -> Harness<'static, measbot::MeasbotApp> {
-    let st = AppState::from_fragment(fragment);
-    let mut app = measbot::MeasbotApp::new(std::rc::Rc::new(std::cell::RefCell::new(st)), Box::new(storage.clone()));
-    app.restore_autosave();
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1440.0, 900.0))
-        .with_max_steps(64)
-        .build_ui_state(|ui, app: &mut measbot::MeasbotApp| app.frame(ui, None), app);
-    h.run();
-    h
-}
-
 /// The workbench of the app in `h`.
 fn bench<R>(h: &Harness<'static, measbot::MeasbotApp>, f: impl FnOnce(&measbot::workbench::WorkbenchState) -> R) -> R {
     f(&h.state().state.borrow().workbench)
@@ -632,7 +598,6 @@ fn restore_previous_brings_back_the_version_before_and_undo_and_baselines_surviv
 }
 
 #[test]
-#[ignore = "fails: Tab reaches a slider under the status line that is not scrolled into view (issue 18 §3.9, open)"]
 fn tab_focus_is_scrolled_into_view_and_ringed() {
     use egui_kittest::kittest::NodeT;
     let storage = Storage::default();
@@ -659,6 +624,16 @@ fn tab_focus_is_scrolled_into_view_and_ringed() {
             visible.contains(rect.center()),
             "Tab {k}: the focused widget '{label}' at {rect:?} is out of view"
         );
+        // the ring: a 2 px line round the widget, on top
+        let ringed = h.output().shapes.iter().any(|c| match &c.shape {
+            egui::Shape::Rect(r) => {
+                r.stroke.width == 2.0
+                    && (r.rect.min - (rect.min - egui::vec2(2.0, 2.0))).length() < 1.0
+                    && (r.rect.max - (rect.max + egui::vec2(2.0, 2.0))).length() < 1.0
+            }
+            _ => false,
+        });
+        assert!(ringed, "Tab {k}: no focus ring round '{label}' at {rect:?}");
     }
     // the panel scrolled to follow the focus (so the test met widgets out of view)
     let now = h.get_by_label(&first_label).rect();

@@ -150,14 +150,25 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
     });
     egui::Panel::right("analysis").frame(side).exact_size(right).show(ui, |ui| {
         let width = ui.available_width();
-        // texts wrap at the panel's width; what cannot wrap (the state-space matrices) scrolls
-        // sideways in its own area, so it does not widen the panel's text
-        egui::ScrollArea::vertical().show(ui, |ui| {
+        // texts wrap at the panel's width; what cannot wrap (the state-space matrices, the
+        // distance triggers) scrolls sideways in its own area ([`sideways`]), so it does not
+        // widen the panel's text. Both directions: should anything still be wider, it scrolls
+        // in the panel — a wider panel would reach under the centre, whose plots then take
+        // the clicks meant for the panel's buttons.
+        egui::ScrollArea::both().show(ui, |ui| {
             ui.set_max_width(width);
             analysis_panel::show(ui, state)
         });
     });
     egui::CentralPanel::default().frame(centre_frame).show(ui, |ui| centre(ui, state));
+}
+
+/// `add` in an area of its own (`id_salt`) that scrolls sideways when it is wider than the
+/// panel: for what does not wrap (grids of numbers). Only what is read, not used, goes in one:
+/// egui's horizontal area takes the vertical "scroll into view" of what it holds too, so a
+/// button or field in it could not be scrolled to nor its keyboard focus revealed.
+pub(crate) fn sideways<R>(ui: &mut egui::Ui, id_salt: &str, add: impl FnOnce(&mut egui::Ui) -> R) {
+    egui::ScrollArea::horizontal().id_salt(id_salt).show(ui, add);
 }
 
 /// Width of the docked guide in a window `width` wide [px].
@@ -281,13 +292,11 @@ pub(crate) fn centre(ui: &mut egui::Ui, state: &mut AppState) {
 /// limit line, the animation (collapsed: it would take half the screen), one plot large
 /// ([`PHONE_PLOT_SHARE`] of the window's height; which one is picked above it) and, right under
 /// it, the slider picked there — so a plot and its slider are on the screen together. The
-/// picks live in egui's memory (they are view state, not the model's).
+/// picks are the state's [`AppState::phone_picks`] (kept with the autosave).
 fn phone_centre(ui: &mut egui::Ui, state: &mut AppState) {
     use measbot_sim::params::{catalogue, ParamKey};
     use measbot_sim::signals::Signal;
     let screen = ui.ctx().content_rect().height();
-    let plot_id = egui::Id::unique("phone plot");
-    let slider_id = egui::Id::unique("phone slider");
     let available: Vec<Signal> = match &state.result {
         Some(res) => state.shown.iter().map(|(s, _)| *s).filter(|s| res.signal(*s).is_some()).collect(),
         None => Vec::new(),
@@ -298,16 +307,15 @@ fn phone_centre(ui: &mut egui::Ui, state: &mut AppState) {
         .find(|(s, on)| *on && available.contains(s))
         .map(|(s, _)| *s)
         .or_else(|| available.first().copied());
-    let mut signal = ui.data(|d| d.get_temp::<Signal>(plot_id)).filter(|s| available.contains(s));
-    if signal.is_none() {
-        signal = first_shown;
-    }
+    let mut signal = state.phone_picks.0.filter(|s| available.contains(s)).or(first_shown);
+    let shown_signal = signal;
     let default_key = if state.run.scenario.is_motor() {
         ParamKey::MotorInertia
     } else {
         ParamKey::ArmSpringStiffness
     };
-    let mut key = ui.data(|d| d.get_temp::<ParamKey>(slider_id)).unwrap_or(default_key);
+    let mut key = state.phone_picks.1.unwrap_or(default_key);
+    let shown_key = key;
     egui::ScrollArea::vertical().id_salt("phone").show(ui, |ui| {
         limit_banner(ui, state);
         egui::CollapsingHeader::new("Animation and time cursor")
@@ -326,6 +334,10 @@ fn phone_centre(ui: &mut egui::Ui, state: &mut AppState) {
             r.response
                 .widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::ComboBox, true, "Plot"));
         });
+        if signal != shown_signal {
+            // picked (until then the default follows the plotted channels)
+            state.phone_picks.0 = signal;
+        }
         if let Some(s) = signal {
             // the plots draw what `shown` switches on: for this tab, the one picked
             let all = std::mem::replace(&mut state.shown, vec![(s, true)]);
@@ -356,13 +368,10 @@ fn phone_centre(ui: &mut egui::Ui, state: &mut AppState) {
             r.response
                 .widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::ComboBox, true, "Slider"));
         });
-        params_panel::param_row(ui, state, key);
-    });
-    ui.data_mut(|d| {
-        if let Some(s) = signal {
-            d.insert_temp(plot_id, s);
+        if key != shown_key {
+            state.phone_picks.1 = Some(key);
         }
-        d.insert_temp(slider_id, key);
+        params_panel::param_row(ui, state, key);
     });
 }
 
