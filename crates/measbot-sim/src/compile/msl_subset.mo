@@ -55,6 +55,7 @@ package Modelica "Modelica Standard Library 4.0.0 (the subset measbot compiles)"
     final constant Modelica.Units.SI.Acceleration g_n = 9.80665 "Standard acceleration of gravity on earth";
   end Constants;
   package Thermal
+    import Modelica.Units.SI;
     package HeatTransfer
       package Interfaces
         connector HeatPort_a
@@ -70,6 +71,7 @@ package Modelica "Modelica Standard Library 4.0.0 (the subset measbot compiles)"
     end HeatTransfer;
   end Thermal;
   package Electrical
+    import Modelica.Units.SI;
     package Analog
       package Interfaces
         connector Pin "Pin of an electrical component"
@@ -307,6 +309,7 @@ package Modelica "Modelica Standard Library 4.0.0 (the subset measbot compiles)"
     end Analog;
   end Electrical;
   package Mechanics
+    import Modelica.Units.SI;
     package Rotational
       package Interfaces
         connector Flange "One-dimensional rotational flange"
@@ -733,6 +736,7 @@ package Modelica "Modelica Standard Library 4.0.0 (the subset measbot compiles)"
     end Translational;
   end Mechanics;
   package Blocks
+    import Modelica.Units.SI;
     package Interfaces
       connector RealInput = input Real "'input Real' as connector";
       connector RealOutput = output Real "'output Real' as connector";
