@@ -34,7 +34,9 @@ pub fn simulate(a: &Args) -> Result<(), String> {
         let model = match compile_source(&text, a.class.as_deref(), &sets) {
             Ok(m) => m,
             // a class only the importer knows (measbot's own elements): its message
-            Err(e) if matches!(e.problem, Problem::UnknownClass { .. }) => return Err(format!("{path}: {why}")),
+            Err(e) if matches!(&e.problem, Problem::UnknownClass { name } if name.starts_with("Measbot")) => {
+                return Err(format!("{path}: {why}"))
+            }
             Err(e) => return Err(format!("{path}: {e}")),
         };
         let (t_end, dt) = horizon(a, model.experiment.unwrap_or_default(), path)?;

@@ -202,12 +202,15 @@ end Lab;
         &file,
         src.replace(
             "    der(Phi) = k3*v;\n",
-            "    der(Phi) = k3*v;\n    when Phi > 1 then\n    end when;\n",
+            "    der(Phi) = k3*v;\n    when sample(0, 0.01) then\n    end when;\n",
         ),
     )
     .unwrap();
     let (code, _, err) = cli(&["simulate", "--model", &file]);
     assert_eq!(code, 2);
     assert_eq!(err.lines().count(), 1, "{err}");
-    assert!(err.contains("line 9, column 5") && err.contains("when-equations"), "{err}");
+    assert!(
+        err.contains("line 9, column 5") && err.contains("sample()") && err.contains("not compiled"),
+        "{err}"
+    );
 }

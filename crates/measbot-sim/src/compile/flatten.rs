@@ -75,6 +75,22 @@ pub struct FlatAssert {
     pub pos: Pos,
 }
 
+/// A `when condition then reinit(x, value); … end when` clause: at the instant the condition
+/// becomes true, each state x jumps to its value (computed with the values just before).
+#[derive(Clone, Debug)]
+pub struct FlatWhen {
+    /// The condition.
+    pub condition: FExpr,
+    /// `reinit(x, value)`: (variable, value).
+    pub reinits: Vec<(usize, FExpr)>,
+    /// The clause as written (its condition).
+    pub text: String,
+    /// Its instance.
+    pub instance: String,
+    /// Where it is written.
+    pub pos: Pos,
+}
+
 /// The flat model.
 #[derive(Clone, Debug, Default)]
 pub struct Flat {
@@ -90,6 +106,8 @@ pub struct Flat {
     pub parameters: Vec<(String, f64, String)>,
     /// Asserts.
     pub asserts: Vec<FlatAssert>,
+    /// `when` clauses (with `reinit`).
+    pub whens: Vec<FlatWhen>,
     /// `experiment(…)` of the class.
     pub experiment: Option<Experiment>,
     /// What the compiler assumed (a parameter at its start value …).
@@ -302,6 +320,7 @@ struct Flattener<'a> {
     bindings: Vec<(usize, Expr, Scope, Pos)>,
     attributes: Vec<(usize, Mod)>,
     notes: Vec<String>,
+    whens: Vec<FlatWhen>,
 }
 
 /// Flattens class `class` (full path; `None`: the file's last model) of `file`, with
@@ -367,6 +386,7 @@ pub fn flatten(
         bindings: Vec::new(),
         attributes: Vec::new(),
         notes: Vec::new(),
+        whens: Vec::new(),
     };
     f.instances.insert(String::new());
     f.elaborate("", &path, def, &Mod::default(), def.pos)?;
@@ -947,7 +967,7 @@ impl<'a> Flattener<'a> {
                 pos,
                 scope.instance.clone(),
                 Problem::Unsupported {
-                    construct: format!("{what} (in '{}')", print_expr(e)),
+                    construct: in_context(what, &print_expr(e)),
                 },
             )
         };
@@ -1080,7 +1100,7 @@ impl<'a> Flattener<'a> {
                 pos,
                 scope.instance.clone(),
                 Problem::Unsupported {
-                    construct: format!("{what} (in '{}')", print_expr(whole)),
+                    construct: in_context(&what, &print_expr(whole)),
                 },
             )
         };
@@ -1145,7 +1165,16 @@ impl<'a> Flattener<'a> {
                     Box::new(FExpr::Bin(Op::Mul, Box::new(b), Box::new(x))),
                 ))
             }
-            "pre" | "edge" | "change" | "sample" | "reinit" | "delay" | "spatialDistribution" | "cardinality" => {
+            // the left limit of a continuous variable: at an event the value just before it,
+            // otherwise the value itself
+            "pre" => {
+                arity(1)?;
+                match self.lower(&call.args[0], scope, pos)? {
+                    v @ FExpr::Var(_) => Ok(v),
+                    _ => Err(unsupported("pre() of an expression (write pre() of a variable) is".into())),
+                }
+            }
+            "edge" | "change" | "sample" | "reinit" | "delay" | "spatialDistribution" | "cardinality" => {
                 Err(unsupported(format!("{func}() (events and discrete variables) is")))
             }
             _ => {
@@ -1264,6 +1293,7 @@ impl<'a> Flattener<'a> {
         }
         flat.vars = self.vars;
         flat.notes = self.notes;
+        flat.whens = self.whens;
         Ok(flat)
     }
 
@@ -1383,7 +1413,54 @@ impl<'a> Flattener<'a> {
                 }
             }
             EquationKind::For { .. } => return Err(unsupported("for-equations are")),
-            EquationKind::When { .. } => return Err(unsupported("when-equations are")),
+            EquationKind::When { branches } => {
+                if branches.len() > 1 {
+                    return Err(unsupported("elsewhen is"));
+                }
+                let Some((cond, body)) = branches.first() else {
+                    return Ok(());
+                };
+                let condition = self.lower(cond, scope, eq.pos)?;
+                let mut reinits = Vec::new();
+                for e in body {
+                    match &e.kind {
+                        EquationKind::Comment(_) => {}
+                        EquationKind::Call(call) if call.func.to_string() == "reinit" && call.args.len() == 2 => {
+                            let target = self.lower(&call.args[0], scope, e.pos)?;
+                            let FExpr::Var(v) = target else {
+                                return Err(CompileError::at(
+                                    e.pos,
+                                    scope.instance.clone(),
+                                    Problem::NotEvaluable {
+                                        reason: format!("reinit() needs a variable, not '{}'", print_expr(&call.args[0])),
+                                    },
+                                ));
+                            };
+                            let value = self.lower(&call.args[1], scope, e.pos)?;
+                            reinits.push((v, value));
+                        }
+                        EquationKind::Call(call) if call.func.to_string() == "assert" => {
+                            self.equation(e, scope, out, connects, asserts)?;
+                        }
+                        _ => {
+                            return Err(CompileError::at(
+                                e.pos,
+                                scope.instance.clone(),
+                                Problem::Unsupported {
+                                    construct: "equations of discrete variables inside when (only reinit and assert) are".into(),
+                                },
+                            ))
+                        }
+                    }
+                }
+                self.whens.push(FlatWhen {
+                    condition,
+                    reinits,
+                    text: format!("when {}", print_expr(cond)),
+                    instance: scope.instance.clone(),
+                    pos: eq.pos,
+                });
+            }
             EquationKind::Call(call) => match call.func.to_string().as_str() {
                 "assert" => {
                     let cond = call.args.first().ok_or_else(|| unsupported("assert() without a condition is"))?;
@@ -1550,6 +1627,16 @@ impl<'a> Flattener<'a> {
         }
         Ok(())
     }
+}
+
+/// "arrays are" in expression `e` → "arrays (in 'e') are": the construct, where, then its verb.
+fn in_context(what: &str, e: &str) -> String {
+    for verb in [" are", " is"] {
+        if let Some(subject) = what.strip_suffix(verb) {
+            return format!("{subject} (in '{e}'){verb}");
+        }
+    }
+    format!("{what} (in '{e}')")
 }
 
 /// The ordinal of an enumeration literal written as `Type.literal`.

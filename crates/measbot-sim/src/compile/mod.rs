@@ -19,9 +19,11 @@
 //! assert_eq!(m.state_names(), vec!["i"]);
 //! ```
 //!
-//! Not compiled yet, and refused by name with the line: arrays, `for`-equations, `when`,
-//! `pre`/`edge`/`sample`/`reinit`, algorithm sections and functions, discrete Integer/Boolean
-//! variables, stream connectors, inner/outer.
+//! Events: `when` conditions made of comparisons (joined by `and`/`or`/`not`) are state
+//! events located by the solver layer; `reinit(x, …)` of a state, with `pre(x)` the value
+//! just before. Not compiled yet, and refused by name with the line: arrays, `for`-equations,
+//! `elsewhen`, `edge`/`change`/`sample`, equations of discrete variables, algorithm sections
+//! and functions, discrete Integer/Boolean variables, stream connectors, inner/outer.
 
 pub mod error;
 pub mod expr;

@@ -36,6 +36,33 @@ struct Block {
     affine: bool,
 }
 
+/// A `when` clause in terms of the states: its event function g (g > 0 while the condition
+/// is false, g ≤ 0 once it holds) and the state jumps of its `reinit`s.
+#[derive(Clone, Debug)]
+struct WhenClause {
+    g: FExpr,
+    /// (index into the state vector, value, scale and offset of the reinit target from the state).
+    reinits: Vec<(usize, FExpr, f64, f64)>,
+    text: String,
+}
+
+/// The largest number of events a run may have (a bouncing ball coming to rest has infinitely many).
+const MAX_EVENTS: usize = 10_000;
+
+/// The event function of a condition: `a < b`, `a <= b` → a − b; `a > b`, `a >= b` → b − a;
+/// `and` → max, `or` → min, `not` → −g.
+fn event_function(c: &FExpr) -> Option<FExpr> {
+    use super::expr::{Builtin, Op};
+    match c {
+        FExpr::Bin(Op::Lt | Op::Le, a, b) => Some(FExpr::minus((**a).clone(), (**b).clone())),
+        FExpr::Bin(Op::Gt | Op::Ge, a, b) => Some(FExpr::minus((**b).clone(), (**a).clone())),
+        FExpr::Bin(Op::And, a, b) => Some(FExpr::Call(Builtin::Max, vec![event_function(a)?, event_function(b)?])),
+        FExpr::Bin(Op::Or, a, b) => Some(FExpr::Call(Builtin::Min, vec![event_function(a)?, event_function(b)?])),
+        FExpr::Not(a) => Some(FExpr::Neg(Box::new(event_function(a)?))),
+        _ => None,
+    }
+}
+
 /// A model compiled from Modelica text, ready for the solver layer.
 #[derive(Debug)]
 pub struct CompiledModel {
@@ -50,6 +77,9 @@ pub struct CompiledModel {
     /// What the compiler assumed or did (index reduction, start values used).
     pub notes: Vec<String>,
     asserts: Vec<FlatAssert>,
+    whens: Vec<WhenClause>,
+    /// The start of the integration segment of the last evaluation (for event functions).
+    segment_start: std::cell::Cell<f64>,
     blocks: Vec<Block>,
     time_slot: usize,
     clock: bool,
@@ -148,6 +178,50 @@ impl CompiledModel {
                 ..a.clone()
             })
             .collect();
+        let mut whens = Vec::new();
+        for w in &flat.whens {
+            let cond = resolve_leaves(&w.condition, &aliases, &der_map);
+            let g = event_function(&cond).ok_or_else(|| {
+                CompileError::at(
+                    w.pos,
+                    w.instance.clone(),
+                    Problem::Unsupported {
+                        construct: format!("{}: a when-condition other than comparisons joined by and/or/not is", w.text),
+                    },
+                )
+            })?;
+            let mut reinits = Vec::new();
+            for (v, value) in &w.reinits {
+                let value = resolve_leaves(value, &aliases, &der_map);
+                let (root, scale, offset) = resolve_alias(&aliases, *v);
+                let state = root.and_then(|r| structure.states.iter().position(|&s| s == r));
+                let Some(state) = state else {
+                    return Err(CompileError::at(
+                        w.pos,
+                        w.instance.clone(),
+                        Problem::NotEvaluable {
+                            reason: format!(
+                                "reinit({}, …): {} is not a state of the model (the states are {})",
+                                structure.vars[*v].name,
+                                structure.vars[*v].name,
+                                structure
+                                    .states
+                                    .iter()
+                                    .map(|&s| structure.vars[s].name.clone())
+                                    .collect::<Vec<_>>()
+                                    .join(", ")
+                            ),
+                        },
+                    ));
+                };
+                reinits.push((state, value, scale, offset));
+            }
+            whens.push(WhenClause {
+                g,
+                reinits,
+                text: w.text.clone(),
+            });
+        }
         let mut scratch = vec![0.0; nv + 1];
         for (k, v) in structure.vars.iter().enumerate() {
             scratch[k] = match structure.aliases[k] {
@@ -162,6 +236,8 @@ impl CompiledModel {
             experiment: flat.experiment,
             notes,
             asserts,
+            whens,
+            segment_start: std::cell::Cell::new(0.0),
             blocks,
             time_slot,
             clock,
@@ -509,7 +585,18 @@ impl CompiledModel {
         }
         *self.failure.borrow_mut() = None;
         let sim_err = |time: f64, reason: String| CompileError::whole(self.class.clone(), Problem::Simulation { time, reason });
-        let samples = solve::integrate(self, &self.x0, t_end, dt, method, tol).map_err(|e| sim_err(f64::NAN, e.to_string()))?;
+        let samples = if self.whens.is_empty() {
+            solve::integrate(self, &self.x0, t_end, dt, method, tol).map_err(|e| sim_err(f64::NAN, e.to_string()))?
+        } else {
+            let mut run = EventRun {
+                model: self,
+                armed: self.armed_at(&self.x0),
+                events: 0,
+            };
+            let (samples, _hits) =
+                solve::integrate_switched(&mut run, &self.x0, t_end, dt, method, tol).map_err(|e| sim_err(f64::NAN, e.to_string()))?;
+            samples
+        };
         let mut channels: Vec<Channel> = names
             .iter()
             .zip(&units)
@@ -566,6 +653,90 @@ impl CompiledModel {
             channels,
             method: samples.stats.method,
         })
+    }
+}
+
+impl CompiledModel {
+    /// The value of each when-clause's event function at state `x` (NaN where the blocks fail).
+    fn event_values(&self, x: &[f64]) -> Vec<f64> {
+        let mut z = self.scratch.borrow().clone();
+        let t_seg = self.segment_start.get();
+        if self.solve_blocks(x, t_seg, false, &mut z).is_err() {
+            return vec![f64::NAN; self.whens.len()];
+        }
+        let cx = EvalContext {
+            initial: false,
+            segment_start: t_seg,
+        };
+        self.whens.iter().map(|w| w.g.eval(&z, Some(self.time_slot), cx)).collect()
+    }
+
+    /// Which clauses wait for their condition (it is false at `x`): those are armed.
+    fn armed_at(&self, x: &[f64]) -> Vec<bool> {
+        self.event_values(x).iter().map(|g| *g > 0.0).collect()
+    }
+}
+
+/// A run of a compiled model with when-clauses: one event function watches every clause —
+/// an armed clause (its condition false) for its condition becoming true, a clause that fired
+/// for its condition becoming false again (which re-arms it).
+struct EventRun<'a> {
+    model: &'a CompiledModel,
+    armed: Vec<bool>,
+    events: usize,
+}
+
+impl solve::Switched for EventRun<'_> {
+    fn dynamics(&self) -> &dyn Dynamics {
+        self.model
+    }
+    fn event(&self, x: &[f64]) -> Option<f64> {
+        let g = self.model.event_values(x);
+        g.iter()
+            .zip(&self.armed)
+            .map(|(g, armed)| if *armed { *g } else { -*g })
+            .fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.min(v))))
+    }
+    fn switch(&mut self, t: f64, x: &mut [f64]) -> Result<(), crate::SimError> {
+        self.events += 1;
+        if self.events > MAX_EVENTS {
+            return Err(crate::SimError::simulation_failed_at(
+                t,
+                format!("more than {MAX_EVENTS} events (does a when-condition chatter, like a ball coming to rest?)"),
+            ));
+        }
+        let g = self.model.event_values(x);
+        let watched: Vec<f64> = g.iter().zip(&self.armed).map(|(g, armed)| if *armed { *g } else { -*g }).collect();
+        let least = watched.iter().copied().fold(f64::INFINITY, f64::min);
+        // the values before the jumps: every reinit reads them (pre())
+        let mut z = self.model.scratch.borrow().clone();
+        self.model
+            .solve_blocks(x, self.model.segment_start.get(), false, &mut z)
+            .map_err(|r| crate::SimError::simulation_failed_at(t, r))?;
+        let cx = EvalContext {
+            initial: false,
+            segment_start: self.model.segment_start.get(),
+        };
+        let mut jumps = Vec::new();
+        for (k, w) in self.model.whens.iter().enumerate() {
+            if watched[k] > least.max(0.0) + 1e-12 * (1.0 + least.abs()) {
+                continue;
+            }
+            if self.armed[k] {
+                for (state, value, scale, offset) in &w.reinits {
+                    let v = value.eval(&z, Some(self.model.time_slot), cx);
+                    if !v.is_finite() {
+                        return Err(crate::SimError::simulation_failed_at(t, format!("{}: reinit gives {v}", w.text)));
+                    }
+                    jumps.push((*state, (v - offset) / scale));
+                }
+            }
+            self.armed[k] = !self.armed[k];
+        }
+        for (s, v) in jumps {
+            x[s] = v;
+        }
+        Ok(())
     }
 }
 
@@ -659,6 +830,7 @@ impl Dynamics for CompiledModel {
         self.events.clone()
     }
     fn rhs(&self, x: &[f64], u: &[f64], dx: &mut [f64]) {
+        self.segment_start.set(u[0]);
         let mut z = self.scratch.borrow_mut();
         match self.solve_blocks(x, u[0], false, &mut z) {
             Ok(()) => {

@@ -554,7 +554,11 @@ pub fn analyse(flat: &Flat) -> Result<Structure, CompileError> {
                     pos: eq.pos,
                     instance: eq.instance.clone(),
                 };
-                index_reduction.push(format!("differentiated {}", eq.text));
+                index_reduction.push(if eq.instance.is_empty() {
+                    format!("differentiated {}", eq.text)
+                } else {
+                    format!("differentiated {} (in {})", eq.text, eq.instance)
+                });
                 equations.push(new);
                 eq_derivative[e] = Some(equations.len() - 1);
                 eq_derivative.push(None);

@@ -334,8 +334,8 @@ end Housing;";
 fn problems_are_named_with_their_line_and_construct() {
     let cases: &[(&str, &str)] = &[
         (
-            "model M\n  Real x;\nequation\n  when x > 1 then\n  end when;\nend M;",
-            "line 4, column 3: when-equations are not compiled by measbot yet",
+            "model M\n  Real x;\nequation\n  when sample(0, 0.1) then\n  end when;\nend M;",
+            "line 4, column 3: sample() (events and discrete variables) (in 'sample(0, 0.1)') is not compiled by measbot yet",
         ),
         (
             "model M\n  Modelica.Electrical.Analog.Basic.Resistr r;\nend M;",
@@ -435,4 +435,52 @@ end Gap;";
         assert!((channel(&r, "j1.phi")[k] - 0.5 * t * t).abs() < 1e-9, "t = {t}");
         assert_eq!(channel(&r, "j2.w")[k], 0.0);
     }
+}
+
+#[test]
+fn a_bouncing_ball_reinits_its_speed_at_each_impact() {
+    // h'' = −g; when h <= 0: v := −e·pre(v). First impact at t1 = sqrt(2·h0/g), then the
+    // flights last 2·e·v1/g, 2·e²·v1/g, …
+    let src = "model Ball
+  parameter Real e = 0.8, g = 9.81;
+  Real h(start = 1, fixed = true);
+  Real v(start = 0, fixed = true);
+equation
+  der(h) = v;
+  der(v) = -g;
+  when h <= 0 then
+    reinit(v, -e*pre(v));
+  end when;
+end Ball;";
+    let r = run(src, &["h", "v"], 1.5, 0.001);
+    let (g, e): (f64, f64) = (9.81, 0.8);
+    let t1 = (2.0 / g).sqrt();
+    let v1 = g * t1;
+    let t2 = t1 + 2.0 * e * v1 / g;
+    let h_at = |t: f64| -> f64 {
+        if t < t1 {
+            1.0 - 0.5 * g * t * t
+        } else if t < t2 {
+            let s = t - t1;
+            e * v1 * s - 0.5 * g * s * s
+        } else {
+            let s = t - t2;
+            e * e * v1 * s - 0.5 * g * s * s
+        }
+    };
+    for (k, t) in r.times.iter().enumerate() {
+        if *t > t2 + 2.0 * e * e * v1 / g {
+            break;
+        }
+        assert!(
+            (channel(&r, "h")[k] - h_at(*t)).abs() < 1e-6,
+            "t = {t}: {} vs {}",
+            channel(&r, "h")[k],
+            h_at(*t)
+        );
+    }
+    // a reinit of something that is not a state is named
+    let bad = src.replace("reinit(v, -e*pre(v));", "reinit(g, 1);");
+    let e = compile_source(&bad, None, &[]).unwrap_err().to_string();
+    assert!(e.contains("reinit() needs a variable") || e.contains("not a state"), "{e}");
 }

@@ -10,6 +10,12 @@ use crate::modelica::msl::ClassRole;
 use crate::modelica::{import_file, ImportedModel};
 use std::rc::Rc;
 
+/// A class the equation compiler lacks but the importer maps (measbot's own elements): then
+/// the importer's message is the one to show.
+fn only_the_importer_knows(p: &Problem) -> bool {
+    matches!(p, Problem::UnknownClass { name } if name.starts_with("Measbot"))
+}
+
 /// How serious a [`Finding`] is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Severity {
@@ -120,13 +126,13 @@ impl Document {
                         0,
                         Finding {
                             severity: Severity::Error,
-                            element: if matches!(ce.problem, Problem::UnknownClass { .. }) {
+                            element: if only_the_importer_knows(&ce.problem) {
                                 e.element.clone()
                             } else {
                                 ce.element.clone()
                             },
                             text: match (&ce.problem, ce.line) {
-                                (Problem::UnknownClass { .. }, _) => e.problem.clone(),
+                                (p, _) if only_the_importer_knows(p) => e.problem.clone(),
                                 (p, 0) => p.to_string(),
                                 (p, line) => format!("{p} (line {line}, column {})", ce.column),
                             },

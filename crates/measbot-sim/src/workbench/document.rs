@@ -213,6 +213,8 @@ impl Document {
                     self.check_types(&sub, sub_def, seen)?;
                 }
                 Some(_) => {}
+                // a class of measbot's MSL subset that only the equation compiler knows
+                None if crate::compile::library().is_ok_and(|lib| lib.find_class(&c.type_path().to_string()).is_some()) => {}
                 None => {
                     return Err(ImportError {
                         line: c.decl.pos.line,
