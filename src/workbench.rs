@@ -154,6 +154,8 @@ pub struct WorkbenchState {
     pub narrow_tab: NarrowTab,
     /// The Modelica text view instead of the diagram.
     pub show_text: bool,
+    /// Why the text being edited is not the model (a syntax error), while it is not.
+    pub text_error: Option<String>,
     /// The autosaved versions of the file (oldest first), for "Versions".
     pub versions: crate::app::autosave::Versions,
     /// How many times the document was replaced as a whole (a file, a link, a scenario, New,
@@ -189,6 +191,7 @@ impl WorkbenchState {
             variables: Vec::new(),
             variables_of: Vec::new(),
             show_text: false,
+            text_error: None,
             compare_with: None,
             comparison: Vec::new(),
             state_space: None,

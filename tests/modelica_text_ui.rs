@@ -80,7 +80,7 @@ fn a_component_written_as_equations_simulates_from_the_text_view() {
     assert!((tau - 3.39e-3 / 1.15).abs() < 1e-9);
     h.get_by_label("✔ the text is the model: every edit re-simulates");
     // Check model says what the compiler chose
-    assert!(h.query_by_label_contains("compiled from its equations: 1 states").is_some());
+    assert!(h.query_by_label_contains("compiled from its equations: 1 state").is_some());
 }
 
 #[test]
@@ -91,7 +91,7 @@ fn a_typo_is_named_with_its_line_keeps_the_last_model_and_moves_nothing() {
     let good_revision = h.state().workbench.revision;
     // a missing semicolon: a syntax error with its line, the last good model stays simulated
     replace_text(&mut h, &STUDENT_FILE.replace("v = R*i + L*der(i);", "v = R*i + L*der(i)"));
-    let message = h.query_by_label_contains("syntax error").expect("the message line names the error");
+    let message = h.query_by_label_contains("✖ line").expect("the message line names the error");
     let node = message.accesskit_node();
     let text = node.label().or_else(|| node.value()).unwrap_or_default();
     assert!(text.contains("line 8"), "{text}");

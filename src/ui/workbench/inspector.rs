@@ -343,7 +343,11 @@ fn number_field(
 /// index reduction and what it assumed.
 fn compiled_ui(ui: &mut egui::Ui, compiled: &measbot_sim::compile::CompiledModel) {
     let states = compiled.state_names();
-    ui.label(egui::RichText::new(format!("compiled from its equations: {} states", states.len())).strong())
+    let count = match states.len() {
+        1 => "1 state".to_string(),
+        n => format!("{n} states"),
+    };
+    ui.label(egui::RichText::new(format!("compiled from its equations: {count}")).strong())
         .on_hover_text("flattened (extends, modifiers, connection sets), aliases removed, index reduced (Pantelides, dummy derivatives), sorted into blocks (BLT) — the states are what that chose");
     for s in &states {
         ui.label(s);

@@ -146,6 +146,12 @@ fn subsystem_dialog_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
 /// The workbench's part of the status line: why the model is not simulated, or that it is,
 /// and whether that is a problem.
 pub fn status_text(wb: &WorkbenchState) -> (String, bool) {
+    if let Some(e) = &wb.text_error {
+        return (
+            format!("The text is not the model: {e} — the last model that parsed is simulated"),
+            true,
+        );
+    }
     match &wb.problem {
         Some(p) if wb.stale => (
             format!("Cannot simulate: {p} — showing the last good model's results (stale)"),

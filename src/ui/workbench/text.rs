@@ -88,12 +88,17 @@ pub fn show(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
         }
     }
     // the message line: always the same height, under the text
-    let (text, colour) = match &view.error {
-        Some(e) => (
+    wb.text_error = view.error.clone();
+    let (text, colour) = match (&view.error, &wb.problem) {
+        (Some(e), _) => (
             format!("✖ {e} — the last model that parsed is simulated"),
             ui.visuals().error_fg_color,
         ),
-        None => (
+        (None, Some(p)) => (
+            format!("✖ the text is the model, and it cannot be simulated: {p}"),
+            ui.visuals().error_fg_color,
+        ),
+        (None, None) => (
             "✔ the text is the model: every edit re-simulates".to_string(),
             ui.visuals().weak_text_color(),
         ),

@@ -502,6 +502,10 @@ pub fn analyse(flat: &Flat) -> Result<Structure, CompileError> {
     let mut assign: Vec<Option<usize>> = vec![None; vars.len()];
     let mut index_reduction = Vec::new();
     let original = equations.len();
+    // a structurally singular model (an unknown that no equation determines, hidden by a count
+    // that balances) would be differentiated without end: a bound on the differentiations
+    let max_equations = 4 * original + 64;
+    let max_rounds = 2 * vars.len() + 8;
     for k in 0..original {
         let mut i = k;
         while let Some(d) = eq_derivative[i] {
@@ -511,8 +515,14 @@ pub fn analyse(flat: &Flat) -> Result<Structure, CompileError> {
             continue;
         }
         for round in 0.. {
-            if round > 2 * vars.len() + 8 {
-                return Err(singular(&equations, &[i], &vars, &[]));
+            if round > max_rounds || equations.len() > max_equations {
+                let adj: Vec<Vec<usize>> = equations.iter().map(|e| incidence(&e.residual)).collect();
+                return Err(singular(
+                    &equations[..original],
+                    &[k.min(original - 1)],
+                    &vars,
+                    &adj[k.min(original - 1)],
+                ));
             }
             let adj: Vec<Vec<usize>> = equations.iter().map(|e| incidence(&e.residual)).collect();
             let der_snapshot = derivative.clone();

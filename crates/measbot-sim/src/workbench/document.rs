@@ -403,6 +403,17 @@ impl Document {
             return (Vec::new(), Vec::new());
         };
         let mut ports: Vec<(String, PortKind, Option<[f64; 2]>, bool)> = Vec::new();
+        // connectors inherited from the MSL interfaces a student's class extends (OnePort's p, n)
+        for ext in def.extends() {
+            library_connectors(&ext.base.to_string(), path, &mut |name, t| {
+                if let ClassRole::Connector(kind) = t.role {
+                    let left = !(t.path.ends_with("_b") || t.path.ends_with("NegativePin"));
+                    if !ports.iter().any(|p| p.0 == name) {
+                        ports.push((name.to_string(), kind, None, left));
+                    }
+                }
+            });
+        }
         for c in def.components() {
             if let Some(Resolved::Table(t)) = resolve_type(&self.file, path, &c.type_path().to_string()) {
                 if let ClassRole::Connector(kind) = t.role {
@@ -538,4 +549,53 @@ fn icon_origin(annotation: Option<&Modification>) -> Option<[f64; 2]> {
 fn unreachable_class(class: &str) -> ! {
     // an invariant of `Document`, not a user path: every constructor checks the class exists
     panic!("the edited class {class} is missing from the document")
+}
+
+/// Calls `found` with each unconditional connector of the class `base` of measbot's MSL subset
+/// (written in class `context`; followed through its own extends) whose class the importer's
+/// table knows: what a student's class inherits when it extends an MSL interface.
+fn library_connectors(base: &str, context: &str, found: &mut dyn FnMut(&str, &'static MslClass)) {
+    let Ok(lib) = crate::compile::library() else { return };
+    // the base as written, or relative to the enclosing packages of `context`
+    let mut scope = context.to_string();
+    let full = loop {
+        let candidate = if scope.is_empty() {
+            base.to_string()
+        } else {
+            format!("{scope}.{base}")
+        };
+        if lib.find_class(&candidate).is_some() {
+            break candidate;
+        }
+        if scope.is_empty() {
+            return;
+        }
+        scope = scope.rsplit_once('.').map_or(String::new(), |(p, _)| p.to_string());
+    };
+    let Some(def) = lib.find_class(&full) else { return };
+    for ext in def.extends() {
+        library_connectors(&ext.base.to_string(), &full, found);
+    }
+    for c in def.components() {
+        if c.decl.condition.is_some() {
+            continue;
+        }
+        let written = c.type_path().to_string();
+        let mut scope = full.clone();
+        loop {
+            let candidate = if scope.is_empty() {
+                written.clone()
+            } else {
+                format!("{scope}.{written}")
+            };
+            if let Some(t) = crate::modelica::msl::lookup(&candidate) {
+                found(c.name(), t);
+                break;
+            }
+            if scope.is_empty() {
+                break;
+            }
+            scope = scope.rsplit_once('.').map_or(String::new(), |(p, _)| p.to_string());
+        }
+    }
 }

@@ -669,3 +669,50 @@ end Lab;
     let e = check.findings.iter().find(|f| f.severity == Severity::Error).expect("an error");
     assert!(e.text.contains("'Rx'") && e.text.contains("line 7"), "{e:?}");
 }
+
+/// The student's equation-written component opened as a subsystem and put on a test bench:
+/// no panic, its ports (inherited from OnePort) are its connectors.
+#[test]
+fn an_equation_subsystem_opens_and_gets_a_test_bench() {
+    let text = "package Lab
+  model RL
+    extends Modelica.Electrical.Analog.Interfaces.OnePort;
+    parameter Modelica.Units.SI.Resistance R = 1.15;
+    parameter Modelica.Units.SI.Inductance L = 3.39e-3;
+  equation
+    v = R*i + L*der(i);
+  end RL;
+  model Circuit
+    Modelica.Electrical.Analog.Sources.StepVoltage source(V = 2, startTime = 0.001);
+    RL branch;
+    Modelica.Electrical.Analog.Basic.Ground ground;
+  equation
+    connect(source.p, branch.p);
+    connect(branch.n, source.n);
+    connect(source.n, ground.p);
+  end Circuit;
+end Lab;
+";
+    let doc = Document::open(text).unwrap();
+    let branch = doc.component("branch").expect("branch drawn");
+    let ports: Vec<&str> = branch.ports.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(ports, vec!["p", "n"], "the ports inherited from OnePort");
+    assert_eq!(doc.wires().len(), 3, "every connection is drawn");
+    let mut sub = doc.clone();
+    sub.open_class("Lab.RL").unwrap();
+    // the component alone (its pins open, their potentials free) is refused in words, not
+    // differentiated without end
+    let alone = sub.check();
+    assert!(!alone.is_ok());
+    assert!(
+        alone
+            .errors()
+            .any(|f| f.text.contains("structurally singular") || f.text.contains("nothing determines")),
+        "{:?}",
+        alone.findings
+    );
+    let mut bench = doc.clone();
+    let name = bench.add_test_bench("Lab.RL").unwrap();
+    let check = bench.check();
+    assert!(check.is_ok(), "{name}: {:?}", check.findings);
+}
