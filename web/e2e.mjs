@@ -11,15 +11,18 @@
 // with every panel open: time to first frame; over a sweep of 50 slider changes, set()'s time plus
 // the CPU time of the next drawn frame (window.measbot.frameMs); and the wall time of set() plus
 // the next three frames minus three idle frames. Against this machine's own limit (issue 18 §4): a
-// bare WebGL2 canvas of the same size (web/bare.html) clearing and presenting every frame, beside
-// measbot while the spring slider is dragged (one change per frame): the frame intervals, their
-// ratio, and change → screen against one bare frame + 8 ms. Saves screenshots at 1440×900,
+// bare WebGL2 canvas of the same size (web/bare.html) clearing and presenting every frame, and the
+// same canvas drawing, egui_glow's way, as many vertices, indices, draw calls and covered pixels as
+// measbot's own frame hands WebGL (counted from its WebGL calls during a short drag), beside measbot
+// while the spring slider is dragged (one change per frame): the frame intervals, their ratios, and
+// change → screen against one bare frame + 8 ms. Saves screenshots at 1440×900,
 // 1280×720, 390×844.
 import { chromium } from 'playwright-core';
 import http from 'node:http';
 import fs from 'node:fs';
 import path from 'node:path';
 import zlib from 'node:zlib';
+import os from 'node:os';
 import { execFileSync } from 'node:child_process';
 import { fileURLToPath } from 'node:url';
 
@@ -143,6 +146,19 @@ const browser = await chromium.launch({
          '--enable-unsafe-swiftshader', '--ignore-gpu-blocklist', '--use-angle=swiftshader'],
 });
 const page = await browser.newPage({ viewport: { width: 1440, height: 900 } });
+// the size of each texture the page uploads (texImage2D is called rarely: at start and when egui's
+// font atlas grows), so that the geometry count below knows the atlas measbot draws from
+await page.addInitScript(() => {
+  const P = WebGL2RenderingContext.prototype, texImage2D = P.texImage2D, sizes = new WeakMap();
+  window.__e2eTextureSizes = sizes;
+  P.texImage2D = function (target, level, internalformat, w, h, ...rest) {
+    if (target === this.TEXTURE_2D && level === 0 && rest.length >= 4) {
+      const t = this.getParameter(this.TEXTURE_BINDING_2D);
+      if (t) sizes.set(t, [w, h]);
+    }
+    return texImage2D.call(this, target, level, internalformat, w, h, ...rest);
+  };
+});
 const errors = [];
 page.on('pageerror', e => errors.push(String(e)));
 page.on('console', m => { if (m.type() === 'error') errors.push(m.text()); });
@@ -243,22 +259,78 @@ try {
     }
     return { latency, setMs, frameMs, wall, simMs };
   });
-  const stats = (xs) => { const v = xs.filter(Number.isFinite).sort((a, b) => a - b); return { n: v.length, median: v[Math.floor(v.length / 2)], max: v[v.length - 1], min: v[0] }; };
+  const stats = (xs) => { const v = xs.filter(Number.isFinite).sort((a, b) => a - b); return { n: v.length, median: v[Math.floor(v.length / 2)], max: v[v.length - 1], min: v[0], mean: v.reduce((a, b) => a + b, 0) / v.length }; };
   const L = stats(sweep.latency), S = stats(sweep.setMs), F = stats(sweep.frameMs), W = stats(sweep.wall), M = stats(sweep.simMs);
   console.log(`slider sweep, 50 changes, every panel open, 1440×900 software WebGL: change → end of next frame (set() + frameMs) median ${L.median.toFixed(1)} ms, max ${L.max.toFixed(1)} ms (target median ≤ 8, max ≤ 16); set() median ${S.median.toFixed(1)} ms (simulation ${M.median.toFixed(1)} ms, the rest analyses), frame CPU median ${F.median.toFixed(1)} ms, max ${F.max.toFixed(1)} ms (${F.n} of 50 frames timed)`);
   console.log(`wall time of set() + next 3 frames − 3 idle frames: median ${W.median.toFixed(1)} ms, max ${W.max.toFixed(1)} ms over ${W.n} changes (at 60 fps at most one frame, ≤ 17 ms)`);
   check('every change of the sweep was drawn and timed', F.n === 50, `${F.n} of 50`);
 
   // Live speed against this machine's own limit (issue 18 §4), in this same Chromium run: a bare
-  // WebGL2 canvas of the same size that clears and presents every frame (web/bare.html), then
-  // measbot with every panel open while the spring slider is dragged, one change per frame.
-  const bare = await browser.newPage({ viewport: { width: 1440, height: 900 } });
-  await bare.goto(`${origin}/bare.html`);
-  await bare.waitForFunction(() => window.bare && window.bare.frames > 10, null, { timeout: 60_000 });
-  const bareOk = await bare.evaluate(() => window.bare.ok);
-  const bareIntervals = await bare.evaluate(() => window.bare.intervals(180));
-  await bare.close();
+  // WebGL2 canvas of the same size that clears and presents every frame (web/bare.html); the same
+  // canvas drawing measbot's amount of geometry the way egui_glow draws it (bare.html?vertices=…);
+  // then measbot with every panel open while the spring slider is dragged, one change per frame.
+  // What measbot's frame hands WebGL while dragging: its WebGL calls are wrapped for 24 frames of a
+  // drag (then unwrapped) and counted per frame (a frame starts at its clear): draw calls, indices,
+  // vertices (egui's vertex is 20 bytes), the pixels its triangles cover, and the atlas it samples.
+  const geo = await page.evaluate(async () => {
+    const P = WebGL2RenderingContext.prototype;
+    const orig = { bufferData: P.bufferData, drawElements: P.drawElements, clear: P.clear, bindTexture: P.bindTexture, uniform2f: P.uniform2f };
+    const frames = []; let cur = null, verts = null, idx = null, tex = null, screen = null, bw = 0;
+    P.clear = function (...a) { cur = { draws: 0, vertices: 0, indices: 0, area: 0, big: 0, byTex: new Map() }; frames.push(cur); bw = this.drawingBufferWidth; return orig.clear.apply(this, a); };
+    P.bindTexture = function (t, x) { if (t === this.TEXTURE_2D) tex = x; return orig.bindTexture.call(this, t, x); };
+    P.uniform2f = function (l, x, y) { screen = x; return orig.uniform2f.call(this, l, x, y); };
+    P.bufferData = function (target, data, ...rest) {
+      if (cur && data && data.buffer) {
+        const copy = new Uint8Array(data.buffer, data.byteOffset, data.byteLength).slice();
+        if (target === this.ARRAY_BUFFER) { verts = new Float32Array(copy.buffer); cur.vertices += copy.byteLength / 20; }
+        else if (target === this.ELEMENT_ARRAY_BUFFER) idx = new Uint32Array(copy.buffer);
+      }
+      return orig.bufferData.call(this, target, data, ...rest);
+    };
+    P.drawElements = function (mode, count, type, offset) {
+      if (cur && verts && idx && type === this.UNSIGNED_INT) {
+        const s2 = screen ? (bw / screen) ** 2 : 1; // points → pixels
+        let area = 0, big = 0;
+        for (let i = 0; i + 2 < count; i += 3) {
+          const a = idx[i] * 5, b = idx[i + 1] * 5, c = idx[i + 2] * 5;
+          const A = Math.abs((verts[b] - verts[a]) * (verts[c + 1] - verts[a + 1]) - (verts[c] - verts[a]) * (verts[b + 1] - verts[a + 1])) / 2 * s2;
+          area += A; if (A >= 400) big += A;
+        }
+        cur.draws++; cur.indices += count; cur.area += area; cur.big += big;
+        const size = (tex && window.__e2eTextureSizes.get(tex)) || [0, 0];
+        const k = size.join('x'); cur.byTex.set(k, (cur.byTex.get(k) || 0) + count);
+      }
+      return orig.drawElements.call(this, mode, count, type, offset);
+    };
+    const m = window.measbot;
+    const frame = () => new Promise(r => requestAnimationFrame(r));
+    try {
+      for (let k = 0; k < 24; k++) { m.set('arm.spring_stiffness', 40000 + 250 * k); await frame(); }
+      await frame();
+    } finally { Object.assign(P, orig); }
+    const done = frames.slice(2, -1).filter(f => f.draws > 0);
+    const med = (key) => { const v = done.map(f => f[key]).sort((a, b) => a - b); return v[Math.floor(v.length / 2)]; };
+    const atlas = done.length ? [...done[0].byTex.entries()].sort((a, b) => b[1] - a[1])[0][0] : '';
+    return { n: done.length, draws: med('draws'), vertices: med('vertices'), indices: med('indices'), area: Math.round(med('area')), big: Math.round(med('big')), atlas };
+  });
+  const geoOk = geo.n >= 10 && geo.vertices > 0 && geo.indices > 0 && /^[1-9][0-9]*x[1-9][0-9]*$/.test(geo.atlas);
+  const bareInterval = async (query) => {
+    const bare = await browser.newPage({ viewport: { width: 1440, height: 900 } });
+    await bare.goto(`${origin}/bare.html${query}`);
+    await bare.waitForFunction(() => window.bare && window.bare.frames > 10, null, { timeout: 60_000 });
+    const ok = await bare.evaluate(() => window.bare.ok);
+    const intervals = await bare.evaluate(() => window.bare.intervals(180));
+    const geometry = await bare.evaluate(() => window.bare.geometry || (window.bare.error ? { error: window.bare.error } : null));
+    await bare.close();
+    return { ok, intervals, geometry };
+  };
+  const { ok: bareOk, intervals: bareIntervals } = await bareInterval('');
   check('the bare WebGL2 canvas runs (software WebGL2 context created)', bareOk === true);
+  // measbot's counts if they were read, else the issue's 20 000 vertices
+  const equalQuery = geoOk
+    ? `?vertices=${geo.vertices}&indices=${geo.indices}&draws=${geo.draws}&area=${geo.area}&big=${geo.big}&atlas=${geo.atlas}&textured=1`
+    : '?vertices=20000&textured=1';
+  const equal = await bareInterval(equalQuery);
   const drag = await page.evaluate(async () => {
     const m = window.measbot;
     const frame = () => new Promise(r => requestAnimationFrame(r));
@@ -293,14 +365,19 @@ try {
     for (let i = 5; i < Math.min(stamps.length, changes); i++) intervals.push(stamps[i] - stamps[i - 1]);
     return { intervals, latency, undrawn: pending.length };
   });
-  const B = stats(bareIntervals), D = stats(drag.intervals), C = stats(drag.latency);
-  const ratio = D.median / B.median;
+  const B = stats(bareIntervals), E = stats(equal.intervals), D = stats(drag.intervals), C = stats(drag.latency);
+  const ratio = D.median / B.median, ratioEqual = D.median / E.median;
+  const g = equal.geometry || {};
   const latencyBudget = B.median + 8;
   const fps = (ms) => (1000 / ms).toFixed(0);
   console.log('live speed against this machine (same Chromium run, 1440×900, software WebGL2):');
-  console.log(`  bare WebGL2 canvas, clear + present: frame interval median ${B.median.toFixed(1)} ms (${fps(B.median)} fps), max ${B.max.toFixed(1)} ms over ${B.n} frames`);
-  console.log(`  measbot dragging the spring slider (every panel open, one change per frame): frame interval median ${D.median.toFixed(1)} ms (${fps(D.median)} fps), max ${D.max.toFixed(1)} ms over ${D.n} frames: ${ratio.toFixed(2)}× the bare frame (target ≤ 1.25×)`);
+  console.log(`  machine load average (1 min) ${os.loadavg()[0].toFixed(2)} on ${os.cpus().length} cores (a shared machine: the three figures below are taken one after the other)`);
+  console.log(`  measbot's frame while dragging, counted from its WebGL calls (median of ${geo.n} frames): ${geo.draws} draw calls, ${geo.vertices} vertices, ${geo.indices} indices (${Math.round(geo.indices / 3)} triangles), triangles covering ${geo.area} px² (${(geo.area / (1440 * 900)).toFixed(2)}× the canvas; ${geo.big} px² in triangles ≥ 400 px²), font atlas ${geo.atlas}${geoOk ? '' : ' — not read: the equal-geometry canvas uses 20 000 vertices'}`);
+  console.log(`  bare WebGL2 canvas, clear + present: frame interval median ${B.median.toFixed(1)} ms (${fps(B.median)} fps; mean ${B.mean.toFixed(1)} ms), max ${B.max.toFixed(1)} ms over ${B.n} frames`);
+  console.log(`  bare WebGL2 canvas drawing measbot's geometry egui_glow's way (${g.draws} draws of ${g.vertices} vertices, ${g.indices} indices: ${g.big} panel quads covering ${g.bigArea} px², ${g.glyphs} glyph quads ${g.glyphSize && g.glyphSize.join('×')} px textured from a ${g.atlas && g.atlas.join('×')} RGBA atlas, ${g.rects} 1-px-feathered rects; ${g.area} px² = ${g.overdraw}× the canvas; premultiplied alpha, egui's shaders, bufferData every frame${g.error ? `; NOT DRAWN: ${g.error}` : ''}): frame interval median ${E.median.toFixed(1)} ms (${fps(E.median)} fps; mean ${E.mean.toFixed(1)} ms), max ${E.max.toFixed(1)} ms over ${E.n} frames`);
+  console.log(`  measbot dragging the spring slider (every panel open, one change per frame): frame interval median ${D.median.toFixed(1)} ms (${fps(D.median)} fps; mean ${D.mean.toFixed(1)} ms), max ${D.max.toFixed(1)} ms over ${D.n} frames: ${ratio.toFixed(2)}× the bare clear + present frame (target ≤ 1.25×), ${ratioEqual.toFixed(2)}× the bare frame drawing the same geometry`);
   console.log(`  change → screen (set() to the first frame after the one that drew it): median ${C.median.toFixed(1)} ms, max ${C.max.toFixed(1)} ms over ${C.n} changes; one bare frame + 8 ms = ${latencyBudget.toFixed(1)} ms (target: median ≤ that), ${(C.median - B.median).toFixed(1)} ms beyond one bare frame`);
+  console.log(`  change → screen against the equal-geometry bare frame: ${(C.median / E.median).toFixed(2)}× it, ${(C.median - E.median).toFixed(1)} ms beyond it (one such frame + 8 ms = ${(E.median + 8).toFixed(1)} ms)`);
   check('every change of the drag reached the screen', drag.undrawn === 0 && C.n === 150, `${C.n} of 150 drawn`);
   // a gross regression bound only (the targets above are printed, not asserted: the machine is shared)
   check(`dragging stays within 6× the bare frame (${ratio.toFixed(2)}×)`, ratio < 6);
