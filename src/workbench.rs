@@ -324,7 +324,23 @@ impl WorkbenchState {
             self.update_ms = start.elapsed().as_secs_f64() * 1e3;
             return;
         }
-        match workbench::simulate_composed(&model, self.check.system.as_ref(), &self.outputs, stop, interval) {
+        self.take_run(workbench::simulate_composed(
+            &model,
+            self.check.system.as_ref(),
+            &self.outputs,
+            stop,
+            interval,
+        ));
+        self.state_space = Some(
+            measbot_sim::analysis::StateSpace::of_imported(&model, &measbot_sim::analysis::Selection::default()).map_err(|e| e.to_string()),
+        );
+        self.update_comparison(&model);
+        self.update_ms = start.elapsed().as_secs_f64() * 1e3;
+    }
+
+    /// A finished run becomes the one shown; a failed one leaves the last good run, stale.
+    fn take_run<E: std::fmt::Display>(&mut self, run: Result<WorkbenchRun, E>) {
+        match run {
             Ok(run) => {
                 self.run = Some(run);
                 self.stale = false;
@@ -335,11 +351,6 @@ impl WorkbenchState {
                 self.stale = self.run.is_some();
             }
         }
-        self.state_space = Some(
-            measbot_sim::analysis::StateSpace::of_imported(&model, &measbot_sim::analysis::Selection::default()).map_err(|e| e.to_string()),
-        );
-        self.update_comparison(&model);
-        self.update_ms = start.elapsed().as_secs_f64() * 1e3;
     }
 
     /// [`update`](Self::update) of a model compiled from its equations (the student's own
@@ -361,17 +372,7 @@ impl WorkbenchState {
             self.stale = self.run.is_some();
             return;
         }
-        match workbench::simulate_compiled(compiled, &self.outputs, stop, interval) {
-            Ok(run) => {
-                self.run = Some(run);
-                self.stale = false;
-                self.problem = None;
-            }
-            Err(e) => {
-                self.problem = Some(format!("the solver failed: {e}"));
-                self.stale = self.run.is_some();
-            }
-        }
+        self.take_run(workbench::simulate_compiled(compiled, &self.outputs, stop, interval));
         self.state_space = None;
         self.bond_graph = None;
         self.comparison.clear();

@@ -763,29 +763,7 @@ impl<'a> Flattener<'a> {
     }
 
     fn declare_param(&mut self, name: &str, m: &Mod, pos: Pos, enum_type: Option<String>) -> Result<(), CompileError> {
-        const ATTRS: [&str; 9] = [
-            "start",
-            "fixed",
-            "min",
-            "max",
-            "unit",
-            "displayUnit",
-            "quantity",
-            "nominal",
-            "stateSelect",
-        ];
-        for k in m.subs.keys() {
-            if !ATTRS.contains(&k.as_str()) {
-                return Err(CompileError::at(
-                    pos,
-                    name,
-                    Problem::UnknownModifier {
-                        name: k.clone(),
-                        class: "a parameter".into(),
-                    },
-                ));
-            }
-        }
+        check_attributes(m, name, pos, "a parameter")?;
         let unit = string_attr(m, "unit");
         self.params.insert(
             name.to_string(),
@@ -802,29 +780,7 @@ impl<'a> Flattener<'a> {
     }
 
     fn declare_var(&mut self, name: &str, flow: bool, m: &Mod, pos: Pos) -> Result<(), CompileError> {
-        const ATTRS: [&str; 9] = [
-            "start",
-            "fixed",
-            "min",
-            "max",
-            "unit",
-            "displayUnit",
-            "quantity",
-            "nominal",
-            "stateSelect",
-        ];
-        for k in m.subs.keys() {
-            if !ATTRS.contains(&k.as_str()) {
-                return Err(CompileError::at(
-                    pos,
-                    name,
-                    Problem::UnknownModifier {
-                        name: k.clone(),
-                        class: "Real".into(),
-                    },
-                ));
-            }
-        }
+        check_attributes(m, name, pos, "Real")?;
         let id = self.vars.len();
         self.vars.push(FlatVar {
             name: name.to_string(),
@@ -1647,6 +1603,32 @@ fn enum_literal(ty: &str, r: &ComponentRef) -> Option<f64> {
         return STATE_SELECT.iter().position(|l| *l == lit).map(|i| (i + 1) as f64);
     }
     None
+}
+
+/// The attributes a scalar declaration may modify (MLS §4.8): any other name is refused.
+fn check_attributes(m: &Mod, name: &str, pos: Pos, class: &str) -> Result<(), CompileError> {
+    const ATTRS: [&str; 9] = [
+        "start",
+        "fixed",
+        "min",
+        "max",
+        "unit",
+        "displayUnit",
+        "quantity",
+        "nominal",
+        "stateSelect",
+    ];
+    match m.subs.keys().find(|k| !ATTRS.contains(&k.as_str())) {
+        Some(k) => Err(CompileError::at(
+            pos,
+            name,
+            Problem::UnknownModifier {
+                name: k.clone(),
+                class: class.into(),
+            },
+        )),
+        None => Ok(()),
+    }
 }
 
 fn string_attr(m: &Mod, key: &str) -> String {

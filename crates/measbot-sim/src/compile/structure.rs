@@ -356,7 +356,28 @@ struct Matcher<'a> {
     seen_e: Vec<bool>,
 }
 
-impl Matcher<'_> {
+impl<'a> Matcher<'a> {
+    /// Matches every equation it can, in order; returns the matcher (its `assign`) and the
+    /// equations left unmatched.
+    fn match_all(adj: &'a [Vec<usize>], is_unknown: &'a dyn Fn(usize) -> bool, n_vars: usize) -> (Matcher<'a>, Vec<usize>) {
+        let mut m = Matcher {
+            adj,
+            is_unknown,
+            assign: vec![None; n_vars],
+            seen_v: vec![false; n_vars],
+            seen_e: vec![false; adj.len()],
+        };
+        let mut failed = Vec::new();
+        for e in 0..adj.len() {
+            m.seen_v.iter_mut().for_each(|s| *s = false);
+            m.seen_e.iter_mut().for_each(|s| *s = false);
+            if !m.augment(e) {
+                failed.push(e);
+            }
+        }
+        (m, failed)
+    }
+
     fn augment(&mut self, e: usize) -> bool {
         self.seen_e[e] = true;
         // a free unknown first (cheap), then a path through a matched one
@@ -465,20 +486,7 @@ pub fn analyse(flat: &Flat) -> Result<Structure, CompileError> {
         let der_snapshot = derivative.clone();
         let alias_snapshot = aliases.clone();
         let unknown = move |v: usize| alias_snapshot[v] == Alias::Own && der_snapshot[v].is_none();
-        let mut m = Matcher {
-            adj: &adj,
-            is_unknown: &unknown,
-            assign: vec![None; vars.len()],
-            seen_v: vec![false; vars.len()],
-            seen_e: vec![false; equations.len()],
-        };
-        let mut unmatched_eqs = Vec::new();
-        for e in 0..equations.len() {
-            m.seen_v.iter_mut().for_each(|s| *s = false);
-            if !m.augment(e) {
-                unmatched_eqs.push(e);
-            }
-        }
+        let (m, unmatched_eqs) = Matcher::match_all(&adj, &unknown, vars.len());
         let detail = if equations.len() < n_unknowns {
             (0..vars.len())
                 .filter(|&v| unknown(v) && m.assign[v].is_none())
@@ -631,22 +639,12 @@ pub fn analyse(flat: &Flat) -> Result<Structure, CompileError> {
     let alias_snapshot = aliases.clone();
     let state_snapshot = is_state.clone();
     let unknown = move |v: usize| alias_snapshot[v] == Alias::Own && !state_snapshot[v];
-    let mut m = Matcher {
-        adj: &adj,
-        is_unknown: &unknown,
-        assign: vec![None; vars.len()],
-        seen_v: vec![false; vars.len()],
-        seen_e: vec![false; equations.len()],
-    };
-    let mut failed = Vec::new();
-    for e in 0..equations.len() {
-        m.seen_v.iter_mut().for_each(|s| *s = false);
-        m.seen_e.iter_mut().for_each(|s| *s = false);
-        if !m.augment(e) {
-            failed.push(e);
-        }
-    }
+    let (mut m, failed) = Matcher::match_all(&adj, &unknown, vars.len());
     if !failed.is_empty() {
+        // the unknowns the first unmatched equation competes for
+        m.seen_v.fill(false);
+        m.seen_e.fill(false);
+        m.augment(failed[0]);
         let vs: Vec<usize> = (0..vars.len()).filter(|&v| m.seen_v[v]).collect();
         return Err(singular(&equations, &failed, &vars, &vs));
     }

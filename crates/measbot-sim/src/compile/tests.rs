@@ -36,31 +36,18 @@ fn the_library_parses_and_every_model_in_it_is_found() {
 }
 
 /// Preparation 5 / exercise 5's way of writing a component: extends OnePort, one equation.
-const STUDENT_RL: &str = "package Lab
-  model RL \"a student's RL branch: extends OnePort, writes its own equation\"
-    extends Modelica.Electrical.Analog.Interfaces.OnePort;
-    parameter Modelica.Units.SI.Resistance R = 1.15;
-    parameter Modelica.Units.SI.Inductance L = 3.39e-3;
-  equation
-    L*der(i) + R*i = v;
-  end RL;
-  model Circuit
-    RL rl;
-    Modelica.Electrical.Analog.Sources.ConstantVoltage source(V = 2);
-    Modelica.Electrical.Analog.Basic.Ground ground;
-  equation
-    connect(source.p, rl.p);
-    connect(rl.n, source.n);
-    connect(source.n, ground.p);
-  end Circuit;
-end Lab;";
+const STUDENT_RL: &str = include_str!("testdata/student_rl.mo");
 
 #[test]
 fn an_equation_written_component_gives_the_first_order_closed_form() {
-    let r = run(STUDENT_RL, &["rl.i", "rl.v", "rl.p.i", "rl.n.i"], 0.02, 1e-4);
-    let (res, l, u) = (1.15, 3.39e-3, 2.0);
+    let r = run(STUDENT_RL, &["branch.i", "branch.v", "branch.p.i", "branch.n.i"], 0.02, 1e-4);
+    let (res, l, u, t0) = (1.15, 3.39e-3, 2.0, 0.001);
     for (k, t) in r.times.iter().enumerate() {
-        let exact = u / res * (1.0 - (-t * res / l).exp());
+        let exact = if *t < t0 {
+            0.0
+        } else {
+            u / res * (1.0 - (-(t - t0) * res / l).exp())
+        };
         assert!(
             (channel(&r, "rl.i")[k] - exact).abs() <= 1e-8,
             "t = {t}: {} vs {exact}",
@@ -74,33 +61,17 @@ fn an_equation_written_component_gives_the_first_order_closed_form() {
     assert_eq!(r.channels.iter().find(|c| c.name == "rl.i").unwrap().unit, "A");
 }
 
-const MOTOR: &str = r#"model Motor "a voltage step into a DC motor"
-  Modelica.Electrical.Analog.Sources.StepVoltage step(V = 10, startTime = 0.01);
-  Modelica.Electrical.Analog.Basic.Resistor resistor(R = 1.63);
-  Modelica.Electrical.Analog.Basic.Inductor inductor(L = 4.6e-3);
-  Modelica.Electrical.Analog.Basic.RotationalEMF emf(k = 0.0533);
-  Modelica.Electrical.Analog.Basic.Ground ground;
-  Modelica.Mechanics.Rotational.Components.Inertia rotor(J = 2.5e-5);
-  Modelica.Mechanics.Rotational.Components.Damper friction(d = 1e-5);
-  Modelica.Mechanics.Rotational.Components.Fixed fixed;
-equation
-  connect(step.p, resistor.p);
-  connect(resistor.n, inductor.p);
-  connect(inductor.n, emf.p);
-  connect(emf.n, step.n);
-  connect(step.n, ground.p);
-  connect(emf.flange, rotor.flange_a);
-  connect(rotor.flange_b, friction.flange_a);
-  connect(friction.flange_b, fixed.flange);
-  annotation(experiment(StopTime = 0.2, Interval = 1e-4));
-end Motor;
-"#;
+/// The importer's hand-written MSL motor, its step moved to 10 ms.
+fn motor() -> String {
+    crate::modelica::import_tests::MOTOR.replace("startTime = 0)", "startTime = 0.01)")
+}
 
 #[test]
 fn the_msl_motor_compiled_from_equations_equals_measbots_component_model() {
     let outs = ["inductor.i", "rotor.w", "resistor.v", "emf.v", "friction.tau", "rotor.phi"];
-    let compiled = run(MOTOR, &outs, 0.2, 1e-4);
-    let imported = import(MOTOR, None).unwrap();
+    let src = motor();
+    let compiled = run(&src, &outs, 0.2, 1e-4);
+    let imported = import(&src, None).unwrap();
     let mut settings = SimSettings::new(0.2, 1e-4);
     settings.method = Method::Bdf;
     settings.tolerances = TIGHT;
@@ -118,7 +89,7 @@ fn the_msl_motor_compiled_from_equations_equals_measbots_component_model() {
     // before the step nothing moves; the states are the current and the damper's relative
     // angle and speed: MSL's Damper asks for them (stateSelect = prefer), and with its flange_b
     // fixed they are the rotor's angle and speed
-    let m = compile_source(MOTOR, None, &[]).unwrap();
+    let m = compile_source(&src, None, &[]).unwrap();
     let mut states = m.state_names();
     states.sort();
     assert_eq!(states, vec!["friction.phi_rel", "friction.w_rel", "inductor.i"]);
@@ -374,10 +345,10 @@ fn problems_are_named_with_their_line_and_construct() {
 
 #[test]
 fn a_set_override_replaces_a_parameter_and_an_unknown_one_is_refused() {
-    let m = compile_source(STUDENT_RL, None, &[("rl.R".into(), 2.3)]).unwrap();
-    let r = m.simulate(&["rl.i".into()], 1.0, 0.5, Method::Auto, TIGHT).unwrap();
+    let m = compile_source(STUDENT_RL, None, &[("branch.R".into(), 2.3)]).unwrap();
+    let r = m.simulate(&["branch.i".into()], 1.0, 0.5, Method::Auto, TIGHT).unwrap();
     assert!((r.channels[0].values[2] - 2.0 / 2.3).abs() < 1e-9);
-    let e = compile_source(STUDENT_RL, None, &[("rl.Rx".into(), 2.3)]).unwrap_err();
+    let e = compile_source(STUDENT_RL, None, &[("branch.Rx".into(), 2.3)]).unwrap_err();
     assert!(matches!(e.problem, Problem::UnknownOverride { .. }), "{e}");
 }
 

@@ -134,7 +134,9 @@ fn equilibrium_start_is_refused_by_the_export_with_its_key() {
     assert!(e.contains("fidelity.start=equilibrium"), "{e}");
 }
 
-const MOTOR: &str = r#"model Motor "a voltage step into a DC motor"
+/// A voltage step into a DC motor, written by hand with MSL 4.0 classes (also the equation
+/// compiler's test model).
+pub(crate) const MOTOR: &str = r#"model Motor "a voltage step into a DC motor"
   Modelica.Electrical.Analog.Sources.StepVoltage step(V = 10, startTime = 0);
   Modelica.Electrical.Analog.Basic.Resistor resistor(R = 1.63);
   Modelica.Electrical.Analog.Basic.Inductor inductor(L = 4.6e-3);

@@ -60,7 +60,7 @@ pub mod printer;
 #[cfg(test)]
 mod block_tests;
 #[cfg(test)]
-mod import_tests;
+pub(crate) mod import_tests;
 #[cfg(test)]
 mod tests;
 

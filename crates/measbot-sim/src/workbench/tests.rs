@@ -631,26 +631,7 @@ fn placing_one_unplaced_component_does_not_move_the_others() {
 /// map) and simulates; its pole is the RL branch's −R/L.
 #[test]
 fn a_students_equation_component_opens_checks_and_simulates_through_the_compiler() {
-    let text = "package Lab
-  model RL \"R and L in series, written as equations\"
-    extends Modelica.Electrical.Analog.Interfaces.OnePort;
-    parameter Modelica.Units.SI.Resistance R = 1.15;
-    parameter Modelica.Units.SI.Inductance L = 3.39e-3;
-  equation
-    v = R*i + L*der(i);
-  end RL;
-  model Circuit
-    Modelica.Electrical.Analog.Sources.StepVoltage source(V = 2, startTime = 0.001);
-    RL branch;
-    Modelica.Electrical.Analog.Basic.Ground ground;
-  equation
-    connect(source.p, branch.p);
-    connect(branch.n, source.n);
-    connect(source.n, ground.p);
-    annotation(experiment(StopTime = 0.03, Interval = 1e-4));
-  end Circuit;
-end Lab;
-";
+    let text = include_str!("../compile/testdata/student_rl.mo");
     let doc = Document::open(text).unwrap_or_else(|e| panic!("{e}"));
     let check = doc.check();
     assert!(check.is_ok(), "{:?}", check.findings);
@@ -674,25 +655,7 @@ end Lab;
 /// no panic, its ports (inherited from OnePort) are its connectors.
 #[test]
 fn an_equation_subsystem_opens_and_gets_a_test_bench() {
-    let text = "package Lab
-  model RL
-    extends Modelica.Electrical.Analog.Interfaces.OnePort;
-    parameter Modelica.Units.SI.Resistance R = 1.15;
-    parameter Modelica.Units.SI.Inductance L = 3.39e-3;
-  equation
-    v = R*i + L*der(i);
-  end RL;
-  model Circuit
-    Modelica.Electrical.Analog.Sources.StepVoltage source(V = 2, startTime = 0.001);
-    RL branch;
-    Modelica.Electrical.Analog.Basic.Ground ground;
-  equation
-    connect(source.p, branch.p);
-    connect(branch.n, source.n);
-    connect(source.n, ground.p);
-  end Circuit;
-end Lab;
-";
+    let text = include_str!("../compile/testdata/student_rl.mo");
     let doc = Document::open(text).unwrap();
     let branch = doc.component("branch").expect("branch drawn");
     let ports: Vec<&str> = branch.ports.iter().map(|p| p.name.as_str()).collect();
