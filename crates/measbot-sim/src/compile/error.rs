@@ -184,14 +184,7 @@ impl fmt::Display for Problem {
 
 impl fmt::Display for CompileError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if self.line > 0 {
-            write!(f, "line {}, column {}: ", self.line, self.column)?;
-        }
-        if self.element.is_empty() {
-            write!(f, "{}", self.problem)
-        } else {
-            write!(f, "{}: {}", self.element, self.problem)
-        }
+        crate::modelica::error::write_located(f, self.line, self.column, &self.element, &self.problem)
     }
 }
 

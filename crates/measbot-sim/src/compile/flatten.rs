@@ -49,6 +49,24 @@ pub struct FlatVar {
     pub pos: Pos,
 }
 
+impl FlatVar {
+    /// A variable without attributes (stateSelect = default).
+    pub fn new(name: String, unit: String, flow: bool, pos: Pos) -> FlatVar {
+        FlatVar {
+            name,
+            unit,
+            start: None,
+            fixed: None,
+            nominal: None,
+            min: None,
+            max: None,
+            state_select: 3,
+            flow,
+            pos,
+        }
+    }
+}
+
 /// One scalar equation 0 = residual.
 #[derive(Clone, Debug)]
 pub struct FlatEq {
@@ -782,18 +800,7 @@ impl<'a> Flattener<'a> {
     fn declare_var(&mut self, name: &str, flow: bool, m: &Mod, pos: Pos) -> Result<(), CompileError> {
         check_attributes(m, name, pos, "Real")?;
         let id = self.vars.len();
-        self.vars.push(FlatVar {
-            name: name.to_string(),
-            unit: string_attr(m, "unit"),
-            start: None,
-            fixed: None,
-            nominal: None,
-            min: None,
-            max: None,
-            state_select: 3,
-            flow,
-            pos,
-        });
+        self.vars.push(FlatVar::new(name.to_string(), string_attr(m, "unit"), flow, pos));
         self.var_ids.insert(name.to_string(), id);
         if let Some((e, scope, p)) = &m.value {
             self.bindings.push((id, e.clone(), scope.clone(), *p));

@@ -438,18 +438,7 @@ pub fn analyse(flat: &Flat) -> Result<Structure, CompileError> {
         } else {
             format!("{}/s", base.unit)
         };
-        vars.push(FlatVar {
-            name: format!("der({})", base.name),
-            unit,
-            start: None,
-            fixed: None,
-            nominal: None,
-            min: None,
-            max: None,
-            state_select: 3,
-            flow: false,
-            pos: base.pos,
-        });
+        vars.push(FlatVar::new(format!("der({})", base.name), unit, false, base.pos));
         derivative[k] = Some(d);
         derivative.push(None);
         aliases.push(Alias::Own);

@@ -49,16 +49,16 @@ fn an_equation_written_component_gives_the_first_order_closed_form() {
             u / res * (1.0 - (-(t - t0) * res / l).exp())
         };
         assert!(
-            (channel(&r, "rl.i")[k] - exact).abs() <= 1e-8,
+            (channel(&r, "branch.i")[k] - exact).abs() <= 1e-8,
             "t = {t}: {} vs {exact}",
-            channel(&r, "rl.i")[k]
+            channel(&r, "branch.i")[k]
         );
         // OnePort's equations: p.i = i, n.i = −i
-        assert_eq!(channel(&r, "rl.p.i")[k], channel(&r, "rl.i")[k]);
-        assert_eq!(channel(&r, "rl.n.i")[k], -channel(&r, "rl.i")[k]);
-        assert_eq!(channel(&r, "rl.v")[k], 2.0);
+        assert_eq!(channel(&r, "branch.p.i")[k], channel(&r, "branch.i")[k]);
+        assert_eq!(channel(&r, "branch.n.i")[k], -channel(&r, "branch.i")[k]);
+        assert_eq!(channel(&r, "branch.v")[k], if *t < t0 { 0.0 } else { 2.0 });
     }
-    assert_eq!(r.channels.iter().find(|c| c.name == "rl.i").unwrap().unit, "A");
+    assert_eq!(r.channels.iter().find(|c| c.name == "branch.i").unwrap().unit, "A");
 }
 
 /// The importer's hand-written MSL motor, its step moved to 10 ms.

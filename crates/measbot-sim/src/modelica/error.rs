@@ -30,3 +30,17 @@ impl fmt::Display for ParseError {
 }
 
 impl std::error::Error for ParseError {}
+
+/// Writes a located problem as every error of the Modelica layers shows it:
+/// `line 12, column 5: motor.resistor: what is wrong` (no position when the line is 0, no
+/// element when it is empty).
+pub fn write_located(f: &mut fmt::Formatter<'_>, line: usize, column: usize, element: &str, problem: &dyn fmt::Display) -> fmt::Result {
+    if line > 0 {
+        write!(f, "line {line}, column {column}: ")?;
+    }
+    if element.is_empty() {
+        write!(f, "{problem}")
+    } else {
+        write!(f, "{element}: {problem}")
+    }
+}
