@@ -399,7 +399,10 @@ pub fn check_ui(ui: &mut egui::Ui, wb: &WorkbenchState) {
             })
             .strong(),
         );
-        ui.add(egui::Label::new(egui::RichText::new(measbot_sim::workbench::POLES_VS_LAB).small().weak()).wrap());
+        // how poles differ from Task 1's τe and τm: for the motor measbot maps, not a model of equations
+        if c.compiled.is_none() {
+            ui.add(egui::Label::new(egui::RichText::new(measbot_sim::workbench::POLES_VS_LAB).small().weak()).wrap());
+        }
         if run.poles.is_empty() {
             ui.weak("no dynamic state");
         }

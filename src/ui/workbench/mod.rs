@@ -82,8 +82,14 @@ fn narrow_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState, (marks, plot_requests):
     egui::CentralPanel::default().frame(centre).show(ui, |ui| {
         ui.horizontal_wrapped(|ui| {
             for tab in crate::workbench::NarrowTab::ALL {
-                let r = ui.selectable_value(&mut wb.narrow_tab, tab, tab.title());
-                r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::Tab, wb.narrow_tab == tab, tab.title()));
+                // the diagram's tab shows the text when the text view is on
+                let title = if tab == crate::workbench::NarrowTab::Diagram && wb.show_text {
+                    "Text"
+                } else {
+                    tab.title()
+                };
+                let r = ui.selectable_value(&mut wb.narrow_tab, tab, title);
+                r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::Tab, wb.narrow_tab == tab, title));
             }
         });
         ui.separator();

@@ -15,7 +15,10 @@ pub const REFERENCE_COLOUR: Color32 = crate::ui::plots::colour(measbot_sim::repo
 
 /// The experiment's fields and the comparison picker.
 pub fn controls_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
-    shaft_test_ui(ui, wb);
+    // the experiments transform measbot's elements: a model compiled from its equations has none
+    if wb.check.compiled.is_none() {
+        shaft_test_ui(ui, wb);
+    }
     ui.horizontal_wrapped(|ui| {
         let (stop, interval) = wb.doc().experiment();
         for (label, key, value) in [("Stop time", "#stop", stop), ("Interval", "#interval", interval)] {

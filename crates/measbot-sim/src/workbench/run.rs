@@ -192,11 +192,9 @@ impl StepReadout {
         }
         let (t, y) = (&times[..n], &values[..n]);
         let k0 = t.iter().position(|&x| x >= step_time_s).unwrap_or(n);
-        let initial = if k0 > 0 && t[k0.min(n - 1)] > step_time_s {
-            y[k0 - 1]
-        } else {
-            y.get(k0).or(y.first()).copied().unwrap_or(0.0)
-        };
+        // the value before the step: the last sample before it (a sample at the step time itself
+        // already has the stepped input)
+        let initial = if k0 > 0 { y[k0 - 1] } else { y.first().copied().unwrap_or(0.0) };
         let final_value = y.last().copied().unwrap_or(0.0);
         let change = final_value - initial;
         let scale = y.iter().fold(0.0f64, |m, v| m.max(v.abs()));

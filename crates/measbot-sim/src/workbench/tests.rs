@@ -679,3 +679,14 @@ fn an_equation_subsystem_opens_and_gets_a_test_bench() {
     let check = bench.check();
     assert!(check.is_ok(), "{name}: {:?}", check.findings);
 }
+
+/// A source's output sampled at its step time already has the step: the readout starts from
+/// the sample before it (it was "no step response" for a voltage that jumps 0 → 2 V).
+#[test]
+fn a_step_sampled_at_its_own_time_reads_from_the_value_before_it() {
+    let times = [0.0, 0.0005, 0.001, 0.0015, 0.002];
+    let values = [0.0, 0.0, 2.0, 2.0, 2.0];
+    let r = super::StepReadout::measure("source.v", "V", &times, &values, 0.001);
+    assert_eq!((r.initial, r.final_value), (0.0, 2.0));
+    assert!(r.t63_s.is_some_and(|t| t <= 1e-12), "{:?}", r.t63_s);
+}
