@@ -2,8 +2,8 @@
 
 use crate::args::{Args, Format};
 use crate::write_out;
-use measbot_sim::compile::{compile_source, Problem};
-use measbot_sim::modelica::{export_run, import_with, Experiment, SimSettings};
+use measbot_sim::compile::{compile_source, prefer_importers_message};
+use measbot_sim::modelica::{export_run, import_with, Experiment, ImportError, SimSettings};
 use measbot_sim::scenario::Channel;
 
 /// `simulate --model FILE.mo [--class …] [--output …] [--t-end S] [--dt S] [--set C.P=V]… [--format csv|json]`:
@@ -30,13 +30,12 @@ pub fn simulate(a: &Args) -> Result<(), String> {
         .unwrap_or_default();
     // the equation compiler: for what the importer does not map, and for what the composer
     // refuses that equations express (an algebraic loop)
-    let compiled = |why: &str| -> Result<Sampled, String> {
+    // the equation compiler takes what the importer or the composer refuses (equations,
+    // extends, an algebraic loop, body lengths, classes outside measbot's table)
+    let compiled = |refused: &ImportError| -> Result<Sampled, String> {
         let model = match compile_source(&text, a.class.as_deref(), &sets) {
             Ok(m) => m,
-            // a class only the importer knows (measbot's own elements): its message
-            Err(e) if matches!(&e.problem, Problem::UnknownClass { name } if name.starts_with("Measbot")) => {
-                return Err(format!("{path}: {why}"))
-            }
+            Err(e) if prefer_importers_message(refused, &e) => return Err(format!("{path}: {refused}")),
             Err(e) => return Err(format!("{path}: {e}")),
         };
         let (t_end, dt) = horizon(a, model.experiment.unwrap_or_default(), path)?;
@@ -57,12 +56,11 @@ pub fn simulate(a: &Args) -> Result<(), String> {
             let (t_end, dt) = horizon(a, model.experiment.unwrap_or_default(), path)?;
             match model.simulate(&outputs, SimSettings::new(t_end, dt)) {
                 Ok(sim) => (model.class.clone(), sim.times, sim.channels, model.notes.clone()),
-                Err(e) if e.is_outside_the_importer() => compiled(&e.to_string())?,
+                Err(e) if e.is_outside_the_importer() => compiled(&e)?,
                 Err(e) => return Err(format!("{path}: {e}")),
             }
         }
-        Err(e) if e.is_outside_the_importer() => compiled(&e.to_string())?,
-        Err(e) => return Err(format!("{path}: {e}")),
+        Err(e) => compiled(&e)?,
     };
     let text = match a.format.unwrap_or(Format::Csv) {
         Format::Csv => measbot_sim::scenario::channels_csv(&times, &channels),

@@ -61,6 +61,15 @@ fn syntax_error(e: &crate::modelica::ParseError, element: &str) -> CompileError 
     }
 }
 
+/// Which message to show when measbot's component importer and the equation compiler both
+/// refuse a model: the importer's when it found an error in the model itself (an unknown
+/// parameter, listing the class's parameters) or when the compiler lacks a class that only the
+/// importer maps (measbot's own elements); the compiler's otherwise (it names what it does not
+/// compile yet, and where).
+pub fn prefer_importers_message(import: &crate::modelica::ImportError, compiled: &CompileError) -> bool {
+    !import.is_outside_the_importer() || matches!(&compiled.problem, Problem::UnknownClass { name } if name.starts_with("Measbot"))
+}
+
 /// Compiles class `class` (None: the file's last model) of a parsed file with parameter
 /// overrides `sets` (flattened names: `inductor.L`).
 pub fn compile_file(file: &StoredDefinition, class: Option<&str>, sets: &[(String, f64)]) -> Result<CompiledModel, CompileError> {

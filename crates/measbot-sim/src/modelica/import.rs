@@ -69,6 +69,8 @@ impl ImportError {
             "conditional component",
             "algebraic loop",
             "is not simulated",
+            "is not supported yet",
+            "only with its default",
         ]
         .iter()
         .any(|p| self.problem.contains(p))

@@ -3,17 +3,20 @@
 //! component. The same import and composer as `measbot-cli simulate --model`.
 
 use super::document::{Document, Kind};
-use crate::compile::{compile_file, CompiledModel, Problem};
+use crate::compile::{compile_file, prefer_importers_message, CompiledModel};
 use crate::compose::{StateInfo, System};
 use crate::elements::PortKind;
 use crate::modelica::msl::ClassRole;
 use crate::modelica::{import_file, ImportedModel};
 use std::rc::Rc;
 
-/// A class the equation compiler lacks but the importer maps (measbot's own elements): then
-/// the importer's message is the one to show.
-fn only_the_importer_knows(p: &Problem) -> bool {
-    matches!(p, Problem::UnknownClass { name } if name.starts_with("Measbot"))
+/// A problem with its place: `what (line 7, column 5)`.
+fn located(problem: &dyn std::fmt::Display, line: usize, column: usize) -> String {
+    if line > 0 {
+        format!("{problem} (line {line}, column {column})")
+    } else {
+        problem.to_string()
+    }
 }
 
 /// How serious a [`Finding`] is.
@@ -114,46 +117,29 @@ impl Document {
         let mut compiled = None;
         let model = match import_file(&self.file, Some(&self.class), &[]) {
             Ok(m) => Some(m),
-            Err(e) if e.is_outside_the_importer() => {
+            Err(e) => {
                 match compile_file(&self.file, Some(&self.class), &[]) {
                     Ok(c) => {
                         unknowns = c.structure.vars.len();
                         equations = unknowns;
                         compiled = Some(Rc::new(c));
                     }
-                    // a class only the importer knows: its message
-                    Err(ce) => findings.insert(
-                        0,
-                        Finding {
-                            severity: Severity::Error,
-                            element: if only_the_importer_knows(&ce.problem) {
-                                e.element.clone()
-                            } else {
-                                ce.element.clone()
-                            },
-                            text: match (&ce.problem, ce.line) {
-                                (p, _) if only_the_importer_knows(p) => e.problem.clone(),
-                                (p, 0) => p.to_string(),
-                                (p, line) => format!("{p} (line {line}, column {})", ce.column),
-                            },
-                        },
-                    ),
-                }
-                None
-            }
-            Err(e) => {
-                findings.insert(
-                    0,
-                    Finding {
-                        severity: Severity::Error,
-                        element: e.element.clone(),
-                        text: if e.line > 0 {
-                            format!("{} (line {}, column {})", e.problem, e.line, e.column)
+                    Err(ce) => {
+                        let (element, text) = if prefer_importers_message(&e, &ce) {
+                            (e.element.clone(), located(&e.problem, e.line, e.column))
                         } else {
-                            e.problem.clone()
-                        },
-                    },
-                );
+                            (ce.element.clone(), located(&ce.problem, ce.line, ce.column))
+                        };
+                        findings.insert(
+                            0,
+                            Finding {
+                                severity: Severity::Error,
+                                element,
+                                text,
+                            },
+                        );
+                    }
+                }
                 None
             }
         };
@@ -177,6 +163,18 @@ impl Document {
                     states = sys.states.clone();
                     system = Some(sys);
                 }
+                // what the composer refuses that equations express (an algebraic loop): compiled
+                Err(e) if e.is_outside_the_importer() => match compile_file(&self.file, Some(&self.class), &[]) {
+                    Ok(c) => compiled = Some(Rc::new(c)),
+                    Err(_compiler_refuses_too) => findings.insert(
+                        0,
+                        Finding {
+                            severity: Severity::Error,
+                            element: e.element.clone(),
+                            text: e.problem.clone(),
+                        },
+                    ),
+                },
                 Err(e) => findings.insert(
                     0,
                     Finding {
@@ -187,6 +185,8 @@ impl Document {
                 ),
             }
         }
+        // a model the compiler took is simulated through it, not the importer's network
+        let model = if compiled.is_some() { None } else { model };
         // the student's build path: the decomposition of the step's model, as advice (it never
         // stops a model that simulates)
         if let Some(step) = super::starters::step_of(self) {
