@@ -8,7 +8,7 @@ rtol 1e-12).
     python3 tests/reference/msl_examples_check.py /path/to/ModelicaStandardLibrary   # a v4.0.0 checkout
 
 Not part of .ci/run (it needs scipy and an MSL checkout, which is not part of this project);
-prints the largest error of each channel relative to its range, and exits 1 above 1e-6.
+prints the largest error of each channel relative to its range (max − min), and exits 1 above 1e-6.
 """
 import io, json, os, subprocess, sys
 import numpy as np
@@ -41,15 +41,31 @@ def first(t):
     return {"inertia2.w": s.y[1], "inertia3.w": s.y[3], "inertia1.w": n * s.y[1], "spring.tau": 1e4 * (s.y[2] - s.y[0])}
 
 
+def oscillator(t):
+    """Mechanics.Translational.Examples.Oscillator: two masses m = 1 of length L = 1 (s0 = −0.5,
+    at rest, fixed), each on a spring c = 1e4 with s_rel0 = 1 to a frame at s0 = 1, forced by
+    sin(2π·15.9155·t) (resonance); the second with a damper d = 10 across its spring."""
+    w, c, m, d = 2 * np.pi * 15.9155, 1e4, 1.0, 10.0
+    def f(tt, x):
+        F = np.sin(w * tt)
+        return [x[1], (F - c * x[0]) / m, x[3], (F - c * x[2] - d * x[3]) / m]
+    s = solve_ivp(f, (0, t[-1]), [0, 0, 0, 0], t_eval=t, method="DOP853", rtol=1e-12, atol=1e-14)
+    return {"mass1.s": -0.5 + s.y[0], "mass2.s": -0.5 + s.y[2], "mass1.v": s.y[1], "mass2.v": s.y[3]}
+
+
 def main():
     msl = sys.argv[1] if len(sys.argv) > 1 else sys.exit(__doc__)
     worst = 0.0
-    for example, reference in [("Mechanics.Rotational.Examples.First", first)]:
-        names = ["inertia1.w", "inertia2.w", "inertia3.w", "spring.tau"]
+    for example, reference, names in [
+        ("Mechanics.Rotational.Examples.First", first, ["inertia1.w", "inertia2.w", "inertia3.w", "spring.tau"]),
+        ("Mechanics.Translational.Examples.Oscillator", oscillator, ["mass1.s", "mass2.s", "mass1.v", "mass2.v"]),
+    ]:
         t, got, notes = simulate(msl, example, names)
         ref = reference(t)
         for n in names:
-            err = np.max(np.abs(got[n] - ref[n])) / max(np.max(np.abs(ref[n])), 1e-300)
+            # relative to the range of the motion (the positions sit at −0.5 + a small x)
+            span = max(np.max(ref[n]) - np.min(ref[n]), 1e-300)
+            err = np.max(np.abs(got[n] - ref[n])) / span
             worst = max(worst, err)
             print(f"{example} {n}: max |error| / range = {err:.2e}")
         print("  notes:", "; ".join(notes))
