@@ -414,7 +414,12 @@ try {
     labels: [...document.querySelectorAll('svg text')].map(t => t.textContent),
     text: document.body.innerText,
   }));
-  await reportPage.screenshot({ path: path.join(shots, 'report.png'), fullPage: true });
+  // a picture for people (the checks below read the page): a long report can exceed what one
+  // full-page capture of software Chromium takes, then the first screen is kept instead
+  await reportPage.screenshot({ path: path.join(shots, 'report.png'), fullPage: true }).catch(async e => {
+    console.log(`note  report.png: the full-page capture failed (${String(e.message).split('\n')[0]}); the first screen instead`);
+    await reportPage.screenshot({ path: path.join(shots, 'report.png') });
+  });
   await reportPage.close();
   check('the report downloads and opens: the two marked figures as SVG with their axis labels, the changed parameter, the modes',
     marked === 'marked' && reportDl.suggestedFilename() === 'measbot-report-robot-current-step.html' && rep.svgs === 2 &&

@@ -70,6 +70,34 @@ pub fn prefer_importers_message(import: &crate::modelica::ImportError, compiled:
     !import.is_outside_the_importer() || matches!(&compiled.problem, Problem::UnknownClass { name } if name.starts_with("Measbot"))
 }
 
+/// The unit of a type of measbot's MSL subset (`Modelica.Units.SI.Resistance` → `Ohm`; `SI.`
+/// as MSL's packages import it), through its short class definitions; None for a type without
+/// one or outside the subset.
+pub fn unit_of_type(type_path: &str) -> Option<String> {
+    let lib = library().ok()?;
+    let mut path = match type_path.strip_prefix("SI.") {
+        Some(rest) => format!("Modelica.Units.SI.{rest}"),
+        None => type_path.replace("Modelica.SIunits.", "Modelica.Units.SI."),
+    };
+    for _ in 0..8 {
+        let def = lib.find_class(&path)?;
+        let crate::modelica::ClassBody::Short(short) = &def.body else {
+            return None;
+        };
+        if let Some(crate::modelica::Expr::String(s)) = short.modification.as_ref().and_then(|m| m.value(&["unit"])) {
+            return Some(s.value());
+        }
+        // the base, in the same package
+        let base = short.base.to_string();
+        path = if base.contains('.') {
+            base
+        } else {
+            format!("{}.{base}", path.rsplit_once('.').map_or("", |(p, _)| p))
+        };
+    }
+    None
+}
+
 /// Compiles class `class` (None: the file's last model) of a parsed file with parameter
 /// overrides `sets` (flattened names: `inductor.L`).
 pub fn compile_file(file: &StoredDefinition, class: Option<&str>, sets: &[(String, f64)]) -> Result<CompiledModel, CompileError> {
@@ -85,3 +113,16 @@ pub fn compile_source(source: &str, class: Option<&str>, sets: &[(String, f64)])
 
 #[cfg(test)]
 mod tests;
+
+#[cfg(test)]
+mod unit_tests {
+    #[test]
+    fn units_come_from_the_si_types_through_their_aliases() {
+        assert_eq!(super::unit_of_type("Modelica.Units.SI.Resistance").as_deref(), Some("Ohm"));
+        assert_eq!(super::unit_of_type("SI.Inductance").as_deref(), Some("H"));
+        // Voltage = ElectricPotential = Real(unit = "V")
+        assert_eq!(super::unit_of_type("Modelica.Units.SI.Voltage").as_deref(), Some("V"));
+        assert_eq!(super::unit_of_type("Modelica.SIunits.Inertia").as_deref(), Some("kg.m2"));
+        assert_eq!(super::unit_of_type("Real"), None);
+    }
+}

@@ -340,6 +340,17 @@ impl Document {
                 ),
                 Kind::Subsystem(path) => {
                     let (ports, params) = self.subsystem_interface(path);
+                    let sub_def = self.file.find_class(path);
+                    // a parameter's unit: its own `unit`, else its SI type's
+                    let unit_of = |name: &str| -> String {
+                        let Some(decl) = sub_def.and_then(|d| d.component(name)) else {
+                            return String::new();
+                        };
+                        match decl.decl.modification.as_ref().and_then(|m| m.value(&["unit"])) {
+                            Some(Expr::String(s)) => s.value(),
+                            _ => crate::compile::unit_of_type(&decl.type_path().to_string()).unwrap_or_default(),
+                        }
+                    };
                     (
                         ports
                             .into_iter()
@@ -354,7 +365,7 @@ impl Document {
                             .map(|(name, default)| {
                                 let expr = c.modifier(&name);
                                 ParamView {
-                                    unit: String::new(),
+                                    unit: unit_of(&name),
                                     elements: None,
                                     text: expr.map(modelica::print_expr),
                                     value: match expr {

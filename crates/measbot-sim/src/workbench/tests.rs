@@ -660,6 +660,12 @@ fn an_equation_subsystem_opens_and_gets_a_test_bench() {
     let branch = doc.component("branch").expect("branch drawn");
     let ports: Vec<&str> = branch.ports.iter().map(|p| p.name.as_str()).collect();
     assert_eq!(ports, vec!["p", "n"], "the ports inherited from OnePort");
+    // the parameters of the student's class carry their SI types' units
+    let units: Vec<(String, String)> = branch.params.iter().map(|p| (p.name.clone(), p.unit.clone())).collect();
+    assert!(
+        units.contains(&("R".into(), "Ohm".into())) && units.contains(&("L".into(), "H".into())),
+        "{units:?}"
+    );
     assert_eq!(doc.wires().len(), 3, "every connection is drawn");
     let mut sub = doc.clone();
     sub.open_class("Lab.RL").unwrap();
