@@ -44,6 +44,26 @@ package Modelica "Modelica Standard Library 4.0.0 (the subset measbot compiles)"
       type Inductance = Real(final quantity = "Inductance", final unit = "H");
       type MagneticFlux = Real(final quantity = "MagneticFlux", final unit = "Wb");
       type ElectricalTorqueConstant = Real(final quantity = "ElectricalTorqueConstant", final unit = "N.m/A");
+      type Area = Real(final quantity = "Area", final unit = "m2");
+      type Volume = Real(final quantity = "Volume", final unit = "m3");
+      type Density = Real(final quantity = "Density", final unit = "kg/m3", displayUnit = "g/cm3", min = 0.0);
+      type Pressure = Real(final quantity = "Pressure", final unit = "Pa", displayUnit = "bar");
+      type Efficiency = Real(final quantity = "Efficiency", final unit = "1", min = 0);
+      type Radius = Length(min = 0);
+      type Diameter = Length(min = 0);
+      type Height = Length(min = 0);
+      type AngularMomentum = Real(final quantity = "AngularMomentum", final unit = "kg.m2/s");
+      type Momentum = Real(final quantity = "Momentum", final unit = "kg.m/s");
+      type Work = Real(final quantity = "Work", final unit = "J");
+      type Period = Real(final quantity = "Time", final unit = "s");
+      type Duration = Time;
+      type DimensionlessRatio = Real(final quantity = "DimensionlessRatio", final unit = "1");
+      type Reluctance = Real(final quantity = "Reluctance", final unit = "H-1");
+      type Permeability = Real(final quantity = "Permeability", final unit = "V.s/(A.m)");
+      type MagneticFluxDensity = Real(final quantity = "MagneticFluxDensity", final unit = "T");
+      type ElectricalForceConstant = Real(final quantity = "ElectricalForceConstant", final unit = "N/A");
+      type ThermalConductance = Real(final quantity = "ThermalConductance", final unit = "W/K");
+      type HeatCapacity = Real(final quantity = "HeatCapacity", final unit = "J/K");
     end SI;
   end Units;
   package Constants
