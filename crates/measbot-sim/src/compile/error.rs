@@ -126,6 +126,31 @@ impl CompileError {
     pub fn whole(element: impl Into<String>, problem: Problem) -> Self {
         Self::at(Pos::default(), element, problem)
     }
+
+    /// The error with its column moved from the start of its equation to the name it is
+    /// about, when `source` (the text it was compiled from) shows that name on its line at or
+    /// after the column (`v = Rx*i` → the column of `Rx`).
+    pub fn pointed_in(mut self, source: &str) -> CompileError {
+        let Problem::UnknownName { name } = &self.problem else {
+            return self;
+        };
+        let Some(line) = source.lines().nth(self.line.wrapping_sub(1)) else {
+            return self;
+        };
+        let chars: Vec<char> = line.chars().collect();
+        let word: Vec<char> = name.chars().collect();
+        let is_ident = |c: char| c.is_alphanumeric() || c == '_' || c == '.';
+        let from = self.column.saturating_sub(1);
+        let found = (from..chars.len().saturating_sub(word.len().max(1) - 1)).find(|&k| {
+            chars[k..k + word.len()] == word[..]
+                && (k == 0 || !is_ident(chars[k - 1]))
+                && chars.get(k + word.len()).is_none_or(|c| !is_ident(*c))
+        });
+        if let Some(k) = found {
+            self.column = k + 1;
+        }
+        self
+    }
 }
 
 impl fmt::Display for Problem {

@@ -108,7 +108,7 @@ pub fn compile_file(file: &StoredDefinition, class: Option<&str>, sets: &[(Strin
 /// Parses and compiles Modelica text, see [`compile_file`].
 pub fn compile_source(source: &str, class: Option<&str>, sets: &[(String, f64)]) -> Result<CompiledModel, CompileError> {
     let file = parse(source).map_err(|e| syntax_error(&e, ""))?;
-    compile_file(&file, class, sets)
+    compile_file(&file, class, sets).map_err(|e| e.pointed_in(source))
 }
 
 #[cfg(test)]

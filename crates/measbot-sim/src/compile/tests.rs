@@ -344,6 +344,14 @@ fn problems_are_named_with_their_line_and_construct() {
 }
 
 #[test]
+fn an_unknown_name_is_pointed_at_where_it_is_written() {
+    let bad = STUDENT_RL.replace("v = R*i + L*der(i);", "v = Rx*i + L*der(i);");
+    let e = compile_source(&bad, None, &[]).unwrap_err();
+    assert_eq!((e.line, e.column), (7, 9), "{e}");
+    assert!(matches!(&e.problem, Problem::UnknownName { name } if name == "Rx"), "{e}");
+}
+
+#[test]
 fn a_set_override_replaces_a_parameter_and_an_unknown_one_is_refused() {
     let m = compile_source(STUDENT_RL, None, &[("branch.R".into(), 2.3)]).unwrap();
     let r = m.simulate(&["branch.i".into()], 1.0, 0.5, Method::Auto, TIGHT).unwrap();
