@@ -14,16 +14,7 @@ use measbot_sim::workbench::{time_constants, Document};
 use support::pointer::{centre_of, drag, type_into};
 
 fn harness() -> Harness<'static, AppState> {
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1600.0, 1000.0))
-        .with_max_steps(64)
-        .build_ui_state(
-            |ui, state: &mut AppState| measbot::ui::show(ui, state),
-            AppState::new(Scenario::RobotCurrentStep),
-        );
-    h.get_by_label("Workbench").click();
-    h.run();
-    h
+    support::workbench::open(1600.0, 1000.0)
 }
 
 /// Drags palette entry `class` onto the canvas at `at` (a fraction of the canvas); returns the

@@ -6,21 +6,14 @@
 use egui_kittest::kittest::{NodeT, Queryable};
 use egui_kittest::Harness;
 use measbot::state::AppState;
-use measbot_sim::scenario::Scenario;
+
+mod support;
 
 /// The student's RL branch written as equations, in a circuit.
 const STUDENT_FILE: &str = include_str!("../crates/measbot-sim/src/compile/testdata/student_rl.mo");
 
 fn harness() -> Harness<'static, AppState> {
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1440.0, 900.0))
-        .with_max_steps(64)
-        .build_ui_state(
-            |ui, state: &mut AppState| measbot::ui::show(ui, state),
-            AppState::new(Scenario::RobotCurrentStep),
-        );
-    h.get_by_label("Workbench").click();
-    h.run();
+    let mut h = support::workbench::open(1440.0, 900.0);
     h.get_by_label("Text view").click();
     h.run();
     h

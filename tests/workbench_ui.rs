@@ -13,16 +13,7 @@ use support::pointer::{centre_of, drag, type_into};
 use support::storage::{load, Storage};
 
 fn harness() -> Harness<'static, AppState> {
-    let mut h = Harness::builder()
-        .with_size(egui::vec2(1440.0, 900.0))
-        .with_max_steps(64)
-        .build_ui_state(
-            |ui, state: &mut AppState| measbot::ui::show(ui, state),
-            AppState::new(Scenario::RobotCurrentStep),
-        );
-    h.get_by_label("Workbench").click();
-    h.run();
-    h
+    support::workbench::open(1440.0, 900.0)
 }
 
 /// Drags palette entry `class` onto the canvas at `at` (a fraction of the canvas).

@@ -3,3 +3,4 @@
 pub mod lab;
 pub mod pointer;
 pub mod storage;
+pub mod workbench;

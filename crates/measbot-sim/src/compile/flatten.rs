@@ -310,7 +310,6 @@ enum TypeOf<'a> {
     Scalar {
         builtin: &'static str,
         attrs: Mod,
-        causality: Causality,
         connector: bool,
         enum_type: Option<String>,
     },
@@ -529,7 +528,6 @@ impl<'a> Flattener<'a> {
     /// gathering the modifications of short class definitions on the way.
     fn type_of(&self, name: &Path, ctx: &str, pos: Pos, element: &str) -> Result<TypeOf<'a>, CompileError> {
         let mut attrs = Mod::default();
-        let mut causality = Causality::None;
         let mut connector = false;
         let mut name = name.clone();
         let mut ctx = ctx.to_string();
@@ -540,7 +538,6 @@ impl<'a> Flattener<'a> {
                 return Ok(TypeOf::Scalar {
                     builtin,
                     attrs,
-                    causality,
                     connector,
                     enum_type: None,
                 });
@@ -549,7 +546,6 @@ impl<'a> Flattener<'a> {
                 return Ok(TypeOf::Scalar {
                     builtin: "Integer",
                     attrs,
-                    causality,
                     connector,
                     enum_type: Some("StateSelect".into()),
                 });
@@ -572,9 +568,6 @@ impl<'a> Flattener<'a> {
                             },
                         ));
                     }
-                    if short.causality != Causality::None {
-                        causality = short.causality;
-                    }
                     if let Some(m) = &short.modification {
                         let scope = Scope {
                             instance: String::new(),
@@ -589,7 +582,6 @@ impl<'a> Flattener<'a> {
                     return Ok(TypeOf::Scalar {
                         builtin: "Integer",
                         attrs,
-                        causality,
                         connector,
                         enum_type: Some(path),
                     })
@@ -715,7 +707,6 @@ impl<'a> Flattener<'a> {
                 TypeOf::Scalar {
                     builtin,
                     attrs,
-                    causality,
                     connector,
                     enum_type,
                 } => {
@@ -728,7 +719,6 @@ impl<'a> Flattener<'a> {
                             },
                         ));
                     }
-                    let _ = causality;
                     let m = Mod::merge(&m, &attrs);
                     self.declare_var(&name, c.clause.flow == FlowPrefix::Flow, &m, c.decl.pos)?;
                     if connector {
@@ -1655,10 +1645,4 @@ fn rescope(m: &mut Mod, prefix: &str) {
     for s in m.subs.values_mut() {
         rescope(s, prefix);
     }
-}
-
-/// The class-level helper used by the builtin-name check of [`Builtin::named`].
-#[allow(dead_code)]
-fn is_builtin(name: &str) -> bool {
-    Builtin::named(name).is_some()
 }

@@ -16,7 +16,7 @@
 use super::error::{CompileError, Problem};
 use super::expr::{EvalContext, FExpr};
 use super::flatten::{Flat, FlatAssert};
-use super::structure::{analyse, Alias, Structure};
+use super::structure::{analyse, resolve, substitute, Alias, Structure};
 use crate::dual::Dual;
 use crate::modelica::Experiment;
 use crate::scenario::Channel;
@@ -193,7 +193,10 @@ impl CompiledModel {
             let mut reinits = Vec::new();
             for (v, value) in &w.reinits {
                 let value = resolve_leaves(value, &aliases, &der_map);
-                let (root, scale, offset) = resolve_alias(&aliases, *v);
+                let (root, scale, offset) = match resolve(&aliases, *v) {
+                    Alias::Of { var, scale, offset } => (Some(var), scale, offset),
+                    _ => (None, 1.0, 0.0),
+                };
                 let state = root.and_then(|r| structure.states.iter().position(|&s| s == r));
                 let Some(state) = state else {
                     return Err(CompileError::at(
@@ -296,52 +299,25 @@ impl CompiledModel {
             segment_start: t_seg,
         };
         let ts = Some(self.time_slot);
+        // one dual copy of the slots for every block's Jacobian (ε-parts 0 between uses)
+        let mut zd: Vec<Dual> = z.iter().map(|&v| Dual::new(v, 0.0)).collect();
         for b in &self.blocks {
-            self.solve_block(b, z, ts, cx)?;
+            self.solve_block(b, z, &mut zd, ts, cx)?;
         }
         Ok(())
     }
 
-    fn solve_block(&self, b: &Block, z: &mut [f64], ts: Option<usize>, cx: EvalContext) -> Result<(), String> {
-        let eqs = &self.structure.equations;
+    /// Solves block `b` for its unknowns in `z`; `zd` mirrors `z` with ε-parts 0, before and after.
+    fn solve_block(&self, b: &Block, z: &mut [f64], zd: &mut [Dual], ts: Option<usize>, cx: EvalContext) -> Result<(), String> {
         if b.unknowns.len() == 1 {
             let (e, u) = (b.equations[0], b.unknowns[0]);
-            let mut zd: Vec<Dual> = z.iter().map(|&v| Dual::new(v, 0.0)).collect();
-            for it in 0..MAX_NEWTON {
-                zd[u] = Dual::new(z[u], 1.0);
-                let r = eqs[e].residual.eval(&zd, ts, cx);
-                if !r.v.is_finite() {
-                    return Err(format!(
-                        "{} is not finite when solved for {}",
-                        eqs[e].text, self.structure.vars[u].name
-                    ));
-                }
-                if r.d == 0.0 || !r.d.is_finite() {
-                    if r.v == 0.0 {
-                        return Ok(());
-                    }
-                    return Err(format!(
-                        "{} cannot be solved for {} here (its derivative with respect to it is zero)",
-                        eqs[e].text, self.structure.vars[u].name
-                    ));
-                }
-                let step = r.v / r.d;
-                z[u] -= step;
-                if b.affine || step.abs() <= 1e-13 * (1.0 + z[u].abs()) {
-                    return Ok(());
-                }
-                if it + 1 == MAX_NEWTON {
-                    break;
-                }
-            }
-            return Err(format!(
-                "Newton's method did not converge for {} in {}",
-                self.structure.vars[u].name, eqs[e].text
-            ));
+            let solved = self.solve_scalar(e, u, z, zd, b.affine, ts, cx);
+            zd[u] = Dual::new(z[u], 0.0);
+            return solved;
         }
         let m = b.unknowns.len();
         for _ in 0..MAX_NEWTON {
-            let (r, jac) = self.block_jacobian(b, z, ts, cx);
+            let (r, jac) = self.block_jacobian(b, zd, ts, cx);
             let lu = jac.lu();
             let Some(step) = lu.solve(&r) else {
                 let names: Vec<&str> = b.unknowns.iter().map(|&u| self.structure.vars[u].name.as_str()).collect();
@@ -350,6 +326,7 @@ impl CompiledModel {
             let mut size: f64 = 0.0;
             for (k, &u) in b.unknowns.iter().enumerate() {
                 z[u] -= step[k];
+                zd[u].v = z[u];
                 size = size.max(step[k].abs() / (1.0 + z[u].abs()));
             }
             if !size.is_finite() {
@@ -363,17 +340,60 @@ impl CompiledModel {
         Err(format!("Newton's method did not converge for {}", names.join(", ")))
     }
 
-    /// The residuals of block `b` at `z` and their Jacobian with respect to its unknowns.
-    fn block_jacobian(&self, b: &Block, z: &[f64], ts: Option<usize>, cx: EvalContext) -> (DVector<f64>, DMatrix<f64>) {
+    /// Newton on one equation `e` for one unknown `u` (one exact step when it is affine in it).
+    #[allow(clippy::too_many_arguments)]
+    fn solve_scalar(
+        &self,
+        e: usize,
+        u: usize,
+        z: &mut [f64],
+        zd: &mut [Dual],
+        affine: bool,
+        ts: Option<usize>,
+        cx: EvalContext,
+    ) -> Result<(), String> {
+        let eqs = &self.structure.equations;
+        for _ in 0..MAX_NEWTON {
+            zd[u] = Dual::new(z[u], 1.0);
+            let r = eqs[e].residual.eval(zd, ts, cx);
+            if !r.v.is_finite() {
+                return Err(format!(
+                    "{} is not finite when solved for {}",
+                    eqs[e].text, self.structure.vars[u].name
+                ));
+            }
+            if r.d == 0.0 || !r.d.is_finite() {
+                if r.v == 0.0 {
+                    return Ok(());
+                }
+                return Err(format!(
+                    "{} cannot be solved for {} here (its derivative with respect to it is zero)",
+                    eqs[e].text, self.structure.vars[u].name
+                ));
+            }
+            let step = r.v / r.d;
+            z[u] -= step;
+            if affine || step.abs() <= 1e-13 * (1.0 + z[u].abs()) {
+                return Ok(());
+            }
+        }
+        Err(format!(
+            "Newton's method did not converge for {} in {}",
+            self.structure.vars[u].name, eqs[e].text
+        ))
+    }
+
+    /// The residuals of block `b` at the slots `zd` (ε-parts 0, left so) and their Jacobian
+    /// with respect to its unknowns.
+    fn block_jacobian(&self, b: &Block, zd: &mut [Dual], ts: Option<usize>, cx: EvalContext) -> (DVector<f64>, DMatrix<f64>) {
         let m = b.unknowns.len();
         let eqs = &self.structure.equations;
-        let mut zd: Vec<Dual> = z.iter().map(|&v| Dual::new(v, 0.0)).collect();
         let mut jac = DMatrix::zeros(m, m);
         let mut r = DVector::zeros(m);
         for (j, &u) in b.unknowns.iter().enumerate() {
             zd[u].d = 1.0;
             for (i, &e) in b.equations.iter().enumerate() {
-                let v = eqs[e].residual.eval(&zd, ts, cx);
+                let v = eqs[e].residual.eval(zd, ts, cx);
                 jac[(i, j)] = v.d;
                 r[i] = v.v;
             }
@@ -392,6 +412,8 @@ impl CompiledModel {
             segment_start: t_seg,
         };
         let mut zd: Vec<Dual> = z.iter().map(|&v| Dual::new(v, 0.0)).collect();
+        // the real values with ε-parts 0, for the blocks' Jacobians
+        let mut at = zd.clone();
         for (k, &s) in self.structure.states.iter().enumerate() {
             zd[s].d = dx[k];
         }
@@ -413,7 +435,7 @@ impl CompiledModel {
                 for (i, &e) in b.equations.iter().enumerate() {
                     rhs[i] = -eqs[e].residual.eval(&zd, ts, cx).d;
                 }
-                let (_, jac) = self.block_jacobian(b, z, ts, cx);
+                let (_, jac) = self.block_jacobian(b, &mut at, ts, cx);
                 let sol = jac.lu().solve(&rhs).unwrap_or_else(|| DVector::zeros(m));
                 for (k, &u) in b.unknowns.iter().enumerate() {
                     zd[u].d = sol[k];
@@ -550,9 +572,10 @@ impl CompiledModel {
         match self.structure.aliases[k] {
             Alias::Own => z[k],
             Alias::Constant(c) => c,
-            Alias::Of { .. } => match resolve_alias(&self.structure.aliases, k) {
-                (Some(v), s, o) => s * z[v] + o,
-                (None, _, o) => o,
+            Alias::Of { .. } => match resolve(&self.structure.aliases, k) {
+                Alias::Of { var, scale, offset } => scale * z[var] + offset,
+                Alias::Constant(c) => c,
+                Alias::Own => z[k],
             },
         }
     }
@@ -740,45 +763,11 @@ impl solve::Switched for EventRun<'_> {
     }
 }
 
-/// v = scale·root + offset (root None: a constant).
-fn resolve_alias(aliases: &[Alias], v: usize) -> (Option<usize>, f64, f64) {
-    let (mut s, mut o, mut at) = (1.0, 0.0, v);
-    loop {
-        match aliases[at] {
-            Alias::Own => return (Some(at), s, o),
-            Alias::Constant(c) => return (None, 0.0, s * c + o),
-            Alias::Of { var, scale, offset } => {
-                o += s * offset;
-                s *= scale;
-                at = var;
-            }
-        }
-    }
-}
-
+/// An expression in the kept variables: aliases resolved, `der(x)` read from x's derivative variable.
 fn resolve_leaves(e: &FExpr, aliases: &[Alias], der: &[Option<usize>]) -> FExpr {
-    e.map_leaves(&|leaf| {
-        let (k, is_der) = match leaf {
-            FExpr::Var(k) => (*k, false),
-            FExpr::Der(k) => (*k, true),
-            _ => return leaf.clone(),
-        };
-        match resolve_alias(aliases, k) {
-            (None, _, c) => FExpr::Const(if is_der { 0.0 } else { c }),
-            (Some(root), s, o) => {
-                let base = if is_der {
-                    der[root].map_or(FExpr::Const(f64::NAN), FExpr::Var)
-                } else {
-                    FExpr::Var(root)
-                };
-                let scaled = FExpr::Bin(super::expr::Op::Mul, Box::new(FExpr::Const(s)), Box::new(base));
-                if is_der || o == 0.0 {
-                    scaled
-                } else {
-                    FExpr::Bin(super::expr::Op::Add, Box::new(scaled), Box::new(FExpr::Const(o)))
-                }
-            }
-        }
+    substitute(e, aliases).map_leaves(&|leaf| match leaf {
+        FExpr::Der(k) => der[*k].map_or(FExpr::Const(f64::NAN), FExpr::Var),
+        other => other.clone(),
     })
 }
 

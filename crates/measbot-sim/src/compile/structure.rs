@@ -20,7 +20,6 @@ use super::error::{CompileError, Problem};
 use super::expr::{Builtin, EvalContext, FExpr, Op};
 use super::flatten::{Flat, FlatEq, FlatVar};
 use crate::dual::Dual;
-use std::collections::HashMap;
 
 /// How an eliminated variable is computed from the one kept: x = scale·keep + offset, or a constant.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -100,7 +99,7 @@ fn affine(e: &FExpr) -> Option<(Vec<(usize, f64)>, f64)> {
 }
 
 /// Follows the alias chain of `v`: v = scale·root + offset, or a constant.
-fn resolve(aliases: &[Alias], v: usize) -> Alias {
+pub(crate) fn resolve(aliases: &[Alias], v: usize) -> Alias {
     let mut scale = 1.0;
     let mut offset = 0.0;
     let mut at = v;
@@ -117,7 +116,7 @@ fn resolve(aliases: &[Alias], v: usize) -> Alias {
     }
 }
 
-fn substitute(e: &FExpr, aliases: &[Alias]) -> FExpr {
+pub(crate) fn substitute(e: &FExpr, aliases: &[Alias]) -> FExpr {
     e.map_leaves(&|leaf| {
         let (k, der) = match leaf {
             FExpr::Var(k) => (*k, false),
@@ -814,14 +813,4 @@ fn tarjan(adj: &[Vec<usize>], unknown_of_eq: &[usize], eq_of_unknown: &[Option<u
         }
     }
     out
-}
-
-/// For the tests: the names of the states.
-pub fn state_names(s: &Structure) -> Vec<String> {
-    s.states.iter().map(|&v| s.vars[v].name.clone()).collect()
-}
-
-/// The map from a variable's name to its index.
-pub fn names(s: &Structure) -> HashMap<String, usize> {
-    s.vars.iter().enumerate().map(|(k, v)| (v.name.clone(), k)).collect()
 }
