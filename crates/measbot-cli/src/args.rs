@@ -19,6 +19,7 @@ USAGE
   measbot-cli bondgraph --scenario NAME [--set KEY=VALUE]... | --model FILE.mo [--class PACKAGE.MODEL] [--set C.P=V]...
                         [--format json|svg|text] [--out FILE]
   measbot-cli report    --scenario NAME [--set KEY=VALUE]... [--t-end S] [--dt S] [--out FILE.html]
+  measbot-cli check     --model FILE.mo [--class PACKAGE.MODEL] [--set C.P=V]... [--format text|json] [--out FILE]
 
 KEYS for --set: every key of `measbot-cli params` (SI units; overrides exactly that constant), and
   fidelity.source=voltage|current|controller   fidelity.inductance=none|linear|two-in-series|nonlinear
@@ -49,6 +50,11 @@ REPORT: one self-contained HTML file (figures inline as SVG, prints cleanly from
   scenario and fidelity, the parameters that differ from the data sheet, the figures of the main
   channels (arm position, spring force, motor speed, motor current: those the scenario has), the
   modes, time constants and limits; the same report as the app's Report button.
+CHECK: what the equation compiler does with the model (the workbench's Check model): equations and
+  unknowns per instance, the trivial equations alias elimination removed, the states and why, each
+  index reduction (the equations differentiated, the dummy derivatives), the algebraic loops and how
+  they are solved; text by default, --format json for the same as data. Exit 2 naming the problem
+  (file, line, column) when the model does not compile.
 ";
 
 /// Sub-command.
@@ -76,6 +82,8 @@ pub enum Command {
     Bondgraph,
     /// The HTML report of a configured scenario.
     Report,
+    /// What the equation compiler does with a Modelica model (OMEdit's "Check model").
+    Check,
 }
 
 /// Output format.
@@ -139,9 +147,10 @@ pub fn parse(argv: &[String]) -> Result<Args, String> {
         Some("linearize") | Some("linearise") => Command::Linearize,
         Some("bondgraph") => Command::Bondgraph,
         Some("report") => Command::Report,
+        Some("check") => Command::Check,
         Some(other) => {
             return Err(format!(
-                "unknown command '{other}': use params, scenarios, simulate, analyse, sweep, export, linearize, bondgraph or report (see --help)"
+                "unknown command '{other}': use params, scenarios, simulate, analyse, sweep, export, linearize, bondgraph, report or check (see --help)"
             ))
         }
     };

@@ -47,14 +47,26 @@ fn main() -> ExitCode {
 }
 
 fn write_out(text: &str, out: Option<&str>) -> Result<(), String> {
+    write_to(out, |w| w.write_all(text.as_bytes()))
+}
+
+/// Runs `write` on the `--out` file or, without one, on standard output, and says what failed.
+/// A closed pipe (`| head`) is where the reader stopped, not an error.
+fn write_to(out: Option<&str>, write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<(), String> {
     match out {
-        Some(path) => std::fs::write(path, text).map_err(|e| format!("--out {path}: cannot write: {e}")),
+        Some(path) => {
+            let mut file = std::fs::File::create(path).map_err(|e| format!("--out {path}: cannot create: {e}"))?;
+            write(&mut file)
+                .and_then(|()| file.flush())
+                .map_err(|e| format!("--out {path}: cannot write: {e}"))
+        }
         None => {
             let mut so = std::io::stdout().lock();
-            // a closed pipe (e.g. `| head`) is not an error worth a panic
-            let _ = so.write_all(text.as_bytes());
-            let _ = so.flush();
-            Ok(())
+            match write(&mut so).and_then(|()| so.flush()) {
+                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+                Err(e) => Err(format!("cannot write to standard output: {e}")),
+                Ok(()) => Ok(()),
+            }
         }
     }
 }
@@ -103,6 +115,7 @@ fn run(argv: &[String]) -> Result<(), String> {
             write_out(&text, a.out.as_deref())
         }
         Command::Simulate if a.model.is_some() => modelica::simulate(&a),
+        Command::Check => modelica::check(&a),
         Command::Export => modelica::export(&a),
         // --- linearize (state space) ---
         Command::Linearize => linearize::run(&a),
@@ -124,7 +137,11 @@ fn run(argv: &[String]) -> Result<(), String> {
             let run = configured(&a)?;
             let res = run.simulate().map_err(|e| e.to_string())?;
             let text = match a.format.unwrap_or(Format::Csv) {
-                Format::Csv => res.to_csv(),
+                Format::Csv => {
+                    return write_to(a.out.as_deref(), |w| {
+                        measbot_sim::scenario::write_channels_csv(w, &res.times, &res.channels)
+                    })
+                }
                 Format::Json => report::simulate_json(&run, &res) + "\n",
                 Format::Text | Format::Modelica | Format::Svg | Format::Fmu => return Err("simulate: --format must be csv or json".into()),
             };

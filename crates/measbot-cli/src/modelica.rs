@@ -1,7 +1,7 @@
 //! The Modelica commands: `simulate --model FILE.mo` and `export --scenario NAME --format modelica`.
 
 use crate::args::{Args, Format};
-use crate::write_out;
+use crate::{write_out, write_to};
 use measbot_sim::compile::{compile_source, prefer_importers_message};
 use measbot_sim::modelica::{export_run, import_with, Experiment, ImportError, SimSettings};
 use measbot_sim::scenario::Channel;
@@ -63,7 +63,11 @@ pub fn simulate(a: &Args) -> Result<(), String> {
         Err(e) => compiled(&e)?,
     };
     let text = match a.format.unwrap_or(Format::Csv) {
-        Format::Csv => measbot_sim::scenario::channels_csv(&times, &channels),
+        Format::Csv => {
+            return write_to(a.out.as_deref(), |w| {
+                measbot_sim::scenario::write_channels_csv(w, &times, &channels)
+            })
+        }
         Format::Json => {
             let channels: Vec<serde_json::Value> = channels
                 .iter()
@@ -80,6 +84,27 @@ pub fn simulate(a: &Args) -> Result<(), String> {
                 + "\n"
         }
         _ => return Err("simulate: --format must be csv or json".into()),
+    };
+    write_out(&text, a.out.as_deref())
+}
+
+/// `check --model FILE.mo [--class C] [--set C.P=V]… [--format text|json]`: what the equation
+/// compiler did with the model ([`measbot_sim::compile::CheckReport`]).
+pub fn check(a: &Args) -> Result<(), String> {
+    let path = a.model.as_deref().ok_or("check: missing --model FILE.mo")?;
+    if a.scenario.is_some() {
+        return Err("check: takes --model FILE.mo (a scenario is not compiled from text)".into());
+    }
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: cannot read: {e}"))?;
+    let mut sets = Vec::new();
+    for (k, v) in &a.sets {
+        sets.push((k.clone(), number(k, v)?));
+    }
+    let model = compile_source(&text, a.class.as_deref(), &sets).map_err(|e| format!("{path}: {e}"))?;
+    let text = match a.format.unwrap_or(Format::Text) {
+        Format::Text => model.check.to_text(),
+        Format::Json => serde_json::to_string_pretty(&model.check).map_err(|e| format!("check: {e}"))? + "\n",
+        _ => return Err("check: --format must be text or json".into()),
     };
     write_out(&text, a.out.as_deref())
 }

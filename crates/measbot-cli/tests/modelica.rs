@@ -214,3 +214,49 @@ end Lab;
         "{err}"
     );
 }
+
+#[test]
+fn check_prints_what_the_compiler_did_as_text_and_json_and_names_a_bad_model() {
+    let file = tmp("current_into_inductor.mo");
+    // Preparation 5: a current source forcing an inductor (index 2: no state is left)
+    std::fs::write(
+        &file,
+        "model CurrentIntoInductor
+  Modelica.Electrical.Analog.Sources.StepCurrent source(I = 3.9, startTime = 0.1);
+  Modelica.Electrical.Analog.Basic.Inductor inductor(L = 3.39e-3);
+  Modelica.Electrical.Analog.Basic.Ground ground;
+equation
+  connect(source.p, ground.p);
+  connect(source.n, inductor.p);
+  connect(inductor.n, ground.p);
+end CurrentIntoInductor;
+",
+    )
+    .unwrap();
+    let (code, out, err) = cli(&["check", "--model", &file]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.starts_with("Class CurrentIntoInductor has "), "{out}");
+    assert!(out.contains("0 state(s)"), "{out}");
+    assert!(out.contains("differentiated"), "{out}");
+    let (code, out, err) = cli(&["check", "--model", &file, "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["class"], "CurrentIntoInductor");
+    assert_eq!(v["equations"], v["unknowns"]);
+    assert_eq!(v["states"].as_array().map(Vec::len), Some(0));
+    assert!(v["index_reductions"].as_array().is_some_and(|r| !r.is_empty()));
+    // unbalanced: one equation too few, named with the unknown no equation determines
+    let bad = tmp("unbalanced.mo");
+    std::fs::write(
+        &bad,
+        "model U\n  Real x(start = 1, fixed = true);\n  Real y;\nequation\n  der(x) = -x;\nend U;\n",
+    )
+    .unwrap();
+    let (code, out, err) = cli(&["check", "--model", &bad]);
+    assert_eq!(code, 2, "{out}");
+    assert!(err.contains("unbalanced.mo") && err.contains("nothing determines y"), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    let (code, _, err) = cli(&["check", "--scenario", "robot-current-step"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--model"), "{err}");
+}

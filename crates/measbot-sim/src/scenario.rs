@@ -299,26 +299,95 @@ impl SimResult {
 
 /// CSV text of sampled channels: the header `time [s],<channel> [<unit>],…` then one row per
 /// sample, every value in the shortest form that reads back to the same f64 ([`push_shortest`]).
-/// The one CSV writer of scenario runs and imported Modelica models.
+/// The text of [`write_channels_csv`], for callers that keep it (the app's download).
 pub fn channels_csv(times: &[f64], channels: &[Channel]) -> String {
-    use std::fmt::Write;
-    let mut number = zmij::Buffer::new();
-    let mut s = String::with_capacity(times.len() * 20 * (channels.len() + 1));
-    s.push_str("time [s]");
+    let mut text = String::with_capacity(times.len() * 20 * (channels.len() + 1));
+    let appended: Result<(), std::convert::Infallible> = csv_chunks(times, channels, |chunk| {
+        text.push_str(chunk);
+        Ok(())
+    });
+    match appended {
+        Ok(()) => text,
+        Err(never) => match never {},
+    }
+}
+
+/// Writes the CSV of [`channels_csv`] to `out` in chunks of about 64 KiB, holding no copy of the
+/// whole text (a 10 s run at 1 ms is 2.4 MB): the CLI's `simulate`.
+pub fn write_channels_csv(out: &mut dyn std::io::Write, times: &[f64], channels: &[Channel]) -> std::io::Result<()> {
+    csv_chunks(times, channels, |chunk| out.write_all(chunk.as_bytes()))?;
+    out.flush()
+}
+
+/// The one CSV writer of scenario runs and imported Modelica models: hands the text to `sink`
+/// in consecutive chunks of about 64 KiB, each ending with a whole row. Formatting the numbers is
+/// most of the work (140 000 of them for 10 s at 1 ms): a long run's second half is formatted on a
+/// second thread where the platform has one (not on wasm32), the text identical either way.
+fn csv_chunks<E: Send>(times: &[f64], channels: &[Channel], mut sink: impl FnMut(&str) -> Result<(), E>) -> Result<(), E> {
+    /// Rows below which a second thread costs more than it saves.
+    const ROWS_WORTH_A_THREAD: usize = 4096;
+    let mut header = String::from("time [s]");
     for c in channels {
-        // writing to a String cannot fail
-        write!(s, ",{}", crate::signals::with_unit(&c.name, c.unit)).ok();
+        header.push(',');
+        header.push_str(&crate::signals::with_unit(&c.name, c.unit));
     }
-    s.push('\n');
-    for (k, t) in times.iter().enumerate() {
-        push_shortest(&mut s, number.format(*t));
-        for c in channels {
-            s.push(',');
-            push_shortest(&mut s, number.format(c.values[k]));
+    header.push('\n');
+    sink(&header)?;
+    let rows = times.len();
+    let two_cores = std::thread::available_parallelism().is_ok_and(|n| n.get() >= 2);
+    if rows < ROWS_WORTH_A_THREAD || !two_cores {
+        return csv_rows(times, channels, 0..rows, &mut sink);
+    }
+    let half = rows / 2;
+    std::thread::scope(|scope| {
+        let second_half = std::thread::Builder::new().spawn_scoped(scope, || {
+            let mut chunks = Vec::new();
+            let kept: Result<(), std::convert::Infallible> = csv_rows(times, channels, half..rows, &mut |chunk: &str| {
+                chunks.push(chunk.to_owned());
+                Ok(())
+            });
+            match kept {
+                Ok(()) => chunks,
+                Err(never) => match never {},
+            }
+        });
+        match second_half {
+            Ok(handle) => {
+                csv_rows(times, channels, 0..half, &mut sink)?;
+                match handle.join() {
+                    Ok(chunks) => chunks.iter().try_for_each(|chunk| sink(chunk)),
+                    Err(panic) => std::panic::resume_unwind(panic),
+                }
+            }
+            // no thread to be had: all rows here
+            Err(_) => csv_rows(times, channels, 0..rows, &mut sink),
         }
-        s.push('\n');
+    })
+}
+
+/// The CSV rows `range` of [`csv_chunks`], to `sink` in chunks of about 64 KiB of whole rows.
+fn csv_rows<E>(
+    times: &[f64],
+    channels: &[Channel],
+    range: std::ops::Range<usize>,
+    sink: &mut impl FnMut(&str) -> Result<(), E>,
+) -> Result<(), E> {
+    const CHUNK_BYTES: usize = 64 * 1024;
+    let mut number = zmij::Buffer::new();
+    let mut chunk = String::with_capacity(CHUNK_BYTES + 1024);
+    for k in range {
+        push_shortest(&mut chunk, number.format(times[k]));
+        for c in channels {
+            chunk.push(',');
+            push_shortest(&mut chunk, number.format(c.values[k]));
+        }
+        chunk.push('\n');
+        if chunk.len() >= CHUNK_BYTES {
+            sink(&chunk)?;
+            chunk.clear();
+        }
     }
-    s
+    sink(&chunk)
 }
 
 /// Appends `text`, a number in the shortest form that reads back to the same f64 (zmij: Schubfach,
@@ -326,11 +395,13 @@ pub fn channels_csv(times: &[f64], channels: &[Channel]) -> String {
 /// CSV's form since it was first written: digits with a decimal point for exponents −5 to 15
 /// (`0.00012`, `106.56`), else `1.5e-7` and `6.02e23` (a positive exponent without zmij's `+`).
 pub fn push_shortest(s: &mut String, text: &str) {
-    // zmij writes a '+' only after the 'e' (a char search: no substring searcher per number)
-    match text.find('+') {
-        Some(plus) => {
-            s.push_str(&text[..plus]);
-            s.push_str(&text[plus + 1..]);
+    // zmij writes a '+' only right after the 'e' of an exponent of at most three digits, so it can
+    // only be among the last four bytes (ASCII): a scan of those, no searcher per number
+    let tail = text.len().saturating_sub(4);
+    match text.as_bytes()[tail..].iter().position(|&b| b == b'+') {
+        Some(at) => {
+            s.push_str(&text[..tail + at]);
+            s.push_str(&text[tail + at + 1..]);
         }
         None => s.push_str(text),
     }

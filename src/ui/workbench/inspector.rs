@@ -342,18 +342,46 @@ fn number_field(
 /// What the equation compiler made of a model the importer does not map: its states, the
 /// index reduction and what it assumed.
 fn compiled_ui(ui: &mut egui::Ui, compiled: &measbot_sim::compile::CompiledModel) {
-    let states = compiled.state_names();
-    let count = match states.len() {
+    let report = &compiled.check;
+    let small = |ui: &mut egui::Ui, text: &str| {
+        ui.add(egui::Label::new(egui::RichText::new(text).small().weak()).wrap());
+    };
+    let count = match report.states.len() {
         1 => "1 state".to_string(),
         n => format!("{n} states"),
     };
     ui.label(egui::RichText::new(format!("compiled from its equations: {count}")).strong())
         .on_hover_text("flattened (extends, modifiers, connection sets), aliases removed, index reduced (Pantelides, dummy derivatives), sorted into blocks (BLT) — the states are what that chose");
-    for s in &states {
-        ui.label(s);
+    small(
+        ui,
+        &format!(
+            "{} equations, {} unknowns; {} trivial equations removed by alias elimination",
+            report.equations, report.unknowns, report.trivial_equations
+        ),
+    );
+    for s in &report.states {
+        ui.label(measbot_sim::signals::with_unit(&s.name, &s.unit)).on_hover_text(&s.reason);
+        small(ui, &s.reason);
+    }
+    if report.clock_state {
+        ui.label("time")
+            .on_hover_text("time appears in the equations other than compared with a constant: it is integrated too");
+    }
+    for r in &report.index_reductions {
+        small(ui, &format!("index reduction: {r}"));
+    }
+    for b in &report.loops {
+        let how = match b.kind {
+            measbot_sim::compile::check::BlockKind::LinearLoop => "linear algebraic loop (LU)",
+            measbot_sim::compile::check::BlockKind::NonlinearLoop => "nonlinear algebraic loop (Newton)",
+            _ => "nonlinear equation (Newton)",
+        };
+        small(ui, &format!("{how}: {}", b.unknowns.join(", ")));
     }
     for n in &compiled.notes {
-        ui.add(egui::Label::new(egui::RichText::new(n).small().weak()).wrap());
+        if !n.starts_with("index reduction: ") {
+            small(ui, n);
+        }
     }
 }
 

@@ -25,12 +25,14 @@
 //! `elsewhen`, `edge`/`change`/`sample`, equations of discrete variables, algorithm sections
 //! and functions, discrete Integer/Boolean variables, stream connectors, inner/outer.
 
+pub mod check;
 pub mod error;
 pub mod expr;
 pub mod flatten;
 pub mod model;
 pub mod structure;
 
+pub use check::CheckReport;
 pub use error::{CompileError, Problem};
 pub use model::{CompiledModel, CompiledRun};
 

@@ -76,6 +76,8 @@ pub struct CompiledModel {
     pub experiment: Option<Experiment>,
     /// What the compiler assumed or did (index reduction, start values used).
     pub notes: Vec<String>,
+    /// What "Check model" reports: counts, states and why, index reductions, loops.
+    pub check: super::check::CheckReport,
     asserts: Vec<FlatAssert>,
     whens: Vec<WhenClause>,
     /// The start of the integration segment of the last evaluation (for event functions).
@@ -160,6 +162,11 @@ impl CompiledModel {
             .collect();
         let clock =
             structure.equations.iter().any(|e| uses_clock(&e.residual)) || structure.initial.iter().any(|e| uses_clock(&e.residual));
+        let block_kinds: Vec<(&[usize], &[usize], bool)> = blocks
+            .iter()
+            .map(|b| (b.equations.as_slice(), b.unknowns.as_slice(), b.affine))
+            .collect();
+        let check = super::check::CheckReport::new(&flat, &structure, &block_kinds, clock);
         let mut events = Vec::new();
         for e in &structure.equations {
             e.residual.time_events(&mut events);
@@ -238,6 +245,7 @@ impl CompiledModel {
             parameters: flat.parameters.clone(),
             experiment: flat.experiment,
             notes,
+            check,
             asserts,
             whens,
             segment_start: std::cell::Cell::new(0.0),

@@ -463,3 +463,65 @@ end Ball;";
     let e = compile_source(&bad, None, &[]).unwrap_err().to_string();
     assert!(e.contains("reinit() needs a variable") || e.contains("not a state"), "{e}");
 }
+
+#[test]
+fn check_reports_counts_states_index_reductions_and_loops() {
+    use super::check::BlockKind;
+    // a rigid joint: two inertias on one flange (index 2), the lab's "one angle, one speed"
+    let src = "model Joint
+  Modelica.Mechanics.Rotational.Sources.ConstantTorque tau(tau_constant = 1);
+  Modelica.Mechanics.Rotational.Components.Inertia j1(J = 2);
+  Modelica.Mechanics.Rotational.Components.Inertia j2(J = 3);
+equation
+  connect(tau.flange, j1.flange_a);
+  connect(j1.flange_b, j2.flange_a);
+end Joint;";
+    let c = compile_source(src, None, &[]).unwrap_or_else(|e| panic!("{e}")).check;
+    assert_eq!(c.class, "Joint");
+    assert_eq!(c.equations, c.unknowns, "a balanced model");
+    // per instance: an Inertia writes 5 equations and has 7 unknowns (phi, w, a and its flanges')
+    let j1 = c.instances.iter().find(|i| i.instance == "j1").expect("j1 counted");
+    assert_eq!((j1.equations, j1.unknowns), (5, 7));
+    // the connector instances are counted in their component, not on their own
+    assert!(c.instances.iter().all(|i| !i.instance.contains("flange")), "{:?}", c.instances);
+    assert_eq!(c.instances.iter().map(|i| i.equations).sum::<usize>(), c.equations);
+    assert_eq!(c.instances.iter().map(|i| i.unknowns).sum::<usize>(), c.unknowns);
+    assert_eq!(c.states.len(), 2, "{:?}", c.states);
+    assert!(c.states.iter().any(|s| s.name.ends_with(".phi") && s.unit == "rad"));
+    assert!(c.states.iter().any(|s| s.name.ends_with(".w") && s.unit == "rad/s"));
+    assert!(c.states.iter().all(|s| s.reason.contains("der(")), "{:?}", c.states);
+    assert_eq!(
+        c.index_reductions
+            .iter()
+            .filter(|r| r.starts_with("differentiated w = der(phi)"))
+            .count(),
+        2
+    );
+    assert_eq!(c.index_reductions.iter().filter(|r| r.starts_with("dummy derivative")).count(), 2);
+    // the accelerations of the rigid joint are one linear loop
+    let lp = c.loops.iter().find(|b| b.kind == BlockKind::LinearLoop).expect("a linear loop");
+    assert!(
+        lp.unknowns.len() >= 2 && lp.equations.iter().any(|e| e.starts_with("der of: w = der(phi)")),
+        "{lp:?}"
+    );
+    let text = c.to_text();
+    assert!(text.starts_with("Class Joint has "), "{text}");
+    assert!(text.contains("linear algebraic loop, LU each evaluation"), "{text}");
+
+    // a nonlinear inductor: one nonlinear scalar block; an RL circuit: no index reduction
+    let src = "model Sat
+  parameter Real k1 = 0.004, k2 = 0.8;
+  Real Phi(start = 0, fixed = true);
+  Real i;
+equation
+  Phi = k1*atan(k2*i);
+  der(Phi) = 2 - 1.15*i;
+end Sat;";
+    let c = compile_source(src, None, &[]).unwrap_or_else(|e| panic!("{e}")).check;
+    assert_eq!((c.equations, c.unknowns, c.parameters), (2, 2, 2));
+    assert!(c.index_reductions.is_empty());
+    assert_eq!(c.states.len(), 1);
+    assert_eq!(c.states[0].reason, "its derivative appears in der(Phi) = 2 - 1.15*i (line 7)");
+    assert_eq!(c.block_counts.get("nonlinear_scalar"), Some(&1), "{:?}", c.block_counts);
+    assert!(c.to_text().contains("Index reduction: none needed"));
+}

@@ -74,31 +74,50 @@ pub struct System {
     pub(super) flow: SignalFlow,
 }
 
-/// The probes of a linear system as y = C·x + D·u + y₀ (see [`System::affine_outputs`]).
+/// The probes of a linear system as y = C·x + D·u + y₀ (see [`System::affine_outputs`]), with
+/// only the non-zero entries of C and D kept (a probe reads one or two of the 13 states): the same
+/// sums in the same order, as a term a·b with a = 0 adds an exact zero.
 #[derive(Clone, Debug)]
 pub struct AffineOutputs {
+    /// Row k's terms are `terms[row_ends[k − 1]..row_ends[k]]`.
+    row_ends: Vec<usize>,
+    /// (index, coefficient): an index below n is a state, n + j the input j.
+    terms: Vec<(usize, f64)>,
+    /// Number of states n.
     n: usize,
-    /// C, row-major, one row per probe.
-    c: Vec<f64>,
-    /// D, row-major.
-    d: Vec<f64>,
     /// y at x = 0, u = 0 (zero for the lab's probes; kept so that the map is exact).
     offset: Vec<f64>,
 }
 
 impl AffineOutputs {
+    /// The map from dense C (row-major, one row per probe, n columns), D (N_INPUTS columns) and y₀.
+    fn from_dense(n: usize, c: &[f64], d: &[f64], offset: Vec<f64>) -> Self {
+        let mut terms = Vec::new();
+        let mut row_ends = Vec::with_capacity(offset.len());
+        for k in 0..offset.len() {
+            let states = c[k * n..(k + 1) * n].iter().enumerate();
+            let inputs = d[k * N_INPUTS..(k + 1) * N_INPUTS].iter().enumerate().map(|(j, a)| (n + j, a));
+            terms.extend(states.chain(inputs).filter(|(_, a)| **a != 0.0).map(|(i, a)| (i, *a)));
+            row_ends.push(terms.len());
+        }
+        AffineOutputs {
+            row_ends,
+            terms,
+            n,
+            offset,
+        }
+    }
+
     /// y = C·x + D·u + y₀ into `out` (one value per probe).
     pub fn apply(&self, x: &[f64], u: &[f64], out: &mut [f64]) {
-        for (k, y) in out.iter_mut().enumerate() {
-            let row = &self.c[k * self.n..(k + 1) * self.n];
-            let mut s = self.offset[k];
-            for (a, b) in row.iter().zip(x) {
-                s += a * b;
-            }
-            for (a, b) in self.d[k * N_INPUTS..(k + 1) * N_INPUTS].iter().zip(u) {
-                s += a * b;
+        let mut start = 0;
+        for ((y, &end), &y0) in out.iter_mut().zip(&self.row_ends).zip(&self.offset) {
+            let mut s = y0;
+            for &(i, a) in &self.terms[start..end] {
+                s += a * if i < self.n { x[i] } else { u[i - self.n] };
             }
             *y = s;
+            start = end;
         }
     }
 }
@@ -411,7 +430,7 @@ impl System {
                 d[k * N_INPUTS + j] = column[k] - y0[k];
             }
         }
-        Some(AffineOutputs { n, c, d, offset: y0 })
+        Some(AffineOutputs::from_dense(n, &c, &d, y0))
     }
 
     /// Values of all probes at state x and input u (in `probes` order).
