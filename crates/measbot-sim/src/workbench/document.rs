@@ -405,6 +405,38 @@ impl Document {
         out
     }
 
+    /// The connector class (`Modelica.Electrical.Analog.Interfaces.NegativePin`) port `port`
+    /// of component `c` is declared with: in its library class (`Resistor.n` is a
+    /// `NegativePin`, `Fixed.flange` a `Flange_b`) or, for a subsystem, in its model; `None`
+    /// for a connector component (which is itself the port) or a port it does not declare.
+    pub(super) fn port_connector_class(&self, c: &Placed, port: &str) -> Option<&'static str> {
+        let mut class = None;
+        let mut found = |name: &str, t: &'static MslClass| {
+            if class.is_none() && name == port && matches!(t.role, ClassRole::Connector(_)) {
+                class = Some(t.path);
+            }
+        };
+        match &c.kind {
+            Kind::Table(MslClass {
+                role: ClassRole::Connector(_),
+                ..
+            }) => return None,
+            Kind::Table(t) => library_connectors(t.path, "", &mut found),
+            Kind::Subsystem(path) => {
+                let def = self.file.find_class(path)?;
+                for ext in def.extends() {
+                    library_connectors(&ext.base.to_string(), path, &mut found);
+                }
+                for d in def.components() {
+                    if let Some(Resolved::Table(t)) = resolve_type(&self.file, path, &d.type_path().to_string()) {
+                        found(d.name(), t);
+                    }
+                }
+            }
+        }
+        class
+    }
+
     /// The connectors of subsystem `path` (name, kind, position on its icon) and its
     /// parameters (name, default value). Connectors with an `iconTransformation` sit where it
     /// says; the others on the left (`…_a`, `PositivePin`, `Pin`) or the right (`…_b`,

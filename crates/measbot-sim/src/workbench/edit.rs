@@ -764,22 +764,80 @@ impl Document {
     }
 
     /// The ports of components `names` a subsystem made of them would expose by default:
-    /// those connected to a component outside, in the order of the connections.
+    /// those connected to a component outside, in the order of the connections. A reference
+    /// inside (a `Ground`, a `Fixed`) is not a boundary: its node's other inside port stands
+    /// for it (the motor's `rotationalEMF.n`, not `ground.p`), and where it has none the
+    /// reference is kept on both sides (see [`Document::make_subsystem`]).
     pub fn boundary_ports(&self, names: &[String]) -> Vec<String> {
+        let comps = self.components();
+        let names = &self.members(names, &comps);
         let inside = |r: &str| {
             names
                 .iter()
                 .any(|n| r == n || r.strip_prefix(n.as_str()).is_some_and(|x| x.starts_with('.')))
         };
-        let mut out = Vec::new();
-        for w in self.wires() {
+        let wires = self.wires();
+        let mut sets = ConnectionSets::default();
+        for w in &wires {
+            sets.join(&w.a, &w.b);
+        }
+        let mut out: Vec<String> = Vec::new();
+        for w in &wires {
             for (x, y) in [(&w.a, &w.b), (&w.b, &w.a)] {
-                if inside(x) && !inside(y) && !out.contains(x) {
-                    out.push(x.clone());
+                if !inside(x) || inside(y) {
+                    continue;
+                }
+                let port = if is_reference_port(&comps, x) {
+                    let stand_in = wires
+                        .iter()
+                        .flat_map(|v| [&v.a, &v.b])
+                        .find(|p| inside(p) && !is_reference_port(&comps, p) && sets.same(p, x));
+                    match stand_in {
+                        Some(p) => p.clone(),
+                        None => continue,
+                    }
+                } else {
+                    x.clone()
+                };
+                if !out.contains(&port) {
+                    out.push(port);
                 }
             }
         }
         out
+    }
+
+    /// The components of `names` that move into a subsystem made of them: all but a reference
+    /// (a `Ground`, a `Fixed`) connected only to outside nodes — it stays where it is the
+    /// reference, rather than sit unconnected inside.
+    fn members(&self, names: &[String], comps: &[Placed]) -> Vec<String> {
+        let inside = |r: &str| {
+            names
+                .iter()
+                .any(|n| r == n || r.strip_prefix(n.as_str()).is_some_and(|x| x.starts_with('.')))
+        };
+        let wires = self.wires();
+        let mut sets = ConnectionSets::default();
+        for w in &wires {
+            sets.join(&w.a, &w.b);
+        }
+        let ends: Vec<&String> = wires.iter().flat_map(|w| [&w.a, &w.b]).collect();
+        names
+            .iter()
+            .filter(|n| {
+                let Some(c) = comps.iter().find(|c| &c.name == *n) else {
+                    return true;
+                };
+                let refs: Vec<String> = c.ports.iter().map(|p| c.port_ref(&p.name)).collect();
+                if !refs.iter().any(|r| is_reference_port(comps, r)) || !refs.iter().any(|r| ends.contains(&r)) {
+                    return true;
+                }
+                // a reference stays outside when its node has no other port inside
+                refs.iter()
+                    .any(|r| ends.iter().any(|p| inside(p) && !is_reference_port(comps, p) && sets.same(p, r)))
+            })
+            .cloned()
+            .collect()
     }
 
     /// Makes components `names` a subsystem: a new model `model` (an identifier, new in the
@@ -788,7 +846,12 @@ impl Document {
     /// `component_port` where two would share a name); in their place an instance of it, to
     /// which the connections from outside now go. Parameters of the model that the moved
     /// modifiers use are declared in the subsystem and passed down (`motor(Rhalf = Rhalf)`).
-    /// Returns the instance's name.
+    /// Each connector has the class of the port it stands for (`rotationalEMF.n` → a
+    /// `NegativePin`, `fixed.flange` → a `Flange_b`, a block's input → a `RealInput`). A
+    /// reference moved inside (a `Ground`, a `Fixed`) whose port is not exposed stays the
+    /// reference of its node: an outside connection to it goes to the exposed port of the same
+    /// node (connected to the reference inside), or, where the node has none, to a copy of the
+    /// reference left outside. Returns the instance's name.
     pub fn make_subsystem(&mut self, names: &[String], model: &str, exposed: &[String]) -> Result<String, EditError> {
         if names.is_empty() {
             return Err(EditError::new("make subsystem", "select the components it should contain"));
@@ -824,6 +887,13 @@ impl Document {
                 }
                 Some(_) => {}
             }
+        }
+        let names = &self.members(names, &comps);
+        if names.is_empty() {
+            return Err(EditError::new(
+                "make subsystem",
+                "the selection holds only references of outside nodes (grounds, fixed flanges)",
+            ));
         }
         let inside = |r: &str| {
             names
@@ -884,6 +954,10 @@ impl Document {
         // split the connections
         let mut internal = Vec::new();
         let mut rewired = Vec::new();
+        // the connection sets of the whole model, of the inside and of the outside
+        let mut all_sets = ConnectionSets::default();
+        let mut inner_sets = ConnectionSets::default();
+        let mut outer_sets = ConnectionSets::default();
         if let ClassBody::Long(sections) = &mut self.def_mut().body {
             for s in sections.iter_mut() {
                 if let Section::Equations { initial: false, equations } = s {
@@ -891,12 +965,16 @@ impl Document {
                     for e in std::mem::take(equations) {
                         match &e.kind {
                             EquationKind::Connect(a, b) => {
-                                let (ia, ib) = (inside(&a.to_string()), inside(&b.to_string()));
+                                let (a, b) = (a.to_string(), b.to_string());
+                                all_sets.join(&a, &b);
+                                let (ia, ib) = (inside(&a), inside(&b));
                                 if ia && ib {
+                                    inner_sets.join(&a, &b);
                                     internal.push(e);
                                 } else if ia || ib {
                                     rewired.push(e);
                                 } else {
+                                    outer_sets.join(&a, &b);
                                     kept.push(e);
                                 }
                             }
@@ -907,6 +985,66 @@ impl Document {
                 }
             }
         }
+        // a reference inside whose port is not exposed stays its node's reference on both sides
+        for e in &rewired {
+            if let EquationKind::Connect(a, b) = &e.kind {
+                let (a, b) = (a.to_string(), b.to_string());
+                if exposed.contains(&a) || exposed.contains(&b) {
+                    outer_sets.join(&a, &b);
+                }
+            }
+        }
+        let mut kept_outside: Vec<String> = Vec::new();
+        let mut references_rewired = Vec::new();
+        for mut e in rewired {
+            let EquationKind::Connect(a, b) = &mut e.kind else {
+                references_rewired.push(e);
+                continue;
+            };
+            let (ra, rb) = (a.to_string(), b.to_string());
+            let (reference, outer, reference_is_a) = if inside(&ra) { (ra, rb, true) } else { (rb, ra, false) };
+            if exposed.contains(&reference) || !is_reference_port(&comps, &reference) {
+                references_rewired.push(e);
+                continue;
+            }
+            let stand_in = exposed
+                .iter()
+                .find(|x| !is_reference_port(&comps, x) && all_sets.same(x, &reference))
+                .cloned();
+            let Some(stand_in) = stand_in else {
+                // no exposed port on its node: the outside keeps a reference of its own
+                let component = reference.split('.').next().unwrap_or(&reference).to_string();
+                if !kept_outside.contains(&component) {
+                    kept_outside.push(component);
+                }
+                references_rewired.push(e);
+                continue;
+            };
+            if !inner_sets.same(&stand_in, &reference) {
+                inner_sets.join(&stand_in, &reference);
+                let (_, from) = Self::find_port(&comps, &stand_in)?;
+                let (_, to) = Self::find_port(&comps, &reference)?;
+                let mut eq = Equation {
+                    pos: Pos::default(),
+                    kind: EquationKind::Connect(ComponentRef::new(&stand_in), ComponentRef::new(&reference)),
+                    description: None,
+                    annotation: None,
+                };
+                set_line(&mut eq, &orthogonal_route(from, to));
+                internal.push(eq);
+            }
+            if outer_sets.same(&outer, &stand_in) {
+                continue;
+            }
+            outer_sets.join(&outer, &stand_in);
+            if reference_is_a {
+                *a = ComponentRef::new(&stand_in);
+            } else {
+                *b = ComponentRef::new(&stand_in);
+            }
+            references_rewired.push(e);
+        }
+        let rewired = references_rewired;
         // the subsystem's layout: its components where they were, connectors beside them
         let placed: Vec<&Placed> = comps.iter().filter(|c| set.contains(&c.name)).collect();
         let min_x = placed.iter().map(|c| c.placement.centre()[0]).fold(f64::INFINITY, f64::min);
@@ -936,6 +1074,14 @@ impl Document {
                 }],
             }));
         }
+        for (clause, decl) in moved_decls.iter().filter(|(_, d)| kept_outside.contains(&d.name)) {
+            let type_path = full_type.get(&decl.name).cloned().unwrap_or_else(|| clause.type_path.to_string());
+            let at = placed
+                .iter()
+                .find(|c| c.name == decl.name)
+                .map_or(Placement::at([cx, cy]), |c| c.placement);
+            self.insert_component(&type_path, &decl.name, decl.modification.clone(), at);
+        }
         for (clause, decl) in moved_decls {
             let mut clause = clause;
             if let Some(t) = full_type.get(&decl.name) {
@@ -950,7 +1096,12 @@ impl Document {
         for (e, cname) in exposed.iter().zip(&connector_names) {
             let (kind, pos) = Self::find_port(&comps, e)?;
             let left = pos[0] <= cx;
-            let class = connector_class(kind, left);
+            // the class of the port it stands for; by its side where that is not declared
+            let declared = e
+                .rsplit_once('.')
+                .and_then(|(c, p)| comps.iter().find(|k| k.name == c).map(|k| (k, p)))
+                .and_then(|(k, p)| self.port_connector_class(k, p));
+            let class = declared.unwrap_or_else(|| connector_class(kind, left));
             let k = if left {
                 k_left += 1;
                 k_left
@@ -1078,8 +1229,9 @@ pub fn check_experiment(stop_s: f64, interval_s: f64) -> Result<(), EditError> {
     Ok(())
 }
 
-/// The connector class of a subsystem port of `kind`, on the left (`…_a`, `PositivePin`) or
-/// the right (`…_b`, `NegativePin`).
+/// The connector class of a subsystem port of `kind` whose inside port declares none (a
+/// connector of the model): by its side, on the left (`…_a`, `PositivePin`) or the right
+/// (`…_b`, `NegativePin`).
 fn connector_class(kind: PortKind, left: bool) -> &'static str {
     match (kind, left) {
         (PortKind::Pin, true) => "Modelica.Electrical.Analog.Interfaces.PositivePin",
@@ -1090,6 +1242,61 @@ fn connector_class(kind: PortKind, left: bool) -> &'static str {
         (PortKind::Flange(Domain::Translational), false) => "Modelica.Mechanics.Translational.Interfaces.Flange_b",
         (PortKind::Signal(crate::elements::SignalDirection::Input), _) => "Modelica.Blocks.Interfaces.RealInput",
         (PortKind::Signal(crate::elements::SignalDirection::Output), _) => "Modelica.Blocks.Interfaces.RealOutput",
+    }
+}
+
+/// Whether port `r` (`ground.p`) is the port of a reference among `comps`: a `Ground` or a
+/// `Fixed`, whose port is the node's fixed potential or position rather than a boundary.
+fn is_reference_port(comps: &[Placed], r: &str) -> bool {
+    let Some((name, _)) = r.rsplit_once('.') else {
+        return false;
+    };
+    comps.iter().any(|c| {
+        c.name == name
+            && matches!(
+                c.kind,
+                Kind::Table(MslClass {
+                    role: msl::ClassRole::Ground | msl::ClassRole::Fixed(_),
+                    ..
+                })
+            )
+    })
+}
+
+/// Connection sets (the nodes of a diagram): ports joined by connections, as a union-find
+/// over the ports' references.
+#[derive(Default)]
+struct ConnectionSets {
+    /// Each port's parent in its set's tree (a root is its own parent).
+    parent: std::collections::BTreeMap<String, String>,
+}
+
+impl ConnectionSets {
+    /// The root of `r`'s set (`r` itself when it was never joined).
+    fn root(&self, r: &str) -> String {
+        let mut at = r.to_string();
+        while let Some(p) = self.parent.get(&at) {
+            if *p == at {
+                break;
+            }
+            at = p.clone();
+        }
+        at
+    }
+
+    /// Puts `a` and `b` in one set.
+    fn join(&mut self, a: &str, b: &str) {
+        let (ra, rb) = (self.root(a), self.root(b));
+        self.parent.entry(ra.clone()).or_insert_with(|| ra.clone());
+        self.parent.entry(rb.clone()).or_insert_with(|| rb.clone());
+        if ra != rb {
+            self.parent.insert(ra, rb);
+        }
+    }
+
+    /// Whether `a` and `b` are in one set (a port always is with itself).
+    fn same(&self, a: &str, b: &str) -> bool {
+        self.root(a) == self.root(b)
     }
 }
 

@@ -291,6 +291,88 @@ fn a_motor_subsystem_simulates_as_the_flat_model_did() {
 }
 
 #[test]
+fn a_subsystem_keeps_the_ground_inside_and_gives_each_connector_its_ports_class() {
+    // Task 3 as the student did it: everything but the source selected, ground and fixed included
+    let mut flat = motor();
+    let b = flat.add(path("Modelica.Mechanics.Rotational.Components.Damper"), [120.0, 10.0]);
+    let f = flat.add(path("Modelica.Mechanics.Rotational.Components.Fixed"), [160.0, 10.0]);
+    flat.connect("inertia.flange_b", &format!("{b}.flange_a")).expect("damper");
+    flat.connect(&format!("{b}.flange_b"), &format!("{f}.flange")).expect("fixed");
+    let outputs = vec!["inertia.w".to_string()];
+    let check = flat.check();
+    let expect = simulate(check.model.as_ref().expect("flat imports"), &outputs, 0.1, 1e-4).expect("flat");
+    let parts: Vec<String> = ["resistor", "inductor", "rotationalEMF", "ground", "inertia", &b, &f]
+        .map(String::from)
+        .to_vec();
+    let mut d = flat.clone();
+    let exposed = d.boundary_ports(&parts);
+    assert_eq!(exposed, ["resistor.p", "rotationalEMF.n"], "the ground is no boundary port");
+    let mut with_flange = exposed.clone();
+    with_flange.extend(["rotationalEMF.flange".to_string(), "inertia.flange_a".to_string()]);
+    let inst = d.make_subsystem(&parts, "DCMotor", &with_flange).expect("made");
+    let text = d.text();
+    for declared in [
+        "Modelica.Electrical.Analog.Interfaces.PositivePin p",
+        "Modelica.Electrical.Analog.Interfaces.NegativePin n",
+        "Modelica.Mechanics.Rotational.Interfaces.Flange_b flange",
+        "Modelica.Mechanics.Rotational.Interfaces.Flange_a flange_a",
+    ] {
+        assert!(text.contains(declared), "{declared}:\n{text}");
+    }
+    assert!(!text.contains("ground_p"), "{text}");
+    assert!(text.contains(&format!("connect(stepVoltage.n, {inst}.n)")), "{text}");
+    // the source's node is grounded through the motor, and the motor is the flat model
+    let check = d.check();
+    assert!(check.is_ok(), "{:?}\n{text}", check.findings);
+    let inside = vec![format!("{inst}.inertia.w")];
+    let got = simulate(check.model.as_ref().expect("imports"), &inside, 0.1, 1e-4).expect("with subsystem");
+    let (a, b) = (&expect.simulation.channels[0].values, &got.simulation.channels[0].values);
+    assert_eq!(a.len(), b.len());
+    assert!(a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-12 * x.abs().max(1.0)));
+}
+
+#[test]
+fn a_ground_with_no_inside_or_exposed_port_on_its_node_is_kept_outside() {
+    // the resistor and the ground selected: the ground is the source's and the EMF's, outside
+    let mut d = motor();
+    let parts: Vec<String> = ["resistor", "ground"].map(String::from).to_vec();
+    let exposed = d.boundary_ports(&parts);
+    assert_eq!(exposed, ["resistor.p", "resistor.n"]);
+    d.make_subsystem(&parts, "Load", &exposed).expect("made");
+    assert!(d.component("ground").is_some(), "{}", d.text());
+    let check = d.check();
+    assert!(check.is_ok(), "{:?}\n{}", check.findings, d.text());
+    // the EMF and the ground with the EMF's n not exposed: the ground stays on both sides
+    let mut d = motor();
+    let parts: Vec<String> = ["rotationalEMF", "ground", "inertia"].map(String::from).to_vec();
+    let mut exposed = d.boundary_ports(&parts);
+    assert_eq!(exposed, ["rotationalEMF.p", "rotationalEMF.n"]);
+    exposed.retain(|p| p != "rotationalEMF.n");
+    let inst = d.make_subsystem(&parts, "Emf", &exposed).expect("made");
+    assert!(d.component("ground").is_some(), "{}", d.text());
+    assert!(d.text().contains("connect(stepVoltage.n, ground.p)"), "{}", d.text());
+    d.open_class(&format!("Lab.{}", "Emf")).expect("inside");
+    assert!(d.component("ground").is_some(), "{}", d.text());
+    assert!(!inst.is_empty());
+}
+
+#[test]
+fn a_block_subsystems_connectors_are_real_inputs_and_outputs() {
+    let mut d = Document::new("Lab", "Blocks");
+    let k = d.add(path("Modelica.Blocks.Sources.Constant"), [-40.0, 0.0]);
+    let g = d.add(path("Modelica.Blocks.Math.Gain"), [0.0, 0.0]);
+    let i = d.add(path("Modelica.Blocks.Continuous.Integrator"), [40.0, 0.0]);
+    d.connect(&format!("{k}.y"), &format!("{g}.u")).expect("u");
+    d.connect(&format!("{g}.y"), &format!("{i}.u")).expect("y");
+    let parts = vec![g];
+    let exposed = d.boundary_ports(&parts);
+    d.make_subsystem(&parts, "Amp", &exposed).expect("made");
+    let text = d.text();
+    assert!(text.contains("Modelica.Blocks.Interfaces.RealInput u"), "{text}");
+    assert!(text.contains("Modelica.Blocks.Interfaces.RealOutput y"), "{text}");
+}
+
+#[test]
 fn a_subsystem_takes_the_model_parameters_its_components_use() {
     let mut d = Document::open(
         "package Lab\n  model Motor\n    parameter Real Rhalf = 0.815;\n    Modelica.Electrical.Analog.Basic.Resistor resistor(R = 2*Rhalf);\n    Modelica.Electrical.Analog.Basic.Ground ground;\n    Modelica.Electrical.Analog.Basic.Inductor inductor(L = 1e-3);\n    Modelica.Electrical.Analog.Sources.ConstantVoltage source(V = 1);\n  equation\n    connect(source.p, resistor.p);\n    connect(resistor.n, inductor.p);\n    connect(inductor.n, ground.p);\n    connect(source.n, ground.p);\n  end Motor;\nend Lab;\n",
