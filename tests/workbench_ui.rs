@@ -647,9 +647,12 @@ fn workbench_fields_read_units_prefixes_and_decimal_commas_and_refuse_overflow_b
         let comp = h.state().workbench.doc().component(c).expect("placed");
         comp.params.iter().find(|q| q.name == p).expect("parameter").value.clone()
     };
-    // typed in mH, kept in H: 3.39 mH = 3.39·10⁻³ H
+    // typed in mH, kept in H: 3.39 mH is the decimal 3.39e-3 exactly, and so is the file's text
+    // (3.39/1000 in doubles would be written 0.0033900000000000002)
     let l = param(&h, "inductor", "L").expect("a value");
-    assert!((l - 3.39e-3).abs() <= 1e-15 * 3.39e-3, "{l} ({:?})", h.state().workbench.messages);
+    assert_eq!(l.to_bits(), 3.39e-3_f64.to_bits(), "{l} ({:?})", h.state().workbench.messages);
+    let text = h.state().workbench.text();
+    assert!(text.contains("Inductor inductor(L = 0.00339)"), "{text}");
     assert_eq!(param(&h, "resistor", "R"), Ok(1.5), "{:?}", h.state().workbench.messages);
     assert_eq!(h.state().workbench.doc().experiment().0, 0.1, "{:?}", h.state().workbench.messages);
     // an overflow is refused by name and changes nothing

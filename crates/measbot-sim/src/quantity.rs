@@ -75,6 +75,12 @@ pub fn unit_name(unit: &str) -> String {
 /// read as the non-finite values they are: [`read`] refuses them, a caller with a range check
 /// may let the range refuse them.
 pub fn plain_number(text: &str) -> Option<f64> {
+    plain_decimal(text)?.parse().ok()
+}
+
+/// The decimal text [`plain_number`] reads from `text` (`−3,39` → `-3.39`, `75 000` →
+/// `75000`), or `None` where it reads none.
+fn plain_decimal(text: &str) -> Option<String> {
     let cleaned: String = text
         .trim()
         .chars()
@@ -92,20 +98,40 @@ pub fn plain_number(text: &str) -> Option<f64> {
             return None;
         }
     }
-    cleaned.replace(',', ".").parse().ok()
+    let decimal = cleaned.replace(',', ".");
+    decimal.parse::<f64>().is_ok().then_some(decimal)
 }
 
-/// SI prefixes a typed unit may carry, with their factors.
-const PREFIXES: &[(&str, f64)] = &[
-    ("n", 1e-9),
-    ("µ", 1e-6),
-    ("μ", 1e-6),
-    ("u", 1e-6),
-    ("m", 1e-3),
-    ("c", 1e-2),
-    ("k", 1e3),
-    ("M", 1e6),
-    ("G", 1e9),
+/// The value of decimal text `decimal` (as [`plain_decimal`] gives it) times 10^`exponent`,
+/// with the power folded into the text's exponent before it is read (`3.39` and −3 read as
+/// `3.39e-3`, the double nearest 0.00339, where 3.39/1000 in doubles gives
+/// 0.0033900000000000002). `inf` and `NaN`, which have no exponent to fold into, are scaled.
+fn scaled_decimal(decimal: &str, exponent: i32) -> Option<f64> {
+    if exponent == 0 {
+        return decimal.parse().ok();
+    }
+    let (mantissa, written) = match decimal.find(['e', 'E']) {
+        Some(k) => (&decimal[..k], decimal[k + 1..].parse::<i64>().ok()),
+        None => (decimal, Some(0)),
+    };
+    let is_decimal = !mantissa.is_empty() && mantissa.chars().all(|c| c.is_ascii_digit() || ".+-".contains(c));
+    match written.and_then(|w| w.checked_add(i64::from(exponent))) {
+        Some(e) if is_decimal => format!("{mantissa}e{e}").parse().ok(),
+        _ => decimal.parse::<f64>().ok().map(|v| v * 10f64.powi(exponent)),
+    }
+}
+
+/// SI prefixes a typed unit may carry, with their powers of ten.
+const PREFIXES: &[(&str, i32)] = &[
+    ("n", -9),
+    ("µ", -6),
+    ("μ", -6),
+    ("u", -6),
+    ("m", -3),
+    ("c", -2),
+    ("k", 3),
+    ("M", 6),
+    ("G", 9),
 ];
 
 /// A unit as compared: no spaces or multiplication signs (MSL writes `N.m`, the lab `N·m`),
@@ -120,12 +146,12 @@ fn normalise(unit: &str) -> String {
         .collect()
 }
 
-/// The factor from `typed` to `expected` when `typed` is `expected` or `expected` with an SI
-/// prefix on its numerator and/or denominator.
-fn unit_factor(typed: &str, expected: &str) -> Option<f64> {
+/// The factor from `typed` to `expected`, as a power of ten, when `typed` is `expected` or
+/// `expected` with an SI prefix on its numerator and/or denominator (`kN/m` for N/m: 3).
+fn unit_exponent(typed: &str, expected: &str) -> Option<i32> {
     let (t, e) = (normalise(typed), normalise(expected));
     if t == e {
-        return Some(1.0);
+        return Some(0);
     }
     let split = |s: &str| -> (String, Option<String>) {
         match s.split_once('/') {
@@ -134,9 +160,9 @@ fn unit_factor(typed: &str, expected: &str) -> Option<f64> {
         }
     };
     let ((tn, td), (en, ed)) = (split(&t), split(&e));
-    let part = |typed: &str, expected: &str| -> Option<f64> {
+    let part = |typed: &str, expected: &str| -> Option<i32> {
         if typed == expected {
-            return Some(1.0);
+            return Some(0);
         }
         PREFIXES
             .iter()
@@ -145,11 +171,11 @@ fn unit_factor(typed: &str, expected: &str) -> Option<f64> {
     };
     let num = part(&tn, &en)?;
     let den = match (td, ed) {
-        (None, None) => 1.0,
+        (None, None) => 0,
         (Some(a), Some(b)) => part(&a, &b)?,
         _ => return None,
     };
-    Some(num / den)
+    Some(num - den)
 }
 
 /// Reads a number with an optional unit (`2.95 ms`, `2,95e-3 s`, `75 kN/m`) as a finite value in
@@ -165,22 +191,22 @@ pub fn read(field: &str, text: &str, unit: &str) -> Result<f64, QuantityError> {
     // every prefix that reads as a number, longest first; the rest is the unit. Digit groups may
     // be separated by spaces (`75 000`), so `−339 1/s` also reads as −3391 with the unit `/s`:
     // the longest reading whose unit is the expected one wins
-    let mut readings: Vec<(f64, &str)> = text
+    let mut readings: Vec<(String, &str)> = text
         .char_indices()
         .skip(1)
         .map(|(i, _)| i)
         .chain(std::iter::once(text.len()))
-        .filter_map(|i| plain_number(&text[..i]).map(|v| (v, text[i..].trim())))
+        .filter_map(|i| plain_decimal(&text[..i]).map(|v| (v, text[i..].trim())))
         .collect();
     readings.reverse();
     let Some(&(_, first_unit)) = readings.first() else {
         return Err(refuse(Refusal::NotANumber));
     };
-    for (v, typed) in &readings {
-        let factor = if typed.is_empty() { Some(1.0) } else { unit_factor(typed, unit) };
-        if let Some(f) = factor {
-            // dividing by an exact power of ten keeps `3.39 mH` the double nearest 3.39e-3
-            let value = if f < 1.0 { v / (1.0 / f).round() } else { v * f };
+    for (decimal, typed) in &readings {
+        let exponent = if typed.is_empty() { Some(0) } else { unit_exponent(typed, unit) };
+        if let Some(e) = exponent {
+            // the prefix folded into the decimal's exponent: `3.39 mH` is exactly 3.39e-3
+            let value = scaled_decimal(decimal, e).ok_or_else(|| refuse(Refusal::NotANumber))?;
             if !value.is_finite() {
                 return Err(refuse(Refusal::NotFinite));
             }
@@ -223,6 +249,25 @@ mod tests {
             let v = read("f", text, unit).unwrap_or_else(|e| panic!("{text}: {e}"));
             assert!((v - si).abs() <= 1e-15 * si.abs(), "{text}: {v} vs {si}");
         }
+    }
+
+    #[test]
+    fn a_prefixed_value_is_the_double_nearest_the_decimal_typed() {
+        // 3.39/1000 in doubles is 0.0033900000000000002; the student typed 3.39e-3
+        for (text, unit, typed) in [
+            ("3.39 mH", "H", "3.39e-3"),
+            ("2.95 ms", "s", "2.95e-3"),
+            ("2,95e-1 ms", "s", "2.95e-4"),
+            ("−3.88 µN.m.s/rad", "N.m.s/rad", "-3.88e-6"),
+            ("0.1 kN/m", "N/m", "0.1e3"),
+            ("75 N/mm", "N/m", "75e3"),
+            ("1.63e-4 kg·m²", "kg.m2", "1.63e-4"),
+        ] {
+            let exact: f64 = typed.parse().unwrap_or_else(|e| panic!("{typed}: {e}"));
+            let v = read("f", text, unit).unwrap_or_else(|e| panic!("{text}: {e}"));
+            assert_eq!(v.to_bits(), exact.to_bits(), "{text}: {v} vs {exact}");
+        }
+        assert_eq!(crate::modelica::print_expr(&crate::modelica::ast::Expr::number(3.39e-3)), "0.00339");
     }
 
     #[test]
