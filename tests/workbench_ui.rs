@@ -716,3 +716,44 @@ fn a_line_drawn_past_a_component_goes_round_it_and_highlights_when_hovered() {
     h.run();
     assert_eq!(h.state().workbench.hovered_wire, Some(0), "hovered at {at:?}");
 }
+
+/// Preparations 6 and 8: the belt's two IdealGearR2Ts take the discs' 1/r₁ and 1/r₂ from the
+/// data sheet as the screw's takes n_s, and a ConstantForce starts at the arm's weight −m·g
+/// (no empty required field) with its data-sheet button.
+#[test]
+fn the_belt_gears_and_the_arms_weight_have_data_sheet_buttons() {
+    let mut h = harness();
+    place(&mut h, "Modelica.Mechanics.Translational.Components.IdealGearR2T", (0.3, 0.3));
+    place(&mut h, "Modelica.Mechanics.Translational.Sources.ConstantForce", (0.6, 0.3));
+    let param = |h: &Harness<'static, AppState>, c: &str, p: &str| {
+        let comp = h.state().workbench.doc().component(c).expect("placed");
+        comp.params.iter().find(|q| q.name == p).expect("parameter").value.clone()
+    };
+    assert_eq!(
+        param(&h, "constantForce", "f_constant"),
+        Ok(-53.955),
+        "{}",
+        h.state().workbench.text()
+    );
+    select(&mut h, "idealGearR2T");
+    for (button, ratio) in [("1/r_1 = 100 rad/m", 100.0), ("1/r_2 = 25 rad/m", 25.0)] {
+        h.get_by_label(button).click();
+        h.run();
+        assert_eq!(param(&h, "idealGearR2T", "ratio"), Ok(ratio), "{:?}", h.state().workbench.messages);
+    }
+    assert!(
+        h.query_by_label_contains("n_s = 247.3").is_some(),
+        "the screw's ratio is still offered"
+    );
+    support::snapshot::save(&mut h, "workbench_datasheet_gear");
+    select(&mut h, "constantForce");
+    h.get_by_label("−m·g = -53.955 N").click();
+    h.run();
+    assert!(
+        h.state().workbench.text().contains("f_constant = -53.955)"),
+        "{}",
+        h.state().workbench.text()
+    );
+    h.run();
+    support::snapshot::save(&mut h, "workbench_datasheet_buttons");
+}

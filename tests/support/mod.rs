@@ -2,5 +2,6 @@
 
 pub mod lab;
 pub mod pointer;
+pub mod snapshot;
 pub mod storage;
 pub mod workbench;

@@ -736,3 +736,107 @@ impl Parameters {
 pub fn info_for(key: ParamKey) -> &'static ParamInfo {
     &catalogue()[key as usize]
 }
+
+/// Data-sheet quantities that are no scenario parameter of their own but follow from ones that
+/// are, as the lab's models need them: the gear ratios 1/r of the belt's discs (the belt as
+/// two `IdealGearR2T`s) and the arm's weight −m·g (a `ConstantForce`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Derived {
+    /// 1/r₁ [rad/m]: the small disc's rotation per metre of belt.
+    SmallDiscRatio,
+    /// 1/r₂ [rad/m]: the large disc's rotation per metre of belt.
+    LargeDiscRatio,
+    /// −m·g [N]: gravity on the arm, pushing it down (a `ConstantForce` on the arm's mass).
+    ArmWeight,
+}
+
+impl Derived {
+    /// Every derived quantity.
+    pub const ALL: &'static [Derived] = &[Derived::SmallDiscRatio, Derived::LargeDiscRatio, Derived::ArmWeight];
+}
+
+/// The decimal nearest `v` at 12 significant digits: a product of data-sheet decimals without
+/// the last bit of noise (5.5·9.81 is 53.955000000000005 in doubles, the data sheet's 53.955).
+fn nearest_decimal(v: f64) -> f64 {
+    format!("{v:.11e}").parse().unwrap_or(v)
+}
+
+fn derived_catalogue() -> &'static [ParamInfo] {
+    static DERIVED: std::sync::OnceLock<Vec<ParamInfo>> = std::sync::OnceLock::new();
+    DERIVED.get_or_init(|| {
+        Derived::ALL
+            .iter()
+            .map(|d| {
+                let (key, of) = match d {
+                    Derived::SmallDiscRatio => ("1/belt.small_disc_radius", info_for(ParamKey::BeltSmallDiscRadius)),
+                    Derived::LargeDiscRatio => ("1/belt.large_disc_radius", info_for(ParamKey::BeltLargeDiscRadius)),
+                    Derived::ArmWeight => ("-arm.mass*arm.gravity", info_for(ParamKey::ArmMass)),
+                };
+                match d {
+                    Derived::SmallDiscRatio | Derived::LargeDiscRatio => {
+                        let ratio = nearest_decimal(1.0 / of.value);
+                        let (symbol, disc) = match d {
+                            Derived::SmallDiscRatio => ("1/r_1", "small"),
+                            _ => ("1/r_2", "large"),
+                        };
+                        ParamInfo {
+                            key,
+                            symbol,
+                            value: ratio,
+                            unit: "rad/m",
+                            meaning: if *d == Derived::SmallDiscRatio {
+                                "gear ratio of the small disc to the belt: φ₁ = x_belt/r_1 (IdealGearR2T)"
+                            } else {
+                                "gear ratio of the large disc to the belt: φ₂ = x_belt/r_2 (IdealGearR2T)"
+                            },
+                            source: of.source,
+                            derivation: format!(
+                                "the {disc} disc's radius {} = {} m: 1/{} = 1/{} m = {} rad/m",
+                                of.symbol,
+                                fmt_num(of.value),
+                                of.symbol,
+                                fmt_num(of.value),
+                                fmt_num(ratio)
+                            ),
+                            group: Group::Belt,
+                            min: 0.0,
+                            min_exclusive: true,
+                            max: 1e6,
+                            scale: Scale::Log,
+                            estimate: false,
+                        }
+                    }
+                    Derived::ArmWeight => {
+                        let g = info_for(ParamKey::ArmGravity);
+                        let weight = nearest_decimal(of.value * g.value);
+                        ParamInfo {
+                            key,
+                            symbol: "−m·g",
+                            value: -weight,
+                            unit: "N",
+                            meaning: "gravity on the vertical arm, pushing it down (ConstantForce on the arm's mass, x upwards)",
+                            source: "section 1.2.5: the mass of the arm is 5.5 kg; section 1.2.4 footnote: 1 kp = 9.81 N",
+                            derivation: format!(
+                                "−m·g = −{} kg · {} m/s² = {} N",
+                                fmt_num(of.value),
+                                fmt_num(g.value),
+                                fmt_num(-weight)
+                            ),
+                            group: Group::Arm,
+                            min: -1e6,
+                            min_exclusive: false,
+                            max: 1e6,
+                            scale: Scale::Linear,
+                            estimate: false,
+                        }
+                    }
+                }
+            })
+            .collect()
+    })
+}
+
+/// The data-sheet derivation of quantity `d` (value from the catalogue's defaults).
+pub fn derived_info(d: Derived) -> &'static ParamInfo {
+    &derived_catalogue()[d as usize]
+}

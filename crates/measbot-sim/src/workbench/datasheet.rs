@@ -3,12 +3,26 @@
 
 use crate::elements::Domain;
 use crate::modelica::msl::{ClassRole, MslClass};
-use crate::params::{info_for, ParamInfo, ParamKey as K};
+use crate::params::{derived_info, info_for, Derived as D, ParamInfo, ParamKey as K};
 
 /// The catalogue constants that fit parameter `param` of `class` (same quantity, same unit),
 /// most likely first: `Resistor.R` → R_r + R_I and R_r; `Inertia.J` → the rotor, the two
-/// discs and the screw; … Empty when the lab's data sheets give no such number.
+/// discs and the screw; `IdealGearR2T.ratio` → the screw's n_s and the belt discs' 1/r₁, 1/r₂;
+/// `ConstantForce.f_constant` → the arm's weight −m·g; … Empty when the lab's data sheets give
+/// no such number.
 pub fn suggestions(class: &MslClass, param: &str) -> Vec<&'static ParamInfo> {
+    let derived: &[D] = match (class.role, param) {
+        (ClassRole::IdealGearR2T, "ratio") => &[D::SmallDiscRatio, D::LargeDiscRatio],
+        (ClassRole::ConstantForce(Domain::Translational), "f_constant") => &[D::ArmWeight],
+        _ => &[],
+    };
+    let mut out = catalogue_suggestions(class, param);
+    out.extend(derived.iter().map(|d| derived_info(*d)));
+    out
+}
+
+/// The suggestions that are catalogue parameters themselves.
+fn catalogue_suggestions(class: &MslClass, param: &str) -> Vec<&'static ParamInfo> {
     let keys: &[K] = match (class.role, param) {
         (ClassRole::Resistor, "R") => &[K::MotorResistance, K::MotorArmatureResistance],
         (ClassRole::Inductor, "L") => &[K::MotorInductance],
@@ -67,5 +81,24 @@ mod tests {
             }
         }
         assert!(checked > 20, "{checked}");
+    }
+
+    /// The lab's belt is two IdealGearR2Ts of ratio 1/r (section 1.2.3: Ø20 mm and Ø80 mm discs)
+    /// and the arm hangs under gravity (5.5 kg, g = 9.81 m/s²).
+    #[test]
+    fn the_belt_gears_and_the_arms_weight_have_their_data_sheet_values() {
+        let class = |p: &str| crate::modelica::msl::lookup(p).unwrap_or_else(|| panic!("{p}"));
+        let gear = suggestions(class("Modelica.Mechanics.Translational.Components.IdealGearR2T"), "ratio");
+        let ratios: Vec<(&str, f64)> = gear.iter().map(|s| (s.symbol, s.value)).collect();
+        let n_s = 2.0 * std::f64::consts::PI / 0.0254;
+        assert_eq!(ratios, [("n_s", n_s), ("1/r_1", 100.0), ("1/r_2", 25.0)]);
+        let force = suggestions(class("Modelica.Mechanics.Translational.Sources.ConstantForce"), "f_constant");
+        assert_eq!(force.len(), 1);
+        assert_eq!((force[0].symbol, force[0].value, force[0].unit), ("−m·g", -53.955, "N"));
+        assert!(
+            force[0].derivation.contains("5.5 kg · 9.81 m/s² = -53.955 N"),
+            "{}",
+            force[0].derivation
+        );
     }
 }
