@@ -260,3 +260,54 @@ end CurrentIntoInductor;
     assert_eq!(code, 2);
     assert!(err.contains("--model"), "{err}");
 }
+
+#[test]
+fn a_damper_with_a_free_end_carries_no_torque_and_the_model_simulates() {
+    // a half-built motor: the damper hangs on the rotor with its other flange free. A Modelica
+    // tool simulates it (the free flange's torque is 0, so is the damper's); the composer's
+    // "massless node" refusal hands it to the equation compiler
+    let file = tmp("dangling_damper.mo");
+    std::fs::write(
+        &file,
+        "model Dangle
+  Modelica.Electrical.Analog.Sources.ConstantVoltage source(V = 10);
+  Modelica.Electrical.Analog.Basic.Resistor resistor(R = 1.15);
+  Modelica.Electrical.Analog.Basic.Inductor inductor(L = 3.39e-3);
+  Modelica.Electrical.Analog.Basic.RotationalEMF emf(k = 0.056);
+  Modelica.Electrical.Analog.Basic.Ground ground;
+  Modelica.Mechanics.Rotational.Components.Inertia rotor(J = 3.88e-5);
+  Modelica.Mechanics.Rotational.Components.Damper damper(d = 3e-5);
+equation
+  connect(source.p, resistor.p);
+  connect(resistor.n, inductor.p);
+  connect(inductor.n, emf.p);
+  connect(emf.n, source.n);
+  connect(source.n, ground.p);
+  connect(emf.flange, rotor.flange_a);
+  connect(rotor.flange_b, damper.flange_a);
+end Dangle;
+",
+    )
+    .unwrap();
+    let (code, out, err) = cli(&[
+        "simulate",
+        "--model",
+        &file,
+        "--output",
+        "rotor.w,damper.tau",
+        "--t-end",
+        "1",
+        "--dt",
+        "0.01",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let last: Vec<f64> = out.lines().last().unwrap().split(',').map(|x| x.parse().unwrap()).collect();
+    // no friction: the free-shaft speed is V/k (the back EMF balances the source)
+    assert!((last[1] - 10.0 / 0.056).abs() <= 1e-6 * 178.6, "{last:?}");
+    assert!(
+        out.lines()
+            .skip(1)
+            .all(|l| l.split(',').nth(2) == Some("0.0") || l.split(',').nth(2) == Some("-0.0")),
+        "{out}"
+    );
+}

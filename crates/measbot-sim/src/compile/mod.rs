@@ -43,12 +43,20 @@ use std::sync::OnceLock;
 /// partial classes students extend, the lab's components), as Modelica text.
 pub const LIBRARY_SOURCE: &str = include_str!("msl_subset.mo");
 
-/// The library, parsed once (an error names the line of [`LIBRARY_SOURCE`]; its test parses it).
+/// The library, parsed once: [`LIBRARY_SOURCE`] and measbot's own package `Measbot`
+/// ([`crate::modelica::msl::MEASBOT_PACKAGE`]: the saturating inductor, the tan spring … that the
+/// workbench writes), so a file that uses them without carrying the package compiles too (an
+/// error names the line of the text it is in; its test parses both).
 pub fn library() -> Result<&'static StoredDefinition, CompileError> {
     static LIB: OnceLock<Result<StoredDefinition, CompileError>> = OnceLock::new();
-    LIB.get_or_init(|| parse(LIBRARY_SOURCE).map_err(|e| syntax_error(&e, "measbot's MSL subset")))
-        .as_ref()
-        .map_err(Clone::clone)
+    LIB.get_or_init(|| {
+        let mut lib = parse(LIBRARY_SOURCE).map_err(|e| syntax_error(&e, "measbot's MSL subset"))?;
+        let own = parse(crate::modelica::msl::MEASBOT_PACKAGE).map_err(|e| syntax_error(&e, "measbot's package Measbot"))?;
+        lib.classes.extend(own.classes);
+        Ok(lib)
+    })
+    .as_ref()
+    .map_err(Clone::clone)
 }
 
 fn syntax_error(e: &crate::modelica::ParseError, element: &str) -> CompileError {

@@ -361,9 +361,12 @@ impl CompiledModel {
         cx: EvalContext,
     ) -> Result<(), String> {
         let eqs = &self.structure.equations;
+        let residual = |z: f64, zd: &mut [Dual]| {
+            zd[u] = Dual::new(z, 1.0);
+            eqs[e].residual.eval(zd, ts, cx)
+        };
+        let mut r = residual(z[u], zd);
         for _ in 0..MAX_NEWTON {
-            zd[u] = Dual::new(z[u], 1.0);
-            let r = eqs[e].residual.eval(zd, ts, cx);
             if !r.v.is_finite() {
                 return Err(format!(
                     "{} is not finite when solved for {}",
@@ -380,8 +383,22 @@ impl CompiledModel {
                 ));
             }
             let step = r.v / r.d;
-            z[u] -= step;
-            if affine || step.abs() <= 1e-13 * (1.0 + z[u].abs()) {
+            if affine {
+                z[u] -= step;
+                return Ok(());
+            }
+            // damped Newton: halve the step until |residual| decreases (atan, tanh: a full
+            // step from a guess on the flat part overshoots further each time)
+            let mut scale = 1.0;
+            let mut next = residual(z[u] - step, zd);
+            // (a NaN residual is no decrease)
+            while next.v.abs().partial_cmp(&r.v.abs()) != Some(std::cmp::Ordering::Less) && scale > 1e-6 {
+                scale *= 0.5;
+                next = residual(z[u] - scale * step, zd);
+            }
+            z[u] -= scale * step;
+            r = next;
+            if (scale * step).abs() <= 1e-13 * (1.0 + z[u].abs()) || r.v == 0.0 {
                 return Ok(());
             }
         }
@@ -831,6 +848,8 @@ impl Dynamics for CompiledModel {
         let mut z = self.scratch.borrow_mut();
         match self.solve_blocks(x, u[0], false, &mut z) {
             Ok(()) => {
+                // the failure of a trial point the solver stepped back from is not the run's
+                *self.failure.borrow_mut() = None;
                 for (k, &s) in self.structure.states.iter().enumerate() {
                     dx[k] = self.structure.derivative[s].map_or(f64::NAN, |d| z[d]);
                 }
@@ -850,6 +869,7 @@ impl Dynamics for CompiledModel {
         let mut z = self.scratch.borrow_mut();
         match self.propagate(&xv, &xd, u[0].v, false, &mut z) {
             Ok(zd) => {
+                *self.failure.borrow_mut() = None;
                 for (k, &s) in self.structure.states.iter().enumerate() {
                     dx[k] = self.structure.derivative[s].map_or(Dual::new(f64::NAN, 0.0), |d| zd[d]);
                 }

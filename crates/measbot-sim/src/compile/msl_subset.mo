@@ -661,6 +661,9 @@ package Modelica "Modelica Standard Library 4.0.0 (the subset measbot compiles)"
         end PartialRelativeSensor;
       end Interfaces;
       package Components
+        model IdealGearR2T "Gearbox transforming rotational into translational motion"
+          extends Modelica.Mechanics.Rotational.Components.IdealGearR2T;
+        end IdealGearR2T;
         model Fixed "Fixed flange"
           parameter Modelica.Units.SI.Position s0 = 0 "Fixed offset position of housing";
           Interfaces.Flange_b flange;

@@ -33,6 +33,18 @@ fn the_library_parses_and_every_model_in_it_is_found() {
     ] {
         assert!(lib.find_class(path).is_some(), "{path}");
     }
+    // every class the workbench's palette writes compiles from text too (a file mixing them
+    // with the student's own classes goes through the compiler), but TransferFunction (arrays)
+    for class in crate::modelica::msl::CLASSES {
+        if class.path.ends_with("TransferFunction") {
+            continue;
+        }
+        assert!(
+            lib.find_class(class.path).is_some(),
+            "{} is not in the compiler's library",
+            class.path
+        );
+    }
 }
 
 /// Preparation 5 / exercise 5's way of writing a component: extends OnePort, one equation.
@@ -524,4 +536,60 @@ end Sat;";
     assert_eq!(c.states[0].reason, "its derivative appears in der(Phi) = 2 - 1.15*i (line 7)");
     assert_eq!(c.block_counts.get("nonlinear_scalar"), Some(&1), "{:?}", c.block_counts);
     assert!(c.to_text().contains("Index reduction: none needed"));
+}
+
+#[test]
+fn the_labs_nonlinear_inductor_runs_at_every_step_height_and_equals_its_chain_rule_form() {
+    // seed 001 S1 ex. 5 as the lab writes it (Φ = k1·atan(k2·i), dΦ/dt = k3·v), shaft locked:
+    // a trial step of the solver can ask for a flux beyond k1·π/2 (no current gives it); that
+    // evaluation fails, the solver steps back, and the run goes on (it used to stop "at t = 0")
+    let circuit = |inductor: &str| {
+        format!(
+            "model Locked
+  model Coil
+    extends Modelica.Electrical.Analog.Interfaces.OnePort;
+    parameter Real k1 = 3.39e-3, k2 = 1, k3 = 1;
+    Real Phi;
+  equation
+    {inductor}
+  end Coil;
+  parameter Real U = 10;
+  Modelica.Electrical.Analog.Sources.StepVoltage step(V = U, startTime = 0.1);
+  Modelica.Electrical.Analog.Basic.Resistor resistor(R = 1.15);
+  Coil coil;
+  Modelica.Electrical.Analog.Basic.Ground ground;
+equation
+  connect(step.p, resistor.p);
+  connect(resistor.n, coil.p);
+  connect(coil.n, step.n);
+  connect(step.n, ground.p);
+end Locked;"
+        )
+    };
+    let labs = circuit("Phi = k1*atan(k2*i);\n    der(Phi) = k3*v;");
+    let chain_rule = circuit("Phi = k1*atan(k2*i);\n    k3*v = k1*k2/(1 + (k2*i)^2)*der(i);");
+    for u in [1.0, 10.0, 60.0] {
+        let set = [("U".to_string(), u)];
+        let a = compile_source(&labs, None, &set).unwrap_or_else(|e| panic!("{e}"));
+        let b = compile_source(&chain_rule, None, &set).unwrap_or_else(|e| panic!("{e}"));
+        // the CLI's and the workbench's tolerances (at U = 60 V the coil is deep in saturation:
+        // dΦ/di = k1·k2/(1 + (k2·i)²) ≈ 1.3 µH, a time constant of about 1 µs)
+        let tol = SimSettings::new(0.2, 1e-3).tolerances;
+        let ra = a
+            .simulate(&["coil.i".into()], 0.2, 1e-3, Method::Auto, tol)
+            .unwrap_or_else(|e| panic!("U = {u}: {e}"));
+        let rb = b
+            .simulate(&["coil.i".into()], 0.2, 1e-3, Method::Auto, tol)
+            .unwrap_or_else(|e| panic!("U = {u}: {e}"));
+        let (ia, ib) = (channel(&ra, "coil.i"), channel(&rb, "coil.i"));
+        let last = ia[ia.len() - 1];
+        assert!(
+            (last - u / 1.15).abs() <= 1e-6 * u,
+            "U = {u}: i(0.2 s) = {last}, U/R = {}",
+            u / 1.15
+        );
+        for (k, (x, y)) in ia.iter().zip(ib).enumerate() {
+            assert!((x - y).abs() <= 1e-5 * (1.0 + y.abs()), "U = {u}, t = {}: {x} vs {y}", ra.times[k]);
+        }
+    }
 }

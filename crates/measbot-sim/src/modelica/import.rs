@@ -71,6 +71,9 @@ impl ImportError {
             "is not simulated",
             "is not supported yet",
             "only with its default",
+            // a flange or node without inertia: a DAE the compiler's index reduction solves
+            // (a free damper end carries no torque), as a Modelica tool does
+            "massless node",
         ]
         .iter()
         .any(|p| self.problem.contains(p))
