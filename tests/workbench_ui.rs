@@ -757,3 +757,40 @@ fn the_belt_gears_and_the_arms_weight_have_data_sheet_buttons() {
     h.run();
     support::snapshot::save(&mut h, "workbench_datasheet_buttons");
 }
+
+/// Task 6 as the student built it, by clicking the palette: twenty parts land around the view's
+/// centre, none on another's body, and "Fit" keeps their ports far enough apart to wire (a
+/// single row of twenty made them 3–4 px apart).
+#[test]
+fn clicked_parts_fill_the_space_around_the_view_centre_without_overlapping() {
+    let mut h = harness();
+    let classes = [
+        "Modelica.Mechanics.Rotational.Components.Inertia",
+        "Modelica.Mechanics.Rotational.Components.Damper",
+        "Modelica.Mechanics.Rotational.Components.Fixed",
+        "Modelica.Mechanics.Translational.Components.IdealGearR2T",
+        "Modelica.Mechanics.Translational.Components.Spring",
+    ];
+    for k in 0..20 {
+        h.get_by_label(classes[k % classes.len()]).click();
+        h.run();
+    }
+    let comps = h.state().workbench.doc().components();
+    assert_eq!(comps.len(), 20);
+    for (i, a) in comps.iter().enumerate() {
+        for b in &comps[i + 1..] {
+            let (ca, cb) = (a.placement.centre(), b.placement.centre());
+            let (ha, hb) = (a.placement.half_size(), b.placement.half_size());
+            let apart = (ca[0] - cb[0]).abs() >= ha[0] + hb[0] + measbot_sim::workbench::FREE_SPOT_GAP[0]
+                || (ca[1] - cb[1]).abs() >= ha[1] + hb[1] + measbot_sim::workbench::FREE_SPOT_GAP[1];
+            assert!(apart, "{} at {ca:?} and {} at {cb:?} overlap", a.name, b.name);
+        }
+    }
+    h.get_by_label("Fit").click();
+    h.run();
+    h.run();
+    // a 20-unit icon's two ports after the fit, on the screen
+    let zoom = h.state().workbench.view.zoom;
+    assert!(20.0 * zoom >= 25.0, "ports {:.1} px apart at zoom {zoom}", 20.0 * zoom);
+    support::snapshot::save(&mut h, "workbench_twenty_clicked_parts");
+}

@@ -416,16 +416,11 @@ fn palette_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
     }
 }
 
-/// A place for a clicked palette item: right of the rightmost component, on the view's row.
+/// A place for a clicked palette item: the free spot nearest the view's centre
+/// ([`measbot_sim::workbench::Document::free_spot`]), on the canvas's grid.
 fn free_spot(wb: &WorkbenchState) -> [f64; 2] {
-    let comps = wb.doc().components();
-    let x = comps.iter().map(|c| c.placement.centre()[0]).fold(f64::NEG_INFINITY, f64::max);
-    if x.is_finite() {
-        let y = comps.iter().map(|c| c.placement.centre()[1]).sum::<f64>() / comps.len() as f64;
-        [((x + 30.0) / GRID).round() * GRID, (y / GRID).round() * GRID]
-    } else {
-        [(wb.view.centre[0] / GRID).round() * GRID, (wb.view.centre[1] / GRID).round() * GRID]
-    }
+    let at = wb.doc().free_spot(wb.view.centre);
+    [(at[0] / GRID).round() * GRID, (at[1] / GRID).round() * GRID]
 }
 
 fn keyboard(ui: &mut egui::Ui, wb: &mut WorkbenchState) {

@@ -277,6 +277,38 @@ impl Document {
         name
     }
 
+    /// Where a part placed by a click goes: the free spot nearest `near` (the view's centre) on a
+    /// grid of [`FREE_SPOT_PITCH`], whose 20 × 20 body keeps [`FREE_SPOT_GAP`] clear of every
+    /// component's body (room for the lines between and the name above), so that parts placed
+    /// one after another fill the space around the centre in rows instead of one long row.
+    /// At equal distance the spot to the right, then the one below, is taken first.
+    pub fn free_spot(&self, near: [f64; 2]) -> [f64; 2] {
+        let bodies: Vec<([f64; 2], [f64; 2])> = self
+            .components()
+            .iter()
+            .map(|c| (c.placement.centre(), c.placement.half_size()))
+            .collect();
+        let half = Placement::at([0.0, 0.0]).half_size();
+        let [pitch_x, pitch_y] = FREE_SPOT_PITCH;
+        let [gap_x, gap_y] = FREE_SPOT_GAP;
+        let free = |at: [f64; 2]| {
+            bodies
+                .iter()
+                .all(|(c, h)| (at[0] - c[0]).abs() >= half[0] + h[0] + gap_x || (at[1] - c[1]).abs() >= half[1] + h[1] + gap_y)
+        };
+        let origin = [(near[0] / 10.0).round() * 10.0, (near[1] / 10.0).round() * 10.0];
+        // rings of grid spots around the centre, nearest first, until one is free
+        let reach = bodies.len() as i64 + 1;
+        let mut spots: Vec<(i64, i64)> = (-reach..=reach).flat_map(|i| (-reach..=reach).map(move |j| (i, j))).collect();
+        let distance = |(i, j): (i64, i64)| ((i as f64) * pitch_x).hypot((j as f64) * pitch_y);
+        spots.sort_by(|a, b| distance(*a).total_cmp(&distance(*b)).then(b.0.cmp(&a.0)).then(a.1.cmp(&b.1)));
+        spots
+            .into_iter()
+            .map(|(i, j)| [origin[0] + i as f64 * pitch_x, origin[1] + j as f64 * pitch_y])
+            .find(|at| free(*at))
+            .unwrap_or(origin)
+    }
+
     /// Places a new instance of model `model` of the file (a subsystem made earlier).
     pub fn add_instance(&mut self, model: &str, at: [f64; 2]) -> Result<String, EditError> {
         if model == self.class || self.file.find_class(model).is_none_or(|c| c.kind != ClassKind::Model) {
@@ -1207,6 +1239,13 @@ impl Document {
         Ok(instance.to_string())
     }
 }
+
+/// The grid [diagram units, x and y] of [`Document::free_spot`]: a 20 × 20 part and its gap.
+pub const FREE_SPOT_PITCH: [f64; 2] = [40.0, 40.0];
+/// The room [diagram units, x and y] [`Document::free_spot`] keeps between a new part's body
+/// and the others': for the lines between them and the names above them (`idealGearR2T2` is
+/// about 25 units wide).
+pub const FREE_SPOT_GAP: [f64; 2] = [20.0, 20.0];
 
 /// The experiments the workbench simulates live: 0 < interval ≤ stop ≤ 10⁴ s and at most 10⁶
 /// samples (an opened file asking for more is not simulated until they are changed).

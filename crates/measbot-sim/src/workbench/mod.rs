@@ -46,7 +46,7 @@ mod tests;
 
 pub use check::{Check, Finding, Severity};
 pub use document::{orthogonal_route, Document, EditError, Kind, ParamView, Placed, PortView, Wire};
-pub use edit::{check_experiment, PORT_PICK_RADIUS};
+pub use edit::{check_experiment, FREE_SPOT_GAP, FREE_SPOT_PITCH, PORT_PICK_RADIUS};
 pub use history::{Editor, UNDO_DEPTH};
 pub use placement::{Placement, ICON_HALF};
 pub use run::{
