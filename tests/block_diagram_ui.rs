@@ -151,7 +151,7 @@ fn the_motor_wired_from_blocks_has_the_component_models_poles() {
     }
     // both poles are on screen as poles, in ms, with how they differ from the lab's τe and τm
     for tau in &ours {
-        let shown = format!("pole λ = −1/τ, τ = {} ms", measbot_sim::params::fmt_num(tau * 1e3));
+        let shown = format!("1/|pole| = {} ms (not the lab's τ)", measbot_sim::params::fmt_num(tau * 1e3));
         assert!(h.query_by_label_contains(&shown).is_some(), "{shown} shown");
     }
     assert!(h.query_by_label_contains("so neither pole is the lab's τe or τm").is_some());

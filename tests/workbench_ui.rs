@@ -99,8 +99,11 @@ fn a_motor_built_by_dragging_has_tau_e_equal_to_l_over_r() {
         taus[0],
         L_H / R_OHM
     );
-    // the time constant is on screen, in ms
-    let shown = format!("τ = {} ms", measbot_sim::params::fmt_num(L_H / R_OHM * 1e3));
+    // the pole is on screen, in ms, as what it is
+    let shown = format!(
+        "1/|pole| = {} ms (not the lab's τ)",
+        measbot_sim::params::fmt_num(L_H / R_OHM * 1e3)
+    );
     assert!(h.query_by_label_contains(&shown).is_some(), "{shown} shown");
     // and the saved file is Modelica that opens as the same model
     let text = h.state().workbench.text();
@@ -793,4 +796,48 @@ fn clicked_parts_fill_the_space_around_the_view_centre_without_overlapping() {
     let zoom = h.state().workbench.view.zoom;
     assert!(20.0 * zoom >= 25.0, "ports {:.1} px apart at zoom {zoom}", 20.0 * zoom);
     support::snapshot::save(&mut h, "workbench_twenty_clicked_parts");
+}
+
+/// Task 1 on the free shaft: the speed's 63.2 % time (the lab's τm) is shown first and large,
+/// the poles after it as 1/|pole| "not the lab's τ" — 9.93 ms read as a pole τ matched the data
+/// sheet's 10.2 ms by accident while τm is 14.8 ms.
+#[test]
+fn the_free_shafts_tau_m_is_shown_before_the_poles_which_are_not_the_labs_tau() {
+    let mut h = harness();
+    build_locked_motor(&mut h);
+    // the data sheet's motor (Task 1)
+    for (component, button) in [("inertia", "J_m = "), ("rotationalEMF", "k_τ = ")] {
+        select(&mut h, component);
+        h.get_by_label_contains(button).click();
+        h.run();
+    }
+    let plotted = h.state().workbench.shown_variables();
+    assert!(plotted.iter().any(|v| v == "inertia.w"), "the speed is plotted: {plotted:?}");
+    h.get_by_label("free shaft (no load)").click();
+    h.run();
+    h.run();
+    let wb = &h.state().workbench;
+    let run = wb.shown_run().expect("the free shaft ran");
+    let (symbol, step) = run
+        .lab_time_constant(measbot_sim::workbench::ShaftTest::FreeShaft)
+        .expect("the speed's step");
+    assert_eq!((symbol, step.variable.as_str()), ("τm", "inertia.w"));
+    let tm = step.t63_s.expect("a 63.2 % time");
+    // under the experiment switch and in the check panel: τm above the poles, and larger
+    let big = format!("τm = {} ms", measbot_sim::params::fmt_num(tm * 1e3));
+    let taus: Vec<egui::Rect> = h.get_all_by_label_contains(&big).map(|n| n.rect()).collect();
+    let poles: Vec<egui::Rect> = h.get_all_by_label_contains("1/|pole| = ").map(|n| n.rect()).collect();
+    assert_eq!(taus.len(), 2, "{big} under the switch and in the check panel");
+    for tau_m in taus {
+        let pole = poles
+            .iter()
+            .filter(|p| p.x_range().intersects(tau_m.x_range()))
+            .min_by(|a, b| a.top().total_cmp(&b.top()))
+            .expect("the poles beside it, as 1/|pole|");
+        assert!(tau_m.top() < pole.top(), "τm at {tau_m:?}, the first pole at {pole:?}");
+        assert!(tau_m.height() > pole.height(), "τm is larger than a pole: {tau_m:?} vs {pole:?}");
+    }
+    assert!(h.query_by_label_contains("pole λ = −1/τ").is_none(), "no pole is called τ");
+    h.run();
+    support::snapshot::save(&mut h, "workbench_free_shaft_tau_m");
 }

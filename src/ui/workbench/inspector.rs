@@ -3,7 +3,7 @@
 
 use crate::workbench::{Change, WorkbenchState};
 use measbot_sim::params::fmt_num;
-use measbot_sim::workbench::{datasheet, Kind, Severity};
+use measbot_sim::workbench::{datasheet, Kind, Severity, ShaftTest};
 
 /// The selected component's panel, or a hint.
 pub fn selection_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
@@ -417,25 +417,29 @@ pub fn check_ui(ui: &mut egui::Ui, wb: &WorkbenchState) {
             ui.add(egui::Label::new(egui::RichText::new(&s.reason).small().weak()).wrap());
         }
     }
+    if let Some(run) = wb.shown_run() {
+        ui.separator();
+        time_constants_ui(ui, wb.shaft_test, run);
+    }
     if let Some(run) = &wb.run {
         ui.separator();
-        ui.label(
-            egui::RichText::new(if wb.stale {
-                "Poles of the linearised model (stale: of the last good model)"
-            } else {
-                "Poles of the linearised model"
-            })
-            .strong(),
-        );
+        // secondary: the poles are not the lab's τe and τm, the 63.2 % times above are; of the
+        // experiment shown, as those are
+        let (poles, of) = match wb.shown_run() {
+            Some(shown) if wb.shaft_test != ShaftTest::AsBuilt => (&shown.poles, format!(" of the {} experiment", wb.shaft_test.label())),
+            _ => (&run.poles, String::new()),
+        };
+        let stale = if wb.stale { "; stale: of the last good model" } else { "" };
+        ui.add(egui::Label::new(format!("Poles of the linearised model{of}, 1/|pole| (not the lab's τ{stale})")).wrap());
         // how poles differ from Task 1's τe and τm: for the motor measbot maps, not a model of equations
         if c.compiled.is_none() {
             ui.add(egui::Label::new(egui::RichText::new(measbot_sim::workbench::POLES_VS_LAB).small().weak()).wrap());
         }
-        if run.poles.is_empty() {
+        if poles.is_empty() {
             ui.weak("no dynamic state");
         }
-        for p in &run.poles {
-            ui.label(p.describe());
+        for p in poles {
+            ui.add(egui::Label::new(egui::RichText::new(p.describe()).small()).wrap());
         }
         ui.separator();
         ui.label(egui::RichText::new("Data-sheet limits that apply (Task 9)").strong())
@@ -467,5 +471,68 @@ pub fn check_ui(ui: &mut egui::Ui, wb: &WorkbenchState) {
             ui.weak(format!("State space: {e}"));
         }
         _ => {}
+    }
+}
+
+/// A time in ms below a second, else in s (`14.800393 ms`, `1.2 s`).
+fn time_text(t_s: f64) -> String {
+    if t_s < 1.0 {
+        format!("{} ms", fmt_num(t_s * 1e3))
+    } else {
+        format!("{} s", fmt_num(t_s))
+    }
+}
+
+/// The time constants as the lab (Task 1) defines them, first and large: the 63.2 % time of
+/// the experiment's current (τe, shaft held) or speed (τm, shaft free), then the 63.2 % times of
+/// the other plotted steps of `run`, the run of experiment `test`.
+fn time_constants_ui(ui: &mut egui::Ui, test: ShaftTest, run: &measbot_sim::workbench::WorkbenchRun) {
+    ui.label(egui::RichText::new("Time constants: 63.2 % times of the step responses").strong());
+    let lab = run.lab_time_constant(test);
+    if let Some((symbol, s, t63)) = lab.and_then(|(symbol, s)| s.t63_s.map(|t63| (symbol, s, t63))) {
+        ui.label(egui::RichText::new(format!("{symbol} = {}", time_text(t63))).size(20.0).strong())
+            .on_hover_text(measbot_sim::workbench::POLES_VS_LAB);
+        if !s.settled {
+            ui.colored_label(
+                ui.visuals().warn_fg_color,
+                format!("{} is not at rest at the end of the run: run longer for {symbol}", s.variable),
+            );
+        }
+        ui.add(
+            egui::Label::new(
+                egui::RichText::new(format!(
+                    "the lab's {symbol}: the 63.2 % time of {} in the {} experiment",
+                    s.variable,
+                    test.label()
+                ))
+                .small(),
+            )
+            .wrap(),
+        );
+    }
+    let others: Vec<&measbot_sim::workbench::StepReadout> = run
+        .steps
+        .iter()
+        .filter(|s| s.t63_s.is_some() && s.settled && lab.is_none_or(|(_, l)| l.variable != s.variable))
+        .collect();
+    for s in &others {
+        if let Some(t63) = s.t63_s {
+            ui.label(egui::RichText::new(format!("63.2 % time of {}: {}", s.variable, time_text(t63))).strong());
+        }
+    }
+    if lab.is_none() && others.is_empty() {
+        ui.weak("no settled step response among the plotted variables: plot the current (τe) or the speed (τm), or run longer");
+    }
+    if test == ShaftTest::AsBuilt {
+        ui.add(
+            egui::Label::new(
+                egui::RichText::new(
+                    "the lab's τe is the current's 63.2 % time with the shaft held, τm the speed's with the shaft free: choose the locked-rotor or free-shaft experiment under the diagram",
+                )
+                .small()
+                .weak(),
+            )
+            .wrap(),
+        );
     }
 }

@@ -191,9 +191,45 @@ fn shaft_test_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
     );
     match &wb.shaft_run {
         Some((_, Ok(run))) => {
+            // the lab's τ first and large; the poles after it, small, as what they are
+            match run
+                .lab_time_constant(wb.shaft_test)
+                .and_then(|(symbol, s)| s.t63_s.map(|t63| (symbol, s, t63)))
+            {
+                Some((symbol, s, t63)) => {
+                    let unsettled = if s.settled {
+                        ""
+                    } else {
+                        " — not at rest at the end of the run: run longer"
+                    };
+                    ui.label(
+                        egui::RichText::new(format!(
+                            "{symbol} = {} ms (the 63.2 % time of {}, the lab's {symbol}){unsettled}",
+                            fmt_num(t63 * 1e3),
+                            s.variable
+                        ))
+                        .size(16.0)
+                        .strong(),
+                    );
+                }
+                None => {
+                    let (symbol, unit) = wb.shaft_test.lab_time_constant().unwrap_or(("τ", ""));
+                    ui.weak(format!("plot a variable in {unit} to read {symbol} (its 63.2 % time)"));
+                }
+            }
             let poles: Vec<String> = run.poles.iter().map(|p| p.describe()).collect();
-            ui.add(egui::Label::new(egui::RichText::new(format!("poles of this experiment: {}", poles.join("; "))).small()).wrap())
-                .on_hover_text(POLES_VS_LAB);
+            ui.add(
+                egui::Label::new(
+                    egui::RichText::new(format!(
+                        "poles of this experiment, 1/|pole| (not the lab's τ): {}",
+                        poles.join("; ")
+                    ))
+                    .small()
+                    .weak(),
+                )
+                .wrap(),
+            )
+            .on_hover_text(POLES_VS_LAB);
         }
         Some((_, Err(e))) => {
             ui.add(egui::Label::new(egui::RichText::new(e).color(ui.visuals().error_fg_color)).wrap());

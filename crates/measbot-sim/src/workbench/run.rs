@@ -38,16 +38,15 @@ impl Pole {
         (self.im > 0.0).then(|| -self.re / self.re.hypot(self.im))
     }
 
-    /// The pole in words: `pole λ = −1/τ, τ = 2.83 ms (λ = −353 1/s)`, `pole pair f = 18.6 Hz,
-    /// ζ = 0.017 (…)`, `pole λ = 3.2 1/s (unstable)`.
+    /// The pole in words: `pole λ = −353 1/s: 1/|pole| = 2.83 ms (not the lab's τ)`, `pole pair
+    /// f = 18.6 Hz, ζ = 0.017 (…)`, `pole λ = 3.2 1/s (unstable)`. A real pole's 1/|λ| is named
+    /// as what it is: with the shaft free neither pole is the lab's τe or τm (the 63.2 % times
+    /// of [`StepReadout`]; see [`POLES_VS_LAB`]).
     pub fn describe(&self) -> String {
         let n = crate::params::fmt_num;
         if let Some(tau) = self.time_constant_s() {
-            if tau < 1.0 {
-                format!("pole λ = −1/τ, τ = {} ms (λ = {} 1/s)", n(tau * 1e3), n(self.re))
-            } else {
-                format!("pole λ = −1/τ, τ = {} s (λ = {} 1/s)", n(tau), n(self.re))
-            }
+            let (value, unit) = if tau < 1.0 { (tau * 1e3, "ms") } else { (tau, "s") };
+            format!("pole λ = {} 1/s: 1/|pole| = {} {unit} (not the lab's τ)", n(self.re), n(value))
         } else if let (Some(f), Some(z)) = (self.frequency_hz(), self.damping_ratio()) {
             format!("pole pair f = {} Hz, ζ = {} (λ = {} ± {}i 1/s)", n(f), n(z), n(self.re), n(self.im))
         } else if self.re == 0.0 {
@@ -141,6 +140,15 @@ pub struct WorkbenchRun {
     pub limits: Vec<(String, LimitCheck)>,
     /// The step response of each plotted variable, in the order of `simulation.channels`.
     pub steps: Vec<StepReadout>,
+}
+
+impl WorkbenchRun {
+    /// The step readout of experiment `test`'s lab time constant: the first plotted variable of
+    /// its unit (the current for τe, the speed for τm) that has a 63.2 % time, with the symbol.
+    pub fn lab_time_constant(&self, test: ShaftTest) -> Option<(&'static str, &StepReadout)> {
+        let (symbol, unit) = test.lab_time_constant()?;
+        self.steps.iter().find(|s| s.unit == unit && s.t63_s.is_some()).map(|s| (symbol, s))
+    }
 }
 
 /// How the poles differ from the lab's time constants, for the poles' heading.
@@ -299,6 +307,17 @@ impl ShaftTest {
             ShaftTest::AsBuilt => "as built",
             ShaftTest::LockedRotor => "locked rotor (shaft held)",
             ShaftTest::FreeShaft => "free shaft (no load)",
+        }
+    }
+
+    /// The lab's time constant this experiment measures, as the 63.2 % time of a variable of
+    /// which unit: the shaft held, τe of the current [A]; the shaft free, τm of the speed
+    /// [rad/s]; as built, none.
+    pub fn lab_time_constant(self) -> Option<(&'static str, &'static str)> {
+        match self {
+            ShaftTest::AsBuilt => None,
+            ShaftTest::LockedRotor => Some(("τe", "A")),
+            ShaftTest::FreeShaft => Some(("τm", "rad/s")),
         }
     }
 
