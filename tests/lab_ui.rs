@@ -287,3 +287,58 @@ fn preparation_4_shows_what_b_m_does_and_computes_it_from_two_points() {
     let html = h.state().report_html();
     assert!(html.contains("Your b_m from two points of the constant-current line") && html.contains("What the assumed b_m does"));
 }
+
+/// The Lab's figures carry their legends above the plot, as the exported SVG does: in the
+/// spring-law plot (001 S2 Ex. 6a) the legend sat on the tan branch, in Preparation 4's b_m plot
+/// on the τm curve.
+#[test]
+fn the_lab_figures_legends_sit_above_the_plot_not_on_the_curves() {
+    let mut state = AppState::new(Scenario::RobotCurrentStep);
+    state.mode = Mode::Lab;
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1440.0, 900.0))
+        .with_max_steps(64)
+        .wgpu()
+        .build_ui_state(|ui, state: &mut AppState| measbot::ui::show(ui, state), state);
+    h.run();
+    for (step, figure, entries) in [
+        (
+            "001 S2 Ex. 6a — Linear against nonlinear spring",
+            "figure the spring laws",
+            &["tan law, eq. (2)", "linear F = K·δ"][..],
+        ),
+        (
+            "Preparation 4 · 001 S1 Prep. 4 — The motor's constants",
+            "figure what the assumed b_m does",
+            &[][..],
+        ),
+    ] {
+        open_step(&mut h, step);
+        h.get_by_label(figure).scroll_to_me();
+        h.run();
+        let plot = h.get_by_label(figure).rect();
+        let names: Vec<String> = if entries.is_empty() {
+            // every series of the b_m sweep
+            let params = h.state().run.params.clone();
+            let points = h.state_mut().lab.friction_sweep(&params).clone().expect("the sweep");
+            let assumed = params.get(measbot_sim::params::ParamKey::MotorFriction);
+            measbot_sim::lab::friction::sweep_figure(&points, assumed)
+                .series
+                .iter()
+                .map(|s| s.name.clone())
+                .collect()
+        } else {
+            entries.iter().map(|e| e.to_string()).collect()
+        };
+        assert!(!names.is_empty());
+        for name in &names {
+            let entry = h.get_by_label(name).rect();
+            assert!(
+                entry.bottom() <= plot.top() && entry.bottom() >= plot.top() - 120.0,
+                "{step}: '{name}' at {entry:?} is not above the plot {plot:?}"
+            );
+        }
+        support::snapshot::save(&mut h, &figure.replace(' ', "_"));
+        open_step(&mut h, step);
+    }
+}

@@ -95,9 +95,13 @@ pub fn figure_buttons(ui: &mut egui::Ui, what: &str, marked: bool) -> Option<Fig
     action
 }
 
+/// The fill of a figure's spans (the regions it marks).
+const SPAN_FILL: Color32 = Color32::from_rgba_unmultiplied_const(120, 200, 120, 40);
+
 /// Draws a report [`Figure`] as an egui plot (what is drawn is what exports: the Lab's law plots,
 /// the distance sweep), its title, and its export buttons and report mark above it; `what` names
-/// it in the buttons' labels.
+/// it in the buttons' labels and the plot is `figure <what>`. The legend is a row above the
+/// plot, as in the exported SVG, so that it hides no curve.
 pub fn figure_ui(ui: &mut egui::Ui, state: &mut AppState, key: &str, what: &str, figure: &figure::Figure, height: f32) {
     ui.label(egui::RichText::new(&figure.title).small());
     ui.horizontal(|ui| {
@@ -106,20 +110,29 @@ pub fn figure_ui(ui: &mut egui::Ui, state: &mut AppState, key: &str, what: &str,
         }
     });
     let colour = |c: [u8; 3]| egui::Color32::from_rgb(c[0], c[1], c[2]);
+    ui.horizontal_wrapped(|ui| {
+        for series in &figure.series {
+            legend_entry(ui, colour(series.colour), series.dash != figure::Dash::Solid, &series.name);
+        }
+        for span in &figure.spans {
+            let (rect, _) = ui.allocate_exact_size(egui::vec2(22.0, 12.0), egui::Sense::hover());
+            ui.painter().rect_filled(rect, 0.0, SPAN_FILL);
+            ui.label(egui::RichText::new(&span.label).small());
+        }
+    });
     let mut plot = Plot::new(key)
         .height(height)
-        .legend(egui_plot::Legend::default().position(egui_plot::Corner::RightBottom))
         .x_axis_label(figure.x.label())
         .y_axis_label(figure.y.label())
         .allow_scroll(false);
     if let Some((lo, hi)) = figure.x.range {
         plot = plot.include_x(lo).include_x(hi);
     }
-    plot.show(ui, |p| {
+    let resp = plot.show(ui, |p| {
         for span in &figure.spans {
             p.span(
                 egui_plot::Span::new(span.label.clone(), span.from..=span.to)
-                    .fill(egui::Color32::from_rgba_unmultiplied(120, 200, 120, 40))
+                    .fill(SPAN_FILL)
                     .border_width(1.0),
             );
         }
@@ -144,6 +157,9 @@ pub fn figure_ui(ui: &mut egui::Ui, state: &mut AppState, key: &str, what: &str,
             }
         }
     });
+    let label = format!("figure {what}");
+    resp.response
+        .widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::Image, true, &label));
 }
 
 /// Draws the channel picker and the plots.
