@@ -23,6 +23,8 @@ use crate::scenario::Channel;
 use crate::solve::{self, Dynamics, Method, Tolerances, N_INPUTS};
 use nalgebra::{DMatrix, DVector};
 use std::cell::RefCell;
+
+mod linear;
 use std::collections::{BTreeSet, HashMap};
 
 /// Newton iterations per block before giving up.
@@ -633,7 +635,10 @@ impl CompiledModel {
         }
         *self.failure.borrow_mut() = None;
         let sim_err = |time: f64, reason: String| CompileError::whole(self.class.clone(), Problem::Simulation { time, reason });
-        let samples = if self.whens.is_empty() {
+        let samples = if matches!(method, Method::Auto | Method::ExactZoh) && self.is_affine() {
+            solve::check_horizon(t_end, dt).map_err(|e| sim_err(f64::NAN, e.to_string()))?;
+            self.exact_zoh(&self.x0, t_end, dt).map_err(|r| sim_err(f64::NAN, r))?
+        } else if self.whens.is_empty() {
             solve::integrate(self, &self.x0, t_end, dt, method, tol).map_err(|e| sim_err(f64::NAN, e.to_string()))?
         } else {
             let mut run = EventRun {

@@ -593,3 +593,58 @@ end Locked;"
         }
     }
 }
+
+#[test]
+fn every_exported_scenario_compiled_from_its_equations_equals_the_composer() {
+    // the same exported file two ways: measbot's importer + composer (the elements it knows by
+    // name) and the equation compiler (every class from its Modelica text: msl_subset.mo and
+    // package Measbot), both on their exact ZOH path where linear, on every state the compiler
+    // chose; 1e-9 of each variable's range
+    let settings = SimSettings::new(0.5, 1e-3);
+    let mut compared = Vec::new();
+    for &scenario in crate::scenario::Scenario::ALL {
+        let run = crate::scenario::Run::new(scenario);
+        let text = match crate::modelica::export_run(&run) {
+            Ok(t) => t,
+            // the distance measurement's contact logic is not exported (its when-clauses: issue 19)
+            Err(e) if scenario == crate::scenario::Scenario::RobotDistanceMeasurement => {
+                assert!(e.to_string().contains("state events"), "{e}");
+                continue;
+            }
+            Err(e) => panic!("{scenario:?}: {e}"),
+        };
+        let imported = import(&text, None).unwrap_or_else(|e| panic!("{scenario:?}: {e}"));
+        let compiled = compile_source(&text, Some(&imported.class), &[]).unwrap_or_else(|e| panic!("{scenario:?}: {e}"));
+        let outputs: Vec<String> = compiled.state_names().into_iter().filter(|s| s != "time").collect();
+        let b = compiled
+            .simulate(&outputs, settings.t_end, settings.dt, Method::Auto, settings.tolerances)
+            .unwrap_or_else(|e| panic!("{scenario:?}: {e}"));
+        // the composer reads a saturating inductor's and a PI controller's states by other names
+        let Ok(a) = imported.simulate(&outputs, settings) else {
+            assert!(
+                matches!(
+                    scenario,
+                    crate::scenario::Scenario::MotorNonlinearInductor | crate::scenario::Scenario::RobotCurrentController
+                ),
+                "{scenario:?}: the composer cannot sample {outputs:?}"
+            );
+            continue;
+        };
+        if compiled.is_affine() {
+            assert!(b.method.starts_with("exact-zoh"), "{scenario:?}: {}", b.method);
+        }
+        for (ca, cb) in a.channels.iter().zip(&b.channels) {
+            let range = ca.values.iter().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-12);
+            for (k, (x, y)) in ca.values.iter().zip(&cb.values).enumerate() {
+                assert!(
+                    (x - y).abs() <= 1e-9 * range,
+                    "{scenario:?}: {} at t = {}: composer {x}, compiled {y}",
+                    ca.name,
+                    a.times[k]
+                );
+            }
+        }
+        compared.push(scenario);
+    }
+    assert!(compared.len() >= 7, "{compared:?}");
+}
