@@ -67,6 +67,27 @@ pub enum Problem {
         /// The parameters on the cycle.
         cycle: Vec<String>,
     },
+    /// Two elements of one class (its own or inherited) with the same name.
+    Duplicate {
+        /// The name declared twice.
+        name: String,
+        /// The line of its first declaration (in the file, or in measbot's MSL subset for an
+        /// inherited one).
+        first_line: usize,
+    },
+    /// A class that contains an instance of itself (directly or through other classes): the
+    /// model would be infinite.
+    Recursive {
+        /// The classes from the first one to its instance inside (the first one again last).
+        chain: Vec<String>,
+    },
+    /// Nesting beyond a budget of the compiler (instances in instances, extends of extends).
+    TooDeep {
+        /// What is nested.
+        what: String,
+        /// The most levels allowed.
+        limit: usize,
+    },
     /// Two connectors that cannot be connected.
     BadConnect {
         /// Why.
@@ -164,6 +185,16 @@ impl fmt::Display for Problem {
             Problem::Unsupported { construct } => write!(f, "{construct} not compiled by measbot yet"),
             Problem::NotEvaluable { reason } => write!(f, "{reason}"),
             Problem::ParameterCycle { cycle } => write!(f, "parameters depend on each other in a cycle: {}", cycle.join(" → ")),
+            Problem::Duplicate { name, first_line } => {
+                write!(f, "'{name}' is declared twice (first on line {first_line}): every element of a class needs its own name")
+            }
+            Problem::Recursive { chain } => write!(
+                f,
+                "the class {} contains an instance of itself ({}): the model would be infinite",
+                chain.first().map_or("", String::as_str),
+                chain.join(" → ")
+            ),
+            Problem::TooDeep { what, limit } => write!(f, "{what} nested more than {limit} levels deep"),
             Problem::BadConnect { reason } => write!(f, "{reason}"),
             Problem::UnbalancedIf { counts } => write!(
                 f,

@@ -338,7 +338,13 @@ struct Flattener<'a> {
     attributes: Vec<(usize, Mod)>,
     notes: Vec<String>,
     whens: Vec<FlatWhen>,
+    /// The classes of the instances being elaborated, outermost first (a class that contains
+    /// itself would be infinite).
+    nesting: Vec<String>,
 }
+
+/// The deepest nesting of instances (a motor in a drive in a robot is 3).
+const MAX_NESTING: usize = 32;
 
 /// Flattens class `class` (full path; `None`: the file's last model) of `file`, with
 /// measbot's MSL subset `library`, and the parameter overrides `sets` (flattened paths).
@@ -404,6 +410,7 @@ pub fn flatten(
         attributes: Vec::new(),
         notes: Vec::new(),
         whens: Vec::new(),
+        nesting: Vec::new(),
     };
     f.instances.insert(String::new());
     f.elaborate("", &path, def, &Mod::default(), def.pos)?;
@@ -620,7 +627,42 @@ impl<'a> Flattener<'a> {
                 },
             ));
         }
+        if let Some(k) = self.nesting.iter().position(|c| c == path) {
+            let mut chain = self.nesting[k..].to_vec();
+            chain.push(path.to_string());
+            return Err(CompileError::at(pos, prefix, Problem::Recursive { chain }));
+        }
+        if self.nesting.len() >= MAX_NESTING {
+            return Err(CompileError::at(
+                pos,
+                prefix,
+                Problem::TooDeep {
+                    what: "components within components".into(),
+                    limit: MAX_NESTING,
+                },
+            ));
+        }
+        self.nesting.push(path.to_string());
+        let elaborated = self.elaborate_body(prefix, path, def, outer, pos);
+        self.nesting.pop();
+        elaborated
+    }
+
+    /// [`Self::elaborate`] once the nesting is checked.
+    fn elaborate_body(&mut self, prefix: &str, path: &str, def: &'a ClassDef, outer: &Mod, pos: Pos) -> Result<(), CompileError> {
         let (elements, equations) = self.collect(path, def, 0)?;
+        for (k, c) in elements.iter().enumerate() {
+            if let Some(first) = elements[..k].iter().find(|d| d.decl.name == c.decl.name) {
+                return Err(CompileError::at(
+                    c.decl.pos,
+                    join(prefix, &c.decl.name),
+                    Problem::Duplicate {
+                        name: c.decl.name.clone(),
+                        first_line: first.decl.pos.line,
+                    },
+                ));
+            }
+        }
         for key in outer.subs.keys() {
             if !elements.iter().any(|c| &c.decl.name == key) {
                 return Err(CompileError::at(
