@@ -183,10 +183,11 @@ fn alias_pass(vars: &mut [FlatVar], equations: &mut Vec<FlatEq>, differentiated:
         }
         roots.retain(|(_, a)| *a != 0.0);
         match roots.as_slice() {
-            [(x, a)] if !differentiated[*x] => {
+            // (not when the value is no number: the equation is kept and named when solved)
+            [(x, a)] if !differentiated[*x] && (-k / a).is_finite() => {
                 aliases[*x] = Alias::Constant(-k / a);
             }
-            [(x, a), (y, b)] => {
+            [(x, a), (y, b)] if [a / b, b / a].iter().all(|r| r.is_finite() && *r != 0.0) && (k / a).is_finite() && (k / b).is_finite() => {
                 // keep the one that should rather be a state; eliminate the other
                 let priority = |v: usize| {
                     (
@@ -331,6 +332,16 @@ fn time_derivative(e: &FExpr, der_of: &mut dyn FnMut(usize) -> usize) -> FExpr {
             b(time_derivative(otherwise, der_of)),
         ),
     }
+}
+
+/// The most expression nodes index reduction may create (differentiating an equation again
+/// and again, as a structurally singular model would have it, grows them exponentially).
+const MAX_DIFFERENTIATED_NODES: usize = 200_000;
+
+fn node_count(e: &FExpr) -> usize {
+    let mut n = 0;
+    e.visit(&mut |_| n += 1);
+    n
 }
 
 /// The variables an equation reads.
@@ -502,6 +513,8 @@ pub fn analyse(flat: &Flat) -> Result<Structure, CompileError> {
     // that balances) would be differentiated without end: a bound on the differentiations
     let max_equations = 4 * original + 64;
     let max_rounds = 2 * vars.len() + 8;
+    // and on their size: each differentiation of a product doubles it or more
+    let mut differentiated_nodes = 0usize;
     for k in 0..original {
         let mut i = k;
         while let Some(d) = eq_derivative[i] {
@@ -553,6 +566,16 @@ pub fn analyse(flat: &Flat) -> Result<Structure, CompileError> {
                     new_der(k, &mut vars, &mut derivative, &mut aliases)
                 };
                 let residual = time_derivative(&eq.residual, &mut der_of);
+                differentiated_nodes += node_count(&residual);
+                if differentiated_nodes > MAX_DIFFERENTIATED_NODES {
+                    // named as written: the equations and variables before differentiation
+                    let mut eqs: Vec<usize> = colored_e.iter().map(|&e| undifferentiated(&eq_derivative, e)).collect();
+                    eqs.dedup();
+                    let mut vs: Vec<usize> = colored_v.iter().map(|&v| integral(&derivative, v)).collect();
+                    vs.sort();
+                    vs.dedup();
+                    return Err(singular(&equations, &eqs, &vars, &vs));
+                }
                 assign.resize(vars.len(), None);
                 let new = FlatEq {
                     residual,
@@ -655,6 +678,22 @@ pub fn analyse(flat: &Flat) -> Result<Structure, CompileError> {
         initial,
         index_reduction,
     })
+}
+
+/// The equation `e` is a derivative of (through every differentiation).
+fn undifferentiated(eq_derivative: &[Option<usize>], mut e: usize) -> usize {
+    while let Some(p) = eq_derivative.iter().position(|d| *d == Some(e)) {
+        e = p;
+    }
+    e
+}
+
+/// The variable `v` is a derivative of (through every order).
+fn integral(derivative: &[Option<usize>], mut v: usize) -> usize {
+    while let Some(p) = derivative.iter().position(|d| *d == Some(v)) {
+        v = p;
+    }
+    v
 }
 
 fn is_derivative(derivative: &[Option<usize>], v: usize) -> bool {
