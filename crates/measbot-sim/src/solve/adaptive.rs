@@ -12,6 +12,11 @@ use web_time::Instant;
 /// Most steps one segment may take before the run is declared too stiff or too long.
 pub const MAX_STEPS_PER_SEGMENT: usize = 5_000_000;
 
+/// Most steps in a row shorter than 1e-12 of the segment's end time before the run is declared
+/// stalled (a solution that blows up: the steps shrink to nothing, and the step budget above
+/// would take seconds to run out).
+pub const MAX_TINY_STEPS: usize = 1_000;
+
 fn ds_err(e: diffsol::DiffsolError) -> SimError {
     SimError::solve_failed(SolveStage::Simulation, format!("solver: {e}"))
 }
@@ -240,11 +245,22 @@ where
     };
     let mut t_prev = t0;
     let mut ended_at_event = None;
+    let tiny = 1e-12 * t1.abs().max(f64::MIN_POSITIVE);
+    let mut tiny_steps = 0;
     loop {
         let reason = solver
             .step()
             .map_err(|e| SimError::simulation_failed_at(solver.state().t, format!("solver stopped: {e}")))?;
         let t = solver.state().t;
+        tiny_steps = if (t - t_prev).abs() < tiny { tiny_steps + 1 } else { 0 };
+        if tiny_steps > MAX_TINY_STEPS {
+            return Err(SimError::simulation_failed_at(
+                t,
+                format!(
+                    "solver stopped: {MAX_TINY_STEPS} steps in a row shorter than {tiny:e} s (the solution changes too fast: it blows up, or the model is too stiff here)"
+                ),
+            ));
+        }
         // the event, if g changed sign on this step
         let mut t_stop = t;
         if let Some(gp) = g_prev {
