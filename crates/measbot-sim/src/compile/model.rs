@@ -28,6 +28,12 @@ use std::collections::{BTreeSet, HashMap};
 /// Newton iterations per block before giving up.
 const MAX_NEWTON: usize = 60;
 
+/// Evaluations of the equations (right-hand sides, with or without derivatives) a run may
+/// take, plus [`EVALUATIONS_PER_SAMPLE`] per sample: a solution that oscillates or changes far
+/// faster than the horizon (a source at 1e26 Hz) would otherwise keep the solver for minutes.
+const MAX_EVALUATIONS: usize = 2_000_000;
+const EVALUATIONS_PER_SAMPLE: usize = 20;
+
 /// One block of the BLT.
 #[derive(Clone, Debug)]
 struct Block {
@@ -88,6 +94,12 @@ pub struct CompiledModel {
     pub x0: Vec<f64>,
     scratch: RefCell<Vec<f64>>,
     failure: RefCell<Option<String>>,
+    /// Evaluations of the equations in this run, and the most it may take.
+    evaluations: std::cell::Cell<usize>,
+    budget: std::cell::Cell<usize>,
+    /// The state and its derivative at the last evaluation that succeeded (to name what the
+    /// solver could not follow when it stops).
+    last_rates: RefCell<(Vec<f64>, Vec<f64>)>,
     names: HashMap<String, usize>,
 }
 
@@ -248,6 +260,9 @@ impl CompiledModel {
             x0: Vec::new(),
             scratch: RefCell::new(scratch),
             failure: RefCell::new(None),
+            evaluations: std::cell::Cell::new(0),
+            budget: std::cell::Cell::new(usize::MAX),
+            last_rates: RefCell::new((Vec::new(), Vec::new())),
             names,
             structure,
         };
@@ -330,7 +345,13 @@ impl CompiledModel {
                 size = size.max(step[k].abs() / (1.0 + z[u].abs()));
             }
             if !size.is_finite() {
-                return Err("a block of equations has no finite solution here".into());
+                let texts: Vec<&str> = b.equations.iter().map(|&e| self.structure.equations[e].text.as_str()).collect();
+                let names: Vec<&str> = b.unknowns.iter().map(|&u| self.structure.vars[u].name.as_str()).collect();
+                return Err(format!(
+                    "the equations {} have no finite solution for {} here (a division by zero or an overflow)",
+                    texts.join("; "),
+                    names.join(", ")
+                ));
             }
             if b.affine || size <= 1e-13 {
                 return Ok(());
@@ -373,6 +394,12 @@ impl CompiledModel {
             }
             let step = r.v / r.d;
             z[u] -= step;
+            if !z[u].is_finite() {
+                return Err(format!(
+                    "{} gives {} = {} here (a division by zero or an overflow)",
+                    eqs[e].text, self.structure.vars[u].name, z[u]
+                ));
+            }
             if affine || step.abs() <= 1e-13 * (1.0 + z[u].abs()) {
                 return Ok(());
             }
@@ -607,19 +634,45 @@ impl CompiledModel {
             }
         }
         *self.failure.borrow_mut() = None;
+        self.evaluations.set(0);
+        let n_samples = solve::grid(t_end, dt).len();
+        self.budget
+            .set(MAX_EVALUATIONS.saturating_add(EVALUATIONS_PER_SAMPLE.saturating_mul(n_samples)));
         let sim_err = |time: f64, reason: String| CompileError::whole(self.class.clone(), Problem::Simulation { time, reason });
-        let samples = if self.whens.is_empty() {
-            solve::integrate(self, &self.x0, t_end, dt, method, tol).map_err(|e| sim_err(f64::NAN, e.to_string()))?
+        // the solver's error, or the model's reason behind it (the equation that failed) at
+        // the time the solver stopped
+        // auto: BDF also for one fast mode alone (a stiffness ratio needs two), when an explicit
+        // method would need about a million steps over the horizon for it
+        let method = if method == Method::Auto && solve::stiffness(self, &self.x0).fastest_per_s * t_end > 1e6 {
+            Method::Bdf
+        } else {
+            method
+        };
+        let outcome = if self.whens.is_empty() {
+            solve::integrate(self, &self.x0, t_end, dt, method, tol)
         } else {
             let mut run = EventRun {
                 model: self,
                 armed: self.armed_at(&self.x0),
                 events: 0,
             };
-            let (samples, _hits) =
-                solve::integrate_switched(&mut run, &self.x0, t_end, dt, method, tol).map_err(|e| sim_err(f64::NAN, e.to_string()))?;
-            samples
+            solve::integrate_switched(&mut run, &self.x0, t_end, dt, method, tol).map(|(samples, _hits)| samples)
         };
+        let spent = self.evaluations.get() > self.budget.get();
+        self.budget.set(usize::MAX);
+        // the solver's error, or the model's reason behind it (the equation that failed) at
+        // the time the solver stopped
+        let samples = outcome.map_err(|e| {
+            let time = match &e {
+                crate::SimError::SolveFailed(f) => f.time_s.unwrap_or(f64::NAN),
+                crate::SimError::Invalid(_) => f64::NAN,
+            };
+            match self.failure.borrow().clone() {
+                Some(reason) if spent => sim_err(f64::NAN, reason),
+                Some(reason) => sim_err(time, reason),
+                None => sim_err(f64::NAN, format!("{e}{}", self.fastest_state())),
+            }
+        })?;
         let mut channels: Vec<Channel> = names
             .iter()
             .zip(&units)
@@ -639,7 +692,15 @@ impl CompiledModel {
             };
             for a in &self.asserts {
                 if a.condition.eval(&z, ts, cx) == 0.0 {
-                    return Err(sim_err(*t, format!("assert in {} fails: {}", a.instance, a.message)));
+                    let element = if a.instance.is_empty() { &self.class } else { &a.instance };
+                    return Err(CompileError::at(
+                        a.pos,
+                        element.clone(),
+                        Problem::Simulation {
+                            time: *t,
+                            reason: format!("assert fails: {}", a.message),
+                        },
+                    ));
                 }
             }
             for (k, v) in self.structure.vars.iter().enumerate() {
@@ -721,12 +782,16 @@ impl solve::Switched for EventRun<'_> {
             .fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.min(v))))
     }
     fn switch(&mut self, t: f64, x: &mut [f64]) -> Result<(), crate::SimError> {
+        // the model's reason, which the run reports (as for a failed evaluation)
+        let fail = |reason: String| {
+            *self.model.failure.borrow_mut() = Some(reason.clone());
+            crate::SimError::simulation_failed_at(t, reason)
+        };
         self.events += 1;
         if self.events > MAX_EVENTS {
-            return Err(crate::SimError::simulation_failed_at(
-                t,
-                format!("more than {MAX_EVENTS} events (does a when-condition chatter, like a ball coming to rest?)"),
-            ));
+            return Err(fail(format!(
+                "more than {MAX_EVENTS} events (does a when-condition chatter, like a ball coming to rest?)"
+            )));
         }
         let g = self.model.event_values(x);
         let watched: Vec<f64> = g.iter().zip(&self.armed).map(|(g, armed)| if *armed { *g } else { -*g }).collect();
@@ -735,7 +800,7 @@ impl solve::Switched for EventRun<'_> {
         let mut z = self.model.scratch.borrow().clone();
         self.model
             .solve_blocks(x, self.model.segment_start.get(), false, &mut z)
-            .map_err(|r| crate::SimError::simulation_failed_at(t, r))?;
+            .map_err(fail)?;
         let cx = EvalContext {
             initial: false,
             segment_start: self.model.segment_start.get(),
@@ -748,10 +813,15 @@ impl solve::Switched for EventRun<'_> {
             if self.armed[k] {
                 for (state, value, scale, offset) in &w.reinits {
                     let v = value.eval(&z, Some(self.model.time_slot), cx);
-                    if !v.is_finite() {
-                        return Err(crate::SimError::simulation_failed_at(t, format!("{}: reinit gives {v}", w.text)));
+                    let jump = (v - offset) / scale;
+                    if !jump.is_finite() {
+                        let name = &self.model.structure.vars[self.model.structure.states[*state]].name;
+                        return Err(fail(format!(
+                            "{}: reinit({name}, …) gives {v} (a square root or log of a negative number, a division by zero?)",
+                            w.text
+                        )));
                     }
-                    jumps.push((*state, (v - offset) / scale));
+                    jumps.push((*state, jump));
                 }
             }
             self.armed[k] = !self.armed[k];
@@ -805,6 +875,44 @@ fn pivot_columns(jac: &DMatrix<f64>) -> Vec<usize> {
     pivots
 }
 
+impl CompiledModel {
+    /// The state that changed fastest (relative to its size) at the last evaluation, in words
+    /// (`: there inductor.i = 3 changes by 1e30 per second`), empty without one.
+    fn fastest_state(&self) -> String {
+        let last = self.last_rates.borrow();
+        let (x, dx) = (&last.0, &last.1);
+        let rate = |k: usize| {
+            if dx[k].is_finite() {
+                dx[k].abs() / (1.0 + x[k].abs())
+            } else {
+                f64::INFINITY
+            }
+        };
+        let fastest = (0..self.structure.states.len().min(dx.len())).max_by(|&a, &b| rate(a).total_cmp(&rate(b)));
+        match fastest {
+            Some(k) => format!(
+                " (there {} = {} changes by {:e} per second: a value far out of range, or an overflow?)",
+                self.structure.vars[self.structure.states[k]].name, x[k], dx[k]
+            ),
+            None => String::new(),
+        }
+    }
+
+    /// Counts one evaluation of the equations; false (and the failure said) beyond the run's budget.
+    fn within_budget(&self) -> bool {
+        let n = self.evaluations.get() + 1;
+        self.evaluations.set(n);
+        if n <= self.budget.get() {
+            return true;
+        }
+        *self.failure.borrow_mut() = Some(format!(
+            "the equations were evaluated {} times without reaching the end of the run (the solution oscillates or changes far faster than the horizon: check the parameters, or shorten the run)",
+            self.budget.get()
+        ));
+        false
+    }
+}
+
 impl Dynamics for CompiledModel {
     fn n(&self) -> usize {
         self.n_states()
@@ -820,6 +928,10 @@ impl Dynamics for CompiledModel {
     }
     fn rhs(&self, x: &[f64], u: &[f64], dx: &mut [f64]) {
         self.segment_start.set(u[0]);
+        if !self.within_budget() {
+            dx.iter_mut().for_each(|v| *v = f64::NAN);
+            return;
+        }
         let mut z = self.scratch.borrow_mut();
         match self.solve_blocks(x, u[0], false, &mut z) {
             Ok(()) => {
@@ -829,6 +941,13 @@ impl Dynamics for CompiledModel {
                 if self.clock {
                     dx[dx.len() - 1] = 1.0;
                 }
+                // a failure is the last evaluation's: the solver retries a failed step shorter
+                *self.failure.borrow_mut() = None;
+                let mut last = self.last_rates.borrow_mut();
+                last.0.clear();
+                last.0.extend_from_slice(x);
+                last.1.clear();
+                last.1.extend_from_slice(dx);
             }
             Err(reason) => {
                 *self.failure.borrow_mut() = Some(reason);
@@ -837,6 +956,10 @@ impl Dynamics for CompiledModel {
         }
     }
     fn rhs_dual(&self, x: &[Dual], u: &[Dual], dx: &mut [Dual]) {
+        if !self.within_budget() {
+            dx.iter_mut().for_each(|v| *v = Dual::new(f64::NAN, 0.0));
+            return;
+        }
         let xv: Vec<f64> = x.iter().map(|d| d.v).collect();
         let xd: Vec<f64> = x.iter().map(|d| d.d).collect();
         let mut z = self.scratch.borrow_mut();
@@ -848,6 +971,7 @@ impl Dynamics for CompiledModel {
                 if self.clock {
                     dx[dx.len() - 1] = Dual::new(1.0, 0.0);
                 }
+                *self.failure.borrow_mut() = None;
             }
             Err(reason) => {
                 *self.failure.borrow_mut() = Some(reason);
