@@ -112,6 +112,8 @@ pub fn compile_source(source: &str, class: Option<&str>, sets: &[(String, f64)])
 }
 
 #[cfg(test)]
+mod fuzz_tests;
+#[cfg(test)]
 mod tests;
 
 #[cfg(test)]
