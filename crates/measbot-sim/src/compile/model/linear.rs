@@ -42,7 +42,8 @@ impl CompiledModel {
     }
 
     /// Samples at k·dt from `x0` by the exact discretisation, split at every time event.
-    pub(super) fn exact_zoh(&self, x0: &[f64], t_end: f64, dt: f64) -> Result<StateSamples, String> {
+    /// An error carries the time it happened at [s] and what happened.
+    pub(super) fn exact_zoh(&self, x0: &[f64], t_end: f64, dt: f64) -> Result<StateSamples, (f64, String)> {
         let start = Instant::now();
         let n = x0.len();
         let times = solve::grid(t_end, dt);
@@ -50,7 +51,7 @@ impl CompiledModel {
         starts.extend(self.events.iter().copied().filter(|&e| e > 0.0 && e < t_end + dt));
         let mut segments = Vec::with_capacity(starts.len());
         for &t in &starts {
-            let (a, c) = self.affine_at(t)?;
+            let (a, c) = self.affine_at(t).map_err(|r| (t, r))?;
             let (phi_dt, gamma) = discretise(&a, &c, dt);
             let gamma_c_dt = gamma.column(0).into_owned();
             segments.push(Segment { a, c, phi_dt, gamma_c_dt });
@@ -77,8 +78,9 @@ impl CompiledModel {
                     from = end;
                 }
             }
-            if x.iter().any(|v| !v.is_finite()) {
-                return Err(format!("the solution is not finite at t = {t1} s"));
+            if let Some(k) = x.iter().position(|v| !v.is_finite()) {
+                let name = &self.structure.vars[self.structure.states[k]].name;
+                return Err((t1, format!("{name} overflows (beyond ±1.8e308: a value far out of range)")));
             }
             states.push(x.as_slice());
         }
