@@ -162,3 +162,63 @@ fn a_vertical_swipe_on_a_plot_scrolls_and_a_sideways_drag_scrubs() {
         after.top()
     );
 }
+
+/// The hover read-out is the trace's value at the hovered time, not the pointer's height: in the
+/// walk-through the workbench's speed plot said 2166.58 rad/s at t = 5.23 s with the trace at 2083.
+#[test]
+fn the_hover_read_out_is_the_traces_value_at_the_hovered_time() {
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1440.0, 1400.0))
+        .with_max_steps(64)
+        .wgpu()
+        .build_ui_state(
+            |ui, state: &mut AppState| measbot::ui::show(ui, state),
+            AppState::new(Scenario::RobotCurrentStep),
+        );
+    h.run();
+    h.state_mut().workbench.open_scenario(Scenario::MotorFreeShaft).expect("opens");
+    h.get_by_label("Workbench").click();
+    h.run();
+    let run = h.state().workbench.run.clone().expect("simulated");
+    let ch = run
+        .simulation
+        .channels
+        .iter()
+        .find(|c| c.unit == "rad/s")
+        .expect("a speed plotted")
+        .clone();
+    let rect = h.get_by_label(&format!("plot {}", ch.name)).rect();
+    let (lo, hi) = ch
+        .values
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+    // at the top and the bottom of the plot, at two times: the pointer's height is far from the trace
+    for (fx, fy) in [(0.6, 0.06), (0.3, 0.94)] {
+        h.hover_at(egui::pos2(rect.left() + rect.width() * fx, rect.top() + rect.height() * fy));
+        h.run();
+        let texts: Vec<String> = painted_texts(&h).into_iter().map(|(_, s)| s).collect();
+        let readout = texts
+            .iter()
+            .find(|s| s.starts_with("t = ") && s.contains(&ch.name))
+            .unwrap_or_else(|| panic!("a read-out naming {}: {texts:?}", ch.name));
+        let number = |s: &str| s.trim().replace('−', "-").parse::<f64>().unwrap_or(f64::NAN);
+        let t = readout
+            .lines()
+            .next()
+            .and_then(|l| l.strip_prefix("t = "))
+            .and_then(|l| l.strip_suffix(" s"))
+            .map_or(f64::NAN, number);
+        let value = readout
+            .lines()
+            .find_map(|l| l.strip_prefix(ch.name.as_str()).and_then(|l| l.split(": ").nth(1)))
+            .and_then(|v| v.strip_suffix(" rad/s"))
+            .map_or(f64::NAN, number);
+        let k = run.simulation.times.partition_point(|x| *x < t).min(ch.values.len() - 1);
+        let expect = ch.values[k];
+        assert!(
+            (value - expect).abs() <= 0.01 * (hi - lo),
+            "{readout:?}: {value} rad/s at t = {t} s, the trace is at {expect} rad/s"
+        );
+    }
+    support::snapshot::save(&mut h, "plot_hover_read_out");
+}

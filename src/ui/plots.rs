@@ -355,6 +355,24 @@ pub fn tick_label(value: f64, step: f64) -> String {
     }
 }
 
+/// The value of the trace `values` at `times` at time `t` [s], linearly interpolated between
+/// the samples around it (the hover read-out); `None` outside the trace's time range.
+pub fn value_at(times: &[f64], values: &[f64], t: f64) -> Option<f64> {
+    let n = times.len().min(values.len());
+    let (first, last) = (*times.first()?, *times.get(n.checked_sub(1)?)?);
+    if !(t >= first && t <= last) {
+        return None;
+    }
+    // the first sample at or after t (a step's two samples at one time: the later value)
+    let k = times[..n].partition_point(|x| *x < t).min(n - 1);
+    if k == 0 || times[k] == t {
+        let same = times[k..n].partition_point(|x| *x == times[k]);
+        return values.get(k + same.saturating_sub(1)).copied();
+    }
+    let (t0, t1, v0, v1) = (times[k - 1], times[k], values[k - 1], values[k]);
+    Some(v0 + (v1 - v0) * (t - t0) / (t1 - t0))
+}
+
 /// How a drag on a plot is read, decided once it has moved a few points: sideways scrubs the
 /// time cursor, up or down scrolls the page (a phone's swipe).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -373,6 +391,13 @@ const GESTURE_SLOP: f32 = 6.0;
 pub fn time_plot(ui: &mut egui::Ui, p: TimePlot) -> PlotOutcome {
     let unit = p.unit.to_string();
     let hover_unit = unit.clone();
+    // the live trace first in the read-out, then the baselines and references
+    let mut readout: Vec<(String, &[f64], &[f64])> = Vec::new();
+    for live in [true, false] {
+        for t in p.traces.iter().filter(|t| (t.style == TraceStyle::Live) == live) {
+            readout.push((t.name.clone(), t.times, t.values));
+        }
+    }
     let axis_step = |mark: GridMark, _: &std::ops::RangeInclusive<f64>| tick_label(mark.value, mark.step_size);
     let mut plot = Plot::new(p.id)
         .height(p.height)
@@ -393,15 +418,19 @@ pub fn time_plot(ui: &mut egui::Ui, p: TimePlot) -> PlotOutcome {
             .label_spacing(16.0..=24.0)
             .min_thickness(48.0)
             .formatter(axis_step)])
-        .label_formatter(move |hp| match hp {
-            egui_plot::HoverPosition::NearDataPoint { plot_name, position, .. } => Some(format!(
-                "{plot_name}\nt = {:.4} s\n{} {hover_unit}",
-                position.x,
-                fmt_num(position.y)
-            )),
-            egui_plot::HoverPosition::Elsewhere { position } => {
-                Some(format!("t = {:.4} s\n{} {hover_unit}", position.x, fmt_num(position.y)))
+        .label_formatter(move |hp| {
+            // the traces' values at the hovered time, wherever the pointer is vertically (the
+            // pointer's own y is no value of the model)
+            let t = match hp {
+                egui_plot::HoverPosition::NearDataPoint { position, .. } | egui_plot::HoverPosition::Elsewhere { position } => position.x,
+            };
+            let mut text = format!("t = {t:.4} s");
+            for (name, times, values) in &readout {
+                if let Some(v) = value_at(times, values, t) {
+                    text.push_str(&format!("\n{name}: {} {hover_unit}", fmt_num(v)));
+                }
             }
+            Some(text)
         });
     if p.cursor.is_some() {
         plot = plot.link_cursor(p.group, [true, false]);
@@ -533,7 +562,7 @@ fn note_end(state: &AppState) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::{envelope, tick_label};
+    use super::{envelope, tick_label, value_at};
 
     #[test]
     fn tick_labels_are_exact_to_their_step_and_never_repeat() {
@@ -562,6 +591,18 @@ mod tests {
             unique.dedup();
             assert_eq!(unique.len(), labels.len(), "{lo}..{hi}: {labels:?}");
         }
+    }
+
+    #[test]
+    fn the_read_out_interpolates_the_trace_and_takes_a_steps_later_value() {
+        let (t, v) = ([0.0, 1.0, 1.0, 3.0], [0.0, 2.0, 5.0, 9.0]);
+        assert_eq!(value_at(&t, &v, 0.5), Some(1.0));
+        assert_eq!(value_at(&t, &v, 1.0), Some(5.0), "at the step: the value after it");
+        assert_eq!(value_at(&t, &v, 2.0), Some(7.0));
+        assert_eq!(value_at(&t, &v, 0.0), Some(0.0));
+        assert_eq!(value_at(&t, &v, 3.0), Some(9.0));
+        assert_eq!(value_at(&t, &v, 3.5), None);
+        assert_eq!(value_at(&[], &[], 0.0), None);
     }
 
     fn sine(n: usize, dt: f64) -> (Vec<f64>, Vec<f64>) {
