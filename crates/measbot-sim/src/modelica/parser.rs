@@ -1191,12 +1191,11 @@ impl<'a> Parser<'a> {
                 } else {
                     t.text.to_string()
                 };
-                // The lexer only produces texts that Rust reads as f64 (digits, '.', exponent);
-                // one beyond the range of Real (1e400) reads as infinity, and is refused
-                let value = text.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| ParseError {
+                // The lexer only produces texts that Rust reads as f64 (digits, '.', exponent).
+                let value = text.parse::<f64>().map_err(|_| ParseError {
                     line: t.line,
                     column: t.column,
-                    expected: "a number within the range of Real (at most about 1.8e308)".into(),
+                    expected: "a number".into(),
                     found: t.describe(),
                 })?;
                 Ok(Expr::Number(Number { text, value }))
