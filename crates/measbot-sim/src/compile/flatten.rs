@@ -139,6 +139,8 @@ const STATE_SELECT: [&str; 5] = ["never", "avoid", "default", "prefer", "always"
 /// Every class of the files, by full path.
 struct ClassIndex<'a> {
     classes: HashMap<String, &'a ClassDef>,
+    /// The classes of the first file (the user's; the others are measbot's MSL subset).
+    in_file: HashSet<String>,
 }
 
 impl<'a> ClassIndex<'a> {
@@ -151,13 +153,23 @@ impl<'a> ClassIndex<'a> {
             out.entry(path).or_insert(def);
         }
         let mut classes = HashMap::new();
-        for file in files {
+        let mut in_file = HashSet::new();
+        for (k, file) in files.iter().enumerate() {
             let within = file.within.as_ref().map(|p| p.to_string()).unwrap_or_default();
             for c in &file.classes {
                 walk(&within, c, &mut classes);
             }
+            if k == 0 {
+                in_file = classes.keys().cloned().collect();
+            }
         }
-        ClassIndex { classes }
+        ClassIndex { classes, in_file }
+    }
+
+    /// Whether class `path` is written in measbot's MSL subset rather than the user's file
+    /// (its positions are lines of the library, not of the file).
+    fn is_library(&self, path: &str) -> bool {
+        !self.in_file.contains(path)
     }
 
     /// The full path that `name`, written in class `ctx`, refers to (MLS §5.3: the class
@@ -341,6 +353,10 @@ struct Flattener<'a> {
     /// The classes of the instances being elaborated, outermost first (a class that contains
     /// itself would be infinite).
     nesting: Vec<String>,
+    /// For each instance, the place in the user's file it comes from: its declaration there,
+    /// or (for an instance declared in a library class) its enclosing instance's place.
+    /// Problems found in library text are reported there.
+    anchors: HashMap<String, Pos>,
 }
 
 /// The deepest nesting of instances (a motor in a drive in a robot is 3).
@@ -411,8 +427,10 @@ pub fn flatten(
         notes: Vec::new(),
         whens: Vec::new(),
         nesting: Vec::new(),
+        anchors: HashMap::new(),
     };
     f.instances.insert(String::new());
+    f.anchors.insert(String::new(), def.pos);
     f.elaborate("", &path, def, &Mod::default(), def.pos)?;
     for (name, _) in sets {
         if !f.params.contains_key(name) {
@@ -645,7 +663,29 @@ impl<'a> Flattener<'a> {
         self.nesting.push(path.to_string());
         let elaborated = self.elaborate_body(prefix, path, def, outer, pos);
         self.nesting.pop();
-        elaborated
+        // a problem inside a library class: at the place in the file it comes from
+        match elaborated {
+            Err(e) if self.index.is_library(path) => Err(self.anchored(e, prefix)),
+            other => other,
+        }
+    }
+
+    /// Where element `c` of instance `prefix` is declared in the user's file: its declaration,
+    /// or for one declared in a library class, the place of the instance.
+    fn place(&self, c: &Collected, prefix: &str) -> Pos {
+        match self.anchors.get(prefix) {
+            Some(&at) if self.index.is_library(&c.class) => at,
+            _ => c.decl.pos,
+        }
+    }
+
+    /// `e` moved to the place in the user's file of `instance` (when it has a position).
+    fn anchored(&self, mut e: CompileError, instance: &str) -> CompileError {
+        if let (true, Some(at)) = (e.line > 0, self.anchors.get(instance)) {
+            e.line = at.line;
+            e.column = at.column;
+        }
+        e
     }
 
     /// [`Self::elaborate`] once the nesting is checked.
@@ -654,11 +694,11 @@ impl<'a> Flattener<'a> {
         for (k, c) in elements.iter().enumerate() {
             if let Some(first) = elements[..k].iter().find(|d| d.decl.name == c.decl.name) {
                 return Err(CompileError::at(
-                    c.decl.pos,
+                    self.place(c, prefix),
                     join(prefix, &c.decl.name),
                     Problem::Duplicate {
                         name: c.decl.name.clone(),
-                        first_line: first.decl.pos.line,
+                        first_line: self.place(first, prefix).line,
                     },
                 ));
             }
@@ -707,14 +747,14 @@ impl<'a> Flattener<'a> {
             let name = join(prefix, &c.decl.name);
             if !c.decl.dims.is_empty() || !c.clause.dims.is_empty() {
                 return Err(CompileError::at(
-                    c.decl.pos,
+                    self.place(c, prefix),
                     name,
                     Problem::Unsupported {
                         construct: "arrays are".into(),
                     },
                 ));
             }
-            let ty = self.type_of(&c.clause.type_path, &c.class, c.decl.pos, &name)?;
+            let ty = self.type_of(&c.clause.type_path, &c.class, self.place(c, prefix), &name)?;
             if c.clause.type_path.0.get(1).is_some_and(|s| s == "SIunits") && c.clause.type_path.0[0] == "Modelica" {
                 let note = "Modelica.SIunits (MSL 3.2) is read as Modelica.Units.SI (its name in MSL 4.0)".to_string();
                 if !self.notes.contains(&note) {
@@ -724,7 +764,7 @@ impl<'a> Flattener<'a> {
             if matches!(c.clause.variability, Variability::Parameter | Variability::Constant) {
                 let TypeOf::Scalar { attrs, enum_type, .. } = &ty else {
                     return Err(CompileError::at(
-                        c.decl.pos,
+                        self.place(c, prefix),
                         name,
                         Problem::Unsupported {
                             construct: "parameters of a record or model type are".into(),
@@ -732,7 +772,7 @@ impl<'a> Flattener<'a> {
                     ));
                 };
                 let m = Mod::merge(m, attrs);
-                self.declare_param(&name, &m, c.decl.pos, enum_type.clone())?;
+                self.declare_param(&name, &m, self.place(c, prefix), enum_type.clone())?;
             } else {
                 declared.push((c, m.clone(), ty, name));
             }
@@ -740,7 +780,7 @@ impl<'a> Flattener<'a> {
         for (c, m, ty, name) in declared {
             if let Some(cond) = &c.decl.condition {
                 let scope = here(c);
-                if !self.condition(cond, &scope, c.decl.pos, &name)? {
+                if !self.condition(cond, &scope, self.place(c, prefix), &name)? {
                     self.disabled.push(name);
                     continue;
                 }
@@ -754,7 +794,7 @@ impl<'a> Flattener<'a> {
                 } => {
                     if builtin != "Real" || enum_type.is_some() {
                         return Err(CompileError::at(
-                            c.decl.pos,
+                            self.place(c, prefix),
                             name,
                             Problem::Unsupported {
                                 construct: format!("{builtin} variables (discrete; use a parameter, or Real) are"),
@@ -762,7 +802,7 @@ impl<'a> Flattener<'a> {
                         ));
                     }
                     let m = Mod::merge(&m, &attrs);
-                    self.declare_var(&name, c.clause.flow == FlowPrefix::Flow, &m, c.decl.pos)?;
+                    self.declare_var(&name, c.clause.flow == FlowPrefix::Flow, &m, self.place(c, prefix))?;
                     if connector {
                         self.connectors.insert(name.clone());
                     }
@@ -774,7 +814,7 @@ impl<'a> Flattener<'a> {
                 } => {
                     if c.clause.flow == FlowPrefix::Stream || c.clause.element_prefixes.inner || c.clause.element_prefixes.outer {
                         return Err(CompileError::at(
-                            c.decl.pos,
+                            self.place(c, prefix),
                             name,
                             Problem::Unsupported {
                                 construct: "stream connectors and inner/outer are".into(),
@@ -783,7 +823,7 @@ impl<'a> Flattener<'a> {
                     }
                     if m.value.is_some() {
                         return Err(CompileError::at(
-                            c.decl.pos,
+                            self.place(c, prefix),
                             name,
                             Problem::Unsupported {
                                 construct: "a binding '= …' of a whole component is".into(),
@@ -792,6 +832,12 @@ impl<'a> Flattener<'a> {
                     }
                     let m = Mod::merge(&m, &mods);
                     self.instances.insert(name.clone());
+                    let anchor = if self.index.is_library(&c.class) {
+                        self.anchors.get(prefix).copied().unwrap_or(c.decl.pos)
+                    } else {
+                        c.decl.pos
+                    };
+                    self.anchors.insert(name.clone(), anchor);
                     if sub_def.kind == ClassKind::Connector {
                         self.connectors.insert(name.clone());
                     }
@@ -967,6 +1013,16 @@ impl<'a> Flattener<'a> {
             )
         };
         Ok(match e {
+            // a literal beyond the range of Real (1e400) reads as infinity
+            Expr::Number(n) if !n.value.is_finite() => {
+                return Err(CompileError::at(
+                    pos,
+                    scope.instance.clone(),
+                    Problem::NotEvaluable {
+                        reason: format!("'{}' has no finite value (a Real is at most about 1.8e308)", n.text),
+                    },
+                ))
+            }
             Expr::Number(n) => FExpr::Const(n.value),
             Expr::Bool(b) => FExpr::Const(if *b { 1.0 } else { 0.0 }),
             Expr::String(_) => {
@@ -1253,6 +1309,10 @@ impl<'a> Flattener<'a> {
             }
         }
         for (id, e, scope, pos) in std::mem::take(&mut self.bindings) {
+            let pos = match self.anchors.get(&scope.instance) {
+                Some(&at) if self.index.is_library(&scope.class) => at,
+                _ => pos,
+            };
             let rhs = self.lower(&e, &scope, pos)?;
             let name = self.vars[id].name.clone();
             flat.equations.push(FlatEq {
@@ -1265,7 +1325,20 @@ impl<'a> Flattener<'a> {
         let mut connects = Vec::new();
         for p in std::mem::take(&mut self.pending) {
             let mut out = Vec::new();
-            self.equation(p.eq, &p.scope, &mut out, &mut connects, &mut flat.asserts)?;
+            let (n_connects, n_asserts, n_whens) = (connects.len(), flat.asserts.len(), self.whens.len());
+            let lowered = self.equation(p.eq, &p.scope, &mut out, &mut connects, &mut flat.asserts);
+            if self.index.is_library(&p.scope.class) {
+                // written in the library: reported at the place in the file it comes from
+                lowered.map_err(|e| self.anchored(e, &p.scope.instance))?;
+                if let Some(&at) = self.anchors.get(&p.scope.instance) {
+                    out.iter_mut().for_each(|e| e.pos = at);
+                    connects[n_connects..].iter_mut().for_each(|c| c.4 = at);
+                    flat.asserts[n_asserts..].iter_mut().for_each(|a| a.pos = at);
+                    self.whens[n_whens..].iter_mut().for_each(|w| w.pos = at);
+                }
+            } else {
+                lowered?;
+            }
             if p.initial {
                 flat.initial.extend(out);
             } else {

@@ -481,12 +481,12 @@ enum Outcome {
 /// Checks that an error names what is wrong.
 fn check_error(e: &CompileError, src: &str) -> Result<(), String> {
     let text = e.to_string();
+    // (one more: the end of a file that ends with a newline)
     let lines = src.lines().count().max(1) + 1;
-    let lib_lines = LIBRARY_SOURCE.lines().count();
     if text.trim().is_empty() {
         return Err("an empty message".into());
     }
-    if e.line > lines.max(lib_lines) {
+    if e.line > lines {
         return Err(format!("line {} beyond the file ({lines} lines): {text}", e.line));
     }
     let named = match &e.problem {
@@ -751,11 +751,11 @@ fn a_failing_assert_gives_its_message_time_and_line() {
 }
 
 #[test]
-fn a_number_beyond_the_range_of_real_is_a_syntax_error_not_an_infinite_start() {
+fn a_number_beyond_the_range_of_real_is_refused_not_an_infinite_start() {
     let e = refusal("model M\n  Real i(start = 1e400, fixed = true);\nequation\n  2*der(i) = 1;\nend M;");
-    assert_eq!((e.line, e.column), (2, 18), "{e}");
+    assert_eq!(e.line, 2, "{e}");
     assert!(
-        matches!(&e.problem, Problem::Syntax { found, .. } if found.contains("1e400")),
+        matches!(&e.problem, Problem::NotEvaluable { reason } if reason.contains("'1e400' has no finite value")),
         "{e}"
     );
 }
@@ -782,4 +782,28 @@ fn one_fast_mode_alone_is_integrated_by_bdf_not_run_into_the_budget_by_an_explic
     assert!(r.method.starts_with("bdf"), "{}", r.method);
     let last = *r.channels[0].values.last().unwrap();
     assert!((last - 1e-9).abs() < 1e-15, "{last}");
+}
+
+#[test]
+fn a_problem_in_library_text_is_reported_at_the_line_of_the_file_that_brings_it_in() {
+    // the unconnected flange of a torque source: its equation is written in the MSL subset
+    // (line 300 and more of it), the file has 6 lines; the torque is declared on line 2
+    let src = "model Free
+  Modelica.Mechanics.Rotational.Sources.Torque torque;
+  Modelica.Blocks.Sources.Constant T(k = 1);
+equation
+  connect(T.y, torque.tau);
+end Free;";
+    let e = refusal(src);
+    assert!(matches!(e.problem, Problem::Singular { .. }), "{e}");
+    assert_eq!(e.line, 2, "{e}");
+    assert!(e.element.starts_with("torque"), "{e}");
+    // OnePort's equations, inherited twice by a class of the file: at the class's extends
+    let src = include_str!("testdata/student_rl.mo").replace(
+        "extends Modelica.Electrical.Analog.Interfaces.OnePort;",
+        "extends Modelica.Electrical.Analog.Interfaces.OnePort;\n    extends Modelica.Electrical.Analog.Interfaces.OnePort;",
+    );
+    let e = refusal(&src);
+    assert!(matches!(e.problem, Problem::Duplicate { .. }), "{e}");
+    assert!(e.line <= src.lines().count(), "{e}");
 }
