@@ -9,6 +9,8 @@ use measbot_sim::params::ParamKey;
 use measbot_sim::robot::Compliance;
 use measbot_sim::scenario::Scenario;
 
+mod support;
+
 fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
@@ -771,4 +773,63 @@ fn distance_measurement_and_its_approach_speed_sweep() {
     h.run();
     // the distance measurement needs its speed loop: refused by name, the loop stays on
     assert_eq!(h.state().run.fidelity.speed_loop, measbot_sim::robot::SpeedLoop::Pi);
+}
+
+/// Every circle painted in the last frame: (centre, radius).
+fn painted_circles<S>(h: &Harness<'static, S>) -> Vec<(egui::Pos2, f32)> {
+    fn walk(shape: &egui::Shape, out: &mut Vec<(egui::Pos2, f32)>) {
+        match shape {
+            egui::Shape::Circle(c) => out.push((c.center, c.radius)),
+            egui::Shape::Vec(v) => v.iter().for_each(|s| walk(s, out)),
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    for s in &h.output().shapes {
+        walk(&s.shape, &mut out);
+    }
+    out
+}
+
+/// Whether text `text` was painted in the last frame.
+fn painted_text<S>(h: &Harness<'static, S>, text: &str) -> bool {
+    fn walk(shape: &egui::Shape, text: &str) -> bool {
+        match shape {
+            egui::Shape::Text(t) => t.galley.text() == text,
+            egui::Shape::Vec(v) => v.iter().any(|s| walk(s, text)),
+            _ => false,
+        }
+    }
+    h.output().shapes.iter().any(|s| walk(&s.shape, text))
+}
+
+/// The motor-only scenarios draw the motor alone, as their caption says: no belt disc (the
+/// walk-through's motor-free-shaft still drew the belt and the large disc); the robot draws it.
+#[test]
+fn a_motor_only_scenario_draws_no_belt_or_disc() {
+    let large = measbot::ui::animation::LARGE_DISC_RADIUS;
+    for (scenario, disc) in [
+        (Scenario::MotorFreeShaft, false),
+        (Scenario::MotorLockedRotor, false),
+        (Scenario::RobotCurrentStep, true),
+    ] {
+        let mut h = Harness::builder()
+            .with_size(egui::vec2(1440.0, 900.0))
+            .with_max_steps(64)
+            .wgpu()
+            .build_ui_state(|ui, state: &mut AppState| measbot::ui::show(ui, state), AppState::new(scenario));
+        h.state_mut().mode = measbot::state::Mode::Scenarios;
+        h.run();
+        let discs = painted_circles(&h).into_iter().filter(|(_, r)| (r - large).abs() < 0.5).count();
+        assert_eq!(discs > 0, disc, "{}: {discs} large discs drawn", scenario.name());
+        assert_eq!(
+            painted_text(&h, measbot::ui::animation::MOTOR_ALONE),
+            !disc,
+            "{}: the caption",
+            scenario.name()
+        );
+        if scenario == Scenario::MotorFreeShaft {
+            support::snapshot::save(&mut h, "scenario_motor_free_shaft");
+        }
+    }
 }

@@ -18,6 +18,12 @@ pub const SPRING_EXAGGERATION: f32 = 20_000.0;
 /// screw's drawn length is the drawing's height minus this.
 const SCREW_MARGIN: f32 = 78.0;
 
+/// The large belt disc's drawn radius [px] (the small one's, on the motor shaft, is 10 px).
+pub const LARGE_DISC_RADIUS: f32 = 34.0;
+
+/// The caption of a run with the motor only (Task 1's scenarios): nothing past its shaft is drawn.
+pub const MOTOR_ALONE: &str = "motor alone (no belt, screw or arm in this scenario)";
+
 fn spokes(p: &egui::Painter, c: Pos2, r: f32, angle: f64, stroke: Stroke) {
     p.circle_stroke(c, r, stroke);
     for k in 0..3 {
@@ -113,10 +119,30 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         fg,
     );
     let small_r = 10.0;
-    let large_r = 34.0;
-    let large_c = pos2(motor_c.x + 150.0 * sx, base_y);
     spokes(&painter, motor_c, small_r, motor_angle, accent);
-    spokes(&painter, large_c, large_r, large_angle, accent);
+    if res.signal(Signal::LargeDiscAngle).is_none() {
+        // the motor scenarios: no belt, no disc, no screw, no arm to draw
+        if let Some(w) = ch(Signal::MotorSpeed) {
+            painter.text(
+                motor_c + vec2(-28.0, 24.0),
+                egui::Align2::CENTER_TOP,
+                format!("{:.0} rpm", w * 60.0 / std::f64::consts::TAU),
+                egui::FontId::proportional(11.0),
+                fg,
+            );
+        }
+        painter.text(
+            rect.center(),
+            egui::Align2::CENTER_CENTER,
+            MOTOR_ALONE,
+            egui::FontId::proportional(13.0),
+            fg,
+        );
+        return;
+    }
+    let large_c = pos2(motor_c.x + 150.0 * sx, base_y);
+    spokes(&painter, large_c, LARGE_DISC_RADIUS, large_angle, accent);
+    let large_r = LARGE_DISC_RADIUS;
     // belt: the two outer tangents (approximately)
     for s in [-1.0f32, 1.0] {
         painter.line_segment([motor_c + vec2(0.0, s * small_r), large_c + vec2(0.0, s * large_r)], stroke);
@@ -143,7 +169,7 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
         painter.text(
             rect.center(),
             egui::Align2::CENTER_CENTER,
-            "motor alone (no belt, screw or arm in this scenario)",
+            "motor and belt (no screw or arm in this scenario)",
             egui::FontId::proportional(13.0),
             fg,
         );
