@@ -8,6 +8,8 @@ use measbot::state::{AppState, Request};
 use measbot_sim::analysis::bond_graph::Causality;
 use measbot_sim::scenario::Scenario;
 
+mod support;
+
 fn harness(scenario: Scenario) -> Harness<'static, AppState> {
     Harness::builder()
         .with_size(egui::vec2(1440.0, 900.0))
@@ -384,4 +386,45 @@ fn the_palette_and_a_dragged_bond_make_a_graph_the_check_reads() {
     assert!(h
         .query_by_label_contains("Se 'Se₁': the stroke of b1 is at the source, so it would receive the effort")
         .is_some());
+}
+
+/// The empty canvas's hint is wrapped inside the canvas (it was cut off on both sides: "ctions
+/// and elements with the + buttons, or start from measbo"), also in a narrow window.
+#[test]
+fn the_empty_canvas_hint_is_wrapped_inside_the_canvas() {
+    for width in [1440.0, 900.0] {
+        let mut h = Harness::builder()
+            .with_size(egui::vec2(width, 900.0))
+            .with_max_steps(64)
+            .wgpu()
+            .build_ui_state(
+                |ui, state: &mut AppState| measbot::ui::show(ui, state),
+                AppState::new(Scenario::MotorFreeShaft),
+            );
+        h.state_mut().mode = measbot::state::Mode::Scenarios;
+        h.run();
+        open(&mut h);
+        h.get_by_label("Draw your own bond graph").click();
+        h.run();
+        let canvas = h.get_by_label("your bond graph").rect();
+        let mut hint = None;
+        fn walk(shape: &egui::Shape, out: &mut Option<egui::Rect>) {
+            match shape {
+                egui::Shape::Text(t) if t.galley.text() == measbot::ui::bond_graph_editor::EMPTY_HINT => {
+                    *out = Some(t.galley.rect.translate(t.pos.to_vec2()));
+                }
+                egui::Shape::Vec(v) => v.iter().for_each(|s| walk(s, out)),
+                _ => {}
+            }
+        }
+        for s in &h.output().shapes {
+            walk(&s.shape, &mut hint);
+        }
+        let hint = hint.expect("the hint is painted");
+        assert!(
+            canvas.contains_rect(hint),
+            "window {width} px: the hint {hint:?} is not inside the canvas {canvas:?}"
+        );
+        support::snapshot::save(&mut h, &format!("bond_graph_editor_empty_{width}"));
+    }
 }

@@ -11,6 +11,9 @@ use egui::{pos2, vec2, Align2, Color32, FontId, Pos2, Rect, Sense, Stroke};
 use measbot_sim::analysis::bond_graph::student::{Severity, StudentCheck, StudentComparison, StudentGraph, PALETTE};
 use measbot_sim::analysis::bond_graph::{BondGraph, ElementKind, StrokeEnd, MARK_PX};
 
+/// The hint on the empty canvas.
+pub const EMPTY_HINT: &str = "Place junctions and elements with the + buttons, or start from measbot's graph";
+
 /// What a drag on a node does.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Tool {
@@ -432,13 +435,17 @@ fn canvas(ui: &mut egui::Ui, ed: &mut BondGraphEditor, width: f32) {
         }
     }
     if g.nodes.is_empty() {
-        painter.text(
-            rect.center(),
-            Align2::CENTER_CENTER,
-            "Place junctions and elements with the + buttons, or start from measbot's graph",
+        // wrapped to the canvas (a narrow window's canvas is narrower than the sentence), centred
+        let mut job = egui::text::LayoutJob::simple(
+            EMPTY_HINT.to_string(),
             FontId::proportional(13.0),
             ui.visuals().weak_text_color(),
+            (rect.width() - 24.0).max(40.0),
         );
+        job.halign = egui::Align::Center;
+        let galley = painter.layout_job(job);
+        let top = rect.center().y - galley.size().y / 2.0;
+        painter.galley(egui::pos2(rect.center().x, top), galley, ui.visuals().weak_text_color());
     }
     if response.clicked() {
         actions.push(Action::Deselect);
