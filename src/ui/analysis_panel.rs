@@ -62,8 +62,9 @@ pub fn show(ui: &mut egui::Ui, state: &mut AppState) {
                 ui.label(format!("mode {}: what moves (kinetic energy): {}", k + 1, m.shape_text()));
             }
             for p in &a.real_poles {
+                // 1/|λ| of the coupled model is not Task 1's τe or τm (the 63.2 % times below)
                 ui.label(format!(
-                    "real pole λ = {:.4e} 1/s, τ = {}",
+                    "real pole λ = {:.4e} 1/s, 1/|pole| = {} (not the lab's τ)",
                     p.eigenvalue,
                     opt(p.time_constant_s, "s")
                 ));
