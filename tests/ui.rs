@@ -830,8 +830,8 @@ fn a_motor_only_scenario_draws_no_belt_or_disc() {
         );
         if scenario == Scenario::MotorFreeShaft {
             // and its analysis names the poles as what they are, beside Task 1's τe and τm
-            assert!(h.query_by_label_contains("1/|pole| = ").is_some());
-            assert!(h.query_by_label_contains("1/s, τ = ").is_none());
+            assert_eq!(h.query_all_by_label_contains("1/|pole| = ").count(), 2, "the two real poles");
+            assert_eq!(h.query_all_by_label_contains("1/s, τ = ").count(), 0);
             support::snapshot::save(&mut h, "scenario_motor_free_shaft");
         }
     }
