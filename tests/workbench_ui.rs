@@ -841,3 +841,42 @@ fn the_free_shafts_tau_m_is_shown_before_the_poles_which_are_not_the_labs_tau() 
     h.run();
     support::snapshot::save(&mut h, "workbench_free_shaft_tau_m");
 }
+
+/// Task 3 as the student did it: everything but the source selected, the ground included. The
+/// dialog ticks resistor.p and rotationalEMF.n, not ground.p; the file declares the negative pin
+/// a NegativePin and has no ground pin, and the motor still checks (its ground inside).
+#[test]
+fn make_subsystem_keeps_the_ground_inside_and_declares_the_negative_pin() {
+    let mut h = harness();
+    build_locked_motor(&mut h);
+    let parts = ["resistor", "inductor", "rotationalEMF", "ground", "inertia", "fixed"];
+    select(&mut h, parts[0]);
+    for p in &parts[1..] {
+        h.get_by_label(p).click_modifiers(egui::Modifiers::SHIFT);
+        h.run();
+    }
+    h.get_all_by_label("Make subsystem…").next().expect("button").click();
+    h.run();
+    let ticked: Vec<String> = h
+        .state()
+        .workbench
+        .subsystem_dialog
+        .as_ref()
+        .expect("the dialog")
+        .ports
+        .iter()
+        .filter(|p| p.1)
+        .map(|p| p.0.clone())
+        .collect();
+    assert_eq!(ticked, ["resistor.p", "rotationalEMF.n"]);
+    type_into(&mut h, "subsystem name", "DCMotor");
+    h.get_by_label("Create subsystem").click();
+    h.run();
+    let wb = &h.state().workbench;
+    assert!(wb.subsystem_dialog.is_none(), "{:?}", wb.messages);
+    let text = wb.text();
+    assert!(text.contains("Modelica.Electrical.Analog.Interfaces.NegativePin n"), "{text}");
+    assert!(text.contains("Modelica.Electrical.Analog.Interfaces.PositivePin p"), "{text}");
+    assert!(!text.contains("ground_p") && !text.contains("PositivePin n"), "{text}");
+    assert!(wb.check.is_ok(), "{:?}\n{text}", wb.check.findings);
+}
