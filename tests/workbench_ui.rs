@@ -869,6 +869,7 @@ fn make_subsystem_keeps_the_ground_inside_and_declares_the_negative_pin() {
         .map(|p| p.0.clone())
         .collect();
     assert_eq!(ticked, ["resistor.p", "rotationalEMF.n"]);
+    support::snapshot::save(&mut h, "workbench_make_subsystem_dialog");
     type_into(&mut h, "subsystem name", "DCMotor");
     h.get_by_label("Create subsystem").click();
     h.run();
