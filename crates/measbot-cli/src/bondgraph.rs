@@ -21,14 +21,7 @@ pub fn run(a: &Args) -> Result<(), String> {
         }
         (None, Some(path)) => {
             let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: cannot read: {e}"))?;
-            let mut sets = Vec::new();
-            for (k, v) in &a.sets {
-                let x = measbot_sim::params::parse_number(k, v).map_err(|e| e.to_string())?;
-                if !x.is_finite() {
-                    return Err(format!("{k} = {v}: the value must be a finite number"));
-                }
-                sets.push((k.clone(), x));
-            }
+            let sets = crate::modelica::model_sets(a)?;
             let model = import_with(&text, a.class.as_deref(), &sets).map_err(|e| format!("{path}: {e}"))?;
             BondGraph::from_network(&model.network)
                 .map_err(|e| format!("{path}: {e}"))?

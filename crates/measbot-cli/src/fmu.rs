@@ -28,10 +28,7 @@ pub fn export(a: &Args) -> Result<(), String> {
                 ));
             }
             let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: cannot read: {e}"))?;
-            let mut sets = Vec::new();
-            for (k, v) in &a.sets {
-                sets.push((k.clone(), crate::modelica::number(k, v)?));
-            }
+            let sets = crate::modelica::model_sets(a)?;
             let file = std::path::Path::new(path)
                 .file_name()
                 .map(|f| f.to_string_lossy().into_owned())

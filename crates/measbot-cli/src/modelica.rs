@@ -18,11 +18,7 @@ pub fn simulate(a: &Args) -> Result<(), String> {
         return Err("simulate: give --model or --scenario, not both".into());
     }
     let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: cannot read: {e}"))?;
-    let mut sets = Vec::new();
-    for (k, v) in &a.sets {
-        let x = number(k, v)?;
-        sets.push((k.clone(), x));
-    }
+    let sets = model_sets(a)?;
     let outputs: Vec<String> = a
         .outputs
         .as_deref()
@@ -96,10 +92,7 @@ pub fn check(a: &Args) -> Result<(), String> {
         return Err("check: takes --model FILE.mo (a scenario is not compiled from text)".into());
     }
     let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: cannot read: {e}"))?;
-    let mut sets = Vec::new();
-    for (k, v) in &a.sets {
-        sets.push((k.clone(), number(k, v)?));
-    }
+    let sets = model_sets(a)?;
     let model = compile_source(&text, a.class.as_deref(), &sets).map_err(|e| format!("{path}: {e}"))?;
     let text = match a.format.unwrap_or(Format::Text) {
         Format::Text => model.check.to_text(),
@@ -144,6 +137,11 @@ pub fn export(a: &Args) -> Result<(), String> {
 
 /// A number as the rest of measbot reads it (decimal comma, digit groups), finite; the error
 /// names the key.
+/// The `--set C.P=V` overrides of a `--model` command, each a finite number ([`number`]).
+pub(crate) fn model_sets(a: &Args) -> Result<Vec<(String, f64)>, String> {
+    a.sets.iter().map(|(k, v)| Ok((k.clone(), number(k, v)?))).collect()
+}
+
 pub(crate) fn number(key: &str, text: &str) -> Result<f64, String> {
     let v = measbot_sim::params::parse_number(key, text).map_err(|e| e.to_string())?;
     if v.is_finite() {

@@ -378,10 +378,8 @@ fn compiled_ui(ui: &mut egui::Ui, compiled: &measbot_sim::compile::CompiledModel
         };
         small(ui, &format!("{how}: {}", b.unknowns.join(", ")));
     }
-    for n in &compiled.notes {
-        if !n.starts_with("index reduction: ") {
-            small(ui, n);
-        }
+    for n in &report.notes {
+        small(ui, n);
     }
 }
 

@@ -5,7 +5,7 @@
 //!
 //! The one report of the workbench's "Check model" and `measbot-cli check --model`.
 
-use super::flatten::Flat;
+use super::flatten::{parent as instance_of, Flat};
 use super::structure::{Alias, Structure};
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -102,11 +102,6 @@ pub struct CheckReport {
     pub when_clauses: usize,
     /// What the compiler assumed (start values used, units read as SI …).
     pub notes: Vec<String>,
-}
-
-/// The instance a flattened name belongs to: `motor.inductor.i` → `motor.inductor`.
-fn instance_of(name: &str) -> &str {
-    name.rfind('.').map_or("", |k| &name[..k])
 }
 
 impl CheckReport {

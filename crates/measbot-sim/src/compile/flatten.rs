@@ -236,7 +236,8 @@ fn join(prefix: &str, name: &str) -> String {
     }
 }
 
-fn parent(path: &str) -> &str {
+/// The instance a flattened name belongs to: `motor.inductor.i` → `motor.inductor` ("" at the top).
+pub(crate) fn parent(path: &str) -> &str {
     path.rfind('.').map_or("", |i| &path[..i])
 }
 
