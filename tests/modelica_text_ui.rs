@@ -103,3 +103,76 @@ fn the_diagram_and_the_text_are_one_model_and_undo_takes_the_editing_session_bac
     let shown = h.state().workbench.text();
     assert_eq!(shown, before);
 }
+
+/// An RL circuit of library classes.
+const LIBRARY_RL: &str = "package Lab
+  model Circuit
+    Modelica.Electrical.Analog.Sources.StepVoltage source(V = 2, startTime = 1e-3);
+    Modelica.Electrical.Analog.Basic.Resistor resistor(R = 1.15);
+    Modelica.Electrical.Analog.Basic.Inductor inductor(L = 3.39e-3);
+    Modelica.Electrical.Analog.Basic.Ground ground;
+  equation
+    connect(source.p, resistor.p);
+    connect(resistor.n, inductor.p);
+    connect(inductor.n, source.n);
+    connect(source.n, ground.p);
+    annotation(experiment(StopTime = 0.03, Interval = 1e-4));
+  end Circuit;
+end Lab;
+";
+
+fn tau_s(h: &Harness<'static, AppState>) -> f64 {
+    let wb = &h.state().workbench;
+    assert!(wb.problem.is_none(), "{:?}", wb.problem);
+    let run = wb.run.as_ref().expect("a run");
+    assert_eq!(run.poles.len(), 1);
+    run.poles[0].time_constant_s().expect("a real pole")
+}
+
+/// Seed 000 §1.3 in the workbench: "Open class" shows the inductor's MSL source; "Duplicate as
+/// my class" puts `MyInductor` in the student's package, the component uses it, the Text view
+/// opens and the model runs as before; the student doubles L in the copy's equation and the
+/// time constant follows (L/R → 2·L/R).
+#[test]
+fn open_class_and_duplicate_as_my_class_then_an_edited_equation_changes_the_run() {
+    let mut h = harness();
+    replace_text(&mut h, LIBRARY_RL);
+    let tau = tau_s(&h);
+    assert!((tau - 3.39e-3 / 1.15).abs() < 1e-9, "{tau}");
+    h.get_by_label("Diagram view").click();
+    h.run();
+    h.get_by_label("inductor").click();
+    h.run();
+    h.get_by_label("Open class").click();
+    h.run();
+    let source = h.get_by_label("class source");
+    let text = source.value().unwrap_or_default();
+    assert!(text.contains("model Inductor") && text.contains("L*der(i) = v;"), "{text}");
+    support::snapshot::save(&mut h, "open_class_inductor");
+    // the window's own button (the inspector has one too)
+    h.get_all_by_label("Duplicate as my class")
+        .last()
+        .expect("the window's button")
+        .click();
+    h.run();
+    assert!(h.query_by_label("class source").is_none(), "the window closes");
+    let wb = &h.state().workbench;
+    assert!(wb.show_text, "the copy is shown in the Text view");
+    let text = wb.text();
+    assert!(
+        text.contains("model MyInductor") && text.contains("MyInductor inductor(L = 3.39e-3)"),
+        "{text}"
+    );
+    assert!(
+        wb.messages
+            .iter()
+            .any(|m| m.starts_with("Lab.MyInductor: your copy of Modelica.Electrical.Analog.Basic.Inductor")),
+        "{:?}",
+        wb.messages
+    );
+    assert!((tau_s(&h) - tau).abs() < 1e-12, "the copy runs as the library class");
+    // the student edits the copy's equation: live
+    replace_text(&mut h, &text.replacen("L*der(i) = v;", "2*L*der(i) = v;", 1));
+    let doubled = tau_s(&h);
+    assert!((doubled - 2.0 * 3.39e-3 / 1.15).abs() < 1e-9, "{doubled}");
+}

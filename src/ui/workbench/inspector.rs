@@ -7,6 +7,7 @@ use measbot_sim::workbench::{datasheet, Kind, Severity, ShaftTest};
 
 /// The selected component's panel, or a hint.
 pub fn selection_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
+    class_window_ui(ui, wb);
     ui.heading("Component");
     if wb.selection.len() > 1 {
         ui.label(format!("{} components selected", wb.selection.len()));
@@ -59,6 +60,9 @@ pub fn selection_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
         if ui.button("↔ Flip").on_hover_text("mirror left–right (F)").clicked() {
             wb.edit(Change::Layout, |d| d.flip(&name)).ok();
         }
+        if let Kind::Table(class) = &c.kind {
+            class_buttons_ui(ui, wb, &name, class.path);
+        }
         if let Kind::Subsystem(path) = &c.kind {
             if ui.button("Open subsystem").on_hover_text("or double-click it").clicked() {
                 let path = path.clone();
@@ -85,6 +89,88 @@ pub fn selection_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
     }
     for p in &c.params {
         param_row(ui, wb, &c.name, &c.kind, p);
+    }
+}
+
+/// "Open class" (the library class's Modelica source, read-only, in a window) and "Duplicate
+/// as my class" (an editable copy in the student's package that the component then uses;
+/// seed 000 §1.3) for library component `name` of class `path`.
+fn class_buttons_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState, name: &str, path: &'static str) {
+    let id = egui::Id::unique("wb_class_source");
+    if ui
+        .button("Open class")
+        .on_hover_text(format!("the Modelica source of {path}"))
+        .clicked()
+    {
+        let source = measbot_sim::compile::library_class_source(path);
+        ui.data_mut(|d| d.insert_temp(id, (path, source)));
+    }
+    if ui
+        .button("Duplicate as my class")
+        .on_hover_text("copy the class into your package under a new name and use the copy here, to edit its equations (seed 000 §1.3)")
+        .clicked()
+    {
+        duplicate_as_class(wb, name, path);
+    }
+}
+
+/// Copies library component `name` as the student's class, then shows the copy in the Text view.
+fn duplicate_as_class(wb: &mut WorkbenchState, name: &str, path: &str) {
+    if let Ok(copy) = wb.edit(Change::Model, |d| d.duplicate_as_class(name)) {
+        wb.messages.push(format!(
+            "{copy}: your copy of {path}, used by {name} — edit its equations in the Text view; the library's class is unchanged"
+        ));
+        wb.show_text = true;
+    }
+}
+
+/// The window "Open class" opened, while it is open (whatever is selected): the class's source
+/// and, while its component is the selection, "Duplicate as my class".
+fn class_window_ui(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
+    let id = egui::Id::unique("wb_class_source");
+    let Some((shown, source)) = ui.data(|d| d.get_temp::<(&'static str, Option<String>)>(id)) else {
+        return;
+    };
+    let selected = (wb.selection.len() == 1)
+        .then(|| wb.selection.iter().next().and_then(|n| wb.doc().component(n)))
+        .flatten()
+        .filter(|c| matches!(&c.kind, Kind::Table(t) if t.path == shown))
+        .map(|c| c.name);
+    let mut open = true;
+    let mut copy_it = false;
+    egui::Window::new(format!("Class {shown}"))
+        .id(id.with("window"))
+        .open(&mut open)
+        .default_size([560.0, 420.0])
+        .pivot(egui::Align2::CENTER_CENTER)
+        .default_pos(ui.ctx().content_rect().center())
+        .show(ui.ctx(), |ui| match source {
+            Some(mut text) => {
+                ui.horizontal(|ui| {
+                    ui.weak("measbot's MSL 4.0 source, read-only:");
+                    copy_it = selected.is_some() && ui.button("Duplicate as my class").clicked();
+                });
+                egui::ScrollArea::both().show(ui, |ui| {
+                    let r = ui.add(
+                        egui::TextEdit::multiline(&mut text)
+                            .code_editor()
+                            .interactive(false)
+                            .desired_width(f32::INFINITY),
+                    );
+                    r.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::MultilineTextInput, false, "class source"));
+                });
+            }
+            None => {
+                ui.label(format!(
+                    "{shown} has no Modelica source in measbot's library (its equations are built in)"
+                ));
+            }
+        });
+    if !open || copy_it {
+        ui.data_mut(|d| d.remove::<(&'static str, Option<String>)>(id));
+    }
+    if let Some(name) = selected.filter(|_| copy_it) {
+        duplicate_as_class(wb, &name, shown);
     }
 }
 

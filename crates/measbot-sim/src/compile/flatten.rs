@@ -137,14 +137,14 @@ const BUILTIN_TYPES: [&str; 4] = ["Real", "Integer", "Boolean", "String"];
 const STATE_SELECT: [&str; 5] = ["never", "avoid", "default", "prefer", "always"];
 
 /// Every class of the files, by full path.
-struct ClassIndex<'a> {
+pub(super) struct ClassIndex<'a> {
     classes: HashMap<String, &'a ClassDef>,
     /// The classes of the first file (the user's; the others are measbot's MSL subset).
     in_file: HashSet<String>,
 }
 
 impl<'a> ClassIndex<'a> {
-    fn new(files: &[&'a StoredDefinition]) -> Self {
+    pub(super) fn new(files: &[&'a StoredDefinition]) -> Self {
         fn walk<'a>(prefix: &str, def: &'a ClassDef, out: &mut HashMap<String, &'a ClassDef>) {
             let path = join(prefix, &def.name);
             for c in def.classes() {
@@ -175,7 +175,7 @@ impl<'a> ClassIndex<'a> {
     /// The full path that `name`, written in class `ctx`, refers to (MLS §5.3: the class
     /// itself and its imports, then the enclosing classes outwards). The path need not be a
     /// class (`Modelica.Constants.pi`).
-    fn resolve(&self, name: &[String], ctx: &str) -> Option<String> {
+    pub(super) fn resolve(&self, name: &[String], ctx: &str) -> Option<String> {
         // MSL 3.2's unit package, renamed in 4.0
         if name.len() > 2 && name[0] == "Modelica" && name[1] == "SIunits" {
             let mut renamed = vec!["Modelica".to_string(), "Units".to_string(), "SI".to_string()];

@@ -26,6 +26,7 @@
 //! and functions, discrete Integer/Boolean variables, stream connectors, inner/outer.
 
 pub mod check;
+pub mod copy;
 pub mod error;
 pub mod expr;
 pub mod flatten;
@@ -33,6 +34,7 @@ pub mod model;
 pub mod structure;
 
 pub use check::CheckReport;
+pub use copy::{copy_library_class, library_class_source};
 pub use error::{CompileError, Problem};
 pub use model::{CompiledModel, CompiledRun};
 

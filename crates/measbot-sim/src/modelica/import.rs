@@ -342,7 +342,7 @@ fn collect_leaves<'e>(prefix: &str, args: &'e [Arg], out: &mut Vec<(String, &'e 
 const MAX_INSTANCE_DEPTH: usize = 32;
 
 fn scalar_type(path: &str) -> bool {
-    matches!(path, "Real" | "Integer" | "Boolean" | "String")
+    matches!(path, "Real" | "Integer" | "Boolean" | "String" | "StateSelect")
         || path.starts_with("Modelica.Units.SI.")
         || path.starts_with("Modelica.SIunits.")
         || path.starts_with("Modelica.Units.NonSI.")

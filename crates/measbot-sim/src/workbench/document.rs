@@ -457,7 +457,8 @@ impl Document {
                 }
             });
         }
-        for c in def.components() {
+        // a conditional connector (`support if useSupport`) is not drawn: MSL's default is off
+        for c in def.components().into_iter().filter(|c| c.decl.condition.is_none()) {
             if let Some(Resolved::Table(t)) = resolve_type(&self.file, path, &c.type_path().to_string()) {
                 if let ClassRole::Connector(kind) = t.role {
                     let icon = icon_origin(c.annotation());

@@ -1552,6 +1552,80 @@ impl Document {
         Ok(path)
     }
 
+    /// "Duplicate as my class" (seed 000 §1.3: "copy the block and save it under a new name.
+    /// You can then edit the copy"): library component `component`'s class copied into the
+    /// edited model's package as `My<Class>` (`MyInductor`, numbered when taken), written to
+    /// mean the same there ([`crate::compile::copy_library_class`]), and the component made an
+    /// instance of the copy — its modifiers, placement and connections kept, so the model runs
+    /// as before until the student edits the copy's equations. Returns the copy's path.
+    pub fn duplicate_as_class(&mut self, component: &str) -> Result<String, EditError> {
+        let c = self
+            .component(component)
+            .ok_or_else(|| EditError::new(component, "no such component"))?;
+        let Kind::Table(class) = c.kind else {
+            return Err(EditError::new(
+                component,
+                "already an instance of a class of this file: edit that class in the text view",
+            ));
+        };
+        let package = self.class.rsplit_once('.').map(|(p, _)| p.to_string());
+        let in_package = |n: &str| package.as_ref().map_or(n.to_string(), |p| format!("{p}.{n}"));
+        let short = class.short_name();
+        let name = (1..)
+            .map(|k| if k == 1 { format!("My{short}") } else { format!("My{short}{k}") })
+            .find(|n| self.file.find_class(&in_package(n)).is_none())
+            .unwrap_or_else(|| format!("My{short}"));
+        let copy = crate::compile::copy_library_class(class.path, &name).map_err(|e| EditError::new(component, e.to_string()))?;
+        let path = in_package(&name);
+        let edited = self.class.rsplit('.').next().unwrap_or(&self.class).to_string();
+        match &package {
+            Some(p) => {
+                let pkg = self
+                    .file
+                    .find_class_mut(p)
+                    .ok_or_else(|| EditError::new(p.as_str(), "the edited model's package is missing"))?;
+                let els = pkg.public_elements_mut();
+                let k = els
+                    .iter()
+                    .position(|e| matches!(e, Element::Class(c) if c.name == edited))
+                    .unwrap_or(els.len());
+                els.insert(k, Element::Class(copy));
+            }
+            None => {
+                let k = self.file.classes.iter().position(|c| c.name == edited).unwrap_or(0);
+                self.file.classes.insert(k, copy);
+            }
+        }
+        // the component's declaration takes the copy's type (split out of a clause it shares)
+        let ClassBody::Long(sections) = &mut self.def_mut().body else {
+            return Err(EditError::new(component, "the model has no declarations"));
+        };
+        for s in sections {
+            let (Section::Public(els) | Section::Protected(els)) = s else {
+                continue;
+            };
+            let Some(k) = els
+                .iter()
+                .position(|e| matches!(e, Element::Component(cl) if cl.components.iter().any(|d| d.name == component)))
+            else {
+                continue;
+            };
+            let Element::Component(clause) = &mut els[k] else { continue };
+            if clause.components.len() == 1 {
+                clause.type_path = Path::new(&name);
+            } else {
+                let j = clause.components.iter().position(|d| d.name == component).unwrap_or(0);
+                let decl = clause.components.remove(j);
+                let mut own = clause.clone();
+                own.type_path = Path::new(&name);
+                own.components = vec![decl];
+                els.insert(k + 1, Element::Component(own));
+            }
+            return Ok(path);
+        }
+        Err(EditError::new(component, "its declaration was not found in the model"))
+    }
+
     /// A test bench for subsystem `model` (Task 3: the motor block tested alone): a new model
     /// `<Name>Test` with an instance of it, a step voltage (its data-sheet height) across its
     /// first two pins with a ground at the second, and a load on each flange — an inertia of

@@ -778,3 +778,52 @@ fn a_step_sampled_at_its_own_time_reads_from_the_value_before_it() {
     assert_eq!((r.initial, r.final_value), (0.0, 2.0));
     assert!(r.t63_s.is_some_and(|t| t <= 1e-12), "{:?}", r.t63_s);
 }
+
+/// Seed 000 §1.3, "copy the block and save it under a new name. You can then edit the copy":
+/// every library component of the held-rotor motor duplicated as the student's class runs as
+/// the library's did (the copies compiled from their equations); the copy's equation edited in
+/// the text changes the model (L doubled in the equation: τe = 2·L/R), the library's inductor
+/// stays as it was.
+#[test]
+fn duplicated_as_my_class_every_component_runs_the_same_until_its_equations_are_edited() {
+    let mut d = motor();
+    d.add(path("Modelica.Mechanics.Rotational.Components.Fixed"), [100.0, 10.0]);
+    d.connect("inertia.flange_b", "fixed.flange").expect("connects");
+    let tau_of = |d: &Document| {
+        let check = d.check();
+        assert!(check.is_ok(), "{:?}", check.findings);
+        let run = match (&check.model, &check.compiled) {
+            (Some(m), _) => simulate(m, &["inductor.i".into()], 0.05, 1e-5).expect("simulates"),
+            (None, Some(c)) => super::simulate_compiled(c, &["inductor.i".into()], 0.05, 1e-5).expect("simulates"),
+            (None, None) => panic!("neither imported nor compiled: {:?}", check.findings),
+        };
+        assert_eq!(run.poles.len(), 1, "{:?}", run.poles);
+        (
+            run.poles[0].time_constant_s().expect("real"),
+            run.simulation.channels[0].values.clone(),
+        )
+    };
+    let (tau, current) = tau_of(&d);
+    let names: Vec<String> = d.components().into_iter().map(|c| c.name).collect();
+    let mut copies = Vec::new();
+    for n in &names {
+        copies.push(d.duplicate_as_class(n).unwrap_or_else(|e| panic!("{n}: {e}")));
+    }
+    assert!(copies.contains(&"Lab.MyInductor".to_string()), "{copies:?}");
+    assert!(d.duplicate_as_class("inductor").is_err(), "a copy is not copied again");
+    let check = d.check();
+    assert!(
+        check.model.is_none() && check.compiled.is_some(),
+        "the student's classes go to the compiler"
+    );
+    let (tau_copied, current_copied) = tau_of(&d);
+    assert!((tau_copied - tau).abs() < 1e-12 * tau, "{tau_copied} vs {tau}");
+    let worst = current.iter().zip(&current_copied).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    assert!(worst < 1e-9 * 10.0 / R_OHM, "{worst}");
+    // the student edits the copy's equation in the text: the model follows
+    let text = d.text();
+    assert!(text.contains("model MyInductor") && text.contains("L*der(i) = v;"), "{text}");
+    let edited = Document::open(&text.replacen("L*der(i) = v;", "2*L*der(i) = v;", 1)).expect("opens");
+    let (tau_edited, _) = tau_of(&edited);
+    assert!((tau_edited - 2.0 * L_H / R_OHM).abs() < 1e-12 * tau_edited, "{tau_edited}");
+}
