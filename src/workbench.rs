@@ -364,7 +364,7 @@ impl WorkbenchState {
         }
         self.outputs.retain(|o| self.variables.contains(o));
         if self.outputs.is_empty() {
-            self.outputs = compiled.state_names().into_iter().filter(|s| s != "time").take(4).collect();
+            self.outputs = compiled_default_plots(&compiled.state_names(), &self.variables);
         }
         let (stop, interval) = self.doc().experiment();
         if let Err(e) = measbot_sim::workbench::check_experiment(stop, interval) {
@@ -840,6 +840,35 @@ fn doc_model_name(doc: &Document, s: Scenario) -> String {
 
 /// At most this many variables are plotted when a model opens.
 pub const DEFAULT_PLOTS: usize = 4;
+
+/// What a model compiled from its equations opens with in the plots, from its `states` and
+/// all its `variables`: the currents of its coils (a state `x.i`, or the current `x.i` of a
+/// coil whose state is its flux `x.Phi`), the masses' positions, the first speed, then the
+/// other states — at most [`DEFAULT_PLOTS`].
+pub fn compiled_default_plots(states: &[String], variables: &[String]) -> Vec<String> {
+    let has = |v: &str| variables.iter().any(|x| x == v);
+    let mut picked: Vec<String> = Vec::new();
+    let add = |v: String, picked: &mut Vec<String>| {
+        if has(&v) && !picked.contains(&v) {
+            picked.push(v);
+        }
+    };
+    for s in states.iter().filter(|s| s.as_str() != "time") {
+        match s.rsplit_once('.') {
+            Some((c, "Phi")) => add(format!("{c}.i"), &mut picked),
+            Some((_, "i" | "s")) => add(s.clone(), &mut picked),
+            _ => {}
+        }
+    }
+    if let Some(w) = variables.iter().find(|v| v.ends_with(".w")) {
+        add(w.clone(), &mut picked);
+    }
+    for s in states.iter().filter(|s| s.as_str() != "time") {
+        add(s.clone(), &mut picked);
+    }
+    picked.truncate(DEFAULT_PLOTS);
+    picked
+}
 
 /// What a model opens with in the plots: of its states, the masses' positions, the first
 /// speed, the currents and the sensors' outputs (the rest is a click away), at most

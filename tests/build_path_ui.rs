@@ -84,3 +84,52 @@ fn preparation9_task3_task4_keep_the_students_motor() {
     assert_eq!(resistance_in(&doc, "RobotLab.Motor"), Some(2.5));
     assert!(doc.models().iter().any(|m| m == "RobotLab.Task4Motor"));
 }
+
+/// Seed 001 S1 Prep. 5 / ex. 5 through the Lab's button: the workbench opens the student's
+/// coil class with its parameters and no equations (the check names what is missing); the
+/// student writes the two equations in the Text view and the motor with their coil runs as the
+/// one with measbot's `Measbot.SaturatingInductor` beside it.
+#[test]
+fn preparation5_the_student_writes_the_nonlinear_inductor_in_the_text_view() {
+    let mut h = harness(AppState::new(Scenario::RobotCurrentStep));
+    h.run();
+    to_lab(&mut h);
+    press(&mut h, "001 S1 Prep. 5 — Plan the nonlinear inductor");
+    press(&mut h, "Write your nonlinear inductor");
+    assert_eq!(h.state().mode, Mode::Workbench);
+    assert_eq!(h.state().workbench.doc().class_path(), "RobotLab.Ex5Motor");
+    let problem = h.state().workbench.problem.clone().expect("the empty coil does not run");
+    assert!(problem.contains("Phi"), "{problem}");
+    support::snapshot::save(&mut h, "ex5_starter");
+    // the Text view: the student writes Φ = k₁·atan(k₂·i) and dΦ/dt = k₃·v
+    h.get_by_label("Text view").click();
+    h.run();
+    let text = h.state().workbench.text();
+    let written = text.replacen(
+        "  // write the coil's two equations here",
+        "  Phi = k1*atan(k2*i);\n  der(Phi) = k3*v;\n  // write the coil's two equations here",
+        1,
+    );
+    h.get_by_label("Modelica text").focus();
+    h.run();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    h.run();
+    h.event(egui::Event::Paste(written));
+    h.run();
+    let wb = &h.state().workbench;
+    assert!(wb.problem.is_none(), "{:?}", wb.problem);
+    let run = wb.run.as_ref().expect("a run");
+    let channel = |name: &str| {
+        run.simulation
+            .channels
+            .iter()
+            .find(|c| c.name == name)
+            .unwrap_or_else(|| panic!("{name} in {:?}", run.simulation.channels.iter().map(|c| &c.name).collect::<Vec<_>>()))
+            .values
+            .clone()
+    };
+    let (mine, measbots) = (channel("myCoil.i"), channel("measbotCoil.i"));
+    let range = measbots.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let worst = mine.iter().zip(&measbots).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    assert!(range > 1.0 && worst <= 1e-9 * range, "{worst} of {range}");
+}

@@ -19,6 +19,74 @@ pub struct InstanceCount {
     pub equations: usize,
     /// Its variables (not parameters).
     pub unknowns: usize,
+    /// The flow variables of its connectors (each is determined by the connection outside).
+    pub flows: usize,
+    /// Its inputs (determined outside).
+    pub inputs: usize,
+}
+
+impl InstanceCount {
+    /// The equations a component must have itself (MLS §4.7, balanced models): its unknowns
+    /// less the flows of its connectors and its inputs.
+    pub fn equations_needed(&self) -> usize {
+        self.unknowns.saturating_sub(self.flows + self.inputs)
+    }
+}
+
+/// Equations and unknowns per instance, a connector instance (one with a flow variable: a pin,
+/// a flange) counted in its component.
+pub(crate) fn instance_counts(flat: &Flat) -> Vec<InstanceCount> {
+    let mut instances: Vec<InstanceCount> = Vec::new();
+    let mut count = |instance: &str, eq: usize, var: usize, flow: usize, input: usize| match instances.iter_mut().find(|c| c.instance == instance) {
+        Some(c) => {
+            c.equations += eq;
+            c.unknowns += var;
+            c.flows += flow;
+            c.inputs += input;
+        }
+        None => instances.push(InstanceCount {
+            instance: instance.to_string(),
+            equations: eq,
+            unknowns: var,
+            flows: flow,
+            inputs: input,
+        }),
+    };
+    let connectors: Vec<&str> = flat.vars.iter().filter(|v| v.flow).map(|v| instance_of(&v.name)).collect();
+    let owner = |instance: &str| -> String {
+        let parent = instance_of(instance);
+        if connectors.contains(&instance) && !parent.is_empty() {
+            parent.to_string()
+        } else {
+            instance.to_string()
+        }
+    };
+    for v in &flat.vars {
+        count(&owner(instance_of(&v.name)), 0, 1, usize::from(v.flow), usize::from(v.input));
+    }
+    for e in &flat.equations {
+        count(&owner(&e.instance), 1, 0, 0, 0);
+    }
+    instances
+}
+
+/// The components of `flat` that are not balanced themselves (MLS §4.7): instances with no
+/// component inside but their connectors, whose own equations differ from
+/// [`InstanceCount::equations_needed`] — where an unbalanced model's missing or extra
+/// equations are (a student's class without its equations).
+pub(crate) fn unbalanced_components(flat: &Flat) -> Vec<InstanceCount> {
+    let counts = instance_counts(flat);
+    let connectors: Vec<&str> = flat.vars.iter().filter(|v| v.flow).map(|v| instance_of(&v.name)).collect();
+    counts
+        .iter()
+        .filter(|c| !c.instance.is_empty() && !connectors.contains(&c.instance.as_str()))
+        .filter(|c| {
+            let inside = format!("{}.", c.instance);
+            !counts.iter().any(|o| o.instance.starts_with(&inside))
+        })
+        .filter(|c| c.equations != c.equations_needed())
+        .cloned()
+        .collect()
 }
 
 /// A state and why it is one.
@@ -108,34 +176,7 @@ impl CheckReport {
     /// The report of a model: `flat` as flattened, `structure` as analysed, `blocks` with
     /// whether each is affine in its unknowns, `clock` whether time is a state.
     pub(crate) fn new(flat: &Flat, structure: &Structure, blocks: &[(&[usize], &[usize], bool)], clock: bool) -> CheckReport {
-        let mut instances: Vec<InstanceCount> = Vec::new();
-        let mut count = |instance: &str, eq: usize, var: usize| match instances.iter_mut().find(|c| c.instance == instance) {
-            Some(c) => {
-                c.equations += eq;
-                c.unknowns += var;
-            }
-            None => instances.push(InstanceCount {
-                instance: instance.to_string(),
-                equations: eq,
-                unknowns: var,
-            }),
-        };
-        // a connector instance (one with a flow variable: a pin, a flange) counts in its component
-        let connectors: Vec<&str> = flat.vars.iter().filter(|v| v.flow).map(|v| instance_of(&v.name)).collect();
-        let owner = |instance: &str| -> String {
-            let parent = instance_of(instance);
-            if connectors.contains(&instance) && !parent.is_empty() {
-                parent.to_string()
-            } else {
-                instance.to_string()
-            }
-        };
-        for v in &flat.vars {
-            count(&owner(instance_of(&v.name)), 0, 1);
-        }
-        for e in &flat.equations {
-            count(&owner(&e.instance), 1, 0);
-        }
+        let instances = instance_counts(flat);
         let kept = structure.equations.len();
         let written = flat.equations.len();
         let differentiated = structure.index_reduction.iter().filter(|s| s.starts_with("differentiated")).count();

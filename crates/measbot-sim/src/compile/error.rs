@@ -107,6 +107,9 @@ pub enum Problem {
         unknowns: usize,
         /// The unknowns no equation determines, or the equations left over (names).
         detail: Vec<String>,
+        /// The components that are not balanced themselves (MLS §4.7): where the equations
+        /// are missing or extra.
+        components: Vec<super::check::InstanceCount>,
     },
     /// The equations cannot be solved for the unknowns whatever the values (structurally
     /// singular), even after index reduction.
@@ -205,7 +208,30 @@ impl fmt::Display for Problem {
                 equations,
                 unknowns,
                 detail,
+                components,
             } => {
+                for c in components {
+                    let needed = c.equations_needed();
+                    let outside = match (c.flows, c.inputs) {
+                        (0, 0) => String::new(),
+                        (f, 0) => format!(" less {f} flows at its connectors"),
+                        (0, i) => format!(" less {i} inputs"),
+                        (f, i) => format!(" less {f} flows at its connectors and {i} inputs"),
+                    };
+                    let (n, what) = if c.equations < needed {
+                        (needed - c.equations, "missing")
+                    } else {
+                        (c.equations - needed, "too many")
+                    };
+                    write!(
+                        f,
+                        "{}: {} equations for {needed} unknowns ({} variables{outside}), {n} {what}; ",
+                        c.instance, c.equations, c.unknowns
+                    )?;
+                }
+                if !components.is_empty() {
+                    f.write_str("the model: ")?;
+                }
                 if equations < unknowns {
                     write!(
                         f,

@@ -45,6 +45,9 @@ pub struct FlatVar {
     pub state_select: u8,
     /// A `flow` variable.
     pub flow: bool,
+    /// An `input` (declared so, or of an input type: `RealInput`): its value comes from outside
+    /// the instance that declares it.
+    pub input: bool,
     /// Where it is declared.
     pub pos: Pos,
 }
@@ -62,6 +65,7 @@ impl FlatVar {
             max: None,
             state_select: 3,
             flow,
+            input: false,
             pos,
         }
     }
@@ -324,6 +328,8 @@ enum TypeOf<'a> {
         builtin: &'static str,
         attrs: Mod,
         connector: bool,
+        /// Of an input type (`connector RealInput = input Real`).
+        input: bool,
         enum_type: Option<String>,
     },
     Class {
@@ -555,6 +561,7 @@ impl<'a> Flattener<'a> {
     fn type_of(&self, name: &Path, ctx: &str, pos: Pos, element: &str) -> Result<TypeOf<'a>, CompileError> {
         let mut attrs = Mod::default();
         let mut connector = false;
+        let mut input = false;
         let mut name = name.clone();
         let mut ctx = ctx.to_string();
         for _ in 0..32 {
@@ -565,6 +572,7 @@ impl<'a> Flattener<'a> {
                     builtin,
                     attrs,
                     connector,
+                    input,
                     enum_type: None,
                 });
             }
@@ -573,6 +581,7 @@ impl<'a> Flattener<'a> {
                     builtin: "Integer",
                     attrs,
                     connector,
+                    input,
                     enum_type: Some("StateSelect".into()),
                 });
             }
@@ -601,6 +610,7 @@ impl<'a> Flattener<'a> {
                         };
                         attrs = Mod::merge(&attrs, &Mod::from_ast(m, &scope, def.pos));
                     }
+                    input |= short.causality == Causality::Input;
                     name = short.base.clone();
                     ctx = path;
                 }
@@ -609,6 +619,7 @@ impl<'a> Flattener<'a> {
                         builtin: "Integer",
                         attrs,
                         connector,
+                        input,
                         enum_type: Some(path),
                     })
                 }
@@ -791,6 +802,7 @@ impl<'a> Flattener<'a> {
                     builtin,
                     attrs,
                     connector,
+                    input,
                     enum_type,
                 } => {
                     if builtin != "Real" || enum_type.is_some() {
@@ -804,6 +816,9 @@ impl<'a> Flattener<'a> {
                     }
                     let m = Mod::merge(&m, &attrs);
                     self.declare_var(&name, c.clause.flow == FlowPrefix::Flow, &m, self.place(c, prefix))?;
+                    if let Some(v) = self.vars.last_mut() {
+                        v.input = input || c.clause.causality == Causality::Input;
+                    }
                     if connector {
                         self.connectors.insert(name.clone());
                     }

@@ -571,6 +571,7 @@ impl CompiledModel {
                     equations: m,
                     unknowns: pivots.len(),
                     detail: texts,
+                    components: Vec::new(),
                 },
             ));
         }

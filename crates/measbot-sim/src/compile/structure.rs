@@ -500,6 +500,7 @@ pub fn analyse(flat: &Flat) -> Result<Structure, CompileError> {
                 equations: equations.len(),
                 unknowns: n_unknowns,
                 detail,
+                components: super::check::unbalanced_components(flat),
             },
         ));
     }

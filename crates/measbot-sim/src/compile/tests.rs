@@ -648,3 +648,51 @@ fn every_exported_scenario_compiled_from_its_equations_equals_the_composer() {
     }
     assert!(compared.len() >= 7, "{compared:?}");
 }
+
+/// An unbalanced model says which component lacks equations (MLS §4.7: a component's own
+/// equations = its unknowns less the flows at its connectors and its inputs): the student's
+/// coil without its two equations; a block without its equation (its input counted as
+/// determined outside); balanced components (a gain fed from outside) are not blamed.
+#[test]
+fn an_unbalanced_model_names_the_component_that_lacks_equations() {
+    let coil = "model Coil
+  extends Modelica.Electrical.Analog.Interfaces.OnePort;
+  parameter Real k1 = 3.39e-3;
+  Real Phi;
+equation
+end Coil;
+model M
+  Modelica.Electrical.Analog.Sources.StepVoltage source(V = 1);
+  Modelica.Electrical.Analog.Basic.Resistor resistor(R = 1);
+  Coil coil;
+  Modelica.Electrical.Analog.Basic.Ground ground;
+  Modelica.Blocks.Sources.Constant c(k = 2);
+  Modelica.Blocks.Math.Gain gain(k = 3);
+equation
+  connect(source.p, resistor.p);
+  connect(resistor.n, coil.p);
+  connect(coil.n, source.n);
+  connect(source.n, ground.p);
+  connect(c.y, gain.u);
+end M;";
+    let e = compile_source(coil, Some("M"), &[]).expect_err("the coil has no equations").to_string();
+    assert!(
+        e.contains("coil: 3 equations for 5 unknowns (7 variables less 2 flows at its connectors), 2 missing;"),
+        "{e}"
+    );
+    assert!(!e.contains("gain:") && !e.contains("resistor:") && !e.contains("source:"), "{e}");
+    // a block whose equation is missing: its input is determined outside
+    let block = "block Twice
+  extends Modelica.Blocks.Interfaces.SISO;
+equation
+end Twice;
+model N
+  Modelica.Blocks.Sources.Constant c(k = 2);
+  Twice twice;
+equation
+  connect(c.y, twice.u);
+end N;";
+    let e = compile_source(block, Some("N"), &[]).expect_err("no equation in Twice").to_string();
+    assert!(e.contains("twice: 0 equations for 1 unknowns (2 variables less 1 inputs), 1 missing;"), "{e}");
+    assert!(!e.contains("c:"), "{e}");
+}

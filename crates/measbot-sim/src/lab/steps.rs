@@ -182,8 +182,8 @@ pub fn all(f: &Facts) -> Vec<Step> {
             part: "Motor",
             title: "Plan the nonlinear inductor",
             question: "Think through a model of the saturating coil Φ = k₁·atan(k₂·i), dΦ/dt = k₃·u, with k₁, k₂, k₃ as parameters. Which units should they have?",
-            in_measbot: "Open the nonlinear-inductor motor; the parameter panel's inductor.k1, k2, k3 carry their units.",
-            setup: setup(Scenario::MotorNonlinearInductor, &[], Target::Scenarios),
+            in_measbot: "Write your coil in the workbench: RobotLab.NonlinearInductor (extends OnePort) has k1, k2, k3 with their units and the flux Phi; write its two equations in the Text view. Ex5Motor runs it in the motor beside measbot's Measbot.SaturatingInductor, so the plot of myCoil.i and measbotCoil.i compares them; measbot's class is behind \"Show measbot's nonlinear inductor\".",
+            setup: setup(Scenario::MotorNonlinearInductor, &[], Target::Build(BuildStep::Ex5NonlinearInductor)),
             checks: vec![],
             why: why(vec![format!(
                 "Φ is a flux linkage, so k₁ is in Wb = V·s ({} {}); atan needs a pure number, so k₂ is in 1/A ({} {}); dΦ/dt = k₃·u makes k₃ a pure number ({}). The small-signal inductance is k₁·k₂/k₃ = {} mH, the linear coil's l_I.",

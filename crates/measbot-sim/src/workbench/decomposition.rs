@@ -332,7 +332,7 @@ fn has_connectors(file: &StoredDefinition, class: &str) -> bool {
 /// on the ideal current source (no inductance, Task 4 on).
 fn expectation(step: BuildStep) -> (&'static [Part], bool, bool) {
     match step {
-        BuildStep::Prep2BlockDiagram => (&[], false, false),
+        BuildStep::Prep2BlockDiagram | BuildStep::Ex5NonlinearInductor => (&[], false, false),
         BuildStep::Task1Motor => (&[Part::Motor], false, false),
         BuildStep::Task3Subsystem => (&[Part::Motor], true, false),
         BuildStep::Task4CurrentSource => (&[Part::Motor, Part::Source], true, true),
@@ -801,7 +801,10 @@ fn findings(out: &mut Decomposition, comps: &[Comp], model: Result<&ImportedMode
             add(Severity::Error, &h.component, text, out);
         }
     }
-    // connections, as simulated
+    // connections, as simulated (a step without parts of figure 1.3 has none to check)
+    if parts.is_empty() {
+        return;
+    }
     let model = match model {
         Ok(m) => m,
         Err(e) => {

@@ -1511,25 +1511,7 @@ impl Document {
                 )],
             }),
         };
-        let edited = self.class.rsplit('.').next().unwrap_or(&self.class).to_string();
-        match &package {
-            Some(p) => {
-                let pkg = self
-                    .file
-                    .find_class_mut(p)
-                    .ok_or_else(|| EditError::new(p.as_str(), "the edited model's package is missing"))?;
-                let els = pkg.public_elements_mut();
-                let k = els
-                    .iter()
-                    .position(|e| matches!(e, Element::Class(c) if c.name == edited))
-                    .unwrap_or(els.len());
-                els.insert(k, Element::Class(model));
-            }
-            None => {
-                let k = self.file.classes.iter().position(|c| c.name == edited).unwrap_or(0);
-                self.file.classes.insert(k, model);
-            }
-        }
+        let path = self.add_class(model)?;
         self.class = path.clone();
         Ok(path)
     }
@@ -1549,6 +1531,39 @@ impl Document {
         def.annotation = source.annotation;
         def.description = source.description;
         def.name = short;
+        Ok(path)
+    }
+
+    /// Adds class `def` to the edited model's package (or the file's top level), just before
+    /// the edited model; the edited model stays. Returns its path.
+    pub fn add_class(&mut self, def: ClassDef) -> Result<String, EditError> {
+        let package = self.class.rsplit_once('.').map(|(p, _)| p.to_string());
+        let path = package.as_ref().map_or(def.name.clone(), |p| format!("{p}.{}", def.name));
+        if !is_identifier(&def.name) {
+            return Err(EditError::new(def.name.as_str(), "not a Modelica identifier for the new class"));
+        }
+        if self.file.find_class(&path).is_some() {
+            return Err(EditError::new(def.name.as_str(), "the file already has a class of that name"));
+        }
+        let edited = self.class.rsplit('.').next().unwrap_or(&self.class).to_string();
+        match &package {
+            Some(p) => {
+                let pkg = self
+                    .file
+                    .find_class_mut(p)
+                    .ok_or_else(|| EditError::new(p.as_str(), "the edited model's package is missing"))?;
+                let els = pkg.public_elements_mut();
+                let k = els
+                    .iter()
+                    .position(|e| matches!(e, Element::Class(c) if c.name == edited))
+                    .unwrap_or(els.len());
+                els.insert(k, Element::Class(def));
+            }
+            None => {
+                let k = self.file.classes.iter().position(|c| c.name == edited).unwrap_or(0);
+                self.file.classes.insert(k, def);
+            }
+        }
         Ok(path)
     }
 
@@ -1576,26 +1591,7 @@ impl Document {
             .find(|n| self.file.find_class(&in_package(n)).is_none())
             .unwrap_or_else(|| format!("My{short}"));
         let copy = crate::compile::copy_library_class(class.path, &name).map_err(|e| EditError::new(component, e.to_string()))?;
-        let path = in_package(&name);
-        let edited = self.class.rsplit('.').next().unwrap_or(&self.class).to_string();
-        match &package {
-            Some(p) => {
-                let pkg = self
-                    .file
-                    .find_class_mut(p)
-                    .ok_or_else(|| EditError::new(p.as_str(), "the edited model's package is missing"))?;
-                let els = pkg.public_elements_mut();
-                let k = els
-                    .iter()
-                    .position(|e| matches!(e, Element::Class(c) if c.name == edited))
-                    .unwrap_or(els.len());
-                els.insert(k, Element::Class(copy));
-            }
-            None => {
-                let k = self.file.classes.iter().position(|c| c.name == edited).unwrap_or(0);
-                self.file.classes.insert(k, copy);
-            }
-        }
+        let path = self.add_class(copy)?;
         // the component's declaration takes the copy's type (split out of a clause it shares)
         let ClassBody::Long(sections) = &mut self.def_mut().body else {
             return Err(EditError::new(component, "the model has no declarations"));

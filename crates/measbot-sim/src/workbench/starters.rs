@@ -154,6 +154,10 @@ pub enum BuildStep {
     Task6ScrewArm,
     /// Task 7: the subsystems combined into the whole robot (`Robot`).
     Task7Robot,
+    /// Seed 001 S1 Preparation 5 and ex. 5: the student writes the saturating coil as a class
+    /// (`NonlinearInductor`, `extends OnePort`) and runs it in the motor beside measbot's
+    /// `Measbot.SaturatingInductor` (`Ex5Motor`).
+    Ex5NonlinearInductor,
 }
 
 /// Name of the Preparation 2 model in the build package.
@@ -171,6 +175,7 @@ impl BuildStep {
             BuildStep::Task5Belt => "Build your belt transmission",
             BuildStep::Task6ScrewArm => "Build your screw and arm",
             BuildStep::Task7Robot => "Combine your subsystems into the robot",
+            BuildStep::Ex5NonlinearInductor => "Write your nonlinear inductor",
         }
     }
 
@@ -183,6 +188,7 @@ impl BuildStep {
             BuildStep::Task5Belt => "Show measbot's belt transmission",
             BuildStep::Task6ScrewArm => "Show measbot's screw and arm",
             BuildStep::Prep9Plan | BuildStep::Task7Robot => "Show measbot's robot",
+            BuildStep::Ex5NonlinearInductor => "Show measbot's nonlinear inductor",
         }
     }
 
@@ -197,6 +203,7 @@ impl BuildStep {
             BuildStep::Task5Belt => "Task 5",
             BuildStep::Task6ScrewArm => "Task 6",
             BuildStep::Task7Robot => "Task 7",
+            BuildStep::Ex5NonlinearInductor => "001 S1 Prep. 5 and Ex. 5",
         }
     }
 
@@ -206,7 +213,7 @@ impl BuildStep {
             BuildStep::Task1Motor | BuildStep::Task3Subsystem | BuildStep::Task4CurrentSource => Some(Part::Motor),
             BuildStep::Task5Belt => Some(Part::Belt),
             BuildStep::Task6ScrewArm => Some(Part::ScrewArm),
-            BuildStep::Prep2BlockDiagram | BuildStep::Prep9Plan | BuildStep::Task7Robot => None,
+            BuildStep::Prep2BlockDiagram | BuildStep::Prep9Plan | BuildStep::Task7Robot | BuildStep::Ex5NonlinearInductor => None,
         }
     }
 }
@@ -228,6 +235,7 @@ pub fn step_of(doc: &Document) -> Option<BuildStep> {
         BLOCK_DIAGRAM_MODEL => BuildStep::Prep2BlockDiagram,
         "Task1Motor" => BuildStep::Task1Motor,
         "Task4Motor" => BuildStep::Task4CurrentSource,
+        EX5_MODEL => BuildStep::Ex5NonlinearInductor,
         n if n.to_ascii_lowercase().contains("robot") => BuildStep::Task7Robot,
         n => match Part::from_name(n)? {
             Part::Motor => BuildStep::Task3Subsystem,
@@ -512,8 +520,129 @@ pub fn open_step(step: BuildStep, student: Option<&Document>, p: &Parameters) ->
             d.open_class(&m)?;
         }
         BuildStep::Prep9Plan | BuildStep::Task7Robot => robot(&mut d, p)?,
+        BuildStep::Ex5NonlinearInductor => ex5(&mut d, p)?,
     }
     Ok(d)
+}
+
+// ---------------- seed 001 S1 ex. 5: the student's nonlinear inductor ----------------
+
+/// The student's saturating coil class of seed 001 S1 ex. 5, in the build package.
+pub const NONLINEAR_INDUCTOR_CLASS: &str = "NonlinearInductor";
+/// The model that runs it in the motor beside measbot's `Measbot.SaturatingInductor`.
+pub const EX5_MODEL: &str = "Ex5Motor";
+
+/// The coil class: `extends OnePort`, the parameters k₁ [Wb], k₂ [1/A], k₃ [1] at the lab's
+/// values and the flux Φ [Wb] declared; its two equations (Φ = k₁·atan(k₂·i), dΦ/dt = k₃·v)
+/// written only in measbot's (`solved`), a comment saying what is missing in the student's.
+fn nonlinear_inductor(p: &Parameters, solved: bool) -> Result<crate::modelica::ClassDef, EditError> {
+    let equations = if solved {
+        "  Phi = k1*atan(k2*i);\n  der(Phi) = k3*v;\n"
+    } else {
+        "  // write the coil's two equations here: the flux Phi as a function of the current i,\n  // and how Phi changes with the voltage v (then the model is balanced and runs)\n"
+    };
+    let text = format!(
+        "model {NONLINEAR_INDUCTOR_CLASS} \"{}\"\n  \
+         extends Modelica.Electrical.Analog.Interfaces.OnePort;\n  \
+         parameter Modelica.Units.SI.MagneticFlux k1 = {} \"Flux scale k1\";\n  \
+         parameter Real k2(unit = \"1/A\") = {} \"Current scale k2\";\n  \
+         parameter Real k3(unit = \"1\") = {} \"Voltage factor k3\";\n  \
+         Modelica.Units.SI.MagneticFlux Phi \"Flux linkage\";\nequation\n{equations}end {NONLINEAR_INDUCTOR_CLASS};\n",
+        if solved {
+            "Saturating coil of seed 001 S1 ex. 5: Phi = k1*atan(k2*i), der(Phi) = k3*v"
+        } else {
+            "Saturating coil of seed 001 S1 ex. 5 (your equations)"
+        },
+        fmt_num(p.get(K::InductorK1)),
+        fmt_num(p.get(K::InductorK2)),
+        fmt_num(p.get(K::InductorK3)),
+    );
+    let mut file = crate::modelica::parse(&text).map_err(|e| EditError::new(NONLINEAR_INDUCTOR_CLASS, e.to_string()))?;
+    Ok(file.classes.remove(0))
+}
+
+/// One motor branch of `Ex5Motor` at height `y`: resistor, `coil`, EMF, rotor inertia and
+/// the bearing's damper to a fixed frame, from the voltage step to the ground (names suffixed
+/// `suffix`); the coil is placed by `place_coil` (the student's class or measbot's).
+fn motor_branch(
+    d: &mut Document,
+    y: f64,
+    suffix: &str,
+    coil: &str,
+    place_coil: impl FnOnce(&mut Document, [f64; 2]) -> Result<(), EditError>,
+    p: &Parameters,
+) -> Result<(), EditError> {
+    let n = |base: &str| format!("{base}{suffix}");
+    let (resistor, emf, inertia, damper, fixed) = (n("resistor"), n("emf"), n("inertia"), n("damper"), n("fixed"));
+    build(
+        d,
+        vec![
+            (&resistor, RESISTOR, [-60.0, y], 0, false, vec![("R", p.get(K::MotorResistance))]),
+            (&emf, EMF, [20.0, y - 10.0], 0, false, vec![("k", p.get(K::MotorTorqueConstant))]),
+            (&inertia, INERTIA, [55.0, y - 10.0], 0, false, vec![("J", p.get(K::MotorInertia))]),
+            (&damper, ROT_DAMPER, [90.0, y - 10.0], 0, false, vec![("d", p.get(K::MotorFriction))]),
+            (&fixed, ROT_FIXED, [120.0, y - 10.0], 0, false, vec![]),
+        ],
+        &[],
+    )?;
+    place_coil(d, [-20.0, y])?;
+    for (a, b) in [
+        ("voltageStep.p".to_string(), format!("{resistor}.p")),
+        (format!("{resistor}.n"), format!("{coil}.p")),
+        (format!("{coil}.n"), format!("{emf}.p")),
+        (format!("{emf}.n"), "ground.p".to_string()),
+        (format!("{emf}.flange"), format!("{inertia}.flange_a")),
+        (format!("{inertia}.flange_b"), format!("{damper}.flange_a")),
+        (format!("{damper}.flange_b"), format!("{fixed}.flange")),
+    ] {
+        d.connect(&a, &b)?;
+    }
+    Ok(())
+}
+
+/// Ex. 5's starter on the edited build package: the class `NonlinearInductor` (the skeleton)
+/// when the file has none, and `Ex5Motor` ([`ex5_model`]) when it has none.
+fn ex5(d: &mut Document, p: &Parameters) -> Result<(), EditError> {
+    let coil_path = in_package(NONLINEAR_INDUCTOR_CLASS);
+    if d.file().find_class(&coil_path).is_none() {
+        d.add_class(nonlinear_inductor(p, false)?)?;
+    }
+    open_or_make(d, EX5_MODEL, |d| ex5_model(d, &coil_path, p))
+}
+
+/// `Ex5Motor` in the edited (empty) model: the data-sheet motor on the voltage step
+/// (input.voltage at 0.01 s) twice in parallel, once with the coil class `coil_path` as
+/// `myCoil`, once with measbot's `Measbot.SaturatingInductor` as `measbotCoil` at the same
+/// k₁, k₂, k₃, so one run compares them.
+fn ex5_model(d: &mut Document, coil_path: &str, p: &Parameters) -> Result<(), EditError> {
+    voltage_step(d, p)?;
+    motor_branch(
+        d,
+        40.0,
+        "",
+        "myCoil",
+        |d, at| {
+            let placed = d.add_instance(coil_path, at)?;
+            d.rename(&placed, "myCoil")
+        },
+        p,
+    )?;
+    motor_branch(
+        d,
+        -50.0,
+        "2",
+        "measbotCoil",
+        |d, at| {
+            let placed = d.add(class("Measbot.SaturatingInductor")?, at);
+            d.rename(&placed, "measbotCoil")?;
+            for (param, key) in [("k1", K::InductorK1), ("k2", K::InductorK2), ("k3", K::InductorK3)] {
+                d.set_param("measbotCoil", param, p.get(key))?;
+            }
+            Ok(())
+        },
+        p,
+    )?;
+    d.set_experiment(0.1, 1e-4)
 }
 
 /// A build package with nothing of the student's yet: the Task 1 test of the motor.
@@ -716,6 +845,12 @@ pub fn add_measbot_part(d: &mut Document, part: Part, name: &str, current_source
 pub fn measbots(step: BuildStep, p: &Parameters) -> Result<Document, EditError> {
     if step == BuildStep::Prep2BlockDiagram {
         return preparation1_motor(p, false);
+    }
+    if step == BuildStep::Ex5NonlinearInductor {
+        let mut d = Document::new(MEASBOT_PACKAGE, EX5_MODEL);
+        let coil = d.add_class(nonlinear_inductor(p, true)?)?;
+        ex5_model(&mut d, &coil, p)?;
+        return Ok(d);
     }
     let mut d = Document::new(MEASBOT_PACKAGE, "Scratch");
     let current = !matches!(step, BuildStep::Task1Motor | BuildStep::Task3Subsystem);

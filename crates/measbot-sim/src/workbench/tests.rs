@@ -827,3 +827,47 @@ fn duplicated_as_my_class_every_component_runs_the_same_until_its_equations_are_
     let (tau_edited, _) = tau_of(&edited);
     assert!((tau_edited - 2.0 * L_H / R_OHM).abs() < 1e-12 * tau_edited, "{tau_edited}");
 }
+
+/// Seed 001 S1 Prep. 5 / ex. 5 on the student's path: the starter gives the coil class with its
+/// parameters and units but no equations — the check names what is missing; the student writes
+/// Φ = k₁·atan(k₂·i) and dΦ/dt = k₃·v, and their coil in the motor runs as measbot's
+/// `Measbot.SaturatingInductor` beside it (same circuit, same run) to 1e-9 of the current's range.
+#[test]
+fn the_students_nonlinear_inductor_written_in_the_starter_runs_as_measbots() {
+    use super::starters::{measbots, open_step, step_of, BuildStep, EX5_MODEL};
+    let p = crate::params::Parameters::default();
+    let d = open_step(BuildStep::Ex5NonlinearInductor, None, &p).expect("the starter");
+    assert_eq!(d.class_path(), format!("RobotLab.{EX5_MODEL}"));
+    assert_eq!(step_of(&d), Some(BuildStep::Ex5NonlinearInductor));
+    let text = d.text();
+    assert!(text.contains("extends Modelica.Electrical.Analog.Interfaces.OnePort;"), "{text}");
+    assert!(text.contains("parameter Real k2(unit = \"1/A\") = 1"), "{text}");
+    let coil = &text[text.find("model NonlinearInductor").expect("the class")..text.find("end NonlinearInductor;").expect("its end")];
+    assert!(!coil.contains("Phi = k1") && !coil.contains("der(Phi)"), "the equations are the student's: {coil}");
+    let check = d.check();
+    let e = check.findings.iter().find(|f| f.severity == Severity::Error).expect("the empty coil is refused");
+    assert!(e.text.contains("Phi") && e.text.contains("myCoil"), "{e:?}");
+    // the student writes the two equations
+    let written = text.replacen(
+        "  // write the coil's two equations here",
+        "  Phi = k1*atan(k2*i);\n  der(Phi) = k3*v;\n  // write the coil's two equations here",
+        1,
+    );
+    let mut d = Document::open(&written).expect("opens");
+    d.open_class(&format!("RobotLab.{EX5_MODEL}")).expect("the motor");
+    let check = d.check();
+    assert!(check.is_ok(), "{:?}", check.findings);
+    let compiled = check.compiled.as_ref().expect("compiled from the student's equations");
+    let run = super::simulate_compiled(compiled, &["myCoil.i".into(), "measbotCoil.i".into()], 0.1, 1e-4).expect("runs");
+    let (mine, measbots_i) = (&run.simulation.channels[0].values, &run.simulation.channels[1].values);
+    let range = measbots_i.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    assert!(range > 1.0, "the step drives amperes: {range}");
+    let worst = mine.iter().zip(measbots_i).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+    assert!(worst <= 1e-9 * range, "{worst} of {range}");
+    // a second opening keeps the student's coil as written
+    let again = open_step(BuildStep::Ex5NonlinearInductor, Some(&d), &p).expect("again");
+    assert!(again.text().contains("Phi = k1*atan(k2*i);"));
+    // measbot's answer has the equations and runs
+    let answer = measbots(BuildStep::Ex5NonlinearInductor, &p).expect("measbot's");
+    assert!(answer.check().is_ok(), "{:?}", answer.check().findings);
+}
