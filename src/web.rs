@@ -378,7 +378,9 @@ fn install_report_api(api: &JsValue, state: Rc<RefCell<AppState>>, ctx: Rc<RefCe
 /// * `measbot.setModelParam(COMPONENT, PARAMETER, VALUE)` → JSON snapshot or `{error}`: as the
 ///   parameter field does, re-checked and re-simulated at once;
 /// * `measbot.workbench()` → JSON snapshot (`components`, `states`, `time_constants_s`, `ok`,
-///   `errors`, `stale`, `update_ms`, `open_ms`, …).
+///   `errors`, `stale`, `update_ms`, `open_ms`, …);
+/// * `measbot.widgetRect(NAME)` → JSON `{x, y, w, h}` in CSS pixels: where the widget was last
+///   drawn ("Text view", "Modelica text"), for a script that clicks and types as a person does.
 fn install_workbench_api(api: &JsValue, state: Rc<RefCell<AppState>>, ctx: Rc<RefCell<Option<egui::Context>>>) {
     fn answer(
         state: &Rc<RefCell<AppState>>,
@@ -427,10 +429,19 @@ fn install_workbench_api(api: &JsValue, state: Rc<RefCell<AppState>>, ctx: Rc<Re
     });
     set_prop(api, "setModelParam", set_param.as_ref());
     set_param.forget();
-    let (s, c) = (state, ctx);
+    let (s, c) = (state, ctx.clone());
     let snap = Closure::<dyn Fn() -> String>::new(move || answer(&s, &c, &|_| Ok(())));
     set_prop(api, "workbench", snap.as_ref());
     snap.forget();
+    let rect = Closure::<dyn Fn(String) -> String>::new(move |name: String| {
+        let found = ctx.borrow().as_ref().and_then(|c| crate::ui::remembered_rect(c, &name));
+        match found {
+            Some(r) => serde_json::json!({ "x": r.left(), "y": r.top(), "w": r.width(), "h": r.height() }).to_string(),
+            None => serde_json::json!({ "error": format!("'{name}' was not drawn (the widgets that report their place: Text view, Modelica text)") }).to_string(),
+        }
+    });
+    set_prop(api, "widgetRect", rect.as_ref());
+    rect.forget();
 }
 
 /// Starts the web app.

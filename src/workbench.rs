@@ -443,6 +443,9 @@ impl WorkbenchState {
                 self.replacements += 1;
                 self.selection.clear();
                 self.selected_wire = None;
+                // another model: its own default plots, not the last model's names that it
+                // happens to share (`source.i` of a current source and of a voltage source)
+                self.outputs.clear();
                 // a name to save under: the file's, or the model's when it came from a link
                 self.file_name = if file_name.ends_with(".mo") {
                     file_name.to_string()
@@ -860,7 +863,8 @@ pub fn compiled_default_plots(states: &[String], variables: &[String]) -> Vec<St
             _ => {}
         }
     }
-    if let Some(w) = variables.iter().find(|v| v.ends_with(".w")) {
+    // the first speed: a state's (an inertia's w), else the first variable's
+    if let Some(w) = states.iter().chain(variables).find(|v| v.ends_with(".w")) {
         add(w.clone(), &mut picked);
     }
     for s in states.iter().filter(|s| s.as_str() != "time") {

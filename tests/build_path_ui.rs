@@ -124,7 +124,12 @@ fn preparation5_the_student_writes_the_nonlinear_inductor_in_the_text_view() {
             .channels
             .iter()
             .find(|c| c.name == name)
-            .unwrap_or_else(|| panic!("{name} in {:?}", run.simulation.channels.iter().map(|c| &c.name).collect::<Vec<_>>()))
+            .unwrap_or_else(|| {
+                panic!(
+                    "{name} in {:?}",
+                    run.simulation.channels.iter().map(|c| &c.name).collect::<Vec<_>>()
+                )
+            })
             .values
             .clone()
     };

@@ -70,6 +70,7 @@ fn a_typo_is_named_with_its_line_keeps_the_last_model_and_moves_nothing() {
     let node = message.accesskit_node();
     let text = node.label().or_else(|| node.value()).unwrap_or_default();
     assert!(text.contains("line 8"), "{text}");
+    support::snapshot::save(&mut h, "text_view_syntax_error");
     assert_eq!(h.state().workbench.revision, good_revision, "the model was kept");
     assert!(h.state().workbench.run.is_some());
     assert_eq!(

@@ -485,6 +485,7 @@ try {
   console.log(`workbench: opening a 50-component file (text → checked document) median ${O.median.toFixed(1)} ms, max ${O.max.toFixed(1)} ms over ${O.n} opens (target ≤ 50 ms); its check + simulation ${wbResult.chainSnap.update_ms.toFixed(1)} ms`);
   await page.waitForTimeout(1200);
   await page.screenshot({ path: path.join(shots, 'workbench-robot.png') });
+
   // a reload keeps the workbench: the autosave in the browser and the mode in the link
   await page.waitForTimeout(1000);
   await page.reload();
@@ -492,6 +493,52 @@ try {
   const restored = JSON.parse(await page.evaluate(() => window.measbot.workbench()));
   check('a reload brings the workbench model back (autosave)', restored.components.length === wbResult.back.components.length && restored.class === wbResult.back.class,
     JSON.stringify(restored).slice(0, 200));
+  // the Text view as a student uses it: click "Text view", click into the editor, type an
+  // equation; the model re-checks and re-simulates as the text changes (τ = L/R → 2·L/R)
+  const studentRl = fs.readFileSync(path.join(root, 'crates/measbot-sim/src/compile/testdata/student_rl.mo'), 'utf8');
+  const equation = 'v = R*i + L*der(i);';
+  const at = studentRl.indexOf(equation);
+  const textResult = await (async () => {
+    const frames = (n) => page.evaluate((n) => new Promise(r => { let k = 0; const f = () => (++k >= n ? r() : requestAnimationFrame(f)); requestAnimationFrame(f); }), n);
+    const opened = JSON.parse(await page.evaluate((t) => window.measbot.openModel(t), studentRl));
+    await frames(3);
+    const rect = async (name) => JSON.parse(await page.evaluate((n) => window.measbot.widgetRect(n), name));
+    const button = await rect('Text view');
+    await page.mouse.click(button.x + button.w / 2, button.y + button.h / 2);
+    await frames(3);
+    const editor = await rect('Modelica text');
+    await page.mouse.click(editor.x + 40, editor.y + 12);
+    await frames(2);
+    // replace the whole text: everything before the equation pasted, the equation typed key by
+    // key (with the factor 2), the rest pasted
+    await page.keyboard.press('Control+A');
+    await frames(1);
+    // pasted as the browser pastes (a paste event with the clipboard's text: newlines kept)
+    const paste = (text) => page.evaluate((t) => {
+      const data = new DataTransfer();
+      data.setData('text/plain', t);
+      (document.activeElement || document).dispatchEvent(new ClipboardEvent('paste', { clipboardData: data, bubbles: true, cancelable: true }));
+    }, text);
+    await paste(studentRl.slice(0, at));
+    await frames(1);
+    const typed = 'v = R*i + 2*L*der(i);';
+    const t0 = Date.now();
+    await page.keyboard.type(typed, { delay: 15 });
+    const typingMs = Date.now() - t0;
+    await frames(1);
+    await paste(studentRl.slice(at + equation.length));
+    await frames(4);
+    const after = JSON.parse(await page.evaluate(() => window.measbot.workbench()));
+    return { opened, after, typingMs, editor, button, typed };
+  })();
+  const tauL = 3.39e-3 / 1.15;
+  const tauOf = (snap) => (snap.time_constants_s || [])[0];
+  check('the student RL file opens from text: τ = L/R', textResult.opened.ok === true && Math.abs(tauOf(textResult.opened) - tauL) < 1e-9,
+    JSON.stringify(textResult.opened).slice(0, 300));
+  check('typing an equation in the Text view changes the run (τ = 2·L/R)', textResult.after.ok === true && Math.abs(tauOf(textResult.after) - 2 * tauL) < 1e-9,
+    JSON.stringify(textResult.after).slice(0, 300));
+  console.log(`text view: typed "${textResult.typed}" (${textResult.typed.length} keys, each re-parsed, re-checked and re-simulated) in ${textResult.typingMs} ms with 15 ms between keys; last check + simulation ${textResult.after.update_ms.toFixed(1)} ms`);
+  await page.screenshot({ path: path.join(shots, 'workbench-text-view.png') });
   check('no page errors', errors.length === 0, errors.slice(0, 3).join(' | '));
 
   // a browser without WebGL2: the page says so instead of staying blank

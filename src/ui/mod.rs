@@ -39,6 +39,17 @@ fn square_corners(ctx: &egui::Context) {
     });
 }
 
+/// Remembers where widget `name` was drawn this frame (for scripts that drive the page as a
+/// person does: the e2e test clicks the Text view and types into the editor there).
+pub fn remember_rect(ctx: &egui::Context, name: &'static str, rect: egui::Rect) {
+    ctx.data_mut(|d| d.insert_temp(egui::Id::unique(("widget rect", name)), rect));
+}
+
+/// Where widget `name` was last drawn ([`remember_rect`]), in points (CSS pixels on the web).
+pub fn remembered_rect(ctx: &egui::Context, name: &str) -> Option<egui::Rect> {
+    ctx.data(|d| d.get_temp(egui::Id::unique(("widget rect", name))))
+}
+
 /// Installs the app font and style (a no-op once installed).
 pub fn install_fonts(ctx: &egui::Context) {
     square_corners(ctx);

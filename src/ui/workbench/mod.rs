@@ -185,8 +185,10 @@ fn toolbar_ui(ui: &mut egui::Ui, state: &mut AppState) {
         // the two views of one model: the diagram and its Modelica text
         ui.selectable_value(&mut wb.show_text, false, "Diagram view")
             .on_hover_text("the model as a diagram of components");
-        ui.selectable_value(&mut wb.show_text, true, "Text view")
+        let r = ui
+            .selectable_value(&mut wb.show_text, true, "Text view")
             .on_hover_text("the model as Modelica text: equations, extends, your own components; every edit re-simulates");
+        crate::ui::remember_rect(ui.ctx(), "Text view", r.rect);
         if ui
             .button("Open…")
             .on_hover_text("a Modelica file (.mo): MSL 4.0 classes of the palette, the Measbot package, subsystems")

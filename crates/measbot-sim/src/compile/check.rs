@@ -37,21 +37,22 @@ impl InstanceCount {
 /// a flange) counted in its component.
 pub(crate) fn instance_counts(flat: &Flat) -> Vec<InstanceCount> {
     let mut instances: Vec<InstanceCount> = Vec::new();
-    let mut count = |instance: &str, eq: usize, var: usize, flow: usize, input: usize| match instances.iter_mut().find(|c| c.instance == instance) {
-        Some(c) => {
-            c.equations += eq;
-            c.unknowns += var;
-            c.flows += flow;
-            c.inputs += input;
-        }
-        None => instances.push(InstanceCount {
-            instance: instance.to_string(),
-            equations: eq,
-            unknowns: var,
-            flows: flow,
-            inputs: input,
-        }),
-    };
+    let mut count =
+        |instance: &str, eq: usize, var: usize, flow: usize, input: usize| match instances.iter_mut().find(|c| c.instance == instance) {
+            Some(c) => {
+                c.equations += eq;
+                c.unknowns += var;
+                c.flows += flow;
+                c.inputs += input;
+            }
+            None => instances.push(InstanceCount {
+                instance: instance.to_string(),
+                equations: eq,
+                unknowns: var,
+                flows: flow,
+                inputs: input,
+            }),
+        };
     let connectors: Vec<&str> = flat.vars.iter().filter(|v| v.flow).map(|v| instance_of(&v.name)).collect();
     let owner = |instance: &str| -> String {
         let parent = instance_of(instance);

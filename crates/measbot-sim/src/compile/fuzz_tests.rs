@@ -788,7 +788,9 @@ fn one_fast_mode_alone_is_integrated_by_bdf_not_run_into_the_budget_by_an_explic
     let r = m
         .simulate(&["l.i".into()], T_END, DT, Method::Auto, TOL)
         .unwrap_or_else(|e| panic!("{e}"));
-    assert!(r.method.starts_with("bdf"), "{}", r.method);
+    // linear in what the derivatives need (the resistor's heat output aside): exact ZOH, or
+    // BDF — never the explicit method
+    assert!(r.method.starts_with("bdf") || r.method.starts_with("exact-zoh"), "{}", r.method);
     let last = *r.channels[0].values.last().unwrap();
     assert!((last - 1e-9).abs() < 1e-15, "{last}");
 }

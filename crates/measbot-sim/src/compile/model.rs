@@ -42,6 +42,81 @@ struct Block {
     equations: Vec<usize>,
     unknowns: Vec<usize>,
     affine: bool,
+    /// A loop of equations linear with constant coefficients (the rigid gears' accelerations,
+    /// J·a = Σ τ): each residual as Σ cₖ·zₖ + c and the LU of its constant Jacobian, factored
+    /// once, so that an evaluation is one sparse product and one solve.
+    constant: Option<ConstantLoop>,
+}
+
+/// See [`Block::constant`].
+#[derive(Clone, Debug)]
+struct ConstantLoop {
+    residuals: Vec<(Vec<(usize, f64)>, f64)>,
+    lu: nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>,
+}
+
+impl ConstantLoop {
+    /// The loop of `eqs` for `unknowns` when every residual is linear with constant
+    /// coefficients and the Jacobian is regular.
+    fn of(structure: &super::structure::Structure, eqs: &[usize], unknowns: &[usize]) -> Option<ConstantLoop> {
+        if unknowns.len() < 2 {
+            return None;
+        }
+        let residuals: Vec<(Vec<(usize, f64)>, f64)> = eqs
+            .iter()
+            .map(|&e| super::structure::affine(&structure.equations[e].residual))
+            .collect::<Option<_>>()?;
+        let m = unknowns.len();
+        let mut jac = DMatrix::zeros(m, m);
+        for (i, (terms, _)) in residuals.iter().enumerate() {
+            for &(k, c) in terms {
+                if let Some(j) = unknowns.iter().position(|&u| u == k) {
+                    jac[(i, j)] += c;
+                }
+            }
+        }
+        let lu = jac.lu();
+        lu.is_invertible().then_some(ConstantLoop { residuals, lu })
+    }
+
+    /// The Newton step (exact: the loop is linear) at the slots `z`: J⁻¹·r(z).
+    fn step(&self, z: &[f64]) -> Option<DVector<f64>> {
+        let r = DVector::from_iterator(
+            self.residuals.len(),
+            self.residuals
+                .iter()
+                .map(|(terms, c)| terms.iter().fold(*c, |acc, &(k, ck)| acc + ck * z[k])),
+        );
+        self.lu.solve(&r)
+    }
+}
+
+/// Which blocks are needed to compute the variables `seeds` (a flag per block of
+/// `structure.blocks`): backwards through the blocks from the seeds, through every variable a
+/// needed block's equations read. The right-hand side solves the blocks of the derivatives —
+/// not a damper's `lossPower = tau*w_rel` that no derivative reads (it is solved at each
+/// sample, with every block).
+fn blocks_needing(structure: &super::structure::Structure, seeds: impl IntoIterator<Item = usize>) -> Vec<bool> {
+    let mut needed = vec![false; structure.vars.len() + 1];
+    for v in seeds {
+        if let Some(slot) = needed.get_mut(v) {
+            *slot = true;
+        }
+    }
+    let mut out = vec![false; structure.blocks.len()];
+    for (k, (eqs, unknowns)) in structure.blocks.iter().enumerate().rev() {
+        if unknowns.iter().any(|&u| needed[u]) {
+            out[k] = true;
+            for &e in eqs {
+                for v in super::structure::incidence(&structure.equations[e].residual) {
+                    if let Some(slot) = needed.get_mut(v) {
+                        *slot = true;
+                    }
+                }
+            }
+        }
+    }
+    out
 }
 
 /// A `when` clause in terms of the states: its event function g (g > 0 while the condition
@@ -91,12 +166,16 @@ pub struct CompiledModel {
     /// The start of the integration segment of the last evaluation (for event functions).
     segment_start: std::cell::Cell<f64>,
     blocks: Vec<Block>,
+    /// The blocks the states' derivatives need ([`blocks_needing`]): all the right-hand side solves.
+    rates: Vec<bool>,
     time_slot: usize,
     clock: bool,
     events: Vec<f64>,
     /// The initial state (states in order, then the clock).
     pub x0: Vec<f64>,
     scratch: RefCell<Vec<f64>>,
+    /// The dual copy of the slots the blocks' Jacobians use, kept between evaluations.
+    dual_scratch: RefCell<Vec<Dual>>,
     failure: RefCell<Option<String>>,
     /// Evaluations of the equations in this run, and the most it may take.
     evaluations: std::cell::Cell<usize>,
@@ -161,6 +240,7 @@ impl CompiledModel {
         let time_slot = nv;
         let mut notes = flat.notes.clone();
         notes.extend(structure.index_reduction.iter().map(|s| format!("index reduction: {s}")));
+        let rates = blocks_needing(&structure, structure.states.iter().filter_map(|&st| structure.derivative[st]));
         let blocks: Vec<Block> = structure
             .blocks
             .iter()
@@ -171,6 +251,7 @@ impl CompiledModel {
                     equations: eqs.clone(),
                     unknowns: unknowns.clone(),
                     affine,
+                    constant: ConstantLoop::of(&structure, eqs, unknowns),
                 }
             })
             .collect();
@@ -264,11 +345,13 @@ impl CompiledModel {
             whens,
             segment_start: std::cell::Cell::new(0.0),
             blocks,
+            rates,
             time_slot,
             clock,
             events,
             x0: Vec::new(),
             scratch: RefCell::new(scratch),
+            dual_scratch: RefCell::new(Vec::new()),
             failure: RefCell::new(None),
             evaluations: std::cell::Cell::new(0),
             budget: std::cell::Cell::new(usize::MAX),
@@ -313,8 +396,9 @@ impl CompiledModel {
         }
     }
 
-    /// Solves every block at state `x` (segment start `t_seg`) into `z`.
-    fn solve_blocks(&self, x: &[f64], t_seg: f64, initial: bool, z: &mut [f64]) -> Result<(), String> {
+    /// Solves the blocks at state `x` (segment start `t_seg`) into `z`: every block, or those
+    /// `which` flags ([`blocks_needing`]).
+    fn solve_blocks(&self, x: &[f64], t_seg: f64, initial: bool, which: Option<&[bool]>, z: &mut [f64]) -> Result<(), String> {
         self.states_into(x, z);
         if !self.clock {
             z[self.time_slot] = t_seg;
@@ -324,10 +408,15 @@ impl CompiledModel {
             segment_start: t_seg,
         };
         let ts = Some(self.time_slot);
-        // one dual copy of the slots for every block's Jacobian (ε-parts 0 between uses)
-        let mut zd: Vec<Dual> = z.iter().map(|&v| Dual::new(v, 0.0)).collect();
-        for b in &self.blocks {
-            self.solve_block(b, z, &mut zd, ts, cx)?;
+        // one dual copy of the slots for every block's Jacobian (ε-parts 0 between uses), in
+        // a buffer kept between evaluations
+        let mut zd = self.dual_scratch.borrow_mut();
+        zd.clear();
+        zd.extend(z.iter().map(|&v| Dual::new(v, 0.0)));
+        for (k, b) in self.blocks.iter().enumerate() {
+            if which.is_none_or(|w| w[k]) {
+                self.solve_block(b, z, &mut zd, ts, cx)?;
+            }
         }
         Ok(())
     }
@@ -341,6 +430,17 @@ impl CompiledModel {
             return solved;
         }
         let m = b.unknowns.len();
+        if let Some(lin) = &b.constant {
+            if let Some(step) = lin.step(z) {
+                if step.iter().all(|v| v.is_finite()) {
+                    for (k, &u) in b.unknowns.iter().enumerate() {
+                        z[u] -= step[k];
+                        zd[u].v = z[u];
+                    }
+                    return Ok(());
+                }
+            }
+        }
         for _ in 0..MAX_NEWTON {
             let (r, jac) = self.block_jacobian(b, zd, ts, cx);
             let lu = jac.lu();
@@ -465,7 +565,7 @@ impl CompiledModel {
     /// Every slot as a dual number: values at x, ε-parts the derivative along `dx` (states)
     /// through every block.
     fn propagate(&self, x: &[f64], dx: &[f64], t_seg: f64, initial: bool, z: &mut [f64]) -> Result<Vec<Dual>, String> {
-        self.solve_blocks(x, t_seg, initial, z)?;
+        self.solve_blocks(x, t_seg, initial, (!initial).then_some(self.rates.as_slice()), z)?;
         let ts = Some(self.time_slot);
         let cx = EvalContext {
             initial,
@@ -481,7 +581,7 @@ impl CompiledModel {
             zd[self.time_slot].d = dx[dx.len() - 1];
         }
         let eqs = &self.structure.equations;
-        for b in &self.blocks {
+        for (_, b) in self.blocks.iter().enumerate().filter(|(k, _)| initial || self.rates[*k]) {
             if b.unknowns.len() == 1 {
                 let (e, u) = (b.equations[0], b.unknowns[0]);
                 let r0 = eqs[e].residual.eval(&zd, ts, cx).d;
@@ -495,8 +595,11 @@ impl CompiledModel {
                 for (i, &e) in b.equations.iter().enumerate() {
                     rhs[i] = -eqs[e].residual.eval(&zd, ts, cx).d;
                 }
-                let (_, jac) = self.block_jacobian(b, &mut at, ts, cx);
-                let sol = jac.lu().solve(&rhs).unwrap_or_else(|| DVector::zeros(m));
+                let sol = match &b.constant {
+                    Some(lin) => lin.lu.solve(&rhs),
+                    None => self.block_jacobian(b, &mut at, ts, cx).1.lu().solve(&rhs),
+                }
+                .unwrap_or_else(|| DVector::zeros(m));
                 for (k, &u) in b.unknowns.iter().enumerate() {
                     zd[u].d = sol[k];
                 }
@@ -525,7 +628,7 @@ impl CompiledModel {
         let fail = |reason: String| CompileError::whole(self.class.clone(), Problem::Simulation { time: 0.0, reason });
         if init.is_empty() {
             let mut z = self.scratch.borrow().clone();
-            self.solve_blocks(&x, 0.0, true, &mut z).map_err(fail)?;
+            self.solve_blocks(&x, 0.0, true, None, &mut z).map_err(fail)?;
             *self.scratch.borrow_mut() = z;
             self.note_free_states(&[]);
             return Ok(x);
@@ -551,7 +654,7 @@ impl CompiledModel {
                 dir[j] = 0.0;
             }
             if n == 0 {
-                self.solve_blocks(x, 0.0, true, z)?;
+                self.solve_blocks(x, 0.0, true, None, z)?;
                 let zd: Vec<Dual> = z.iter().map(|&v| Dual::new(v, 0.0)).collect();
                 for (i, eq) in init.iter().enumerate() {
                     r[i] = eq.residual.eval(&zd, ts, cx).v;
@@ -594,7 +697,7 @@ impl CompiledModel {
                 return Err(fail("Newton's method did not converge for the initial equations".into()));
             }
         }
-        self.solve_blocks(&x, 0.0, true, &mut z).map_err(fail)?;
+        self.solve_blocks(&x, 0.0, true, None, &mut z).map_err(fail)?;
         *self.scratch.borrow_mut() = z;
         self.note_free_states(&pivots);
         Ok(x)
@@ -622,7 +725,7 @@ impl CompiledModel {
 
     /// The value of every variable at state `x` and time `t` (aliases resolved).
     fn values_at(&self, x: &[f64], t: f64, z: &mut [f64]) -> Result<(), String> {
-        self.solve_blocks(x, t, false, z)?;
+        self.solve_blocks(x, t, false, None, z)?;
         if self.clock {
             z[self.time_slot] = t;
         }
@@ -724,6 +827,7 @@ impl CompiledModel {
         let mut z = self.scratch.borrow().clone();
         let ts = Some(self.time_slot);
         for (t, x) in samples.times.iter().zip(samples.states.iter()) {
+            // every block: an equation that fails anywhere (a log of a negative number) is named
             self.values_at(x, *t, &mut z).map_err(|r| sim_err(*t, r))?;
             let cx = EvalContext {
                 initial: false,
@@ -784,7 +888,7 @@ impl CompiledModel {
     fn event_values(&self, x: &[f64]) -> Vec<f64> {
         let mut z = self.scratch.borrow().clone();
         let t_seg = self.segment_start.get();
-        if self.solve_blocks(x, t_seg, false, &mut z).is_err() {
+        if self.solve_blocks(x, t_seg, false, None, &mut z).is_err() {
             return vec![f64::NAN; self.whens.len()];
         }
         let cx = EvalContext {
@@ -838,7 +942,7 @@ impl solve::Switched for EventRun<'_> {
         // the values before the jumps: every reinit reads them (pre())
         let mut z = self.model.scratch.borrow().clone();
         self.model
-            .solve_blocks(x, self.model.segment_start.get(), false, &mut z)
+            .solve_blocks(x, self.model.segment_start.get(), false, None, &mut z)
             .map_err(fail)?;
         let cx = EvalContext {
             initial: false,
@@ -972,7 +1076,7 @@ impl Dynamics for CompiledModel {
             return;
         }
         let mut z = self.scratch.borrow_mut();
-        match self.solve_blocks(x, u[0], false, &mut z) {
+        match self.solve_blocks(x, u[0], false, Some(&self.rates), &mut z) {
             Ok(()) => {
                 // the failure of a trial point the solver stepped back from is not the run's
                 *self.failure.borrow_mut() = None;

@@ -61,7 +61,7 @@ pub struct Structure {
 }
 
 /// A residual as Σ cₖ·xₖ + c when it is one (constant coefficients), else None.
-fn affine(e: &FExpr) -> Option<(Vec<(usize, f64)>, f64)> {
+pub(super) fn affine(e: &FExpr) -> Option<(Vec<(usize, f64)>, f64)> {
     fn go(e: &FExpr, scale: f64, terms: &mut Vec<(usize, f64)>, c: &mut f64) -> bool {
         match e {
             FExpr::Const(v) => {
@@ -345,7 +345,7 @@ fn node_count(e: &FExpr) -> usize {
 }
 
 /// The variables an equation reads.
-fn incidence(e: &FExpr) -> Vec<usize> {
+pub(super) fn incidence(e: &FExpr) -> Vec<usize> {
     let mut out = Vec::new();
     e.visit(&mut |leaf| {
         if let FExpr::Var(k) = leaf {

@@ -675,7 +675,9 @@ equation
   connect(source.n, ground.p);
   connect(c.y, gain.u);
 end M;";
-    let e = compile_source(coil, Some("M"), &[]).expect_err("the coil has no equations").to_string();
+    let e = compile_source(coil, Some("M"), &[])
+        .expect_err("the coil has no equations")
+        .to_string();
     assert!(
         e.contains("coil: 3 equations for 5 unknowns (7 variables less 2 flows at its connectors), 2 missing;"),
         "{e}"
@@ -693,6 +695,9 @@ equation
   connect(c.y, twice.u);
 end N;";
     let e = compile_source(block, Some("N"), &[]).expect_err("no equation in Twice").to_string();
-    assert!(e.contains("twice: 0 equations for 1 unknowns (2 variables less 1 inputs), 1 missing;"), "{e}");
+    assert!(
+        e.contains("twice: 0 equations for 1 unknowns (2 variables less 1 inputs), 1 missing;"),
+        "{e}"
+    );
     assert!(!e.contains("c:"), "{e}");
 }

@@ -50,6 +50,7 @@ pub mod ast;
 pub mod error;
 pub mod eval;
 pub mod export;
+pub mod highlight;
 pub mod import;
 mod lexer;
 pub mod lookup;

@@ -843,9 +843,16 @@ fn the_students_nonlinear_inductor_written_in_the_starter_runs_as_measbots() {
     assert!(text.contains("extends Modelica.Electrical.Analog.Interfaces.OnePort;"), "{text}");
     assert!(text.contains("parameter Real k2(unit = \"1/A\") = 1"), "{text}");
     let coil = &text[text.find("model NonlinearInductor").expect("the class")..text.find("end NonlinearInductor;").expect("its end")];
-    assert!(!coil.contains("Phi = k1") && !coil.contains("der(Phi)"), "the equations are the student's: {coil}");
+    assert!(
+        !coil.contains("Phi = k1") && !coil.contains("der(Phi)"),
+        "the equations are the student's: {coil}"
+    );
     let check = d.check();
-    let e = check.findings.iter().find(|f| f.severity == Severity::Error).expect("the empty coil is refused");
+    let e = check
+        .findings
+        .iter()
+        .find(|f| f.severity == Severity::Error)
+        .expect("the empty coil is refused");
     assert!(e.text.contains("Phi") && e.text.contains("myCoil"), "{e:?}");
     // the student writes the two equations
     let written = text.replacen(

@@ -22,7 +22,17 @@ impl CompiledModel {
     /// Whether the exact ZOH path applies (see the module documentation).
     pub fn is_affine(&self) -> bool {
         let var = |e: &FExpr| matches!(e, FExpr::Var(_));
-        !self.clock && self.whens.is_empty() && self.structure.equations.iter().all(|e| e.residual.is_affine_in(&var))
+        // only what the derivatives need: outputs such as a damper's lossPower = tau*w_rel
+        // are computed from the exact states at each sample, whatever their form
+        !self.clock
+            && self.whens.is_empty()
+            && self
+                .blocks
+                .iter()
+                .zip(&self.rates)
+                .filter(|(_, &needed)| needed)
+                .flat_map(|(b, _)| &b.equations)
+                .all(|&e| self.structure.equations[e].residual.is_affine_in(&var))
     }
 
     /// A and c of the segment starting at `t_seg` (ẋ = A·x + c there).
