@@ -42,9 +42,9 @@ struct Block {
     equations: Vec<usize>,
     unknowns: Vec<usize>,
     affine: bool,
-    /// A loop of equations linear with constant coefficients (the rigid gears' accelerations,
-    /// J·a = Σ τ): each residual as Σ cₖ·zₖ + c and the LU of its constant Jacobian, factored
-    /// once, so that an evaluation is one sparse product and one solve.
+    /// A block of equations linear with constant coefficients (`v = R*i`; the rigid gears'
+    /// accelerations, J·a = Σ τ): each residual as Σ cₖ·zₖ + c and the LU of its constant
+    /// Jacobian, factored once, so that an evaluation is one sparse product and one solve.
     constant: Option<ConstantLoop>,
 }
 
@@ -56,12 +56,9 @@ struct ConstantLoop {
 }
 
 impl ConstantLoop {
-    /// The loop of `eqs` for `unknowns` when every residual is linear with constant
-    /// coefficients and the Jacobian is regular.
+    /// The block of `eqs` for `unknowns` (one equation or a loop) when every residual is
+    /// linear with constant coefficients and the Jacobian is regular.
     fn of(structure: &super::structure::Structure, eqs: &[usize], unknowns: &[usize]) -> Option<ConstantLoop> {
-        if unknowns.len() < 2 {
-            return None;
-        }
         let residuals: Vec<(Vec<(usize, f64)>, f64)> = eqs
             .iter()
             .map(|&e| super::structure::affine(&structure.equations[e].residual))
@@ -77,6 +74,36 @@ impl ConstantLoop {
         }
         let lu = jac.lu();
         lu.is_invertible().then_some(ConstantLoop { residuals, lu })
+    }
+
+    /// One equation for one unknown `u`: u = u − r(z)/∂r/∂u, or `None` when that is not a
+    /// finite number (the general path then names the equation).
+    fn solve_scalar(&self, u: usize, z: &[f64]) -> Option<f64> {
+        let (terms, c) = &self.residuals[0];
+        let pivot = terms.iter().find(|(k, _)| *k == u)?.1;
+        let r = terms.iter().fold(*c, |acc, &(k, ck)| acc + ck * z[k]);
+        let v = z[u] - r / pivot;
+        v.is_finite().then_some(v)
+    }
+
+    /// The ε-part of unknown `u` of a one-equation loop from the ε-parts `zd` of what it reads:
+    /// −Σ_{k≠u} cₖ·ε(zₖ) / c_u.
+    fn scalar_derivative(&self, u: usize, zd: &[Dual]) -> f64 {
+        let (terms, _) = &self.residuals[0];
+        let mut pivot = 0.0;
+        let mut rest = 0.0;
+        for &(k, ck) in terms {
+            if k == u {
+                pivot += ck;
+            } else {
+                rest += ck * zd[k].d;
+            }
+        }
+        if pivot != 0.0 {
+            -rest / pivot
+        } else {
+            0.0
+        }
     }
 
     /// The Newton step (exact: the loop is linear) at the slots `z`: J⁻¹·r(z).
@@ -412,17 +439,64 @@ impl CompiledModel {
         // a buffer kept between evaluations
         let mut zd = self.dual_scratch.borrow_mut();
         zd.clear();
-        zd.extend(z.iter().map(|&v| Dual::new(v, 0.0)));
+        // blocks linear with constant coefficients need no dual copy (the right-hand side of
+        // a linear model: its cost is then the sparse products alone)
+        let duals = self
+            .blocks
+            .iter()
+            .enumerate()
+            .any(|(k, b)| which.is_none_or(|w| w[k]) && b.constant.is_none());
+        if duals {
+            zd.extend(z.iter().map(|&v| Dual::new(v, 0.0)));
+        }
         for (k, b) in self.blocks.iter().enumerate() {
-            if which.is_none_or(|w| w[k]) {
-                self.solve_block(b, z, &mut zd, ts, cx)?;
+            if !which.is_none_or(|w| w[k]) {
+                continue;
             }
+            if zd.is_empty() {
+                if Self::solve_constant(b, z, &mut []) {
+                    continue;
+                }
+                // the constant form failed (a division by almost zero): the general path, with duals
+                zd.extend(z.iter().map(|&v| Dual::new(v, 0.0)));
+            }
+            self.solve_block(b, z, &mut zd, ts, cx)?;
         }
         Ok(())
     }
 
     /// Solves block `b` for its unknowns in `z`; `zd` mirrors `z` with ε-parts 0, before and after.
+    /// Solves block `b` by its constant-coefficient form ([`Block::constant`]) into `z` (and
+    /// the values of `zd` when it has them); false when it has none or the result is not
+    /// finite (the general path then names the equation).
+    fn solve_constant(b: &Block, z: &mut [f64], zd: &mut [Dual]) -> bool {
+        let Some(lin) = &b.constant else { return false };
+        if let [u] = b.unknowns[..] {
+            let Some(v) = lin.solve_scalar(u, z) else { return false };
+            z[u] = v;
+            if let Some(d) = zd.get_mut(u) {
+                *d = Dual::new(v, 0.0);
+            }
+            return true;
+        }
+        match lin.step(z) {
+            Some(step) if step.iter().all(|v| v.is_finite()) => {
+                for (k, &u) in b.unknowns.iter().enumerate() {
+                    z[u] -= step[k];
+                    if let Some(d) = zd.get_mut(u) {
+                        d.v = z[u];
+                    }
+                }
+                true
+            }
+            _ => false,
+        }
+    }
+
     fn solve_block(&self, b: &Block, z: &mut [f64], zd: &mut [Dual], ts: Option<usize>, cx: EvalContext) -> Result<(), String> {
+        if Self::solve_constant(b, z, zd) {
+            return Ok(());
+        }
         if b.unknowns.len() == 1 {
             let (e, u) = (b.equations[0], b.unknowns[0]);
             let solved = self.solve_scalar(e, u, z, zd, b.affine, ts, cx);
@@ -430,17 +504,6 @@ impl CompiledModel {
             return solved;
         }
         let m = b.unknowns.len();
-        if let Some(lin) = &b.constant {
-            if let Some(step) = lin.step(z) {
-                if step.iter().all(|v| v.is_finite()) {
-                    for (k, &u) in b.unknowns.iter().enumerate() {
-                        z[u] -= step[k];
-                        zd[u].v = z[u];
-                    }
-                    return Ok(());
-                }
-            }
-        }
         for _ in 0..MAX_NEWTON {
             let (r, jac) = self.block_jacobian(b, zd, ts, cx);
             let lu = jac.lu();
@@ -582,7 +645,10 @@ impl CompiledModel {
         }
         let eqs = &self.structure.equations;
         for (_, b) in self.blocks.iter().enumerate().filter(|(k, _)| initial || self.rates[*k]) {
-            if b.unknowns.len() == 1 {
+            if let (1, Some(lin)) = (b.unknowns.len(), &b.constant) {
+                let u = b.unknowns[0];
+                zd[u].d = lin.scalar_derivative(u, &zd);
+            } else if b.unknowns.len() == 1 {
                 let (e, u) = (b.equations[0], b.unknowns[0]);
                 let r0 = eqs[e].residual.eval(&zd, ts, cx).d;
                 zd[u].d = 1.0;
