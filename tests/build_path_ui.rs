@@ -137,4 +137,7 @@ fn preparation5_the_student_writes_the_nonlinear_inductor_in_the_text_view() {
     let range = measbots.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
     let worst = mine.iter().zip(&measbots).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
     assert!(range > 1.0 && worst <= 1e-9 * range, "{worst} of {range}");
+    h.get_by_label("Diagram view").click();
+    h.run();
+    support::snapshot::save(&mut h, "ex5_written");
 }

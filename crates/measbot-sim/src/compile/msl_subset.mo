@@ -812,6 +812,11 @@ package Modelica "Modelica Standard Library 4.0.0 (the subset measbot compiles)"
       end Sine;
     end Sources;
     package Math
+      block Sin "Output the sine of the input"
+        extends Interfaces.SISO;
+      equation
+        y = Modelica.Math.sin(u);
+      end Sin;
       block Gain "Output the product of a gain value with the input signal"
         parameter Real k(start = 1) "Gain value multiplied with input signal";
         Interfaces.RealInput u "Input signal connector";

@@ -701,3 +701,26 @@ end N;";
     );
     assert!(!e.contains("c:"), "{e}");
 }
+
+/// MSL 4.0's `Blocks.Math.Sin` (which the workbench writes for the distance measurement's
+/// block diagrams) reads back: y = sin(u) on a ramp, sample by sample.
+#[test]
+fn the_sine_block_outputs_the_sine_of_its_input() {
+    let src = "model T
+  Modelica.Blocks.Sources.Ramp ramp(height = 3, duration = 1);
+  Modelica.Blocks.Math.Sin s;
+  Modelica.Blocks.Continuous.FirstOrder lag(k = 1, T = 0.1);
+equation
+  connect(ramp.y, s.u);
+  connect(s.y, lag.u);
+end T;";
+    let m = compile_source(src, None, &[]).unwrap_or_else(|e| panic!("{e}"));
+    let run = m
+        .simulate(&["ramp.y".into(), "s.y".into()], 1.0, 0.01, Method::Auto, TIGHT)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let (u, y) = (&run.channels[0].values, &run.channels[1].values);
+    for (k, (u, y)) in u.iter().zip(y).enumerate() {
+        assert!((y - u.sin()).abs() < 1e-12, "sample {k}: sin({u}) = {}, got {y}", u.sin());
+    }
+    assert!((u.last().unwrap() - 3.0).abs() < 1e-12);
+}
