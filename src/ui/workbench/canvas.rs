@@ -217,24 +217,21 @@ pub fn show(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
         let half_px = Vec2::new((half[0] * wb.view.zoom) as f32, (half[1] * wb.view.zoom) as f32);
         let body = Rect::from_center_size(centre, half_px * 2.0);
         if let Kind::Subsystem(_) = &c.kind {
-            painter.text(
-                centre,
-                egui::Align2::CENTER_CENTER,
-                c.class_name(),
-                egui::FontId::proportional(font_px * 0.9),
-                colour,
-            );
+            // the class's name under its box (inside, a long name would cross the ports' lines),
+            // shortened to the room a component has
+            let room = (NAME_ROOM * wb.view.zoom) as f32;
+            let galley = fitted(&painter, c.class_name(), egui::FontId::proportional(font_px * 0.85), room, colour);
+            painter.galley(Pos2::new(centre.x - galley.size().x / 2.0, body.bottom() + 2.0), galley, colour);
         }
         // the name above the icon, shortened to the room a component has (its full name on hover)
         let room = (NAME_ROOM * wb.view.zoom) as f32;
-        let font = egui::FontId::proportional(font_px);
-        let mut label = c.name.clone();
-        let mut galley = painter.layout_no_wrap(label.clone(), font.clone(), ui.visuals().text_color());
-        while galley.size().x > room && label.chars().count() > 3 {
-            label.pop();
-            let shown = format!("{}…", label.trim_end_matches('_'));
-            galley = painter.layout_no_wrap(shown, font.clone(), ui.visuals().text_color());
-        }
+        let galley = fitted(
+            &painter,
+            &c.name,
+            egui::FontId::proportional(font_px),
+            room,
+            ui.visuals().text_color(),
+        );
         painter.galley(
             Pos2::new(centre.x - galley.size().x / 2.0, body.top() - 2.0 - galley.size().y),
             galley,
@@ -536,4 +533,17 @@ fn segment_under(wires: &[measbot_sim::workbench::Wire], t: &Transform, p: Pos2,
     (1..n.saturating_sub(2))
         .find(|&s| distance_to_segment(p, t.to_screen(w.points[s]), t.to_screen(w.points[s + 1])) <= 5.0)
         .map(|s| (w.index, s))
+}
+
+/// `text` laid out in `font`, shortened with "…" until it fits `room` points (at least three
+/// characters stay).
+fn fitted(painter: &egui::Painter, text: &str, font: egui::FontId, room: f32, colour: egui::Color32) -> std::sync::Arc<egui::Galley> {
+    let mut label = text.to_string();
+    let mut galley = painter.layout_no_wrap(label.clone(), font.clone(), colour);
+    while galley.size().x > room && label.chars().count() > 3 {
+        label.pop();
+        let shown = format!("{}…", label.trim_end_matches('_'));
+        galley = painter.layout_no_wrap(shown, font.clone(), colour);
+    }
+    galley
 }
