@@ -61,12 +61,33 @@ fn span_colour(kind: SpanKind, dark: bool) -> egui::Color32 {
 }
 
 /// The text laid out with its syntax coloured ([`measbot_sim::modelica::highlight`]) and the
-/// line `error_line` (1-based) underlined in the error colour.
-fn coloured(ui: &egui::Ui, text: &str, error_line: Option<usize>) -> egui::text::LayoutJob {
-    let font = egui::TextStyle::Monospace.resolve(ui.style());
-    let visuals = ui.visuals();
-    let plain = visuals.text_color();
-    let underline = egui::Stroke::new(1.5, visuals.error_fg_color);
+/// line `look.error_line` (1-based) underlined in the error colour.
+/// What the colouring of a text depends on besides the text: the error line, the monospace
+/// font's size (its bits, to hash), the plain and error colours, dark or light visuals.
+#[derive(Clone, Copy, Hash)]
+struct Look {
+    error_line: Option<usize>,
+    font_size_bits: u32,
+    plain: egui::Color32,
+    error: egui::Color32,
+    dark: bool,
+}
+
+/// [`coloured`] as an egui frame cache computer: the layout job is built once per change of
+/// the text or its look, not every frame.
+#[derive(Default)]
+struct Colouring;
+
+impl egui::cache::ComputerMut<(&str, Look), egui::text::LayoutJob> for Colouring {
+    fn compute(&mut self, (text, look): (&str, Look)) -> egui::text::LayoutJob {
+        coloured(text, look)
+    }
+}
+
+fn coloured(text: &str, look: Look) -> egui::text::LayoutJob {
+    let font = egui::FontId::monospace(f32::from_bits(look.font_size_bits));
+    let (plain, error_line) = (look.plain, look.error_line);
+    let underline = egui::Stroke::new(1.5, look.error);
     let spans = measbot_sim::modelica::highlight::spans(text);
     // the error line's byte range
     let bad = error_line.and_then(|l| {
@@ -96,7 +117,7 @@ fn coloured(ui: &egui::Ui, text: &str, error_line: Option<usize>) -> egui::text:
         let colour = spans
             .get(k)
             .filter(|s| s.range.start <= a)
-            .map_or(plain, |s| span_colour(s.kind, visuals.dark_mode));
+            .map_or(plain, |s| span_colour(s.kind, look.dark));
         let format = egui::TextFormat {
             font_id: font.clone(),
             color: colour,
@@ -134,8 +155,20 @@ pub fn show(ui: &mut egui::Ui, wb: &mut WorkbenchState) {
         .auto_shrink([false, false])
         .show(ui, |ui| {
             let error_line = view.error_line;
+            let look = Look {
+                error_line,
+                font_size_bits: egui::TextStyle::Monospace.resolve(ui.style()).size.to_bits(),
+                plain: ui.visuals().text_color(),
+                error: ui.visuals().error_fg_color,
+                dark: ui.visuals().dark_mode,
+            };
             let mut layouter = |ui: &egui::Ui, buf: &dyn egui::TextBuffer, wrap_width: f32| {
-                let mut job = coloured(ui, buf.as_str(), error_line);
+                let mut job = ui.ctx().memory_mut(|m| {
+                    m.caches
+                        .cache::<egui::cache::FrameCache<egui::text::LayoutJob, Colouring>>()
+                        .get((buf.as_str(), look))
+                        .clone()
+                });
                 job.wrap.max_width = wrap_width;
                 ui.fonts_mut(|f| f.layout_job(job))
             };

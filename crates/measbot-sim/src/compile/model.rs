@@ -195,6 +195,8 @@ pub struct CompiledModel {
     blocks: Vec<Block>,
     /// The blocks the states' derivatives need ([`blocks_needing`]): all the right-hand side solves.
     rates: Vec<bool>,
+    /// Whether a block of `rates` is not linear with constant coefficients (needs the dual copy).
+    rates_need_duals: bool,
     time_slot: usize,
     clock: bool,
     events: Vec<f64>,
@@ -371,6 +373,7 @@ impl CompiledModel {
             asserts,
             whens,
             segment_start: std::cell::Cell::new(0.0),
+            rates_need_duals: blocks.iter().zip(&rates).any(|(b, &r)| r && b.constant.is_none()),
             blocks,
             rates,
             time_slot,
@@ -424,7 +427,8 @@ impl CompiledModel {
     }
 
     /// Solves the blocks at state `x` (segment start `t_seg`) into `z`: every block, or those
-    /// `which` flags ([`blocks_needing`]).
+    /// `which` flags — the right-hand side's [`CompiledModel::rates`] (`rates_need_duals` says
+    /// whether they need the dual copy).
     fn solve_blocks(&self, x: &[f64], t_seg: f64, initial: bool, which: Option<&[bool]>, z: &mut [f64]) -> Result<(), String> {
         self.states_into(x, z);
         if !self.clock {
@@ -441,11 +445,10 @@ impl CompiledModel {
         zd.clear();
         // blocks linear with constant coefficients need no dual copy (the right-hand side of
         // a linear model: its cost is then the sparse products alone)
-        let duals = self
-            .blocks
-            .iter()
-            .enumerate()
-            .any(|(k, b)| which.is_none_or(|w| w[k]) && b.constant.is_none());
+        let duals = match which {
+            Some(_) => self.rates_need_duals,
+            None => self.blocks.iter().any(|b| b.constant.is_none()),
+        };
         if duals {
             zd.extend(z.iter().map(|&v| Dual::new(v, 0.0)));
         }
